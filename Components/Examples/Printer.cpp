@@ -1,0 +1,54 @@
+// Printer: a sporadic activity that prints each Tick it receives; after Expect ticks it tells
+// the runner that the deployment is done.
+#include <iostream>
+
+#include "Tick.hpp"
+#include "star/Component.hpp"
+
+namespace star::examples {
+
+class PrintActivity final : public SporadicActivity {
+ public:
+  explicit PrintActivity(StarComponent& owner) : SporadicActivity(owner, "PrintActivity") {
+    registerProperty(expect_);
+    registerSubscriber(ticks_,
+                       [](VariantActivity* va) { static_cast<PrintActivity*>(va)->onTick(); });
+  }
+
+ private:
+  void onTick() {
+    Tick tick;
+    while (ticks_.read(tick) == ReadResult::NewData) {
+      ++received_;
+      logger()->info("received tick {} sent at t={:.3f} s", tick.sequence, tick.time_s);
+      if (received_ == expect_.get()) {
+        requestDone(tick);
+        return;
+      }
+    }
+  }
+  void requestDone(const Tick& last);
+
+  VProperty<int> expect_{"Expect", 5, "", "ticks to receive before the deployment is done",
+                         valid::inRange(1, 1000000)};
+  VSubscriber<Tick> ticks_{"ticks", Semantics::queue(16)};
+  int received_ = 0;
+};
+
+class Printer final : public StarComponent {
+ public:
+  void done(bool ok, std::string result) { deploymentDone(ok, std::move(result)); }
+
+ private:
+  PrintActivity print_{*this};
+};
+
+void PrintActivity::requestDone(const Tick& last) {
+  static_cast<Printer&>(component())
+      .done(true, "{\"ticks_received\":" + std::to_string(received_) +
+                      ",\"last_sequence\":" + std::to_string(last.sequence) + "}");
+}
+
+}  // namespace star::examples
+
+STAR_EXPORT_COMPONENT(star::examples::Printer)

@@ -1,0 +1,18 @@
+#pragma once
+// The example deployment's message: a numbered tick with the sender's clock time.
+#include <cstdint>
+#include <string>
+
+#include "star/Topic.hpp"
+
+namespace star::examples {
+struct Tick {
+  int64_t sequence = 0;
+  double time_s = 0;
+};
+}  // namespace star::examples
+
+template <>
+struct star::TopicTypeName<star::examples::Tick> {
+  static std::string get() { return "star::examples::Tick"; }
+};

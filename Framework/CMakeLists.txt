@@ -1,0 +1,20 @@
+# The runtime is one shared library, so that every component and plugin in a process shares
+# the same code (and the same logging sink).
+add_library(star_framework SHARED
+  src/Activity.cpp
+  src/Clock.cpp
+  src/Component.cpp
+  src/Config.cpp
+  src/Deployment.cpp
+  src/Logging.cpp
+  src/PluginLoader.cpp
+  src/Property.cpp
+  src/Runtime.cpp
+  src/Topic.cpp)
+target_include_directories(star_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(star_framework
+  PUBLIC PkgConfig::SPDLOG Threads::Threads
+  PRIVATE PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})
+
+add_executable(star-deploy tools/star_deploy.cpp)
+target_link_libraries(star-deploy PRIVATE star_framework CLI11::CLI11)

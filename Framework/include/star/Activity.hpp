@@ -1,0 +1,173 @@
+#pragma once
+// Activities: the threads of a component. Hooks, in the activity's thread unless noted:
+//   init()   at configure time, in the configuring thread;
+//   setup()  once after start, before the first task or callback;
+//   task()   every Period (PeriodicActivity) / the registered callback per sample (Sporadic);
+//   missed() after a task() that overran its next deadline (PeriodicActivity);
+//   quit()   once after the last task, when stopping.
+// A hook that returns a failure or throws puts the activity, and its component, in Error.
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "star/Clock.hpp"
+#include "star/Functionality.hpp"
+#include "star/Logging.hpp"
+#include "star/Property.hpp"
+#include "star/Status.hpp"
+#include "star/Topic.hpp"
+
+namespace star {
+
+class StarComponent;
+class Runtime;
+
+enum class State { Created, Configured, Running, Stopped, Error };
+const char* toString(State s);
+
+class VariantActivity {
+ public:
+  using Callback = std::function<void(VariantActivity*)>;
+
+  VariantActivity(StarComponent& owner, std::string name);
+  virtual ~VariantActivity();
+  VariantActivity(const VariantActivity&) = delete;
+  VariantActivity& operator=(const VariantActivity&) = delete;
+
+  const std::string& name() const { return name_; }
+  std::string path() const;  // Component.Activity
+  State state() const { return state_.load(); }
+  std::string errorReason() const;
+
+  PropertySet& properties() { return properties_; }
+  PortBase* findPort(const std::string& name, PortBase::Direction dir) const;
+  FunctionalitySlot* findFunctionality(const std::string& name) const;
+  const std::vector<PortBase*>& ports() const { return ports_; }
+  const std::vector<FunctionalitySlot*>& functionalities() const { return functionalities_; }
+
+  // Marks the activity failed (as if the running hook had failed); the reason is reported.
+  void fail(std::string reason);
+  bool stopRequested() const { return stop_.load(); }
+
+  // Lifecycle, driven by the component.
+  Status configure(Runtime& runtime);
+  Status start();
+  void requestStop();
+  // Waits up to `bound` (real time) for the thread to end; a hang is reported, not waited out.
+  Status join(std::chrono::milliseconds bound);
+  Status recover();
+  void cleanup();
+
+ protected:
+  virtual Status init() { return Status::Ok(); }
+  virtual Status setup() { return Status::Ok(); }
+  virtual Status quit() { return Status::Ok(); }
+
+  template <class T>
+  void registerProperty(VProperty<T>& p) {
+    properties_.add(p);
+  }
+  template <class T>
+  void registerPublisher(VPublisher<T>& p) {
+    ports_.push_back(&p);
+  }
+  template <class T>
+  void registerSubscriber(VSubscriber<T>& s, Callback cb = {}) {
+    addSubscriber(s, std::move(cb));
+  }
+  template <class I>
+  void registerFunctionality(VFunctionality<I>& f) {
+    functionalities_.push_back(&f);
+  }
+
+  Clock& clock() const { return *clock_; }
+  const Logger& logger() const { return logger_; }
+  StarComponent& component() const { return owner_; }
+  Runtime& runtime() const { return *runtime_; }
+
+  // The body of the thread between setup() and quit(); returns when stop is requested.
+  virtual void run() = 0;
+  // Runs a hook, turning a failure or an exception into Error. Returns false on failure.
+  bool guard(const char* hook, const std::function<Status()>& f);
+
+  // Subclasses wait through this slot and the clock; requestStop() wakes it.
+  WaitSlot slot_;
+
+  virtual void addSubscriber(SubscriberBase& s, Callback cb);
+
+ private:
+  // Called in start(), before subscribers are activated and the thread is spawned.
+  virtual void prepareRun() {}
+  void threadMain();
+  void setError(const std::string& reason);
+
+  StarComponent& owner_;
+  std::string name_;
+  Logger logger_;
+  Clock* clock_ = nullptr;
+  Runtime* runtime_ = nullptr;
+  PropertySet properties_;
+  std::vector<PortBase*> ports_;
+  std::vector<FunctionalitySlot*> functionalities_;
+
+  std::atomic<State> state_{State::Created};
+  mutable std::mutex reasonMutex_;
+  std::string errorReason_;
+  std::string pendingFailure_;  // set by fail() during a hook
+
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  std::mutex doneMutex_;
+  std::condition_variable doneCv_;
+  bool done_ = true;
+};
+
+class PeriodicActivity : public VariantActivity {
+ public:
+  PeriodicActivity(StarComponent& owner, std::string name, double defaultPeriodSeconds);
+  uint64_t cycles() const { return cycles_.load(); }
+  uint64_t overruns() const { return overruns_.load(); }
+  Duration period() const { return fromSeconds(period_.get()); }
+
+ protected:
+  virtual Status task() = 0;
+  // After a task() that ended past its next deadline; `late` is by how much.
+  virtual void missed(Duration /*late*/) {}
+
+ private:
+  void run() override;
+  VProperty<double> period_;
+  VProperty<std::string> overrunPolicy_;
+  std::atomic<uint64_t> cycles_{0}, overruns_{0};
+};
+
+class SporadicActivity : public VariantActivity, public SampleListener {
+ public:
+  SporadicActivity(StarComponent& owner, std::string name);
+  uint64_t callbacks() const { return callbacks_.load(); }
+
+  void onSample(SubscriberBase& sub) override;
+
+ private:
+  void run() override;
+  void addSubscriber(SubscriberBase& s, Callback cb) override;
+  void prepareRun() override;
+
+  struct Trigger {
+    SubscriberBase* sub;
+    Callback cb;
+    bool pending = false;  // latest: one event stands for all values since the last callback
+  };
+  std::vector<Trigger> triggers_;
+  // Arrival-ordered events (indices into triggers_), a ring sized for every queue slot.
+  std::vector<size_t> events_;
+  size_t head_ = 0, count_ = 0;
+  std::mutex eventsMutex_;
+  std::atomic<uint64_t> callbacks_{0};
+};
+
+}  // namespace star

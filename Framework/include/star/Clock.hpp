@@ -1,0 +1,104 @@
+#pragma once
+// Clocks for activities. Every wait of an activity goes through its clock, so that the
+// simulated clock knows when all activities are idle and may jump to the next deadline:
+// runs go as fast as the machine allows and are repeatable to the nanosecond.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <vector>
+
+namespace star {
+
+using Duration = std::chrono::nanoseconds;
+using Time = std::chrono::nanoseconds;  // since the clock's epoch
+inline constexpr Time kForever = Time(std::numeric_limits<int64_t>::max());
+
+inline double toSeconds(Duration d) { return std::chrono::duration<double>(d).count(); }
+inline Duration fromSeconds(double s) {
+  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
+}
+
+// Per-waiter synchronisation. The realtime clock uses it directly; the simulated clock uses
+// its own lock and ignores it.
+struct WaitSlot {
+  std::mutex mutex;
+  std::condition_variable cv;
+};
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual Time now() const = 0;
+  virtual const char* name() const = 0;
+
+  // A thread that waits through this clock registers while it may wait. The simulated clock
+  // only advances when every registered thread waits.
+  virtual void attach() {}
+  virtual void detach() {}
+
+  // Blocks until ready() is true (returns true) or now() >= deadline (returns false).
+  // ready() is evaluated with slot.mutex held (realtime) or the clock's lock held
+  // (simulated); a producer changes the state ready() reads and then calls wake(slot).
+  virtual bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) = 0;
+  virtual void wake(WaitSlot& slot) = 0;
+};
+
+// steady_clock: monotonic, unaffected by wall-clock jumps.
+class RealtimeClock final : public Clock {
+ public:
+  Time now() const override;
+  const char* name() const override { return "realtime"; }
+  bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
+  void wake(WaitSlot& slot) override;
+};
+
+// Discrete-event clock: time stands still while any attached thread is busy, and jumps to the
+// earliest deadline when all attached threads wait and none of them is ready.
+class SimulatedClock final : public Clock {
+ public:
+  explicit SimulatedClock(Time start = Time(0)) : now_(start) {}
+  Time now() const override;
+  const char* name() const override { return "simulated"; }
+  void attach() override;
+  void detach() override;
+  bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
+  void wake(WaitSlot& slot) override;
+
+  // Models work that takes time: the calling (attached, busy) thread moves time forward.
+  void spend(Duration d);
+
+  // A test or a driver thread that holds time: while it is busy, time does not advance;
+  // sleepUntil lets the others run until exactly t.
+  class Participant {
+   public:
+    explicit Participant(SimulatedClock& clock) : clock_(clock) { clock_.attach(); }
+    ~Participant() { clock_.detach(); }
+    Participant(const Participant&) = delete;
+    Participant& operator=(const Participant&) = delete;
+    void sleepUntil(Time t);
+    void sleepFor(Duration d) { sleepUntil(clock_.now() + d); }
+
+   private:
+    SimulatedClock& clock_;
+    WaitSlot slot_;
+  };
+
+ private:
+  struct Waiter {
+    Time deadline;
+    const std::function<bool()>* ready;
+  };
+  // Called with mutex_ held.
+  void advanceIfAllIdle();
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  Time now_;
+  int attached_ = 0;
+  std::vector<Waiter*> waiters_;  // the waiting threads' own records, on their stacks
+};
+
+}  // namespace star

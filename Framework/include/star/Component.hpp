@@ -1,0 +1,82 @@
+#pragma once
+// A component: a named set of activities with one cfg file. It is configured from its cfg
+// (plus --set overrides), started, stopped, and recovered from Error.
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "star/Activity.hpp"
+#include "star/Config.hpp"
+#include "star/Plugin.hpp"
+#include "star/Property.hpp"
+#include "star/Runtime.hpp"
+
+namespace star {
+
+class StarComponent {
+ public:
+  static constexpr const char* kInterfaceName = "star::StarComponent";
+
+  StarComponent() = default;
+  virtual ~StarComponent() = default;
+  StarComponent(const StarComponent&) = delete;
+  StarComponent& operator=(const StarComponent&) = delete;
+
+  const std::string& name() const { return name_; }
+  void setName(std::string name) { name_ = std::move(name); }
+  State state() const { return state_.load(); }
+  std::string errorReason() const;
+  PropertySet& properties() { return properties_; }
+  const std::vector<VariantActivity*>& activities() const { return activities_; }
+  VariantActivity* findActivity(const std::string& name) const;
+
+  // Applies the cfg and the overrides, loads the functionalities, connects the ports and runs
+  // every activity's init(). On failure nothing stays connected or loaded, the state stays
+  // Created and the reason names the file, line and key.
+  Status configure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
+                   Runtime& runtime);
+  Status start();
+  // Stops every activity and waits up to `bound` for each; a hang is reported in the result.
+  Status stop(std::chrono::milliseconds bound = std::chrono::milliseconds(3000));
+  // From Error: stops what still runs and returns to Configured.
+  Status recover();
+  // Releases functionalities and disconnects ports; back to Created.
+  void cleanup();
+
+  // Called by an activity whose hook failed.
+  void activityFailed(VariantActivity& activity, const std::string& reason);
+  void addActivity(VariantActivity& activity) { activities_.push_back(&activity); }
+
+ protected:
+  template <class T>
+  void registerProperty(VProperty<T>& p) {
+    properties_.add(p);
+  }
+  // After every activity was configured: checks that span activities.
+  virtual Status configureHook() { return Status::Ok(); }
+  // Tells the runner that this deployment has finished; `result` is printed as its last line.
+  void deploymentDone(bool success, std::string result);
+  const Logger& logger() const { return logger_; }
+
+ private:
+  Status applyConfig(const ComponentConfig& cfg, Runtime& runtime);
+  Status loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime);
+  Status connectPorts(const ComponentConfig& cfg, Runtime& runtime);
+
+  std::string name_;
+  Logger logger_ = makeLogger("component");
+  Runtime* runtime_ = nullptr;
+  PropertySet properties_;
+  std::vector<VariantActivity*> activities_;
+  std::vector<PortBase*> connected_;
+  std::atomic<State> state_{State::Created};
+  mutable std::mutex mutex_;
+  std::string errorReason_;
+};
+
+}  // namespace star
+
+// Exports a component class from its shared library.
+#define STAR_EXPORT_COMPONENT(Class) STAR_EXPORT_PLUGIN(Class, ::star::StarComponent)

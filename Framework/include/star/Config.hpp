@@ -1,0 +1,84 @@
+#pragma once
+// The cfg file of one component, parsed with line numbers so that every later error can say
+// where the offending value came from.
+//
+//   <component name="ArmDriver">
+//     <properties> <property name="Key">value</property> </properties>
+//     <activity name="JointControlActivity">
+//       <properties> ... </properties>
+//       <publishers> <publisher name="joint_state" topic="joint_state"/> </publishers>
+//       <subscribers>
+//         <subscriber name="joint_trajectory" topic="joint_trajectory" semantics="queue(4)"/>
+//       </subscribers>
+//       <functionalities>
+//         <functionality name="ArmInterface" plugin="arm_simulated"> <property .../>
+//         </functionality>
+//       </functionalities>
+//     </activity>
+//   </component>
+#include <string>
+#include <vector>
+
+#include "star/Status.hpp"
+
+namespace star {
+
+struct Source {
+  std::string file;  // or "--set"
+  int line = 0;
+  std::string text() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
+};
+
+struct PropertyEntry {
+  std::string name, value;
+  Source source;
+};
+
+struct PortEntry {
+  std::string name, topic, transport, semantics;  // empty: keep the code's default
+  Source source;
+};
+
+struct FunctionalityEntry {
+  std::string name, plugin;  // plugin empty: the code's default
+  Source source;
+  std::vector<PropertyEntry> properties;
+};
+
+struct ActivityEntry {
+  std::string name;
+  Source source;
+  std::vector<PropertyEntry> properties;
+  std::vector<PortEntry> publishers, subscribers;
+  std::vector<FunctionalityEntry> functionalities;
+};
+
+struct ComponentConfig {
+  std::string name;
+  Source source;
+  std::vector<PropertyEntry> properties;
+  std::vector<ActivityEntry> activities;
+  std::vector<FunctionalityEntry> functionalities;  // component-level (rare; same form)
+};
+
+// Parses a component cfg; errors name the file, the line and the element or key.
+Expected<ComponentConfig> parseComponentConfig(const std::string& path);
+Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
+                                                   const std::string& nameForErrors);
+
+// "Component.Property=value", "Component.Activity.Property=value" or
+// "Component.Functionality.Property=value".
+struct Override {
+  std::string component;
+  std::vector<std::string> path;  // after the component
+  std::string value;
+  std::string text;  // as given, for messages
+};
+Expected<Override> parseOverride(const std::string& text);
+
+// Finds a cfg-relative file: as given if absolute or present, else in each STAR_CFG_PATH
+// directory, then in `extraDirs`.
+Expected<std::string> findConfigFile(const std::string& name,
+                                     const std::vector<std::string>& extraDirs = {});
+
+}  // namespace star

@@ -1,0 +1,50 @@
+#pragma once
+// A deployment: which components run in this process, from which library, with which cfg.
+//
+//   <deployment name="prob3_sim">
+//     <component name="ArmDriver" library="arm_driver" cfg="ArmDriver.xml"/>
+//   </deployment>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "star/Component.hpp"
+#include "star/Config.hpp"
+#include "star/Runtime.hpp"
+
+namespace star {
+
+struct DeploymentSpec {
+  struct Entry {
+    std::string name, library, cfg;
+    Source source;
+  };
+  std::string name, file;
+  std::vector<Entry> components;
+};
+
+Expected<DeploymentSpec> parseDeployment(const std::string& path);
+
+class Deployment {
+ public:
+  explicit Deployment(Runtime& runtime);
+  ~Deployment();
+  Deployment(const Deployment&) = delete;
+  Deployment& operator=(const Deployment&) = delete;
+
+  // Loads and configures every component; on any error none stays configured.
+  Status load(const DeploymentSpec& spec, const std::vector<Override>& overrides);
+  // Starts the components in file order; on failure stops those already started.
+  Status start();
+  Status stop(std::chrono::milliseconds bound = std::chrono::milliseconds(3000));
+  StarComponent* find(const std::string& name) const;
+  const std::vector<std::shared_ptr<StarComponent>>& components() const { return components_; }
+
+ private:
+  Runtime& runtime_;
+  std::vector<std::shared_ptr<StarComponent>> components_;
+  Logger logger_ = makeLogger("deployment");
+};
+
+}  // namespace star

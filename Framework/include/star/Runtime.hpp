@@ -1,0 +1,61 @@
+#pragma once
+// What components of one process share: the clock, the plugin loader, the transports, and the
+// channel through which they tell the runner that the deployment is done or has failed.
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "star/Clock.hpp"
+#include "star/Plugin.hpp"
+#include "star/Topic.hpp"
+
+namespace star {
+
+struct DeploymentOutcome {
+  enum class Kind { Done, Failed, StopRequested };
+  Kind kind = Kind::StopRequested;
+  bool success = false;
+  std::string who;      // component or activity path
+  std::string message;  // result line (Done) or reason (Failed, StopRequested)
+};
+
+class Runtime {
+ public:
+  explicit Runtime(Clock& clock,
+                   PluginLoader loader = PluginLoader(PluginLoader::searchPathFromEnvironment()));
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+  Clock& clock() { return clock_; }
+  PluginLoader& plugins() { return loader_; }
+  InProcessTransport& inProcess() { return inProcess_; }
+  // nullptr when no transport of that name is registered.
+  Transport* transport(const std::string& name);
+  void addTransport(std::unique_ptr<Transport> t);
+
+  // Called from any thread. The first outcome wins; later ones are logged only.
+  void reportDone(const std::string& who, bool success, std::string result);
+  void reportError(const std::string& who, std::string reason);
+  void requestStop(std::string why);
+
+  // Blocks the calling thread (not an activity) until an outcome is reported.
+  DeploymentOutcome waitForOutcome();
+  std::optional<DeploymentOutcome> outcome() const;
+
+ private:
+  void report(DeploymentOutcome o);
+
+  Clock& clock_;
+  PluginLoader loader_;
+  InProcessTransport inProcess_;
+  std::vector<std::unique_ptr<Transport>> transports_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<DeploymentOutcome> outcome_;
+  Logger logger_ = makeLogger("runtime");
+};
+
+}  // namespace star

@@ -1,0 +1,292 @@
+#include "star/Activity.hpp"
+
+#include <exception>
+
+#include "star/Component.hpp"
+#include "star/Runtime.hpp"
+
+namespace star {
+
+const char* toString(State s) {
+  switch (s) {
+    case State::Created:
+      return "Created";
+    case State::Configured:
+      return "Configured";
+    case State::Running:
+      return "Running";
+    case State::Stopped:
+      return "Stopped";
+    case State::Error:
+      return "Error";
+  }
+  return "?";
+}
+
+VariantActivity::VariantActivity(StarComponent& owner, std::string name)
+    : owner_(owner), name_(std::move(name)) {
+  owner_.addActivity(*this);
+}
+
+VariantActivity::~VariantActivity() {
+  if (thread_.joinable()) {
+    // The component should have been stopped; the derived part of this object is gone now,
+    // so this is only a last line of defence against a leaked thread.
+    requestStop();
+    thread_.join();
+  }
+}
+
+std::string VariantActivity::path() const { return owner_.name() + "." + name_; }
+
+std::string VariantActivity::errorReason() const {
+  std::lock_guard<std::mutex> lock(reasonMutex_);
+  return errorReason_;
+}
+
+PortBase* VariantActivity::findPort(const std::string& name, PortBase::Direction dir) const {
+  for (PortBase* p : ports_)
+    if (p->name() == name && p->direction() == dir) return p;
+  return nullptr;
+}
+
+FunctionalitySlot* VariantActivity::findFunctionality(const std::string& name) const {
+  for (FunctionalitySlot* f : functionalities_)
+    if (f->name() == name) return f;
+  return nullptr;
+}
+
+void VariantActivity::addSubscriber(SubscriberBase& s, Callback cb) {
+  if (cb) throw std::logic_error("only a SporadicActivity runs callbacks per sample");
+  ports_.push_back(&s);
+}
+
+void VariantActivity::fail(std::string reason) {
+  std::lock_guard<std::mutex> lock(reasonMutex_);
+  if (pendingFailure_.empty()) pendingFailure_ = std::move(reason);
+}
+
+void VariantActivity::setError(const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(reasonMutex_);
+    errorReason_ = reason;
+  }
+  state_.store(State::Error);
+  logger_->error("{}", reason);
+  owner_.activityFailed(*this, reason);
+}
+
+bool VariantActivity::guard(const char* hook, const std::function<Status()>& f) {
+  Status s = Status::Ok();
+  try {
+    s = f();
+  } catch (const std::exception& e) {
+    s = Status::Failure(std::string("threw: ") + e.what());
+  } catch (...) {
+    s = Status::Failure("threw a non-standard exception");
+  }
+  std::string pending;
+  {
+    std::lock_guard<std::mutex> lock(reasonMutex_);
+    pending.swap(pendingFailure_);
+  }
+  if (s && pending.empty()) return true;
+  setError(std::string(hook) + " failed: " + (s ? pending : s.reason()));
+  return false;
+}
+
+Status VariantActivity::configure(Runtime& runtime) {
+  runtime_ = &runtime;
+  clock_ = &runtime.clock();
+  logger_ = makeLogger(path());
+  for (PortBase* p : ports_) {
+    p->setPath(path() + "." + p->name());
+    if (auto* sub = dynamic_cast<SubscriberBase*>(p)) sub->setLogger(logger_);
+  }
+  Status s = Status::Ok();
+  try {
+    s = init();
+  } catch (const std::exception& e) {
+    s = Status::Failure(std::string("threw: ") + e.what());
+  }
+  if (!s) return s.prefixed(path() + ": init");
+  state_.store(State::Configured);
+  return Status::Ok();
+}
+
+Status VariantActivity::start() {
+  const State st = state_.load();
+  if (st != State::Configured && st != State::Stopped)
+    return Status::Failure(path() + ": cannot start from state " + toString(st));
+  if (thread_.joinable()) thread_.join();  // a finished previous run
+  stop_.store(false);
+  prepareRun();
+  for (PortBase* p : ports_)
+    if (auto* sub = dynamic_cast<SubscriberBase*>(p)) sub->setActive(true);
+  {
+    std::lock_guard<std::mutex> lock(doneMutex_);
+    done_ = false;
+  }
+  state_.store(State::Running);
+  // Attach before the thread exists, so that a simulated clock cannot run ahead of it.
+  clock_->attach();
+  thread_ = std::thread([this] { threadMain(); });
+  return Status::Ok();
+}
+
+void VariantActivity::threadMain() {
+  if (guard("setup", [this] { return setup(); })) {
+    run();
+    guard("quit", [this] { return quit(); });
+  }
+  State expected = State::Running;
+  state_.compare_exchange_strong(expected, State::Stopped);
+  clock_->detach();
+  {
+    std::lock_guard<std::mutex> lock(doneMutex_);
+    done_ = true;
+  }
+  doneCv_.notify_all();
+}
+
+void VariantActivity::requestStop() {
+  stop_.store(true);
+  for (PortBase* p : ports_)
+    if (auto* sub = dynamic_cast<SubscriberBase*>(p)) sub->setActive(false);
+  if (clock_) clock_->wake(slot_);
+}
+
+Status VariantActivity::join(std::chrono::milliseconds bound) {
+  std::unique_lock<std::mutex> lock(doneMutex_);
+  if (!doneCv_.wait_for(lock, bound, [this] { return done_; }))
+    return Status::Failure(path() + ": thread did not finish within " +
+                           std::to_string(bound.count()) + " ms (a hook is hanging)");
+  lock.unlock();
+  if (thread_.joinable()) thread_.join();
+  return Status::Ok();
+}
+
+Status VariantActivity::recover() {
+  if (state_.load() != State::Error) return Status::Ok();
+  requestStop();
+  if (Status s = join(std::chrono::milliseconds(2000)); !s) return s;
+  {
+    std::lock_guard<std::mutex> lock(reasonMutex_);
+    errorReason_.clear();
+    pendingFailure_.clear();
+  }
+  state_.store(State::Configured);
+  return Status::Ok();
+}
+
+void VariantActivity::cleanup() {
+  for (FunctionalitySlot* f : functionalities_) f->reset();
+  state_.store(State::Created);
+}
+
+PeriodicActivity::PeriodicActivity(StarComponent& owner, std::string name,
+                                   double defaultPeriodSeconds)
+    : VariantActivity(owner, std::move(name)),
+      period_("Period", defaultPeriodSeconds, "s", "time between two task() calls",
+              valid::inRange(1e-6, 3600.0)),
+      overrunPolicy_("OverrunPolicy", "skip", "",
+                     "after an overrun: 'skip' to the next future deadline, or 'catchup' to "
+                     "run the missed cycles back to back",
+                     valid::oneOf({"skip", "catchup"})) {
+  registerProperty(period_);
+  registerProperty(overrunPolicy_);
+}
+
+void PeriodicActivity::run() {
+  const Duration period = fromSeconds(period_.get());
+  const bool skip = overrunPolicy_.get() == "skip";
+  const std::function<bool()> stopping = [this] { return stopRequested(); };
+  Time deadline = clock().now();
+  while (!stopRequested()) {
+    if (clock().waitUntil(slot_, deadline, stopping)) break;
+    if (!guard("task", [this] { return task(); })) return;
+    cycles_.fetch_add(1);
+    deadline += period;
+    const Time now = clock().now();
+    if (now > deadline) {
+      overruns_.fetch_add(1);
+      const Duration late = now - deadline;
+      if (!guard("missed", [&] {
+            missed(late);
+            return Status::Ok();
+          }))
+        return;
+      if (skip) deadline += period * ((now - deadline) / period + 1);
+    }
+  }
+}
+
+SporadicActivity::SporadicActivity(StarComponent& owner, std::string name)
+    : VariantActivity(owner, std::move(name)) {}
+
+void SporadicActivity::addSubscriber(SubscriberBase& s, Callback cb) {
+  VariantActivity::addSubscriber(s, {});
+  if (cb) {
+    s.setListener(this);
+    triggers_.push_back(Trigger{&s, std::move(cb)});
+  }
+}
+
+void SporadicActivity::prepareRun() {
+  std::lock_guard<std::mutex> lock(eventsMutex_);
+  size_t capacity = 0;
+  for (Trigger& t : triggers_) {
+    capacity += t.sub->semantics().kind == Semantics::Kind::Latest ? 1 : t.sub->semantics().depth;
+    t.pending = false;
+  }
+  events_.assign(capacity, 0);
+  head_ = count_ = 0;
+}
+
+void SporadicActivity::onSample(SubscriberBase& sub) {
+  {
+    std::lock_guard<std::mutex> lock(eventsMutex_);
+    size_t index = 0;
+    while (index < triggers_.size() && triggers_[index].sub != &sub) ++index;
+    if (index == triggers_.size() || events_.empty()) return;
+    Trigger& t = triggers_[index];
+    if (t.sub->semantics().kind == Semantics::Kind::Latest) {
+      if (t.pending) return;
+      t.pending = true;
+    }
+    if (count_ == events_.size()) return;  // cannot happen: sized for every queue slot
+    events_[(head_ + count_) % events_.size()] = index;
+    ++count_;
+  }
+  clock().wake(slot_);
+}
+
+void SporadicActivity::run() {
+  const std::function<bool()> ready = [this] {
+    if (stopRequested()) return true;
+    std::lock_guard<std::mutex> lock(eventsMutex_);
+    return count_ > 0;
+  };
+  while (!stopRequested()) {
+    clock().waitUntil(slot_, kForever, ready);
+    if (stopRequested()) break;
+    size_t index = 0;
+    {
+      std::lock_guard<std::mutex> lock(eventsMutex_);
+      if (count_ == 0) continue;
+      index = events_[head_];
+      head_ = (head_ + 1) % events_.size();
+      --count_;
+      triggers_[index].pending = false;
+    }
+    Trigger& t = triggers_[index];
+    if (!guard("callback", [&] {
+          t.cb(this);
+          return Status::Ok();
+        }))
+      return;
+    callbacks_.fetch_add(1);
+  }
+}
+
+}  // namespace star

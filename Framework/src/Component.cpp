@@ -1,0 +1,296 @@
+#include "star/Component.hpp"
+
+#include <algorithm>
+
+namespace star {
+
+namespace {
+
+Status applyProperty(PropertySet& set, const PropertyEntry& e, const std::string& owner) {
+  PropertyBase* p = set.find(e.name);
+  if (!p)
+    return Status::Failure(e.source.text() + ": unknown property '" + e.name + "' of " + owner +
+                           " (known: " + set.names() + ")");
+  if (Status s = p->setFromText(e.value); !s)
+    return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
+                           p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
+                           "): " + s.reason());
+  return Status::Ok();
+}
+
+Status checkRequired(const PropertySet& set, const std::string& owner, const std::string& file) {
+  for (const PropertyBase* p : set.all())
+    if (p->required() && !p->isSet())
+      return Status::Failure(file + ": required property '" + p->name() + "' of " + owner +
+                             " is not set (" + p->doc() + ")");
+  return Status::Ok();
+}
+
+void upsert(std::vector<PropertyEntry>& list, PropertyEntry e) {
+  for (auto& existing : list)
+    if (existing.name == e.name) {
+      existing = std::move(e);
+      return;
+    }
+  list.push_back(std::move(e));
+}
+
+}  // namespace
+
+std::string StarComponent::errorReason() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return errorReason_;
+}
+
+VariantActivity* StarComponent::findActivity(const std::string& name) const {
+  for (VariantActivity* a : activities_)
+    if (a->name() == name) return a;
+  return nullptr;
+}
+
+Status StarComponent::configure(const ComponentConfig& cfgIn,
+                                const std::vector<Override>& overrides, Runtime& runtime) {
+  if (state_.load() != State::Created)
+    return Status::Failure(name_ + ": configure needs state Created, not " +
+                           toString(state_.load()));
+  if (name_.empty()) name_ = cfgIn.name;
+  logger_ = makeLogger(name_);
+  runtime_ = &runtime;
+  const std::string file = cfgIn.source.file;
+  if (cfgIn.name != name_)
+    return Status::Failure(cfgIn.source.text() + ": cfg is for component '" + cfgIn.name +
+                           "', but it is deployed as '" + name_ + "'");
+
+  // Overrides become cfg entries, so that they pass exactly the same checks.
+  ComponentConfig cfg = cfgIn;
+  for (const Override& o : overrides) {
+    if (o.component != name_) continue;
+    const Source src{"--set " + o.text, 0};
+    if (o.path.size() == 1) {
+      upsert(cfg.properties, PropertyEntry{o.path[0], o.value, src});
+      continue;
+    }
+    const std::string& owner = o.path[0];
+    if (findActivity(owner)) {
+      auto it = std::find_if(cfg.activities.begin(), cfg.activities.end(),
+                             [&](const ActivityEntry& a) { return a.name == owner; });
+      if (it == cfg.activities.end()) {
+        cfg.activities.push_back(ActivityEntry{owner, src, {}, {}, {}, {}});
+        it = cfg.activities.end() - 1;
+      }
+      upsert(it->properties, PropertyEntry{o.path[1], o.value, src});
+      continue;
+    }
+    bool isSlot = false;
+    for (VariantActivity* a : activities_) isSlot = isSlot || a->findFunctionality(owner);
+    if (!isSlot) {
+      std::string known;
+      for (VariantActivity* a : activities_) {
+        known += (known.empty() ? "" : ", ") + a->name();
+        for (FunctionalitySlot* f : a->functionalities()) known += ", " + f->name();
+      }
+      return Status::Failure(src.text() + ": component '" + name_ +
+                             "' has no activity or functionality '" + owner +
+                             "' (it has: " + known + ")");
+    }
+    auto it = std::find_if(cfg.functionalities.begin(), cfg.functionalities.end(),
+                           [&](const FunctionalityEntry& f) { return f.name == owner; });
+    if (it == cfg.functionalities.end()) {
+      cfg.functionalities.push_back(FunctionalityEntry{owner, "", src, {}});
+      it = cfg.functionalities.end() - 1;
+    }
+    upsert(it->properties, PropertyEntry{o.path[1], o.value, src});
+  }
+
+  for (PropertyBase* p : properties_.all()) p->resetToDefault();
+  for (VariantActivity* a : activities_)
+    for (PropertyBase* p : a->properties().all()) p->resetToDefault();
+
+  Status s = applyConfig(cfg, runtime);
+  if (s) s = loadFunctionalities(cfg, runtime);
+  if (s) s = connectPorts(cfg, runtime);
+  for (VariantActivity* a : activities_)
+    if (s) s = a->configure(runtime);
+  if (s) s = configureHook().prefixed(name_);
+  if (!s) {
+    cleanup();
+    return s;
+  }
+  state_.store(State::Configured);
+  logger_->debug("configured from {}", file);
+  return Status::Ok();
+}
+
+Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime*/) {
+  const std::string file = cfg.source.file;
+  for (const PropertyEntry& e : cfg.properties)
+    if (Status s = applyProperty(properties_, e, "component '" + name_ + "'"); !s) return s;
+  if (Status s = checkRequired(properties_, "component '" + name_ + "'", file); !s) return s;
+
+  for (const ActivityEntry& ae : cfg.activities) {
+    VariantActivity* a = findActivity(ae.name);
+    if (!a) {
+      std::string known;
+      for (VariantActivity* x : activities_) known += (known.empty() ? "" : ", ") + x->name();
+      return Status::Failure(ae.source.text() + ": unknown activity '" + ae.name +
+                             "' in component '" + name_ + "' (it has: " + known + ")");
+    }
+    const std::string owner = "activity '" + a->path() + "'";
+    for (const PropertyEntry& e : ae.properties)
+      if (Status s = applyProperty(a->properties(), e, owner); !s) return s;
+    for (const auto* list : {&ae.publishers, &ae.subscribers}) {
+      const bool sub = list == &ae.subscribers;
+      for (const PortEntry& pe : *list) {
+        PortBase* port = a->findPort(
+            pe.name, sub ? PortBase::Direction::Subscriber : PortBase::Direction::Publisher);
+        if (!port)
+          return Status::Failure(pe.source.text() + ": " + owner + " has no " +
+                                 (sub ? "subscriber" : "publisher") + " '" + pe.name + "'");
+        port->bind(pe.topic.empty() ? port->topic() : pe.topic,
+                   pe.transport.empty() ? port->transport() : pe.transport);
+        if (!pe.semantics.empty()) {
+          auto sem = Semantics::parse(pe.semantics);
+          if (!sem)
+            return Status::Failure(pe.source.text() + ": subscriber '" + pe.name +
+                                   "': " + sem.reason());
+          static_cast<SubscriberBase*>(port)->setSemantics(sem.value());
+        }
+      }
+    }
+    for (const FunctionalityEntry& fe : ae.functionalities)
+      if (!a->findFunctionality(fe.name))
+        return Status::Failure(fe.source.text() + ": " + owner + " has no functionality '" +
+                               fe.name + "'");
+  }
+  for (VariantActivity* a : activities_)
+    if (Status s = checkRequired(a->properties(), "activity '" + a->path() + "'", file); !s)
+      return s;
+  return Status::Ok();
+}
+
+Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime) {
+  for (VariantActivity* a : activities_) {
+    for (FunctionalitySlot* slot : a->functionalities()) {
+      // Entries for this slot: component-level ones first, then the activity's own.
+      std::vector<const FunctionalityEntry*> entries;
+      for (const FunctionalityEntry& fe : cfg.functionalities)
+        if (fe.name == slot->name()) entries.push_back(&fe);
+      for (const ActivityEntry& ae : cfg.activities)
+        if (ae.name == a->name())
+          for (const FunctionalityEntry& fe : ae.functionalities)
+            if (fe.name == slot->name()) entries.push_back(&fe);
+      std::string plugin = slot->plugin();
+      Source pluginSource{cfg.source.file + " (default of " + a->path() + ")", 0};
+      for (const FunctionalityEntry* fe : entries)
+        if (!fe->plugin.empty()) {
+          plugin = fe->plugin;
+          pluginSource = fe->source;
+        }
+      const std::string where = name_ + "." + slot->name();
+      auto raw = runtime.plugins().createRaw(plugin, slot->interfaceName());
+      if (!raw)
+        return Status::Failure(pluginSource.text() + ": functionality " + where + ": " +
+                               raw.reason());
+      slot->setPlugin(plugin);
+      slot->assign(raw.value());
+      Functionality* f = slot->base();
+      const std::string owner = "functionality " + where + " (plugin " + plugin + ")";
+      for (const FunctionalityEntry* fe : entries)
+        for (const PropertyEntry& e : fe->properties)
+          if (Status s = applyProperty(f->properties(), e, owner); !s) return s;
+      if (Status s = checkRequired(f->properties(), owner, cfg.source.file); !s) return s;
+      FunctionalityContext ctx{&runtime.clock(), makeLogger(where), where};
+      Status s = Status::Ok();
+      try {
+        s = f->start(std::move(ctx));
+      } catch (const std::exception& e) {
+        s = Status::Failure(std::string("threw: ") + e.what());
+      }
+      if (!s) return Status::Failure(owner + ": setup failed: " + s.reason());
+    }
+  }
+  return Status::Ok();
+}
+
+Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime) {
+  for (VariantActivity* a : activities_) {
+    for (PortBase* p : a->ports()) {
+      p->setPath(a->path() + "." + p->name());
+      Transport* t = runtime.transport(p->transport());
+      if (!t)
+        return Status::Failure(cfg.source.file + ": port '" + p->path() + "': unknown transport '" +
+                               p->transport() + "'");
+      if (Status s = t->connect(*p); !s) return s;
+      connected_.push_back(p);
+    }
+  }
+  return Status::Ok();
+}
+
+Status StarComponent::start() {
+  const State st = state_.load();
+  if (st != State::Configured && st != State::Stopped)
+    return Status::Failure(name_ + ": cannot start from state " + toString(st));
+  state_.store(State::Running);
+  for (VariantActivity* a : activities_) {
+    if (Status s = a->start(); !s) {
+      stop();
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+Status StarComponent::stop(std::chrono::milliseconds bound) {
+  for (VariantActivity* a : activities_) a->requestStop();
+  std::string hung;
+  for (VariantActivity* a : activities_)
+    if (Status s = a->join(bound); !s) hung += (hung.empty() ? "" : "; ") + s.reason();
+  State expected = State::Running;
+  state_.compare_exchange_strong(expected, State::Stopped);
+  if (!hung.empty()) {
+    logger_->error("stop: {}", hung);
+    return Status::Failure(hung);
+  }
+  return Status::Ok();
+}
+
+Status StarComponent::recover() {
+  if (state_.load() != State::Error)
+    return Status::Failure(name_ + ": recover needs state Error, not " + toString(state_.load()));
+  stop();
+  for (VariantActivity* a : activities_)
+    if (Status s = a->recover(); !s) return s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    errorReason_.clear();
+  }
+  state_.store(State::Configured);
+  return Status::Ok();
+}
+
+void StarComponent::cleanup() {
+  if (runtime_)
+    for (PortBase* p : connected_)
+      if (Transport* t = runtime_->transport(p->transport())) t->disconnect(*p);
+  connected_.clear();
+  for (VariantActivity* a : activities_) a->cleanup();
+  state_.store(State::Created);
+}
+
+void StarComponent::activityFailed(VariantActivity& activity, const std::string& reason) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (errorReason_.empty()) errorReason_ = activity.path() + ": " + reason;
+  }
+  state_.store(State::Error);
+  for (VariantActivity* a : activities_)
+    if (a != &activity) a->requestStop();
+  if (runtime_) runtime_->reportError(activity.path(), reason);
+}
+
+void StarComponent::deploymentDone(bool success, std::string result) {
+  if (runtime_) runtime_->reportDone(name_, success, std::move(result));
+}
+
+}  // namespace star

@@ -1,0 +1,227 @@
+#include "star/Config.hpp"
+
+#include <sys/stat.h>
+#include <tinyxml2.h>
+
+#include <cstdlib>
+#include <sstream>
+
+namespace star {
+
+namespace {
+
+using tinyxml2::XMLElement;
+
+struct Parser {
+  std::string file;
+
+  Status fail(const XMLElement* e, const std::string& what) const {
+    return Status::Failure(file + ":" + std::to_string(e ? e->GetLineNum() : 0) + ": " + what);
+  }
+  Source at(const XMLElement* e) const { return Source{file, e->GetLineNum()}; }
+
+  // Only the listed attributes are allowed; `required` ones must be present.
+  Status checkAttributes(const XMLElement* e, std::initializer_list<const char*> allowed,
+                         std::initializer_list<const char*> required) const {
+    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      bool known = false;
+      for (const char* k : allowed) known = known || std::string(k) == a->Name();
+      if (!known)
+        return fail(e, std::string("unknown attribute '") + a->Name() + "' on <" + e->Name() + ">");
+    }
+    for (const char* r : required)
+      if (!e->Attribute(r))
+        return fail(e, std::string("<") + e->Name() + "> needs attribute '" + r + "'");
+    return Status::Ok();
+  }
+
+  Status properties(const XMLElement* parent, std::vector<PropertyEntry>& out) const {
+    for (const XMLElement* p = parent->FirstChildElement(); p; p = p->NextSiblingElement()) {
+      if (std::string(p->Name()) != "property")
+        return fail(p, std::string("unknown element <") + p->Name() + "> in <" + parent->Name() +
+                           ">, expected <property>");
+      if (Status s = checkAttributes(p, {"name", "value"}, {"name"}); !s) return s;
+      if (p->FirstChildElement())
+        return fail(
+            p, std::string("property '") + p->Attribute("name") + "' must hold text, not elements");
+      const char* v = p->Attribute("value") ? p->Attribute("value") : p->GetText();
+      for (const auto& existing : out)
+        if (existing.name == p->Attribute("name"))
+          return fail(p, "property '" + existing.name + "' is given twice (first at line " +
+                             std::to_string(existing.source.line) + ")");
+      out.push_back(PropertyEntry{p->Attribute("name"), v ? v : "", at(p)});
+    }
+    return Status::Ok();
+  }
+
+  Status ports(const XMLElement* parent, const char* tag, std::vector<PortEntry>& out) const {
+    const bool sub = std::string(tag) == "subscriber";
+    for (const XMLElement* p = parent->FirstChildElement(); p; p = p->NextSiblingElement()) {
+      if (std::string(p->Name()) != tag)
+        return fail(p, std::string("unknown element <") + p->Name() + "> in <" + parent->Name() +
+                           ">, expected <" + tag + ">");
+      Status s = sub ? checkAttributes(p, {"name", "topic", "transport", "semantics"}, {"name"})
+                     : checkAttributes(p, {"name", "topic", "transport"}, {"name"});
+      if (!s) return s;
+      PortEntry e;
+      e.name = p->Attribute("name");
+      e.topic = p->Attribute("topic") ? p->Attribute("topic") : "";
+      e.transport = p->Attribute("transport") ? p->Attribute("transport") : "";
+      e.semantics = p->Attribute("semantics") ? p->Attribute("semantics") : "";
+      e.source = at(p);
+      out.push_back(std::move(e));
+    }
+    return Status::Ok();
+  }
+
+  Status functionalities(const XMLElement* parent, std::vector<FunctionalityEntry>& out) const {
+    for (const XMLElement* f = parent->FirstChildElement(); f; f = f->NextSiblingElement()) {
+      if (std::string(f->Name()) != "functionality")
+        return fail(f, std::string("unknown element <") + f->Name() +
+                           "> in <functionalities>, expected <functionality>");
+      if (Status s = checkAttributes(f, {"name", "plugin"}, {"name"}); !s) return s;
+      FunctionalityEntry e;
+      e.name = f->Attribute("name");
+      e.plugin = f->Attribute("plugin") ? f->Attribute("plugin") : "";
+      e.source = at(f);
+      if (Status s = properties(f, e.properties); !s) return s;
+      out.push_back(std::move(e));
+    }
+    return Status::Ok();
+  }
+
+  Status activity(const XMLElement* a, ActivityEntry& out) const {
+    if (Status s = checkAttributes(a, {"name"}, {"name"}); !s) return s;
+    out.name = a->Attribute("name");
+    out.source = at(a);
+    for (const XMLElement* c = a->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string n = c->Name();
+      Status s = Status::Ok();
+      if (n == "properties")
+        s = properties(c, out.properties);
+      else if (n == "publishers")
+        s = ports(c, "publisher", out.publishers);
+      else if (n == "subscribers")
+        s = ports(c, "subscriber", out.subscribers);
+      else if (n == "functionalities")
+        s = functionalities(c, out.functionalities);
+      else
+        s = fail(c, "unknown element <" + n + "> in activity '" + out.name +
+                        "' (expected properties, publishers, subscribers, functionalities)");
+      if (!s) return s;
+    }
+    return Status::Ok();
+  }
+
+  Expected<ComponentConfig> document(tinyxml2::XMLDocument& doc) const {
+    const XMLElement* root = doc.RootElement();
+    if (!root) return Status::Failure(file + ": empty cfg file");
+    if (std::string(root->Name()) != "component")
+      return fail(root,
+                  std::string("root element must be <component>, found <") + root->Name() + ">");
+    if (Status s = checkAttributes(root, {"name"}, {"name"}); !s) return s;
+    ComponentConfig cfg;
+    cfg.name = root->Attribute("name");
+    cfg.source = at(root);
+    for (const XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string n = c->Name();
+      Status s = Status::Ok();
+      if (n == "properties") {
+        s = properties(c, cfg.properties);
+      } else if (n == "functionalities") {
+        s = functionalities(c, cfg.functionalities);
+      } else if (n == "activity") {
+        ActivityEntry a;
+        s = activity(c, a);
+        for (const auto& other : cfg.activities)
+          if (s && other.name == a.name)
+            s = fail(c, "activity '" + a.name + "' is configured twice");
+        cfg.activities.push_back(std::move(a));
+      } else {
+        s = fail(c, "unknown element <" + n +
+                        "> in <component> (expected properties, functionalities, activity)");
+      }
+      if (!s) return s;
+    }
+    return cfg;
+  }
+};
+
+Expected<ComponentConfig> parseDocument(tinyxml2::XMLDocument& doc, tinyxml2::XMLError err,
+                                        const std::string& file) {
+  if (err != tinyxml2::XML_SUCCESS) {
+    std::string msg = doc.ErrorStr() ? doc.ErrorStr() : "unknown XML error";
+    return Status::Failure(file + ":" + std::to_string(doc.ErrorLineNum()) +
+                           ": malformed XML: " + msg);
+  }
+  return Parser{file}.document(doc);
+}
+
+}  // namespace
+
+Expected<ComponentConfig> parseComponentConfig(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
+  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
+      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
+    return Status::Failure(path + ": cannot open cfg file");
+  return parseDocument(doc, err, path);
+}
+
+Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
+                                                   const std::string& nameForErrors) {
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError err = doc.Parse(xml.c_str(), xml.size());
+  return parseDocument(doc, err, nameForErrors);
+}
+
+Expected<Override> parseOverride(const std::string& text) {
+  const size_t eq = text.find('=');
+  const std::string bad = "--set '" + text + "': ";
+  if (eq == std::string::npos) return Status::Failure(bad + "expected Component.Property=VALUE");
+  Override o;
+  o.text = text;
+  o.value = text.substr(eq + 1);
+  std::stringstream ss(text.substr(0, eq));
+  std::string part;
+  std::vector<std::string> parts;
+  while (std::getline(ss, part, '.')) {
+    if (part.empty()) return Status::Failure(bad + "empty name in the property path");
+    parts.push_back(part);
+  }
+  if (parts.size() < 2 || parts.size() > 3)
+    return Status::Failure(bad +
+                           "expected Component.Property or Component.Activity.Property "
+                           "(or Component.Functionality.Property)");
+  o.component = parts[0];
+  o.path.assign(parts.begin() + 1, parts.end());
+  return o;
+}
+
+Expected<std::string> findConfigFile(const std::string& name,
+                                     const std::vector<std::string>& extraDirs) {
+  struct stat st {};
+  if (!name.empty() && (name[0] == '/' || stat(name.c_str(), &st) == 0)) {
+    if (stat(name.c_str(), &st) == 0) return name;
+    return Status::Failure("file '" + name + "' does not exist");
+  }
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("STAR_CFG_PATH")) {
+    std::stringstream ss(env);
+    std::string d;
+    while (std::getline(ss, d, ':'))
+      if (!d.empty()) dirs.push_back(d);
+  }
+  dirs.insert(dirs.end(), extraDirs.begin(), extraDirs.end());
+  std::string searched;
+  for (const std::string& d : dirs) {
+    const std::string p = d + "/" + name;
+    searched += (searched.empty() ? "" : ", ") + p;
+    if (stat(p.c_str(), &st) == 0) return p;
+  }
+  return Status::Failure(
+      "file '" + name + "' not found (searched " +
+      (searched.empty() ? "nothing: STAR_CFG_PATH is empty; source env-star.sh" : searched) + ")");
+}
+
+}  // namespace star

@@ -1,0 +1,113 @@
+#include "star/Deployment.hpp"
+
+#include <tinyxml2.h>
+
+namespace star {
+
+Expected<DeploymentSpec> parseDeployment(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
+  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
+      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
+    return Status::Failure(path + ": cannot open deployment file");
+  if (err != tinyxml2::XML_SUCCESS)
+    return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
+                           ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root || std::string(root->Name()) != "deployment")
+    return Status::Failure(path + ": root element must be <deployment>");
+  DeploymentSpec spec;
+  spec.file = path;
+  spec.name = root->Attribute("name") ? root->Attribute("name") : path;
+  for (const tinyxml2::XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    const std::string at = path + ":" + std::to_string(c->GetLineNum()) + ": ";
+    if (std::string(c->Name()) != "component")
+      return Status::Failure(at + "unknown element <" + c->Name() + ">, expected <component>");
+    for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) {
+      const std::string n = a->Name();
+      if (n != "name" && n != "library" && n != "cfg")
+        return Status::Failure(at + "unknown attribute '" + n + "' on <component>");
+    }
+    for (const char* need : {"name", "library", "cfg"})
+      if (!c->Attribute(need))
+        return Status::Failure(at + "<component> needs attribute '" + need + "'");
+    DeploymentSpec::Entry e{c->Attribute("name"), c->Attribute("library"), c->Attribute("cfg"),
+                            Source{path, c->GetLineNum()}};
+    for (const auto& other : spec.components)
+      if (other.name == e.name)
+        return Status::Failure(at + "component '" + e.name + "' is deployed twice");
+    spec.components.push_back(std::move(e));
+  }
+  if (spec.components.empty()) return Status::Failure(path + ": deploys no component");
+  return spec;
+}
+
+Deployment::Deployment(Runtime& runtime) : runtime_(runtime) {}
+
+Deployment::~Deployment() {
+  stop();
+  for (auto& c : components_) c->cleanup();
+}
+
+Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>& overrides) {
+  for (const Override& o : overrides) {
+    bool known = false;
+    for (const auto& e : spec.components) known = known || e.name == o.component;
+    if (!known)
+      return Status::Failure("--set " + o.text + ": deployment '" + spec.name +
+                             "' has no component '" + o.component + "'");
+  }
+  const std::string dir = spec.file.substr(0, spec.file.find_last_of('/') + 1);
+  const std::vector<std::string> extra = {dir.empty() ? "." : dir, dir + ".."};
+  for (const auto& e : spec.components) {
+    auto fail = [&](const std::string& why) {
+      for (auto& c : components_) c->cleanup();
+      components_.clear();
+      return Status::Failure(why);
+    };
+    auto component = runtime_.plugins().create<StarComponent>(e.library);
+    if (!component)
+      return fail(e.source.text() + ": component '" + e.name + "': " + component.reason());
+    auto cfgPath = findConfigFile(e.cfg, extra);
+    if (!cfgPath) return fail(e.source.text() + ": cfg of '" + e.name + "': " + cfgPath.reason());
+    auto cfg = parseComponentConfig(cfgPath.value());
+    if (!cfg) return fail(cfg.reason());
+    component.value()->setName(e.name);
+    if (Status s = component.value()->configure(cfg.value(), overrides, runtime_); !s)
+      return fail(s.reason());
+    logger_->info("configured {} ({}) from {}", e.name, e.library, cfgPath.value());
+    components_.push_back(component.value());
+  }
+  return Status::Ok();
+}
+
+Status Deployment::start() {
+  for (auto& c : components_) {
+    if (Status s = c->start(); !s) {
+      stop();
+      return s;
+    }
+    logger_->info("started {}", c->name());
+  }
+  return Status::Ok();
+}
+
+Status Deployment::stop(std::chrono::milliseconds bound) {
+  std::string problems;
+  // Reverse order: consumers of a component's output stop before it.
+  for (auto it = components_.rbegin(); it != components_.rend(); ++it) {
+    const State before = (*it)->state();
+    if (before != State::Running && before != State::Error) continue;
+    if (Status s = (*it)->stop(bound); !s) problems += (problems.empty() ? "" : "; ") + s.reason();
+    logger_->info("stopped {}", (*it)->name());
+  }
+  return problems.empty() ? Status::Ok() : Status::Failure(problems);
+}
+
+StarComponent* Deployment::find(const std::string& name) const {
+  for (const auto& c : components_)
+    if (c->name() == name) return c.get();
+  return nullptr;
+}
+
+}  // namespace star

@@ -1,0 +1,51 @@
+#include "star/Runtime.hpp"
+
+namespace star {
+
+Runtime::Runtime(Clock& clock, PluginLoader loader) : clock_(clock), loader_(std::move(loader)) {}
+
+Transport* Runtime::transport(const std::string& name) {
+  if (name.empty() || name == inProcess_.name()) return &inProcess_;
+  for (auto& t : transports_)
+    if (name == t->name()) return t.get();
+  return nullptr;
+}
+
+void Runtime::addTransport(std::unique_ptr<Transport> t) { transports_.push_back(std::move(t)); }
+
+void Runtime::report(DeploymentOutcome o) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (outcome_) {
+      logger_->debug("after the deployment's outcome, {} also reported: {}", o.who, o.message);
+      return;
+    }
+    outcome_ = std::move(o);
+  }
+  cv_.notify_all();
+}
+
+void Runtime::reportDone(const std::string& who, bool success, std::string result) {
+  report({DeploymentOutcome::Kind::Done, success, who, std::move(result)});
+}
+
+void Runtime::reportError(const std::string& who, std::string reason) {
+  report({DeploymentOutcome::Kind::Failed, false, who, std::move(reason)});
+}
+
+void Runtime::requestStop(std::string why) {
+  report({DeploymentOutcome::Kind::StopRequested, false, "runner", std::move(why)});
+}
+
+DeploymentOutcome Runtime::waitForOutcome() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return outcome_.has_value(); });
+  return *outcome_;
+}
+
+std::optional<DeploymentOutcome> Runtime::outcome() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return outcome_;
+}
+
+}  // namespace star

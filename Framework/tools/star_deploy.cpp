@@ -1,0 +1,136 @@
+// star-deploy: loads a deployment into this process, runs it, stops it cleanly.
+// Exit codes: 0 finished successfully; 1 finished unsuccessfully or a component failed;
+// 2 usage, deployment or cfg error (nothing was started); 3 a thread hung while stopping;
+// 130 interrupted by SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "star/Deployment.hpp"
+
+namespace {
+
+// Signals are taken by one thread with sigtimedwait, never by a handler, so that stopping
+// runs as ordinary code.
+class SignalWatcher {
+ public:
+  explicit SignalWatcher(star::Runtime& rt) {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    thread_ = std::thread([this, &rt] {
+      const timespec tick{0, 100'000'000};
+      while (!quit_.load()) {
+        const int sig = sigtimedwait(&set_, nullptr, &tick);
+        if (sig == SIGINT || sig == SIGTERM) {
+          rt.requestStop(sig == SIGINT ? "SIGINT" : "SIGTERM");
+          return;
+        }
+      }
+    });
+  }
+  ~SignalWatcher() {
+    quit_.store(true);
+    thread_.join();
+  }
+  // Must run before any other thread exists, so that all inherit the mask.
+  static void blockSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  }
+
+ private:
+  sigset_t set_{};
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SignalWatcher::blockSignals();
+  CLI::App app{"Runs a STAR deployment: loads its components, applies their cfg, starts them."};
+  std::string deploymentFile, clockName = "realtime", logLevel = "info";
+  std::vector<std::string> sets;
+  double stopBound = 3.0;
+  app.add_option("deployment", deploymentFile, "deployment XML file")->required();
+  app.add_option("--set", sets,
+                 "override a property: Component.Property=VALUE or "
+                 "Component.Activity.Property=VALUE or "
+                 "Component.Functionality.Property=VALUE");
+  app.add_option("--clock", clockName, "realtime, or simulated (as fast as possible)")
+      ->check(CLI::IsMember({"realtime", "simulated"}));
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--stop-timeout", stopBound, "seconds to wait for each thread when stopping")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  star::setLogLevel(logLevel);
+  auto log = star::makeLogger("star-deploy");
+
+  std::vector<star::Override> overrides;
+  for (const std::string& s : sets) {
+    auto o = star::parseOverride(s);
+    if (!o) {
+      std::cerr << "star-deploy: " << o.reason() << "\n";
+      return 2;
+    }
+    overrides.push_back(o.value());
+  }
+  auto spec = star::parseDeployment(deploymentFile);
+  if (!spec) {
+    std::cerr << "star-deploy: " << spec.reason() << "\n";
+    return 2;
+  }
+
+  star::RealtimeClock realtime;
+  star::SimulatedClock simulated;
+  star::Clock& clock = clockName == "simulated" ? static_cast<star::Clock&>(simulated) : realtime;
+  star::Runtime runtime(clock);
+  star::Deployment deployment(runtime);
+  log->info("deployment '{}' ({}), {} clock", spec->name, deploymentFile, clock.name());
+  if (star::Status s = deployment.load(spec.value(), overrides); !s) {
+    std::cerr << "star-deploy: " << s.reason() << "\n";
+    std::cerr << "star-deploy: nothing was started\n";
+    return 2;
+  }
+  SignalWatcher watcher(runtime);
+  if (star::Status s = deployment.start(); !s) {
+    std::cerr << "star-deploy: start failed: " << s.reason() << "\n";
+    return 1;
+  }
+  const star::DeploymentOutcome outcome = runtime.waitForOutcome();
+  const auto bound = std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000));
+  const star::Status stopped = deployment.stop(bound);
+  if (!stopped) {
+    log->error("stop did not complete: {}", stopped.reason());
+    std::fflush(nullptr);
+    // A hung thread still references the components: leave without destroying them.
+    std::_Exit(3);
+  }
+  using Kind = star::DeploymentOutcome::Kind;
+  switch (outcome.kind) {
+    case Kind::Done:
+      log->info("{} reports the deployment done ({})", outcome.who,
+                outcome.success ? "success" : "failure");
+      std::cout << outcome.message << std::endl;
+      return outcome.success ? 0 : 1;
+    case Kind::Failed:
+      log->error("{} failed: {}", outcome.who, outcome.message);
+      return 1;
+    case Kind::StopRequested:
+      log->info("stopped on {}", outcome.message);
+      return 130;
+  }
+  return 1;
+}
