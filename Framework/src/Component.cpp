@@ -171,14 +171,15 @@ Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime
 Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime) {
   for (VariantActivity* a : activities_) {
     for (FunctionalitySlot* slot : a->functionalities()) {
-      // Entries for this slot: component-level ones first, then the activity's own.
+      // Entries for this slot: the activity's own first, then component-level ones, which
+      // hold the --set overrides and so must come last.
       std::vector<const FunctionalityEntry*> entries;
-      for (const FunctionalityEntry& fe : cfg.functionalities)
-        if (fe.name == slot->name()) entries.push_back(&fe);
       for (const ActivityEntry& ae : cfg.activities)
         if (ae.name == a->name())
           for (const FunctionalityEntry& fe : ae.functionalities)
             if (fe.name == slot->name()) entries.push_back(&fe);
+      for (const FunctionalityEntry& fe : cfg.functionalities)
+        if (fe.name == slot->name()) entries.push_back(&fe);
       std::string plugin = slot->plugin();
       Source pluginSource{cfg.source.file + " (default of " + a->path() + ")", 0};
       for (const FunctionalityEntry* fe : entries)

@@ -1,0 +1,56 @@
+// A component whose behaviour is set by properties, for star-deploy's exit-code tests.
+#include <thread>
+
+#include "star/Component.hpp"
+
+namespace startest {
+
+class BehaviourActivity final : public star::PeriodicActivity {
+ public:
+  explicit BehaviourActivity(star::StarComponent& owner)
+      : PeriodicActivity(owner, "BehaviourActivity", 0.01) {
+    registerProperty(failAfter_);
+    registerProperty(doneAfter_);
+    registerProperty(doneSuccess_);
+    registerProperty(hangInQuit_);
+  }
+  std::function<void(bool)> onDone;
+
+ protected:
+  star::Status task() override {
+    ++cycles_;
+    if (failAfter_() >= 0 && cycles_ > failAfter_())
+      return star::Status::Failure("failing on purpose after " + std::to_string(failAfter_()) +
+                                   " cycles");
+    if (doneAfter_() >= 0 && cycles_ == doneAfter_() + 1) onDone(doneSuccess_());
+    return star::Status::Ok();
+  }
+  star::Status quit() override {
+    if (hangInQuit_() > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(hangInQuit_()));
+    return star::Status::Ok();
+  }
+
+ private:
+  star::VProperty<int> failAfter_{"FailAfter", -1, "cycles", "fail task() after this many"};
+  star::VProperty<int> doneAfter_{"DoneAfter", -1, "cycles", "report done after this many"};
+  star::VProperty<bool> doneSuccess_{"DoneSuccess", true, "", "success flag reported with done"};
+  star::VProperty<double> hangInQuit_{"HangInQuit", 0.0, "s", "sleep this long in quit()"};
+  int cycles_ = 0;
+};
+
+class BehaviourComponent final : public star::StarComponent {
+ public:
+  BehaviourComponent() {
+    activity_.onDone = [this](bool ok) {
+      deploymentDone(ok, ok ? "{\"ok\":true}" : "{\"ok\":false}");
+    };
+  }
+
+ private:
+  BehaviourActivity activity_{*this};
+};
+
+}  // namespace startest
+
+STAR_EXPORT_COMPONENT(startest::BehaviourComponent)

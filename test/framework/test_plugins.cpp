@@ -1,0 +1,151 @@
+// The plugin loader, with real plugins built as shared libraries.
+#include <link.h>
+
+#include "TestSupport.hpp"
+#include "plugins/Greeter.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+bool libraryIsLoaded(const std::string& fragment) {
+  struct Search {
+    std::string fragment;
+    bool found = false;
+  } search{fragment};
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* data) {
+        auto* s = static_cast<Search*>(data);
+        if (info->dlpi_name && std::string(info->dlpi_name).find(s->fragment) != std::string::npos)
+          s->found = true;
+        return 0;
+      },
+      &search);
+  return search.found;
+}
+
+TEST(PluginLoader, CreatesAnObjectAndKeepsItsLibraryLoadedWhileItLives) {
+  std::shared_ptr<startest::Greeter> greeter;
+  {
+    star::PluginLoader loader = startest::testLoader();
+    auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
+    ASSERT_TRUE(g.ok()) << g.reason();
+    greeter = g.value();
+  }  // the loader is gone; the object keeps the library
+  EXPECT_TRUE(libraryIsLoaded("libstartest_greeter_plugin.so"));
+  EXPECT_EQ(greeter->greet("arm"), "hello, arm");
+  greeter.reset();
+  EXPECT_FALSE(libraryIsLoaded("libstartest_greeter_plugin.so"));
+}
+
+TEST(PluginLoader, MissingLibrarySaysWhereItLooked) {
+  star::PluginLoader loader({"/nonexistent/a", "/nonexistent/b"});
+  auto g = loader.create<startest::Greeter>("no_such_plugin");
+  ASSERT_FALSE(g.ok());
+  EXPECT_THAT(g.reason(), HasSubstr("libno_such_plugin.so not found"));
+  EXPECT_THAT(g.reason(), HasSubstr("/nonexistent/a/libno_such_plugin.so"));
+  EXPECT_THAT(g.reason(), HasSubstr("/nonexistent/b/libno_such_plugin.so"));
+}
+
+TEST(PluginLoader, EmptySearchPathIsExplained) {
+  star::PluginLoader loader({});
+  auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
+  ASSERT_FALSE(g.ok());
+  EXPECT_THAT(g.reason(), HasSubstr("STAR_PLUGIN_PATH is empty"));
+}
+
+TEST(PluginLoader, MissingSymbolIsRefused) {
+  star::PluginLoader loader = startest::testLoader();
+  auto g = loader.create<startest::Greeter>("startest_no_export_plugin");
+  ASSERT_FALSE(g.ok());
+  EXPECT_THAT(g.reason(), HasSubstr("no symbol 'star_plugin_export'"));
+  EXPECT_THAT(g.reason(), HasSubstr(std::string(STAR_TEST_PLUGIN_DIR)));
+  EXPECT_FALSE(libraryIsLoaded("libstartest_no_export_plugin.so"));
+}
+
+TEST(PluginLoader, AbiMismatchIsRefused) {
+  star::PluginLoader loader = startest::testLoader();
+  auto g = loader.create<startest::Greeter>("startest_bad_abi_plugin");
+  ASSERT_FALSE(g.ok());
+  EXPECT_THAT(g.reason(), HasSubstr("ABI 999"));
+  EXPECT_THAT(g.reason(), HasSubstr("ABI " + std::to_string(star::kPluginAbiVersion)));
+}
+
+TEST(PluginLoader, WrongInterfaceIsRefused) {
+  star::PluginLoader loader = startest::testLoader();
+  auto g = loader.create<startest::Greeter>("startest_other_interface_plugin");
+  ASSERT_FALSE(g.ok());
+  EXPECT_THAT(g.reason(), HasSubstr("implements 'startest::Other'"));
+  EXPECT_THAT(g.reason(), HasSubstr("'startest::Greeter' is needed"));
+}
+
+TEST(PluginLoader, PathsInNamesAreRefused) {
+  star::PluginLoader loader = startest::testLoader();
+  EXPECT_FALSE(loader.create<startest::Greeter>("../evil").ok());
+  EXPECT_FALSE(loader.create<startest::Greeter>("").ok());
+}
+
+// A functionality slot filled from the cfg, with the plugin's own properties.
+class UsesGreeter final : public star::SporadicActivity {
+ public:
+  explicit UsesGreeter(star::StarComponent& c) : SporadicActivity(c, "Greeting") {
+    registerFunctionality(greeter);
+  }
+  star::VFunctionality<startest::Greeter> greeter{"Greeter", "startest_greeter_plugin"};
+};
+class GreeterComponent final : public star::StarComponent {
+ public:
+  GreeterComponent() { setName("G"); }
+  UsesGreeter a{*this};
+};
+
+TEST(Functionality, PluginGetsItsPropertiesFromCfgAndOverrides) {
+  star::SimulatedClock clock;
+  star::Runtime runtime(clock, startest::testLoader());
+  GreeterComponent c;
+  auto cfg = startest::cfgFromText(
+      "<component name=\"G\"><activity name=\"Greeting\"><functionalities>"
+      "<functionality name=\"Greeter\" plugin=\"startest_greeter_plugin\">"
+      "<property name=\"Greeting\">ciao</property></functionality></functionalities>"
+      "</activity></component>");
+  ASSERT_TRUE(c.configure(cfg, {}, runtime).ok());
+  EXPECT_EQ(c.a.greeter->greet("robot"), "ciao, robot");
+  c.cleanup();
+  auto o = star::parseOverride("G.Greeter.Greeting=salve");
+  ASSERT_TRUE(c.configure(cfg, {o.value()}, runtime).ok());
+  EXPECT_EQ(c.a.greeter->greet("robot"), "salve, robot");
+  c.cleanup();
+}
+
+TEST(Functionality, PluginErrorsNameTheSlotAndThePlugin) {
+  struct Case {
+    std::string body;
+    std::vector<std::string> expected;
+  };
+  for (const Case& k :
+       {Case{"<functionality name=\"Greeter\" plugin=\"startest_other_interface_plugin\"/>",
+             {"test.xml:1", "G.Greeter", "startest::Other"}},
+        Case{"<functionality name=\"Greeter\" plugin=\"missing_plugin\"/>",
+             {"test.xml:1", "G.Greeter", "libmissing_plugin.so not found"}},
+        Case{"<functionality name=\"Greeter\"><property name=\"Greting\">x</property>"
+             "</functionality>",
+             {"test.xml:1", "unknown property 'Greting'", "startest_greeter_plugin"}},
+        Case{"<functionality name=\"Greeter\"><property name=\"FailSetup\">true</property>"
+             "</functionality>",
+             {"G.Greeter", "setup failed", "FailSetup is true"}}}) {
+    star::SimulatedClock clock;
+    star::Runtime runtime(clock, startest::testLoader());
+    GreeterComponent c;
+    auto cfg = star::parseComponentConfigText(
+        "<component name=\"G\"><activity name=\"Greeting\"><functionalities>" + k.body +
+            "</functionalities></activity></component>",
+        "test.xml");
+    ASSERT_TRUE(cfg.ok());
+    star::Status s = c.configure(cfg.value(), {}, runtime);
+    ASSERT_FALSE(s.ok()) << k.body;
+    for (const auto& e : k.expected) EXPECT_THAT(s.reason(), HasSubstr(e)) << k.body;
+    EXPECT_FALSE(c.a.greeter);  // nothing stays loaded after a failed configure
+  }
+}
+
+}  // namespace

@@ -1,0 +1,153 @@
+// star-deploy as a user runs it: exit codes, output, --set, signals.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "TestSupport.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct DeployRun {
+  int exitCode = -1;
+  std::string out;  // stdout and stderr
+};
+
+std::string env() {
+  return std::string("STAR_PLUGIN_PATH=") + STAR_BUILD_LIB_DIR + ":" + STAR_TEST_PLUGIN_DIR +
+         " STAR_CFG_PATH=" + STAR_SOURCE_DIR + "/cfg:" + ::testing::TempDir() + " ";
+}
+
+DeployRun deploy(const std::string& args) {
+  const std::string cmd = env() + STAR_DEPLOY_BIN + " " + args + " 2>&1";
+  DeployRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string behaviourDeployment(const std::string& props) {
+  writeTemp("Behaviour.xml",
+            "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties>" + props +
+                "</properties></activity></component>");
+  return writeTemp("behaviour_deployment.xml",
+                   "<deployment name=\"behaviour\"><component name=\"B\" "
+                   "library=\"startest_behaviour_component\" cfg=\"Behaviour.xml\"/></deployment>");
+}
+
+TEST(StarDeploy, ExampleRunsAndPrintsItsResultLast) {
+  DeployRun r =
+      deploy(std::string(STAR_SOURCE_DIR) + "/cfg/deployments/example.xml --clock simulated");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("[Ticker.TickActivity] tick 5 of 5"));
+  EXPECT_THAT(r.out, HasSubstr("[Printer.PrintActivity] received tick 5"));
+  const std::string lastLine = r.out.substr(r.out.rfind('{'));
+  EXPECT_EQ(lastLine, "{\"ticks_received\":5,\"last_sequence\":5}\n");
+}
+
+TEST(StarDeploy, SetOverridesAreApplied) {
+  DeployRun r =
+      deploy(std::string(STAR_SOURCE_DIR) +
+             "/cfg/deployments/example.xml --clock simulated --set Ticker.TickActivity.Count=2 "
+             "--set Printer.PrintActivity.Expect=2");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("{\"ticks_received\":2,\"last_sequence\":2}"));
+}
+
+TEST(StarDeploy, BadOverrideStopsBeforeAnythingStarts) {
+  for (const char* set : {"Ticker.TickActivity.Count=many", "Ticker.TickActivity.Period=inf",
+                          "Nobody.X=1", "Ticker.NoActivity.Count=1", "no-equals"}) {
+    DeployRun r =
+        deploy(std::string(STAR_SOURCE_DIR) + "/cfg/deployments/example.xml --set " + set);
+    EXPECT_EQ(r.exitCode, 2) << set << "\n" << r.out;
+    EXPECT_THAT(r.out, Not(HasSubstr("[deployment] started"))) << set;
+  }
+  DeployRun r = deploy(std::string(STAR_SOURCE_DIR) +
+                       "/cfg/deployments/example.xml --set Ticker.TickActivity.Count=many");
+  EXPECT_THAT(r.out, HasSubstr("--set Ticker.TickActivity.Count=many"));
+  EXPECT_THAT(r.out, HasSubstr("'Count'"));
+  EXPECT_THAT(r.out, HasSubstr("nothing was started"));
+}
+
+TEST(StarDeploy, UsageAndFileErrorsExit2) {
+  EXPECT_EQ(deploy("").exitCode, 2);
+  EXPECT_EQ(deploy("--clock sundial x.xml").exitCode, 2);
+  DeployRun missing = deploy("/nonexistent/deployment.xml");
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_THAT(missing.out, HasSubstr("/nonexistent/deployment.xml"));
+  const std::string bad =
+      writeTemp("bad_deployment.xml", "<deployment>\n<component name=\"X\"/>\n</deployment>");
+  DeployRun r = deploy(bad);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_THAT(r.out, HasSubstr(bad + ":2"));
+  EXPECT_THAT(r.out, HasSubstr("library"));
+  const std::string noLib = writeTemp(
+      "nolib_deployment.xml",
+      "<deployment>\n<component name=\"X\" library=\"not_there\" cfg=\"x.xml\"/>\n</deployment>");
+  DeployRun r2 = deploy(noLib);
+  EXPECT_EQ(r2.exitCode, 2);
+  EXPECT_THAT(r2.out, HasSubstr("libnot_there.so not found"));
+}
+
+TEST(StarDeploy, ComponentFailureExits1) {
+  DeployRun r = deploy(behaviourDeployment("<property name=\"FailAfter\">3</property>") +
+                       " --clock simulated");
+  EXPECT_EQ(r.exitCode, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("B.BehaviourActivity"));
+  EXPECT_THAT(r.out, HasSubstr("failing on purpose after 3 cycles"));
+}
+
+TEST(StarDeploy, DoneWithSuccessOrFailureSetsTheExitCode) {
+  DeployRun ok = deploy(behaviourDeployment("<property name=\"DoneAfter\">5</property>") +
+                        " --clock simulated");
+  EXPECT_EQ(ok.exitCode, 0) << ok.out;
+  EXPECT_THAT(ok.out, HasSubstr("{\"ok\":true}"));
+  DeployRun notOk = deploy(behaviourDeployment("<property name=\"DoneAfter\">5</property>"
+                                               "<property name=\"DoneSuccess\">false</property>") +
+                           " --clock simulated");
+  EXPECT_EQ(notOk.exitCode, 1) << notOk.out;
+  EXPECT_THAT(notOk.out, HasSubstr("{\"ok\":false}"));
+}
+
+TEST(StarDeploy, HangWhileStoppingExits3) {
+  DeployRun r = deploy(behaviourDeployment("<property name=\"DoneAfter\">1</property>"
+                                           "<property name=\"HangInQuit\">5</property>") +
+                       " --stop-timeout 0.3");
+  EXPECT_EQ(r.exitCode, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("did not finish within 300 ms"));
+}
+
+TEST(StarDeploy, SigintStopsCleanlyWithExit130) {
+  const std::string file = behaviourDeployment("");  // runs until stopped
+  const std::string cmd = env() + "exec " + STAR_DEPLOY_BIN + " " + file + " >/dev/null 2>&1";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(500 * 1000);
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+}
+
+}  // namespace

@@ -1,0 +1,197 @@
+// Topics and sporadic activities: order, thread, latest and queue(N) under a fast publisher.
+#include <condition_variable>
+#include <future>
+#include <mutex>
+#include <thread>
+
+#include "TestSupport.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using star::ReadResult;
+using star::Status;
+
+// A gate the callback waits on, so that the test decides exactly when the subscriber drains.
+struct Gate {
+  std::mutex m;
+  std::condition_variable cv;
+  bool open = false;
+  void wait() {
+    std::unique_lock<std::mutex> l(m);
+    cv.wait(l, [&] { return open; });
+  }
+  void release() {
+    {
+      std::lock_guard<std::mutex> l(m);
+      open = true;
+    }
+    cv.notify_all();
+  }
+};
+
+class Recorder final : public star::SporadicActivity {
+ public:
+  explicit Recorder(star::StarComponent& c) : SporadicActivity(c, "Recorder") {
+    registerSubscriber(a, [](star::VariantActivity* va) { static_cast<Recorder*>(va)->on('a'); });
+    registerSubscriber(b, [](star::VariantActivity* va) { static_cast<Recorder*>(va)->on('b'); });
+  }
+  void on(char which) {
+    int v = -1;
+    const ReadResult r = (which == 'a' ? a : b).read(v);
+    if (gate) gate->wait();  // after the read: the queue is empty while the callback waits
+    std::lock_guard<std::mutex> l(m);
+    events.emplace_back(which, r == ReadResult::NewData ? v : -1);
+    threads.push_back(std::this_thread::get_id());
+    done.notify_all();
+  }
+  bool waitForEvents(size_t n) {
+    std::unique_lock<std::mutex> l(m);
+    return done.wait_for(l, 5s, [&] { return events.size() >= n; });
+  }
+  star::VSubscriber<int> a{"a", star::Semantics::queue(8)};
+  star::VSubscriber<int> b{"b", star::Semantics::queue(8)};
+  Gate* gate = nullptr;
+  std::mutex m;
+  std::condition_variable done;
+  std::vector<std::pair<char, int>> events;
+  std::vector<std::thread::id> threads;
+};
+
+class RecorderComponent final : public star::StarComponent {
+ public:
+  RecorderComponent() { setName("R"); }
+  Recorder rec{*this};
+};
+
+struct Rig {
+  star::RealtimeClock clock;
+  star::Runtime runtime{clock, startest::testLoader()};
+  RecorderComponent c;
+  star::VPublisher<int> pubA{"pubA"}, pubB{"pubB"};
+
+  void configure(const std::string& semA, const std::string& semB = "queue(8)") {
+    auto cfg = startest::cfgFromText(
+        "<component name=\"R\"><activity name=\"Recorder\"><subscribers>"
+        "<subscriber name=\"a\" topic=\"ta\" semantics=\"" +
+        semA +
+        "\"/>"
+        "<subscriber name=\"b\" topic=\"tb\" semantics=\"" +
+        semB +
+        "\"/>"
+        "</subscribers></activity></component>");
+    ASSERT_TRUE(c.configure(cfg, {}, runtime).ok());
+    pubA.bind("ta", "inprocess");
+    pubB.bind("tb", "inprocess");
+    pubA.setPath("test.pubA");
+    pubB.setPath("test.pubB");
+    ASSERT_TRUE(runtime.inProcess().connect(pubA).ok());
+    ASSERT_TRUE(runtime.inProcess().connect(pubB).ok());
+  }
+  ~Rig() {
+    c.stop();
+    runtime.inProcess().disconnect(pubA);
+    runtime.inProcess().disconnect(pubB);
+    c.cleanup();
+  }
+};
+
+TEST(Sporadic, CallbacksRunInArrivalOrderOnTheActivityThread) {
+  Rig r;
+  r.configure("queue(64)", "queue(64)");
+  ASSERT_TRUE(r.c.start().ok());
+  std::vector<std::pair<char, int>> sent;
+  for (int i = 0; i < 60; ++i) {
+    const bool toA = (i * 7) % 3 != 0;
+    (toA ? r.pubA : r.pubB).write(i);
+    sent.emplace_back(toA ? 'a' : 'b', i);
+  }
+  ASSERT_TRUE(r.c.rec.waitForEvents(60));
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  EXPECT_EQ(r.c.rec.events, sent);
+  for (const auto& id : r.c.rec.threads) {
+    EXPECT_NE(id, std::this_thread::get_id());
+    EXPECT_EQ(id, r.c.rec.threads.front());
+  }
+}
+
+TEST(Sporadic, SamplesBeforeStartAreNotReplayed) {
+  Rig r;
+  r.configure("queue(8)");
+  r.pubA.write(1);
+  r.pubA.write(2);
+  ASSERT_TRUE(r.c.start().ok());
+  r.pubA.write(3);
+  ASSERT_TRUE(r.c.rec.waitForEvents(1));
+  std::this_thread::sleep_for(20ms);
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  ASSERT_EQ(r.c.rec.events.size(), 1u);
+  EXPECT_EQ(r.c.rec.events[0].second, 3);
+}
+
+TEST(Semantics, QueueDropsExactlyWhatDoesNotFitAndNeverBlocksThePublisher) {
+  Rig r;
+  Gate gate;
+  r.c.rec.gate = &gate;
+  r.configure("queue(8)");
+  ASSERT_TRUE(r.c.start().ok());
+  // The first sample is taken by the callback, which then waits at the gate with the queue
+  // empty; of the next 1000, 8 fit and 992 are dropped.
+  r.pubA.write(0);
+  while (r.c.rec.a.queued() != 0) std::this_thread::sleep_for(1ms);
+  auto burst = std::async(std::launch::async, [&] {
+    for (int i = 1; i <= 1000; ++i) r.pubA.write(i);
+  });
+  // The publisher finishes while the subscriber is still blocked: it never waited for it.
+  ASSERT_EQ(burst.wait_for(5s), std::future_status::ready);
+  EXPECT_EQ(r.c.rec.a.dropped(), 992u);
+  EXPECT_EQ(r.c.rec.a.received(), 9u);
+  gate.release();
+  ASSERT_TRUE(r.c.rec.waitForEvents(9));
+  std::this_thread::sleep_for(20ms);
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  ASSERT_EQ(r.c.rec.events.size(), 9u);  // one callback per accepted sample
+  EXPECT_EQ(r.c.rec.events[0].second, 0);
+  for (int i = 1; i <= 8; ++i) EXPECT_EQ(r.c.rec.events[size_t(i)].second, i);  // oldest kept
+}
+
+TEST(Semantics, LatestKeepsTheNewestValueAndCoalescesCallbacks) {
+  Rig r;
+  Gate gate;
+  r.c.rec.gate = &gate;
+  r.configure("latest");
+  ASSERT_TRUE(r.c.start().ok());
+  r.pubA.write(0);
+  while (r.c.rec.a.queued() != 0) std::this_thread::sleep_for(1ms);  // callback took it
+  for (int i = 1; i <= 1000; ++i) r.pubA.write(i);
+  EXPECT_EQ(r.c.rec.a.dropped(), 0u);  // latest never drops: it overwrites
+  gate.release();
+  ASSERT_TRUE(r.c.rec.waitForEvents(2));
+  std::this_thread::sleep_for(20ms);
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  ASSERT_EQ(r.c.rec.events.size(), 2u);  // one pending event stood for all 1000 writes
+  EXPECT_EQ(r.c.rec.events[1].second, 1000);
+}
+
+TEST(Semantics, LatestReadReportsOldAndNoData) {
+  star::VSubscriber<int> s("s", star::Semantics::latest());
+  s.setActive(true);
+  int v = 0;
+  EXPECT_EQ(s.read(v), ReadResult::NoData);
+  s.deliver(5);
+  EXPECT_EQ(s.read(v), ReadResult::NewData);
+  EXPECT_EQ(v, 5);
+  EXPECT_EQ(s.read(v), ReadResult::OldData);
+  EXPECT_EQ(v, 5);
+}
+
+TEST(Semantics, ParseAcceptsOnlyValidForms) {
+  EXPECT_TRUE(star::Semantics::parse("latest").ok());
+  auto q = star::Semantics::parse("queue(12)");
+  ASSERT_TRUE(q.ok());
+  EXPECT_EQ(q->depth, 12u);
+  for (const char* bad : {"queue()", "queue(0)", "queue(-1)", "queue(1x)", "fifo", "queue(5"})
+    EXPECT_FALSE(star::Semantics::parse(bad).ok()) << bad;
+}
+
+}  // namespace
