@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 
@@ -79,12 +80,31 @@ struct Parser {
       if (std::string(f->Name()) != "functionality")
         return fail(f, std::string("unknown element <") + f->Name() +
                            "> in <functionalities>, expected <functionality>");
-      if (Status s = checkAttributes(f, {"name", "plugin"}, {"name"}); !s) return s;
+      if (Status s = checkAttributes(f, {"name", "plugin", "cfg"}, {"name"}); !s) return s;
       FunctionalityEntry e;
       e.name = f->Attribute("name");
       e.plugin = f->Attribute("plugin") ? f->Attribute("plugin") : "";
       e.source = at(f);
-      if (Status s = properties(f, e.properties); !s) return s;
+      if (const char* included = f->Attribute("cfg")) {
+        // The plugin's own file first; properties given here override it.
+        const std::string dir = file.substr(0, file.find_last_of('/') + 1);
+        auto path = findConfigFile(included, {dir.empty() ? "." : dir});
+        if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.reason());
+        auto sub = parseFunctionalityConfig(path.value());
+        if (!sub) return sub.status();
+        if (e.plugin.empty()) e.plugin = sub->plugin;
+        e.properties = sub->properties;
+      }
+      std::vector<PropertyEntry> own;
+      if (Status s = properties(f, own); !s) return s;
+      for (PropertyEntry& p : own) {
+        auto it = std::find_if(e.properties.begin(), e.properties.end(),
+                               [&](const PropertyEntry& x) { return x.name == p.name; });
+        if (it != e.properties.end())
+          *it = std::move(p);
+        else
+          e.properties.push_back(std::move(p));
+      }
       out.push_back(std::move(e));
     }
     return Status::Ok();
@@ -158,6 +178,26 @@ Expected<ComponentConfig> parseDocument(tinyxml2::XMLDocument& doc, tinyxml2::XM
 }
 
 }  // namespace
+
+Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
+  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
+      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
+    return Status::Failure(path + ": cannot open cfg file");
+  if (err != tinyxml2::XML_SUCCESS)
+    return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
+                           ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));
+  Parser parser{path};
+  const XMLElement* root = doc.RootElement();
+  if (!root || std::string(root->Name()) != "functionality")
+    return parser.fail(root, "root element must be <functionality>");
+  if (Status s = parser.checkAttributes(root, {"plugin"}, {}); !s) return s;
+  FunctionalityConfig cfg;
+  cfg.plugin = root->Attribute("plugin") ? root->Attribute("plugin") : "";
+  if (Status s = parser.properties(root, cfg.properties); !s) return s;
+  return cfg;
+}
 
 Expected<ComponentConfig> parseComponentConfig(const std::string& path) {
   tinyxml2::XMLDocument doc;

@@ -36,6 +36,10 @@ struct Rig {
   star::SimulatedClock::Participant holder{clock};  // time holds still until the test sleeps
   star::Runtime runtime{clock, startest::testLoader()};
   CountingComponent component;
+  ~Rig() {
+    component.stop();
+    component.cleanup();
+  }
 
   void configure(const std::string& props) {
     component.setName("C");

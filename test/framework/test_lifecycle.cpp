@@ -51,6 +51,11 @@ struct Rig {
   star::RealtimeClock clock;
   star::Runtime runtime{clock, startest::testLoader()};
   TwoActivities c;
+  ~Rig() {  // also when an assertion returned early: no thread outlives its activity
+    c.a.releaseHang = true;
+    c.stop();
+    c.cleanup();
+  }
   Status configure() {
     return c.configure(startest::cfgFromText("<component name=\"Two\"/>"), {}, runtime);
   }
@@ -111,12 +116,12 @@ TEST(Lifecycle, FailingTaskPutsComponentInErrorAndStopsTheOthers) {
   EXPECT_THAT(r.c.a.errorReason(), HasSubstr("task failed on purpose"));
   EXPECT_THAT(r.c.errorReason(), HasSubstr("Two.A"));
   EXPECT_EQ(r.c.a.tasks, 5);
-  auto outcome = r.runtime.outcome();
+  ASSERT_TRUE(r.c.stop().ok());
+  EXPECT_EQ(r.c.state(), State::Error);  // stop does not hide an error
+  auto outcome = r.runtime.outcome();    // reported before the failed thread ended
   ASSERT_TRUE(outcome.has_value());
   EXPECT_EQ(outcome->kind, star::DeploymentOutcome::Kind::Failed);
   EXPECT_EQ(outcome->who, "Two.A");
-  ASSERT_TRUE(r.c.stop().ok());
-  EXPECT_EQ(r.c.state(), State::Error);  // stop does not hide an error
 
   // recover() returns to Configured, and the component runs again.
   r.c.a.failTaskAt = -1;

@@ -61,6 +61,14 @@ struct ComponentConfig {
   std::vector<FunctionalityEntry> functionalities;  // component-level (rare; same form)
 };
 
+// A plugin's own cfg file (the properties a `cfg` attribute on <functionality> refers to):
+//   <functionality plugin="arm_prob3_kinematics"> <property name="Key">value</property> ...
+struct FunctionalityConfig {
+  std::string plugin;
+  std::vector<PropertyEntry> properties;
+};
+Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path);
+
 // Parses a component cfg; errors name the file, the line and the element or key.
 Expected<ComponentConfig> parseComponentConfig(const std::string& path);
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,

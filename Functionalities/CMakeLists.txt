@@ -1,0 +1,3 @@
+add_subdirectory(common)
+add_subdirectory(plugins/arm_prob3_kinematics)
+add_subdirectory(tools)

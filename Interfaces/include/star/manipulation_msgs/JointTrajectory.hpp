@@ -1,0 +1,27 @@
+#pragma once
+// A joint-space trajectory: the shape of trajectory_msgs/JointTrajectory, without ROS types.
+#include <string>
+#include <vector>
+
+#include "star/Topic.hpp"
+
+namespace star::manipulation_msgs {
+
+struct JointTrajectoryPoint {
+  std::vector<double> positions;   // rad
+  std::vector<double> velocities;  // rad/s
+  double time_from_start = 0;      // s
+};
+
+struct JointTrajectory {
+  std::vector<std::string> joint_names;
+  std::vector<JointTrajectoryPoint> points;
+  double duration() const { return points.empty() ? 0.0 : points.back().time_from_start; }
+};
+
+}  // namespace star::manipulation_msgs
+
+template <>
+struct star::TopicTypeName<star::manipulation_msgs::JointTrajectory> {
+  static std::string get() { return "star::manipulation_msgs::JointTrajectory"; }
+};
