@@ -115,6 +115,11 @@ Status VariantActivity::configure(Runtime& runtime) {
 }
 
 Status VariantActivity::start() {
+  Status s = prepareStart();
+  return s ? launch() : s;
+}
+
+Status VariantActivity::prepareStart() {
   const State st = state_.load();
   if (st != State::Configured && st != State::Stopped)
     return Status::Failure(path() + ": cannot start from state " + toString(st));
@@ -123,6 +128,11 @@ Status VariantActivity::start() {
   prepareRun();
   for (PortBase* p : ports_)
     if (auto* sub = dynamic_cast<SubscriberBase*>(p)) sub->setActive(true);
+  return Status::Ok();
+}
+
+Status VariantActivity::launch() {
+  if (thread_.joinable()) return Status::Failure(path() + ": already running");
   {
     std::lock_guard<std::mutex> lock(doneMutex_);
     done_ = false;

@@ -229,17 +229,29 @@ Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime)
 }
 
 Status StarComponent::start() {
+  Status s = prepareStart();
+  return s ? launch() : s;
+}
+
+Status StarComponent::prepareStart() {
   const State st = state_.load();
   if (st != State::Configured && st != State::Stopped)
     return Status::Failure(name_ + ": cannot start from state " + toString(st));
+  for (VariantActivity* a : activities_)
+    if (Status s = a->prepareStart(); !s) return s;
   state_.store(State::Running);
-  for (VariantActivity* a : activities_) {
-    if (Status s = a->start(); !s) {
-      stop();
-      return s;
-    }
-  }
   return Status::Ok();
+}
+
+Status StarComponent::launch() {
+  // Hold a simulated clock until every activity has its thread (no-op in real time).
+  if (runtime_) runtime_->clock().attach();
+  Status result = Status::Ok();
+  for (VariantActivity* a : activities_)
+    if (result) result = a->launch();
+  if (runtime_) runtime_->clock().detach();
+  if (!result) stop();
+  return result;
 }
 
 Status StarComponent::stop(std::chrono::milliseconds bound) {

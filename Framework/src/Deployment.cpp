@@ -82,14 +82,23 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
 }
 
 Status Deployment::start() {
-  for (auto& c : components_) {
-    if (Status s = c->start(); !s) {
+  // Every subscriber of every component listens before any thread runs, and a simulated
+  // clock stands still until all threads exist: nothing published at start is lost.
+  for (auto& c : components_)
+    if (Status s = c->prepareStart(); !s) {
       stop();
       return s;
     }
+  runtime_.clock().attach();
+  Status result = Status::Ok();
+  for (auto& c : components_) {
+    result = c->launch();
+    if (!result) break;
     logger_->info("started {}", c->name());
   }
-  return Status::Ok();
+  runtime_.clock().detach();
+  if (!result) stop();
+  return result;
 }
 
 Status Deployment::stop(std::chrono::milliseconds bound) {

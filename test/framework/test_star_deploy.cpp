@@ -42,13 +42,17 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// Files named after the running test: ctest runs tests in parallel.
 std::string behaviourDeployment(const std::string& props) {
-  writeTemp("Behaviour.xml",
+  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                          std::to_string(std::hash<std::string>{}(props));
+  writeTemp("Behaviour_" + tag + ".xml",
             "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties>" + props +
                 "</properties></activity></component>");
-  return writeTemp("behaviour_deployment.xml",
+  return writeTemp("behaviour_" + tag + "_deployment.xml",
                    "<deployment name=\"behaviour\"><component name=\"B\" "
-                   "library=\"startest_behaviour_component\" cfg=\"Behaviour.xml\"/></deployment>");
+                   "library=\"startest_behaviour_component\" cfg=\"Behaviour_" + tag +
+                       ".xml\"/></deployment>");
 }
 
 TEST(StarDeploy, ExampleRunsAndPrintsItsResultLast) {

@@ -55,7 +55,12 @@ class VariantActivity {
 
   // Lifecycle, driven by the component.
   Status configure(Runtime& runtime);
+  // start() = prepareStart() + launch(). A deployment prepares every activity (subscribers
+  // accept samples from then on) before it launches any thread, so that nothing a component
+  // publishes at start is lost.
   Status start();
+  Status prepareStart();
+  Status launch();
   void requestStop();
   // Waits up to `bound` (real time) for the thread to end; a hang is reported, not waited out.
   Status join(std::chrono::milliseconds bound);

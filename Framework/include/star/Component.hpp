@@ -38,6 +38,9 @@ class StarComponent {
   Status configure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
                    Runtime& runtime);
   Status start();
+  // The two halves of start(), for a deployment that starts several components at once.
+  Status prepareStart();
+  Status launch();
   // Stops every activity and waits up to `bound` for each; a hang is reported in the result.
   Status stop(std::chrono::milliseconds bound = std::chrono::milliseconds(3000));
   // From Error: stops what still runs and returns to Configured.
