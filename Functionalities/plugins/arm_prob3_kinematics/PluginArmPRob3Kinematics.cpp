@@ -100,10 +100,14 @@ Status PluginArmPRob3Kinematics::setup() {
   }
   fk_ = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain_);
   ikVel_ = std::make_unique<KDL::ChainIkSolverVel_pinv>(chain_);
-  ik_ = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(
-      chain_, qMin_, qMax_, *fk_, *ikVel_, static_cast<unsigned>(maxIterations_()), epsilon_());
+  // NR_JL tests each twist component against eps; dividing by sqrt(3) makes Epsilon a bound
+  // on the norm of the position error (m) and of the rotation error (rad).
+  const double perComponent = 1.0 / std::sqrt(3.0);
+  const auto iterations = static_cast<unsigned>(maxIterations_());
+  ik_ = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(chain_, qMin_, qMax_, *fk_, *ikVel_,
+                                                      iterations, epsilon_() * perComponent);
   ikPrecise_ = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(
-      chain_, qMin_, qMax_, *fk_, *ikVel_, static_cast<unsigned>(maxIterations_()), goalEpsilon_());
+      chain_, qMin_, qMax_, *fk_, *ikVel_, iterations, goalEpsilon_() * perComponent);
   planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
   kinematics::LinePlannerSettings s;
   s.pathStep = pathStep_();

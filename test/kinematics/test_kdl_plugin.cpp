@@ -1,0 +1,392 @@
+// The KDL kinematics plugin against an independent reference written from prob3.md.
+#include <cstdlib>
+#include <fstream>
+
+#include "KinematicsFixture.hpp"
+
+namespace {
+
+using namespace startest;
+using prob3ref::Q;
+using star::KinematicsStatus;
+using star::Transform3D;
+using ::testing::HasSubstr;
+
+const char* kPlugin = "arm_prob3_kinematics";
+
+class KdlPlugin : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    loaded_ = loadKinematics(kPlugin);
+    ASSERT_TRUE(loaded_.status.ok()) << loaded_.status.reason();
+    k = loaded_.k.get();
+  }
+  LoadedKinematics loaded_;
+  star::ArmKinematicsInterface* k = nullptr;
+};
+
+TEST(Prob3Urdf, CheckUrdfAcceptsIt) {
+  const std::string cmd = "check_urdf " STAR_SOURCE_DIR "/urdf/prob3.urdf > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+}
+
+TEST_F(KdlPlugin, ZeroPoseAndLimitsMatchProb3) {
+  Transform3D pose;
+  ASSERT_TRUE(k->computeDirectKinematics(std::vector<double>(6, 0.0), pose).ok());
+  EXPECT_NEAR(pose.position()[0], 0, 1e-12);
+  EXPECT_NEAR(pose.position()[1], 0, 1e-12);
+  EXPECT_NEAR(pose.position()[2], 1.3785, 1e-12);
+  EXPECT_NEAR(star::rotationDistance(pose, Transform3D()), 0, 1e-12);
+  const star::JointLimits& lim = k->limits();
+  ASSERT_EQ(k->jointCount(), 6u);
+  EXPECT_EQ(k->jointNames()[0], "prob3_joint1");
+  EXPECT_EQ(k->jointNames()[5], "prob3_joint6");
+  for (size_t j = 0; j < 6; ++j) {
+    EXPECT_DOUBLE_EQ(lim.lower[j], prob3ref::kLower[j]);
+    EXPECT_DOUBLE_EQ(lim.upper[j], prob3ref::kUpper[j]);
+    EXPECT_DOUBLE_EQ(lim.maxVelocity[j], prob3ref::kMaxVelocity[j]);
+    EXPECT_DOUBLE_EQ(lim.maxAcceleration[j], prob3ref::kMaxAcceleration[j]);
+  }
+}
+
+TEST_F(KdlPlugin, ForwardKinematicsAgreesWithIndependentReference) {
+  std::mt19937 rng(1);
+  for (int i = 0; i < 1000; ++i) {
+    const Q q = prob3ref::randomWithinLimits(rng);
+    Transform3D pose;
+    ASSERT_TRUE(k->computeDirectKinematics(vec(q), pose).ok());
+    const Eigen::Isometry3d ref = prob3ref::fk(q);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(pose.position()[size_t(a)], ref.translation()[a], 1e-9) << i;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(pose.r(r, c), ref.linear()(r, c), 1e-9) << i;
+  }
+}
+
+TEST(Transform3D, RpyIsFixedAxesXThenYThenZ) {
+  const Transform3D t = Transform3D::fromXYZRPY(1, 2, 3, 0.3, -0.4, 1.1);
+  const Eigen::Matrix3d ref = prob3ref::rpy(0.3, -0.4, 1.1);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(t.r(r, c), ref(r, c), 1e-15);
+  const auto a = t.rpy();
+  EXPECT_NEAR(a[0], 0.3, 1e-12);
+  EXPECT_NEAR(a[1], -0.4, 1e-12);
+  EXPECT_NEAR(a[2], 1.1, 1e-12);
+  const Transform3D u = t * t.inverse();
+  EXPECT_NEAR(star::positionDistance(u, Transform3D()), 0, 1e-12);
+  EXPECT_NEAR(star::rotationDistance(u, Transform3D()), 0, 1e-12);
+  EXPECT_NEAR(star::rotationDistance(Transform3D(), Transform3D::fromXYZRPY(0, 0, 0, 0, 0, 1e-7)),
+              1e-7, 1e-15);
+  EXPECT_NEAR(star::rotationDistance(Transform3D(), Transform3D::fromXYZRPY(0, 0, 0, M_PI, 0, 0)),
+              M_PI, 1e-12);
+}
+
+TEST(ReferenceModel, ClosedFormIkInvertsReferenceFk) {
+  // The test oracle itself must be right before it judges the plugin.
+  std::mt19937 rng(2);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Q q = prob3ref::randomWithinLimits(rng, 0.1);
+    if (std::fabs(std::sin(q[4])) < 0.05 || std::fabs(std::sin(q[2])) < 0.05) continue;
+    auto sol = prob3ref::ik(prob3ref::fk(q), prob3ref::branchOf(q));
+    ASSERT_TRUE(sol.has_value());
+    for (size_t j = 0; j < 6; ++j) EXPECT_NEAR((*sol)[j], q[j], 1e-9) << i << " joint " << j;
+    ++checked;
+  }
+  EXPECT_GT(checked, 1500);
+}
+
+// Round trips on random in-limit configurations; returns the success rate. Every answer
+// called a success must be within limits and match the pose.
+double roundTripSuccessRate(star::ArmKinematicsInterface& k, bool seededNearTruth, int trials) {
+  std::mt19937 rng(3);
+  int ok = 0;
+  std::vector<double> answer;
+  for (int i = 0; i < trials; ++i) {
+    const Q q = prob3ref::randomWithinLimits(rng);
+    const Eigen::Isometry3d ref = prob3ref::fk(q);
+    const Transform3D pose = toTransform(ref);
+    std::vector<double> seed = vec(q);
+    for (size_t j = 0; j < 6; ++j)
+      seed[j] = std::clamp(seed[j] + std::uniform_real_distribution<double>(-0.05, 0.05)(rng),
+                           prob3ref::kLower[j], prob3ref::kUpper[j]);
+    const star::KinematicsResult r = seededNearTruth
+                                         ? k.computeInverseKinematics(pose, answer, seed)
+                                         : k.computeInverseKinematics(pose, answer);
+    if (!r.ok()) continue;
+    ++ok;
+    EXPECT_TRUE(prob3ref::withinLimits(arr(answer), -1e-12)) << i;
+    const Eigen::Isometry3d got = prob3ref::fk(arr(answer));
+    EXPECT_LT((got.translation() - ref.translation()).norm(), 1e-5) << i;
+    EXPECT_LT(rotationAngle(got.linear(), ref.linear()), 1e-5) << i;
+  }
+  return double(ok) / trials;
+}
+
+TEST_F(KdlPlugin, InverseKinematicsRoundTripSeededNearTheTruth) {
+  const double rate = roundTripSuccessRate(*k, true, 10000);
+  RecordProperty("success_rate", std::to_string(rate));
+  std::cout << "[ measured ] NR_JL seeded within 0.05 rad of the truth: " << 100 * rate
+            << "% success on 10000 random in-limit configurations\n";
+  EXPECT_GE(rate, 0.995);
+}
+
+// The baseline other plugins must beat; measured and reported, not asserted (NR_JL from the
+// upright arm often ends in a joint limit).
+TEST_F(KdlPlugin, InverseKinematicsRoundTripFromZeroSeed) {
+  const double rate = roundTripSuccessRate(*k, false, 10000);
+  RecordProperty("success_rate", std::to_string(rate));
+  std::cout << "[ measured ] NR_JL from the zero seed: " << 100 * rate
+            << "% success on 10000 random in-limit configurations\n";
+  EXPECT_GT(rate, 0.0);
+}
+
+// A random line whose every point, 1 mm apart, has a solution on the start's branch that is
+// within the limits (with margin), away from singular configurations and continuous: a line a
+// correct planner must always manage.
+struct Line {
+  Q start;
+  Eigen::Isometry3d goal;
+};
+
+bool feasibleOnBranch(const Q& q0, const Eigen::Isometry3d& goal) {
+  const prob3ref::Branch branch = prob3ref::branchOf(q0);
+  const Eigen::Isometry3d a = prob3ref::fk(q0);
+  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
+  const double len = (goal.translation() - a.translation()).norm();
+  const double ang = qa.angularDistance(qb);
+  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, ang / 0.01))));
+  Q prev = q0;
+  for (int i = 0; i <= n; ++i) {
+    const double f = double(i) / n;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = a.translation() + f * (goal.translation() - a.translation());
+    p.linear() = qa.slerp(f, qb).toRotationMatrix();
+    auto q = prob3ref::ik(p, branch);
+    if (!q || !prob3ref::withinLimits(*q, 0.05)) return false;
+    if (std::fabs(std::sin((*q)[4])) < 0.15 || std::fabs(std::sin((*q)[2])) < 0.15) return false;
+    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
+    if (std::hypot(w.x(), w.y()) < 0.08) return false;
+    for (size_t j = 0; j < 6; ++j)
+      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
+    prev = *q;
+  }
+  return true;
+}
+
+std::vector<Line> randomFeasibleLines(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Line> lines;
+  while (int(lines.size()) < count) {
+    const Q q0 = prob3ref::randomWithinLimits(rng, 0.2);
+    if (std::fabs(q0[4]) < 0.3 || std::fabs(q0[2]) < 0.3) continue;
+    const Eigen::Isometry3d a = prob3ref::fk(q0);
+    Eigen::Vector3d d(u(rng), u(rng), u(rng));
+    if (d.norm() < 1e-3) continue;
+    d = d.normalized() * std::uniform_real_distribution<double>(0.02, 0.25)(rng);
+    Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+    Eigen::Isometry3d goal = a;
+    goal.translation() += d;
+    goal.linear() =
+        a.linear() *
+        Eigen::AngleAxisd(std::uniform_real_distribution<double>(0, 0.5)(rng), axis.normalized())
+            .toRotationMatrix();
+    if (feasibleOnBranch(q0, goal)) lines.push_back({q0, goal});
+  }
+  return lines;
+}
+
+// Checks a planned trajectory against the reference: on the line at points and midpoints,
+// within limits, within velocity and acceleration limits, ending at the goal.
+void expectGoodLine(const star::manipulation_msgs::JointTrajectory& traj, const Q& q0,
+                    const Eigen::Isometry3d& goal, const std::string& label) {
+  ASSERT_GE(traj.points.size(), 2u) << label;
+  const Eigen::Isometry3d a = prob3ref::fk(q0);
+  const Eigen::Vector3d pa = a.translation(), pb = goal.translation();
+  // The line's rotation: about one axis at a constant rate. At exactly pi the axis sign is a
+  // free choice; take the one the trajectory's first step turns about.
+  Eigen::AngleAxisd turn(a.linear().transpose() * goal.linear());
+  if (turn.angle() > M_PI - 1e-6 && traj.points.size() > 1) {
+    const Eigen::AngleAxisd first(a.linear().transpose() *
+                                  prob3ref::fk(arr(traj.points[1].positions)).linear());
+    if (first.axis().dot(turn.axis()) < 0) turn.axis() = -turn.axis();
+  }
+  const double len = (pb - pa).norm(), ang = turn.angle();
+  auto offLine = [&](const Q& q, double& dpos, double& drot) {
+    const Eigen::Isometry3d t = prob3ref::fk(q);
+    double f = 0;
+    if (len > 1e-9)
+      f = std::clamp((t.translation() - pa).dot(pb - pa) / (len * len), 0.0, 1.0);
+    else
+      f = std::clamp(Eigen::AngleAxisd(a.linear().transpose() * t.linear()).angle() / ang, 0.0,
+                     1.0);
+    dpos = (t.translation() - (pa + f * (pb - pa))).norm();
+    drot = rotationAngle(t.linear(),
+                         a.linear() * Eigen::AngleAxisd(f * ang, turn.axis()).toRotationMatrix());
+  };
+  EXPECT_EQ(traj.points.front().positions, vec(q0)) << label;
+  EXPECT_EQ(traj.points.front().time_from_start, 0.0);
+  for (size_t i = 0; i < traj.points.size(); ++i) {
+    const auto& p = traj.points[i];
+    ASSERT_EQ(p.positions.size(), 6u);
+    ASSERT_EQ(p.velocities.size(), 6u);
+    EXPECT_TRUE(prob3ref::withinLimits(arr(p.positions), -1e-12)) << label << " point " << i;
+    double dpos = 0, drot = 0;
+    offLine(arr(p.positions), dpos, drot);
+    EXPECT_LE(dpos, 0.001) << label << " point " << i;
+    EXPECT_LE(drot, 0.01) << label << " point " << i;
+    if (i == 0) continue;
+    const auto& prev = traj.points[i - 1];
+    Q mid{};
+    for (size_t j = 0; j < 6; ++j) mid[j] = 0.5 * (p.positions[j] + prev.positions[j]);
+    offLine(mid, dpos, drot);
+    EXPECT_LE(dpos, 0.001) << label << " midpoint before " << i;
+    EXPECT_LE(drot, 0.01) << label << " midpoint before " << i;
+    const double dt = p.time_from_start - prev.time_from_start;
+    ASSERT_GT(dt, 0) << label << " point " << i;
+    for (size_t j = 0; j < 6; ++j) {
+      const double v = (p.positions[j] - prev.positions[j]) / dt;
+      EXPECT_LE(std::fabs(v), prob3ref::kMaxVelocity[j] * (1 + 1e-9)) << label << " " << i;
+      const double vPrev = i == 1 ? 0.0
+                                  : (prev.positions[j] - traj.points[i - 2].positions[j]) /
+                                        (prev.time_from_start - traj.points[i - 2].time_from_start);
+      const double span =
+          i == 1 ? dt : 0.5 * (p.time_from_start - traj.points[i - 2].time_from_start);
+      EXPECT_LE(std::fabs(v - vPrev) / span, prob3ref::kMaxAcceleration[j] * (1 + 1e-6))
+          << label << " accel at " << i << " joint " << j;
+    }
+  }
+  const Eigen::Isometry3d end = prob3ref::fk(arr(traj.points.back().positions));
+  EXPECT_LT((end.translation() - goal.translation()).norm(), 1e-5) << label;
+  EXPECT_LT(rotationAngle(end.linear(), goal.linear()), 1e-5) << label;
+  for (double v : traj.points.back().velocities) EXPECT_EQ(v, 0.0);
+}
+
+TEST_F(KdlPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
+  const auto lines = randomFeasibleLines(200, 4);
+  int restarts = 0;
+  double worstDeviation = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const auto& l = lines[i];
+    star::manipulation_msgs::JointTrajectory traj;
+    Transform3D start;
+    ASSERT_TRUE(k->computeDirectKinematics(vec(l.start), start).ok());
+    const auto r = k->computeLinearTrajectory(start, toTransform(l.goal), traj, vec(l.start));
+    ASSERT_TRUE(r.ok()) << "line " << i << ": " << r.message;
+    restarts += r.report.restarts;
+    worstDeviation = std::max(worstDeviation, r.report.maxPathDeviation_m);
+    EXPECT_LE(r.report.timeScale, 1.0);
+    EXPECT_NEAR(r.report.duration_s, traj.duration(), 1e-12);
+    expectGoodLine(traj, l.start, l.goal, "line " + std::to_string(i));
+  }
+  std::cout << "[ measured ] 200 lines: " << restarts << " restarts in all, worst deviation "
+            << worstDeviation * 1000 << " mm\n";
+}
+
+struct LineCase {
+  Q q0 = {0.2, 0.3, 1.3, 0.1, 1.4, -1.5};
+  star::manipulation_msgs::JointTrajectory traj;
+};
+
+TEST_F(KdlPlugin, ZeroLengthLineIsOnePoint) {
+  LineCase c;
+  Transform3D here;
+  ASSERT_TRUE(k->computeDirectKinematics(vec(c.q0), here).ok());
+  const auto r = k->computeLinearTrajectory(here, here, c.traj, vec(c.q0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(c.traj.points.size(), 1u);
+  EXPECT_EQ(c.traj.points[0].positions, vec(c.q0));
+  EXPECT_EQ(c.traj.joint_names, k->jointNames());
+}
+
+TEST_F(KdlPlugin, PureRotationAndHalfTurnWork) {
+  LineCase c;
+  const Eigen::Isometry3d a = prob3ref::fk(c.q0);
+  for (double angle : {0.4, M_PI}) {  // about the tool axis: q6 goes from -1.5 to -1.1 / 1.64
+    Eigen::Isometry3d goal = a;
+    goal.linear() = a.linear() * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ());
+    const auto r = k->computeLinearTrajectory(toTransform(a), toTransform(goal), c.traj, vec(c.q0));
+    ASSERT_TRUE(r.ok()) << angle << ": " << r.message;
+    expectGoodLine(c.traj, c.q0, goal, "rotation " + std::to_string(angle));
+    EXPECT_GE(c.traj.points.size(), size_t(angle / 0.01));
+  }
+}
+
+TEST_F(KdlPlugin, BadInputsAreClearErrors) {
+  LineCase c;
+  Transform3D here;
+  ASSERT_TRUE(k->computeDirectKinematics(vec(c.q0), here).ok());
+  const Transform3D nanPose = Transform3D::fromXYZRPY(NAN, 0, 0, 0, 0, 0);
+  const Transform3D infPose = Transform3D::fromXYZRPY(0, 0, INFINITY, 0, 0, 0);
+  auto line = [&](const Transform3D& s, const Transform3D& e, const std::vector<double>& q) {
+    return k->computeLinearTrajectory(s, e, c.traj, q);
+  };
+  struct Case {
+    star::LinearTrajectoryResult r;
+    const char* expected;
+  };
+  std::vector<double> outside = vec(c.q0);
+  outside[1] = 2.5;
+  std::vector<double> nanQ = vec(c.q0);
+  nanQ[3] = NAN;
+  for (const Case& x : {Case{line(here, nanPose, vec(c.q0)), "goal pose is not finite"},
+                        Case{line(infPose, here, vec(c.q0)), "start pose is not finite"},
+                        Case{line(here, here, {0, 0, 0}), "has 3 joint values, the arm has 6"},
+                        Case{line(here, here, nanQ), "joint 4 is nan"},
+                        Case{line(here, here, outside), "joint 2 = 2.5 rad is outside"},
+                        Case{line(Transform3D(), here, vec(c.q0)), "start pose is"}}) {
+    EXPECT_EQ(x.r.status, KinematicsStatus::InvalidInput) << x.expected;
+    EXPECT_THAT(x.r.message, HasSubstr(x.expected));
+    EXPECT_TRUE(c.traj.points.empty());
+  }
+  std::vector<double> q;
+  auto fk = k->computeDirectKinematics({1, 2}, here);
+  EXPECT_EQ(fk.status, KinematicsStatus::InvalidInput);
+  auto ik = k->computeInverseKinematics(nanPose, q);
+  EXPECT_EQ(ik.status, KinematicsStatus::InvalidInput);
+  ik = k->computeInverseKinematics(here, q, {0, 0});
+  EXPECT_EQ(ik.status, KinematicsStatus::InvalidInput);
+  EXPECT_THAT(ik.message, HasSubstr("seed"));
+}
+
+TEST_F(KdlPlugin, UnreachableGoalFailsWithinTheIterationBoundAndSaysWhere) {
+  LineCase c;
+  Transform3D here;
+  ASSERT_TRUE(k->computeDirectKinematics(vec(c.q0), here).ok());
+  const Transform3D far = Transform3D::fromXYZRPY(1.5, 0.0, 0.5, 0, M_PI, 0);  // beyond reach
+  const auto r = k->computeLinearTrajectory(here, far, c.traj, vec(c.q0));
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(r.status == KinematicsStatus::DidNotConverge ||
+              r.status == KinematicsStatus::Discontinuity)
+      << star::toString(r.status);
+  EXPECT_THAT(r.message, HasSubstr("waypoint"));
+  EXPECT_THAT(r.message, HasSubstr("restarts"));
+  EXPECT_GT(r.report.completedFraction, 0.0);
+  EXPECT_LT(r.report.completedFraction, 1.0);
+  EXPECT_GT(r.report.failedWaypoint, 1u);
+  EXPECT_TRUE(c.traj.points.empty());  // nothing to send
+  std::vector<double> q;
+  const auto ik = k->computeInverseKinematics(far, q);
+  EXPECT_EQ(ik.status, KinematicsStatus::DidNotConverge);
+  EXPECT_THAT(ik.message, HasSubstr("1000 iterations"));
+}
+
+TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
+  const std::string bad = ::testing::TempDir() + "/broken.urdf";
+  std::ofstream(bad) << "<robot name=\"x\"><link name=\"a\"/><joint name=\"j\"";
+  auto broken = loadKinematics(kPlugin, {{"Urdf", bad}});
+  ASSERT_FALSE(broken.status.ok());
+  EXPECT_THAT(broken.status.reason(), HasSubstr(bad));
+  auto missing = loadKinematics(kPlugin, {{"Urdf", "no_such.urdf"}});
+  ASSERT_FALSE(missing.status.ok());
+  EXPECT_THAT(missing.status.reason(), HasSubstr("no_such.urdf"));
+  auto chain = loadKinematics(kPlugin, {{"TipLink", "hand"}});
+  ASSERT_FALSE(chain.status.ok());
+  EXPECT_THAT(chain.status.reason(), HasSubstr("no chain from 'base_link' to 'hand'"));
+  auto acc = loadKinematics(kPlugin, {{"JointAccelerationLimits", "1 2 3"}});
+  ASSERT_FALSE(acc.status.ok());
+  EXPECT_THAT(acc.status.reason(), HasSubstr("JointAccelerationLimits has 3 values"));
+}
+
+}  // namespace
