@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages STAR needs (only those missing; apt-get update only then),
+# then configures and builds everything in build/ with -j2.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+packages=(
+  build-essential cmake pkg-config git
+  libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
+  libtinyxml2-dev libspdlog-dev libcli11-dev nlohmann-json3-dev   # cfg, logging, CLIs, JSON
+  liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
+  libeigen3-dev
+  libroscpp-dev libstd-msgs-dev python3-rosmaster   # the roscpp baseline in the benchmarks
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} packages present"
+fi
+
+cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$root/build" -j2

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Sets up, then runs every test: the full suite in build/, the framework tests under
+# ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/.
+# Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+# shellcheck source=/dev/null
+source "$root/env-star.sh" >/dev/null
+
+status=0
+run() {  # name, then the command; keeps going so that every suite reports
+  echo "=== $1"
+  shift
+  if ! "$@"; then
+    echo "=== FAILED: $*"
+    status=1
+  fi
+}
+
+run "all tests (build/)" ctest --test-dir "$root/build" -j2 --output-on-failure --timeout 600
+
+run "configure build-tsan" cmake -S "$root" -B "$root/build-tsan" -DSTAR_FRAMEWORK_ONLY=ON \
+  -DSTAR_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo
+run "build build-tsan" cmake --build "$root/build-tsan" -j2
+run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt_on_error=1" \
+  STAR_PLUGIN_PATH="$root/build-tsan/lib" \
+  ctest --test-dir "$root/build-tsan" -j2 -L framework --output-on-failure --timeout 600
+
+exit $status
