@@ -50,6 +50,7 @@ if(NOT STAR_FRAMEWORK_ONLY)
   find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
   find_package(Eigen3 REQUIRED NO_MODULE)
   find_package(benchmark REQUIRED)
+  find_package(nlohmann_json REQUIRED)
 endif()
 
 enable_testing()

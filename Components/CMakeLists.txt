@@ -1,0 +1,2 @@
+add_subdirectory(ArmDriver)
+add_subdirectory(ToolInput)

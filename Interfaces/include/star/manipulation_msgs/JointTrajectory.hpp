@@ -1,5 +1,6 @@
 #pragma once
 // A joint-space trajectory: the shape of trajectory_msgs/JointTrajectory, without ROS types.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ struct JointTrajectoryPoint {
 };
 
 struct JointTrajectory {
+  uint64_t command_id = 0;     // the ToolMotionCommand it executes
+  bool straight_line = false;  // the tool moves along a line from the first to the last point
   std::vector<std::string> joint_names;
   std::vector<JointTrajectoryPoint> points;
   double duration() const { return points.empty() ? 0.0 : points.back().time_from_start; }

@@ -1,0 +1,3 @@
+add_library(arm_driver MODULE ArmDriver.cpp JointControlActivity.cpp ToolControlActivity.cpp
+  JointMotion.cpp)
+target_link_libraries(arm_driver PRIVATE star_interfaces)

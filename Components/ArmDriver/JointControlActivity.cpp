@@ -1,0 +1,250 @@
+#include "JointControlActivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace star::arm_driver {
+
+namespace {
+// Distance of p from the segment a-b.
+double distanceToSegment(const Transform3D& p, const Transform3D& a, const Transform3D& b) {
+  const auto &x = p.position(), &s = a.position(), &e = b.position();
+  double ab2 = 0, t = 0;
+  for (int i = 0; i < 3; ++i) {
+    ab2 += (e[i] - s[i]) * (e[i] - s[i]);
+    t += (x[i] - s[i]) * (e[i] - s[i]);
+  }
+  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow(x[i] - (s[i] + t * (e[i] - s[i])), 2);
+  return std::sqrt(d2);
+}
+}  // namespace
+
+JointControlActivity::JointControlActivity(StarComponent& owner)
+    : PeriodicActivity(owner, "JointControlActivity", 0.01) {
+  registerProperty(startTolerance_);
+  registerProperty(trackingTolerance_);
+  registerProperty(settleTolerance_);
+  registerProperty(settleTimeout_);
+  registerProperty(progressInterval_);
+  registerFunctionality(arm_);
+  registerFunctionality(kinematics_);
+  registerSubscriber(trajectoryIn_);
+  registerPublisher(jointState_);
+  registerPublisher(jointCommand_);
+  registerPublisher(status_);
+}
+
+Status JointControlActivity::setup() {
+  const ArmKinematicsInterface& k = kinematics_.get();
+  const ArmResult r = arm_->connect(ArmDescription{k.jointNames(), k.limits()});
+  if (!r.ok()) return Status::Failure("arm connect: " + r.message);
+  const size_t n = k.jointCount();
+  setpoint_.assign(n, 0.0);
+  setpointVelocity_.assign(n, 0.0);
+  lastSetpoint_.assign(n, 0.0);
+  command_.names = k.jointNames();
+  measured_.positions.reserve(n);
+  executing_ = haveLastSetpoint_ = false;
+  return Status::Ok();
+}
+
+Status JointControlActivity::quit() {
+  if (arm_) arm_->stop();
+  return Status::Ok();
+}
+
+Status JointControlActivity::abort(const std::string& reason) {
+  if (arm_) arm_->stop();
+  executing_ = false;
+  publishStatus(manipulation_msgs::ArmStatus::State::Error, reason);
+  return Status::Failure(reason);
+}
+
+void JointControlActivity::publishStatus(manipulation_msgs::ArmStatus::State state,
+                                         const std::string& reason) {
+  statusMsg_.state = state;
+  statusMsg_.command_id = running_.command_id;
+  statusMsg_.tcp = tcp_;
+  statusMsg_.joints = measured_.positions;
+  statusMsg_.max_path_deviation_m = maxDeviation_;
+  statusMsg_.distance_to_goal_m = executing_ || state == manipulation_msgs::ArmStatus::State::Done
+                                      ? positionDistance(tcp_, lineEnd_)
+                                      : 0.0;
+  statusMsg_.reason = reason;
+  status_.write(statusMsg_);
+}
+
+std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) const {
+  const ArmKinematicsInterface& k = kinematics_.get();
+  const size_t n = k.jointCount();
+  if (t.points.empty()) return "trajectory has no point";
+  if (t.joint_names != k.jointNames()) return "trajectory's joint names are not the arm's";
+  double last = -1;
+  for (size_t i = 0; i < t.points.size(); ++i) {
+    const auto& p = t.points[i];
+    std::ostringstream os;
+    os << "trajectory point " << i + 1 << " of " << t.points.size() << ": ";
+    if (p.positions.size() != n || p.velocities.size() != n)
+      return os.str() + "wrong number of joint values";
+    if (!std::isfinite(p.time_from_start) || p.time_from_start <= last)
+      return os.str() + "time_from_start does not increase";
+    last = p.time_from_start;
+    for (size_t j = 0; j < n; ++j) {
+      if (!std::isfinite(p.positions[j]) || !std::isfinite(p.velocities[j]))
+        return os.str() + "not finite";
+      if (p.positions[j] < k.limits().lower[j] || p.positions[j] > k.limits().upper[j]) {
+        os << "joint " << j + 1 << " = " << p.positions[j] << " rad is outside its limits";
+        return os.str();
+      }
+    }
+  }
+  for (size_t j = 0; j < n; ++j) {
+    const double off = std::fabs(t.points.front().positions[j] - measured_.positions[j]);
+    if (off > startTolerance_()) {
+      std::ostringstream os;
+      os << "trajectory starts " << off << " rad from the arm's joint " << j + 1
+         << " (StartTolerance " << startTolerance_() << ")";
+      return os.str();
+    }
+  }
+  return {};
+}
+
+void JointControlActivity::sample(double t) {
+  const auto& pts = running_.points;
+  while (segment_ + 1 < pts.size() && pts[segment_ + 1].time_from_start <= t) ++segment_;
+  if (segment_ + 1 >= pts.size()) {
+    setpoint_ = pts.back().positions;
+    std::fill(setpointVelocity_.begin(), setpointVelocity_.end(), 0.0);
+    return;
+  }
+  const auto& a = pts[segment_];
+  const auto& b = pts[segment_ + 1];
+  const double f = (t - a.time_from_start) / (b.time_from_start - a.time_from_start);
+  for (size_t j = 0; j < setpoint_.size(); ++j) {
+    setpoint_[j] = a.positions[j] + f * (b.positions[j] - a.positions[j]);
+    setpointVelocity_[j] = a.velocities[j] + f * (b.velocities[j] - a.velocities[j]);
+  }
+}
+
+Status JointControlActivity::task() {
+  using State = manipulation_msgs::ArmStatus::State;
+  ArmKinematicsInterface& k = kinematics_.get();
+  const JointLimits& lim = k.limits();
+  if (ArmResult r = arm_->readJointState(measured_); !r.ok())
+    return abort(std::string("reading the arm failed (") + toString(r.code) + "): " + r.message);
+  if (measured_.positions.size() != k.jointCount())
+    return abort("the arm reported " + std::to_string(measured_.positions.size()) +
+                 " joints, the kinematics has " + std::to_string(k.jointCount()));
+  jointState_.write(measured_);
+  k.computeDirectKinematics(measured_.positions, tcp_);
+  const Time now = clock().now();
+
+  if (cycles() == 0) publishStatus(State::Idle);
+
+  while (trajectoryIn_.read(incoming_) == ReadResult::NewData) {
+    if (std::string bad = check(incoming_); !bad.empty()) {
+      // Refused; a running motion goes on.
+      statusMsg_.state = State::Error;
+      statusMsg_.command_id = incoming_.command_id;
+      statusMsg_.reason = "trajectory rejected: " + bad;
+      logger()->warn("command {}: {}", incoming_.command_id, statusMsg_.reason);
+      status_.write(statusMsg_);
+      continue;
+    }
+    if (executing_)
+      logger()->info("command {} replaces command {}", incoming_.command_id, running_.command_id);
+    std::swap(running_, incoming_);
+    executing_ = true;
+    haveLastSetpoint_ = false;  // the new trajectory starts at the measured joints
+    started_ = now;
+    segment_ = 0;
+    lastProgress_ = -1;
+    maxDeviation_ = 0;
+    k.computeDirectKinematics(running_.points.front().positions, lineStart_);
+    k.computeDirectKinematics(running_.points.back().positions, lineEnd_);
+    logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
+                   running_.duration());
+  }
+  if (!executing_) return Status::Ok();
+
+  if (running_.straight_line)
+    maxDeviation_ = std::max(maxDeviation_, distanceToSegment(tcp_, lineStart_, lineEnd_));
+  const double t = toSeconds(now - started_);
+  const double duration = running_.duration();
+  sample(std::min(t, duration));
+
+  // The safety checks: nothing outside the limits, too fast, or far from where the arm is.
+  const double dt = period().count() * 1e-9;
+  for (size_t j = 0; j < setpoint_.size(); ++j) {
+    std::ostringstream os;
+    os << "setpoint for joint " << j + 1 << " at t=" << t << " s: ";
+    if (setpoint_[j] < lim.lower[j] || setpoint_[j] > lim.upper[j])
+      return abort(os.str() + "outside the joint limits");
+    if (std::fabs(setpointVelocity_[j]) > lim.maxVelocity[j] * 1.001)
+      return abort(os.str() + "velocity above the joint's limit");
+    if (haveLastSetpoint_ &&
+        std::fabs(setpoint_[j] - lastSetpoint_[j]) > lim.maxVelocity[j] * dt * 1.05 + 1e-9) {
+      os << "step of " << std::fabs(setpoint_[j] - lastSetpoint_[j]) << " rad in one period";
+      return abort(os.str() + " exceeds the speed limit");
+    }
+    if (std::fabs(setpoint_[j] - measured_.positions[j]) > trackingTolerance_()) {
+      os << std::fabs(setpoint_[j] - measured_.positions[j]) << " rad from the measured joint";
+      return abort(os.str() + " (TrackingTolerance)");
+    }
+  }
+  if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
+    return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
+                 "): " + r.message);
+  lastSetpoint_ = setpoint_;
+  haveLastSetpoint_ = true;
+  command_.stamp = toSeconds(now);
+  command_.positions = setpoint_;
+  command_.velocities = setpointVelocity_;
+  jointCommand_.write(command_);
+
+  statusMsg_.waypoint = segment_ + 1;
+  statusMsg_.waypoints = running_.points.size();
+  statusMsg_.progress = duration > 0 ? std::min(1.0, t / duration) : 1.0;
+  statusMsg_.duration_s = std::min(t, duration);
+  if (t < duration) {
+    if (lastProgress_ < 0 || t - lastProgress_ >= progressInterval_()) {
+      lastProgress_ = t;
+      const auto& p = tcp_.position();
+      logger()->info(
+          "command {}: waypoint {} of {}, tcp ({:.4f}, {:.4f}, {:.4f}) m, {:.1f} mm to the goal",
+          running_.command_id, segment_ + 1, running_.points.size(), p[0], p[1], p[2],
+          1000 * positionDistance(tcp_, lineEnd_));
+      publishStatus(State::Moving);
+    }
+    return Status::Ok();
+  }
+  // The trajectory has ended: done once the arm has settled on the last point.
+  double worst = 0;
+  for (size_t j = 0; j < setpoint_.size(); ++j)
+    worst = std::max(worst, std::fabs(measured_.positions[j] - setpoint_[j]));
+  if (worst <= settleTolerance_()) {
+    executing_ = false;
+    statusMsg_.duration_s = t;
+    publishStatus(State::Done);
+    const auto& p = tcp_.position();
+    logger()->info("command {}: done in {:.2f} s, tcp ({:.4f}, {:.4f}, {:.4f}) m",
+                   running_.command_id, t, p[0], p[1], p[2]);
+    executing_ = false;
+    haveLastSetpoint_ = false;
+    publishStatus(State::Idle);
+    return Status::Ok();
+  }
+  if (t - duration > settleTimeout_()) {
+    std::ostringstream os;
+    os << "the arm did not settle within " << settleTimeout_() << " s after the trajectory (off by "
+       << worst << " rad)";
+    return abort(os.str());
+  }
+  return Status::Ok();
+}
+
+}  // namespace star::arm_driver

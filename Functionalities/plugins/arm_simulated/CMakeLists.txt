@@ -1,0 +1,2 @@
+add_library(arm_simulated MODULE PluginArmSimulated.cpp)
+target_link_libraries(arm_simulated PRIVATE star_interfaces)

@@ -1,0 +1,162 @@
+// PluginArmSimulated: an arm that follows setpoints within each joint's velocity and
+// acceleration limits, on the framework's clock (so it runs as fast as a simulated clock goes).
+// It refuses setpoints outside the joint limits. Fault injection for tests: refuse setpoints
+// after N, stop answering after N reads.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "star/ArmInterface.hpp"
+#include "star/Plugin.hpp"
+
+namespace star {
+
+class PluginArmSimulated final : public ArmInterface {
+ public:
+  PluginArmSimulated() {
+    registerProperty(initial_);
+    registerProperty(noise_);
+    registerProperty(refuseAfter_);
+    registerProperty(silentAfter_);
+    registerProperty(gain_);
+  }
+
+  ArmResult connect(const ArmDescription& arm) override {
+    const size_t n = arm.jointNames.size();
+    if (initial_().size() != n)
+      return ArmResult::failure(ArmResult::Code::Refused,
+                                "InitialJointPositions has " + std::to_string(initial_().size()) +
+                                    " values, the arm has " + std::to_string(n) + " joints");
+    for (size_t j = 0; j < n; ++j)
+      if (initial_()[j] < arm.limits.lower[j] || initial_()[j] > arm.limits.upper[j]) {
+        std::ostringstream os;
+        os << "InitialJointPositions: joint " << j + 1 << " = " << initial_()[j]
+           << " rad is outside its limits [" << arm.limits.lower[j] << ", " << arm.limits.upper[j]
+           << "]";
+        return ArmResult::failure(ArmResult::Code::Refused, os.str());
+      }
+    arm_ = arm;
+    q_ = initial_();
+    v_.assign(n, 0.0);
+    target_ = q_;
+    targetVelocity_.assign(n, 0.0);
+    last_ = clock().now();
+    connected_ = true;
+    status_ = ArmStatusCode::Ready;
+    if (logger()) logger()->info("simulated arm connected, {} joints", n);
+    return ArmResult::success();
+  }
+
+  ArmResult readJointState(manipulation_msgs::JointState& state) override {
+    if (!connected_) return notConnected();
+    if (silentAfter_() >= 0 && reads_ >= silentAfter_())
+      return ArmResult::failure(ArmResult::Code::Timeout,
+                                "simulated arm stopped answering (fault injection after " +
+                                    std::to_string(silentAfter_()) + " reads)");
+    ++reads_;
+    advanceTo(clock().now());
+    state.stamp = toSeconds(last_);
+    state.names = arm_.jointNames;
+    state.positions = q_;
+    state.velocities = v_;
+    if (noise_() > 0)
+      for (double& q : state.positions) q += noiseDist_(rng_) * noise_();
+    return ArmResult::success();
+  }
+
+  ArmResult sendJointSetpoint(const std::vector<double>& positions,
+                              const std::vector<double>& velocities) override {
+    if (!connected_) return notConnected();
+    if (refuseAfter_() >= 0 && setpoints_ >= refuseAfter_())
+      return ArmResult::failure(ArmResult::Code::Refused,
+                                "simulated arm refused the setpoint (fault injection after " +
+                                    std::to_string(refuseAfter_()) + " setpoints)");
+    const size_t n = q_.size();
+    if (positions.size() != n || velocities.size() != n)
+      return ArmResult::failure(ArmResult::Code::InvalidSetpoint, "setpoint has the wrong size");
+    for (size_t j = 0; j < n; ++j) {
+      if (!std::isfinite(positions[j]) || !std::isfinite(velocities[j]))
+        return ArmResult::failure(ArmResult::Code::InvalidSetpoint, "setpoint is not finite");
+      if (positions[j] < arm_.limits.lower[j] || positions[j] > arm_.limits.upper[j]) {
+        std::ostringstream os;
+        os << "setpoint joint " << j + 1 << " = " << positions[j] << " rad is outside its limits";
+        return ArmResult::failure(ArmResult::Code::InvalidSetpoint, os.str());
+      }
+    }
+    ++setpoints_;
+    advanceTo(clock().now());
+    target_ = positions;
+    targetVelocity_ = velocities;
+    status_ = ArmStatusCode::Moving;
+    return ArmResult::success();
+  }
+
+  ArmResult stop() override {
+    if (!connected_) return notConnected();
+    advanceTo(clock().now());
+    target_ = q_;  // brake to rest, as fast as the acceleration limits allow
+    std::fill(targetVelocity_.begin(), targetVelocity_.end(), 0.0);
+    status_ = ArmStatusCode::Stopped;
+    return ArmResult::success();
+  }
+
+  ArmStatusCode status() const override { return status_; }
+
+ private:
+  ArmResult notConnected() const {
+    return ArmResult::failure(ArmResult::Code::NotConnected, "simulated arm is not connected");
+  }
+
+  // Integrates the joint model from the last update to `now` in steps of at most 1 ms: a
+  // critically damped PD towards the setpoint with velocity feed-forward, then the
+  // acceleration and velocity limits.
+  void advanceTo(Time now) {
+    constexpr double kStep = 0.001;
+    double remaining = toSeconds(now - last_);
+    last_ = now;
+    const double kp = gain_() * gain_(), kd = 2 * gain_();
+    while (remaining > 1e-12) {
+      const double dt = std::min(kStep, remaining);
+      remaining -= dt;
+      for (size_t j = 0; j < q_.size(); ++j) {
+        const double amax = arm_.limits.maxAcceleration[j], vmax = arm_.limits.maxVelocity[j];
+        double a = kp * (target_[j] - q_[j]) + kd * (targetVelocity_[j] - v_[j]);
+        a = std::clamp(a, -amax, amax);
+        v_[j] = std::clamp(v_[j] + a * dt, -vmax, vmax);
+        q_[j] = std::clamp(q_[j] + v_[j] * dt, arm_.limits.lower[j], arm_.limits.upper[j]);
+      }
+    }
+  }
+
+  VProperty<std::vector<double>> initial_{
+      "InitialJointPositions",
+      {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0},
+      "rad",
+      "where the arm starts; the default is the ready pose: tool pointing down, 0.395 m in "
+      "front of the base at 0.214 m height, away from singularities and limits"};
+  VProperty<double> noise_{"PositionNoise", 0.0, "rad",
+                           "standard deviation of the noise on measured positions",
+                           valid::inRange(0.0, 0.01)};
+  VProperty<int> refuseAfter_{"RefuseSetpointsAfter", -1, "setpoints",
+                              "fault injection: refuse every setpoint after this many (-1: never)",
+                              valid::inRange(-1, 1 << 30)};
+  VProperty<int> silentAfter_{"StopAnsweringAfter", -1, "reads",
+                              "fault injection: time out every read after this many (-1: never)",
+                              valid::inRange(-1, 1 << 30)};
+  VProperty<double> gain_{"TrackingBandwidth", 40.0, "rad/s",
+                          "bandwidth of the joint position loop", valid::inRange(1.0, 1000.0)};
+
+  ArmDescription arm_;
+  std::vector<double> q_, v_, target_, targetVelocity_;
+  Time last_{0};
+  bool connected_ = false;
+  ArmStatusCode status_ = ArmStatusCode::Disconnected;
+  int reads_ = 0, setpoints_ = 0;
+  std::mt19937 rng_{42};
+  std::normal_distribution<double> noiseDist_{0.0, 1.0};
+};
+
+}  // namespace star
+
+STAR_EXPORT_PLUGIN(star::PluginArmSimulated, star::ArmInterface)
