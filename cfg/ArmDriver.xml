@@ -12,6 +12,7 @@
       <property name="StartTolerance">0.02</property>
       <property name="TrackingTolerance">0.1</property>
       <property name="SettleTolerance">1e-4</property>
+      <property name="SettleVelocity">1e-3</property>
       <property name="SettleTimeout">2.0</property>
       <property name="ProgressInterval">0.25</property>
     </properties>
@@ -31,6 +32,7 @@
     <properties>
       <property name="JointStateTimeout">0.5</property>
       <property name="JointMotionStep">0.01</property>
+      <property name="LimitMargin">0.8</property>
     </properties>
     <publishers>
       <publisher name="joint_trajectory" topic="joint_trajectory"/>

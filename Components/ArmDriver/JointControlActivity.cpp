@@ -27,6 +27,7 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerProperty(startTolerance_);
   registerProperty(trackingTolerance_);
   registerProperty(settleTolerance_);
+  registerProperty(settleVelocity_);
   registerProperty(settleTimeout_);
   registerProperty(progressInterval_);
   registerFunctionality(arm_);
@@ -173,12 +174,14 @@ Status JointControlActivity::task() {
 
   if (running_.straight_line)
     maxDeviation_ = std::max(maxDeviation_, distanceToSegment(tcp_, lineStart_, lineEnd_));
+  // Each setpoint is where the arm should be one period from now: a position-streaming arm
+  // gets there by the time the next setpoint comes.
   const double t = toSeconds(now - started_);
   const double duration = running_.duration();
-  sample(std::min(t, duration));
+  const double dt = toSeconds(period());
+  sample(std::min(t + dt, duration));
 
   // The safety checks: nothing outside the limits, too fast, or far from where the arm is.
-  const double dt = period().count() * 1e-9;
   for (size_t j = 0; j < setpoint_.size(); ++j) {
     std::ostringstream os;
     os << "setpoint for joint " << j + 1 << " at t=" << t << " s: ";
@@ -210,7 +213,7 @@ Status JointControlActivity::task() {
   statusMsg_.waypoints = running_.points.size();
   statusMsg_.progress = duration > 0 ? std::min(1.0, t / duration) : 1.0;
   statusMsg_.duration_s = std::min(t, duration);
-  if (t < duration) {
+  if (t + dt < duration) {
     if (lastProgress_ < 0 || t - lastProgress_ >= progressInterval_()) {
       lastProgress_ = t;
       const auto& p = tcp_.position();
@@ -223,10 +226,12 @@ Status JointControlActivity::task() {
     return Status::Ok();
   }
   // The trajectory has ended: done once the arm has settled on the last point.
-  double worst = 0;
-  for (size_t j = 0; j < setpoint_.size(); ++j)
+  double worst = 0, fastest = 0;
+  for (size_t j = 0; j < setpoint_.size(); ++j) {
     worst = std::max(worst, std::fabs(measured_.positions[j] - setpoint_[j]));
-  if (worst <= settleTolerance_()) {
+    fastest = std::max(fastest, std::fabs(measured_.velocities[j]));
+  }
+  if (worst <= settleTolerance_() && fastest <= settleVelocity_()) {
     executing_ = false;
     statusMsg_.duration_s = t;
     publishStatus(State::Done);

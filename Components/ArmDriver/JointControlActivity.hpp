@@ -38,6 +38,9 @@ class JointControlActivity final : public PeriodicActivity {
                                      "the arm has settled when every joint is this close to the "
                                      "last point",
                                      valid::inRange(1e-9, 0.1)};
+  VProperty<double> settleVelocity_{"SettleVelocity", 1e-3, "rad/s",
+                                    "and every joint is slower than this",
+                                    valid::inRange(1e-9, 1.0)};
   VProperty<double> settleTimeout_{"SettleTimeout", 2.0, "s",
                                    "time after the trajectory's end to settle before the "
                                    "motion counts as failed",

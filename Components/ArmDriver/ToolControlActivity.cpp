@@ -11,6 +11,7 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
     : SporadicActivity(owner, "ToolControlActivity") {
   registerProperty(staleAfter_);
   registerProperty(jointMotionStep_);
+  registerProperty(limitMargin_);
   registerFunctionality(kinematics_);
   registerSubscriber(command_, [](VariantActivity* va) {
     static_cast<ToolControlActivity*>(va)->onToolCommand();
@@ -59,7 +60,7 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
     if (auto r = k.computeInverseKinematics(cmd.target, goal, q); !r.ok())
       return std::string("no joint solution for the target: ") + toString(r.status) + ": " +
              r.message;
-    out = jointSpaceTrajectory(q, goal, k.limits(), 1.0, jointMotionStep_());
+    out = jointSpaceTrajectory(q, goal, k.limits(), limitMargin_(), jointMotionStep_());
     out.joint_names = k.jointNames();
     out.straight_line = false;
   }

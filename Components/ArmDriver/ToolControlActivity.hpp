@@ -29,6 +29,10 @@ class ToolControlActivity final : public SporadicActivity {
                                      "time between the points of a JOINT motion",
                                      valid::inRange(0.001, 1.0)};
 
+  VProperty<double> limitMargin_{"LimitMargin", 0.8, "",
+                                 "fraction of the joint limits a JOINT motion may use; the rest "
+                                 "is headroom for tracking",
+                                 valid::inRange(0.05, 1.0)};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VSubscriber<manipulation_msgs::ToolMotionCommand> command_{"tool_command", Semantics::queue(8)};
   VSubscriber<manipulation_msgs::JointState> jointState_{"joint_state", Semantics::latest()};

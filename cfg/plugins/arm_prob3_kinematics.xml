@@ -17,5 +17,6 @@
   <property name="MaxSubdivisions">4</property>
   <property name="MaxToolSpeed">0.25</property>
   <property name="MaxToolAcceleration">0.5</property>
+  <property name="LimitMargin">0.8</property>
   <property name="JointAccelerationLimits">2.61799 2.61799 4.36332 3.49066 3.49066 6.98132</property>
 </functionality>

@@ -256,13 +256,15 @@ KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::Join
       const double dt = t[i + 1] - t[i];
       for (unsigned j = 0; j < n_; ++j) {
         const double v = (a.points[i + 1](j) - a.points[i](j)) / dt;
-        const double rv = std::fabs(v) / limits_.maxVelocity[j];
+        const double vmax = settings_.limitMargin * limits_.maxVelocity[j];
+        const double amax = settings_.limitMargin * limits_.maxAcceleration[j];
+        const double rv = std::fabs(v) / vmax;
         const double vPrev =
             i == 0 ? 0.0 : (a.points[i](j) - a.points[i - 1](j)) / (t[i] - t[i - 1]);
         const double span = i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]);
-        double ra = std::sqrt(std::fabs(v - vPrev) / span / limits_.maxAcceleration[j]);
+        double ra = std::sqrt(std::fabs(v - vPrev) / span / amax);
         if (i + 2 == m)  // the last segment also stops
-          ra = std::max(ra, std::sqrt(std::fabs(v) / dt / limits_.maxAcceleration[j]));
+          ra = std::max(ra, std::sqrt(std::fabs(v) / dt / amax));
         if (rv > worst) worst = rv, where = i, joint = j, isAcc = false;
         if (ra > worst) worst = ra, where = i, joint = j, isAcc = true;
       }

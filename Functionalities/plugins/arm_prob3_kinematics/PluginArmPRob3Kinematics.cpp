@@ -70,6 +70,7 @@ PluginArmPRob3Kinematics::PluginArmPRob3Kinematics() {
   registerProperty(maxSubdivisions_);
   registerProperty(maxToolSpeed_);
   registerProperty(maxToolAcceleration_);
+  registerProperty(limitMargin_);
   registerProperty(jointAcceleration_);
 }
 
@@ -120,6 +121,7 @@ Status PluginArmPRob3Kinematics::setup() {
   s.maxSubdivisions = maxSubdivisions_();
   s.maxToolSpeed = maxToolSpeed_();
   s.maxToolAcceleration = maxToolAcceleration_();
+  s.limitMargin = limitMargin_();
   planner_->setSettings(s);
   if (logger())
     logger()->info("KDL chain {} -> {} from {}: {} joints", baseLink_(), tipLink_(), path.value(),

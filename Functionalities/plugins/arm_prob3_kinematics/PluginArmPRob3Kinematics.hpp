@@ -93,6 +93,10 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
   VProperty<double> maxToolAcceleration_{"MaxToolAcceleration", 0.5, "m/s^2",
                                          "tool acceleration along the line",
                                          valid::inRange(1e-4, 50.0)};
+  VProperty<double> limitMargin_{"LimitMargin", 0.8, "",
+                                 "fraction of the joint velocity and acceleration limits a line "
+                                 "may use; the rest is headroom for tracking",
+                                 valid::inRange(0.05, 1.0)};
   VProperty<std::vector<double>> jointAcceleration_{
       "JointAccelerationLimits",
       {2.61799, 2.61799, 4.36332, 3.49066, 3.49066, 6.98132},

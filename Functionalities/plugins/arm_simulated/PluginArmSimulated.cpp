@@ -1,7 +1,7 @@
-// PluginArmSimulated: an arm that follows setpoints within each joint's velocity and
-// acceleration limits, on the framework's clock (so it runs as fast as a simulated clock goes).
-// It refuses setpoints outside the joint limits. Fault injection for tests: refuse setpoints
-// after N, stop answering after N reads.
+// PluginArmSimulated: an arm that follows position setpoints, with their velocities as
+// feed-forward, within each joint's velocity and acceleration limits, on the framework's clock (so
+// it runs as fast as a simulated clock goes). It refuses setpoints outside the joint limits. Fault
+// injection for tests: refuse setpoints after N, stop answering after N reads.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -41,7 +41,7 @@ class PluginArmSimulated final : public ArmInterface {
     v_.assign(n, 0.0);
     target_ = q_;
     targetVelocity_.assign(n, 0.0);
-    last_ = clock().now();
+    last_ = lastSetpoint_ = due_ = clock().now();
     connected_ = true;
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("simulated arm connected, {} joints", n);
@@ -86,8 +86,7 @@ class PluginArmSimulated final : public ArmInterface {
     }
     ++setpoints_;
     advanceTo(clock().now());
-    target_ = positions;
-    targetVelocity_ = velocities;
+    command(positions, velocities);
     status_ = ArmStatusCode::Moving;
     return ArmResult::success();
   }
@@ -95,8 +94,7 @@ class PluginArmSimulated final : public ArmInterface {
   ArmResult stop() override {
     if (!connected_) return notConnected();
     advanceTo(clock().now());
-    target_ = q_;  // brake to rest, as fast as the acceleration limits allow
-    std::fill(targetVelocity_.begin(), targetVelocity_.end(), 0.0);
+    command(q_, std::vector<double>(q_.size(), 0.0));  // rest here, braking within the limits
     status_ = ArmStatusCode::Stopped;
     return ArmResult::success();
   }
@@ -108,25 +106,40 @@ class PluginArmSimulated final : public ArmInterface {
     return ArmResult::failure(ArmResult::Code::NotConnected, "simulated arm is not connected");
   }
 
-  // Integrates the joint model from the last update to `now` in steps of at most 1 ms: a
-  // critically damped PD towards the setpoint with velocity feed-forward, then the
-  // acceleration and velocity limits.
+  // Integrates the joint model from the last update to `now` in steps of at most 1 ms. A
+  // setpoint is where the joint should be when the next one is due; in between the joint
+  // follows the straight segment towards it (the setpoint's velocity as feed-forward, plus a
+  // proportional correction), as a servo drive interpolating a position stream does.
+  // Acceleration and velocity are limited throughout.
   void advanceTo(Time now) {
     constexpr double kStep = 0.001;
     double remaining = toSeconds(now - last_);
+    Time t = last_;
     last_ = now;
-    const double kp = gain_() * gain_(), kd = 2 * gain_();
     while (remaining > 1e-12) {
       const double dt = std::min(kStep, remaining);
       remaining -= dt;
+      t += fromSeconds(dt);
+      const double ahead = std::max(0.0, toSeconds(due_ - t));  // until the setpoint is due
       for (size_t j = 0; j < q_.size(); ++j) {
         const double amax = arm_.limits.maxAcceleration[j], vmax = arm_.limits.maxVelocity[j];
-        double a = kp * (target_[j] - q_[j]) + kd * (targetVelocity_[j] - v_[j]);
-        a = std::clamp(a, -amax, amax);
+        const double reference = target_[j] - (ahead > 0 ? targetVelocity_[j] * ahead : 0.0);
+        const double feedForward = ahead > 0 ? targetVelocity_[j] : 0.0;
+        const double wanted = feedForward + gain_() * (reference - q_[j]);
+        const double a = std::clamp((wanted - v_[j]) / dt, -amax, amax);
         v_[j] = std::clamp(v_[j] + a * dt, -vmax, vmax);
         q_[j] = std::clamp(q_[j] + v_[j] * dt, arm_.limits.lower[j], arm_.limits.upper[j]);
       }
     }
+  }
+
+  void command(const std::vector<double>& positions, const std::vector<double>& velocities) {
+    double interval = toSeconds(last_ - lastSetpoint_);
+    if (!(interval >= 0.0005 && interval <= 0.2)) interval = 0.01;  // first one, or a pause
+    lastSetpoint_ = last_;
+    due_ = last_ + fromSeconds(interval);
+    target_ = positions;
+    targetVelocity_ = velocities;
   }
 
   VProperty<std::vector<double>> initial_{
@@ -141,15 +154,16 @@ class PluginArmSimulated final : public ArmInterface {
   VProperty<int> refuseAfter_{"RefuseSetpointsAfter", -1, "setpoints",
                               "fault injection: refuse every setpoint after this many (-1: never)",
                               valid::inRange(-1, 1 << 30)};
+  VProperty<double> gain_{"TrackingGain", 20.0, "1/s",
+                          "proportional gain of the joint servo on the position error",
+                          valid::inRange(0.1, 200.0)};
   VProperty<int> silentAfter_{"StopAnsweringAfter", -1, "reads",
                               "fault injection: time out every read after this many (-1: never)",
                               valid::inRange(-1, 1 << 30)};
-  VProperty<double> gain_{"TrackingBandwidth", 40.0, "rad/s",
-                          "bandwidth of the joint position loop", valid::inRange(1.0, 1000.0)};
 
   ArmDescription arm_;
   std::vector<double> q_, v_, target_, targetVelocity_;
-  Time last_{0};
+  Time last_{0}, lastSetpoint_{0}, due_{0};
   bool connected_ = false;
   ArmStatusCode status_ = ArmStatusCode::Disconnected;
   int reads_ = 0, setpoints_ = 0;

@@ -1,0 +1,14 @@
+add_executable(component_tests test_arm_driver.cpp test_deployment.cpp)
+target_include_directories(component_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/test/kinematics)
+target_link_libraries(component_tests PRIVATE star_interfaces Eigen3::Eigen
+  nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
+target_compile_definitions(component_tests PRIVATE
+  STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(component_tests arm_driver tool_input arm_prob3_kinematics arm_simulated)
+include(GoogleTest)
+gtest_discover_tests(component_tests
+  PROPERTIES LABELS component
+             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,248 @@
+// ArmDriver with the KDL plugin and the simulated arm, on the simulated clock.
+#include <fstream>
+
+#include "DriverRig.hpp"
+#include "KinematicsFixture.hpp"
+
+namespace {
+
+using namespace startest;
+using prob3ref::Q;
+using star::Transform3D;
+using ::testing::HasSubstr;
+
+const Q kReady = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+
+// Same oracle as the kinematics tests: every point 1 mm apart solvable on the start's branch,
+// within the limits with margin, away from singular configurations, continuous.
+bool feasibleOnBranch(const Q& q0, const Eigen::Isometry3d& goal) {
+  const prob3ref::Branch branch = prob3ref::branchOf(q0);
+  const Eigen::Isometry3d a = prob3ref::fk(q0);
+  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
+  const double len = (goal.translation() - a.translation()).norm();
+  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, qa.angularDistance(qb) / 0.01))));
+  Q prev = q0;
+  for (int i = 0; i <= n; ++i) {
+    const double f = double(i) / n;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = a.translation() + f * (goal.translation() - a.translation());
+    p.linear() = qa.slerp(f, qb).toRotationMatrix();
+    auto q = prob3ref::ik(p, branch);
+    if (!q || !prob3ref::withinLimits(*q, 0.1)) return false;
+    if (std::fabs(std::sin((*q)[4])) < 0.2 || std::fabs(std::sin((*q)[2])) < 0.2) return false;
+    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
+    if (std::hypot(w.x(), w.y()) < 0.1) return false;
+    for (size_t j = 0; j < 6; ++j)
+      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
+    prev = *q;
+  }
+  return true;
+}
+
+Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, double maxLen) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (;;) {
+    Eigen::Vector3d d(u(rng), u(rng), u(rng)), axis(u(rng), u(rng), u(rng));
+    if (d.norm() < 1e-3 || axis.norm() < 1e-3) continue;
+    const Eigen::Isometry3d a = prob3ref::fk(q0);
+    Eigen::Isometry3d g = a;
+    g.translation() += d.normalized() * std::uniform_real_distribution<double>(minLen, maxLen)(rng);
+    g.linear() = a.linear() * Eigen::AngleAxisd(std::uniform_real_distribution<double>(0, 0.3)(rng),
+                                                axis.normalized())
+                                  .toRotationMatrix();
+    if (feasibleOnBranch(q0, g)) return g;
+  }
+}
+
+// Every setpoint the driver sent since `from`: within the limits, continuous (within the speed
+// limit per period) and, for a line, within 1 mm of it.
+void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isometry3d& a,
+                           const Eigen::Isometry3d& b, bool line, const std::string& label) {
+  const Eigen::Vector3d pa = a.translation(), pb = b.translation();
+  const double len2 = (pb - pa).squaredNorm();
+  ASSERT_GT(rig.setpoints.size(), from) << label;
+  for (size_t i = from; i < rig.setpoints.size(); ++i) {
+    const JointState& s = rig.setpoints[i];
+    const Q q = arr(s.positions);
+    ASSERT_TRUE(prob3ref::withinLimits(q, -1e-12)) << label << " setpoint " << i;
+    for (size_t j = 0; j < 6; ++j)
+      ASSERT_LE(std::fabs(s.velocities[j]), prob3ref::kMaxVelocity[j] * 1.001) << label;
+    if (i > from) {
+      const JointState& p = rig.setpoints[i - 1];
+      const double dt = s.stamp - p.stamp;
+      for (size_t j = 0; j < 6; ++j)
+        ASSERT_LE(std::fabs(s.positions[j] - p.positions[j]),
+                  prob3ref::kMaxVelocity[j] * dt * 1.05 + 1e-9)
+            << label << " setpoint " << i;
+    }
+    if (!line) continue;
+    const Eigen::Vector3d x = prob3ref::fk(q).translation();
+    const double f = len2 > 0 ? std::clamp((x - pa).dot(pb - pa) / len2, 0.0, 1.0) : 0.0;
+    ASSERT_LE((x - (pa + f * (pb - pa))).norm(), 0.001) << label << " setpoint " << i;
+  }
+}
+
+TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  std::mt19937 rng(7);
+  Q q = kReady;
+  double worstMeasured = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Isometry3d start = prob3ref::fk(q);
+    const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.2);
+    const size_t from = rig.setpoints.size();
+    const uint64_t id = rig.send(toTransform(goal));
+    auto done = rig.waitFor(id);
+    ASSERT_TRUE(done.has_value()) << "line " << i << ": no answer";
+    ASSERT_EQ(done->state, ArmStatus::State::Done) << "line " << i << ": " << done->reason;
+    const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
+    EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001) << "line " << i;
+    EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01) << "line " << i;
+    worstMeasured = std::max(worstMeasured, done->max_path_deviation_m);
+    expectSetpointsOnLine(rig, from, start, goal, true, "line " + std::to_string(i));
+    q = arr(done->joints);
+  }
+  // The setpoints are on the line (checked above); the simulated servo's lag moves the measured
+  // tool off it where a joint brakes at its limit. Reported, see docs/application.md.
+  RecordProperty("worst_measured_deviation_m", std::to_string(worstMeasured));
+  std::cout << "[ measured ] worst measured tool deviation from the line: " << worstMeasured * 1000
+            << " mm\n";
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
+TEST(ArmDriver, JointMotionReachesTheTargetWithinLimits) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  std::mt19937 rng(8);
+  Q q = kReady;
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.05, 0.3);
+    const size_t from = rig.setpoints.size();
+    auto done = rig.waitFor(rig.send(toTransform(goal), ToolMotionCommand::Motion::Joint));
+    ASSERT_TRUE(done.has_value());
+    ASSERT_EQ(done->state, ArmStatus::State::Done) << done->reason;
+    const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
+    EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001);
+    EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01);
+    expectSetpointsOnLine(rig, from, prob3ref::fk(q), goal, false, "joint " + std::to_string(i));
+    q = arr(done->joints);
+  }
+}
+
+TEST(ArmDriver, UnreachableGoalIsAnErrorAndTheArmDoesNotMove) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  const JointState before = rig.jointState();
+  auto r = rig.waitFor(rig.send(Transform3D::fromXYZRPY(1.2, 0.0, 0.3, M_PI, 0, M_PI)));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->state, ArmStatus::State::Error);
+  EXPECT_THAT(r->reason, HasSubstr("no straight line to the target"));
+  EXPECT_THAT(r->reason, HasSubstr("waypoint"));
+  rig.step(1.0);
+  EXPECT_TRUE(rig.setpoints.empty());  // nothing was sent to the motors
+  EXPECT_EQ(rig.jointState().positions, before.positions);
+  EXPECT_EQ(rig.driver->state(), star::State::Running);  // a refused goal is not a fault
+}
+
+TEST(ArmDriver, NanTargetWrongSizedAndStaleJointStatesAreRefused) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  auto nan = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.3, NAN, 0.3, M_PI, 0, 0)));
+  ASSERT_TRUE(nan.has_value());
+  EXPECT_EQ(nan->state, ArmStatus::State::Error);
+  EXPECT_THAT(nan->reason, HasSubstr("not finite"));
+
+  // Between two driver periods (time stands still while this thread works), a wrong-sized
+  // and then a stale joint state take the place of the driver's own.
+  JointState bad = rig.jointState();
+  bad.positions.resize(3);
+  rig.jointStateOut.write(bad);
+  const uint64_t wrongSize = rig.send(Transform3D::fromXYZRPY(0.3, 0.2, 0.25, M_PI, 0, M_PI));
+  rig.holder.sleepFor(std::chrono::microseconds(100));
+  rig.drain();
+  JointState stale = rig.jointState();
+  stale.stamp -= 5.0;
+  rig.jointStateOut.write(stale);
+  const uint64_t old = rig.send(Transform3D::fromXYZRPY(0.3, 0.2, 0.25, M_PI, 0, M_PI));
+  auto r1 = rig.waitFor(wrongSize);
+  auto r2 = rig.waitFor(old);
+  ASSERT_TRUE(r1.has_value() && r2.has_value());
+  EXPECT_EQ(r1->state, ArmStatus::State::Error);
+  EXPECT_THAT(r1->reason, HasSubstr("joint state has 3 positions, the arm has 6"));
+  EXPECT_EQ(r2->state, ArmStatus::State::Error);
+  EXPECT_THAT(r2->reason, HasSubstr("s old"));
+  EXPECT_TRUE(rig.setpoints.empty());
+}
+
+TEST(ArmDriver, NewCommandWhileMovingReplacesTheRunningMotion) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  const Transform3D first = Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI);
+  const Transform3D second = Transform3D::fromXYZRPY(0.40, 0.10, 0.30, M_PI, 0, M_PI);
+  const uint64_t a = rig.send(first);
+  rig.step(0.6);  // moving
+  ASSERT_FALSE(rig.setpoints.empty());
+  const uint64_t b = rig.send(second);
+  auto done = rig.waitFor(b);
+  ASSERT_TRUE(done.has_value());
+  ASSERT_EQ(done->state, ArmStatus::State::Done) << done->reason;
+  EXPECT_LT(star::positionDistance(done->tcp, second), 0.001);
+  for (const ArmStatus& s : rig.statuses)  // the first never completed
+    EXPECT_FALSE(s.command_id == a && s.state == ArmStatus::State::Done);
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
+TEST(ArmDriver, ArmRefusingSetpointsStopsTheDriverWithNothingFurtherSent) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure({"ArmDriver.ArmInterface.RefuseSetpointsAfter=40"}).ok());
+  ASSERT_TRUE(rig.start().ok());
+  auto r = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI)));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->state, ArmStatus::State::Error);
+  EXPECT_THAT(r->reason, HasSubstr("refused the setpoint"));
+  EXPECT_EQ(rig.setpoints.size(), 40u);  // the ones the arm accepted, no more
+  rig.step(1.0);
+  EXPECT_EQ(rig.setpoints.size(), 40u);
+  EXPECT_EQ(rig.driver->state(), star::State::Error);
+  EXPECT_THAT(rig.driver->errorReason(), HasSubstr("refused"));
+}
+
+TEST(ArmDriver, ArmThatStopsAnsweringStopsTheDriverWithNothingFurtherSent) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure({"ArmDriver.ArmInterface.StopAnsweringAfter=60"}).ok());
+  ASSERT_TRUE(rig.start().ok());
+  auto r = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI)));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->state, ArmStatus::State::Error);
+  EXPECT_THAT(r->reason, HasSubstr("stopped answering"));
+  const size_t sent = rig.setpoints.size();
+  EXPECT_GT(sent, 0u);
+  EXPECT_LT(sent, 60u);
+  rig.step(1.0);
+  EXPECT_EQ(rig.setpoints.size(), sent);
+  EXPECT_EQ(rig.driver->state(), star::State::Error);
+}
+
+TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
+  DriverRig rig;
+  star::Status s = rig.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 0 0"});
+  ASSERT_TRUE(s.ok()) << s.reason();  // the size is only known when the arm connects
+  ASSERT_TRUE(rig.driver->start().ok());
+  rig.step(0.05);
+  EXPECT_EQ(rig.driver->state(), star::State::Error);
+  EXPECT_THAT(rig.driver->errorReason(), HasSubstr("InitialJointPositions has 3 values"));
+  EXPECT_TRUE(rig.setpoints.empty());
+  DriverRig missing;
+  star::Status m =
+      missing.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 nan 0 0 0 0"});
+  ASSERT_FALSE(m.ok());
+  EXPECT_THAT(m.reason(), HasSubstr("InitialJointPositions"));
+}
+
+}  // namespace

@@ -1,0 +1,171 @@
+// The prob3_sim deployment (ArmDriver + ToolInput) as star-deploy runs it, and the soak test.
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "DriverRig.hpp"
+#include "KinematicsFixture.hpp"
+
+namespace {
+
+using namespace startest;
+using ::testing::HasSubstr;
+
+struct DeploymentRun {
+  star::Status loaded = star::Status::Ok();
+  star::DeploymentOutcome outcome;
+  nlohmann::json result;
+};
+
+DeploymentRun runDeployment(const std::vector<std::string>& sets) {
+  DeploymentRun run;
+  star::SimulatedClock clock;
+  star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
+  auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml");
+  EXPECT_TRUE(spec.ok()) << spec.reason();
+  std::vector<star::Override> overrides;
+  for (const auto& s : sets) {
+    auto o = star::parseOverride(s);
+    if (!o) {
+      run.loaded = o.status();
+      return run;
+    }
+    overrides.push_back(o.value());
+  }
+  star::Deployment d(runtime);
+  run.loaded = d.load(spec.value(), overrides);
+  if (!run.loaded) return run;
+  EXPECT_TRUE(d.start().ok());
+  run.outcome = runtime.waitForOutcome();
+  EXPECT_TRUE(d.stop().ok());
+  if (run.outcome.kind == star::DeploymentOutcome::Kind::Done)
+    run.result = nlohmann::json::parse(run.outcome.message);
+  return run;
+}
+
+TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
+  DeploymentRun r = runDeployment({});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.success);
+  EXPECT_TRUE(r.result["goal_reached"].get<bool>());
+  EXPECT_LT(r.result["final_position_error_m"].get<double>(), 0.001);
+  EXPECT_LT(r.result["final_orientation_error_rad"].get<double>(), 0.01);
+  EXPECT_LT(r.result["max_path_deviation_m"].get<double>(), 0.001);
+  EXPECT_GT(r.result["duration_s"].get<double>(), 0.5);
+  EXPECT_EQ(r.result["final_joints"].size(), 6u);
+}
+
+TEST(Prob3SimDeployment, SequenceOfGoals) {
+  DeploymentRun r =
+      runDeployment({"ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
+                     "0.40 0.10 0.30 3.14159265 0 3.14159265; "
+                     "0.35 -0.05 0.22 3.14159265 0.2 3.14159265"});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.success) << r.outcome.message;
+  ASSERT_EQ(r.result["goals"].size(), 3u);
+  for (const auto& g : r.result["goals"]) EXPECT_TRUE(g["goal_reached"].get<bool>()) << g.dump();
+}
+
+TEST(Prob3SimDeployment, UnreachableGoalInASequenceFailsTheRun) {
+  DeploymentRun r =
+      runDeployment({"ToolInput.ToolEnd=1.5 0 0.3 3.14159265 0 3.14159265; "
+                     "0.30 0.20 0.25 3.14159265 0 3.14159265"});
+  ASSERT_TRUE(r.loaded.ok());
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done);
+  EXPECT_FALSE(r.outcome.success);
+  EXPECT_FALSE(r.result["goal_reached"].get<bool>());
+  EXPECT_FALSE(r.result["goals"][0]["goal_reached"].get<bool>());
+  EXPECT_THAT(r.result["goals"][0]["error"].get<std::string>(), HasSubstr("no straight line"));
+  EXPECT_TRUE(r.result["goals"][1]["goal_reached"].get<bool>());  // the next goal still ran
+}
+
+TEST(Prob3SimDeployment, BadToolEndStopsBeforeStartNamingTheProperty) {
+  for (const char* bad : {"ToolInput.ToolEnd=0.3 0.2 nan 0 0 0", "ToolInput.ToolEnd=0.3 0.2",
+                          "ToolInput.ToolEnd=x y z r p q", "ToolInput.ToolEnd=",
+                          "ToolInput.ToolEnd=0.3 0.2 0.25 0 0 0;;0.3 0.2 0.25 0 0 0"}) {
+    DeploymentRun r = runDeployment({bad});
+    ASSERT_FALSE(r.loaded.ok()) << bad;
+    EXPECT_THAT(r.loaded.reason(), HasSubstr("ToolEnd")) << bad;
+    EXPECT_THAT(r.loaded.reason(), HasSubstr("--set")) << bad;
+  }
+}
+
+long residentKiB() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return resident * sysconf(_SC_PAGESIZE) / 1024;
+}
+
+bool feasible(const prob3ref::Q& q0, const Eigen::Isometry3d& goal) {
+  const prob3ref::Branch branch = prob3ref::branchOf(q0);
+  const Eigen::Isometry3d a = prob3ref::fk(q0);
+  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
+  const int n =
+      std::max(1, int(std::ceil(std::max((goal.translation() - a.translation()).norm() / 0.001,
+                                         qa.angularDistance(qb) / 0.01))));
+  prob3ref::Q prev = q0;
+  for (int i = 0; i <= n; ++i) {
+    const double f = double(i) / n;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = a.translation() + f * (goal.translation() - a.translation());
+    p.linear() = qa.slerp(f, qb).toRotationMatrix();
+    auto q = prob3ref::ik(p, branch);
+    if (!q || !prob3ref::withinLimits(*q, 0.1)) return false;
+    if (std::fabs(std::sin((*q)[4])) < 0.2 || std::fabs(std::sin((*q)[2])) < 0.2) return false;
+    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
+    if (std::hypot(w.x(), w.y()) < 0.1) return false;
+    for (size_t j = 0; j < 6; ++j)
+      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
+    prev = *q;
+  }
+  return true;
+}
+
+TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  prob3ref::Q q = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+  long afterWarmUp = 0;
+  int reached = 0;
+  for (int i = 0; i < 1000; ++i) {
+    Eigen::Isometry3d goal;
+    for (;;) {
+      const Eigen::Isometry3d a = prob3ref::fk(q);
+      Eigen::Vector3d d(u(rng), u(rng), u(rng));
+      if (d.norm() < 1e-3) continue;
+      goal = a;
+      goal.translation() +=
+          d.normalized() * std::uniform_real_distribution<double>(0.01, 0.08)(rng);
+      goal.linear() = a.linear() * Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitZ());
+      if (feasible(q, goal)) break;
+    }
+    auto done = rig.waitFor(rig.send(toTransform(goal)));
+    ASSERT_TRUE(done.has_value()) << "goal " << i;
+    ASSERT_EQ(done->state, ArmStatus::State::Done) << "goal " << i << ": " << done->reason;
+    const Eigen::Isometry3d at = prob3ref::fk(arr(done->joints));
+    if ((at.translation() - goal.translation()).norm() < 0.001 &&
+        rotationAngle(at.linear(), goal.linear()) < 0.01)
+      ++reached;
+    q = arr(done->joints);
+    rig.statuses.clear();
+    rig.setpoints.clear();
+    if (i == 99) afterWarmUp = residentKiB();
+  }
+  const long growth = residentKiB() - afterWarmUp;
+  RecordProperty("rss_growth_kib_goals_100_to_1000", std::to_string(growth));
+  std::cout << "[ measured ] resident memory grew by " << growth
+            << " KiB from goal 100 to goal 1000\n";
+  EXPECT_EQ(reached, 1000);
+#ifndef __SANITIZE_ADDRESS__  // ASan's quarantine holds freed memory; it checks leaks instead
+  EXPECT_LT(growth, 4096);
+#endif
+}
+
+}  // namespace
