@@ -27,4 +27,12 @@ run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt
   STAR_PLUGIN_PATH="$root/build-tsan/lib" \
   ctest --test-dir "$root/build-tsan" -j2 -L framework --output-on-failure --timeout 600
 
+run "configure build-asan" cmake -S "$root" -B "$root/build-asan" -DSTAR_SANITIZE=address \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo
+run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests
+run "component tests and soak under AddressSanitizer (build-asan/)" \
+  env ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
+  ctest --test-dir "$root/build-asan" -j2 -L component --output-on-failure --timeout 900
+
+if [ $status -eq 0 ]; then echo "=== all suites passed"; else echo "=== some suite FAILED"; fi
 exit $status

@@ -214,6 +214,7 @@ void PeriodicActivity::run() {
   Time deadline = clock().now();
   while (!stopRequested()) {
     if (clock().waitUntil(slot_, deadline, stopping)) break;
+    deadline_.store(deadline.count());
     if (!guard("task", [this] { return task(); })) return;
     cycles_.fetch_add(1);
     deadline += period;

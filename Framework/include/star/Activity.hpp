@@ -137,6 +137,8 @@ class PeriodicActivity : public VariantActivity {
   uint64_t cycles() const { return cycles_.load(); }
   uint64_t overruns() const { return overruns_.load(); }
   Duration period() const { return fromSeconds(period_.get()); }
+  // The deadline the running task() was released for (its wake-up lateness is now() - this).
+  Time currentDeadline() const { return Time(deadline_.load()); }
 
  protected:
   virtual Status task() = 0;
@@ -148,6 +150,7 @@ class PeriodicActivity : public VariantActivity {
   VProperty<double> period_;
   VProperty<std::string> overrunPolicy_;
   std::atomic<uint64_t> cycles_{0}, overruns_{0};
+  std::atomic<int64_t> deadline_{0};
 };
 
 class SporadicActivity : public VariantActivity, public SampleListener {

@@ -26,6 +26,7 @@ Transform3D fromKdl(const KDL::Frame& f) {
 
 std::string checkJoints(const std::vector<double>& q, const JointLimits& limits, const char* what,
                         double slack) {
+  // The message is only built on failure: this runs on every FK and IK call.
   const size_t n = limits.lower.size();
   if (q.size() != n) {
     std::ostringstream os;
@@ -33,12 +34,13 @@ std::string checkJoints(const std::vector<double>& q, const JointLimits& limits,
     return os.str();
   }
   for (size_t j = 0; j < n; ++j) {
-    std::ostringstream os;
     if (!std::isfinite(q[j])) {
+      std::ostringstream os;
       os << what << ": joint " << j + 1 << " is " << q[j] << " (not a finite number)";
       return os.str();
     }
     if (q[j] < limits.lower[j] - slack || q[j] > limits.upper[j] + slack) {
+      std::ostringstream os;
       os << what << ": joint " << j + 1 << " = " << q[j] << " rad is outside its limits ["
          << limits.lower[j] << ", " << limits.upper[j] << "]";
       return os.str();

@@ -1,0 +1,13 @@
+# Benchmarks (Google Benchmark); results and the commands in docs/performance.md.
+add_executable(bench_kinematics bench_kinematics.cpp)
+target_include_directories(bench_kinematics PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics
+  ${KDL_PARSER_INCLUDE_DIR})
+target_link_libraries(bench_kinematics PRIVATE star_interfaces Eigen3::Eigen PkgConfig::KDL
+  ${KDL_PARSER_LIBRARY} GTest::gmock benchmark::benchmark)
+target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_kinematics arm_prob3_kinematics)
+
+pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp)
+add_executable(bench_topics bench_topics.cpp)
+target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)

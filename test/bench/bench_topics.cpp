@@ -1,0 +1,286 @@
+// Topic latency and throughput, and periodic wake-up jitter: STAR's in-process topics and
+// PeriodicActivity side by side with roscpp over a real ROS master (publisher and subscriber
+// in two processes on loopback) and a plain ros::Rate loop, in the same run.
+// Needs ROS_MASTER_URI pointing at a running rosmaster (scripts/bench.sh starts one).
+// Run: scripts/bench.sh (see docs/performance.md).
+#include <benchmark/benchmark.h>
+#include <ros/ros.h>
+#include <std_msgs/UInt64.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "star/Component.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void report(benchmark::State& state, std::vector<double> us) {
+  std::sort(us.begin(), us.end());
+  if (us.empty()) return;
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[us.size() * 99 / 100];
+  state.counters["samples"] = double(us.size());
+}
+
+constexpr int kLatencyMessages = 2000;
+constexpr auto kLatencyGap = 1ms;  // one message per millisecond: latency, not queueing
+constexpr int kThroughputMessages = 100000;
+
+// --- STAR in-process -----------------------------------------------------------------------
+class Receiver final : public star::SporadicActivity {
+ public:
+  explicit Receiver(star::StarComponent& c) : SporadicActivity(c, "Receiver") {
+    registerSubscriber(in, [](star::VariantActivity* va) {
+      auto* self = static_cast<Receiver*>(va);
+      int64_t sent = 0;
+      while (self->in.read(sent) == star::ReadResult::NewData) {
+        self->latencyUs.push_back(double(monotonicNs() - sent) / 1000.0);
+        self->count.fetch_add(1);
+      }
+    });
+  }
+  star::VSubscriber<int64_t> in{"in", star::Semantics::queue(100000)};
+  std::vector<double> latencyUs;
+  std::atomic<int> count{0};
+};
+class ReceiverComponent final : public star::StarComponent {
+ public:
+  ReceiverComponent() { setName("R"); }
+  Receiver r{*this};
+};
+
+struct StarRig {
+  star::RealtimeClock clock;
+  star::Runtime runtime{clock, star::PluginLoader({})};
+  ReceiverComponent c;
+  star::VPublisher<int64_t> out{"out"};
+  StarRig() {
+    auto cfg = star::parseComponentConfigText("<component name=\"R\"/>", "bench");
+    c.configure(cfg.value(), {}, runtime);
+    out.bind("in", "inprocess");
+    out.setPath("bench.out");
+    runtime.inProcess().connect(out);
+    c.start();
+    c.r.latencyUs.reserve(kThroughputMessages);
+  }
+  ~StarRig() {
+    c.stop();
+    runtime.inProcess().disconnect(out);
+    c.cleanup();
+  }
+};
+
+void BM_StarTopicLatency(benchmark::State& state) {
+  for (auto _ : state) {
+    StarRig rig;
+    for (int i = 0; i < kLatencyMessages; ++i) {
+      rig.out.write(monotonicNs());
+      std::this_thread::sleep_for(kLatencyGap);
+    }
+    while (rig.c.r.count < kLatencyMessages) std::this_thread::sleep_for(1ms);
+    report(state, rig.c.r.latencyUs);
+  }
+}
+BENCHMARK(BM_StarTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_StarTopicThroughput(benchmark::State& state) {
+  for (auto _ : state) {
+    StarRig rig;
+    const int64_t t0 = monotonicNs();
+    for (int i = 0; i < kThroughputMessages; ++i) {
+      rig.out.write(monotonicNs());
+      while (rig.c.r.in.queued() > 50000) std::this_thread::yield();  // keep none dropped
+    }
+    while (rig.c.r.count < kThroughputMessages) std::this_thread::sleep_for(100us);
+    const double s = double(monotonicNs() - t0) * 1e-9;
+    state.counters["msgs_per_s"] = kThroughputMessages / s;
+    state.counters["dropped"] = double(rig.c.r.in.dropped());
+  }
+}
+BENCHMARK(BM_StarTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// --- roscpp, subscriber in a child process -----------------------------------------------
+// The subscriber process (bench_topics --subscriber FD N): receives N messages, measures each
+// one's latency and writes the numbers to FD.
+int subscriberMain(int fd, int messages) {
+  int argc = 0;
+  ros::init(argc, nullptr, "star_bench_sub",
+            ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  std::vector<double> us;
+  us.reserve(size_t(messages));
+  int64_t first = 0, last = 0;
+  auto sub = nh.subscribe<std_msgs::UInt64>(
+      "/star_bench", size_t(messages),
+      [&](const std_msgs::UInt64::ConstPtr& m) {
+        const int64_t now = monotonicNs();
+        if (us.empty()) first = int64_t(m->data);
+        last = now;
+        us.push_back(double(now - int64_t(m->data)) / 1000.0);
+      },
+      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (int(us.size()) < messages && std::chrono::steady_clock::now() < until)
+    ros::spinOnce(), std::this_thread::sleep_for(50us);
+  const double span = double(last - first) * 1e-9;
+  const int n = int(us.size());
+  if (write(fd, &n, sizeof n) < 0 || write(fd, &span, sizeof span) < 0 ||
+      write(fd, us.data(), us.size() * sizeof(double)) < 0)
+    return 1;
+  return 0;
+}
+
+// The subscriber runs in a fresh process: a fork after ros::init would inherit a dead roscpp.
+std::vector<double> rosRun(int messages, bool paced, double& seconds) {
+  int fd[2];
+  if (pipe(fd) != 0) return {};
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fd[0]);
+    const std::string out = std::to_string(fd[1]), n = std::to_string(messages);
+    execl("/proc/self/exe", "bench_topics", "--subscriber", out.c_str(), n.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fd[1]);
+  int argc = 0;
+  if (!ros::isInitialized())
+    ros::init(argc, nullptr, "star_bench_pub",
+              ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<std_msgs::UInt64>("/star_bench", size_t(messages));
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (pub.getNumSubscribers() == 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(10ms);
+  std::this_thread::sleep_for(200ms);  // let the connection settle
+  std_msgs::UInt64 msg;
+  for (int i = 0; i < messages; ++i) {
+    msg.data = uint64_t(monotonicNs());
+    pub.publish(msg);
+    if (paced) std::this_thread::sleep_for(kLatencyGap);
+  }
+  int n = 0;
+  std::vector<double> us;
+  if (read(fd[0], &n, sizeof n) == sizeof n && read(fd[0], &seconds, sizeof seconds) > 0) {
+    us.resize(size_t(n));
+    size_t got = 0;
+    while (got < us.size() * sizeof(double)) {
+      const ssize_t r = read(fd[0], reinterpret_cast<char*>(us.data()) + got,
+                             us.size() * sizeof(double) - got);
+      if (r <= 0) break;
+      got += size_t(r);
+    }
+  }
+  close(fd[0]);
+  waitpid(child, nullptr, 0);
+  return us;
+}
+
+void BM_RoscppTopicLatency(benchmark::State& state) {
+  for (auto _ : state) {
+    double s = 0;
+    auto us = rosRun(kLatencyMessages, true, s);
+    if (us.empty()) state.SkipWithError("no ROS master? (start one: scripts/bench.sh)");
+    report(state, us);
+  }
+}
+BENCHMARK(BM_RoscppTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_RoscppTopicThroughput(benchmark::State& state) {
+  for (auto _ : state) {
+    double s = 0;
+    auto us = rosRun(kThroughputMessages, false, s);
+    if (us.empty()) state.SkipWithError("no ROS master? (start one: scripts/bench.sh)");
+    state.counters["msgs_per_s"] = s > 0 ? double(us.size()) / s : 0;
+    state.counters["received"] = double(us.size());
+  }
+}
+BENCHMARK(BM_RoscppTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// --- Wake-up jitter at 1 kHz for 10 s -------------------------------------------------------
+constexpr int kJitterCycles = 10000;
+
+class Waker final : public star::PeriodicActivity {
+ public:
+  explicit Waker(star::StarComponent& c) : PeriodicActivity(c, "Waker", 0.001) {}
+  std::vector<double> lateUs;
+
+ protected:
+  // Wake-up lateness against the deadline this cycle was released for.
+  star::Status task() override {
+    lateUs.push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);
+    return star::Status::Ok();
+  }
+};
+class WakerComponent final : public star::StarComponent {
+ public:
+  WakerComponent() { setName("W"); }
+  Waker w{*this};
+};
+
+void BM_StarPeriodicJitter1kHz(benchmark::State& state) {
+  for (auto _ : state) {
+    star::RealtimeClock clock;
+    star::Runtime runtime(clock, star::PluginLoader({}));
+    WakerComponent c;
+    c.w.lateUs.reserve(kJitterCycles + 100);
+    c.configure(star::parseComponentConfigText("<component name=\"W\"/>", "bench").value(), {},
+                runtime);
+    c.start();
+    while (c.w.cycles() < uint64_t(kJitterCycles)) std::this_thread::sleep_for(10ms);
+    c.stop();
+    c.w.lateUs.resize(kJitterCycles);
+    report(state, c.w.lateUs);
+    c.cleanup();
+  }
+}
+BENCHMARK(BM_StarPeriodicJitter1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_RosRateJitter1kHz(benchmark::State& state) {
+  for (auto _ : state) {
+    int argc = 0;
+    if (!ros::isInitialized())
+      ros::init(argc, nullptr, "star_bench_rate",
+                ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+    // Lateness against the time ros::Rate aims at; after a missed cycle it restarts from
+    // now, as STAR's skip policy does.
+    ros::Rate rate(1000.0);
+    std::vector<double> us;
+    us.reserve(kJitterCycles);
+    ros::WallTime target = ros::WallTime::now() + ros::WallDuration(0.001);
+    for (int i = 0; i < kJitterCycles; ++i) {
+      const bool met = rate.sleep();
+      const ros::WallTime now = ros::WallTime::now();
+      us.push_back((now - target).toSec() * 1e6);
+      target = (met ? target : now) + ros::WallDuration(0.001);
+    }
+    report(state, us);
+  }
+}
+BENCHMARK(BM_RosRateJitter1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--subscriber")
+    return subscriberMain(std::atoi(argv[2]), std::atoi(argv[3]));
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
