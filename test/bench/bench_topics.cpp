@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -27,6 +28,17 @@ int64_t monotonicNs() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+// Jitter as the spread of the intervals between consecutive wake-ups (us) around the period.
+void reportIntervals(benchmark::State& state, const std::vector<int64_t>& wakeNs, double periodUs) {
+  std::vector<double> dev;
+  for (size_t i = 1; i < wakeNs.size(); ++i)
+    dev.push_back(std::fabs(double(wakeNs[i] - wakeNs[i - 1]) / 1000.0 - periodUs));
+  std::sort(dev.begin(), dev.end());
+  if (dev.empty()) return;
+  state.counters["interval_dev_median_us"] = dev[dev.size() / 2];
+  state.counters["interval_dev_p99_us"] = dev[dev.size() * 99 / 100];
 }
 
 void report(benchmark::State& state, std::vector<double> us) {
@@ -180,8 +192,8 @@ std::vector<double> rosRun(int messages, bool paced, double& seconds) {
     us.resize(size_t(n));
     size_t got = 0;
     while (got < us.size() * sizeof(double)) {
-      const ssize_t r = read(fd[0], reinterpret_cast<char*>(us.data()) + got,
-                             us.size() * sizeof(double) - got);
+      const ssize_t r =
+          read(fd[0], reinterpret_cast<char*>(us.data()) + got, us.size() * sizeof(double) - got);
       if (r <= 0) break;
       got += size_t(r);
     }
@@ -219,10 +231,12 @@ class Waker final : public star::PeriodicActivity {
  public:
   explicit Waker(star::StarComponent& c) : PeriodicActivity(c, "Waker", 0.001) {}
   std::vector<double> lateUs;
+  std::vector<int64_t> wakeNs;
 
  protected:
   // Wake-up lateness against the deadline this cycle was released for.
   star::Status task() override {
+    wakeNs.push_back(monotonicNs());
     lateUs.push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);
     return star::Status::Ok();
   }
@@ -239,13 +253,16 @@ void BM_StarPeriodicJitter1kHz(benchmark::State& state) {
     star::Runtime runtime(clock, star::PluginLoader({}));
     WakerComponent c;
     c.w.lateUs.reserve(kJitterCycles + 100);
+    c.w.wakeNs.reserve(kJitterCycles + 100);
     c.configure(star::parseComponentConfigText("<component name=\"W\"/>", "bench").value(), {},
                 runtime);
     c.start();
     while (c.w.cycles() < uint64_t(kJitterCycles)) std::this_thread::sleep_for(10ms);
     c.stop();
     c.w.lateUs.resize(kJitterCycles);
+    c.w.wakeNs.resize(kJitterCycles);
     report(state, c.w.lateUs);
+    reportIntervals(state, c.w.wakeNs, 1000.0);
     c.cleanup();
   }
 }
@@ -261,15 +278,19 @@ void BM_RosRateJitter1kHz(benchmark::State& state) {
     // now, as STAR's skip policy does.
     ros::Rate rate(1000.0);
     std::vector<double> us;
+    std::vector<int64_t> wakeNs;
     us.reserve(kJitterCycles);
+    wakeNs.reserve(kJitterCycles);
     ros::WallTime target = ros::WallTime::now() + ros::WallDuration(0.001);
     for (int i = 0; i < kJitterCycles; ++i) {
       const bool met = rate.sleep();
       const ros::WallTime now = ros::WallTime::now();
+      wakeNs.push_back(monotonicNs());
       us.push_back((now - target).toSec() * 1e6);
       target = (met ? target : now) + ros::WallDuration(0.001);
     }
     report(state, us);
+    reportIntervals(state, wakeNs, 1000.0);
   }
 }
 BENCHMARK(BM_RosRateJitter1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
