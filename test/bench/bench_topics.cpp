@@ -274,6 +274,7 @@ void BM_RosRateJitter1kHz(benchmark::State& state) {
     if (!ros::isInitialized())
       ros::init(argc, nullptr, "star_bench_rate",
                 ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+    ros::NodeHandle nh;  // a node, as a ros::Rate loop runs in one (this also starts ros::Time)
     // Lateness against the time ros::Rate aims at; after a missed cycle it restarts from
     // now, as STAR's skip policy does.
     ros::Rate rate(1000.0);
