@@ -6,22 +6,6 @@
 
 namespace star::arm_driver {
 
-namespace {
-// Distance of p from the segment a-b.
-double distanceToSegment(const Transform3D& p, const Transform3D& a, const Transform3D& b) {
-  const auto &x = p.position(), &s = a.position(), &e = b.position();
-  double ab2 = 0, t = 0;
-  for (int i = 0; i < 3; ++i) {
-    ab2 += (e[i] - s[i]) * (e[i] - s[i]);
-    t += (x[i] - s[i]) * (e[i] - s[i]);
-  }
-  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
-  double d2 = 0;
-  for (int i = 0; i < 3; ++i) d2 += std::pow(x[i] - (s[i] + t * (e[i] - s[i])), 2);
-  return std::sqrt(d2);
-}
-}  // namespace
-
 JointControlActivity::JointControlActivity(StarComponent& owner)
     : PeriodicActivity(owner, "JointControlActivity", 0.01) {
   registerProperty(startTolerance_);

@@ -63,23 +63,6 @@ json ik(ArmKinematicsInterface& k, const std::vector<double>& v, const std::vect
   return json{{"joints", q}};
 }
 
-// Distance of p from the segment a-b.
-double distanceToSegment(const star::Transform3D::Vector& p, const star::Transform3D::Vector& a,
-                         const star::Transform3D::Vector& b) {
-  double ab2 = 0, t = 0;
-  for (int i = 0; i < 3; ++i) {
-    ab2 += (b[i] - a[i]) * (b[i] - a[i]);
-    t += (p[i] - a[i]) * (b[i] - a[i]);
-  }
-  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
-  double d2 = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double c = a[i] + t * (b[i] - a[i]);
-    d2 += (p[i] - c) * (p[i] - c);
-  }
-  return std::sqrt(d2);
-}
-
 int batch(ArmKinematicsInterface& k, bool isFk) {
   std::string line;
   bool allOk = true;
@@ -238,7 +221,7 @@ int main(int argc, char** argv) {
       for (double v : p.velocities) f << "," << v;
       const auto& x = at.position();
       f << "," << x[0] << "," << x[1] << "," << x[2] << ","
-        << distanceToSegment(x, start.position(), goal.position()) << "\n";
+        << star::distanceToSegment(at, start, goal) << "\n";
     }
   }
   return 0;

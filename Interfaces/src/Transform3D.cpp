@@ -70,6 +70,20 @@ double positionDistance(const Transform3D& a, const Transform3D& b) {
                    (p[2] - q[2]) * (p[2] - q[2]));
 }
 
+double distanceToSegment(const Transform3D& p, const Transform3D& a, const Transform3D& b) {
+  const auto &x = p.position(), &s = a.position(), &e = b.position();
+  double ab2 = 0, t = 0;
+  for (size_t i = 0; i < 3; ++i) {
+    ab2 += (e[i] - s[i]) * (e[i] - s[i]);
+    t += (x[i] - s[i]) * (e[i] - s[i]);
+  }
+  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
+  double d2 = 0;
+  for (size_t i = 0; i < 3; ++i)
+    d2 += (x[i] - (s[i] + t * (e[i] - s[i]))) * (x[i] - (s[i] + t * (e[i] - s[i])));
+  return std::sqrt(d2);
+}
+
 double rotationDistance(const Transform3D& a, const Transform3D& b) {
   // trace(Ra^T Rb) = 1 + 2 cos(angle)
   double trace = 0;

@@ -13,32 +13,6 @@ using ::testing::HasSubstr;
 
 const Q kReady = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
 
-// Same oracle as the kinematics tests: every point 1 mm apart solvable on the start's branch,
-// within the limits with margin, away from singular configurations, continuous.
-bool feasibleOnBranch(const Q& q0, const Eigen::Isometry3d& goal) {
-  const prob3ref::Branch branch = prob3ref::branchOf(q0);
-  const Eigen::Isometry3d a = prob3ref::fk(q0);
-  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
-  const double len = (goal.translation() - a.translation()).norm();
-  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, qa.angularDistance(qb) / 0.01))));
-  Q prev = q0;
-  for (int i = 0; i <= n; ++i) {
-    const double f = double(i) / n;
-    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-    p.translation() = a.translation() + f * (goal.translation() - a.translation());
-    p.linear() = qa.slerp(f, qb).toRotationMatrix();
-    auto q = prob3ref::ik(p, branch);
-    if (!q || !prob3ref::withinLimits(*q, 0.1)) return false;
-    if (std::fabs(std::sin((*q)[4])) < 0.2 || std::fabs(std::sin((*q)[2])) < 0.2) return false;
-    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
-    if (std::hypot(w.x(), w.y()) < 0.1) return false;
-    for (size_t j = 0; j < 6; ++j)
-      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
-    prev = *q;
-  }
-  return true;
-}
-
 Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, double maxLen) {
   std::uniform_real_distribution<double> u(-1, 1);
   for (;;) {
@@ -50,7 +24,7 @@ Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, 
     g.linear() = a.linear() * Eigen::AngleAxisd(std::uniform_real_distribution<double>(0, 0.3)(rng),
                                                 axis.normalized())
                                   .toRotationMatrix();
-    if (feasibleOnBranch(q0, g)) return g;
+    if (prob3ref::lineFeasibleOnBranch(q0, g, 0.1, 0.2, 0.1)) return g;
   }
 }
 

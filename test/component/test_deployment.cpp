@@ -100,31 +100,6 @@ long residentKiB() {
   return resident * sysconf(_SC_PAGESIZE) / 1024;
 }
 
-bool feasible(const prob3ref::Q& q0, const Eigen::Isometry3d& goal) {
-  const prob3ref::Branch branch = prob3ref::branchOf(q0);
-  const Eigen::Isometry3d a = prob3ref::fk(q0);
-  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
-  const int n =
-      std::max(1, int(std::ceil(std::max((goal.translation() - a.translation()).norm() / 0.001,
-                                         qa.angularDistance(qb) / 0.01))));
-  prob3ref::Q prev = q0;
-  for (int i = 0; i <= n; ++i) {
-    const double f = double(i) / n;
-    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-    p.translation() = a.translation() + f * (goal.translation() - a.translation());
-    p.linear() = qa.slerp(f, qb).toRotationMatrix();
-    auto q = prob3ref::ik(p, branch);
-    if (!q || !prob3ref::withinLimits(*q, 0.1)) return false;
-    if (std::fabs(std::sin((*q)[4])) < 0.2 || std::fabs(std::sin((*q)[2])) < 0.2) return false;
-    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
-    if (std::hypot(w.x(), w.y()) < 0.1) return false;
-    for (size_t j = 0; j < 6; ++j)
-      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
-    prev = *q;
-  }
-  return true;
-}
-
 TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
@@ -144,7 +119,7 @@ TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
       goal.translation() +=
           d.normalized() * std::uniform_real_distribution<double>(0.01, 0.08)(rng);
       goal.linear() = a.linear() * Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitZ());
-      if (feasible(q, goal)) break;
+      if (prob3ref::lineFeasibleOnBranch(q, goal, 0.1, 0.2, 0.1)) break;
     }
     auto done = rig.waitFor(rig.send(toTransform(goal)));
     ASSERT_TRUE(done.has_value()) << "goal " << i;

@@ -4,6 +4,8 @@
 // its spherical-wrist geometry, used as an oracle for what is reachable on a branch.
 #include <Eigen/Geometry>
 
+#include <algorithm>
+
 #include <array>
 #include <cmath>
 #include <optional>
@@ -89,6 +91,36 @@ inline std::optional<Q> ik(const Eigen::Isometry3d& pose, const Branch& b) {
   q[3] = std::atan2(s5 * m(1, 2), s5 * m(0, 2));
   q[5] = std::atan2(s5 * m(2, 1), -s5 * m(2, 0));
   return q;
+}
+
+// True when every point of the straight line from fk(q0) to goal, 1 mm / 0.01 rad apart, has a
+// solution on q0's branch that is within the limits by `margin`, away from the elbow and wrist
+// singularities (|sin q3|, |sin q5| >= singular) and from the joint-1 axis (wrist centre at least
+// `axisDistance` from it), and moves each joint by at most 0.05 rad from the previous point.
+inline bool lineFeasibleOnBranch(const Q& q0, const Eigen::Isometry3d& goal, double margin,
+                                 double singular, double axisDistance) {
+  const Branch branch = branchOf(q0);
+  const Eigen::Isometry3d a = fk(q0);
+  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
+  const double len = (goal.translation() - a.translation()).norm();
+  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, qa.angularDistance(qb) / 0.01))));
+  Q prev = q0;
+  for (int i = 0; i <= n; ++i) {
+    const double f = double(i) / n;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = a.translation() + f * (goal.translation() - a.translation());
+    p.linear() = qa.slerp(f, qb).toRotationMatrix();
+    auto q = ik(p, branch);
+    if (!q || !withinLimits(*q, margin)) return false;
+    if (std::fabs(std::sin((*q)[4])) < singular || std::fabs(std::sin((*q)[2])) < singular)
+      return false;
+    const Eigen::Vector3d w = p.translation() - c4 * p.linear().col(2);
+    if (std::hypot(w.x(), w.y()) < axisDistance) return false;
+    for (size_t j = 0; j < 6; ++j)
+      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
+    prev = *q;
+  }
+  return true;
 }
 
 inline Q randomWithinLimits(std::mt19937& rng, double margin = 0) {

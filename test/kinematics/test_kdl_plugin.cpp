@@ -141,38 +141,12 @@ TEST_F(KdlPlugin, InverseKinematicsRoundTripFromZeroSeed) {
   EXPECT_GT(rate, 0.0);
 }
 
-// A random line whose every point, 1 mm apart, has a solution on the start's branch that is
-// within the limits (with margin), away from singular configurations and continuous: a line a
-// correct planner must always manage.
+// Random lines that the closed-form oracle finds feasible on the start's branch: lines a correct
+// planner must always manage.
 struct Line {
   Q start;
   Eigen::Isometry3d goal;
 };
-
-bool feasibleOnBranch(const Q& q0, const Eigen::Isometry3d& goal) {
-  const prob3ref::Branch branch = prob3ref::branchOf(q0);
-  const Eigen::Isometry3d a = prob3ref::fk(q0);
-  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
-  const double len = (goal.translation() - a.translation()).norm();
-  const double ang = qa.angularDistance(qb);
-  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, ang / 0.01))));
-  Q prev = q0;
-  for (int i = 0; i <= n; ++i) {
-    const double f = double(i) / n;
-    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-    p.translation() = a.translation() + f * (goal.translation() - a.translation());
-    p.linear() = qa.slerp(f, qb).toRotationMatrix();
-    auto q = prob3ref::ik(p, branch);
-    if (!q || !prob3ref::withinLimits(*q, 0.05)) return false;
-    if (std::fabs(std::sin((*q)[4])) < 0.15 || std::fabs(std::sin((*q)[2])) < 0.15) return false;
-    const Eigen::Vector3d w = p.translation() - prob3ref::c4 * p.linear().col(2);
-    if (std::hypot(w.x(), w.y()) < 0.08) return false;
-    for (size_t j = 0; j < 6; ++j)
-      if (std::fabs((*q)[j] - prev[j]) > 0.05) return false;
-    prev = *q;
-  }
-  return true;
-}
 
 std::vector<Line> randomFeasibleLines(int count, unsigned seed) {
   std::mt19937 rng(seed);
@@ -192,7 +166,7 @@ std::vector<Line> randomFeasibleLines(int count, unsigned seed) {
         a.linear() *
         Eigen::AngleAxisd(std::uniform_real_distribution<double>(0, 0.5)(rng), axis.normalized())
             .toRotationMatrix();
-    if (feasibleOnBranch(q0, goal)) lines.push_back({q0, goal});
+    if (prob3ref::lineFeasibleOnBranch(q0, goal, 0.05, 0.15, 0.08)) lines.push_back({q0, goal});
   }
   return lines;
 }

@@ -41,6 +41,8 @@ class Transform3D {
 
 // Euclidean distance between the origins (m).
 double positionDistance(const Transform3D& a, const Transform3D& b);
+// Distance of p's origin from the segment between a's and b's origins (m).
+double distanceToSegment(const Transform3D& p, const Transform3D& a, const Transform3D& b);
 // Angle of the rotation that takes a's orientation to b's (rad, in [0, pi]).
 double rotationDistance(const Transform3D& a, const Transform3D& b);
 
