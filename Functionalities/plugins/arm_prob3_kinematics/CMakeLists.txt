@@ -1,5 +1,3 @@
 # The KDL kinematics plugin, library arm_prob3_kinematics.
 add_library(arm_prob3_kinematics MODULE PluginArmPRob3Kinematics.cpp)
-target_include_directories(arm_prob3_kinematics PRIVATE ${KDL_PARSER_INCLUDE_DIR})
-target_link_libraries(arm_prob3_kinematics PRIVATE star_kinematics_common PkgConfig::URDFDOM
-  ${KDL_PARSER_LIBRARY})
+target_link_libraries(arm_prob3_kinematics PRIVATE star_kinematics_common)

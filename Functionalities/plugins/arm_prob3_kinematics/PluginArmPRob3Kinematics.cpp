@@ -1,8 +1,5 @@
 #include "PluginArmPRob3Kinematics.hpp"
 
-#include <urdf_parser/urdf_parser.h>
-#include <kdl_parser/kdl_parser.hpp>
-
 #include <cmath>
 #include <sstream>
 
@@ -11,85 +8,20 @@
 
 namespace star {
 
-Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
-                                      const std::string& tipLink) {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
-  if (!model)
-    return Status::Failure("URDF " + urdfPath +
-                           ": urdfdom could not parse it (see its message above)");
-  KDL::Tree tree;
-  if (!kdl_parser::treeFromUrdfModel(*model, tree))
-    return Status::Failure("URDF " + urdfPath + ": kdl_parser could not build a KDL tree");
-  UrdfChain out;
-  if (!tree.getChain(baseLink, tipLink, out.chain)) {
-    std::string links;
-    for (const auto& [name, link] : model->links_) links += (links.empty() ? "" : ", ") + name;
-    return Status::Failure("URDF " + urdfPath + ": no chain from '" + baseLink + "' to '" +
-                           tipLink + "' (links: " + links + ")");
-  }
-  for (const KDL::Segment& seg : out.chain.segments) {
-    const KDL::Joint& j = seg.getJoint();
-    if (j.getType() == KDL::Joint::Fixed) continue;
-    urdf::JointConstSharedPtr uj = model->getJoint(j.getName());
-    if (!uj || !uj->limits)
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() + "' has no <limit>");
-    if (uj->type == urdf::Joint::CONTINUOUS)
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
-                             "' is continuous; this plugin needs position limits");
-    if (!(uj->limits->velocity > 0))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
-                             "' has no velocity limit");
-    if (!(uj->limits->lower < uj->limits->upper))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
-                             "' has lower >= upper limit");
-    out.jointNames.push_back(j.getName());
-    out.lower.push_back(uj->limits->lower);
-    out.upper.push_back(uj->limits->upper);
-    out.maxVelocity.push_back(uj->limits->velocity);
-  }
-  if (out.jointNames.empty())
-    return Status::Failure("URDF " + urdfPath + ": the chain from '" + baseLink + "' to '" +
-                           tipLink + "' has no movable joint");
-  return out;
-}
-
 PluginArmPRob3Kinematics::PluginArmPRob3Kinematics() {
-  registerProperty(urdf_);
-  registerProperty(baseLink_);
-  registerProperty(tipLink_);
+  chainProps_.addTo(properties());
   registerProperty(maxIterations_);
   registerProperty(epsilon_);
   registerProperty(goalEpsilon_);
-  registerProperty(eqRadius_);
-  registerProperty(pathStep_);
-  registerProperty(rotationStep_);
-  registerProperty(pathTolerance_);
-  registerProperty(rotationTolerance_);
-  registerProperty(maxRestarts_);
-  registerProperty(restartPerturbation_);
-  registerProperty(maxSubdivisions_);
-  registerProperty(maxToolSpeed_);
-  registerProperty(maxToolAcceleration_);
-  registerProperty(limitMargin_);
-  registerProperty(jointAcceleration_);
+  lineProps_.addTo(properties());
 }
 
 Status PluginArmPRob3Kinematics::setup() {
-  auto path = findConfigFile(urdf_());
-  if (!path) return Status::Failure("property Urdf: " + path.reason());
-  auto loaded = loadChainFromUrdf(path.value(), baseLink_(), tipLink_());
+  auto loaded = kinematics::loadChain(chainProps_, names_, limits_);
   if (!loaded) return loaded.status();
-  UrdfChain& c = loaded.value();
-  const size_t n = c.jointNames.size();
-  if (jointAcceleration_().size() != n)
-    return Status::Failure("property JointAccelerationLimits has " +
-                           std::to_string(jointAcceleration_().size()) + " values, the chain has " +
-                           std::to_string(n) + " joints");
-  for (double a : jointAcceleration_())
-    if (!(a > 0)) return Status::Failure("property JointAccelerationLimits: values must be > 0");
+  const kinematics::UrdfChain& c = loaded.value();
+  const size_t n = names_.size();
   chain_ = c.chain;
-  names_ = c.jointNames;
-  limits_ = JointLimits{c.lower, c.upper, c.maxVelocity, jointAcceleration_()};
   const auto nj = static_cast<unsigned>(n);
   qMin_.resize(nj);
   qMax_.resize(nj);
@@ -110,22 +42,10 @@ Status PluginArmPRob3Kinematics::setup() {
   ikPrecise_ = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(
       chain_, qMin_, qMax_, *fk_, *ikVel_, iterations, goalEpsilon_() * perComponent);
   planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
-  kinematics::LinePlannerSettings s;
-  s.pathStep = pathStep_();
-  s.rotationStep = rotationStep_();
-  s.eqRadius = eqRadius_();
-  s.pathTolerance = pathTolerance_();
-  s.rotationTolerance = rotationTolerance_();
-  s.maxRestarts = maxRestarts_();
-  s.restartPerturbation = restartPerturbation_();
-  s.maxSubdivisions = maxSubdivisions_();
-  s.maxToolSpeed = maxToolSpeed_();
-  s.maxToolAcceleration = maxToolAcceleration_();
-  s.limitMargin = limitMargin_();
-  planner_->setSettings(s);
+  planner_->setSettings(lineProps_.settings());
   if (logger())
-    logger()->info("KDL chain {} -> {} from {}: {} joints", baseLink_(), tipLink_(), path.value(),
-                   n);
+    logger()->info("KDL chain {} -> {} from {}: {} joints", chainProps_.baseLink(),
+                   chainProps_.tipLink(), chainProps_.urdf(), n);
   return Status::Ok();
 }
 

@@ -11,17 +11,9 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/kinematics/LinePlanner.hpp"
+#include "star/kinematics/PluginProperties.hpp"
 
 namespace star {
-
-// The chain and limits read from a URDF; also used by tests and the tool.
-struct UrdfChain {
-  KDL::Chain chain;
-  std::vector<std::string> jointNames;
-  std::vector<double> lower, upper, maxVelocity;
-};
-Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
-                                      const std::string& tipLink);
 
 class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
                                        public kinematics::ChainSolver {
@@ -52,56 +44,18 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
                       bool precise) override;
 
  private:
-  VProperty<std::string> urdf_{"Urdf", "prob3.urdf", "",
-                               "URDF file, absolute or found on STAR_CFG_PATH"};
-  VProperty<std::string> baseLink_{"BaseLink", "base_link", "", "first link of the chain"};
-  VProperty<std::string> tipLink_{"TipLink", "tcp_link", "", "last link of the chain (the tool)"};
+  kinematics::ChainProperties chainProps_;
+  kinematics::LineProperties lineProps_;
   VProperty<int> maxIterations_{"MaxIterations", 1000, "", "NR_JL iteration bound",
                                 valid::inRange(1, 1000000)};
   VProperty<double> epsilon_{"Epsilon", 1e-5, "m, rad",
-                             "NR_JL convergence tolerance per twist "
-                             "component",
+                             "IK tolerance: largest position error (m) and rotation error (rad) "
+                             "of an answer",
                              valid::inRange(1e-15, 0.01)};
   VProperty<double> goalEpsilon_{"GoalEpsilon", 1e-9, "m, rad",
                                  "tolerance for a line's last waypoint, so that the goal is "
                                  "reached exactly",
                                  valid::inRange(1e-15, 0.01)};
-  VProperty<double> eqRadius_{"EqRadius", 0.2, "m/rad",
-                              "equivalent radius: how much path length one radian of tool "
-                              "rotation counts for",
-                              valid::inRange(1e-4, 10.0)};
-  VProperty<double> pathStep_{"PathStep", 0.001, "m", "distance between waypoints",
-                              valid::inRange(1e-5, 0.1)};
-  VProperty<double> rotationStep_{"RotationStep", 0.01, "rad", "rotation between waypoints",
-                                  valid::inRange(1e-5, 0.5)};
-  VProperty<double> pathTolerance_{"PathTolerance", 0.001, "m",
-                                   "largest distance of a point or a joint-space midpoint from "
-                                   "the line",
-                                   valid::inRange(1e-7, 0.1)};
-  VProperty<double> rotationTolerance_{"RotationTolerance", 0.01, "rad",
-                                       "largest orientation error of a point or a midpoint",
-                                       valid::inRange(1e-7, 1.0)};
-  VProperty<int> maxRestarts_{"MaxRestarts", 10, "", "attempts with a perturbed first seed",
-                              valid::inRange(0, 1000)};
-  VProperty<double> restartPerturbation_{"RestartPerturbation", 0.05, "rad",
-                                         "seed change per restart", valid::inRange(0.0, 1.0)};
-  VProperty<int> maxSubdivisions_{"MaxSubdivisions", 4, "",
-                                  "halvings of a step before it counts as discontinuous",
-                                  valid::inRange(0, 20)};
-  VProperty<double> maxToolSpeed_{"MaxToolSpeed", 0.25, "m/s", "tool speed along the line",
-                                  valid::inRange(1e-4, 5.0)};
-  VProperty<double> maxToolAcceleration_{"MaxToolAcceleration", 0.5, "m/s^2",
-                                         "tool acceleration along the line",
-                                         valid::inRange(1e-4, 50.0)};
-  VProperty<double> limitMargin_{"LimitMargin", 0.8, "",
-                                 "fraction of the joint velocity and acceleration limits a line "
-                                 "may use; the rest is headroom for tracking",
-                                 valid::inRange(0.05, 1.0)};
-  VProperty<std::vector<double>> jointAcceleration_{
-      "JointAccelerationLimits",
-      {2.61799, 2.61799, 4.36332, 3.49066, 3.49066, 6.98132},
-      "rad/s^2",
-      "per joint, base to tip (URDF has none; values from prob3.md)"};
 
   std::vector<std::string> names_;
   JointLimits limits_;
