@@ -149,9 +149,12 @@ SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joi
           const double sum = std::atan2(m[3], m[0]);  // Rz(q4) Ry(q5) Rz(q6) with q5 = 0
           q6 = m[8] > 0 ? sum - q4 : q4 - sum;
         } else {
+          // q4 from the third column; q6 from q4 + q6, which the upper-left block holds as
+          // (1 + cos q5) (cos, sin)(q4 + q6) for either wrist sign: well conditioned even
+          // when q5 is tiny, where q6 from the third row alone would not be.
           q5 = sign * std::atan2(s5, m[8]);
           q4 = std::atan2(sign * m[5], sign * m[2]);
-          q6 = std::atan2(sign * m[7], -sign * m[6]);
+          q6 = std::atan2(m[3] - m[1], m[0] + m[4]) - q4;
         }
         s.q = {wrapAngle(q1), wrapAngle(q2), q3, wrapAngle(q4), q5, wrapAngle(q6)};
         out.push_back(s);

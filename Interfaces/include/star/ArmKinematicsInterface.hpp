@@ -71,6 +71,16 @@ class ArmKinematicsInterface : public Functionality {
   virtual KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
                                                     std::vector<double>& jointState,
                                                     const std::vector<double>& jointInit) = 0;
+  // Every solution within the joint limits, for plugins that can enumerate them; the default
+  // gives the single answer from the zero seed.
+  virtual KinematicsResult computeInverseKinematicsAll(
+      const Transform3D& toolPose, std::vector<std::vector<double>>& solutions) {
+    std::vector<double> q;
+    KinematicsResult r = computeInverseKinematics(toolPose, q);
+    solutions.clear();
+    if (r.ok()) solutions.push_back(q);
+    return r;
+  }
   // A straight line from start to end, every waypoint solved, timed within the limits. The
   // first point is lastJointState (the arm is there; start must be its pose).
   virtual LinearTrajectoryResult computeLinearTrajectory(

@@ -1,0 +1,202 @@
+// PluginArmPRob3AnalyticKinematics: closed-form kinematics of the P-Rob 3 (spherical wrist,
+// ortho-parallel base), its parameters derived from the same URDF as the KDL plugin. IK gives
+// every solution within the joint limits; lines follow the branch of lastJointState.
+#include <kdl/jntarray.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "Prob3Geometry.hpp"
+#include "star/ArmKinematicsInterface.hpp"
+#include "star/Plugin.hpp"
+#include "star/kinematics/PluginProperties.hpp"
+
+namespace star {
+
+namespace {
+
+const char* describe(const analytic::Branch& b) {
+  static const char* names[8] = {
+      "shoulder front, elbow +, wrist +", "shoulder front, elbow +, wrist -",
+      "shoulder front, elbow -, wrist +", "shoulder front, elbow -, wrist -",
+      "shoulder back, elbow +, wrist +",  "shoulder back, elbow +, wrist -",
+      "shoulder back, elbow -, wrist +",  "shoulder back, elbow -, wrist -"};
+  return names[(b.shoulderBack ? 4 : 0) + (b.elbowNegative ? 2 : 0) + (b.wristNegative ? 1 : 0)];
+}
+
+}  // namespace
+
+class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
+                                               public kinematics::ChainSolver {
+ public:
+  PluginArmPRob3AnalyticKinematics() {
+    chainProps_.addTo(properties());
+    lineProps_.addTo(properties());
+  }
+
+  const std::vector<std::string>& jointNames() const override { return names_; }
+  const JointLimits& limits() const override { return limits_; }
+
+  KinematicsResult computeDirectKinematics(const std::vector<double>& q,
+                                           Transform3D& pose) override {
+    if (std::string bad = kinematics::checkJoints(q, limits_, "joint state", INFINITY);
+        !bad.empty())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    pose = analytic::forward(params_, toJoints(q));
+    return KinematicsResult::success();
+  }
+
+  KinematicsResult computeInverseKinematics(const Transform3D& pose,
+                                            std::vector<double>& q) override {
+    const std::vector<double> zero(names_.size(), 0.0);
+    return computeInverseKinematics(pose, q, zero);
+  }
+
+  KinematicsResult computeInverseKinematics(const Transform3D& pose, std::vector<double>& q,
+                                            const std::vector<double>& seed) override {
+    if (!pose.isFinite())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
+    if (std::string bad = kinematics::checkJoints(seed, limits_, "seed"); !bad.empty())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    const analytic::Joints s = toJoints(seed);
+    KinematicsResult r = solveWithinLimits(pose, s);
+    if (!r.ok()) return r;
+    const analytic::Joints* best = nearest(s, nullptr);
+    q.assign(best->begin(), best->end());
+    return r;
+  }
+
+  KinematicsResult computeInverseKinematicsAll(
+      const Transform3D& pose, std::vector<std::vector<double>>& solutions) override {
+    solutions.clear();
+    if (!pose.isFinite())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
+    KinematicsResult r = solveWithinLimits(pose, analytic::Joints{});
+    for (const auto& c : candidates_) solutions.emplace_back(c.q.begin(), c.q.end());
+    return r;
+  }
+
+  LinearTrajectoryResult computeLinearTrajectory(const Transform3D& start, const Transform3D& end,
+                                                 manipulation_msgs::JointTrajectory& trajectory,
+                                                 const std::vector<double>& last) override {
+    return planner_->plan(start, end, trajectory, last);
+  }
+
+  // ChainSolver, for the LinePlanner: stays on the seed's branch, never switches silently.
+  void fk(const KDL::JntArray& q, KDL::Frame& pose) override {
+    analytic::Joints j{};
+    for (unsigned i = 0; i < 6; ++i) j[i] = q(i);
+    pose = kinematics::toKdl(analytic::forward(params_, j));
+  }
+
+  KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+                      bool /*precise: closed form is exact*/) override {
+    analytic::Joints s{};
+    for (unsigned i = 0; i < 6; ++i) s[i] = seed(i);
+    KinematicsResult r = solveWithinLimits(kinematics::fromKdl(pose), s);
+    const analytic::Branch branch = analytic::branchOf(params_, s);
+    const analytic::Joints* best = r.ok() ? nearest(s, &branch) : nullptr;
+    if (!best) {
+      std::ostringstream os;
+      os << "the branch of the start (" << describe(branch) << ") "
+         << (r.ok() ? "leaves the joint limits here" : r.message);
+      return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits, os.str());
+    }
+    for (unsigned i = 0; i < 6; ++i) q(i) = (*best)[i];
+    return KinematicsResult::success();
+  }
+
+ protected:
+  Status setup() override {
+    auto loaded = kinematics::loadChain(chainProps_, names_, limits_);
+    if (!loaded) return loaded.status();
+    auto params = analytic::parametersFromChain(loaded->chain);
+    if (!params)
+      return Status::Failure("URDF " + chainProps_.urdf() +
+                             " is not of the P-Rob 3's closed-form kind: " + params.reason());
+    params_ = params.value();
+    candidates_.reserve(64);
+    raw_.reserve(8);
+    planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
+    planner_->setSettings(lineProps_.settings());
+    if (logger())
+      logger()->info("closed form from {}: c1={} c2={} c3={} c4={} m", chainProps_.urdf(),
+                     params_.c1, params_.c2, params_.c3, params_.c4);
+    return Status::Ok();
+  }
+
+ private:
+  static analytic::Joints toJoints(const std::vector<double>& q) {
+    analytic::Joints j{};
+    std::copy_n(q.begin(), 6, j.begin());
+    return j;
+  }
+
+  // All solutions within the limits, with their 2 pi copies where a joint's range allows,
+  // into candidates_ (no allocation after setup).
+  KinematicsResult solveWithinLimits(const Transform3D& pose, const analytic::Joints& hint) {
+    candidates_.clear();
+    if (analytic::inverse(params_, pose, hint, raw_) == analytic::SolveStatus::OutOfReach)
+      return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
+                                       "out of reach: the wrist centre is beyond the arm's reach");
+    for (const analytic::Solution& s : raw_) {
+      addCopies(s, 0, s.q);
+    }
+    if (candidates_.empty())
+      return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
+                                       "every solution of the pose is outside the joint limits");
+    return KinematicsResult::success();
+  }
+
+  void addCopies(const analytic::Solution& s, size_t joint, analytic::Joints q) {
+    if (joint == 6) {
+      for (const auto& c : candidates_) {  // the singular cases can repeat a solution
+        double d = 0;
+        for (size_t j = 0; j < 6; ++j) d = std::max(d, std::fabs(c.q[j] - q[j]));
+        if (d < 1e-12) return;
+      }
+      candidates_.push_back({q, s.branch});
+      return;
+    }
+    for (int k = -1; k <= 1; ++k) {
+      const double v = s.q[joint] + 2 * M_PI * k;
+      if (v < limits_.lower[joint] || v > limits_.upper[joint]) continue;
+      q[joint] = v;
+      addCopies(s, joint + 1, q);
+    }
+  }
+
+  // The candidate nearest `seed` (on `branch`, if given; a joint within 1e-9 of zero counts as
+  // either sign, since the branches meet there).
+  const analytic::Joints* nearest(const analytic::Joints& seed, const analytic::Branch* branch) {
+    const analytic::Joints* best = nullptr;
+    double bestDistance = INFINITY;
+    for (const auto& c : candidates_) {
+      if (branch) {
+        const analytic::Branch b = analytic::branchOf(params_, c.q);
+        const bool elbowOk = b.elbowNegative == branch->elbowNegative || std::fabs(c.q[2]) < 1e-9 ||
+                             std::fabs(seed[2]) < 1e-9;
+        const bool wristOk = b.wristNegative == branch->wristNegative || std::fabs(c.q[4]) < 1e-9 ||
+                             std::fabs(seed[4]) < 1e-9;
+        if (b.shoulderBack != branch->shoulderBack || !elbowOk || !wristOk) continue;
+      }
+      double d = 0;
+      for (size_t j = 0; j < 6; ++j) d += (c.q[j] - seed[j]) * (c.q[j] - seed[j]);
+      if (d < bestDistance) bestDistance = d, best = &c.q;
+    }
+    return best;
+  }
+
+  kinematics::ChainProperties chainProps_;
+  kinematics::LineProperties lineProps_;
+  analytic::Prob3Parameters params_;
+  std::vector<std::string> names_;
+  JointLimits limits_;
+  std::vector<analytic::Solution> raw_, candidates_;
+  std::unique_ptr<kinematics::LinePlanner> planner_;
+};
+
+}  // namespace star
+
+STAR_EXPORT_PLUGIN(star::PluginArmPRob3AnalyticKinematics, star::ArmKinematicsInterface)
