@@ -35,12 +35,13 @@ struct DriverRig {
   std::vector<JointState> setpoints;
   uint64_t nextId = 0;
 
-  star::Status configure(const std::vector<std::string>& sets = {}) {
+  star::Status configure(const std::vector<std::string>& sets = {},
+                         const std::string& cfgFile = "ArmDriver.xml") {
     auto made = runtime.plugins().create<star::StarComponent>("arm_driver");
     if (!made) return made.status();
     driver = made.value();
     driver->setName("ArmDriver");
-    auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/ArmDriver.xml");
+    auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
     if (!cfg) return cfg.status();
     std::vector<star::Override> overrides;
     for (const auto& s : sets) {

@@ -86,6 +86,39 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
 
+// The same goals through the KDL and the closed-form plugin: a cfg swap, same behaviour.
+TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
+  std::vector<std::vector<double>> finals[2];
+  const char* cfgs[2] = {"ArmDriver.xml", "ArmDriverAnalytic.xml"};
+  for (int p = 0; p < 2; ++p) {
+    DriverRig rig;
+    ASSERT_TRUE(rig.configure({}, cfgs[p]).ok()) << cfgs[p];
+    ASSERT_TRUE(rig.start().ok());
+    std::mt19937 rng(9);  // the same goals for both
+    Q q = kReady;
+    for (int i = 0; i < 10; ++i) {
+      const Eigen::Isometry3d start = prob3ref::fk(q);
+      const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.2);
+      const size_t from = rig.setpoints.size();
+      auto done = rig.waitFor(rig.send(toTransform(goal)));
+      ASSERT_TRUE(done.has_value());
+      ASSERT_EQ(done->state, ArmStatus::State::Done)
+          << cfgs[p] << " line " << i << ": " << done->reason;
+      const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
+      EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001) << cfgs[p];
+      EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01) << cfgs[p];
+      expectSetpointsOnLine(rig, from, start, goal, true,
+                            std::string(cfgs[p]) + " line " + std::to_string(i));
+      finals[p].push_back(done->joints);
+      q = arr(done->joints);
+    }
+  }
+  // The goals were generated from where each arm ended, so the two runs agree to the servo's
+  // settling tolerance; a different branch would differ by far more.
+  for (size_t i = 0; i < finals[0].size(); ++i)
+    for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(finals[0][i][j], finals[1][i][j], 0.01) << i;
+}
+
 TEST(ArmDriver, JointMotionReachesTheTargetWithinLimits) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());

@@ -18,11 +18,12 @@ struct DeploymentRun {
   nlohmann::json result;
 };
 
-DeploymentRun runDeployment(const std::vector<std::string>& sets) {
+DeploymentRun runDeployment(const std::vector<std::string>& sets,
+                            const std::string& file = "prob3_sim.xml") {
   DeploymentRun run;
   star::SimulatedClock clock;
   star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
-  auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml");
+  auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/" + file);
   EXPECT_TRUE(spec.ok()) << spec.reason();
   std::vector<star::Override> overrides;
   for (const auto& s : sets) {
@@ -67,6 +68,16 @@ TEST(Prob3SimDeployment, SequenceOfGoals) {
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   ASSERT_EQ(r.result["goals"].size(), 3u);
   for (const auto& g : r.result["goals"]) EXPECT_TRUE(g["goal_reached"].get<bool>()) << g.dump();
+}
+
+TEST(Prob3SimDeployment, AnalyticDeploymentReachesTheSameSequence) {
+  DeploymentRun r = runDeployment({"ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
+                                   "0.40 0.10 0.30 3.14159265 0 3.14159265"},
+                                  "prob3_sim_analytic.xml");
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.success) << r.outcome.message;
+  ASSERT_EQ(r.result["goals"].size(), 2u);
 }
 
 TEST(Prob3SimDeployment, UnreachableGoalInASequenceFailsTheRun) {
