@@ -6,7 +6,7 @@ target_link_libraries(bench_kinematics PRIVATE star_interfaces Eigen3::Eigen Pkg
   ${KDL_PARSER_LIBRARY} GTest::gmock benchmark::benchmark)
 target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bench_kinematics arm_prob3_kinematics)
+add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinematics)
 
 pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp)
 add_executable(bench_topics bench_topics.cpp)

@@ -13,8 +13,10 @@ namespace {
 
 using namespace startest;
 
-star::ArmKinematicsInterface& plugin() {
-  static LoadedKinematics loaded = loadKinematics("arm_prob3_kinematics");
+star::ArmKinematicsInterface& plugin(bool analytic = false) {
+  static LoadedKinematics kdl = loadKinematics("arm_prob3_kinematics");
+  static LoadedKinematics closedForm = loadKinematics("arm_prob3_analytic_kinematics");
+  LoadedKinematics& loaded = analytic ? closedForm : kdl;
   if (!loaded.status.ok()) throw std::runtime_error(loaded.status.reason());
   return *loaded.k;
 }
@@ -62,8 +64,11 @@ void BM_FkRawKdl(benchmark::State& state) {
 }
 BENCHMARK(BM_FkRawKdl);
 
-void ikBench(benchmark::State& state, bool warm) {
-  auto& k = plugin();
+enum class Ik { Warm, Cold, AllBranches };
+
+// The same 512 poses (random in-limit configurations) for every plugin and mode.
+void ikBench(benchmark::State& state, bool analytic, Ik mode) {
+  auto& k = plugin(analytic);
   const auto qs = randomConfigurations(512);
   std::mt19937 rng(6);
   std::vector<star::Transform3D> poses;
@@ -77,23 +82,33 @@ void ikBench(benchmark::State& state, bool warm) {
     seeds.push_back(s);
   }
   std::vector<double> out;
+  std::vector<std::vector<double>> all;
+  all.reserve(16);
+  for (auto& a : all) a.reserve(6);
   size_t i = 0, ok = 0, calls = 0;
   for (auto _ : state) {
     const size_t n = i++ % poses.size();
-    const auto r = warm ? k.computeInverseKinematics(poses[n], out, seeds[n])
-                        : k.computeInverseKinematics(poses[n], out);
+    const auto r = mode == Ik::Warm   ? k.computeInverseKinematics(poses[n], out, seeds[n])
+                   : mode == Ik::Cold ? k.computeInverseKinematics(poses[n], out)
+                                      : k.computeInverseKinematicsAll(poses[n], all);
     ok += r.ok();
     ++calls;
   }
   state.counters["success_rate"] = double(ok) / double(calls);
 }
-void BM_IkWarm(benchmark::State& s) { ikBench(s, true); }
-void BM_IkCold(benchmark::State& s) { ikBench(s, false); }
-BENCHMARK(BM_IkWarm)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_IkCold)->Unit(benchmark::kMicrosecond)->Iterations(512);
+void BM_IkKdlWarm(benchmark::State& s) { ikBench(s, false, Ik::Warm); }
+void BM_IkKdlCold(benchmark::State& s) { ikBench(s, false, Ik::Cold); }
+void BM_IkAnalyticWarm(benchmark::State& s) { ikBench(s, true, Ik::Warm); }
+void BM_IkAnalyticCold(benchmark::State& s) { ikBench(s, true, Ik::Cold); }
+void BM_IkAnalyticAllBranches(benchmark::State& s) { ikBench(s, true, Ik::AllBranches); }
+BENCHMARK(BM_IkKdlWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IkKdlCold)->Unit(benchmark::kMicrosecond)->Iterations(512);
+BENCHMARK(BM_IkAnalyticWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IkAnalyticCold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_IkAnalyticAllBranches)->Unit(benchmark::kMicrosecond);
 
-void BM_Line03m(benchmark::State& state) {
-  auto& k = plugin();
+void lineBench(benchmark::State& state, bool analytic) {
+  auto& k = plugin(analytic);
   const std::vector<double> ready = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
   star::Transform3D start;
   k.computeDirectKinematics(ready, start);
@@ -108,7 +123,10 @@ void BM_Line03m(benchmark::State& state) {
   state.counters["line_m"] = star::positionDistance(start, goal);
   state.counters["points"] = double(points);
 }
-BENCHMARK(BM_Line03m)->Unit(benchmark::kMillisecond);
+void BM_Line03mKdl(benchmark::State& s) { lineBench(s, false); }
+void BM_Line03mAnalytic(benchmark::State& s) { lineBench(s, true); }
+BENCHMARK(BM_Line03mKdl)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Line03mAnalytic)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
