@@ -22,7 +22,7 @@ bool RealtimeClock::waitUntil(WaitSlot& slot, Time deadline, const std::function
 void RealtimeClock::wake(WaitSlot& slot) {
   // Taking the lock orders the producer's change before the waiter's next check of ready().
   { std::lock_guard<std::mutex> lock(slot.mutex); }
-  slot.cv.notify_all();
+  slot.cv.notify_one();  // one thread waits on a slot: its activity's
 }
 
 Time SimulatedClock::now() const {
