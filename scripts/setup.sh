@@ -10,7 +10,8 @@ packages=(
   libtinyxml2-dev libspdlog-dev libcli11-dev nlohmann-json3-dev   # cfg, logging, CLIs, JSON
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
   libeigen3-dev
-  libroscpp-dev libstd-msgs-dev python3-rosmaster   # the roscpp baseline in the benchmarks
+  libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
+  python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
 )
 
 missing=()

@@ -8,6 +8,5 @@ target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinematics)
 
-pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp)
 add_executable(bench_topics bench_topics.cpp)
 target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)

@@ -1,0 +1,45 @@
+# ROS 1 message and service types, generated to C++ by the ROS message generator (gencpp) from
+# the .msg/.srv files here, without catkin. fp_core_msgs must match the robot's own definitions
+# exactly (ROS connects peers only when the md5 sums agree): test/ros pins every md5.
+find_program(STAR_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+set(STAR_GENCPP /usr/lib/gencpp/gen_cpp.py)
+set(STAR_GENCPP_TEMPLATES /usr/share/gencpp)
+set(STAR_ROS_MSG_OUT ${CMAKE_BINARY_DIR}/generated/ros)
+
+# star_generate_ros_messages(PACKAGE name FILES a.msg b.srv ... SEARCH pkg:dir ...)
+function(star_generate_ros_messages)
+  cmake_parse_arguments(G "" "PACKAGE" "FILES;SEARCH" ${ARGN})
+  set(includes)
+  foreach(s ${G_SEARCH})
+    list(APPEND includes -I ${s})
+  endforeach()
+  set(headers)
+  foreach(f ${G_FILES})
+    get_filename_component(name ${f} NAME_WE)
+    set(out ${STAR_ROS_MSG_OUT}/${G_PACKAGE}/${name}.h)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${STAR_DEBIAN_PYTHON} ${STAR_GENCPP} ${CMAKE_CURRENT_SOURCE_DIR}/${f}
+              -p ${G_PACKAGE} -o ${STAR_ROS_MSG_OUT}/${G_PACKAGE} -e ${STAR_GENCPP_TEMPLATES}
+              ${includes}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f}
+      COMMENT "gencpp ${G_PACKAGE}/${name}"
+      VERBATIM)
+    list(APPEND headers ${out})
+  endforeach()
+  add_custom_target(${G_PACKAGE}_generate DEPENDS ${headers})
+  add_library(${G_PACKAGE} INTERFACE)
+  add_dependencies(${G_PACKAGE} ${G_PACKAGE}_generate)
+  target_include_directories(${G_PACKAGE} INTERFACE ${STAR_ROS_MSG_OUT})
+  target_link_libraries(${G_PACKAGE} INTERFACE PkgConfig::ROSCPP)
+endfunction()
+
+set(fp_msgs msg/JointAngles.msg msg/OrientationNautical.msg msg/Pose.msg)
+set(fp_srvs srv/Initialize.srv srv/Calibrate.srv srv/RequestData.srv srv/MoveJoint.srv
+  srv/SimplePath.srv srv/GetStatus.srv srv/GetListFloat.srv srv/IsMotorMoving.srv
+  srv/ForwardKinematics.srv)
+list(TRANSFORM fp_msgs PREPEND fp_core_msgs/)
+list(TRANSFORM fp_srvs PREPEND fp_core_msgs/)
+star_generate_ros_messages(PACKAGE fp_core_msgs FILES ${fp_msgs} ${fp_srvs}
+  SEARCH fp_core_msgs:${CMAKE_CURRENT_SOURCE_DIR}/fp_core_msgs/msg
+         geometry_msgs:/usr/share/geometry_msgs/msg
+         std_msgs:/usr/share/std_msgs/msg)
