@@ -1,0 +1,268 @@
+// PluginArmProb3Ros: the ArmInterface over roscpp to the P-Rob 3's onboard node (myP), see
+// shared/robots/myp_ros.md. Degrees and actuator ids 1..6 on the wire; each joint's sign and
+// offset between myP and the URDF are properties. Any failed call (success false, no answer
+// within the timeout, the service or the master gone) is an error the driver sees.
+#include <fp_core_msgs/Calibrate.h>
+#include <fp_core_msgs/GetListFloat.h>
+#include <fp_core_msgs/GetStatus.h>
+#include <fp_core_msgs/Initialize.h>
+#include <fp_core_msgs/MoveJoint.h>
+#include <fp_core_msgs/RequestData.h>
+#include <sensor_msgs/JointState.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "RosSession.hpp"
+#include "star/ArmInterface.hpp"
+#include "star/Plugin.hpp"
+
+namespace star {
+
+namespace {
+constexpr double kDeg = 180.0 / M_PI;
+
+const char* statusName(uint32_t s) {
+  static const char* names[] = {"NONE",   "CONNECT",   "DISCONNECT", "READY",  "STOP",
+                                "ERROR",  "BUSY",      "RUN",        "PAUSE",  "RELEASE",
+                                "RECORD", "CALIBRATE", "PROCESS",    "CHARGE", "LISTEN"};
+  return s < 15 ? names[s] : "UNKNOWN";
+}
+}  // namespace
+
+class PluginArmProb3Ros final : public ArmInterface {
+ public:
+  PluginArmProb3Ros() {
+    for (PropertyBase* p : std::initializer_list<PropertyBase*>{
+             &masterUri_, &namespace_, &robotKind_, &robotName_, &calibrate_, &signs_, &offsets_,
+             &stateUnits_, &streamMode_, &callTimeout_, &stateTimeout_})
+      properties().add(*p);
+  }
+
+  ArmResult connect(const ArmDescription& arm) override {
+    const size_t n = arm.jointNames.size();
+    if (signs_().size() != n || offsets_().size() != n)
+      return fail(ArmResult::Code::Refused,
+                  "JointSigns and JointOffsets need " + std::to_string(n) + " values each");
+    for (double s : signs_())
+      if (s != 1.0 && s != -1.0)
+        return fail(ArmResult::Code::Refused, "JointSigns must be 1 or -1");
+    arm_ = arm;
+    nh_ = std::make_unique<ros::NodeHandle>(namespace_());
+    if (!ros::service::waitForService(nh_->resolveName("core/connect"),
+                                      int32_t(callTimeout_() * 1000)))
+      return fail(ArmResult::Code::NotConnected, "service " + nh_->resolveName("core/connect") +
+                                                     " is not offered (is the "
+                                                     "robot's node running, and Namespace right?)");
+    fp_core_msgs::Initialize init;
+    init.request.robot_kind = robotKind_();
+    init.request.robot_name = robotName_();
+    if (ArmResult r = call("core/connect", init); !r.ok()) return r;
+    if (calibrate_()) {
+      fp_core_msgs::Calibrate cal;
+      if (ArmResult r = call("core/calibrate", cal); !r.ok()) return r;
+    }
+    fp_core_msgs::GetStatus status;
+    if (ArmResult r = call("core/get_status", status); !r.ok()) return r;
+    if (status.response.status != fp_core_msgs::GetStatus::Response::READY)
+      return fail(ArmResult::Code::Refused, std::string("after connect the robot is ") +
+                                                statusName(status.response.status) + ", not READY");
+    jointStates_ = nh_->subscribe<sensor_msgs::JointState>(
+        "joint_states", 1, [this](const sensor_msgs::JointState::ConstPtr& m) { onState(*m); });
+    spinner_ = std::make_unique<ros::AsyncSpinner>(1);
+    spinner_->start();
+    connected_ = true;
+    status_ = ArmStatusCode::Ready;
+    if (logger()) logger()->info("connected to {} (READY)", nh_->resolveName("core"));
+    return ArmResult::success();
+  }
+
+  ArmResult readJointState(manipulation_msgs::JointState& state) override {
+    if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
+    const size_t n = arm_.jointNames.size();
+    state.positions.resize(n);
+    state.velocities.assign(n, 0.0);
+    {
+      std::lock_guard<std::mutex> lock(stateMutex_);
+      const double age =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - lastState_).count();
+      if (haveState_ && age <= stateTimeout_()) {
+        for (size_t j = 0; j < n; ++j) {
+          state.positions[j] = toUrdf(j, statePositions_[j]);
+          state.velocities[j] = signs_()[j] * stateVelocities_[j];
+        }
+        state.names = arm_.jointNames;
+        state.stamp = toSeconds(clock().now());
+        return ArmResult::success();
+      }
+    }
+    // No joint_states within StateTimeout: ask the robot directly (degrees).
+    fp_core_msgs::GetListFloat read;
+    if (ArmResult r = call("core/read_actuator_position", read); !r.ok()) return r;
+    if (read.response.values.size() < n)
+      return fail(ArmResult::Code::CommunicationError,
+                  "read_actuator_position gave " + std::to_string(read.response.values.size()) +
+                      " values, the arm has " + std::to_string(n));
+    for (size_t j = 0; j < n; ++j) state.positions[j] = toUrdf(j, read.response.values[j] / kDeg);
+    state.names = arm_.jointNames;
+    state.stamp = toSeconds(clock().now());
+    return ArmResult::success();
+  }
+
+  ArmResult sendJointSetpoint(const std::vector<double>& positions,
+                              const std::vector<double>& velocities) override {
+    if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
+    const size_t n = arm_.jointNames.size();
+    if (positions.size() != n || velocities.size() != n)
+      return fail(ArmResult::Code::InvalidSetpoint, "setpoint has the wrong size");
+    fp_core_msgs::MoveJoint mj;
+    double speed = 1.0, acceleration = 0;  // deg/s, deg/s^2: one value for all joints
+    for (size_t j = 0; j < n; ++j) {
+      if (!std::isfinite(positions[j]) || positions[j] < arm_.limits.lower[j] ||
+          positions[j] > arm_.limits.upper[j])
+        return fail(ArmResult::Code::InvalidSetpoint,
+                    "setpoint joint " + std::to_string(j + 1) + " is outside its limits");
+      mj.request.actuator_ids.push_back(int64_t(j + 1));
+      mj.request.position.push_back(toMyp(j, positions[j]) * kDeg);
+      speed = std::max(speed, std::fabs(velocities[j]) * kDeg);
+      acceleration = std::max(acceleration, arm_.limits.maxAcceleration[j] * kDeg);
+    }
+    mj.request.velocity = speed;
+    mj.request.acceleration = acceleration;
+    mj.request.block = false;
+    mj.request.relative = false;
+    if (ArmResult r = call("core/move_joint", mj); !r.ok()) return r;
+    status_ = ArmStatusCode::Moving;
+    return ArmResult::success();
+  }
+
+  ArmResult stop() override {
+    if (!connected_) return ArmResult::success();
+    fp_core_msgs::RequestData stop, disconnect;
+    ArmResult r = call("core/stop", stop);
+    ArmResult d = call("core/disconnect", disconnect);
+    connected_ = false;
+    status_ = ArmStatusCode::Stopped;
+    return r.ok() ? d : r;
+  }
+
+  ArmStatusCode status() const override { return status_; }
+
+  void dismiss() override {
+    if (connected_) stop();
+    if (spinner_) spinner_->stop();
+    jointStates_.shutdown();
+    clients_.clear();
+    spinner_.reset();
+    nh_.reset();
+  }
+
+ protected:
+  Status setup() override {
+    const char* env = std::getenv("ROS_MASTER_URI");
+    const std::string master = !masterUri_().empty() ? masterUri_() : (env ? env : "");
+    if (master.empty()) return Status::Failure("no ROS master: set MasterUri or ROS_MASTER_URI");
+    return ros_bridge::startRos("star_arm_bridge", master);
+  }
+
+ private:
+  // myP joint angle (rad) = sign * (URDF angle - offset).
+  double toMyp(size_t j, double urdf) const { return signs_()[j] * (urdf - offsets_()[j]); }
+  double toUrdf(size_t j, double myp) const { return signs_()[j] * myp + offsets_()[j]; }
+
+  void onState(const sensor_msgs::JointState& m) {
+    const size_t n = arm_.jointNames.size();
+    if (m.position.size() < n) return;  // not ours to use; the fallback read takes over
+    const double unit = stateUnits_() == "deg" ? 1.0 / kDeg : 1.0;
+    std::lock_guard<std::mutex> lock(stateMutex_);
+    statePositions_.assign(m.position.begin(), m.position.begin() + long(n));
+    stateVelocities_.assign(n, 0.0);
+    for (size_t j = 0; j < n; ++j) {
+      statePositions_[j] *= unit;
+      if (m.velocity.size() >= n) stateVelocities_[j] = m.velocity[j] * unit;
+    }
+    lastState_ = std::chrono::steady_clock::now();
+    haveState_ = true;
+  }
+
+  // A persistent client per service (one TCP connection, no master lookup per call); the call
+  // runs on the TimedCaller with everything it touches owned by the task, since a call that
+  // times out keeps running there.
+  template <class Srv>
+  ArmResult call(const std::string& service, Srv& srv) {
+    const std::string name = nh_->resolveName(service);
+    auto it = clients_.find(name);
+    if (it == clients_.end() || !it->second.isValid())
+      it = clients_.insert_or_assign(name, nh_->serviceClient<Srv>(service, true)).first;
+    auto box = std::make_shared<Srv>(srv);
+    auto answered = std::make_shared<std::atomic<bool>>(false);
+    ros::ServiceClient client = it->second;
+    Status s = caller_.run(name, std::chrono::milliseconds(int64_t(callTimeout_() * 1000)),
+                           [box, answered, client]() mutable {
+                             const bool ok = client.call(*box);
+                             answered->store(ok);
+                             return ok;
+                           });
+    if (!s) {
+      clients_.erase(name);
+      return fail(answered->load() ? ArmResult::Code::CommunicationError : ArmResult::Code::Timeout,
+                  s.reason());
+    }
+    srv = *box;
+    if (!srv.response.success)
+      return fail(ArmResult::Code::Refused,
+                  name + " answered success=false: " + srv.response.message);
+    return ArmResult::success();
+  }
+
+  ArmResult fail(ArmResult::Code c, const std::string& why) {
+    status_ = ArmStatusCode::Fault;
+    return ArmResult::failure(c, why);
+  }
+
+  VProperty<std::string> masterUri_{"MasterUri", "", "",
+                                    "the robot's ROS master (empty: ROS_MASTER_URI)"};
+  VProperty<std::string> namespace_{"Namespace", "/PRob2R", "", "the robot node's namespace"};
+  VProperty<std::string> robotKind_{"RobotKind", "Connect to Robot", "", "connect: robot_kind"};
+  VProperty<std::string> robotName_{"RobotName", "PRob2R", "", "connect: robot_name"};
+  VProperty<bool> calibrate_{"Calibrate", false, "", "calibrate after connecting"};
+  VProperty<std::vector<double>> signs_{
+      "JointSigns", {1, 1, 1, 1, 1, 1}, "", "per joint, myP angle = sign * (URDF angle - offset)"};
+  VProperty<std::vector<double>> offsets_{
+      "JointOffsets", {0, 0, 0, 0, 0, 0}, "rad", "per joint, see JointSigns"};
+  VProperty<std::string> stateUnits_{"JointStateUnits", "rad", "",
+                                     "units of the robot's joint_states topic: rad (the "
+                                     "sensor_msgs/JointState convention, the default) or deg",
+                                     valid::oneOf({"rad", "deg"})};
+  VProperty<std::string> streamMode_{"StreamMode", "move_joint", "",
+                                     "move_joint: one non-blocking move_joint per setpoint "
+                                     "(run_simple_path is not implemented yet)",
+                                     valid::oneOf({"move_joint"})};
+  VProperty<double> callTimeout_{"CallTimeout", 1.0, "s", "longest wait for a service answer",
+                                 valid::inRange(0.01, 60.0)};
+  VProperty<double> stateTimeout_{"StateTimeout", 0.2, "s",
+                                  "joint_states older than this: read_actuator_position instead",
+                                  valid::inRange(0.001, 10.0)};
+
+  ArmDescription arm_;
+  std::unique_ptr<ros::NodeHandle> nh_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  ros::Subscriber jointStates_;
+  ros_bridge::TimedCaller caller_;
+  std::map<std::string, ros::ServiceClient> clients_;
+  std::mutex stateMutex_;
+  std::vector<double> statePositions_, stateVelocities_;
+  std::chrono::steady_clock::time_point lastState_{};
+  bool haveState_ = false;
+  std::atomic<bool> connected_{false};
+  ArmStatusCode status_ = ArmStatusCode::Disconnected;
+};
+
+}  // namespace star
+
+STAR_EXPORT_PLUGIN(star::PluginArmProb3Ros, star::ArmInterface)

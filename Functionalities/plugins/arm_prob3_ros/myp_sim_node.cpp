@@ -1,0 +1,276 @@
+// myp-sim-node: a stand-in for the P-Rob 3's onboard node (myP 1.4), for tests and for users
+// without a robot. It offers the services and the joint_states topic of shared/robots/myp_ros.md
+// under the namespace (degrees on the wire, actuator ids 1..6, READY only after connect), with
+// the simulated arm (plugin arm_simulated, limits from arm_prob3_kinematics) behind them.
+//
+// Private parameters (~name): namespace (/PRob2R), joint_state_units (rad), joint_signs
+// (six 1/-1: myP angle = sign * simulated angle), rate (100 Hz), and fault injection:
+// refuse_calls (bool: every call fails at the transport), fail_after (int: move_joint answers
+// success=false after N calls), delay (s: every answer is late), die_after (int: the node exits
+// after N move_joint calls, as a robot that dies mid-motion).
+#include <fp_core_msgs/Calibrate.h>
+#include <fp_core_msgs/ForwardKinematics.h>
+#include <fp_core_msgs/GetListFloat.h>
+#include <fp_core_msgs/GetStatus.h>
+#include <fp_core_msgs/Initialize.h>
+#include <fp_core_msgs/IsMotorMoving.h>
+#include <fp_core_msgs/JointAngles.h>
+#include <fp_core_msgs/MoveJoint.h>
+#include <fp_core_msgs/RequestData.h>
+#include <fp_core_msgs/SimplePath.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+#include "star/ArmInterface.hpp"
+#include "star/Config.hpp"
+#include "star/Plugin.hpp"
+
+namespace {
+
+using fp_core_msgs::GetStatus;
+constexpr double kDeg = 180.0 / M_PI;
+
+template <class T>
+std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& name,
+                              star::Clock& clock) {
+  auto made = loader.create<T>(name);
+  if (!made) throw std::runtime_error(made.reason());
+  auto cfg = star::findConfigFile("plugins/" + name + ".xml");
+  if (cfg) {
+    auto props = star::parseFunctionalityConfig(cfg.value());
+    if (!props) throw std::runtime_error(props.reason());
+    for (const auto& p : props->properties)
+      if (star::PropertyBase* prop = made.value()->properties().find(p.name))
+        if (auto s = prop->setFromText(p.value); !s) throw std::runtime_error(s.reason());
+  }
+  if (auto s = made.value()->start({&clock, star::makeLogger("myp-sim-node." + name), name}); !s)
+    throw std::runtime_error(name + ": " + s.reason());
+  return made.value();
+}
+
+class SimNode {
+ public:
+  SimNode() : priv_("~") {
+    priv_.param<std::string>("namespace", ns_, "/PRob2R");
+    priv_.param<std::string>("joint_state_units", units_, "rad");
+    priv_.param("refuse_calls", refuse_, false);
+    priv_.param("fail_after", failAfter_, -1);
+    priv_.param("die_after", dieAfter_, -1);
+    priv_.param("delay", delay_, 0.0);
+    priv_.param("rate", rate_, 100.0);
+    std::vector<double> signs;
+    priv_.param("joint_signs", signs, std::vector<double>(6, 1.0));
+    signs_ = signs.size() == 6 ? signs : std::vector<double>(6, 1.0);
+
+    star::PluginLoader loader(star::PluginLoader::searchPathFromEnvironment());
+    kinematics_ = loadPlugin<star::ArmKinematicsInterface>(loader, "arm_prob3_kinematics", clock_);
+    arm_ = loadPlugin<star::ArmInterface>(loader, "arm_simulated", clock_);
+    if (auto r = arm_->connect({kinematics_->jointNames(), kinematics_->limits()}); !r.ok())
+      throw std::runtime_error(r.message);
+
+    ros::NodeHandle nh(ns_);
+    services_ = {
+        nh.advertiseService("core/connect", &SimNode::onConnect, this),
+        nh.advertiseService("core/calibrate", &SimNode::onCalibrate, this),
+        nh.advertiseService("core/disconnect", &SimNode::onDisconnect, this),
+        nh.advertiseService("core/stop", &SimNode::onStop, this),
+        nh.advertiseService("core/pause", &SimNode::onAccept, this),
+        nh.advertiseService("core/resume", &SimNode::onAccept, this),
+        nh.advertiseService("core/hold", &SimNode::onAccept, this),
+        nh.advertiseService("core/release", &SimNode::onAccept, this),
+        nh.advertiseService("core/move_joint", &SimNode::onMoveJoint, this),
+        nh.advertiseService("core/run_simple_path", &SimNode::onSimplePath, this),
+        nh.advertiseService("core/get_status", &SimNode::onGetStatus, this),
+        nh.advertiseService("core/read_actuator_position", &SimNode::onReadPosition, this),
+        nh.advertiseService("core/is_motor_moving", &SimNode::onIsMoving, this),
+        nh.advertiseService("core/forward_kinematics", &SimNode::onForwardKinematics, this)};
+    jointStates_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
+    // What move_joint received, in degrees as on the wire: for tests and for watching.
+    received_ = priv_.advertise<fp_core_msgs::JointAngles>("received_move_joint", 100);
+  }
+
+  void run() {
+    ros::AsyncSpinner spinner(2);
+    spinner.start();
+    ros::Rate rate(rate_);
+    std::printf("myp-sim-node: serving %s/core/* (%s on joint_states)\n", ns_.c_str(),
+                units_.c_str());
+    std::fflush(stdout);
+    while (ros::ok()) {
+      publishState();
+      rate.sleep();
+    }
+  }
+
+ private:
+  // Fault injection common to every service; false = fail at the transport level.
+  bool enter() {
+    if (delay_ > 0) ros::WallDuration(delay_).sleep();
+    return !refuse_;
+  }
+  template <class Res>
+  bool answer(Res& res, bool ok, const std::string& message) {
+    res.success = ok;
+    res.message = message;
+    return true;
+  }
+
+  bool onConnect(fp_core_msgs::Initialize::Request& req, fp_core_msgs::Initialize::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    connected_ = true;
+    status_ = GetStatus::Response::READY;
+    return answer(res, true, "connected: " + req.robot_kind + " / " + req.robot_name);
+  }
+  bool onCalibrate(fp_core_msgs::Calibrate::Request&, fp_core_msgs::Calibrate::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return answer(res, connected_, connected_ ? "calibrated" : "not connected");
+  }
+  bool onDisconnect(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    connected_ = false;
+    status_ = GetStatus::Response::DISCONNECT;
+    return answer(res, true, "disconnected");
+  }
+  bool onStop(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    arm_->stop();
+    if (connected_) status_ = GetStatus::Response::STOP;
+    return answer(res, true, "stopped");
+  }
+  bool onAccept(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
+    if (!enter()) return false;
+    return answer(res, true, "ok");
+  }
+  bool onMoveJoint(fp_core_msgs::MoveJoint::Request& req, fp_core_msgs::MoveJoint::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++moves_;
+    if (dieAfter_ >= 0 && moves_ > dieAfter_) {
+      std::fprintf(stderr, "myp-sim-node: dying after %d move_joint calls (fault injection)\n",
+                   dieAfter_);
+      std::_Exit(1);
+    }
+    if (failAfter_ >= 0 && moves_ > failAfter_) return answer(res, false, "fault injection");
+    if (!connected_ || status_ == GetStatus::Response::DISCONNECT)
+      return answer(res, false, "not connected");
+    if (req.relative) return answer(res, false, "relative moves are not simulated");
+    if (req.actuator_ids.size() != req.position.size()) return answer(res, false, "size mismatch");
+    std::vector<double> target = current();
+    for (size_t i = 0; i < req.actuator_ids.size(); ++i) {
+      const int64_t id = req.actuator_ids[i];
+      if (id < 1 || id > 6) return answer(res, false, "actuator id " + std::to_string(id));
+      target[size_t(id - 1)] = signs_[size_t(id - 1)] * req.position[i] / kDeg;
+    }
+    fp_core_msgs::JointAngles seen;
+    for (double d : req.position) seen.positions.push_back(float(d));
+    received_.publish(seen);
+    // Feed-forward from consecutive targets, as the simulated arm expects.
+    const ros::WallTime now = ros::WallTime::now();
+    std::vector<double> velocity(6, 0.0);
+    const double dt = (now - lastMove_).toSec();
+    if (!lastTarget_.empty() && dt > 1e-4 && dt < 0.2)
+      for (size_t j = 0; j < 6; ++j) velocity[j] = (target[j] - lastTarget_[j]) / dt;
+    lastTarget_ = target;
+    lastMove_ = now;
+    const star::ArmResult r = arm_->sendJointSetpoint(target, velocity);
+    if (r.ok()) status_ = GetStatus::Response::RUN;
+    return answer(res, r.ok(), r.ok() ? "moving" : r.message);
+  }
+  bool onSimplePath(fp_core_msgs::SimplePath::Request&, fp_core_msgs::SimplePath::Response& res) {
+    if (!enter()) return false;
+    return answer(res, false, "run_simple_path is not simulated");
+  }
+  bool onGetStatus(GetStatus::Request&, GetStatus::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Moving under move_joint(block=false) still accepts commands: READY.
+    res.status = status_ == uint32_t(GetStatus::Response::RUN)
+                     ? uint32_t(GetStatus::Response::READY)
+                     : status_;
+    return answer(res, true, "");
+  }
+  bool onReadPosition(fp_core_msgs::GetListFloat::Request&,
+                      fp_core_msgs::GetListFloat::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!connected_) return answer(res, false, "not connected");
+    for (size_t j = 0; j < 6; ++j) res.values.push_back(signs_[j] * current()[j] * kDeg);
+    return answer(res, true, "");
+  }
+  bool onIsMoving(fp_core_msgs::IsMotorMoving::Request& req,
+                  fp_core_msgs::IsMotorMoving::Response& res) {
+    if (!enter()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    star::manipulation_msgs::JointState s;
+    arm_->readJointState(s);
+    for (int64_t id : req.actuator_ids)
+      res.moving.push_back(id >= 1 && id <= 6 && std::fabs(s.velocities[size_t(id - 1)]) > 1e-3);
+    return answer(res, true, "");
+  }
+  bool onForwardKinematics(fp_core_msgs::ForwardKinematics::Request&,
+                           fp_core_msgs::ForwardKinematics::Response& res) {
+    if (!enter()) return false;
+    return answer(res, false, "forward_kinematics is not simulated");
+  }
+
+  std::vector<double> current() {
+    star::manipulation_msgs::JointState s;
+    arm_->readJointState(s);
+    return s.positions;
+  }
+
+  void publishState() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!connected_) return;  // the robot publishes only after connect
+    star::manipulation_msgs::JointState s;
+    if (!arm_->readJointState(s).ok()) return;
+    sensor_msgs::JointState m;
+    m.header.stamp = ros::Time::now();
+    const double unit = units_ == "deg" ? kDeg : 1.0;
+    for (size_t j = 0; j < 6; ++j) {
+      m.name.push_back("joint" + std::to_string(j + 1));
+      m.position.push_back(signs_[j] * s.positions[j] * unit);
+      m.velocity.push_back(signs_[j] * s.velocities[j] * unit);
+    }
+    jointStates_.publish(m);
+  }
+
+  ros::NodeHandle priv_;
+  std::string ns_, units_;
+  bool refuse_ = false;
+  int failAfter_ = -1, dieAfter_ = -1, moves_ = 0;
+  double delay_ = 0, rate_ = 100;
+  std::vector<double> signs_;
+  star::RealtimeClock clock_;
+  std::shared_ptr<star::ArmKinematicsInterface> kinematics_;
+  std::shared_ptr<star::ArmInterface> arm_;
+  std::vector<ros::ServiceServer> services_;
+  ros::Publisher jointStates_, received_;
+  std::mutex mutex_;
+  bool connected_ = false;
+  uint32_t status_ = GetStatus::Response::CONNECT;
+  std::vector<double> lastTarget_;
+  ros::WallTime lastMove_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "myp_sim_node");
+  try {
+    SimNode node;
+    node.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "myp-sim-node: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
