@@ -18,6 +18,11 @@ run() {  # name, then the command; keeps going so that every suite reports
   fi
 }
 
+# The ROS tests (label ros) need a master: one on a free loopback port, stopped on exit
+# whatever happens (the trap in ros-master.sh).
+# shellcheck source=/dev/null
+source "$root/scripts/ros-master.sh"
+
 run "all tests (build/)" ctest --test-dir "$root/build" -j2 --output-on-failure --timeout 600
 
 run "configure build-tsan" cmake -S "$root" -B "$root/build-tsan" -DSTAR_FRAMEWORK_ONLY=ON \

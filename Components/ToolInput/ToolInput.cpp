@@ -39,6 +39,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     results_ = nlohmann::json::array();
     allReached_ = true;
     maxDeviation_ = duration_ = 0;
+    firstError_.clear();
     return Status::Ok();
   }
 
@@ -94,6 +95,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     } else {
       r["goal_reached"] = false;
       r["error"] = s.reason;
+      if (firstError_.empty()) firstError_ = "goal " + std::to_string(next_) + ": " + s.reason;
       allReached_ = false;
       logger()->error("goal {} failed: {}", next_, s.reason);
     }
@@ -111,6 +113,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     out["max_path_deviation_m"] = maxDeviation_;
     out["duration_s"] = duration_;
     out["final_joints"] = finalJoints_;
+    if (!firstError_.empty()) out["error"] = firstError_;
     if (results_.size() > 1) out["goals"] = results_;
     done(allReached_, out.dump());
   }
@@ -129,6 +132,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   double maxDeviation_ = 0, duration_ = 0;
   std::array<double, 2> lastErrors_{NAN, NAN};
   std::vector<double> finalJoints_;
+  std::string firstError_;
 };
 
 class ToolInput final : public StarComponent {

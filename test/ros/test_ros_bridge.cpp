@@ -1,0 +1,236 @@
+// The ROS bridge against myp-sim-node over a real ROS master (ROS_MASTER_URI, started by
+// scripts/test-all.sh on a free loopback port). Each test runs its own node in its own namespace.
+#include <fp_core_msgs/JointAngles.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "star/ArmInterface.hpp"
+#include "star/Deployment.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+
+// myp-sim-node in a child process, with private parameters; killed when the test ends.
+class SimNodeProcess {
+ public:
+  explicit SimNodeProcess(const std::vector<std::string>& params) {
+    static int counter = 0;
+    ns_ = "/star_test_" + std::to_string(getpid()) + "_" + std::to_string(++counter);
+    log_ = ::testing::TempDir() + "/myp_sim" + ns_.substr(1) + ".log";
+    std::vector<std::string> args = {STAR_BIN_DIR "/myp-sim-node",
+                                     "__name:=myp_sim" + ns_.substr(1), "_namespace:=" + ns_};
+    args.insert(args.end(), params.begin(), params.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      freopen(log_.c_str(), "w", stdout);
+      freopen(log_.c_str(), "a", stderr);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    const auto until = std::chrono::steady_clock::now() + 15s;
+    while (std::chrono::steady_clock::now() < until) {
+      std::ifstream f(log_);
+      std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      if (text.find("serving") != std::string::npos) return;
+      std::this_thread::sleep_for(20ms);
+    }
+    ADD_FAILURE() << "myp-sim-node did not start; its log: " << log_;
+  }
+  ~SimNodeProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGINT);
+      int status = 0;
+      for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(20ms);
+      kill(pid_, SIGKILL);
+      waitpid(pid_, &status, 0);
+    }
+  }
+  const std::string& ns() const { return ns_; }
+  bool alive() const {
+    return pid_ > 0 && kill(pid_, 0) == 0 && waitpid(pid_, nullptr, WNOHANG) == 0;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string ns_, log_;
+};
+
+struct Bridge {
+  star::RealtimeClock clock;
+  star::PluginLoader loader{{STAR_BUILD_LIB_DIR}};
+  std::shared_ptr<star::ArmInterface> arm;
+  std::shared_ptr<star::ArmKinematicsInterface> kinematics;
+  star::Status status = star::Status::Ok();
+
+  explicit Bridge(const std::vector<std::pair<std::string, std::string>>& props) {
+    auto k = loader.create<star::ArmKinematicsInterface>("arm_prob3_kinematics");
+    auto a = loader.create<star::ArmInterface>("arm_prob3_ros");
+    if (!k || !a) {
+      status = star::Status::Failure("plugins not found");
+      return;
+    }
+    kinematics = k.value();
+    kinematics->properties().find("Urdf")->setFromText(STAR_SOURCE_DIR "/urdf/prob3.urdf");
+    status = kinematics->start({&clock, nullptr, "k"});
+    if (!status) return;
+    arm = a.value();
+    for (const auto& [key, value] : props)
+      if (star::Status s = arm->properties().find(key)->setFromText(value); !s) status = s;
+    if (status) status = arm->start({&clock, nullptr, "ArmInterface"});
+  }
+  star::ArmResult connect() {
+    return arm->connect({kinematics->jointNames(), kinematics->limits()});
+  }
+  ~Bridge() {
+    if (arm) arm->dismiss();
+  }
+};
+
+TEST(RosBridge, ConnectsAndReadsTheReadyPose) {
+  SimNodeProcess node({});
+  Bridge b({{"Namespace", node.ns()}});
+  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  EXPECT_EQ(b.arm->status(), star::ArmStatusCode::Disconnected);
+  const star::ArmResult r = b.connect();
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(b.arm->status(), star::ArmStatusCode::Ready);
+  std::this_thread::sleep_for(100ms);
+  star::manipulation_msgs::JointState s;
+  ASSERT_TRUE(b.arm->readJointState(s).ok());
+  const std::vector<double> ready = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+  ASSERT_EQ(s.positions.size(), 6u);
+  for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(s.positions[j], ready[j], 1e-5) << j;
+  EXPECT_TRUE(b.arm->stop().ok());
+}
+
+TEST(RosBridge, NoNodeOrRefusedCallsAreClearErrors) {
+  {
+    Bridge b({{"Namespace", "/nobody_here"}, {"CallTimeout", "0.3"}});
+    ASSERT_TRUE(b.status.ok()) << b.status.reason();
+    const star::ArmResult r = b.connect();
+    EXPECT_FALSE(r.ok());
+    EXPECT_THAT(r.message, HasSubstr("/nobody_here/core/connect is not offered"));
+  }
+  SimNodeProcess refusing({"_refuse_calls:=true"});
+  Bridge b({{"Namespace", refusing.ns()}});
+  const star::ArmResult r = b.connect();
+  EXPECT_FALSE(r.ok());
+  EXPECT_THAT(r.message, HasSubstr("core/connect"));
+  SimNodeProcess slow({"_delay:=2.0"});
+  Bridge c({{"Namespace", slow.ns()}, {"CallTimeout", "0.5"}});
+  const auto t0 = std::chrono::steady_clock::now();
+  const star::ArmResult timeout = c.connect();
+  EXPECT_FALSE(timeout.ok());
+  EXPECT_THAT(timeout.message, HasSubstr("no answer within 500 ms"));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+}
+
+TEST(RosBridge, DegreesAndSignsOnTheWire) {
+  SimNodeProcess node({"_joint_signs:=[-1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"});
+  Bridge b({{"Namespace", node.ns()}, {"JointSigns", "-1 1 1 1 1 1"}});
+  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  ASSERT_TRUE(b.connect().ok());
+  std::vector<fp_core_msgs::JointAngles> seen;
+  std::mutex m;
+  ros::NodeHandle nh;
+  auto sub = nh.subscribe<fp_core_msgs::JointAngles>(
+      "/myp_sim" + node.ns().substr(1) + "/received_move_joint", 10,
+      [&](const fp_core_msgs::JointAngles::ConstPtr& msg) {
+        std::lock_guard<std::mutex> l(m);
+        seen.push_back(*msg);
+      });
+  std::this_thread::sleep_for(300ms);  // let the subscription connect
+  const std::vector<double> target = {0.01, 0.31, 1.29, 0.0, 1.5415927, 0.02};
+  ASSERT_TRUE(b.arm->sendJointSetpoint(target, std::vector<double>(6, 0.0)).ok());
+  for (int i = 0; i < 100; ++i) {
+    {
+      std::lock_guard<std::mutex> l(m);
+      if (!seen.empty()) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  std::lock_guard<std::mutex> l(m);
+  ASSERT_FALSE(seen.empty());
+  const auto& deg = seen.front().positions;
+  ASSERT_EQ(deg.size(), 6u);
+  EXPECT_NEAR(deg[0], -0.01 * 180 / M_PI, 1e-4);  // sign -1 on joint 1
+  EXPECT_NEAR(deg[1], 0.31 * 180 / M_PI, 1e-4);
+  EXPECT_NEAR(deg[2], 1.29 * 180 / M_PI, 1e-4);
+  EXPECT_NEAR(deg[5], 0.02 * 180 / M_PI, 1e-4);
+}
+
+struct RunResult {
+  star::Status loaded = star::Status::Ok();
+  star::DeploymentOutcome outcome;
+  double seconds = 0;
+};
+
+RunResult runDeployment(const std::string& ns, const std::vector<std::string>& sets) {
+  RunResult out;
+  star::RealtimeClock clock;
+  star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
+  auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml");
+  std::vector<star::Override> overrides{
+      star::parseOverride("ArmDriver.ArmInterface.Namespace=" + ns).value()};
+  for (const auto& s : sets) overrides.push_back(star::parseOverride(s).value());
+  star::Deployment d(runtime);
+  out.loaded = d.load(spec.value(), overrides);
+  if (!out.loaded) return out;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(d.start().ok());
+  out.outcome = runtime.waitForOutcome();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  d.stop();
+  return out;
+}
+
+TEST(RosBridge, LineMotionThroughTheSimulatedNodeReachesTheGoal) {
+  SimNodeProcess node({});
+  RunResult r = runDeployment(node.ns(), {});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.success) << r.outcome.message;
+  const auto j = nlohmann::json::parse(r.outcome.message);
+  EXPECT_TRUE(j["goal_reached"].get<bool>());
+  EXPECT_LT(j["final_position_error_m"].get<double>(), 0.001);
+}
+
+TEST(RosBridge, RefusedMoveStopsTheDriver) {
+  SimNodeProcess node({"_fail_after:=40"});
+  RunResult r = runDeployment(node.ns(), {});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  // The driver's error reaches the runner directly, or through ToolInput's result: either way
+  // the run fails and says why.
+  EXPECT_FALSE(r.outcome.success);
+  EXPECT_THAT(r.outcome.message, HasSubstr("success=false: fault injection"));
+  EXPECT_LT(r.seconds, 5.0);
+}
+
+TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
+  SimNodeProcess node({"_die_after:=40"});
+  RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.CallTimeout=0.5"});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  // The driver's error reaches the runner directly, or through ToolInput's result: either way
+  // the run fails and says why.
+  EXPECT_FALSE(r.outcome.success);
+  EXPECT_THAT(r.outcome.message, HasSubstr("move_joint"));
+  EXPECT_LT(r.seconds, 5.0);
+  EXPECT_FALSE(node.alive());
+}
+
+}  // namespace
