@@ -62,8 +62,10 @@ class ToolInputCommandActivity final : public SporadicActivity {
   void onStatus() {
     ArmStatus s;
     while (status_.read(s) == ReadResult::NewData) {
-      if (s.state == ArmStatus::State::Idle && waiting_ == 0 && next_ == 0) {
-        send();  // the driver knows where the arm is: first goal
+      // The first status that is not Moving says the driver is ready (over ROS it may be a
+      // latched Done or Error of an earlier client): first goal.
+      if (s.state != ArmStatus::State::Moving && waiting_ == 0 && next_ == 0) {
+        send();
         continue;
       }
       if (waiting_ == 0 || s.command_id != waiting_) continue;

@@ -217,11 +217,20 @@ Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime)
   for (VariantActivity* a : activities_) {
     for (PortBase* p : a->ports()) {
       p->setPath(a->path() + "." + p->name());
-      Transport* t = runtime.transport(p->transport());
+      std::string why;
+      Transport* t = runtime.transport(p->transport(), &why);
       if (!t)
         return Status::Failure(cfg.source.file + ": port '" + p->path() + "': unknown transport '" +
-                               p->transport() + "'");
-      if (Status s = t->connect(*p); !s) return s;
+                               p->transport() + "' (" + why + ")");
+      // A publisher always delivers in process too; another transport adds a way out.
+      const bool alsoInProcess =
+          p->direction() == PortBase::Direction::Publisher && t != &runtime.inProcess();
+      if (alsoInProcess)
+        if (Status s = runtime.inProcess().connect(*p); !s) return s;
+      if (Status s = t->connect(*p); !s) {
+        if (alsoInProcess) runtime.inProcess().disconnect(*p);
+        return s;
+      }
       connected_.push_back(p);
     }
   }
@@ -284,8 +293,12 @@ Status StarComponent::recover() {
 
 void StarComponent::cleanup() {
   if (runtime_)
-    for (PortBase* p : connected_)
-      if (Transport* t = runtime_->transport(p->transport())) t->disconnect(*p);
+    for (PortBase* p : connected_) {
+      Transport* t = runtime_->transport(p->transport());
+      if (t) t->disconnect(*p);
+      if (t != &runtime_->inProcess() && p->direction() == PortBase::Direction::Publisher)
+        runtime_->inProcess().disconnect(*p);
+    }
   connected_.clear();
   for (VariantActivity* a : activities_) a->cleanup();
   state_.store(State::Created);

@@ -4,14 +4,24 @@ namespace star {
 
 Runtime::Runtime(Clock& clock, PluginLoader loader) : clock_(clock), loader_(std::move(loader)) {}
 
-Transport* Runtime::transport(const std::string& name) {
+Transport* Runtime::transport(const std::string& name, std::string* why) {
   if (name.empty() || name == inProcess_.name()) return &inProcess_;
+  std::lock_guard<std::mutex> lock(transportsMutex_);
   for (auto& t : transports_)
     if (name == t->name()) return t.get();
-  return nullptr;
+  auto loaded = loader_.create<Transport>("star_transport_" + name);
+  if (!loaded) {
+    if (why) *why = loaded.reason();
+    return nullptr;
+  }
+  transports_.push_back(loaded.value());
+  return loaded.value().get();
 }
 
-void Runtime::addTransport(std::unique_ptr<Transport> t) { transports_.push_back(std::move(t)); }
+void Runtime::addTransport(std::shared_ptr<Transport> t) {
+  std::lock_guard<std::mutex> lock(transportsMutex_);
+  transports_.push_back(std::move(t));
+}
 
 void Runtime::report(DeploymentOutcome o) {
   {

@@ -43,3 +43,17 @@ star_generate_ros_messages(PACKAGE fp_core_msgs FILES ${fp_msgs} ${fp_srvs}
   SEARCH fp_core_msgs:${CMAKE_CURRENT_SOURCE_DIR}/fp_core_msgs/msg
          geometry_msgs:/usr/share/geometry_msgs/msg
          std_msgs:/usr/share/std_msgs/msg)
+
+# The project's own types for framework topics over ROS.
+star_generate_ros_messages(PACKAGE star_manipulation_msgs
+  FILES star_manipulation_msgs/msg/ToolMotionCommand.msg star_manipulation_msgs/msg/ArmStatus.msg
+  SEARCH star_manipulation_msgs:${CMAKE_CURRENT_SOURCE_DIR}/star_manipulation_msgs/msg
+         geometry_msgs:/usr/share/geometry_msgs/msg
+         std_msgs:/usr/share/std_msgs/msg)
+
+# The ROS transport: framework topics as ROS topics, loaded as plugin star_transport_ros.
+pkg_check_modules(SENSOR_MSGS REQUIRED IMPORTED_TARGET sensor_msgs)
+pkg_check_modules(TRAJECTORY_MSGS REQUIRED IMPORTED_TARGET trajectory_msgs)
+add_library(star_transport_ros MODULE transport/RosTransport.cpp)
+target_link_libraries(star_transport_ros PRIVATE star_interfaces star_manipulation_msgs
+  PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS)

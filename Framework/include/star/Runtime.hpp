@@ -32,9 +32,10 @@ class Runtime {
   Clock& clock() { return clock_; }
   PluginLoader& plugins() { return loader_; }
   InProcessTransport& inProcess() { return inProcess_; }
-  // nullptr when no transport of that name is registered.
-  Transport* transport(const std::string& name);
-  void addTransport(std::unique_ptr<Transport> t);
+  // The transport of that name: inprocess, one added, or the plugin star_transport_<name>
+  // (loaded on first use). nullptr and `why` when there is none.
+  Transport* transport(const std::string& name, std::string* why = nullptr);
+  void addTransport(std::shared_ptr<Transport> t);
 
   // Called from any thread. The first outcome wins; later ones are logged only.
   void reportDone(const std::string& who, bool success, std::string result);
@@ -51,7 +52,8 @@ class Runtime {
   Clock& clock_;
   PluginLoader loader_;
   InProcessTransport inProcess_;
-  std::vector<std::unique_ptr<Transport>> transports_;
+  std::mutex transportsMutex_;
+  std::vector<std::shared_ptr<Transport>> transports_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<DeploymentOutcome> outcome_;

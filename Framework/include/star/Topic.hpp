@@ -237,10 +237,14 @@ class VPublisher final : public PortBase {
   std::vector<std::unique_ptr<Sink>> sinks_;
 };
 
-// How ports on one topic find each other. "inprocess" is built in; other transports (ROS)
-// register under their own name and are chosen per port in the cfg.
+// How ports on one topic find each other. "inprocess" is built in; other transports (ROS) are
+// chosen per port in the cfg. A publisher always delivers in process too (so that subscribers
+// of its own process get it); another transport adds a way out. A subscriber listens on its
+// transport only.
 class Transport {
  public:
+  // Transports other than inprocess are plugins: library star_transport_<name>.
+  static constexpr const char* kInterfaceName = "star::Transport";
   virtual ~Transport() = default;
   virtual const char* name() const = 0;
   virtual Status connect(PortBase& port) = 0;

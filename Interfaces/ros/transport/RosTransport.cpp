@@ -1,0 +1,261 @@
+// The ROS transport (plugin star_transport_ros): a framework port whose cfg names transport
+// "ros" is a ROS 1 topic of the same name. Standard types where they exist, so that rostopic,
+// rosbag and RViz work on the same topics: joint_state as sensor_msgs/JointState,
+// joint_trajectory as trajectory_msgs/JointTrajectory; ToolMotionCommand and ArmStatus as the
+// project's star_manipulation_msgs. ROS is the distributed engine; nothing here is home-made
+// beyond the conversions.
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <star_manipulation_msgs/ArmStatus.h>
+#include <star_manipulation_msgs/ToolMotionCommand.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "star/Plugin.hpp"
+#include "star/manipulation_msgs/ArmStatus.hpp"
+#include "star/manipulation_msgs/JointState.hpp"
+#include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/manipulation_msgs/ToolMotionCommand.hpp"
+
+namespace star::ros_transport {
+
+namespace mm = manipulation_msgs;
+
+// --- conversions ---------------------------------------------------------------------------
+geometry_msgs::Pose toRos(const Transform3D& t) {
+  geometry_msgs::Pose p;
+  p.position.x = t.position()[0];
+  p.position.y = t.position()[1];
+  p.position.z = t.position()[2];
+  // Rotation matrix to unit quaternion (the largest-diagonal branch keeps it well conditioned).
+  const double tr = t.r(0, 0) + t.r(1, 1) + t.r(2, 2);
+  double w, x, y, z;
+  if (tr > 0) {
+    const double s = 2 * std::sqrt(1 + tr);
+    w = s / 4, x = (t.r(2, 1) - t.r(1, 2)) / s, y = (t.r(0, 2) - t.r(2, 0)) / s,
+    z = (t.r(1, 0) - t.r(0, 1)) / s;
+  } else if (t.r(0, 0) > t.r(1, 1) && t.r(0, 0) > t.r(2, 2)) {
+    const double s = 2 * std::sqrt(1 + t.r(0, 0) - t.r(1, 1) - t.r(2, 2));
+    w = (t.r(2, 1) - t.r(1, 2)) / s, x = s / 4, y = (t.r(0, 1) + t.r(1, 0)) / s,
+    z = (t.r(0, 2) + t.r(2, 0)) / s;
+  } else if (t.r(1, 1) > t.r(2, 2)) {
+    const double s = 2 * std::sqrt(1 + t.r(1, 1) - t.r(0, 0) - t.r(2, 2));
+    w = (t.r(0, 2) - t.r(2, 0)) / s, x = (t.r(0, 1) + t.r(1, 0)) / s, y = s / 4,
+    z = (t.r(1, 2) + t.r(2, 1)) / s;
+  } else {
+    const double s = 2 * std::sqrt(1 + t.r(2, 2) - t.r(0, 0) - t.r(1, 1));
+    w = (t.r(1, 0) - t.r(0, 1)) / s, x = (t.r(0, 2) + t.r(2, 0)) / s,
+    y = (t.r(1, 2) + t.r(2, 1)) / s, z = s / 4;
+  }
+  p.orientation.w = w, p.orientation.x = x, p.orientation.y = y, p.orientation.z = z;
+  return p;
+}
+
+Transform3D fromRos(const geometry_msgs::Pose& p) {
+  const auto& q = p.orientation;
+  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  const double w = q.w / n, x = q.x / n, y = q.y / n, z = q.z / n;  // NaN stays NaN: refused later
+  return Transform3D({p.position.x, p.position.y, p.position.z},
+                     {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                      2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                      2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)});
+}
+
+// Stamps of received samples are the local steady clock at arrival (the RealtimeClock's time
+// base), so that "how old is this state" means the same as in process.
+double arrival() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+sensor_msgs::JointState toRos(const mm::JointState& s) {
+  sensor_msgs::JointState m;
+  m.header.stamp = ros::Time::now();
+  m.name = s.names;
+  m.position = s.positions;
+  m.velocity = s.velocities;
+  return m;
+}
+mm::JointState fromRos(const sensor_msgs::JointState& m) {
+  return mm::JointState{arrival(), m.name, m.position, m.velocity};
+}
+
+// command_id and straight_line travel in header.frame_id ("star:<id>:line" or "star:<id>:joint"),
+// since roscpp overwrites header.seq.
+trajectory_msgs::JointTrajectory toRos(const mm::JointTrajectory& t) {
+  trajectory_msgs::JointTrajectory m;
+  m.header.stamp = ros::Time::now();
+  m.header.frame_id =
+      "star:" + std::to_string(t.command_id) + (t.straight_line ? ":line" : ":joint");
+  m.joint_names = t.joint_names;
+  for (const auto& p : t.points) {
+    trajectory_msgs::JointTrajectoryPoint q;
+    q.positions = p.positions;
+    q.velocities = p.velocities;
+    q.time_from_start = ros::Duration(p.time_from_start);
+    m.points.push_back(std::move(q));
+  }
+  return m;
+}
+mm::JointTrajectory fromRos(const trajectory_msgs::JointTrajectory& m) {
+  mm::JointTrajectory t;
+  const std::string& f = m.header.frame_id;
+  if (f.rfind("star:", 0) == 0) {
+    t.command_id = std::strtoull(f.c_str() + 5, nullptr, 10);
+    t.straight_line = f.size() >= 5 && f.compare(f.size() - 5, 5, ":line") == 0;
+  }
+  t.joint_names = m.joint_names;
+  for (const auto& q : m.points)
+    t.points.push_back({q.positions, q.velocities, q.time_from_start.toSec()});
+  return t;
+}
+
+star_manipulation_msgs::ToolMotionCommand toRos(const mm::ToolMotionCommand& c) {
+  star_manipulation_msgs::ToolMotionCommand m;
+  m.id = c.id;
+  m.target = toRos(c.target);
+  m.motion = c.motion == mm::ToolMotionCommand::Motion::Joint
+                 ? star_manipulation_msgs::ToolMotionCommand::JOINT
+                 : star_manipulation_msgs::ToolMotionCommand::LINEAR;
+  m.speed_scale = c.speed_scale;
+  return m;
+}
+mm::ToolMotionCommand fromRos(const star_manipulation_msgs::ToolMotionCommand& m) {
+  mm::ToolMotionCommand c;
+  c.id = m.id;
+  c.target = fromRos(m.target);
+  c.motion = m.motion == star_manipulation_msgs::ToolMotionCommand::JOINT
+                 ? mm::ToolMotionCommand::Motion::Joint
+                 : mm::ToolMotionCommand::Motion::Linear;
+  c.speed_scale = m.speed_scale;
+  return c;
+}
+
+star_manipulation_msgs::ArmStatus toRos(const mm::ArmStatus& s) {
+  star_manipulation_msgs::ArmStatus m;
+  m.state = uint8_t(s.state);
+  m.command_id = s.command_id;
+  m.waypoint = uint32_t(s.waypoint);
+  m.waypoints = uint32_t(s.waypoints);
+  m.progress = s.progress;
+  m.tcp = toRos(s.tcp);
+  m.distance_to_goal_m = s.distance_to_goal_m;
+  m.max_path_deviation_m = s.max_path_deviation_m;
+  m.duration_s = s.duration_s;
+  m.joints = s.joints;
+  m.reason = s.reason;
+  return m;
+}
+mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
+  mm::ArmStatus s;
+  s.state = m.state <= 3 ? mm::ArmStatus::State(m.state) : mm::ArmStatus::State::Error;
+  s.command_id = m.command_id;
+  s.waypoint = m.waypoint;
+  s.waypoints = m.waypoints;
+  s.progress = m.progress;
+  s.tcp = fromRos(m.tcp);
+  s.distance_to_goal_m = m.distance_to_goal_m;
+  s.max_path_deviation_m = m.max_path_deviation_m;
+  s.duration_s = m.duration_s;
+  s.joints = m.joints;
+  s.reason = m.reason;
+  return s;
+}
+
+// --- the transport -------------------------------------------------------------------------
+template <class T, class RosT>
+class RosSink final : public VPublisher<T>::Sink {
+ public:
+  explicit RosSink(ros::Publisher pub) : pub_(std::move(pub)) {}
+  void write(const T& sample) override { pub_.publish(toRos(sample)); }
+
+ private:
+  ros::Publisher pub_;
+};
+
+class RosTransport final : public Transport {
+ public:
+  const char* name() const override { return "ros"; }
+
+  Status connect(PortBase& port) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (Status s = start(); !s) return s.prefixed("port '" + port.path() + "'");
+    if (port.type() == typeid(mm::JointState))
+      return bind<mm::JointState, sensor_msgs::JointState>(port, false);
+    if (port.type() == typeid(mm::JointTrajectory))
+      return bind<mm::JointTrajectory, trajectory_msgs::JointTrajectory>(port, false);
+    if (port.type() == typeid(mm::ToolMotionCommand))
+      return bind<mm::ToolMotionCommand, star_manipulation_msgs::ToolMotionCommand>(port, false);
+    if (port.type() == typeid(mm::ArmStatus))  // latched: a late subscriber learns the state
+      return bind<mm::ArmStatus, star_manipulation_msgs::ArmStatus>(port, true);
+    return Status::Failure("port '" + port.path() + "': the ros transport has no ROS type for " +
+                           port.typeName());
+  }
+
+  void disconnect(PortBase& port) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    subscribers_.erase(&port);
+    auto it = clearers_.find(&port);
+    if (it != clearers_.end()) {
+      it->second();
+      clearers_.erase(it);
+    }
+  }
+
+  ~RosTransport() override {
+    if (spinner_) spinner_->stop();
+  }
+
+ private:
+  Status start() {
+    if (nh_) return Status::Ok();
+    if (!ros::isInitialized()) {
+      int argc = 0;
+      ros::init(argc, nullptr, "star",
+                ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |
+                    ros::init_options::NoRosout);
+    }
+    if (!ros::master::check())
+      return Status::Failure("the ros transport finds no ROS master at " + ros::master::getURI() +
+                             " (set ROS_MASTER_URI)");
+    if (!ros::isStarted()) ros::start();
+    nh_ = std::make_unique<ros::NodeHandle>();
+    spinner_ = std::make_unique<ros::AsyncSpinner>(1);
+    spinner_->start();
+    return Status::Ok();
+  }
+
+  template <class T, class RosT>
+  Status bind(PortBase& port, bool latch) {
+    if (port.direction() == PortBase::Direction::Publisher) {
+      auto& pub = static_cast<VPublisher<T>&>(port);
+      pub.addSink(
+          std::make_unique<RosSink<T, RosT>>(nh_->advertise<RosT>(port.topic(), 100, latch)));
+      clearers_[&port] = [&pub] { pub.clearSinks(); };
+      return Status::Ok();
+    }
+    auto& sub = static_cast<VSubscriber<T>&>(port);
+    const auto& sem = sub.semantics();
+    const uint32_t depth = sem.kind == Semantics::Kind::Latest ? 1 : uint32_t(sem.depth);
+    subscribers_[&port] = nh_->subscribe<RosT>(
+        port.topic(), depth,
+        [&sub](const typename RosT::ConstPtr& m) { sub.deliver(fromRos(*m)); });
+    return Status::Ok();
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<ros::NodeHandle> nh_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+  std::map<PortBase*, ros::Subscriber> subscribers_;
+  std::map<PortBase*, std::function<void()>> clearers_;
+};
+
+}  // namespace star::ros_transport
+
+STAR_EXPORT_PLUGIN(star::ros_transport::RosTransport, star::Transport)

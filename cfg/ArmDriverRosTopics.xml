@@ -1,0 +1,47 @@
+<?xml version="1.0"?>
+<!-- ArmDriver for a deployment over several processes: the arm over ROS (arm_prob3_ros), and
+     tool_command, arm_status and joint_state as ROS topics (transport "ros"), so that ToolInput
+     can run in another process or on another machine. Otherwise as ArmDriverRos.xml. -->
+<component name="ArmDriver">
+  <functionalities>
+    <functionality name="Kinematics" cfg="plugins/arm_prob3_kinematics.xml"/>
+  </functionalities>
+  <activity name="JointControlActivity">
+    <properties>
+      <property name="Period">0.01</property>
+      <property name="OverrunPolicy">skip</property>
+      <property name="StartTolerance">0.02</property>
+      <property name="TrackingTolerance">0.1</property>
+      <property name="SettleTolerance">1e-4</property>
+      <property name="SettleVelocity">1e-3</property>
+      <property name="SettleTimeout">2.0</property>
+      <property name="ProgressInterval">0.25</property>
+    </properties>
+    <publishers>
+      <publisher name="joint_state" topic="joint_state" transport="ros"/>
+      <publisher name="joint_command" topic="joint_command"/>
+      <publisher name="arm_status" topic="arm_status" transport="ros"/>
+    </publishers>
+    <subscribers>
+      <subscriber name="joint_trajectory" topic="joint_trajectory" semantics="queue(4)"/>
+    </subscribers>
+    <functionalities>
+      <functionality name="ArmInterface" plugin="arm_prob3_ros"/>
+    </functionalities>
+  </activity>
+  <activity name="ToolControlActivity">
+    <properties>
+      <property name="JointStateTimeout">0.5</property>
+      <property name="JointMotionStep">0.01</property>
+      <property name="LimitMargin">0.8</property>
+    </properties>
+    <publishers>
+      <publisher name="joint_trajectory" topic="joint_trajectory"/>
+      <publisher name="arm_status" topic="arm_status" transport="ros"/>
+    </publishers>
+    <subscribers>
+      <subscriber name="tool_command" topic="tool_command" semantics="queue(8)" transport="ros"/>
+      <subscriber name="joint_state" topic="joint_state" semantics="latest"/>
+    </subscribers>
+  </activity>
+</component>
