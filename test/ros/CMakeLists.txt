@@ -8,7 +8,8 @@ target_link_libraries(ros_bridge_tests PRIVATE star_interfaces fp_core_msgs
 target_compile_definitions(ros_bridge_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib" STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(ros_bridge_tests myp-sim-node arm_prob3_ros arm_driver tool_input
+add_dependencies(ros_bridge_tests myp-sim-node arm_prob3_ros star_transport_ros star-deploy
+  arm_driver tool_input
   arm_prob3_kinematics arm_simulated)
 
 include(GoogleTest)

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -231,6 +232,120 @@ TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
   EXPECT_THAT(r.outcome.message, HasSubstr("move_joint"));
   EXPECT_LT(r.seconds, 5.0);
   EXPECT_FALSE(node.alive());
+}
+
+// A star-deploy process, its output in a file.
+class DeployProcess {
+ public:
+  DeployProcess(const std::vector<std::string>& args, const std::string& tag) {
+    out_ = ::testing::TempDir() + "/star_deploy_" + tag + "_" + std::to_string(getpid()) + ".log";
+    std::vector<std::string> argv = {STAR_BIN_DIR "/star-deploy"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      freopen(out_.c_str(), "w", stdout);
+      freopen(out_.c_str(), "a", stderr);
+      std::vector<char*> a;
+      for (auto& x : argv) a.push_back(x.data());
+      a.push_back(nullptr);
+      execv(a[0], a.data());
+      _exit(127);
+    }
+  }
+  // Exit code, or -1 when it did not end within `bound`.
+  int wait(std::chrono::seconds bound) {
+    const auto until = std::chrono::steady_clock::now() + bound;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < until) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+  void interrupt() { kill(pid_, SIGINT); }
+  std::string output() const {
+    std::ifstream f(out_);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  }
+  ~DeployProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string out_;
+};
+
+TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
+  SimNodeProcess node({});
+  const std::vector<std::string> remap = {"--set", "ArmDriver.ArmInterface.Namespace=" + node.ns()};
+  DeployProcess driver(
+      {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_driver.xml", remap[0], remap[1]}, "driver");
+  // joint_state is a standard sensor_msgs/JointState on ROS, as rostopic and rosbag see it.
+  std::atomic<int> states{0};
+  if (!ros::isInitialized()) {
+    int argc = 0;
+    ros::init(argc, nullptr, "star_transport_test",
+              ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+  }
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  auto sub = nh.subscribe<sensor_msgs::JointState>(
+      "/joint_state", 10, [&](const sensor_msgs::JointState::ConstPtr& m) {
+        if (m->position.size() == 6 && m->name.front() == "prob3_joint1") ++states;
+      });
+  for (int i = 0; i < 300 && states == 0; ++i) std::this_thread::sleep_for(20ms);
+  EXPECT_GT(states.load(), 0) << driver.output();
+  DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml"}, "input");
+  const int code = input.wait(30s);
+  const std::string out = input.output();
+  EXPECT_EQ(code, 0) << out << "\n--- driver:\n" << driver.output();
+  EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
+  driver.interrupt();
+  EXPECT_EQ(driver.wait(10s), 130) << driver.output();
+}
+
+TEST(RosBridge, MasterGoingAwayIsReportedNotAHang) {
+  // A master of its own, so that killing it leaves the suite's master alone.
+  const std::string port = std::to_string(20000 + getpid() % 20000);
+  const pid_t master = fork();
+  if (master == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execlp("rosmaster", "rosmaster", "--core", "-p", port.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const std::string uri = "http://127.0.0.1:" + port;
+  const char* suiteMaster = std::getenv("ROS_MASTER_URI");
+  const std::string restore = suiteMaster ? suiteMaster : "";
+  setenv("ROS_MASTER_URI", uri.c_str(), 1);
+  std::this_thread::sleep_for(1500ms);
+  {
+    SimNodeProcess node({});
+    DeployProcess run(
+        {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
+         "ArmDriver.ArmInterface.Namespace=" + node.ns(), "--set",
+         "ArmDriver.ArmInterface.MasterUri=" + uri, "--set",
+         "ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
+         "0.40 0.10 0.30 3.14159265 0 3.14159265; 0.30 0.20 0.25 3.14159265 0 3.14159265",
+         "--set", "ToolInput.SpeedScale=0.3"},
+        "master_gone");
+    std::this_thread::sleep_for(2s);  // moving by now
+    kill(master, SIGKILL);
+    waitpid(master, nullptr, 0);
+    // The node keeps serving its open connections; the master's absence shows when the
+    // motion ends or a connection must be made. Either way the run ends, it does not hang.
+    const int code = run.wait(60s);
+    EXPECT_NE(code, -1) << "star-deploy hung after the master went away:\n" << run.output();
+  }
+  setenv("ROS_MASTER_URI", restore.c_str(), 1);
 }
 
 }  // namespace
