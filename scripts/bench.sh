@@ -10,3 +10,4 @@ source "$root/env-star.sh" >/dev/null
 source "$root/scripts/ros-master.sh"
 "$root/build/bin/bench_kinematics" "$@"
 "$root/build/bin/bench_topics" "$@"
+"$root/build/bin/bench_ros_bridge" "$@"

@@ -10,3 +10,8 @@ add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinema
 
 add_executable(bench_topics bench_topics.cpp)
 target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)
+
+add_executable(bench_ros_bridge bench_ros_bridge.cpp)
+target_link_libraries(bench_ros_bridge PRIVATE star_interfaces benchmark::benchmark)
+target_compile_definitions(bench_ros_bridge PRIVATE STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(bench_ros_bridge myp-sim-node arm_prob3_ros arm_prob3_kinematics arm_simulated)
