@@ -1,11 +1,15 @@
-add_executable(kinematics_tests test_kdl_plugin.cpp test_analytic_plugin.cpp)
+add_executable(kinematics_tests test_kdl_plugin.cpp test_analytic_plugin.cpp
+  test_star_kinematics_tool.cpp)
 target_include_directories(kinematics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kinematics_tests PRIVATE star_interfaces Eigen3::Eigen GTest::gmock
+target_link_libraries(kinematics_tests PRIVATE star_interfaces Eigen3::Eigen
+  nlohmann_json::nlohmann_json GTest::gmock
   GTest::gtest_main)
 target_compile_definitions(kinematics_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(kinematics_tests arm_prob3_kinematics arm_prob3_analytic_kinematics)
+add_dependencies(kinematics_tests arm_prob3_kinematics arm_prob3_analytic_kinematics
+  star-kinematics)
 include(GoogleTest)
 gtest_discover_tests(kinematics_tests
   PROPERTIES LABELS kinematics

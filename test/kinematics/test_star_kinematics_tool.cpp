@@ -1,0 +1,123 @@
+// star-kinematics as a user runs it, with both plugins: every subcommand, batch mode, CSV,
+// failures and usage errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+};
+
+ToolRun tool(const std::string& args, const std::string& input = "") {
+  const std::string in = ::testing::TempDir() + "/star_kinematics_in.txt";
+  std::ofstream(in) << input;
+  const std::string cmd = std::string("STAR_PLUGIN_PATH=") + STAR_BUILD_LIB_DIR +
+                          " STAR_CFG_PATH=" STAR_SOURCE_DIR "/cfg:" STAR_SOURCE_DIR "/urdf " +
+                          STAR_BIN_DIR "/star-kinematics " + args + " < " + in + " 2>/dev/null";
+  ToolRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class StarKinematicsTool : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::string plugin() const { return "--plugin " + GetParam() + " "; }
+};
+
+TEST_P(StarKinematicsTool, FkIkAndLine) {
+  ToolRun fk = tool(plugin() + "fk 0 0 0 0 0 0");
+  ASSERT_EQ(fk.code, 0) << fk.out;
+  auto j = nlohmann::json::parse(fk.out);
+  EXPECT_NEAR(j["position"][2].get<double>(), 1.3785, 1e-12);
+  EXPECT_EQ(j["rotation"].size(), 3u);
+  EXPECT_EQ(j["rpy"].size(), 3u);
+
+  ToolRun ik =
+      tool(plugin() + "ik 0.3 0.2 0.25 3.14159265 0 3.14159265 --seed 0 0.3 1.3 0 1.5415927 0");
+  ASSERT_EQ(ik.code, 0) << ik.out;
+  const auto q = nlohmann::json::parse(ik.out)["joints"].get<std::vector<double>>();
+  ASSERT_EQ(q.size(), 6u);
+  std::string qs;
+  for (double v : q) qs += std::to_string(v) + " ";
+  ToolRun back = tool(plugin() + "fk " + qs);
+  auto p = nlohmann::json::parse(back.out)["position"];
+  EXPECT_NEAR(p[0].get<double>(), 0.3, 1e-5);
+  EXPECT_NEAR(p[1].get<double>(), 0.2, 1e-5);
+
+  const std::string csv = ::testing::TempDir() + "/line_" + GetParam() + ".csv";
+  ToolRun line = tool(plugin() +
+                      "line --from 0 0.3 1.3 0 1.5415927 0 --to 0.245 0.26 0.214 "
+                      "3.14159265 0 3.14159265 --csv " +
+                      csv);
+  ASSERT_EQ(line.code, 0) << line.out;
+  auto l = nlohmann::json::parse(line.out);
+  EXPECT_TRUE(l["ok"].get<bool>());
+  EXPECT_EQ(l["points"].size(), 302u);
+  EXPECT_LT(l["max_path_deviation_m"].get<double>(), 0.001);
+  EXPECT_GT(l["duration_s"].get<double>(), 0.5);
+  std::ifstream f(csv);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header, "t,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6,x,y,z,deviation_m");
+  int rows = 0;
+  for (std::string row; std::getline(f, row);) ++rows;
+  EXPECT_EQ(rows, 302);
+}
+
+TEST_P(StarKinematicsTool, BatchModeAnswersOneLinePerRequest) {
+  ToolRun fk = tool(plugin() + "fk -", "0 0 0 0 0 0\n0.1 0.2 0.3 0.4 0.5 0.6\nnot numbers\n");
+  EXPECT_EQ(fk.code, 1);  // one request failed
+  std::istringstream lines(fk.out);
+  std::string a, b, c;
+  std::getline(lines, a);
+  std::getline(lines, b);
+  std::getline(lines, c);
+  EXPECT_NEAR(nlohmann::json::parse(a)["position"][2].get<double>(), 1.3785, 1e-12);
+  EXPECT_TRUE(nlohmann::json::parse(b).contains("position"));
+  EXPECT_FALSE(nlohmann::json::parse(c)["ok"].get<bool>());
+  ToolRun ik = tool(plugin() + "ik -",
+                    "0.3 0.2 0.25 3.14159265 0 3.14159265 0 0.3 1.3 0 1.5415927 0\n"
+                    "0 0 1.3785 0 0 0\n");  // the zero pose, from the zero seed
+  EXPECT_EQ(ik.code, 0) << ik.out;
+  std::istringstream ls(ik.out);
+  std::getline(ls, a);
+  std::getline(ls, b);
+  EXPECT_EQ(nlohmann::json::parse(a)["joints"].size(), 6u);
+  EXPECT_EQ(nlohmann::json::parse(b)["joints"].size(), 6u);
+}
+
+TEST_P(StarKinematicsTool, FailuresAndUsageErrors) {
+  ToolRun far =
+      tool(plugin() + "line --from 0 0.3 1.3 0 1.5415927 0 --to 1.2 0 0.3 3.14159265 0 3.14159265");
+  EXPECT_EQ(far.code, 1);
+  auto j = nlohmann::json::parse(far.out);
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("waypoint"));
+  EXPECT_GT(j["completed_fraction"].get<double>(), 0.0);
+  EXPECT_EQ(tool(plugin() + "ik 3 0 0 0 0 0").code, 1);
+  EXPECT_EQ(tool(plugin() + "fk 0 0 0").code, 2);
+  EXPECT_EQ(tool(plugin() + "fk 0 0 nan 0 0 0").code, 2);
+  EXPECT_EQ(tool(plugin() + "frobnicate").code, 2);
+  EXPECT_EQ(tool("--plugin no_such_plugin fk 0 0 0 0 0 0").code, 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothPlugins, StarKinematicsTool,
+                         ::testing::Values("arm_prob3_kinematics",
+                                           "arm_prob3_analytic_kinematics"));
+
+}  // namespace
