@@ -6,6 +6,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <signal.h>
+#include <std_msgs/UInt64.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -211,6 +212,25 @@ TEST(RosBridge, LineMotionThroughTheSimulatedNodeReachesTheGoal) {
   EXPECT_LT(j["final_position_error_m"].get<double>(), 0.001);
 }
 
+// The number of move_joint calls the node has seen (latched topic), -1 if none came.
+long moveJointCalls(const std::string& nodeNs) {
+  if (!ros::isInitialized()) {
+    int argc = 0;
+    ros::init(argc, nullptr, "star_bridge_test",
+              ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+  }
+  ros::NodeHandle nh;
+  std::atomic<long> count{-1};
+  auto sub = nh.subscribe<std_msgs::UInt64>(
+      "/myp_sim" + nodeNs.substr(1) + "/move_joint_calls", 1,
+      [&](const std_msgs::UInt64::ConstPtr& m) { count = long(m->data); });
+  for (int i = 0; i < 100 && count < 0; ++i) {
+    ros::spinOnce();
+    std::this_thread::sleep_for(10ms);
+  }
+  return count;
+}
+
 TEST(RosBridge, RefusedMoveStopsTheDriver) {
   SimNodeProcess node({"_fail_after:=40"});
   RunResult r = runDeployment(node.ns(), {});
@@ -220,18 +240,10 @@ TEST(RosBridge, RefusedMoveStopsTheDriver) {
   EXPECT_FALSE(r.outcome.success);
   EXPECT_THAT(r.outcome.message, HasSubstr("success=false: fault injection"));
   EXPECT_LT(r.seconds, 5.0);
-}
-
-TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
-  SimNodeProcess node({"_die_after:=40"});
-  RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.CallTimeout=0.5"});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
-  // The driver's error reaches the runner directly, or through ToolInput's result: either way
-  // the run fails and says why.
-  EXPECT_FALSE(r.outcome.success);
-  EXPECT_THAT(r.outcome.message, HasSubstr("move_joint"));
-  EXPECT_LT(r.seconds, 5.0);
-  EXPECT_FALSE(node.alive());
+  // 40 accepted, the 41st refused, and no further command.
+  EXPECT_EQ(moveJointCalls(node.ns()), 41);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(moveJointCalls(node.ns()), 41);
 }
 
 // A star-deploy process, its output in a file.
@@ -282,6 +294,48 @@ class DeployProcess {
   std::string out_;
 };
 
+TEST(RosBridge, LostMasterIsReportedByTheBridge) {
+  const std::string port = std::to_string(21000 + getpid() % 20000);
+  const pid_t master = fork();
+  if (master == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execlp("rosmaster", "rosmaster", "--core", "-p", port.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const std::string uri = "http://127.0.0.1:" + port;
+  const char* suiteMaster = std::getenv("ROS_MASTER_URI");
+  const std::string restore = suiteMaster ? suiteMaster : "";
+  setenv("ROS_MASTER_URI", uri.c_str(), 1);
+  std::this_thread::sleep_for(1500ms);
+  {
+    SimNodeProcess node({});
+    DeployProcess run(
+        {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
+         "ArmDriver.ArmInterface.Namespace=" + node.ns(), "--set", "ToolInput.SpeedScale=0.2"},
+        "lost_master");
+    std::this_thread::sleep_for(2500ms);  // moving by now
+    kill(master, SIGKILL);
+    waitpid(master, nullptr, 0);
+    const int code = run.wait(20s);
+    EXPECT_EQ(code, 1) << run.output();
+    EXPECT_THAT(run.output(), HasSubstr("is gone"));
+  }
+  setenv("ROS_MASTER_URI", restore.c_str(), 1);
+}
+
+TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
+  SimNodeProcess node({"_die_after:=40"});
+  RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.CallTimeout=0.5"});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  // The driver's error reaches the runner directly, or through ToolInput's result: either way
+  // the run fails and says why.
+  EXPECT_FALSE(r.outcome.success);
+  EXPECT_THAT(r.outcome.message, HasSubstr("move_joint"));
+  EXPECT_LT(r.seconds, 5.0);
+  EXPECT_FALSE(node.alive());
+}
+
 TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
   SimNodeProcess node({});
   const std::vector<std::string> remap = {"--set", "ArmDriver.ArmInterface.Namespace=" + node.ns()};
@@ -310,42 +364,6 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
   EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
   driver.interrupt();
   EXPECT_EQ(driver.wait(10s), 130) << driver.output();
-}
-
-TEST(RosBridge, MasterGoingAwayIsReportedNotAHang) {
-  // A master of its own, so that killing it leaves the suite's master alone.
-  const std::string port = std::to_string(20000 + getpid() % 20000);
-  const pid_t master = fork();
-  if (master == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execlp("rosmaster", "rosmaster", "--core", "-p", port.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const std::string uri = "http://127.0.0.1:" + port;
-  const char* suiteMaster = std::getenv("ROS_MASTER_URI");
-  const std::string restore = suiteMaster ? suiteMaster : "";
-  setenv("ROS_MASTER_URI", uri.c_str(), 1);
-  std::this_thread::sleep_for(1500ms);
-  {
-    SimNodeProcess node({});
-    DeployProcess run(
-        {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
-         "ArmDriver.ArmInterface.Namespace=" + node.ns(), "--set",
-         "ArmDriver.ArmInterface.MasterUri=" + uri, "--set",
-         "ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
-         "0.40 0.10 0.30 3.14159265 0 3.14159265; 0.30 0.20 0.25 3.14159265 0 3.14159265",
-         "--set", "ToolInput.SpeedScale=0.3"},
-        "master_gone");
-    std::this_thread::sleep_for(2s);  // moving by now
-    kill(master, SIGKILL);
-    waitpid(master, nullptr, 0);
-    // The node keeps serving its open connections; the master's absence shows when the
-    // motion ends or a connection must be made. Either way the run ends, it does not hang.
-    const int code = run.wait(60s);
-    EXPECT_NE(code, -1) << "star-deploy hung after the master went away:\n" << run.output();
-  }
-  setenv("ROS_MASTER_URI", restore.c_str(), 1);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   PluginArmProb3Ros() {
     for (PropertyBase* p : std::initializer_list<PropertyBase*>{
              &masterUri_, &namespace_, &robotKind_, &robotName_, &calibrate_, &signs_, &offsets_,
-             &stateUnits_, &streamMode_, &callTimeout_, &stateTimeout_})
+             &stateUnits_, &streamMode_, &callTimeout_, &stateTimeout_, &masterCheck_})
       properties().add(*p);
   }
 
@@ -74,6 +74,12 @@ class PluginArmProb3Ros final : public ArmInterface {
                                                 statusName(status.response.status) + ", not READY");
     jointStates_ = nh_->subscribe<sensor_msgs::JointState>(
         "joint_states", 1, [this](const sensor_msgs::JointState::ConstPtr& m) { onState(*m); });
+    // roscpp keeps its open connections when the master dies, so nothing would fail until a new
+    // one is needed: watch the master, and report its loss at the next read.
+    masterAlive_ = true;
+    masterWatch_ = nh_->createWallTimer(
+        ros::WallDuration(masterCheck_()),
+        [this](const ros::WallTimerEvent&) { masterAlive_ = ros::master::check(); });
     spinner_ = std::make_unique<ros::AsyncSpinner>(1);
     spinner_->start();
     connected_ = true;
@@ -84,6 +90,9 @@ class PluginArmProb3Ros final : public ArmInterface {
 
   ArmResult readJointState(manipulation_msgs::JointState& state) override {
     if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
+    if (!masterAlive_)
+      return fail(ArmResult::Code::CommunicationError,
+                  "the ROS master at " + ros::master::getURI() + " is gone");
     const size_t n = arm_.jointNames.size();
     state.positions.resize(n);
     state.velocities.assign(n, 0.0);
@@ -157,6 +166,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     if (connected_) stop();
     if (spinner_) spinner_->stop();
     jointStates_.shutdown();
+    masterWatch_.stop();
     clients_.clear();
     spinner_.reset();
     nh_.reset();
@@ -245,6 +255,9 @@ class PluginArmProb3Ros final : public ArmInterface {
                                      valid::oneOf({"move_joint"})};
   VProperty<double> callTimeout_{"CallTimeout", 1.0, "s", "longest wait for a service answer",
                                  valid::inRange(0.01, 60.0)};
+  VProperty<double> masterCheck_{"MasterCheckPeriod", 0.5, "s",
+                                 "how often the bridge checks that the ROS master is there",
+                                 valid::inRange(0.05, 60.0)};
   VProperty<double> stateTimeout_{"StateTimeout", 0.2, "s",
                                   "joint_states older than this: read_actuator_position instead",
                                   valid::inRange(0.001, 10.0)};
@@ -253,6 +266,8 @@ class PluginArmProb3Ros final : public ArmInterface {
   std::unique_ptr<ros::NodeHandle> nh_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   ros::Subscriber jointStates_;
+  ros::WallTimer masterWatch_;
+  std::atomic<bool> masterAlive_{true};
   ros_bridge::TimedCaller caller_;
   std::map<std::string, ros::ServiceClient> clients_;
   std::mutex stateMutex_;

@@ -2,6 +2,8 @@
 // without a robot. It offers the services and the joint_states topic of shared/robots/myp_ros.md
 // under the namespace (degrees on the wire, actuator ids 1..6, READY only after connect), with
 // the simulated arm (plugin arm_simulated, limits from arm_prob3_kinematics) behind them.
+// It also publishes what move_joint received (~received_move_joint, degrees) and how many
+// move_joint calls came (~move_joint_calls, latched), for tests and for watching.
 //
 // Private parameters (~name): namespace (/PRob2R), joint_state_units (rad), joint_signs
 // (six 1/-1: myP angle = sign * simulated angle), rate (100 Hz), and fault injection:
@@ -20,6 +22,7 @@
 #include <fp_core_msgs/SimplePath.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/UInt64.h>
 
 #include <cmath>
 #include <cstdio>
@@ -91,6 +94,7 @@ class SimNode {
     jointStates_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
     // What move_joint received, in degrees as on the wire: for tests and for watching.
     received_ = priv_.advertise<fp_core_msgs::JointAngles>("received_move_joint", 100);
+    calls_ = priv_.advertise<std_msgs::UInt64>("move_joint_calls", 100, true);
   }
 
   void run() {
@@ -153,6 +157,9 @@ class SimNode {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
     ++moves_;
+    std_msgs::UInt64 count;
+    count.data = uint64_t(moves_);
+    calls_.publish(count);  // every move_joint call, accepted or not
     if (dieAfter_ >= 0 && moves_ > dieAfter_) {
       std::fprintf(stderr, "myp-sim-node: dying after %d move_joint calls (fault injection)\n",
                    dieAfter_);
@@ -253,7 +260,7 @@ class SimNode {
   std::shared_ptr<star::ArmKinematicsInterface> kinematics_;
   std::shared_ptr<star::ArmInterface> arm_;
   std::vector<ros::ServiceServer> services_;
-  ros::Publisher jointStates_, received_;
+  ros::Publisher jointStates_, received_, calls_;
   std::mutex mutex_;
   bool connected_ = false;
   uint32_t status_ = GetStatus::Response::CONNECT;
