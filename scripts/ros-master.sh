@@ -6,7 +6,8 @@ export ROS_IP=127.0.0.1
 export ROS_HOME="${ROS_HOME:-$(mktemp -d)}"
 rosmaster --core -p "${_star_port}" >"${ROS_HOME}/rosmaster.log" 2>&1 &
 STAR_ROSMASTER_PID=$!
-trap 'kill "${STAR_ROSMASTER_PID}" 2>/dev/null; wait "${STAR_ROSMASTER_PID}" 2>/dev/null' EXIT
+# The trap keeps the shell's own exit status (wait would otherwise leave the master's 143).
+trap '_star_rc=$?; kill "${STAR_ROSMASTER_PID}" 2>/dev/null || true; wait "${STAR_ROSMASTER_PID}" 2>/dev/null || true; exit "${_star_rc}"' EXIT
 for _ in $(seq 100); do  # wait until it answers
   python3 -c "import xmlrpc.client,sys; xmlrpc.client.ServerProxy('${ROS_MASTER_URI}').getPid('/star')" \
     >/dev/null 2>&1 && break
