@@ -153,6 +153,10 @@ Status JointControlActivity::task() {
     k.computeDirectKinematics(running_.points.back().positions, lineEnd_);
     logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
                    running_.duration());
+    if (arm_->takesWholeTrajectories())
+      if (ArmResult r = arm_->sendTrajectory(running_); !r.ok())
+        return abort(std::string("the arm refused the trajectory (") + toString(r.code) +
+                     "): " + r.message);
   }
   if (!executing_) return Status::Ok();
 
@@ -183,9 +187,11 @@ Status JointControlActivity::task() {
       return abort(os.str() + " (TrackingTolerance)");
     }
   }
-  if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
-    return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
-                 "): " + r.message);
+  // An arm that took the whole trajectory is only watched; the others get the setpoint.
+  if (!arm_->takesWholeTrajectories())
+    if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
+      return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
+                   "): " + r.message);
   lastSetpoint_ = setpoint_;
   haveLastSetpoint_ = true;
   command_.stamp = toSeconds(now);

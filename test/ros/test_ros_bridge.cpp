@@ -294,6 +294,17 @@ class DeployProcess {
   std::string out_;
 };
 
+TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
+  SimNodeProcess node({});
+  RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.StreamMode=run_simple_path"});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
+  EXPECT_TRUE(r.outcome.success) << r.outcome.message;
+  const auto j = nlohmann::json::parse(r.outcome.message);
+  EXPECT_LT(j["final_position_error_m"].get<double>(), 0.001);
+  EXPECT_EQ(moveJointCalls(node.ns()), -1);  // the path went at once: no move_joint at all
+}
+
 TEST(RosBridge, LostMasterIsReportedByTheBridge) {
   const std::string port = std::to_string(21000 + getpid() % 20000);
   const pid_t master = fork();

@@ -8,6 +8,7 @@
 #include <fp_core_msgs/Initialize.h>
 #include <fp_core_msgs/MoveJoint.h>
 #include <fp_core_msgs/RequestData.h>
+#include <fp_core_msgs/SimplePath.h>
 #include <sensor_msgs/JointState.h>
 
 #include <algorithm>
@@ -162,6 +163,41 @@ class PluginArmProb3Ros final : public ArmInterface {
 
   ArmStatusCode status() const override { return status_; }
 
+  bool takesWholeTrajectories() const override { return streamMode_() == "run_simple_path"; }
+
+  // The whole trajectory as one run_simple_path(block=false): poses in degrees, and for each
+  // the speed (deg/s, the fastest joint) that reaches it on time from the previous one.
+  ArmResult sendTrajectory(const manipulation_msgs::JointTrajectory& t) override {
+    if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
+    const size_t n = arm_.jointNames.size();
+    fp_core_msgs::SimplePath sp;
+    double acceleration = 0;
+    for (size_t j = 0; j < n; ++j)
+      acceleration = std::max(acceleration, arm_.limits.maxAcceleration[j] * kDeg);
+    for (size_t i = 0; i < t.points.size(); ++i) {
+      const auto& p = t.points[i];
+      if (p.positions.size() != n)
+        return fail(ArmResult::Code::InvalidSetpoint, "trajectory point has the wrong size");
+      fp_core_msgs::JointAngles pose;
+      double speed = 1.0;
+      for (size_t j = 0; j < n; ++j) {
+        pose.positions.push_back(float(toMyp(j, p.positions[j]) * kDeg));
+        if (i > 0) {
+          const double dt = p.time_from_start - t.points[i - 1].time_from_start;
+          speed = std::max(speed, std::fabs(p.positions[j] - t.points[i - 1].positions[j]) /
+                                      std::max(dt, 1e-6) * kDeg);
+        }
+      }
+      sp.request.path_poses.push_back(pose);
+      sp.request.velocity.push_back(float(speed));
+      sp.request.acceleration.push_back(float(acceleration));
+    }
+    sp.request.block = false;
+    if (ArmResult r = call("core/run_simple_path", sp); !r.ok()) return r;
+    status_ = ArmStatusCode::Moving;
+    return ArmResult::success();
+  }
+
   void dismiss() override {
     if (connected_) stop();
     if (spinner_) spinner_->stop();
@@ -250,9 +286,9 @@ class PluginArmProb3Ros final : public ArmInterface {
                                      "sensor_msgs/JointState convention, the default) or deg",
                                      valid::oneOf({"rad", "deg"})};
   VProperty<std::string> streamMode_{"StreamMode", "move_joint", "",
-                                     "move_joint: one non-blocking move_joint per setpoint "
-                                     "(run_simple_path is not implemented yet)",
-                                     valid::oneOf({"move_joint"})};
+                                     "move_joint: one non-blocking move_joint per setpoint; "
+                                     "run_simple_path: each trajectory at once",
+                                     valid::oneOf({"move_joint", "run_simple_path"})};
   VProperty<double> callTimeout_{"CallTimeout", 1.0, "s", "longest wait for a service answer",
                                  valid::inRange(0.01, 60.0)};
   VProperty<double> masterCheck_{"MasterCheckPeriod", 0.5, "s",

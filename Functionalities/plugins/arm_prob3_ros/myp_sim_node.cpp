@@ -146,6 +146,8 @@ class SimNode {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
     arm_->stop();
+    path_.clear();
+    pathIndex_ = 0;
     if (connected_) status_ = GetStatus::Response::STOP;
     return answer(res, true, "stopped");
   }
@@ -191,9 +193,55 @@ class SimNode {
     if (r.ok()) status_ = GetStatus::Response::RUN;
     return answer(res, r.ok(), r.ok() ? "moving" : r.message);
   }
-  bool onSimplePath(fp_core_msgs::SimplePath::Request&, fp_core_msgs::SimplePath::Response& res) {
+  // The path is run by the node's loop: a reference moves from pose to pose, each at its
+  // speed (deg/s of the fastest joint), and the simulated arm follows it.
+  bool onSimplePath(fp_core_msgs::SimplePath::Request& req,
+                    fp_core_msgs::SimplePath::Response& res) {
     if (!enter()) return false;
-    return answer(res, false, "run_simple_path is not simulated");
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!connected_) return answer(res, false, "not connected");
+    if (req.path_poses.empty() || req.velocity.size() != req.path_poses.size())
+      return answer(res, false, "path_poses and velocity must have the same, non-zero size");
+    path_.clear();
+    pathSpeed_.clear();
+    for (size_t i = 0; i < req.path_poses.size(); ++i) {
+      const auto& p = req.path_poses[i].positions;
+      if (p.size() != 6) return answer(res, false, "a path pose needs 6 angles");
+      std::vector<double> q(6);
+      for (size_t j = 0; j < 6; ++j) q[j] = signs_[j] * double(p[j]) / kDeg;
+      path_.push_back(q);
+      pathSpeed_.push_back(std::max(1e-3, double(req.velocity[i]) / kDeg));
+    }
+    reference_ = current();
+    pathIndex_ = 0;
+    status_ = GetStatus::Response::RUN;
+    return answer(res, true, "running path of " + std::to_string(path_.size()) + " poses");
+  }
+
+  // Called by the loop with the mutex held: one tick of the path.
+  void stepPath(double dt) {
+    if (pathIndex_ >= path_.size()) return;
+    double budget = pathSpeed_[pathIndex_] * dt;  // rad the fastest joint may move this tick
+    std::vector<double> velocity(6, 0.0);
+    while (pathIndex_ < path_.size() && budget > 0) {
+      const auto& goal = path_[pathIndex_];
+      double far = 0;
+      for (size_t j = 0; j < 6; ++j) far = std::max(far, std::fabs(goal[j] - reference_[j]));
+      if (far <= budget) {
+        reference_ = goal;
+        budget -= far;
+        if (++pathIndex_ < path_.size())
+          budget *= pathSpeed_[pathIndex_] / pathSpeed_[pathIndex_ - 1];
+        continue;
+      }
+      for (size_t j = 0; j < 6; ++j) {
+        const double step = (goal[j] - reference_[j]) * budget / far;
+        reference_[j] += step;
+        velocity[j] = step / dt;
+      }
+      budget = 0;
+    }
+    arm_->sendJointSetpoint(reference_, velocity);
   }
   bool onGetStatus(GetStatus::Request&, GetStatus::Response& res) {
     if (!enter()) return false;
@@ -237,6 +285,7 @@ class SimNode {
   void publishState() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!connected_) return;  // the robot publishes only after connect
+    stepPath(1.0 / rate_);
     star::manipulation_msgs::JointState s;
     if (!arm_->readJointState(s).ok()) return;
     sensor_msgs::JointState m;
@@ -265,6 +314,9 @@ class SimNode {
   bool connected_ = false;
   uint32_t status_ = GetStatus::Response::CONNECT;
   std::vector<double> lastTarget_;
+  std::vector<std::vector<double>> path_;
+  std::vector<double> pathSpeed_, reference_;
+  size_t pathIndex_ = 0;
   ros::WallTime lastMove_;
 };
 

@@ -7,6 +7,7 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Functionality.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
+#include "star/manipulation_msgs/JointTrajectory.hpp"
 
 namespace star {
 
@@ -41,6 +42,12 @@ class ArmInterface : public Functionality {
                                       const std::vector<double>& velocities) = 0;
   // Brings the arm to rest where it is.
   virtual ArmResult stop() = 0;
+  // An arm that takes a whole trajectory at once (e.g. the robot's run_simple_path) says so; the
+  // driver then sends each trajectory once and only watches, checking the arm against it.
+  virtual bool takesWholeTrajectories() const { return false; }
+  virtual ArmResult sendTrajectory(const manipulation_msgs::JointTrajectory& /*trajectory*/) {
+    return ArmResult::failure(ArmResult::Code::Refused, "this arm takes setpoints, not paths");
+  }
   virtual ArmStatusCode status() const = 0;
 };
 
