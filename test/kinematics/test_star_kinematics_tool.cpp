@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -19,7 +20,9 @@ struct ToolRun {
 };
 
 ToolRun tool(const std::string& args, const std::string& input = "") {
-  const std::string in = ::testing::TempDir() + "/star_kinematics_in.txt";
+  // One input file per process: ctest runs these tests in parallel.
+  const std::string in =
+      ::testing::TempDir() + "/star_kinematics_in_" + std::to_string(getpid()) + ".txt";
   std::ofstream(in) << input;
   const std::string cmd = std::string("STAR_PLUGIN_PATH=") + STAR_BUILD_LIB_DIR +
                           " STAR_CFG_PATH=" STAR_SOURCE_DIR "/cfg:" STAR_SOURCE_DIR "/urdf " +
