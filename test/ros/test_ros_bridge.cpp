@@ -120,6 +120,22 @@ TEST(RosBridge, ConnectsAndReadsTheReadyPose) {
   EXPECT_TRUE(b.arm->stop().ok());
 }
 
+TEST(RosBridge, WithoutFreshJointStatesItReadsTheActuators) {
+  // joint_states every 5 s (stale at once), and in degrees while the bridge expects radians:
+  // right values can only come from read_actuator_position.
+  SimNodeProcess node({"_rate:=0.2", "_joint_state_units:=deg"});
+  Bridge b({{"Namespace", node.ns()}, {"StateTimeout", "0.05"}});
+  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  ASSERT_TRUE(b.connect().ok());
+  std::this_thread::sleep_for(200ms);
+  star::manipulation_msgs::JointState s;
+  const star::ArmResult r = b.arm->readJointState(s);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const std::vector<double> ready = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+  ASSERT_EQ(s.positions.size(), 6u);
+  for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(s.positions[j], ready[j], 1e-5) << j;
+}
+
 TEST(RosBridge, NoNodeOrRefusedCallsAreClearErrors) {
   {
     Bridge b({{"Namespace", "/nobody_here"}, {"CallTimeout", "0.3"}});
