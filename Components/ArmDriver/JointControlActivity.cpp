@@ -228,7 +228,6 @@ Status JointControlActivity::task() {
     const auto& p = tcp_.position();
     logger()->info("command {}: done in {:.2f} s, tcp ({:.4f}, {:.4f}, {:.4f}) m",
                    running_.command_id, t, p[0], p[1], p[2]);
-    executing_ = false;
     haveLastSetpoint_ = false;
     publishStatus(State::Idle);
     return Status::Ok();

@@ -6,18 +6,6 @@ namespace star {
 
 namespace {
 
-Status applyProperty(PropertySet& set, const PropertyEntry& e, const std::string& owner) {
-  PropertyBase* p = set.find(e.name);
-  if (!p)
-    return Status::Failure(e.source.text() + ": unknown property '" + e.name + "' of " + owner +
-                           " (known: " + set.names() + ")");
-  if (Status s = p->setFromText(e.value); !s)
-    return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
-                           p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
-                           "): " + s.reason());
-  return Status::Ok();
-}
-
 Status checkRequired(const PropertySet& set, const std::string& owner, const std::string& file) {
   for (const PropertyBase* p : set.all())
     if (p->required() && !p->isSet())
@@ -123,8 +111,8 @@ Status StarComponent::configure(const ComponentConfig& cfgIn,
 
 Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime*/) {
   const std::string file = cfg.source.file;
-  for (const PropertyEntry& e : cfg.properties)
-    if (Status s = applyProperty(properties_, e, "component '" + name_ + "'"); !s) return s;
+  if (Status s = applyProperties(properties_, cfg.properties, "component '" + name_ + "'"); !s)
+    return s;
   if (Status s = checkRequired(properties_, "component '" + name_ + "'", file); !s) return s;
 
   for (const ActivityEntry& ae : cfg.activities) {
@@ -136,8 +124,7 @@ Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime
                              "' in component '" + name_ + "' (it has: " + known + ")");
     }
     const std::string owner = "activity '" + a->path() + "'";
-    for (const PropertyEntry& e : ae.properties)
-      if (Status s = applyProperty(a->properties(), e, owner); !s) return s;
+    if (Status s = applyProperties(a->properties(), ae.properties, owner); !s) return s;
     for (const auto* list : {&ae.publishers, &ae.subscribers}) {
       const bool sub = list == &ae.subscribers;
       for (const PortEntry& pe : *list) {
@@ -197,8 +184,7 @@ Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& r
       Functionality* f = slot->base();
       const std::string owner = "functionality " + where + " (plugin " + plugin + ")";
       for (const FunctionalityEntry* fe : entries)
-        for (const PropertyEntry& e : fe->properties)
-          if (Status s = applyProperty(f->properties(), e, owner); !s) return s;
+        if (Status s = applyProperties(f->properties(), fe->properties, owner); !s) return s;
       if (Status s = checkRequired(f->properties(), owner, cfg.source.file); !s) return s;
       FunctionalityContext ctx{&runtime.clock(), makeLogger(where), where};
       Status s = Status::Ok();

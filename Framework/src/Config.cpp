@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "star/Property.hpp"
+
 namespace star {
 
 namespace {
@@ -236,6 +238,21 @@ Expected<Override> parseOverride(const std::string& text) {
   o.component = parts[0];
   o.path.assign(parts.begin() + 1, parts.end());
   return o;
+}
+
+Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entries,
+                       const std::string& owner) {
+  for (const PropertyEntry& e : entries) {
+    PropertyBase* p = set.find(e.name);
+    if (!p)
+      return Status::Failure(e.source.text() + ": unknown property '" + e.name + "' of " + owner +
+                             " (known: " + set.names() + ")");
+    if (Status s = p->setFromText(e.value); !s)
+      return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
+                             p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
+                             "): " + s.reason());
+  }
+  return Status::Ok();
 }
 
 Expected<std::string> findConfigFile(const std::string& name,

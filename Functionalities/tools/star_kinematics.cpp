@@ -133,13 +133,9 @@ int main(int argc, char** argv) {
   if (!cfgFile.empty()) {
     auto cfg = star::parseFunctionalityConfig(cfgFile);
     if (!cfg) return usage(cfg.reason());
-    for (const auto& p : cfg->properties) {
-      star::PropertyBase* prop = k.properties().find(p.name);
-      if (!prop)
-        return usage(p.source.text() + ": unknown property '" + p.name + "' of plugin " + plugin);
-      if (star::Status s = prop->setFromText(p.value); !s)
-        return usage(p.source.text() + ": property '" + p.name + "': " + s.reason());
-    }
+    if (star::Status s = star::applyProperties(k.properties(), cfg->properties, "plugin " + plugin);
+        !s)
+      return usage(s.reason());
   }
   star::setLogLevel("warn");
   star::RealtimeClock clock;

@@ -31,8 +31,8 @@ inline LoadedKinematics loadKinematics(const std::string& plugin,
   }
   out.k = made.value();
   auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  if (cfg)
-    for (const auto& p : cfg->properties) out.k->properties().find(p.name)->setFromText(p.value);
+  if (cfg) out.status = star::applyProperties(out.k->properties(), cfg->properties, plugin);
+  if (!out.status) return out;
   for (const auto& [key, value] : overrides) {
     star::PropertyBase* p = out.k->properties().find(key);
     if (!p) {

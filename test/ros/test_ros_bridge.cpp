@@ -23,6 +23,14 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
+// This test process as a ROS node (the bridge plugin may have started it already).
+void ensureRosNode() {
+  if (ros::isInitialized()) return;
+  int argc = 0;
+  ros::init(argc, nullptr, "star_ros_test",
+            ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+}
+
 // myp-sim-node in a child process, with private parameters; killed when the test ends.
 class SimNodeProcess {
  public:
@@ -230,11 +238,7 @@ TEST(RosBridge, LineMotionThroughTheSimulatedNodeReachesTheGoal) {
 
 // The number of move_joint calls the node has seen (latched topic), -1 if none came.
 long moveJointCalls(const std::string& nodeNs) {
-  if (!ros::isInitialized()) {
-    int argc = 0;
-    ros::init(argc, nullptr, "star_bridge_test",
-              ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
-  }
+  ensureRosNode();
   ros::NodeHandle nh;
   std::atomic<long> count{-1};
   auto sub = nh.subscribe<std_msgs::UInt64>(
@@ -370,11 +374,7 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
       {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_driver.xml", remap[0], remap[1]}, "driver");
   // joint_state is a standard sensor_msgs/JointState on ROS, as rostopic and rosbag see it.
   std::atomic<int> states{0};
-  if (!ros::isInitialized()) {
-    int argc = 0;
-    ros::init(argc, nullptr, "star_transport_test",
-              ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
-  }
+  ensureRosNode();
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner(1);
   spinner.start();

@@ -69,6 +69,12 @@ struct FunctionalityConfig {
 };
 Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path);
 
+// Applies cfg entries to `set`; the first error names the entry's file and line, the key,
+// `owner` (e.g. "activity 'C.A'"), the type and unit, and what is wrong.
+class PropertySet;
+Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entries,
+                       const std::string& owner);
+
 // Parses a component cfg; errors name the file, the line and the element or key.
 Expected<ComponentConfig> parseComponentConfig(const std::string& path);
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,

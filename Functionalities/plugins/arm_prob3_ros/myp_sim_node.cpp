@@ -46,9 +46,10 @@ std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& nam
   if (cfg) {
     auto props = star::parseFunctionalityConfig(cfg.value());
     if (!props) throw std::runtime_error(props.reason());
-    for (const auto& p : props->properties)
-      if (star::PropertyBase* prop = made.value()->properties().find(p.name))
-        if (auto s = prop->setFromText(p.value); !s) throw std::runtime_error(s.reason());
+    if (auto s =
+            star::applyProperties(made.value()->properties(), props->properties, "plugin " + name);
+        !s)
+      throw std::runtime_error(s.reason());
   }
   if (auto s = made.value()->start({&clock, star::makeLogger("myp-sim-node." + name), name}); !s)
     throw std::runtime_error(name + ": " + s.reason());
