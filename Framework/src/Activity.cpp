@@ -64,6 +64,7 @@ void VariantActivity::addSubscriber(SubscriberBase& s, Callback cb) {
 void VariantActivity::fail(std::string reason) {
   std::lock_guard<std::mutex> lock(reasonMutex_);
   if (pendingFailure_.empty()) pendingFailure_ = std::move(reason);
+  failurePending_.store(true);
 }
 
 void VariantActivity::setError(const std::string& reason) {
@@ -85,10 +86,12 @@ bool VariantActivity::guard(const char* hook, const std::function<Status()>& f) 
   } catch (...) {
     s = Status::Failure("threw a non-standard exception");
   }
+  if (s && !failurePending_.load()) return true;
   std::string pending;
   {
     std::lock_guard<std::mutex> lock(reasonMutex_);
     pending.swap(pendingFailure_);
+    failurePending_.store(false);
   }
   if (s && pending.empty()) return true;
   setError(std::string(hook) + " failed: " + (s ? pending : s.reason()));
@@ -184,6 +187,7 @@ Status VariantActivity::recover() {
     std::lock_guard<std::mutex> lock(reasonMutex_);
     errorReason_.clear();
     pendingFailure_.clear();
+    failurePending_.store(false);
   }
   state_.store(State::Configured);
   return Status::Ok();
@@ -233,7 +237,14 @@ void PeriodicActivity::run() {
 }
 
 SporadicActivity::SporadicActivity(StarComponent& owner, std::string name)
-    : VariantActivity(owner, std::move(name)) {}
+    : VariantActivity(owner, std::move(name)),
+      spinWindow_("SpinWindow", 0.0, "s",
+                  "after each callback, poll this long for the next sample before sleeping "
+                  "(0: sleep at once); the thread keeps a core busy while it polls; real-time "
+                  "clock only",
+                  valid::inRange(0.0, 1.0)) {
+  registerProperty(spinWindow_);
+}
 
 void SporadicActivity::addSubscriber(SubscriberBase& s, Callback cb) {
   VariantActivity::addSubscriber(s, {});
@@ -252,6 +263,7 @@ void SporadicActivity::prepareRun() {
   }
   events_.assign(capacity, 0);
   head_ = count_ = 0;
+  queued_.store(0);
 }
 
 void SporadicActivity::onSample(SubscriberBase& sub) {
@@ -267,19 +279,47 @@ void SporadicActivity::onSample(SubscriberBase& sub) {
     }
     if (count_ == events_.size()) return;  // cannot happen: sized for every queue slot
     events_[(head_ + count_) % events_.size()] = index;
-    ++count_;
+    queued_.store(++count_, std::memory_order_release);
   }
   clock().wake(slot_);
 }
 
+namespace {
+inline void cpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+}  // namespace
+
+bool SporadicActivity::spinUntil(std::chrono::steady_clock::time_point until) {
+  // Reading the time costs more than a poll, so look at it every few dozen polls.
+  for (unsigned polls = 1;; ++polls) {
+    if (queued_.load(std::memory_order_acquire) > 0) return true;
+    if (stopRequested()) return false;
+    if (polls % 64 == 0 && std::chrono::steady_clock::now() >= until) return false;
+    cpuRelax();
+  }
+}
+
 void SporadicActivity::run() {
   const std::function<bool()> ready = [this] {
-    if (stopRequested()) return true;
-    std::lock_guard<std::mutex> lock(eventsMutex_);
-    return count_ > 0;
+    return stopRequested() || queued_.load(std::memory_order_acquire) > 0;
   };
+  const auto spinWindow = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      fromSeconds(spinWindow_.get()));
+  const bool spin = spinWindow.count() > 0 && clock().isRealTime();
+  if (spinWindow.count() > 0 && !spin)
+    logger()->info("SpinWindow ignored: the {} clock does not advance while a thread polls",
+                   clock().name());
+  auto spinEnd = std::chrono::steady_clock::time_point::min();
   while (!stopRequested()) {
-    clock().waitUntil(slot_, kForever, ready);
+    if (spin && queued_.load(std::memory_order_acquire) == 0 && spinUntil(spinEnd))
+      spinHits_.fetch_add(1, std::memory_order_relaxed);
+    else
+      clock().waitUntil(slot_, kForever, ready);
     if (stopRequested()) break;
     size_t index = 0;
     {
@@ -287,7 +327,7 @@ void SporadicActivity::run() {
       if (count_ == 0) continue;
       index = events_[head_];
       head_ = (head_ + 1) % events_.size();
-      --count_;
+      queued_.store(--count_, std::memory_order_release);
       triggers_[index].pending = false;
     }
     Trigger& t = triggers_[index];
@@ -297,6 +337,7 @@ void SporadicActivity::run() {
         }))
       return;
     callbacks_.fetch_add(1);
+    if (spin) spinEnd = std::chrono::steady_clock::now() + spinWindow;
   }
 }
 

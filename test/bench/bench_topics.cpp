@@ -12,8 +12,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -81,8 +83,13 @@ struct StarRig {
   star::Runtime runtime{clock, star::PluginLoader({})};
   ReceiverComponent c;
   star::VPublisher<int64_t> out{"out"};
-  StarRig() {
-    auto cfg = star::parseComponentConfigText("<component name=\"R\"/>", "bench");
+  // spinWindow: the receiver's SpinWindow property (s); 0 = it sleeps between samples.
+  explicit StarRig(double spinWindow = 0.0) {
+    auto cfg = star::parseComponentConfigText(
+        "<component name=\"R\"><activity name=\"Receiver\"><properties>"
+        "<property name=\"SpinWindow\">" +
+            std::to_string(spinWindow) + "</property></properties></activity></component>",
+        "bench");
     c.configure(cfg.value(), {}, runtime);
     out.bind("in", "inprocess");
     out.setPath("bench.out");
@@ -97,18 +104,57 @@ struct StarRig {
   }
 };
 
-void BM_StarTopicLatency(benchmark::State& state) {
+void starLatency(benchmark::State& state, double spinWindow) {
   for (auto _ : state) {
-    StarRig rig;
+    StarRig rig(spinWindow);
     for (int i = 0; i < kLatencyMessages; ++i) {
       rig.out.write(monotonicNs());
       std::this_thread::sleep_for(kLatencyGap);
     }
     while (rig.c.r.count < kLatencyMessages) std::this_thread::sleep_for(1ms);
     report(state, rig.c.r.latencyUs);
+    state.counters["spin_hits"] = double(rig.c.r.spinHits());
   }
 }
+// The default: the receiver's thread sleeps between samples, each one wakes it.
+void BM_StarTopicLatency(benchmark::State& state) { starLatency(state, 0.0); }
 BENCHMARK(BM_StarTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+// SpinWindow 5 ms, longer than the 1 ms between samples: the receiver polls all the time
+// (a core busy) and is never woken.
+void BM_StarTopicLatencySpin(benchmark::State& state) { starLatency(state, 0.005); }
+BENCHMARK(BM_StarTopicLatencySpin)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The floor of any blocking hand-off on this machine: a bare mutex + condition variable, the
+// receiving thread asleep between samples, as STAR's default is. No framework in it.
+void BM_BareCondvarHandOffLatency(benchmark::State& state) {
+  for (auto _ : state) {
+    std::mutex m;
+    std::condition_variable cv;
+    std::vector<int64_t> pending;  // a queue, so that a late receiver loses nothing
+    pending.reserve(kLatencyMessages);
+    std::vector<double> us;
+    us.reserve(kLatencyMessages);
+    std::thread receiver([&] {
+      size_t taken = 0;
+      std::unique_lock<std::mutex> lock(m);
+      while (us.size() < size_t(kLatencyMessages)) {
+        cv.wait(lock, [&] { return pending.size() > taken; });
+        while (taken < pending.size()) us.push_back(double(monotonicNs() - pending[taken++]) / 1e3);
+      }
+    });
+    for (int i = 0; i < kLatencyMessages; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(m);
+        pending.push_back(monotonicNs());
+      }
+      cv.notify_one();
+      std::this_thread::sleep_for(kLatencyGap);
+    }
+    receiver.join();
+    report(state, us);
+  }
+}
+BENCHMARK(BM_BareCondvarHandOffLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_StarTopicThroughput(benchmark::State& state) {
   for (auto _ : state) {

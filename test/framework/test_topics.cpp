@@ -64,22 +64,25 @@ class RecorderComponent final : public star::StarComponent {
   Recorder rec{*this};
 };
 
-struct Rig {
-  star::RealtimeClock clock;
+template <class ClockType>
+struct BasicRig {
+  ClockType clock;
   star::Runtime runtime{clock, startest::testLoader()};
   RecorderComponent c;
   star::VPublisher<int> pubA{"pubA"}, pubB{"pubB"};
 
-  void configure(const std::string& semA, const std::string& semB = "queue(8)") {
-    auto cfg = startest::cfgFromText(
-        "<component name=\"R\"><activity name=\"Recorder\"><subscribers>"
-        "<subscriber name=\"a\" topic=\"ta\" semantics=\"" +
-        semA +
-        "\"/>"
-        "<subscriber name=\"b\" topic=\"tb\" semantics=\"" +
-        semB +
-        "\"/>"
-        "</subscribers></activity></component>");
+  void configure(const std::string& semA, const std::string& semB = "queue(8)",
+                 const std::string& activityProperties = "") {
+    auto cfg = startest::cfgFromText("<component name=\"R\"><activity name=\"Recorder\">" +
+                                     activityProperties +
+                                     "<subscribers>"
+                                     "<subscriber name=\"a\" topic=\"ta\" semantics=\"" +
+                                     semA +
+                                     "\"/>"
+                                     "<subscriber name=\"b\" topic=\"tb\" semantics=\"" +
+                                     semB +
+                                     "\"/>"
+                                     "</subscribers></activity></component>");
     ASSERT_TRUE(c.configure(cfg, {}, runtime).ok());
     pubA.bind("ta", "inprocess");
     pubB.bind("tb", "inprocess");
@@ -88,13 +91,14 @@ struct Rig {
     ASSERT_TRUE(runtime.inProcess().connect(pubA).ok());
     ASSERT_TRUE(runtime.inProcess().connect(pubB).ok());
   }
-  ~Rig() {
+  ~BasicRig() {
     c.stop();
     runtime.inProcess().disconnect(pubA);
     runtime.inProcess().disconnect(pubB);
     c.cleanup();
   }
 };
+using Rig = BasicRig<star::RealtimeClock>;
 
 TEST(Sporadic, CallbacksRunInArrivalOrderOnTheActivityThread) {
   Rig r;
@@ -192,6 +196,73 @@ TEST(Semantics, ParseAcceptsOnlyValidForms) {
   EXPECT_EQ(q->depth, 12u);
   for (const char* bad : {"queue()", "queue(0)", "queue(-1)", "queue(1x)", "fifo", "queue(5"})
     EXPECT_FALSE(star::Semantics::parse(bad).ok()) << bad;
+}
+
+// SpinWindow: after a callback the thread polls instead of sleeping, so a sample that follows
+// within the window is taken without a wake-up.
+TEST(Sporadic, SpinWindowTakesTheNextSampleWhilePolling) {
+  Rig r;
+  r.configure("queue(64)", "queue(8)",
+              "<properties><property name=\"SpinWindow\">0.5</property></properties>");
+  ASSERT_TRUE(r.c.start().ok());
+  for (int i = 0; i < 20; ++i) {
+    r.pubA.write(i);
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(r.c.rec.waitForEvents(20));
+  {
+    std::lock_guard<std::mutex> l(r.c.rec.m);
+    for (int i = 0; i < 20; ++i) EXPECT_EQ(r.c.rec.events[size_t(i)], std::make_pair('a', i));
+  }
+  // The first sample wakes a sleeping thread; the others arrive 1 ms after a callback, well
+  // inside the window (a thread preempted for longer than 0.5 s would miss a few).
+  EXPECT_GE(r.c.rec.spinHits(), 10u);
+  // The thread is polling now; stop must end the poll, not wait the window out (the bound is
+  // shorter than the window).
+  EXPECT_TRUE(r.c.stop(std::chrono::milliseconds(200)).ok());
+}
+
+TEST(Sporadic, WithoutSpinWindowTheThreadSleepsBetweenSamples) {
+  Rig r;
+  r.configure("queue(64)");
+  ASSERT_TRUE(r.c.start().ok());
+  for (int i = 0; i < 5; ++i) {
+    r.pubA.write(i);
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(r.c.rec.waitForEvents(5));
+  EXPECT_EQ(r.c.rec.spinHits(), 0u);
+}
+
+TEST(Sporadic, SpinWindowIsIgnoredOnTheSimulatedClock) {
+  // A polling thread is busy, and a busy thread holds simulated time still: the activity must
+  // sleep instead, or every thread waiting for time to pass would wait for the poll.
+  BasicRig<star::SimulatedClock> r;
+  r.configure("queue(8)", "queue(8)",
+              "<properties><property name=\"SpinWindow\">1.0</property></properties>");
+  ASSERT_TRUE(r.c.start().ok());
+  // The test thread is not attached: if the activity polled, the second sample would land
+  // inside its window and count as a hit.
+  r.pubA.write(0);
+  ASSERT_TRUE(r.c.rec.waitForEvents(1));
+  std::this_thread::sleep_for(20ms);  // the callback has returned: the thread waits (or polls)
+  r.pubA.write(1);
+  ASSERT_TRUE(r.c.rec.waitForEvents(2));
+  EXPECT_EQ(r.c.rec.spinHits(), 0u);
+}
+
+TEST(Sporadic, SpinWindowOutOfRangeIsAConfigError) {
+  star::RealtimeClock clock;
+  star::Runtime runtime{clock, startest::testLoader()};
+  RecorderComponent c;
+  auto cfg = startest::cfgFromText(
+      "<component name=\"R\"><activity name=\"Recorder\"><properties>\n"
+      "<property name=\"SpinWindow\">-0.001</property></properties></activity></component>",
+      "spin.xml");
+  const Status s = c.configure(cfg, {}, runtime);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.reason(), testing::HasSubstr("spin.xml:2"));
+  EXPECT_THAT(s.reason(), testing::HasSubstr("SpinWindow"));
 }
 
 }  // namespace

@@ -123,6 +123,8 @@ class VariantActivity {
   mutable std::mutex reasonMutex_;
   std::string errorReason_;
   std::string pendingFailure_;  // set by fail() during a hook
+  // Lets guard() skip reasonMutex_ in the common case (no fail() during the hook).
+  std::atomic<bool> failurePending_{false};
 
   std::atomic<bool> stop_{false};
   std::thread thread_;
@@ -157,6 +159,8 @@ class SporadicActivity : public VariantActivity, public SampleListener {
  public:
   SporadicActivity(StarComponent& owner, std::string name);
   uint64_t callbacks() const { return callbacks_.load(); }
+  // Times the thread found the next sample while polling (SpinWindow), without sleeping.
+  uint64_t spinHits() const { return spinHits_.load(); }
 
   void onSample(SubscriberBase& sub) override;
 
@@ -164,6 +168,14 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   void run() override;
   void addSubscriber(SubscriberBase& s, Callback cb) override;
   void prepareRun() override;
+  // Polls for an event until `until` (steady_clock) or stop; true if one arrived.
+  bool spinUntil(std::chrono::steady_clock::time_point until);
+
+  // Waking a sleeping thread costs microseconds (a futex and, on a VM, an IPI through the
+  // hypervisor); polling after each callback catches a sample that follows soon, at the price
+  // of a core while polling. Real-time clock only: on the simulated clock a polling thread
+  // would be busy and hold time still.
+  VProperty<double> spinWindow_;
 
   struct Trigger {
     SubscriberBase* sub;
@@ -175,7 +187,9 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   std::vector<size_t> events_;
   size_t head_ = 0, count_ = 0;
   std::mutex eventsMutex_;
-  std::atomic<uint64_t> callbacks_{0};
+  // count_, readable without the lock: the wait predicate and the poll loop read it.
+  std::atomic<size_t> queued_{0};
+  std::atomic<uint64_t> callbacks_{0}, spinHits_{0};
 };
 
 }  // namespace star

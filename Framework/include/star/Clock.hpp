@@ -33,6 +33,8 @@ class Clock {
   virtual ~Clock() = default;
   virtual Time now() const = 0;
   virtual const char* name() const = 0;
+  // True when time passes by itself (a busy thread does not hold it still).
+  virtual bool isRealTime() const = 0;
 
   // A thread that waits through this clock registers while it may wait. The simulated clock
   // only advances when every registered thread waits.
@@ -51,6 +53,7 @@ class RealtimeClock final : public Clock {
  public:
   Time now() const override;
   const char* name() const override { return "realtime"; }
+  bool isRealTime() const override { return true; }
   bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
   void wake(WaitSlot& slot) override;
 };
@@ -62,6 +65,7 @@ class SimulatedClock final : public Clock {
   explicit SimulatedClock(Time start = Time(0)) : now_(start) {}
   Time now() const override;
   const char* name() const override { return "simulated"; }
+  bool isRealTime() const override { return false; }
   void attach() override;
   void detach() override;
   bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
