@@ -346,6 +346,52 @@ TEST_F(KdlPlugin, UnreachableGoalFailsWithinTheIterationBoundAndSaysWhere) {
   EXPECT_THAT(ik.message, HasSubstr("1000 iterations"));
 }
 
+// NR_JL seeded exactly at a singular configuration may not find the first waypoint: the
+// pseudo-inverse has no step along the lost direction. A perturbed seed does. The two starts
+// were found by a search over singular starts (q5 = 0: wrist; q3 = 0: elbow stretched) and
+// short translations; the result is checked against the independent reference.
+TEST(KdlPluginRestarts, ALineFromASingularStartNeedsARestartAndStaysOnTheLine) {
+  struct SingularStart {
+    const char* what;
+    Q q0;
+    Eigen::Vector3d move;
+  };
+  const SingularStart cases[] = {
+      {"wrist singular (q5 = 0)",
+       {-0.68265082094685958, -0.54486645397892541, -1.2261298180217257, -2.3584261029865097, 0,
+        0.67274477198234184},
+       {-0.020155, -0.013640, 0.040696}},
+      {"elbow stretched (q3 = 0)",
+       {-2.4648240677342574, 0.18057799022590748, 0, -1.2826185044732576, 1.6820376020353991,
+        -0.39439175594105436},
+       {0.019246, 0.031876, -0.005326}},
+  };
+  auto noRestarts = loadKinematics(kPlugin, {{"MaxRestarts", "0"}});
+  auto withRestarts = loadKinematics(kPlugin);  // the shipped cfg: MaxRestarts 10
+  ASSERT_TRUE(noRestarts.status.ok()) << noRestarts.status.reason();
+  ASSERT_TRUE(withRestarts.status.ok()) << withRestarts.status.reason();
+  for (const SingularStart& c : cases) {
+    const Eigen::Isometry3d a = prob3ref::fk(c.q0);
+    Eigen::Isometry3d goal = a;
+    goal.translation() += c.move;
+    star::manipulation_msgs::JointTrajectory traj;
+    const auto first =
+        noRestarts.k->computeLinearTrajectory(toTransform(a), toTransform(goal), traj, vec(c.q0));
+    ASSERT_FALSE(first.ok()) << c.what << ": the start no longer needs a restart";
+    EXPECT_EQ(first.status, KinematicsStatus::DidNotConverge) << c.what << ": " << first.message;
+    EXPECT_THAT(first.message, HasSubstr("waypoint 2 of"));
+    EXPECT_THAT(first.message, HasSubstr("0 restarts"));
+    EXPECT_TRUE(traj.points.empty());
+
+    const auto r =
+        withRestarts.k->computeLinearTrajectory(toTransform(a), toTransform(goal), traj, vec(c.q0));
+    ASSERT_TRUE(r.ok()) << c.what << ": " << r.message;
+    EXPECT_GE(r.report.restarts, 1) << c.what;
+    std::cout << "[ measured ] " << c.what << ": " << r.report.restarts << " restarts\n";
+    expectGoodLine(traj, c.q0, goal, c.what);
+  }
+}
+
 TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
   const std::string bad = ::testing::TempDir() + "/broken.urdf";
   std::ofstream(bad) << "<robot name=\"x\"><link name=\"a\"/><joint name=\"j\"";
