@@ -199,6 +199,19 @@ Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& r
   return Status::Ok();
 }
 
+namespace {
+// Where the cfg binds a port (its file and line), for errors found after binding.
+std::string whereBound(const ComponentConfig& cfg, const VariantActivity& a, const PortBase& p) {
+  for (const ActivityEntry& ae : cfg.activities) {
+    if (ae.name != a.name()) continue;
+    const bool sub = p.direction() == PortBase::Direction::Subscriber;
+    for (const PortEntry& pe : sub ? ae.subscribers : ae.publishers)
+      if (pe.name == p.name()) return pe.source.text();
+  }
+  return cfg.source.file;
+}
+}  // namespace
+
 Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime) {
   for (VariantActivity* a : activities_) {
     for (PortBase* p : a->ports()) {
@@ -206,8 +219,8 @@ Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime)
       std::string why;
       Transport* t = runtime.transport(p->transport(), &why);
       if (!t)
-        return Status::Failure(cfg.source.file + ": port '" + p->path() + "': unknown transport '" +
-                               p->transport() + "' (" + why + ")");
+        return Status::Failure(whereBound(cfg, *a, *p) + ": port '" + p->path() +
+                               "': unknown transport '" + p->transport() + "' (" + why + ")");
       // A publisher always delivers in process too; another transport adds a way out.
       const bool alsoInProcess =
           p->direction() == PortBase::Direction::Publisher && t != &runtime.inProcess();

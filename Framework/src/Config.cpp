@@ -88,9 +88,11 @@ struct Parser {
       e.plugin = f->Attribute("plugin") ? f->Attribute("plugin") : "";
       e.source = at(f);
       if (const char* included = f->Attribute("cfg")) {
-        // The plugin's own file first; properties given here override it.
+        // The plugin's own file first; properties given here override it. Looked for on
+        // STAR_CFG_PATH, then next to this file and in its parent folder (a deployment in
+        // cfg/deployments names files in cfg/).
         const std::string dir = file.substr(0, file.find_last_of('/') + 1);
-        auto path = findConfigFile(included, {dir.empty() ? "." : dir});
+        auto path = findConfigFile(included, {dir.empty() ? "." : dir, dir + ".."});
         if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.reason());
         auto sub = parseFunctionalityConfig(path.value());
         if (!sub) return sub.status();
@@ -142,10 +144,15 @@ struct Parser {
       return fail(root,
                   std::string("root element must be <component>, found <") + root->Name() + ">");
     if (Status s = checkAttributes(root, {"name"}, {"name"}); !s) return s;
+    return component(*root);
+  }
+
+  // The children of a <component> element (its attributes are the caller's to check).
+  Expected<ComponentConfig> component(const XMLElement& root) const {
     ComponentConfig cfg;
-    cfg.name = root->Attribute("name");
-    cfg.source = at(root);
-    for (const XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    cfg.name = root.Attribute("name") ? root.Attribute("name") : "";
+    cfg.source = at(&root);
+    for (const XMLElement* c = root.FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string n = c->Name();
       Status s = Status::Ok();
       if (n == "properties") {
@@ -215,6 +222,73 @@ Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.Parse(xml.c_str(), xml.size());
   return parseDocument(doc, err, nameForErrors);
+}
+
+Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
+                                                const std::string& file) {
+  return Parser{file}.component(element);
+}
+
+namespace {
+
+template <class Entry>
+Entry* findByName(std::vector<Entry>& entries, const std::string& name) {
+  for (Entry& e : entries)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+void mergeProperties(std::vector<PropertyEntry>& base, const std::vector<PropertyEntry>& layer) {
+  for (const PropertyEntry& p : layer) {
+    if (PropertyEntry* b = findByName(base, p.name))
+      *b = p;
+    else
+      base.push_back(p);
+  }
+}
+
+void mergeFunctionalities(std::vector<FunctionalityEntry>& base,
+                          const std::vector<FunctionalityEntry>& layer) {
+  for (const FunctionalityEntry& f : layer) {
+    FunctionalityEntry* b = findByName(base, f.name);
+    if (!b)
+      base.push_back(f);
+    else if (!f.plugin.empty())
+      *b = f;  // another plugin: the old one's properties would not fit it
+    else
+      mergeProperties(b->properties, f.properties);
+  }
+}
+
+void mergePorts(std::vector<PortEntry>& base, const std::vector<PortEntry>& layer) {
+  for (const PortEntry& p : layer) {
+    PortEntry* b = findByName(base, p.name);
+    if (!b) {
+      base.push_back(p);
+      continue;
+    }
+    for (auto field : {&PortEntry::topic, &PortEntry::transport, &PortEntry::semantics})
+      if (!(p.*field).empty()) b->*field = p.*field;
+    b->source = p.source;
+  }
+}
+
+}  // namespace
+
+void mergeConfig(ComponentConfig& base, const ComponentConfig& layer) {
+  mergeProperties(base.properties, layer.properties);
+  mergeFunctionalities(base.functionalities, layer.functionalities);
+  for (const ActivityEntry& a : layer.activities) {
+    ActivityEntry* b = findByName(base.activities, a.name);
+    if (!b) {
+      base.activities.push_back(a);
+      continue;
+    }
+    mergeProperties(b->properties, a.properties);
+    mergePorts(b->publishers, a.publishers);
+    mergePorts(b->subscribers, a.subscribers);
+    mergeFunctionalities(b->functionalities, a.functionalities);
+  }
 }
 
 Expected<Override> parseOverride(const std::string& text) {

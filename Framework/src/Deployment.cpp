@@ -31,8 +31,14 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
     for (const char* need : {"name", "library", "cfg"})
       if (!c->Attribute(need))
         return Status::Failure(at + "<component> needs attribute '" + need + "'");
-    DeploymentSpec::Entry e{c->Attribute("name"), c->Attribute("library"), c->Attribute("cfg"),
-                            Source{path, c->GetLineNum()}};
+    DeploymentSpec::Entry e{c->Attribute("name"),
+                            c->Attribute("library"),
+                            c->Attribute("cfg"),
+                            Source{path, c->GetLineNum()},
+                            {}};
+    auto layer = parseComponentElement(*c, path);
+    if (!layer) return layer.status();
+    e.layer = std::move(layer.value());
     for (const auto& other : spec.components)
       if (other.name == e.name)
         return Status::Failure(at + "component '" + e.name + "' is deployed twice");
@@ -40,6 +46,18 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
   }
   if (spec.components.empty()) return Status::Failure(path + ": deploys no component");
   return spec;
+}
+
+Expected<ComponentConfig> componentConfig(const DeploymentSpec& spec,
+                                          const DeploymentSpec::Entry& entry) {
+  const std::string dir = spec.file.substr(0, spec.file.find_last_of('/') + 1);
+  auto path = findConfigFile(entry.cfg, {dir.empty() ? "." : dir, dir + ".."});
+  if (!path)
+    return Status::Failure(entry.source.text() + ": cfg of '" + entry.name + "': " + path.reason());
+  auto cfg = parseComponentConfig(path.value());
+  if (!cfg) return cfg.status();
+  mergeConfig(cfg.value(), entry.layer);
+  return cfg;
 }
 
 Deployment::Deployment(Runtime& runtime) : runtime_(runtime) {}
@@ -57,8 +75,6 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
       return Status::Failure("--set " + o.text + ": deployment '" + spec.name +
                              "' has no component '" + o.component + "'");
   }
-  const std::string dir = spec.file.substr(0, spec.file.find_last_of('/') + 1);
-  const std::vector<std::string> extra = {dir.empty() ? "." : dir, dir + ".."};
   for (const auto& e : spec.components) {
     auto fail = [&](const std::string& why) {
       for (auto& c : components_) c->cleanup();
@@ -68,14 +84,13 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
     auto component = runtime_.plugins().create<StarComponent>(e.library);
     if (!component)
       return fail(e.source.text() + ": component '" + e.name + "': " + component.reason());
-    auto cfgPath = findConfigFile(e.cfg, extra);
-    if (!cfgPath) return fail(e.source.text() + ": cfg of '" + e.name + "': " + cfgPath.reason());
-    auto cfg = parseComponentConfig(cfgPath.value());
+    auto cfg = componentConfig(spec, e);
     if (!cfg) return fail(cfg.reason());
     component.value()->setName(e.name);
     if (Status s = component.value()->configure(cfg.value(), overrides, runtime_); !s)
       return fail(s.reason());
-    logger_->info("configured {} ({}) from {}", e.name, e.library, cfgPath.value());
+    logger_->info("configured {} ({}) from {}{}", e.name, e.library, cfg.value().source.file,
+                  e.layer.empty() ? "" : " with the changes at " + e.source.text());
     components_.push_back(component.value());
   }
   return Status::Ok();

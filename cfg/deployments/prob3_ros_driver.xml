@@ -1,7 +1,26 @@
 <?xml version="1.0"?>
 <!-- The driver side of a two-process deployment: ArmDriver with the ROS bridge (against the
-     robot's node or myp-sim-node), its tool_command, arm_status and joint_state on ROS topics.
+     robot's node or myp-sim-node), its tool_command, arm_status and joint_state on ROS topics
+     (transport "ros"), so that ToolInput can run in another process or on another machine.
      Runs until SIGINT/SIGTERM. Pair it with prob3_ros_input.xml. Needs ROS_MASTER_URI. -->
 <deployment name="prob3_ros_driver">
-  <component name="ArmDriver" library="arm_driver" cfg="ArmDriverRosTopics.xml"/>
+  <component name="ArmDriver" library="arm_driver" cfg="ArmDriver.xml">
+    <activity name="JointControlActivity">
+      <publishers>
+        <publisher name="joint_state" transport="ros"/>
+        <publisher name="arm_status" transport="ros"/>
+      </publishers>
+      <functionalities>
+        <functionality name="ArmInterface" plugin="arm_prob3_ros"/>
+      </functionalities>
+    </activity>
+    <activity name="ToolControlActivity">
+      <publishers>
+        <publisher name="arm_status" transport="ros"/>
+      </publishers>
+      <subscribers>
+        <subscriber name="tool_command" transport="ros"/>
+      </subscribers>
+    </activity>
+  </component>
 </deployment>

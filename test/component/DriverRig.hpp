@@ -37,12 +37,26 @@ struct DriverRig {
 
   star::Status configure(const std::vector<std::string>& sets = {},
                          const std::string& cfgFile = "ArmDriver.xml") {
+    return configureWith(star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile), sets);
+  }
+
+  // ArmDriver as a shipped deployment file configures it: its cfg with the deployment's layer.
+  star::Status configureFromDeployment(const std::string& deploymentFile,
+                                       const std::vector<std::string>& sets = {}) {
+    auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/" + deploymentFile);
+    if (!spec) return spec.status();
+    for (const auto& e : spec->components)
+      if (e.name == "ArmDriver") return configureWith(star::componentConfig(spec.value(), e), sets);
+    return star::Status::Failure(deploymentFile + " deploys no ArmDriver");
+  }
+
+  star::Status configureWith(const star::Expected<star::ComponentConfig>& cfg,
+                             const std::vector<std::string>& sets) {
+    if (!cfg) return cfg.status();
     auto made = runtime.plugins().create<star::StarComponent>("arm_driver");
     if (!made) return made.status();
     driver = made.value();
     driver->setName("ArmDriver");
-    auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
-    if (!cfg) return cfg.status();
     std::vector<star::Override> overrides;
     for (const auto& s : sets) {
       auto o = star::parseOverride(s);

@@ -86,13 +86,25 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
 
-// The same goals through the KDL and the closed-form plugin: a cfg swap, same behaviour.
+// The same goals through the KDL and the closed-form plugin: a cfg swap (the deployment
+// prob3_sim_analytic.xml lays the other plugin over ArmDriver.xml), same behaviour.
 TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
   std::vector<std::vector<double>> finals[2];
-  const char* cfgs[2] = {"ArmDriver.xml", "ArmDriverAnalytic.xml"};
+  const char* cfgs[2] = {"prob3_sim.xml", "prob3_sim_analytic.xml"};
   for (int p = 0; p < 2; ++p) {
     DriverRig rig;
-    ASSERT_TRUE(rig.configure({}, cfgs[p]).ok()) << cfgs[p];
+    const star::Status configured = rig.configureFromDeployment(cfgs[p]);
+    ASSERT_TRUE(configured.ok()) << cfgs[p] << ": " << configured.reason();
+    const std::string expected = p == 0 ? "arm_prob3_kinematics" : "arm_prob3_analytic_kinematics";
+    int kinematicsSlots = 0;
+    for (star::VariantActivity* a : rig.driver->activities()) {
+      for (star::FunctionalitySlot* f : a->functionalities()) {
+        if (f->name() != "Kinematics") continue;
+        ++kinematicsSlots;
+        EXPECT_EQ(f->plugin(), expected) << cfgs[p];
+      }
+    }
+    EXPECT_EQ(kinematicsSlots, 2);
     ASSERT_TRUE(rig.start().ok());
     std::mt19937 rng(9);  // the same goals for both
     Q q = kReady;

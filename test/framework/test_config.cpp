@@ -273,4 +273,51 @@ TEST(Config, FindConfigFileSearchesStarCfgPath) {
   EXPECT_THAT(missing.reason(), HasSubstr("/tmp/b/nothing-here.xml"));
 }
 
+// A deployment's layer over a cfg: what each kind of entry keeps and what it replaces.
+TEST(Config, MergeReplacesByNameAndAPluginChangeDropsTheOldPluginsProperties) {
+  auto base = star::parseComponentConfigText(
+      "<component name=\"C\"><properties><property name=\"A\">1</property></properties>"
+      "<functionalities><functionality name=\"K\" plugin=\"first\">"
+      "<property name=\"OnlyForFirst\">x</property></functionality></functionalities>"
+      "<activity name=\"Work\"><properties><property name=\"Gain\">2</property></properties>"
+      "<subscribers><subscriber name=\"in\" topic=\"t\" semantics=\"queue(4)\"/></subscribers>"
+      "<functionalities><functionality name=\"F\" plugin=\"p\">"
+      "<property name=\"Keep\">k</property><property name=\"Change\">old</property>"
+      "</functionality></functionalities></activity></component>",
+      "base.xml");
+  auto layer = star::parseComponentConfigText(
+      "<component name=\"C\"><properties><property name=\"B\">3</property></properties>"
+      "<functionalities><functionality name=\"K\" plugin=\"second\"/></functionalities>"
+      "<activity name=\"Work\"><properties><property name=\"Gain\">5</property></properties>"
+      "<subscribers><subscriber name=\"in\" transport=\"ros\"/></subscribers>"
+      "<functionalities><functionality name=\"F\">"
+      "<property name=\"Change\">new</property></functionality></functionalities></activity>"
+      "<activity name=\"Other\"/></component>",
+      "layer.xml");
+  ASSERT_TRUE(base.ok() && layer.ok());
+  star::ComponentConfig c = base.value();
+  star::mergeConfig(c, layer.value());
+  ASSERT_EQ(c.properties.size(), 2u);
+  EXPECT_EQ(c.properties[0].value, "1");
+  EXPECT_EQ(c.properties[1].value, "3");
+  ASSERT_EQ(c.functionalities.size(), 1u);
+  EXPECT_EQ(c.functionalities[0].plugin, "second");
+  EXPECT_TRUE(c.functionalities[0].properties.empty());  // OnlyForFirst went with its plugin
+  ASSERT_EQ(c.activities.size(), 2u);
+  const star::ActivityEntry& work = c.activities[0];
+  EXPECT_EQ(work.properties.at(0).value, "5");
+  EXPECT_EQ(work.properties.at(0).source.file, "layer.xml");
+  const star::PortEntry& in = work.subscribers.at(0);
+  EXPECT_EQ(in.topic, "t");
+  EXPECT_EQ(in.semantics, "queue(4)");
+  EXPECT_EQ(in.transport, "ros");
+  EXPECT_EQ(in.source.file, "layer.xml");
+  const star::FunctionalityEntry& f = work.functionalities.at(0);
+  EXPECT_EQ(f.plugin, "p");  // no plugin in the layer: the entry stays, properties merge
+  ASSERT_EQ(f.properties.size(), 2u);
+  EXPECT_EQ(f.properties[0].value, "k");
+  EXPECT_EQ(f.properties[1].value, "new");
+  EXPECT_EQ(c.activities[1].name, "Other");  // new: configure() says if there is none
+}
+
 }  // namespace

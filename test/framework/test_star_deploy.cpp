@@ -51,8 +51,8 @@ std::string behaviourDeployment(const std::string& props) {
                 "</properties></activity></component>");
   return writeTemp("behaviour_" + tag + "_deployment.xml",
                    "<deployment name=\"behaviour\"><component name=\"B\" "
-                   "library=\"startest_behaviour_component\" cfg=\"Behaviour_" + tag +
-                       ".xml\"/></deployment>");
+                   "library=\"startest_behaviour_component\" cfg=\"Behaviour_" +
+                       tag + ".xml\"/></deployment>");
 }
 
 TEST(StarDeploy, ExampleRunsAndPrintsItsResultLast) {
@@ -87,6 +87,63 @@ TEST(StarDeploy, BadOverrideStopsBeforeAnythingStarts) {
   EXPECT_THAT(r.out, HasSubstr("--set Ticker.TickActivity.Count=many"));
   EXPECT_THAT(r.out, HasSubstr("'Count'"));
   EXPECT_THAT(r.out, HasSubstr("nothing was started"));
+}
+
+// A deployment says how it differs from the shipped cfg files: here the count, the period and
+// the topic both ports use (the subscriber keeps its semantics from Printer.xml).
+TEST(StarDeploy, ADeploymentLaysItsChangesOverTheCfgFiles) {
+  const std::string file = writeTemp(
+      "layered_deployment.xml",
+      "<deployment name=\"layered\">\n"
+      "<component name=\"Ticker\" library=\"example_ticker\" cfg=\"examples/Ticker.xml\">\n"
+      "  <activity name=\"TickActivity\">\n"
+      "    <properties><property name=\"Count\">3</property></properties>\n"
+      "    <publishers><publisher name=\"ticks\" topic=\"other/ticks\"/></publishers>\n"
+      "  </activity>\n"
+      "</component>\n"
+      "<component name=\"Printer\" library=\"example_printer\" cfg=\"examples/Printer.xml\">\n"
+      "  <activity name=\"PrintActivity\">\n"
+      "    <properties><property name=\"Expect\">3</property></properties>\n"
+      "    <subscribers><subscriber name=\"ticks\" topic=\"other/ticks\"/></subscribers>\n"
+      "  </activity>\n"
+      "</component>\n"
+      "</deployment>\n");
+  DeployRun r = deploy(file + " --clock simulated --set Ticker.TickActivity.Period=0.1");
+  EXPECT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("{\"ticks_received\":3,\"last_sequence\":3}"));
+  EXPECT_THAT(r.out, HasSubstr("with the changes at " + file + ":2"));
+  EXPECT_THAT(r.out, HasSubstr("with the changes at " + file + ":8"));
+}
+
+TEST(StarDeploy, ErrorsInADeploymentsChangesNameItsFileAndLine) {
+  struct Case {
+    const char* layer;
+    const char* expected;
+  };
+  int n = 0;
+  for (const Case& c :
+       {Case{"<activity name=\"TickActivity\"><properties>\n"
+             "<property name=\"Nope\">1</property></properties></activity>",
+             "unknown property 'Nope'"},
+        Case{"<activity name=\"TickActivity\"><properties>\n"
+             "<property name=\"Count\">many</property></properties></activity>",
+             "property 'Count'"},
+        Case{"<activity name=\"TickActivity\"><publishers>\n"
+             "<publisher name=\"ticks\" transport=\"carrier_pigeon\"/></publishers></activity>",
+             "carrier_pigeon"},
+        Case{"<activity name=\"NoSuchActivity\">\n<properties/></activity>", "NoSuchActivity"},
+        Case{"\n<wiring/>", "unknown element <wiring>"}}) {
+    const std::string file =
+        writeTemp("bad_layer_" + std::to_string(n++) + "_deployment.xml",
+                  std::string("<deployment name=\"bad\">\n<component name=\"Ticker\" "
+                              "library=\"example_ticker\" cfg=\"examples/Ticker.xml\">") +
+                      c.layer + "</component>\n</deployment>\n");
+    DeployRun r = deploy(file + " --clock simulated");
+    EXPECT_EQ(r.exitCode, 2) << c.layer << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.expected)) << c.layer;
+    EXPECT_THAT(r.out, HasSubstr(file + ":")) << c.layer;
+    EXPECT_THAT(r.out, Not(HasSubstr("[deployment] started"))) << c.layer;
+  }
 }
 
 TEST(StarDeploy, UsageAndFileErrorsExit2) {

@@ -21,6 +21,10 @@
 
 #include "star/Status.hpp"
 
+namespace tinyxml2 {
+class XMLElement;
+}
+
 namespace star {
 
 struct Source {
@@ -59,6 +63,7 @@ struct ComponentConfig {
   std::vector<PropertyEntry> properties;
   std::vector<ActivityEntry> activities;
   std::vector<FunctionalityEntry> functionalities;  // component-level (rare; same form)
+  bool empty() const { return properties.empty() && activities.empty() && functionalities.empty(); }
 };
 
 // A plugin's own cfg file (the properties a `cfg` attribute on <functionality> refers to):
@@ -79,6 +84,17 @@ Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entri
 Expected<ComponentConfig> parseComponentConfig(const std::string& path);
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
                                                    const std::string& nameForErrors);
+
+// The children of a <component> element in another file (a deployment's layer over a cfg).
+Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
+                                                const std::string& file);
+
+// Lays `layer` over `base`, by name: a property replaces the value; a port replaces the
+// attributes the layer gives (topic, transport, semantics); a functionality that names a
+// plugin replaces the whole entry, one that only gives properties adds them to the entry's;
+// activities merge their properties, ports and functionalities. What is new is added, and
+// configure() checks it as it checks the file.
+void mergeConfig(ComponentConfig& base, const ComponentConfig& layer);
 
 // "Component.Property=value", "Component.Activity.Property=value" or
 // "Component.Functionality.Property=value".

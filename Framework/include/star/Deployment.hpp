@@ -4,6 +4,10 @@
 //   <deployment name="prob3_sim">
 //     <component name="ArmDriver" library="arm_driver" cfg="ArmDriver.xml"/>
 //   </deployment>
+//
+// A <component> may hold what a cfg file holds (properties, functionalities, activities); it is
+// laid over the cfg (mergeConfig), so that a deployment says how it differs from the shipped
+// cfg, e.g. another plugin or a port on another transport, instead of copying the file.
 #include <chrono>
 #include <memory>
 #include <string>
@@ -19,12 +23,18 @@ struct DeploymentSpec {
   struct Entry {
     std::string name, library, cfg;
     Source source;
+    ComponentConfig layer;  // from the deployment file; empty if it gives nothing
   };
   std::string name, file;
   std::vector<Entry> components;
 };
 
 Expected<DeploymentSpec> parseDeployment(const std::string& path);
+
+// The cfg of one deployed component: its file (found next to the deployment, in its parent
+// folder, or on STAR_CFG_PATH) with the deployment's layer over it.
+Expected<ComponentConfig> componentConfig(const DeploymentSpec& spec,
+                                          const DeploymentSpec::Entry& entry);
 
 class Deployment {
  public:
