@@ -24,6 +24,7 @@ endif()
 option(STAR_WERROR "Treat warnings as errors" ${STAR_WERROR_DEFAULT})
 set(STAR_SANITIZE "" CACHE STRING "Build with a sanitizer: thread or address")
 option(STAR_FRAMEWORK_ONLY "Build only the framework and its tests (sanitizer builds)" OFF)
+option(STAR_FUZZ "Build the fuzz targets with libFuzzer (clang), everything with coverage and ASan+UBSan" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STAR_WERROR)
@@ -32,6 +33,15 @@ endif()
 if(STAR_SANITIZE)
   add_compile_options(-fsanitize=${STAR_SANITIZE} -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${STAR_SANITIZE})
+endif()
+if(STAR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STAR_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The libraries get coverage for the fuzzer's guidance; the fuzz targets add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(PkgConfig REQUIRED)

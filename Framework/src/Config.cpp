@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "XmlFiles.hpp"
 #include "star/Property.hpp"
 
 namespace star {
@@ -95,7 +96,7 @@ struct Parser {
         auto path = findConfigFile(included, {dir.empty() ? "." : dir, dir + ".."});
         if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.reason());
         auto sub = parseFunctionalityConfig(path.value());
-        if (!sub) return sub.status();
+        if (!sub) return fail(f, "functionality '" + e.name + "': cfg: " + sub.reason());
         if (e.plugin.empty()) e.plugin = sub->plugin;
         e.properties = sub->properties;
       }
@@ -191,9 +192,7 @@ Expected<ComponentConfig> parseDocument(tinyxml2::XMLDocument& doc, tinyxml2::XM
 Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
-      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
-    return Status::Failure(path + ": cannot open cfg file");
+  if (cannotRead(err)) return Status::Failure(path + ": cannot open cfg file");
   if (err != tinyxml2::XML_SUCCESS)
     return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
                            ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));
@@ -211,9 +210,7 @@ Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) 
 Expected<ComponentConfig> parseComponentConfig(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
-      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
-    return Status::Failure(path + ": cannot open cfg file");
+  if (cannotRead(err)) return Status::Failure(path + ": cannot open cfg file");
   return parseDocument(doc, err, path);
 }
 
@@ -331,9 +328,15 @@ Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entri
 
 Expected<std::string> findConfigFile(const std::string& name,
                                      const std::vector<std::string>& extraDirs) {
+  // Only a regular file counts: a folder of the same name is not a cfg file.
+  auto isFile = [](const std::string& p) {
+    struct stat st {};
+    return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  };
   struct stat st {};
-  if (!name.empty() && (name[0] == '/' || stat(name.c_str(), &st) == 0)) {
-    if (stat(name.c_str(), &st) == 0) return name;
+  if (!name.empty() && (name[0] == '/' || isFile(name))) {
+    if (isFile(name)) return name;
+    if (stat(name.c_str(), &st) == 0) return Status::Failure("'" + name + "' is not a file");
     return Status::Failure("file '" + name + "' does not exist");
   }
   std::vector<std::string> dirs;
@@ -348,7 +351,7 @@ Expected<std::string> findConfigFile(const std::string& name,
   for (const std::string& d : dirs) {
     const std::string p = d + "/" + name;
     searched += (searched.empty() ? "" : ", ") + p;
-    if (stat(p.c_str(), &st) == 0) return p;
+    if (isFile(p)) return p;
   }
   return Status::Failure(
       "file '" + name + "' not found (searched " +

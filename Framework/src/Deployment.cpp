@@ -2,14 +2,14 @@
 
 #include <tinyxml2.h>
 
+#include "XmlFiles.hpp"
+
 namespace star {
 
 Expected<DeploymentSpec> parseDeployment(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
-      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED)
-    return Status::Failure(path + ": cannot open deployment file");
+  if (cannotRead(err)) return Status::Failure(path + ": cannot open deployment file");
   if (err != tinyxml2::XML_SUCCESS)
     return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
                            ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));

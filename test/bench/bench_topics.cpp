@@ -32,17 +32,6 @@ int64_t monotonicNs() {
   return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
-// Jitter as the spread of the intervals between consecutive wake-ups (us) around the period.
-void reportIntervals(benchmark::State& state, const std::vector<int64_t>& wakeNs, double periodUs) {
-  std::vector<double> dev;
-  for (size_t i = 1; i < wakeNs.size(); ++i)
-    dev.push_back(std::fabs(double(wakeNs[i] - wakeNs[i - 1]) / 1000.0 - periodUs));
-  std::sort(dev.begin(), dev.end());
-  if (dev.empty()) return;
-  state.counters["interval_dev_median_us"] = dev[dev.size() / 2];
-  state.counters["interval_dev_p99_us"] = dev[dev.size() * 99 / 100];
-}
-
 void report(benchmark::State& state, std::vector<double> us) {
   std::sort(us.begin(), us.end());
   if (us.empty()) return;
@@ -270,20 +259,51 @@ void BM_RoscppTopicThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_RoscppTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// --- Wake-up jitter at 1 kHz for 10 s -------------------------------------------------------
-constexpr int kJitterCycles = 10000;
+// --- Wake-up jitter at 1 kHz, 10 s each -----------------------------------------------------
+// The host's noise comes in bursts of seconds; to give both the same share of it, STAR and
+// ros::Rate run in alternating blocks of 1 s, 10 blocks each, in one benchmark.
+constexpr int kJitterBlocks = 10;
+constexpr int kJitterBlockCycles = 1000;
+
+struct Wakeups {
+  std::vector<double> lateUs;   // wake-up time minus the deadline aimed at
+  std::vector<int64_t> wakeNs;  // CLOCK_MONOTONIC at each wake-up
+  std::vector<double> intervalDevUs;
+  void reserve(size_t n) {
+    lateUs.reserve(n);
+    wakeNs.reserve(n);
+    intervalDevUs.reserve(n);
+  }
+  // Intervals only within a block: the gap between two blocks is not a period.
+  void endBlock(size_t blockStart) {
+    for (size_t i = blockStart + 1; i < wakeNs.size(); ++i)
+      intervalDevUs.push_back(std::fabs(double(wakeNs[i] - wakeNs[i - 1]) / 1000.0 - 1000.0));
+  }
+  void report(benchmark::State& state, const std::string& prefix) const {
+    auto sorted = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v;
+    };
+    const auto late = sorted(lateUs), dev = sorted(intervalDevUs);
+    state.counters[prefix + "late_median_us"] = late[late.size() / 2];
+    state.counters[prefix + "late_p99_us"] = late[late.size() * 99 / 100];
+    state.counters[prefix + "interval_dev_median_us"] = dev[dev.size() / 2];
+    state.counters[prefix + "interval_dev_p99_us"] = dev[dev.size() * 99 / 100];
+  }
+};
 
 class Waker final : public star::PeriodicActivity {
  public:
   explicit Waker(star::StarComponent& c) : PeriodicActivity(c, "Waker", 0.001) {}
-  std::vector<double> lateUs;
-  std::vector<int64_t> wakeNs;
+  Wakeups* out = nullptr;
+  int limit = 0;
 
  protected:
   // Wake-up lateness against the deadline this cycle was released for.
   star::Status task() override {
-    wakeNs.push_back(monotonicNs());
-    lateUs.push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);
+    if (int(out->lateUs.size()) >= limit) return star::Status::Ok();
+    out->wakeNs.push_back(monotonicNs());
+    out->lateUs.push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);
     return star::Status::Ok();
   }
 };
@@ -293,54 +313,62 @@ class WakerComponent final : public star::StarComponent {
   Waker w{*this};
 };
 
-void BM_StarPeriodicJitter1kHz(benchmark::State& state) {
-  for (auto _ : state) {
-    star::RealtimeClock clock;
-    star::Runtime runtime(clock, star::PluginLoader({}));
-    WakerComponent c;
-    c.w.lateUs.reserve(kJitterCycles + 100);
-    c.w.wakeNs.reserve(kJitterCycles + 100);
-    c.configure(star::parseComponentConfigText("<component name=\"W\"/>", "bench").value(), {},
-                runtime);
-    c.start();
-    while (c.w.cycles() < uint64_t(kJitterCycles)) std::this_thread::sleep_for(10ms);
-    c.stop();
-    c.w.lateUs.resize(kJitterCycles);
-    c.w.wakeNs.resize(kJitterCycles);
-    report(state, c.w.lateUs);
-    reportIntervals(state, c.w.wakeNs, 1000.0);
-    c.cleanup();
-  }
+// One block of a STAR PeriodicActivity on the real-time clock (absolute steady_clock deadlines).
+void starBlock(Wakeups& out) {
+  star::RealtimeClock clock;
+  star::Runtime runtime(clock, star::PluginLoader({}));
+  WakerComponent c;
+  const size_t from = out.lateUs.size();
+  c.w.out = &out;
+  c.w.limit = int(from) + kJitterBlockCycles;
+  c.configure(star::parseComponentConfigText("<component name=\"W\"/>", "bench").value(), {},
+              runtime);
+  c.start();
+  while (int(out.lateUs.size()) < c.w.limit) std::this_thread::sleep_for(5ms);
+  c.stop();
+  c.cleanup();
+  out.endBlock(from);
 }
-BENCHMARK(BM_StarPeriodicJitter1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-void BM_RosRateJitter1kHz(benchmark::State& state) {
+// One block of a plain ros::Rate loop in a node. Lateness against the time ros::Rate aims at,
+// tracked with its own rule: the next deadline is one period after the last, unless a cycle
+// came more than a whole period late, when it starts again from the time sleep() was called
+// (ros/rate.cpp).
+void rosRateBlock(Wakeups& out) {
+  const size_t from = out.lateUs.size();
+  const ros::Duration period(0.001);
+  ros::Rate rate(1000.0);
+  ros::Time target = ros::Time::now() + period;  // rate's own start is a few ns earlier
+  for (int i = 0; i < kJitterBlockCycles; ++i) {
+    const ros::Time called = ros::Time::now();
+    const bool met = rate.sleep();
+    const ros::Time now = ros::Time::now();
+    out.wakeNs.push_back(monotonicNs());
+    out.lateUs.push_back((now - target).toSec() * 1e6);
+    target = (!met && called > target + period) ? called + period : target + period;
+  }
+  out.endBlock(from);
+}
+
+void BM_PeriodicJitter1kHzStarVsRosRate(benchmark::State& state) {
   for (auto _ : state) {
     int argc = 0;
     if (!ros::isInitialized())
       ros::init(argc, nullptr, "star_bench_rate",
                 ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
     ros::NodeHandle nh;  // a node, as a ros::Rate loop runs in one (this also starts ros::Time)
-    // Lateness against the time ros::Rate aims at; after a missed cycle it restarts from
-    // now, as STAR's skip policy does.
-    ros::Rate rate(1000.0);
-    std::vector<double> us;
-    std::vector<int64_t> wakeNs;
-    us.reserve(kJitterCycles);
-    wakeNs.reserve(kJitterCycles);
-    ros::WallTime target = ros::WallTime::now() + ros::WallDuration(0.001);
-    for (int i = 0; i < kJitterCycles; ++i) {
-      const bool met = rate.sleep();
-      const ros::WallTime now = ros::WallTime::now();
-      wakeNs.push_back(monotonicNs());
-      us.push_back((now - target).toSec() * 1e6);
-      target = (met ? target : now) + ros::WallDuration(0.001);
+    Wakeups star, ros;
+    star.reserve(kJitterBlocks * kJitterBlockCycles);
+    ros.reserve(kJitterBlocks * kJitterBlockCycles);
+    for (int b = 0; b < kJitterBlocks; ++b) {
+      starBlock(star);
+      rosRateBlock(ros);
     }
-    report(state, us);
-    reportIntervals(state, wakeNs, 1000.0);
+    star.report(state, "star_");
+    ros.report(state, "ros_");
   }
 }
-BENCHMARK(BM_RosRateJitter1kHz)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PeriodicJitter1kHzStarVsRosRate)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

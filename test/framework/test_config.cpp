@@ -1,6 +1,7 @@
 // cfg parsing and validation: every error names the file, the line and the key.
 #include <fstream>
 
+#include "ConfigComponent.hpp"
 #include "TestSupport.hpp"
 
 namespace {
@@ -8,41 +9,7 @@ namespace {
 using star::Status;
 using ::testing::HasSubstr;
 
-class ConfigActivity final : public star::SporadicActivity {
- public:
-  explicit ConfigActivity(star::StarComponent& c) : SporadicActivity(c, "Work") {
-    registerProperty(gain);
-    registerProperty(count);
-    registerProperty(target);
-    registerProperty(weights);
-    registerProperty(label);
-    registerProperty(enabled);
-    registerProperty(path);
-    registerPublisher(out);
-    registerSubscriber(in);
-  }
-  star::VProperty<double> gain{"Gain", 1.0, "1", "a gain", star::valid::inRange(0.0, 10.0)};
-  star::VProperty<int> count{"Count", 3, "", "a count", star::valid::inRange(1, 100)};
-  star::VProperty<star::PoseRPY> target{"Target", {}, "m, rad", "a pose"};
-  star::VProperty<std::vector<double>> weights{
-      "Weights", {1, 1, 1}, "", "three weights", star::valid::sizeIs(3)};
-  star::VProperty<std::string> label{"Label", "x", "", "a label"};
-  star::VProperty<bool> enabled{"Enabled", false, "", "a switch"};
-  star::VProperty<std::vector<star::PoseRPY>> path{"Path", {}, "m, rad", "poses"};
-  star::VPublisher<double> out{"out"};
-  star::VSubscriber<double> in{"in"};
-};
-
-class ConfigComponent final : public star::StarComponent {
- public:
-  ConfigComponent() {
-    registerProperty(required);
-    setName("Comp");
-  }
-  star::VProperty<std::string> required{"Required",      "", "",
-                                        "must be given", {}, star::Need::Required};
-  ConfigActivity work{*this};
-};
+using startest::ConfigComponent;
 
 std::string wrap(const std::string& activityBody,
                  const std::string& componentProps = "<property name=\"Required\">yes</property>") {
@@ -164,7 +131,12 @@ INSTANTIATE_TEST_SUITE_P(
                 {"cfg/Comp.xml:4", "'in'", "queue(N)"}},
         BadCase{"unknown transport",
                 wrap("<subscribers><subscriber name=\"in\" transport=\"zmq\"/></subscribers>"),
-                {"cfg/Comp.xml", "unknown transport 'zmq'", "Comp.Work.in"}},
+                {"cfg/Comp.xml:4", "unknown transport 'zmq'", "Comp.Work.in"}},
+        // Found by fuzzing: a folder was read as a file and called "malformed XML", line 0.
+        BadCase{"plugin cfg is a folder",
+                wrap("<functionalities><functionality name=\"Kin\" cfg=\"" STAR_SOURCE_DIR
+                     "/cfg/plugins\"/></functionalities>"),
+                {"cfg/Comp.xml:4", "functionality 'Kin'", "/cfg/plugins' is not a file"}},
         BadCase{"duplicate key",
                 wrap("<properties><property name=\"Gain\">1</property>\n<property "
                      "name=\"Gain\">2</property></properties>"),

@@ -304,12 +304,16 @@ TEST_F(KdlPlugin, BadInputsAreClearErrors) {
   outside[1] = 2.5;
   std::vector<double> nanQ = vec(c.q0);
   nanQ[3] = NAN;
-  for (const Case& x : {Case{line(here, nanPose, vec(c.q0)), "goal pose is not finite"},
-                        Case{line(infPose, here, vec(c.q0)), "start pose is not finite"},
-                        Case{line(here, here, {0, 0, 0}), "has 3 joint values, the arm has 6"},
-                        Case{line(here, here, nanQ), "joint 4 is nan"},
-                        Case{line(here, here, outside), "joint 2 = 2.5 rad is outside"},
-                        Case{line(Transform3D(), here, vec(c.q0)), "start pose is"}}) {
+  for (const Case& x :
+       {Case{line(here, nanPose, vec(c.q0)), "goal pose is not finite"},
+        Case{line(infPose, here, vec(c.q0)), "start pose is not finite"},
+        Case{line(here, here, {0, 0, 0}), "has 3 joint values, the arm has 6"},
+        Case{line(here, here, nanQ), "joint 4 is nan"},
+        Case{line(here, here, outside), "joint 2 = 2.5 rad is outside"},
+        Case{line(Transform3D(), here, vec(c.q0)), "start pose is"},
+        // finite but absurd: once a one-point "success" (found by fuzzing)
+        Case{line(here, Transform3D::fromXYZRPY(0.4, 0.1, -3.17e297, 0, 0, 0), vec(c.q0)),
+             "no arm reaches that far"}}) {
     EXPECT_EQ(x.r.status, KinematicsStatus::InvalidInput) << x.expected;
     EXPECT_THAT(x.r.message, HasSubstr(x.expected));
     EXPECT_TRUE(c.traj.points.empty());

@@ -121,8 +121,18 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
       here, goal, new KDL::RotationalInterpolation_SingleAxis(), settings_.eqRadius, true);
   pathPose_ = a.path.get();
   a.length = a.path->PathLength();
-  a.segments = static_cast<size_t>(std::max({1.0, std::ceil(linear / settings_.pathStep - 1e-9),
-                                             std::ceil(angular / settings_.rotationStep - 1e-9)}));
+  // A finite but absurd goal (1e297 m away, found by fuzzing) must not reach the size_t cast,
+  // which is undefined for such a value; no arm's line needs a million waypoints.
+  const double segments = std::max({1.0, std::ceil(linear / settings_.pathStep - 1e-9),
+                                    std::ceil(angular / settings_.rotationStep - 1e-9)});
+  if (!(segments <= kMaxLineWaypoints)) {
+    std::ostringstream os;
+    os << "the goal is " << linear << " m and " << angular
+       << " rad from the start: that would be more than " << kMaxLineWaypoints
+       << " waypoints at PathStep and RotationStep; no arm reaches that far";
+    return fail(KinematicsStatus::InvalidInput, os.str());
+  }
+  a.segments = static_cast<size_t>(segments);
   result.report.waypoints = a.segments + 1;
 
   KinematicsResult last;

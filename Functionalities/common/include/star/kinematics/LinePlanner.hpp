@@ -46,6 +46,9 @@ Transform3D fromKdl(const KDL::Frame& f);
 std::string checkJoints(const std::vector<double>& q, const JointLimits& limits, const char* what,
                         double slack = 1e-9);
 
+// A longer line is refused as invalid input (1e6: 1 km at 1 mm, far beyond any reach).
+inline constexpr double kMaxLineWaypoints = 1e6;
+
 class LinePlanner {
  public:
   LinePlanner(ChainSolver& solver, const JointLimits& limits, std::vector<std::string> names);

@@ -1,0 +1,52 @@
+// Fuzz target: a component cfg file (XML) and a --set override, as a user could write them.
+// The parser and configure() must turn anything into a configured component or an error that
+// says where; never a crash, a hang or a leak.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "ConfigComponent.hpp"
+#include "star/Component.hpp"
+
+namespace {
+
+[[noreturn]] void contractBroken(const char* what) {
+  std::fprintf(stderr, "contract broken: %s\n", what);
+  std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  // The first line may be a --set override; the rest is the cfg.
+  const size_t eol = text.find('\n');
+  const std::string set = eol == std::string::npos ? "" : text.substr(0, eol);
+  const std::string xml = eol == std::string::npos ? text : text.substr(eol + 1);
+
+  std::vector<star::Override> overrides;
+  if (auto o = star::parseOverride(set))
+    overrides.push_back(o.value());
+  else if (o.reason().empty())
+    contractBroken("an override error without a message");
+  if (auto s = star::Semantics::parse(set); !s && s.reason().empty())
+    contractBroken("a semantics error without a message");
+
+  auto cfg = star::parseComponentConfigText(xml, "fuzz.xml");
+  if (!cfg) {
+    if (cfg.reason().find(".xml:") == std::string::npos) {
+      std::fprintf(stderr, "%s\n", cfg.reason().c_str());
+      contractBroken("a cfg error that does not say where");
+    }
+    return 0;
+  }
+  star::SimulatedClock clock;
+  // No plugin directory: a functionality or transport named in the input is not found, cleanly.
+  star::Runtime runtime(clock, star::PluginLoader({}));
+  startest::ConfigComponent c;
+  const star::Status s = c.configure(cfg.value(), overrides, runtime);
+  if (!s && s.reason().empty()) contractBroken("a configure error without a message");
+  c.cleanup();
+  return 0;
+}
