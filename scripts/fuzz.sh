@@ -23,6 +23,7 @@ for t in "${targets[@]}"; do
   echo "=== fuzz_$t for ${seconds} s"
   # -timeout: an input that takes longer is a hang and counts as a failure.
   if ! ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
+    LSAN_OPTIONS="suppressions=$root/test/fuzz/lsan.supp" \
     "$root/build-fuzz/bin/fuzz_$t" "$corpus" "$root/test/fuzz/corpus/$t" \
     -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix="$root/build-fuzz/artifacts/${t}-" 2>"$root/build-fuzz/fuzz_$t.log"; then

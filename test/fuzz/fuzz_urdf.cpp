@@ -30,6 +30,12 @@ const std::string& urdfFile() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  // One object of each plugin lives for the whole run, so that its library is never unloaded:
+  // libFuzzer keeps pointers into an instrumented library's coverage counters.
+  static const std::shared_ptr<star::ArmKinematicsInterface> keepLoaded[2] = {
+      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[0]),
+      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[1])};
+  (void)keepLoaded;
   {
     std::ofstream out(urdfFile(), std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));

@@ -413,4 +413,34 @@ TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
   EXPECT_THAT(acc.status.reason(), HasSubstr("JointAccelerationLimits has 3 values"));
 }
 
+// prob3.urdf with one thing made unusable. A missing or zero axis passes urdfdom and kdl_parser
+// but makes FK NaN (found by fuzzing): the plugins refuse it naming the joint.
+TEST(KinematicsPluginSetup, UrdfsThatWouldGiveNaNAreRefusedNamingTheJoint) {
+  std::ifstream in(STAR_SOURCE_DIR "/urdf/prob3.urdf");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  struct Case {
+    const char *from, *to, *expected;
+  };
+  int n = 0;
+  for (const Case& c :
+       {Case{"<axis xyz=\"0 1 0\"/>", "<axis/>", "'prob3_joint2': its <axis xyz> is missing"},
+        Case{"<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", "'prob3_joint1': its <axis xyz>"},
+        // urdfdom itself refuses these two:
+        Case{"xyz=\"0 0 0.29\"", "xyz=\"0 0 nan\"", "urdfdom could not parse it"},
+        Case{"lower=\"-2.95903\"", "lower=\"-inf\"", "urdfdom could not parse it"}}) {
+    std::string text = good;
+    const size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, std::string(c.from).size(), c.to);
+    const std::string file = ::testing::TempDir() + "/nan_" + std::to_string(n++) + ".urdf";
+    std::ofstream(file) << text;
+    for (const char* plugin : {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"}) {
+      auto k = loadKinematics(plugin, {{"Urdf", file}});
+      ASSERT_FALSE(k.status.ok()) << plugin << " accepted " << c.to;
+      EXPECT_THAT(k.status.reason(), HasSubstr(c.expected)) << plugin;
+      EXPECT_THAT(k.status.reason(), HasSubstr(file)) << plugin;
+    }
+  }
+}
+
 }  // namespace

@@ -4,7 +4,20 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <cmath>
+
 namespace star::kinematics {
+
+namespace {
+bool finite(const KDL::Frame& f) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(f.p(i))) return false;
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(f.M(i, k))) return false;
+  }
+  return true;
+}
+}  // namespace
 
 Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
                                       const std::string& tipLink) {
@@ -24,10 +37,28 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
   }
   for (const KDL::Segment& seg : out.chain.segments) {
     const KDL::Joint& j = seg.getJoint();
-    if (j.getType() == KDL::Joint::Fixed) continue;
+    const bool fixed = j.getType() == KDL::Joint::Fixed;
     urdf::JointConstSharedPtr uj = model->getJoint(j.getName());
-    if (!uj || !uj->limits)
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() + "' has no <limit>");
+    if (!fixed) {
+      if (!uj || !uj->limits)
+        return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() + "' has no <limit>");
+      // An <axis> without xyz, or "0 0 0", reads as a zero axis, which KDL normalises to NaN
+      // (found by fuzzing).
+      const double axisLength =
+          std::sqrt(uj->axis.x * uj->axis.x + uj->axis.y * uj->axis.y + uj->axis.z * uj->axis.z);
+      if (!(axisLength > 1e-9) || !std::isfinite(axisLength))
+        return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+                               "': its <axis xyz> is missing, zero or not finite");
+    }
+    // urdfdom takes "nan" and "1e999" as numbers: FK would be NaN for every configuration.
+    if (!finite(seg.getFrameToTip()))
+      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+                             "': its <origin> is not finite");
+    if (fixed) continue;
+    if (!std::isfinite(uj->limits->lower) || !std::isfinite(uj->limits->upper) ||
+        !std::isfinite(uj->limits->velocity))
+      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+                             "': its <limit> values must be finite");
     if (uj->type == urdf::Joint::CONTINUOUS)
       return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
                              "' is continuous; this plugin needs position limits");
