@@ -12,6 +12,7 @@ packages=(
   libeigen3-dev
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
+  clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, then runs every test: the full suite in build/, the framework tests under
-# ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/.
+# ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/,
+# and each fuzz target under libFuzzer for a minute in build-fuzz/.
 # Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -38,6 +39,8 @@ run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_t
 run "component tests and soak under AddressSanitizer (build-asan/)" \
   env ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
   ctest --test-dir "$root/build-asan" -j2 -L component --output-on-failure --timeout 900
+
+run "fuzzing with libFuzzer (build-fuzz/, 60 s per target)" bash "$root/scripts/fuzz.sh" 60
 
 if [ $status -eq 0 ]; then echo "=== all suites passed"; else echo "=== some suite FAILED"; fi
 exit $status
