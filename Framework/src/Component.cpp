@@ -142,6 +142,13 @@ Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime
                                    "': " + sem.reason());
           static_cast<SubscriberBase*>(port)->setSemantics(sem.value());
         }
+        if (!pe.initial.empty()) {
+          auto initial = parseInitial(pe.initial);
+          if (!initial)
+            return Status::Failure(pe.source.text() + ": subscriber '" + pe.name +
+                                   "': " + initial.reason());
+          static_cast<SubscriberBase*>(port)->setInitial(initial.value());
+        }
       }
     }
     for (const FunctionalityEntry& fe : ae.functionalities)

@@ -64,14 +64,16 @@ struct Parser {
       if (std::string(p->Name()) != tag)
         return fail(p, std::string("unknown element <") + p->Name() + "> in <" + parent->Name() +
                            ">, expected <" + tag + ">");
-      Status s = sub ? checkAttributes(p, {"name", "topic", "transport", "semantics"}, {"name"})
-                     : checkAttributes(p, {"name", "topic", "transport"}, {"name"});
+      Status s =
+          sub ? checkAttributes(p, {"name", "topic", "transport", "semantics", "initial"}, {"name"})
+              : checkAttributes(p, {"name", "topic", "transport"}, {"name"});
       if (!s) return s;
       PortEntry e;
       e.name = p->Attribute("name");
       e.topic = p->Attribute("topic") ? p->Attribute("topic") : "";
       e.transport = p->Attribute("transport") ? p->Attribute("transport") : "";
       e.semantics = p->Attribute("semantics") ? p->Attribute("semantics") : "";
+      e.initial = p->Attribute("initial") ? p->Attribute("initial") : "";
       e.source = at(p);
       out.push_back(std::move(e));
     }
@@ -264,7 +266,8 @@ void mergePorts(std::vector<PortEntry>& base, const std::vector<PortEntry>& laye
       base.push_back(p);
       continue;
     }
-    for (auto field : {&PortEntry::topic, &PortEntry::transport, &PortEntry::semantics})
+    for (auto field :
+         {&PortEntry::topic, &PortEntry::transport, &PortEntry::semantics, &PortEntry::initial})
       if (!(p.*field).empty()) b->*field = p.*field;
     b->source = p.source;
   }

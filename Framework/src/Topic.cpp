@@ -19,6 +19,12 @@ Expected<Semantics> Semantics::parse(const std::string& text) {
                          text + "'");
 }
 
+Expected<Initial> parseInitial(const std::string& text) {
+  if (text == "none") return Initial::None;
+  if (text == "last") return Initial::Last;
+  return Status::Failure("initial must be 'none' or 'last', got '" + text + "'");
+}
+
 std::string Semantics::text() const {
   return kind == Kind::Latest ? "latest" : "queue(" + std::to_string(depth) + ")";
 }

@@ -137,6 +137,12 @@ INSTANTIATE_TEST_SUITE_P(
                 wrap("<functionalities><functionality name=\"Kin\" cfg=\"" STAR_SOURCE_DIR
                      "/cfg/plugins\"/></functionalities>"),
                 {"cfg/Comp.xml:4", "functionality 'Kin'", "/cfg/plugins' is not a file"}},
+        BadCase{"spin window out of range",
+                wrap(prop("SpinWindow", "-0.001")),
+                {"cfg/Comp.xml:4", "'SpinWindow'", "out of range"}},
+        BadCase{"bad initial",
+                wrap("<subscribers><subscriber name=\"in\" initial=\"first\"/></subscribers>"),
+                {"cfg/Comp.xml:4", "'in'", "'none' or 'last', got 'first'"}},
         BadCase{"duplicate key",
                 wrap("<properties><property name=\"Gain\">1</property>\n<property "
                      "name=\"Gain\">2</property></properties>"),

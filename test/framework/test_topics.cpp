@@ -71,6 +71,7 @@ struct BasicRig {
   RecorderComponent c;
   star::VPublisher<int> pubA{"pubA"}, pubB{"pubB"};
 
+  // semA and semB may carry more attributes: "queue(8)\" initial=\"last".
   void configure(const std::string& semA, const std::string& semB = "queue(8)",
                  const std::string& activityProperties = "") {
     auto cfg = startest::cfgFromText("<component name=\"R\"><activity name=\"Recorder\">" +
@@ -131,6 +132,31 @@ TEST(Sporadic, SamplesBeforeStartAreNotReplayed) {
   std::lock_guard<std::mutex> l(r.c.rec.m);
   ASSERT_EQ(r.c.rec.events.size(), 1u);
   EXPECT_EQ(r.c.rec.events[0].second, 3);
+}
+
+// initial="last": the newest sample from before the start is there at the start, with its
+// callback, and only that one; after a restart, the newest from while it was stopped.
+TEST(Sporadic, InitialLastStartsWithTheNewestSampleFromBeforeTheStart) {
+  Rig r;
+  r.configure("queue(8)\" initial=\"last", "latest\" initial=\"last");
+  r.pubA.write(1);
+  r.pubA.write(2);
+  r.pubB.write(10);
+  r.pubB.write(11);
+  ASSERT_TRUE(r.c.start().ok());
+  ASSERT_TRUE(r.c.rec.waitForEvents(2));
+  r.pubA.write(3);
+  ASSERT_TRUE(r.c.rec.waitForEvents(3));
+  ASSERT_TRUE(r.c.stop().ok());
+  r.pubA.write(4);
+  r.pubA.write(5);
+  ASSERT_TRUE(r.c.start().ok());
+  ASSERT_TRUE(r.c.rec.waitForEvents(4));
+  std::this_thread::sleep_for(20ms);  // nothing else may come
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  const std::vector<std::pair<char, int>> expected = {{'a', 2}, {'b', 11}, {'a', 3}, {'a', 5}};
+  EXPECT_EQ(r.c.rec.events, expected);
+  EXPECT_EQ(r.c.rec.a.received(), 3u);  // 2, 3 and 5: a held sample counts once it is taken
 }
 
 TEST(Semantics, QueueDropsExactlyWhatDoesNotFitAndNeverBlocksThePublisher) {
@@ -249,20 +275,6 @@ TEST(Sporadic, SpinWindowIsIgnoredOnTheSimulatedClock) {
   r.pubA.write(1);
   ASSERT_TRUE(r.c.rec.waitForEvents(2));
   EXPECT_EQ(r.c.rec.spinHits(), 0u);
-}
-
-TEST(Sporadic, SpinWindowOutOfRangeIsAConfigError) {
-  star::RealtimeClock clock;
-  star::Runtime runtime{clock, startest::testLoader()};
-  RecorderComponent c;
-  auto cfg = startest::cfgFromText(
-      "<component name=\"R\"><activity name=\"Recorder\"><properties>\n"
-      "<property name=\"SpinWindow\">-0.001</property></properties></activity></component>",
-      "spin.xml");
-  const Status s = c.configure(cfg, {}, runtime);
-  ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), testing::HasSubstr("spin.xml:2"));
-  EXPECT_THAT(s.reason(), testing::HasSubstr("SpinWindow"));
 }
 
 }  // namespace

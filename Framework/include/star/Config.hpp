@@ -10,6 +10,7 @@
 //       <subscribers>
 //         <subscriber name="joint_trajectory" topic="joint_trajectory" semantics="queue(4)"/>
 //       </subscribers>
+//     (a port may also name its transport="..."; a subscriber its initial="none|last")
 //       <functionalities>
 //         <functionality name="ArmInterface" plugin="arm_simulated"> <property .../>
 //         </functionality>
@@ -39,7 +40,7 @@ struct PropertyEntry {
 };
 
 struct PortEntry {
-  std::string name, topic, transport, semantics;  // empty: keep the code's default
+  std::string name, topic, transport, semantics, initial;  // empty: keep the code's default
   Source source;
 };
 
@@ -90,7 +91,7 @@ Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& elem
                                                 const std::string& file);
 
 // Lays `layer` over `base`, by name: a property replaces the value; a port replaces the
-// attributes the layer gives (topic, transport, semantics); a functionality that names a
+// attributes the layer gives (topic, transport, semantics, initial); a functionality that names a
 // plugin replaces the whole entry, one that only gives properties adds them to the entry's;
 // activities merge their properties, ports and functionalities. What is new is added, and
 // configure() checks it as it checks the file.

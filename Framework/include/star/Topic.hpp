@@ -31,6 +31,12 @@ struct Semantics {
 
 enum class ReadResult { NoData, OldData, NewData };
 
+// What a subscriber holds when its activity starts. None: samples that arrived while it was not
+// running are gone. Last: it starts with the newest of them, as if it had just arrived (a
+// callback runs for it), like a latched ROS topic or an RTT connection with init.
+enum class Initial { None, Last };
+Expected<Initial> parseInitial(const std::string& text);  // "none" or "last"
+
 class SampleListener;  // the activity that runs a callback per sample
 
 class PortBase {
@@ -86,9 +92,13 @@ class SubscriberBase : public PortBase {
   // Only before the port is connected (configure time).
   virtual void setSemantics(Semantics s) = 0;
 
-  // Samples that arrive while inactive are ignored: they are not replayed at start.
-  void setActive(bool active) { active_.store(active); }
+  // Samples that arrive while inactive are not replayed at start, except the newest one when
+  // initial() is Last.
+  virtual void setActive(bool active) = 0;
   bool active() const { return active_.load(); }
+  Initial initial() const { return initial_; }
+  // Only before the port is connected (configure time).
+  void setInitial(Initial i) { initial_ = i; }
   uint64_t dropped() const { return dropped_.load(); }
   uint64_t received() const { return received_.load(); }
 
@@ -98,6 +108,7 @@ class SubscriberBase : public PortBase {
 
  protected:
   Semantics semantics_;
+  Initial initial_ = Initial::None;
   std::atomic<bool> active_{false};
   std::atomic<uint64_t> dropped_{0};
   std::atomic<uint64_t> received_{0};
@@ -151,36 +162,37 @@ class VSubscriber final : public SubscriberBase {
 
   // Called by publishers (any thread). Never blocks beyond the short copy.
   void deliver(const T& sample) {
-    if (!active()) return;
+    if (!active() && initial_ == Initial::None) return;
     bool accepted = true;
     uint64_t endedBurst = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (semantics_.kind == Semantics::Kind::Latest) {
-        ring_[0] = sample;
-        hasValue_ = true;
-        fresh_ = true;
-      } else if (count_ == ring_.size()) {
-        accepted = false;
-        if (burstDrops_++ == 0 && logger_)
-          logger_->warn("port '{}' (topic '{}'): queue({}) full, dropping new samples", name(),
-                        topic(), ring_.size());
-      } else {
-        ring_[(head_ + count_) % ring_.size()] = sample;
-        ++count_;
-        endedBurst = burstDrops_;
-        burstDrops_ = 0;
+      // Checked again under the lock: setActive(true) releases the held sample under it, so a
+      // newer sample can never be overtaken by the held one.
+      if (!active()) {
+        if (initial_ == Initial::Last) {
+          held_ = sample;
+          hasHeld_ = true;
+        }
+        return;
       }
+      accepted = store(sample, endedBurst);
     }
-    if (!accepted) {
-      dropped_.fetch_add(1);
-      return;
+    accepted ? afterAccepted(endedBurst) : afterDropped();
+  }
+
+  void setActive(bool active) override {
+    bool released = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (active && hasHeld_) {
+        uint64_t endedBurst = 0;
+        released = store(held_, endedBurst);
+      }
+      hasHeld_ = false;
+      active_.store(active);
     }
-    received_.fetch_add(1);
-    if (endedBurst && logger_)
-      logger_->warn("port '{}' (topic '{}'): dropped {} samples in the last burst", name(), topic(),
-                    endedBurst);
-    if (listener_) listener_->onSample(*this);
+    if (released) afterAccepted(0);
   }
 
  private:
@@ -190,10 +202,42 @@ class VSubscriber final : public SubscriberBase {
     hasValue_ = fresh_ = false;
   }
 
+  // With mutex_ held. False: a full queue dropped it.
+  bool store(const T& sample, uint64_t& endedBurst) {
+    if (semantics_.kind == Semantics::Kind::Latest) {
+      ring_[0] = sample;
+      hasValue_ = true;
+      fresh_ = true;
+      return true;
+    }
+    if (count_ == ring_.size()) {
+      if (burstDrops_++ == 0 && logger_)
+        logger_->warn("port '{}' (topic '{}'): queue({}) full, dropping new samples", name(),
+                      topic(), ring_.size());
+      return false;
+    }
+    ring_[(head_ + count_) % ring_.size()] = sample;
+    ++count_;
+    endedBurst = burstDrops_;
+    burstDrops_ = 0;
+    return true;
+  }
+  // Outside the lock: the listener takes its own.
+  void afterAccepted(uint64_t endedBurst) {
+    received_.fetch_add(1);
+    if (endedBurst && logger_)
+      logger_->warn("port '{}' (topic '{}'): dropped {} samples in the last burst", name(), topic(),
+                    endedBurst);
+    if (listener_) listener_->onSample(*this);
+  }
+  void afterDropped() { dropped_.fetch_add(1); }
+
   mutable std::mutex mutex_;
   std::vector<T> ring_;  // preallocated: steady-state delivery reuses the slots
   size_t head_ = 0, count_ = 0;
   bool hasValue_ = false, fresh_ = false;
+  T held_{};  // the newest sample while inactive (Initial::Last only)
+  bool hasHeld_ = false;
 };
 
 template <class T>
