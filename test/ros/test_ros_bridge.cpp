@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "ChildProcess.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Deployment.hpp"
 
@@ -34,50 +35,35 @@ void ensureRosNode() {
 // myp-sim-node in a child process, with private parameters; killed when the test ends.
 class SimNodeProcess {
  public:
-  explicit SimNodeProcess(const std::vector<std::string>& params) {
-    static int counter = 0;
-    ns_ = "/star_test_" + std::to_string(getpid()) + "_" + std::to_string(++counter);
-    log_ = ::testing::TempDir() + "/myp_sim" + ns_.substr(1) + ".log";
-    std::vector<std::string> args = {STAR_BIN_DIR "/myp-sim-node",
-                                     "__name:=myp_sim" + ns_.substr(1), "_namespace:=" + ns_};
-    args.insert(args.end(), params.begin(), params.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      freopen(log_.c_str(), "w", stdout);
-      freopen(log_.c_str(), "a", stderr);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
+  explicit SimNodeProcess(const std::vector<std::string>& params)
+      : ns_(uniqueNamespace()), process_(arguments(ns_, params), logFor(ns_)) {
     const auto until = std::chrono::steady_clock::now() + 15s;
     while (std::chrono::steady_clock::now() < until) {
-      std::ifstream f(log_);
-      std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-      if (text.find("serving") != std::string::npos) return;
+      if (process_.output().find("serving") != std::string::npos) return;
       std::this_thread::sleep_for(20ms);
     }
-    ADD_FAILURE() << "myp-sim-node did not start; its log: " << log_;
-  }
-  ~SimNodeProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGINT);
-      int status = 0;
-      for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-        std::this_thread::sleep_for(20ms);
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status, 0);
-    }
+    ADD_FAILURE() << "myp-sim-node did not start; its log: " << process_.logFile();
   }
   const std::string& ns() const { return ns_; }
-  bool alive() const {
-    return pid_ > 0 && kill(pid_, 0) == 0 && waitpid(pid_, nullptr, WNOHANG) == 0;
-  }
+  bool alive() const { return process_.alive(); }
 
  private:
-  pid_t pid_ = -1;
-  std::string ns_, log_;
+  static std::string uniqueNamespace() {
+    static int counter = 0;
+    return "/star_test_" + std::to_string(getpid()) + "_" + std::to_string(++counter);
+  }
+  static std::string logFor(const std::string& ns) {
+    return ::testing::TempDir() + "/myp_sim" + ns.substr(1) + ".log";
+  }
+  static std::vector<std::string> arguments(const std::string& ns,
+                                            const std::vector<std::string>& params) {
+    std::vector<std::string> args = {STAR_BIN_DIR "/myp-sim-node", "__name:=myp_sim" + ns.substr(1),
+                                     "_namespace:=" + ns};
+    args.insert(args.end(), params.begin(), params.end());
+    return args;
+  }
+  std::string ns_;
+  startest::ChildProcess process_;
 };
 
 struct Bridge {
@@ -267,51 +253,19 @@ TEST(RosBridge, RefusedMoveStopsTheDriver) {
 }
 
 // A star-deploy process, its output in a file.
-class DeployProcess {
+// star-deploy with these arguments in a child process.
+class DeployProcess : public startest::ChildProcess {
  public:
-  DeployProcess(const std::vector<std::string>& args, const std::string& tag) {
-    out_ = ::testing::TempDir() + "/star_deploy_" + tag + "_" + std::to_string(getpid()) + ".log";
-    std::vector<std::string> argv = {STAR_BIN_DIR "/star-deploy"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      freopen(out_.c_str(), "w", stdout);
-      freopen(out_.c_str(), "a", stderr);
-      std::vector<char*> a;
-      for (auto& x : argv) a.push_back(x.data());
-      a.push_back(nullptr);
-      execv(a[0], a.data());
-      _exit(127);
-    }
-  }
-  // Exit code, or -1 when it did not end within `bound`.
-  int wait(std::chrono::seconds bound) {
-    const auto until = std::chrono::steady_clock::now() + bound;
-    int status = 0;
-    while (std::chrono::steady_clock::now() < until) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-  void interrupt() { kill(pid_, SIGINT); }
-  std::string output() const {
-    std::ifstream f(out_);
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  }
-  ~DeployProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
+  DeployProcess(const std::vector<std::string>& args, const std::string& tag)
+      : ChildProcess(withProgram(args), ::testing::TempDir() + "/star_deploy_" + tag + "_" +
+                                            std::to_string(getpid()) + ".log") {}
 
  private:
-  pid_t pid_ = -1;
-  std::string out_;
+  static std::vector<std::string> withProgram(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {STAR_BIN_DIR "/star-deploy"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
 };
 
 TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
