@@ -11,6 +11,7 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
   libeigen3-dev
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
+  python3-rosbag   # rosbag record / read, run by a ROS test
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
 )

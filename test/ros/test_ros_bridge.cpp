@@ -10,9 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "ChildProcess.hpp"
@@ -321,6 +324,18 @@ TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
   EXPECT_FALSE(node.alive());
 }
 
+// Runs a program and returns its stdout.
+std::string capture(const std::string& command) {
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  pclose(p);
+  return out;
+}
+
 TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
   SimNodeProcess node({});
   const std::vector<std::string> remap = {"--set", "ArmDriver.ArmInterface.Namespace=" + node.ns()};
@@ -338,13 +353,51 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
       });
   for (int i = 0; i < 300 && states == 0; ++i) std::this_thread::sleep_for(20ms);
   EXPECT_GT(states.load(), 0) << driver.output();
+  // And rosbag records the run, as a user would: rosbag record, then the bag read back.
+  const std::string bag = ::testing::TempDir() + "/star_run_" + std::to_string(getpid()) + ".bag";
+  std::remove(bag.c_str());
+  startest::ChildProcess recorder(
+      {"/usr/bin/rosbag", "record", "-O", bag, "/joint_state", "/arm_status",
+       "__name:=star_test_record_" + std::to_string(getpid())},
+      bag + ".log");
+  for (int i = 0; i < 250 && recorder.output().find("Recording to") == std::string::npos; ++i)
+    std::this_thread::sleep_for(20ms);
+  std::this_thread::sleep_for(300ms);  // let it connect to the publishers
   DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml"}, "input");
   const int code = input.wait(30s);
   const std::string out = input.output();
   EXPECT_EQ(code, 0) << out << "\n--- driver:\n" << driver.output();
   EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
+  std::this_thread::sleep_for(200ms);  // a few more joint states, at rest
+  recorder.interrupt();
+  EXPECT_EQ(recorder.wait(10s), 0) << recorder.output();
   driver.interrupt();
   EXPECT_EQ(driver.wait(10s), 130) << driver.output();
+
+  const std::string summary =
+      capture("/usr/bin/python3 " STAR_SOURCE_DIR "/test/ros/read_bag.py " + bag);
+  const auto j = nlohmann::json::parse(summary, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << summary << "\n" << recorder.output();
+  EXPECT_EQ(j["topics"]["/joint_state"]["type"], "sensor_msgs/JointState") << summary;
+  EXPECT_GT(j["topics"]["/joint_state"]["count"].get<int>(), 10) << summary;
+  EXPECT_EQ(j["topics"]["/arm_status"]["type"], "star_manipulation_msgs/ArmStatus") << summary;
+  const auto& last = j["last_joint_state"];
+  ASSERT_TRUE(last.is_object()) << summary;
+  EXPECT_EQ(last["name"][0], "prob3_joint1");
+  EXPECT_EQ(last["name"][5], "prob3_joint6");
+  // The arm was at rest at the end: the last recorded state is where the result says it ended.
+  // The result is the line of stdout that is a JSON object (the log shares the file).
+  nlohmann::json result;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("{\"", 0) == 0) result = nlohmann::json::parse(line, nullptr, false);
+  ASSERT_TRUE(result.is_object()) << out;
+  for (size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(last["position"][i].get<double>(), result["final_joints"][i].get<double>(), 1e-3)
+        << "joint " << i + 1;
+  const std::vector<int> seen = j["arm_status_states"].get<std::vector<int>>();
+  EXPECT_NE(std::find(seen.begin(), seen.end(), 1), seen.end()) << "no MOVING in " << summary;
+  EXPECT_NE(std::find(seen.begin(), seen.end(), 2), seen.end()) << "no DONE in " << summary;
 }
 
 }  // namespace
