@@ -65,13 +65,12 @@ LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
     : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
 
-void LinePlanner::deviation(const KDL::JntArray& q, double s, double& pos, double& rot) {
+LinePlanner::Deviation LinePlanner::deviation(const KDL::JntArray& q, double s) {
   KDL::Frame actual;
   solver_.fk(q, actual);
   const Transform3D on = fromKdl(pathPose_->Pos(s));
   const Transform3D at = fromKdl(actual);
-  pos = positionDistance(on, at);
-  rot = rotationDistance(on, at);
+  return {positionDistance(on, at), rotationDistance(on, at)};
 }
 
 LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transform3D& end,
@@ -186,7 +185,8 @@ KinematicsResult LinePlanner::solveAttempt(Attempt& a, int restart) {
       return KinematicsResult::failure(r.status, os.str());
     }
     KinematicsResult gap;
-    if (!appendContinuous(a, a.points.back(), a.s.back(), q, si, settings_.maxSubdivisions, gap)) {
+    if (!appendContinuous(a, a.points.back(), a.s.back(), q, si, deviation(q, si),
+                          settings_.maxSubdivisions, gap)) {
       a.failedWaypoint = i + 1;
       a.completedFraction = a.s.back() / a.length;
       std::ostringstream os;
@@ -199,7 +199,8 @@ KinematicsResult LinePlanner::solveAttempt(Attempt& a, int restart) {
 }
 
 bool LinePlanner::appendContinuous(Attempt& a, KDL::JntArray qa, double sa, const KDL::JntArray& qb,
-                                   double sb, int depth, KinematicsResult& failure) {
+                                   double sb, Deviation devB, int depth,
+                                   KinematicsResult& failure) {
   KDL::JntArray mid(static_cast<unsigned>(n_));
   double step = 0;
   for (unsigned j = 0; j < n_; ++j) {
@@ -207,15 +208,13 @@ bool LinePlanner::appendContinuous(Attempt& a, KDL::JntArray qa, double sa, cons
     step = std::max(step, std::fabs(qb(j) - qa(j)));
   }
   const double sm = 0.5 * (sa + sb);
-  double pos = 0, rot = 0;
-  deviation(mid, sm, pos, rot);
-  double posB = 0, rotB = 0;
-  deviation(qb, sb, posB, rotB);
+  const Deviation devMid = deviation(mid, sm);
+  const double pos = devMid.pos, rot = devMid.rot;
   const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
-                  posB <= settings_.pathTolerance && rotB <= settings_.rotationTolerance;
+                  devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
   if (ok) {
-    a.maxPos = std::max({a.maxPos, pos, posB});
-    a.maxRot = std::max({a.maxRot, rot, rotB});
+    a.maxPos = std::max({a.maxPos, pos, devB.pos});
+    a.maxRot = std::max({a.maxRot, rot, devB.rot});
     a.maxStep = std::max(a.maxStep, step);
     a.points.push_back(qb);
     a.s.push_back(sb);
@@ -236,8 +235,9 @@ bool LinePlanner::appendContinuous(Attempt& a, KDL::JntArray qa, double sa, cons
                                         "subdividing the step failed: " + r.message);
     return false;
   }
-  return appendContinuous(a, qa, sa, qm, sm, depth - 1, failure) &&
-         appendContinuous(a, a.points.back(), sm, qb, sb, depth - 1, failure);
+  // qb's deviation is known; only the new point's is computed.
+  return appendContinuous(a, qa, sa, qm, sm, deviation(qm, sm), depth - 1, failure) &&
+         appendContinuous(a, a.points.back(), sm, qb, sb, devB, depth - 1, failure);
 }
 
 KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::JointTrajectory& out,

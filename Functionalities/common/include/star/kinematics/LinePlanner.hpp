@@ -62,10 +62,15 @@ class LinePlanner {
  private:
   struct Attempt;
   KinematicsResult solveAttempt(Attempt& a, int restart);
+  struct Deviation {
+    double pos = 0, rot = 0;  // m, rad from the path
+  };
+  // Appends qb (whose deviation from the path is devB) after qa if the step between them is
+  // continuous, halving it up to `depth` times.
   bool appendContinuous(Attempt& a, KDL::JntArray qa, double sa, const KDL::JntArray& qb, double sb,
-                        int depth, KinematicsResult& failure);
+                        Deviation devB, int depth, KinematicsResult& failure);
   // Deviation of FK(q) from the path at s.
-  void deviation(const KDL::JntArray& q, double s, double& pos, double& rot);
+  Deviation deviation(const KDL::JntArray& q, double s);
   KinematicsResult timeTrajectory(Attempt& a, manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
 
