@@ -172,7 +172,7 @@ mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
 template <class T, class RosT>
 class RosSink final : public VPublisher<T>::Sink {
  public:
-  explicit RosSink(ros::Publisher pub) : pub_(std::move(pub)) {}
+  explicit RosSink(const ros::Publisher& pub) : pub_(pub) {}  // ros::Publisher only copies
   void write(const T& sample) override { pub_.publish(toRos(sample)); }
 
  private:
