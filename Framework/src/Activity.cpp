@@ -65,6 +65,16 @@ void VariantActivity::addSubscriber(SubscriberBase& s, Callback cb) {
   ports_.push_back(&s);
 }
 
+bool VariantActivity::threadActive() const {
+  std::lock_guard<std::mutex> lock(doneMutex_);
+  return !done_;
+}
+
+void VariantActivity::installPendingFunctionalities() {
+  for (FunctionalitySlot* f : functionalities_)
+    if (f->installPending()) logger_->info("functionality {} is now {}", f->name(), f->plugin());
+}
+
 void VariantActivity::fail(std::string reason) {
   std::lock_guard<std::mutex> lock(reasonMutex_);
   if (pendingFailure_.empty()) pendingFailure_ = std::move(reason);
@@ -132,6 +142,7 @@ Status VariantActivity::prepareStart() {
     return Status::Failure(path() + ": cannot start from state " + toString(st));
   if (thread_.joinable()) thread_.join();  // a finished previous run
   stop_.store(false);
+  installPendingFunctionalities();  // offered while it did not run
   prepareRun();
   for (PortBase* p : ports_)
     if (auto* sub = dynamic_cast<SubscriberBase*>(p)) sub->setActive(true);
@@ -228,6 +239,7 @@ void PeriodicActivity::run() {
   while (!stopRequested()) {
     if (clock().waitUntil(slot_, deadline, stopping)) break;
     deadline_.store(deadline.count());
+    installPendingFunctionalities();  // between two task() calls, never during one
     if (!guard("task", [this] { return task(); })) return;
     cycles_.fetch_add(1);
     deadline += period;
@@ -340,6 +352,7 @@ void SporadicActivity::run() {
       triggers_[index].pending = false;
     }
     Trigger& t = triggers_[index];
+    installPendingFunctionalities();
     if (!guard("callback", [&] {
           t.cb(this);
           return Status::Ok();

@@ -162,6 +162,32 @@ Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime
   return Status::Ok();
 }
 
+namespace {
+// A plugin object for `slot`, its properties applied from `entries` (in order) and set up.
+Expected<std::shared_ptr<void>> makeFunctionality(
+    FunctionalitySlot& slot, const std::string& plugin, const Source& pluginSource,
+    const std::vector<const FunctionalityEntry*>& entries, Runtime& runtime,
+    const std::string& where) {
+  auto raw = runtime.plugins().createRaw(plugin, slot.interfaceName());
+  if (!raw)
+    return Status::Failure(pluginSource.text() + ": functionality " + where + ": " + raw.reason());
+  Functionality* f = slot.as(raw.value());
+  const std::string owner = "functionality " + where + " (plugin " + plugin + ")";
+  for (const FunctionalityEntry* fe : entries)
+    if (Status s = applyProperties(f->properties(), fe->properties, owner); !s) return s;
+  if (Status s = checkRequired(f->properties(), owner, pluginSource.file); !s) return s;
+  FunctionalityContext ctx{&runtime.clock(), makeLogger(where), where};
+  Status s = Status::Ok();
+  try {
+    s = f->start(std::move(ctx));
+  } catch (const std::exception& e) {
+    s = Status::Failure(std::string("threw: ") + e.what());
+  }
+  if (!s) return Status::Failure(owner + ": setup failed: " + s.reason());
+  return raw.value();
+}
+}  // namespace
+
 Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime) {
   for (VariantActivity* a : activities_) {
     for (FunctionalitySlot* slot : a->functionalities()) {
@@ -181,28 +207,51 @@ Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& r
           plugin = fe->plugin;
           pluginSource = fe->source;
         }
-      const std::string where = name_ + "." + slot->name();
-      auto raw = runtime.plugins().createRaw(plugin, slot->interfaceName());
-      if (!raw)
-        return Status::Failure(pluginSource.text() + ": functionality " + where + ": " +
-                               raw.reason());
+      auto made = makeFunctionality(*slot, plugin, pluginSource, entries, runtime,
+                                    name_ + "." + slot->name());
+      if (!made) return made.status();
       slot->setPlugin(plugin);
-      slot->assign(raw.value());
-      Functionality* f = slot->base();
-      const std::string owner = "functionality " + where + " (plugin " + plugin + ")";
-      for (const FunctionalityEntry* fe : entries)
-        if (Status s = applyProperties(f->properties(), fe->properties, owner); !s) return s;
-      if (Status s = checkRequired(f->properties(), owner, cfg.source.file); !s) return s;
-      FunctionalityContext ctx{&runtime.clock(), makeLogger(where), where};
-      Status s = Status::Ok();
-      try {
-        s = f->start(std::move(ctx));
-      } catch (const std::exception& e) {
-        s = Status::Failure(std::string("threw: ") + e.what());
-      }
-      if (!s) return Status::Failure(owner + ": setup failed: " + s.reason());
+      slot->assign(made.value());
     }
   }
+  return Status::Ok();
+}
+
+Status StarComponent::swapFunctionality(const FunctionalityEntry& entry) {
+  const State st = state_.load();
+  if (st == State::Created || !runtime_)
+    return Status::Failure(name_ + ": cannot swap functionality '" + entry.name +
+                           "' before the component is configured");
+  const std::string where = name_ + "." + entry.name;
+  // Every slot of that name gets its own object, all set up before any is offered: a plugin
+  // that does not load or set up changes nothing.
+  struct Made {
+    FunctionalitySlot* slot;
+    std::string plugin;
+    std::shared_ptr<void> raw;
+  };
+  std::vector<Made> made;
+  for (VariantActivity* a : activities_) {
+    FunctionalitySlot* slot = a->findFunctionality(entry.name);
+    if (!slot) continue;
+    const std::string plugin = entry.plugin.empty() ? slot->plugin() : entry.plugin;
+    auto raw = makeFunctionality(*slot, plugin, entry.source, {&entry}, *runtime_, where);
+    if (!raw) {
+      for (Made& m : made) m.slot->as(m.raw)->dismiss();
+      return raw.status();
+    }
+    made.push_back({slot, plugin, raw.value()});
+  }
+  if (made.empty())
+    return Status::Failure(entry.source.text() + ": component '" + name_ +
+                           "' has no functionality '" + entry.name + "'");
+  for (Made& m : made) m.slot->offer(std::move(m.raw), m.plugin);
+  // An activity whose thread does not run takes it now; a running one before its next task()
+  // or callback (one that stopped, when it starts again).
+  for (VariantActivity* a : activities_)
+    if (!a->threadActive()) a->installPendingFunctionalities();
+  logger_->info("functionality {}: plugin {} offered to {} activities", where, made.front().plugin,
+                made.size());
   return Status::Ok();
 }
 

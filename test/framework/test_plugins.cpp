@@ -148,4 +148,96 @@ TEST(Functionality, PluginErrorsNameTheSlotAndThePlugin) {
   }
 }
 
+// Run-time swap: a periodic task asks its greeter twice per cycle; a swap while it runs must
+// land between two tasks (never two greetings in one task), once, and stay.
+class GreetsEveryPeriod final : public star::PeriodicActivity {
+ public:
+  explicit GreetsEveryPeriod(star::StarComponent& c) : PeriodicActivity(c, "Greets", 0.01) {
+    registerFunctionality(greeter);
+  }
+  star::VFunctionality<startest::Greeter> greeter{"Greeter", "startest_greeter_plugin"};
+  std::vector<std::pair<std::string, std::string>> said;  // only its thread writes, until stop
+
+ protected:
+  star::Status task() override {
+    said.emplace_back(greeter->greet("a"), greeter->greet("b"));
+    return star::Status::Ok();
+  }
+};
+class SwapComponent final : public star::StarComponent {
+ public:
+  SwapComponent() { setName("S"); }
+  GreetsEveryPeriod a{*this};
+};
+
+star::FunctionalityEntry greeterEntry(const std::string& plugin,
+                                      const std::vector<std::pair<std::string, std::string>>& p) {
+  star::FunctionalityEntry e{"Greeter", plugin, star::Source{"swap", 0}, {}};
+  for (const auto& [k, v] : p) e.properties.push_back({k, v, star::Source{"swap", 0}});
+  return e;
+}
+
+TEST(Functionality, RunTimeSwapLandsBetweenTwoTasks) {
+  star::SimulatedClock clock;
+  star::Runtime runtime(clock, startest::testLoader());
+  SwapComponent c;
+  ASSERT_TRUE(c.configure(startest::cfgFromText("<component name=\"S\"/>"), {}, runtime).ok());
+  {
+    star::SimulatedClock::Participant me(clock);
+    ASSERT_TRUE(c.start().ok());
+    me.sleepFor(std::chrono::milliseconds(55));
+    const star::Status s =
+        c.swapFunctionality(greeterEntry("startest_greeter_plugin", {{"Greeting", "ciao"}}));
+    ASSERT_TRUE(s.ok()) << s.reason();
+    me.sleepFor(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(c.stop().ok());
+  const auto& said = c.a.said;
+  ASSERT_GE(said.size(), 10u);
+  size_t switched = 0;
+  for (size_t i = 0; i < said.size(); ++i) {
+    const bool hello = said[i].first == "hello, a";
+    EXPECT_EQ(said[i].second, hello ? "hello, b" : "ciao, b") << "task " << i << " saw two plugins";
+    if (i > 0 && (said[i - 1].first == "hello, a") != hello) {
+      ++switched;
+      EXPECT_FALSE(hello) << "task " << i << " went back to the old plugin";
+    }
+  }
+  EXPECT_EQ(switched, 1u);
+  EXPECT_EQ(said.front().first, "hello, a");
+  EXPECT_EQ(said.back().first, "ciao, a");
+  c.cleanup();
+}
+
+TEST(Functionality, AFailedRunTimeSwapChangesNothing) {
+  star::SimulatedClock clock;
+  star::Runtime runtime(clock, startest::testLoader());
+  GreeterComponent c;
+  const star::FunctionalityEntry good =
+      greeterEntry("startest_greeter_plugin", {{"Greeting", "salve"}});
+  EXPECT_FALSE(c.swapFunctionality(good).ok());  // not configured yet
+  ASSERT_TRUE(c.configure(startest::cfgFromText("<component name=\"G\"/>"), {}, runtime).ok());
+  struct Case {
+    star::FunctionalityEntry entry;
+    const char* expected;
+  };
+  star::FunctionalityEntry noSlot = good;
+  noSlot.name = "Kinematics";
+  for (const Case& k :
+       {Case{greeterEntry("missing_plugin", {}), "libmissing_plugin.so not found"},
+        Case{greeterEntry("startest_other_interface_plugin", {}), "startest::Other"},
+        Case{greeterEntry("", {{"FailSetup", "true"}}), "FailSetup is true"},
+        Case{greeterEntry("", {{"Greting", "x"}}), "unknown property 'Greting'"},
+        Case{noSlot, "has no functionality 'Kinematics'"}}) {
+    const star::Status s = c.swapFunctionality(k.entry);
+    ASSERT_FALSE(s.ok()) << k.expected;
+    EXPECT_THAT(s.reason(), HasSubstr(k.expected));
+    EXPECT_EQ(c.a.greeter->greet("x"), "hello, x");  // the old one is still there, working
+  }
+  // Not running: a good swap takes effect at once.
+  ASSERT_TRUE(c.swapFunctionality(good).ok());
+  EXPECT_EQ(c.a.greeter->greet("x"), "salve, x");
+  c.cleanup();
+}
+
 }  // namespace

@@ -49,6 +49,14 @@ class VariantActivity {
   const std::vector<PortBase*>& ports() const { return ports_; }
   const std::vector<FunctionalitySlot*>& functionalities() const { return functionalities_; }
 
+  // Installs functionalities offered for a run-time swap (FunctionalitySlot::offer). The
+  // activity's own thread calls it before each task() or callback; others only while it does
+  // not run.
+  void installPendingFunctionalities();
+
+  // Its thread exists and has not finished (it may be in Error and still running quit()).
+  bool threadActive() const;
+
   // Marks the activity failed (as if the running hook had failed); the reason is reported.
   void fail(std::string reason);
   bool stopRequested() const { return stop_.load(); }
@@ -128,7 +136,7 @@ class VariantActivity {
 
   std::atomic<bool> stop_{false};
   std::thread thread_;
-  std::mutex doneMutex_;
+  mutable std::mutex doneMutex_;
   std::condition_variable doneCv_;
   bool done_ = true;
 };

@@ -48,6 +48,13 @@ class StarComponent {
   // Releases functionalities and disconnects ports; back to Created.
   void cleanup();
 
+  // Run-time plugin swap: every activity's functionality `entry.name` gets a new object of
+  // `entry.plugin` (empty: the current plugin) with `entry.properties`. All are made and set up
+  // in the calling thread first, so a failure changes nothing; then each activity installs its
+  // own between two task() calls (an activity that is not running, at once) and dismisses the
+  // old one. Configured, Running or Stopped components only.
+  Status swapFunctionality(const FunctionalityEntry& entry);
+
   // Called by an activity whose hook failed.
   void activityFailed(VariantActivity& activity, const std::string& reason);
   void addActivity(VariantActivity& activity) { activities_.push_back(&activity); }

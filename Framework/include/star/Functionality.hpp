@@ -1,6 +1,8 @@
 #pragma once
 // A functionality is an interface an activity uses (kinematics, an arm); a plugin fills it.
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "star/Clock.hpp"
@@ -60,16 +62,72 @@ class FunctionalitySlot {
         interface_(std::move(interfaceName)) {}
   virtual ~FunctionalitySlot() = default;
   const std::string& name() const { return name_; }
-  const std::string& plugin() const { return plugin_; }
-  void setPlugin(std::string p) { plugin_ = std::move(p); }
+  std::string plugin() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return plugin_;
+  }
+  void setPlugin(std::string p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    plugin_ = std::move(p);
+  }
   const std::string& interfaceName() const { return interface_; }
   virtual Functionality* base() const = 0;
-  virtual void reset() = 0;
+  // Dismisses and drops the object, and one offered but not yet installed.
+  void reset() {
+    std::shared_ptr<void> pending;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending.swap(pending_);
+      hasPending_.store(false);
+    }
+    if (pending) as(pending)->dismiss();
+    drop();
+  }
   // `raw` points to the interface type (the loader checked its name).
   virtual void assign(std::shared_ptr<void> raw) = 0;
+  virtual Functionality* as(const std::shared_ptr<void>& raw) const = 0;
+
+  // A run-time swap in two steps: any thread offers a set-up object; the owning activity's
+  // thread installs it between two task() calls (or callbacks), so a task never sees two
+  // plugins. The old object is dismissed there.
+  void offer(std::shared_ptr<void> raw, std::string plugin) {
+    std::shared_ptr<void> superseded;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      superseded.swap(pending_);
+      pending_ = std::move(raw);
+      pendingPlugin_ = std::move(plugin);
+      hasPending_.store(true, std::memory_order_release);
+    }
+    if (superseded) as(superseded)->dismiss();
+  }
+  // True if an offered object was installed. One atomic load when there is none.
+  bool installPending() {
+    if (!hasPending_.load(std::memory_order_acquire)) return false;
+    std::shared_ptr<void> raw;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      raw.swap(pending_);
+      plugin_ = pendingPlugin_;
+      hasPending_.store(false);
+    }
+    if (!raw) return false;
+    drop();
+    assign(std::move(raw));
+    return true;
+  }
+
+ protected:
+  virtual void drop() = 0;  // dismisses and releases the installed object
 
  private:
-  std::string name_, plugin_, interface_;
+  std::string name_;
+  mutable std::mutex mutex_;
+  std::string plugin_;
+  std::string interface_;
+  std::shared_ptr<void> pending_;
+  std::string pendingPlugin_;
+  std::atomic<bool> hasPending_{false};
 };
 
 // An activity's handle on a functionality of interface I; filled at configure time.
@@ -82,12 +140,17 @@ class VFunctionality final : public FunctionalitySlot {
   I& get() const { return *impl_; }
   explicit operator bool() const { return impl_ != nullptr; }
   Functionality* base() const override { return impl_.get(); }
-  void reset() override {
-    if (impl_) impl_->dismiss();
-    impl_.reset();
-  }
   void assign(std::shared_ptr<void> raw) override {
     impl_ = std::shared_ptr<I>(raw, static_cast<I*>(raw.get()));
+  }
+  Functionality* as(const std::shared_ptr<void>& raw) const override {
+    return static_cast<I*>(raw.get());
+  }
+
+ protected:
+  void drop() override {
+    if (impl_) impl_->dismiss();
+    impl_.reset();
   }
 
  private:
