@@ -6,6 +6,12 @@
 namespace star::arm_driver {
 
 class ArmDriver final : public StarComponent {
+ protected:
+  // The arm is connected in JointControlActivity::setup(): a new one would never be; and the
+  // kinematics may change, between two periods, without harm.
+  bool swappableAtRunTime(const std::string& name) const override { return name != "ArmInterface"; }
+
+ private:
   JointControlActivity jointControl_{*this};
   ToolControlActivity toolControl_{*this};
 };

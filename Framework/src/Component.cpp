@@ -49,7 +49,33 @@ Status StarComponent::configure(const ComponentConfig& cfgIn,
     return Status::Failure(cfgIn.source.text() + ": cfg is for component '" + cfgIn.name +
                            "', but it is deployed as '" + name_ + "'");
 
-  // Overrides become cfg entries, so that they pass exactly the same checks.
+  auto withSets = withOverrides(cfgIn, overrides);
+  if (!withSets) return withSets.status();
+  const ComponentConfig& cfg = withSets.value();
+
+  for (PropertyBase* p : properties_.all()) p->resetToDefault();
+  for (VariantActivity* a : activities_)
+    for (PropertyBase* p : a->properties().all()) p->resetToDefault();
+
+  Status s = applyConfig(cfg, runtime);
+  if (s) s = loadFunctionalities(cfg, runtime);
+  if (s) s = connectPorts(cfg, runtime);
+  for (VariantActivity* a : activities_)
+    if (s) s = a->configure(runtime);
+  if (s) s = configureHook().prefixed(name_);
+  if (!s) {
+    cleanup();
+    return s;
+  }
+  state_.store(State::Configured);
+  effective_ = cfg;
+  logger_->debug("configured from {}", file);
+  return Status::Ok();
+}
+
+// Overrides become cfg entries, so that they pass exactly the same checks.
+Expected<ComponentConfig> StarComponent::withOverrides(
+    const ComponentConfig& cfgIn, const std::vector<Override>& overrides) const {
   ComponentConfig cfg = cfgIn;
   for (const Override& o : overrides) {
     if (o.component != name_) continue;
@@ -90,23 +116,7 @@ Status StarComponent::configure(const ComponentConfig& cfgIn,
     upsert(it->properties, PropertyEntry{o.path[1], o.value, src});
   }
 
-  for (PropertyBase* p : properties_.all()) p->resetToDefault();
-  for (VariantActivity* a : activities_)
-    for (PropertyBase* p : a->properties().all()) p->resetToDefault();
-
-  Status s = applyConfig(cfg, runtime);
-  if (s) s = loadFunctionalities(cfg, runtime);
-  if (s) s = connectPorts(cfg, runtime);
-  for (VariantActivity* a : activities_)
-    if (s) s = a->configure(runtime);
-  if (s) s = configureHook().prefixed(name_);
-  if (!s) {
-    cleanup();
-    return s;
-  }
-  state_.store(State::Configured);
-  logger_->debug("configured from {}", file);
-  return Status::Ok();
+  return cfg;
 }
 
 Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime*/) {
@@ -188,41 +198,145 @@ Expected<std::shared_ptr<void>> makeFunctionality(
 }
 }  // namespace
 
+namespace {
+// What the cfg says for one activity's slot: the plugin, where that was said, and the entries
+// whose properties apply, in order: the activity's own first, then component-level ones, which
+// hold the --set overrides and so must come last.
+struct SlotConfig {
+  std::string plugin;
+  Source pluginSource;
+  std::vector<const FunctionalityEntry*> entries;
+};
+SlotConfig slotConfig(const ComponentConfig& cfg, const VariantActivity& a,
+                      const FunctionalitySlot& slot) {
+  SlotConfig out{
+      slot.defaultPlugin(), Source{cfg.source.file + " (default of " + a.path() + ")", 0}, {}};
+  for (const ActivityEntry& ae : cfg.activities)
+    if (ae.name == a.name())
+      for (const FunctionalityEntry& fe : ae.functionalities)
+        if (fe.name == slot.name()) out.entries.push_back(&fe);
+  for (const FunctionalityEntry& fe : cfg.functionalities)
+    if (fe.name == slot.name()) out.entries.push_back(&fe);
+  for (const FunctionalityEntry* fe : out.entries)
+    if (!fe->plugin.empty()) {
+      out.plugin = fe->plugin;
+      out.pluginSource = fe->source;
+    }
+  return out;
+}
+// The properties a list of entries ends up setting, by name (later entries win), sorted.
+std::vector<PropertyEntry> merged(const std::vector<const FunctionalityEntry*>& entries) {
+  std::vector<PropertyEntry> out;
+  for (const FunctionalityEntry* fe : entries)
+    for (const PropertyEntry& p : fe->properties) upsert(out, p);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+std::vector<PropertyEntry> merged(const std::vector<PropertyEntry>& entries) {
+  std::vector<PropertyEntry> out;
+  for (const PropertyEntry& p : entries) upsert(out, p);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+bool sameValues(const std::vector<PropertyEntry>& a, const std::vector<PropertyEntry>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.name == y.name && x.value == y.value;
+  });
+}
+bool samePorts(const std::vector<PortEntry>& a, const std::vector<PortEntry>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.name == y.name && x.topic == y.topic && x.transport == y.transport &&
+           x.semantics == y.semantics && x.initial == y.initial;
+  });
+}
+const ActivityEntry* findEntry(const ComponentConfig& cfg, const std::string& activity) {
+  for (const ActivityEntry& ae : cfg.activities)
+    if (ae.name == activity) return &ae;
+  return nullptr;
+}
+}  // namespace
+
 Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime) {
   for (VariantActivity* a : activities_) {
     for (FunctionalitySlot* slot : a->functionalities()) {
-      // Entries for this slot: the activity's own first, then component-level ones, which
-      // hold the --set overrides and so must come last.
-      std::vector<const FunctionalityEntry*> entries;
-      for (const ActivityEntry& ae : cfg.activities)
-        if (ae.name == a->name())
-          for (const FunctionalityEntry& fe : ae.functionalities)
-            if (fe.name == slot->name()) entries.push_back(&fe);
-      for (const FunctionalityEntry& fe : cfg.functionalities)
-        if (fe.name == slot->name()) entries.push_back(&fe);
-      std::string plugin = slot->plugin();
-      Source pluginSource{cfg.source.file + " (default of " + a->path() + ")", 0};
-      for (const FunctionalityEntry* fe : entries)
-        if (!fe->plugin.empty()) {
-          plugin = fe->plugin;
-          pluginSource = fe->source;
-        }
-      auto made = makeFunctionality(*slot, plugin, pluginSource, entries, runtime,
+      const SlotConfig sc = slotConfig(cfg, *a, *slot);
+      auto made = makeFunctionality(*slot, sc.plugin, sc.pluginSource, sc.entries, runtime,
                                     name_ + "." + slot->name());
       if (!made) return made.status();
-      slot->setPlugin(plugin);
+      slot->setPlugin(sc.plugin);
       slot->assign(made.value());
     }
   }
   return Status::Ok();
 }
 
-Status StarComponent::swapFunctionality(const FunctionalityEntry& entry) {
+Status StarComponent::reconfigure(const ComponentConfig& cfgIn,
+                                  const std::vector<Override>& overrides,
+                                  std::vector<std::string>& needRestart) {
+  if (state_.load() == State::Created || !runtime_)
+    return Status::Failure(name_ + ": reconfigure needs a configured component");
+  if (cfgIn.name != name_)
+    return Status::Failure(cfgIn.source.text() + ": cfg is for component '" + cfgIn.name +
+                           "', but it is deployed as '" + name_ + "'");
+  auto next = withOverrides(cfgIn, overrides);
+  if (!next) return next.status();
+  // Functionalities: swapped where their plugin or properties changed.
+  bool allSwapped = true;
+  for (VariantActivity* a : activities_) {
+    for (FunctionalitySlot* slot : a->functionalities()) {
+      const SlotConfig before = slotConfig(effective_, *a, *slot);
+      const SlotConfig after = slotConfig(next.value(), *a, *slot);
+      const std::vector<PropertyEntry> props = merged(after.entries);
+      if (before.plugin == after.plugin && sameValues(merged(before.entries), props)) continue;
+      if (!swappableAtRunTime(slot->name())) {
+        needRestart.push_back(a->path() + "." + slot->name() +
+                              ": plugin or properties (not swapped at run time)");
+        allSwapped = false;
+        continue;
+      }
+      const FunctionalityEntry entry{slot->name(), after.plugin, after.pluginSource, props};
+      if (Status s = swapFunctionality(entry, a->name()); !s) return s;
+    }
+  }
+  // The rest is read at configure or start time only.
+  if (!sameValues(merged(effective_.properties), merged(next->properties)))
+    needRestart.push_back(name_ + ": component properties");
+  for (VariantActivity* a : activities_) {
+    const ActivityEntry* was = findEntry(effective_, a->name());
+    const ActivityEntry* is = findEntry(next.value(), a->name());
+    const ActivityEntry none{};
+    const ActivityEntry& w = was ? *was : none;
+    const ActivityEntry& i = is ? *is : none;
+    if (!sameValues(merged(w.properties), merged(i.properties)))
+      needRestart.push_back(a->path() + ": properties");
+    if (!samePorts(w.publishers, i.publishers) || !samePorts(w.subscribers, i.subscribers))
+      needRestart.push_back(a->path() + ": ports");
+  }
+  // What runs now: the new functionalities, the old rest (so that a later reload still says
+  // what waits for a restart). If a functionality could not be swapped, all keep their old
+  // record, and the next reload swaps the others again (to the same) and reports it again.
+  if (!allSwapped) return Status::Ok();
+  effective_.functionalities = next->functionalities;
+  for (ActivityEntry& ae : effective_.activities) {
+    const ActivityEntry* is = findEntry(next.value(), ae.name);
+    ae.functionalities = is ? is->functionalities : std::vector<FunctionalityEntry>{};
+  }
+  for (const ActivityEntry& ae : next->activities)
+    if (!findEntry(effective_, ae.name))
+      effective_.activities.push_back(
+          ActivityEntry{ae.name, ae.source, {}, {}, {}, ae.functionalities});
+  return Status::Ok();
+}
+
+Status StarComponent::swapFunctionality(const FunctionalityEntry& entry,
+                                        const std::string& activity) {
   const State st = state_.load();
   if (st == State::Created || !runtime_)
     return Status::Failure(name_ + ": cannot swap functionality '" + entry.name +
                            "' before the component is configured");
   const std::string where = name_ + "." + entry.name;
+  if (!swappableAtRunTime(entry.name))
+    return Status::Failure(where + " is not swapped at run time: restart the component");
   // Every slot of that name gets its own object, all set up before any is offered: a plugin
   // that does not load or set up changes nothing.
   struct Made {
@@ -232,6 +346,7 @@ Status StarComponent::swapFunctionality(const FunctionalityEntry& entry) {
   };
   std::vector<Made> made;
   for (VariantActivity* a : activities_) {
+    if (!activity.empty() && a->name() != activity) continue;
     FunctionalitySlot* slot = a->findFunctionality(entry.name);
     if (!slot) continue;
     const std::string plugin = entry.plugin.empty() ? slot->plugin() : entry.plugin;

@@ -68,6 +68,9 @@ Deployment::~Deployment() {
 }
 
 Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>& overrides) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  spec_ = spec;
+  overrides_ = overrides;
   for (const Override& o : overrides) {
     bool known = false;
     for (const auto& e : spec.components) known = known || e.name == o.component;
@@ -116,7 +119,30 @@ Status Deployment::start() {
   return result;
 }
 
+Status Deployment::reload(std::vector<std::string>& needRestart) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto spec = parseDeployment(spec_.file);
+  if (!spec) return spec.status();
+  auto describe = [](const DeploymentSpec& d) {
+    std::string out;
+    for (const auto& e : d.components) out += e.name + "(" + e.library + ", " + e.cfg + ") ";
+    return out;
+  };
+  if (describe(spec.value()) != describe(spec_))
+    return Status::Failure(spec_.file +
+                           ": its components, libraries or cfg files changed; that needs a "
+                           "restart (nothing was changed)");
+  for (size_t i = 0; i < spec->components.size(); ++i) {
+    auto cfg = componentConfig(spec.value(), spec->components[i]);
+    if (!cfg) return cfg.status();
+    if (Status s = components_[i]->reconfigure(cfg.value(), overrides_, needRestart); !s) return s;
+  }
+  spec_ = spec.value();
+  return Status::Ok();
+}
+
 Status Deployment::stop(std::chrono::milliseconds bound) {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::string problems;
   // Reverse order: consumers of a component's output stop before it.
   for (auto it = components_.rbegin(); it != components_.rend(); ++it) {

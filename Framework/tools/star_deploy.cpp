@@ -1,10 +1,12 @@
 // star-deploy: loads a deployment into this process, runs it, stops it cleanly.
 // Exit codes: 0 finished successfully; 1 finished unsuccessfully or a component failed;
 // 2 usage, deployment or cfg error (nothing was started); 3 a thread hung while stopping;
-// 130 interrupted by SIGINT or SIGTERM.
+// 130 interrupted by SIGINT or SIGTERM. SIGHUP reloads the cfg files: changed functionalities
+// (plugin or properties) are swapped at run time, anything else is reported as needing a restart.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <thread>
 
@@ -14,16 +16,19 @@ namespace {
 
 // Signals are taken by one thread with sigtimedwait, never by a handler, so that stopping
 // runs as ordinary code.
+// SIGHUP reloads the cfg files (onHangup), as daemons do.
 class SignalWatcher {
  public:
-  explicit SignalWatcher(star::Runtime& rt) {
+  SignalWatcher(star::Runtime& rt, std::function<void()> onHangup) {
     sigemptyset(&set_);
     sigaddset(&set_, SIGINT);
     sigaddset(&set_, SIGTERM);
-    thread_ = std::thread([this, &rt] {
+    sigaddset(&set_, SIGHUP);
+    thread_ = std::thread([this, &rt, onHangup = std::move(onHangup)] {
       const timespec tick{0, 100'000'000};
       while (!quit_.load()) {
         const int sig = sigtimedwait(&set_, nullptr, &tick);
+        if (sig == SIGHUP) onHangup();
         if (sig == SIGINT || sig == SIGTERM) {
           rt.requestStop(sig == SIGINT ? "SIGINT" : "SIGTERM");
           return;
@@ -41,6 +46,7 @@ class SignalWatcher {
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
     sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
   }
 
@@ -104,7 +110,16 @@ int main(int argc, char** argv) {
     std::cerr << "star-deploy: nothing was started\n";
     return 2;
   }
-  SignalWatcher watcher(runtime);
+  SignalWatcher watcher(runtime, [&] {
+    log->info("SIGHUP: reading {} and its cfg files again", deploymentFile);
+    std::vector<std::string> needRestart;
+    if (star::Status s = deployment.reload(needRestart); !s)
+      log->error("reload refused, the deployment runs on unchanged: {}", s.reason());
+    else
+      log->info("reload done");
+    for (const std::string& what : needRestart)
+      log->warn("changed, but read at start only (restart to apply): {}", what);
+  });
   if (star::Status s = deployment.start(); !s) {
     std::cerr << "star-deploy: start failed: " << s.reason() << "\n";
     return 1;

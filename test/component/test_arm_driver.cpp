@@ -131,6 +131,46 @@ TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
     for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(finals[0][i][j], finals[1][i][j], 0.01) << i;
 }
 
+// Run-time swap of the kinematics while the driver runs: the next line is planned by the
+// closed form; the arm itself is not swappable at run time.
+TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  std::mt19937 rng(11);
+  Q q = kReady;
+  auto oneLine = [&](const std::string& label) {
+    const Eigen::Isometry3d start = prob3ref::fk(q);
+    const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.15);
+    const size_t from = rig.setpoints.size();
+    auto done = rig.waitFor(rig.send(toTransform(goal)));
+    ASSERT_TRUE(done.has_value()) << label;
+    ASSERT_EQ(done->state, ArmStatus::State::Done) << label << ": " << done->reason;
+    expectSetpointsOnLine(rig, from, start, goal, true, label);
+    q = arr(done->joints);
+  };
+  oneLine("before the swap");
+  const star::Source here{"test", 0};
+  star::FunctionalityEntry kinematics{"Kinematics", "arm_prob3_analytic_kinematics", here, {}};
+  kinematics.properties.push_back({"Urdf", STAR_SOURCE_DIR "/urdf/prob3.urdf", here});
+  const star::Status swapped = rig.driver->swapFunctionality(kinematics);
+  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  oneLine("after the swap");
+  for (star::VariantActivity* a : rig.driver->activities()) {
+    for (star::FunctionalitySlot* f : a->functionalities()) {
+      if (f->name() == "Kinematics") {
+        EXPECT_EQ(f->plugin(), "arm_prob3_analytic_kinematics");
+      }
+    }
+  }
+  const star::Status arm = rig.driver->swapFunctionality(
+      star::FunctionalityEntry{"ArmInterface", "arm_simulated", here, {}});
+  ASSERT_FALSE(arm.ok());
+  EXPECT_THAT(arm.reason(), ::testing::HasSubstr("not swapped at run time"));
+  oneLine("after the refused arm swap");
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
 TEST(ArmDriver, JointMotionReachesTheTargetWithinLimits) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());

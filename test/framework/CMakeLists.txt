@@ -15,7 +15,8 @@ add_executable(framework_tests
   test_plugins.cpp
   test_star_deploy.cpp
   test_topics.cpp)
-target_include_directories(framework_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(framework_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_SOURCE_DIR}/test/common)
 target_link_libraries(framework_tests PRIVATE star_framework GTest::gmock GTest::gtest_main)
 target_compile_definitions(framework_tests PRIVATE
   STAR_TEST_PLUGIN_DIR="${STAR_TEST_PLUGIN_DIR}"

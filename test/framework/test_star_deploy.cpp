@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "ChildProcess.hpp"
 #include "TestSupport.hpp"
 
 namespace {
@@ -144,6 +145,50 @@ TEST(StarDeploy, ErrorsInADeploymentsChangesNameItsFileAndLine) {
     EXPECT_THAT(r.out, HasSubstr(file + ":")) << c.layer;
     EXPECT_THAT(r.out, Not(HasSubstr("[deployment] started"))) << c.layer;
   }
+}
+
+// SIGHUP while running: a changed functionality is swapped (the greeting changes), a changed
+// activity property is reported as needing a restart, and a broken cfg is refused while the
+// deployment runs on.
+TEST(StarDeploy, SighupSwapsChangedFunctionalitiesAndReportsTheRest) {
+  auto cfgText = [](const std::string& greeting, const std::string& period) {
+    return "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties>"
+           "<property name=\"DoneAfter\">600</property><property name=\"Period\">" +
+           period +
+           "</property></properties><functionalities><functionality name=\"Greeter\">"
+           "<property name=\"Greeting\">" +
+           greeting + "</property></functionality></functionalities></activity></component>\n";
+  };
+  const std::string cfg = writeTemp("Reload_B.xml", cfgText("hello", "0.01"));
+  const std::string deployment = writeTemp(
+      "reload_deployment.xml",
+      "<deployment name=\"reload\"><component name=\"B\" library=\"startest_behaviour_component\" "
+      "cfg=\"Reload_B.xml\"/></deployment>\n");
+  startest::ChildProcess run(
+      {"/bin/sh", "-c", "exec env " + env() + STAR_DEPLOY_BIN + " " + deployment},
+      ::testing::TempDir() + "/reload_run.log");
+  auto waitFor = [&](const std::string& text) {
+    for (int i = 0; i < 250; ++i) {
+      if (run.output().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  };
+  ASSERT_TRUE(waitFor("greets: hello, B")) << run.output();
+  std::ofstream(cfg) << cfgText("ciao", "0.02");
+  ASSERT_EQ(kill(run.pid(), SIGHUP), 0);
+  EXPECT_TRUE(waitFor("greets: ciao, B")) << run.output();
+  EXPECT_TRUE(waitFor("restart to apply): B.BehaviourActivity: properties")) << run.output();
+  std::ofstream(cfg) << "<component name=\"B\">\n<activity";
+  ASSERT_EQ(kill(run.pid(), SIGHUP), 0);
+  EXPECT_TRUE(waitFor("reload refused, the deployment runs on unchanged")) << run.output();
+  EXPECT_TRUE(waitFor("Reload_B.xml:2: malformed XML")) << run.output();
+  std::ofstream(deployment) << "<deployment name=\"reload\"><component name=\"B\" "
+                               "library=\"example_ticker\" cfg=\"Reload_B.xml\"/></deployment>";
+  ASSERT_EQ(kill(run.pid(), SIGHUP), 0);
+  EXPECT_TRUE(waitFor("libraries or cfg files changed; that needs a restart")) << run.output();
+  EXPECT_EQ(run.wait(std::chrono::seconds(20)), 0) << run.output();  // DoneAfter, at 10 ms
+  EXPECT_THAT(run.output(), HasSubstr("{\"ok\":true}"));
 }
 
 TEST(StarDeploy, UsageAndFileErrorsExit2) {

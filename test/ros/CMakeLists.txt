@@ -3,6 +3,7 @@ target_link_libraries(ros_msgs_tests PRIVATE fp_core_msgs GTest::gtest_main)
 
 # Against a real ROS master: ROS_MASTER_URI must point at one (scripts/test-all.sh starts it).
 add_executable(ros_bridge_tests test_ros_bridge.cpp)
+target_include_directories(ros_bridge_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/common)
 target_link_libraries(ros_bridge_tests PRIVATE star_interfaces fp_core_msgs
   nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
 target_compile_definitions(ros_bridge_tests PRIVATE

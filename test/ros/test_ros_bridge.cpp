@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "ChildProcess.hpp"
+#include "ChildProcess.hpp"  // test/common
 #include "star/ArmInterface.hpp"
 #include "star/Deployment.hpp"
 

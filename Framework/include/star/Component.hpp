@@ -53,7 +53,15 @@ class StarComponent {
   // in the calling thread first, so a failure changes nothing; then each activity installs its
   // own between two task() calls (an activity that is not running, at once) and dismisses the
   // old one. Configured, Running or Stopped components only.
-  Status swapFunctionality(const FunctionalityEntry& entry);
+  // `activity` non-empty: only that activity's slot.
+  Status swapFunctionality(const FunctionalityEntry& entry, const std::string& activity = "");
+
+  // A running component takes a changed cfg (with the same overrides as at configure): every
+  // functionality whose plugin or properties changed is swapped as above. Other changes
+  // (component or activity properties, ports) are read at configure time only: each is named
+  // in `needRestart` and not applied.
+  Status reconfigure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
+                     std::vector<std::string>& needRestart);
 
   // Called by an activity whose hook failed.
   void activityFailed(VariantActivity& activity, const std::string& reason);
@@ -66,6 +74,10 @@ class StarComponent {
   }
   // After every activity was configured: checks that span activities.
   virtual Status configureHook() { return Status::Ok(); }
+  // Whether functionality `name` may be swapped while the component runs (swapFunctionality
+  // refuses it otherwise, and reconfigure reports it as needing a restart). A component says no
+  // for a functionality it prepares in an activity's setup(), such as a connection.
+  virtual bool swappableAtRunTime(const std::string& /*name*/) const { return true; }
   // Tells the runner that this deployment has finished; `result` is printed as its last line.
   void deploymentDone(bool success, std::string result);
   const Logger& logger() const { return logger_; }
@@ -74,6 +86,8 @@ class StarComponent {
   Status applyConfig(const ComponentConfig& cfg, Runtime& runtime);
   Status loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime);
   Status connectPorts(const ComponentConfig& cfg, Runtime& runtime);
+  Expected<ComponentConfig> withOverrides(const ComponentConfig& cfg,
+                                          const std::vector<Override>& overrides) const;
 
   std::string name_;
   Logger logger_ = makeLogger("component");
@@ -81,6 +95,7 @@ class StarComponent {
   PropertySet properties_;
   std::vector<VariantActivity*> activities_;
   std::vector<PortBase*> connected_;
+  ComponentConfig effective_;  // what configure() applied (overrides included), for reconfigure
   std::atomic<State> state_{State::Created};
   mutable std::mutex mutex_;
   std::string errorReason_;

@@ -10,6 +10,7 @@
 // cfg, e.g. another plugin or a port on another transport, instead of copying the file.
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,18 @@ class Deployment {
   // Starts the components in file order; on failure stops those already started.
   Status start();
   Status stop(std::chrono::milliseconds bound = std::chrono::milliseconds(3000));
+  // Reads the deployment and cfg files again and hands each component its new cfg
+  // (StarComponent::reconfigure: changed functionalities are swapped at run time; what needs a
+  // restart is named in `needRestart`). The components themselves must not have changed.
+  Status reload(std::vector<std::string>& needRestart);
   StarComponent* find(const std::string& name) const;
   const std::vector<std::shared_ptr<StarComponent>>& components() const { return components_; }
 
  private:
   Runtime& runtime_;
+  std::mutex mutex_;  // reload() runs in the signal thread; load/stop in the main one
+  DeploymentSpec spec_;
+  std::vector<Override> overrides_;
   std::vector<std::shared_ptr<StarComponent>> components_;
   Logger logger_ = makeLogger("deployment");
 };

@@ -58,10 +58,13 @@ class FunctionalitySlot {
  public:
   FunctionalitySlot(std::string name, std::string defaultPlugin, std::string interfaceName)
       : name_(std::move(name)),
+        defaultPlugin_(defaultPlugin),
         plugin_(std::move(defaultPlugin)),
         interface_(std::move(interfaceName)) {}
   virtual ~FunctionalitySlot() = default;
   const std::string& name() const { return name_; }
+  // The plugin the code names, used when the cfg names none.
+  const std::string& defaultPlugin() const { return defaultPlugin_; }
   std::string plugin() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return plugin_;
@@ -121,7 +124,7 @@ class FunctionalitySlot {
   virtual void drop() = 0;  // dismisses and releases the installed object
 
  private:
-  std::string name_;
+  std::string name_, defaultPlugin_;
   mutable std::mutex mutex_;
   std::string plugin_;
   std::string interface_;

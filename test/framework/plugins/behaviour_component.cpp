@@ -1,6 +1,8 @@
-// A component whose behaviour is set by properties, for star-deploy's exit-code tests.
+// A component whose behaviour is set by properties, for star-deploy's exit-code and reload
+// tests. Its Greeter functionality is asked every cycle; a new answer is logged.
 #include <thread>
 
+#include "Greeter.hpp"
 #include "star/Component.hpp"
 
 namespace startest {
@@ -13,12 +15,17 @@ class BehaviourActivity final : public star::PeriodicActivity {
     registerProperty(doneAfter_);
     registerProperty(doneSuccess_);
     registerProperty(hangInQuit_);
+    registerFunctionality(greeter_);
   }
   std::function<void(bool)> onDone;
 
  protected:
   star::Status task() override {
     ++cycles_;
+    if (std::string g = greeter_->greet("B"); g != lastGreeting_) {
+      logger()->info("greets: {}", g);
+      lastGreeting_ = std::move(g);
+    }
     if (failAfter_() >= 0 && cycles_ > failAfter_())
       return star::Status::Failure("failing on purpose after " + std::to_string(failAfter_()) +
                                    " cycles");
@@ -36,6 +43,8 @@ class BehaviourActivity final : public star::PeriodicActivity {
   star::VProperty<int> doneAfter_{"DoneAfter", -1, "cycles", "report done after this many"};
   star::VProperty<bool> doneSuccess_{"DoneSuccess", true, "", "success flag reported with done"};
   star::VProperty<double> hangInQuit_{"HangInQuit", 0.0, "s", "sleep this long in quit()"};
+  star::VFunctionality<Greeter> greeter_{"Greeter", "startest_greeter_plugin"};
+  std::string lastGreeting_;
   int cycles_ = 0;
 };
 

@@ -17,6 +17,9 @@ namespace startest {
 class ChildProcess {
  public:
   ChildProcess(std::vector<std::string> argv, std::string log) : log_(std::move(log)) {
+    // Emptied here, not only in the child: a caller that reads the log at once must not see
+    // an earlier run's.
+    std::ofstream(log_, std::ios::trunc).flush();
     pid_ = fork();
     if (pid_ == 0) {
       if (!freopen(log_.c_str(), "w", stdout) || !freopen(log_.c_str(), "a", stderr)) _exit(126);
@@ -54,6 +57,7 @@ class ChildProcess {
     if (pid_ > 0) kill(pid_, SIGINT);
   }
   bool alive() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
+  pid_t pid() const { return pid_; }
   const std::string& logFile() const { return log_; }
   std::string output() const {
     std::ifstream f(log_);
