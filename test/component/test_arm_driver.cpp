@@ -56,6 +56,29 @@ void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isome
   }
 }
 
+// One random line from q (0.03 m to maxLen): it must end Done at the goal with every setpoint
+// on the line. q becomes where the arm ended. Failures are reported, not fatal: callers stop
+// on HasFailure().
+ArmStatus runRandomLine(DriverRig& rig, Q& q, std::mt19937& rng, double maxLen,
+                        const std::string& label) {
+  const Eigen::Isometry3d start = prob3ref::fk(q);
+  const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, maxLen);
+  const size_t from = rig.setpoints.size();
+  auto done = rig.waitFor(rig.send(toTransform(goal)));
+  if (!done) {
+    ADD_FAILURE() << label << ": no answer";
+    return {};
+  }
+  EXPECT_EQ(done->state, ArmStatus::State::Done) << label << ": " << done->reason;
+  if (done->state != ArmStatus::State::Done) return *done;
+  const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
+  EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001) << label;
+  EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01) << label;
+  expectSetpointsOnLine(rig, from, start, goal, true, label);
+  q = arr(done->joints);
+  return *done;
+}
+
 TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
@@ -64,19 +87,9 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   Q q = kReady;
   double worstMeasured = 0;
   for (int i = 0; i < 50; ++i) {
-    const Eigen::Isometry3d start = prob3ref::fk(q);
-    const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.2);
-    const size_t from = rig.setpoints.size();
-    const uint64_t id = rig.send(toTransform(goal));
-    auto done = rig.waitFor(id);
-    ASSERT_TRUE(done.has_value()) << "line " << i << ": no answer";
-    ASSERT_EQ(done->state, ArmStatus::State::Done) << "line " << i << ": " << done->reason;
-    const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
-    EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001) << "line " << i;
-    EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01) << "line " << i;
-    worstMeasured = std::max(worstMeasured, done->max_path_deviation_m);
-    expectSetpointsOnLine(rig, from, start, goal, true, "line " + std::to_string(i));
-    q = arr(done->joints);
+    const ArmStatus done = runRandomLine(rig, q, rng, 0.2, "line " + std::to_string(i));
+    if (HasFailure()) return;
+    worstMeasured = std::max(worstMeasured, done.max_path_deviation_m);
   }
   // The setpoints are on the line (checked above); the simulated servo's lag moves the measured
   // tool off it where a joint brakes at its limit. Reported, see docs/application.md.
@@ -109,20 +122,10 @@ TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
     std::mt19937 rng(9);  // the same goals for both
     Q q = kReady;
     for (int i = 0; i < 10; ++i) {
-      const Eigen::Isometry3d start = prob3ref::fk(q);
-      const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.2);
-      const size_t from = rig.setpoints.size();
-      auto done = rig.waitFor(rig.send(toTransform(goal)));
-      ASSERT_TRUE(done.has_value());
-      ASSERT_EQ(done->state, ArmStatus::State::Done)
-          << cfgs[p] << " line " << i << ": " << done->reason;
-      const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
-      EXPECT_LT((reached.translation() - goal.translation()).norm(), 0.001) << cfgs[p];
-      EXPECT_LT(rotationAngle(reached.linear(), goal.linear()), 0.01) << cfgs[p];
-      expectSetpointsOnLine(rig, from, start, goal, true,
-                            std::string(cfgs[p]) + " line " + std::to_string(i));
-      finals[p].push_back(done->joints);
-      q = arr(done->joints);
+      const ArmStatus done =
+          runRandomLine(rig, q, rng, 0.2, std::string(cfgs[p]) + " line " + std::to_string(i));
+      if (HasFailure()) return;
+      finals[p].push_back(done.joints);
     }
   }
   // The goals were generated from where each arm ended, so the two runs agree to the servo's
@@ -139,17 +142,9 @@ TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
   ASSERT_TRUE(rig.start().ok());
   std::mt19937 rng(11);
   Q q = kReady;
-  auto oneLine = [&](const std::string& label) {
-    const Eigen::Isometry3d start = prob3ref::fk(q);
-    const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, 0.15);
-    const size_t from = rig.setpoints.size();
-    auto done = rig.waitFor(rig.send(toTransform(goal)));
-    ASSERT_TRUE(done.has_value()) << label;
-    ASSERT_EQ(done->state, ArmStatus::State::Done) << label << ": " << done->reason;
-    expectSetpointsOnLine(rig, from, start, goal, true, label);
-    q = arr(done->joints);
-  };
+  auto oneLine = [&](const std::string& label) { runRandomLine(rig, q, rng, 0.15, label); };
   oneLine("before the swap");
+  if (HasFailure()) return;
   const star::Source here{"test", 0};
   star::FunctionalityEntry kinematics{"Kinematics", "arm_prob3_analytic_kinematics", here, {}};
   kinematics.properties.push_back({"Urdf", STAR_SOURCE_DIR "/urdf/prob3.urdf", here});
