@@ -283,7 +283,7 @@ void SporadicActivity::prepareRun() {
     t.pending = false;
   }
   events_.assign(capacity, 0);
-  head_ = count_ = 0;
+  head_ = 0;
   queued_.store(0);
 }
 
@@ -298,9 +298,10 @@ void SporadicActivity::onSample(SubscriberBase& sub) {
       if (t.pending) return;
       t.pending = true;
     }
-    if (count_ == events_.size()) return;  // cannot happen: sized for every queue slot
-    events_[(head_ + count_) % events_.size()] = index;
-    queued_.store(++count_, std::memory_order_release);
+    const size_t count = queued_.load(std::memory_order_relaxed);
+    if (count == events_.size()) return;  // cannot happen: sized for every queue slot
+    events_[(head_ + count) % events_.size()] = index;
+    queued_.store(count + 1, std::memory_order_release);
   }
   clock().wake(slot_);
 }
@@ -345,10 +346,11 @@ void SporadicActivity::run() {
     size_t index = 0;
     {
       std::lock_guard<std::mutex> lock(eventsMutex_);
-      if (count_ == 0) continue;
+      const size_t count = queued_.load(std::memory_order_relaxed);
+      if (count == 0) continue;
       index = events_[head_];
       head_ = (head_ + 1) % events_.size();
-      queued_.store(--count_, std::memory_order_release);
+      queued_.store(count - 1, std::memory_order_release);
       triggers_[index].pending = false;
     }
     Trigger& t = triggers_[index];

@@ -14,15 +14,6 @@ Status checkRequired(const PropertySet& set, const std::string& owner, const std
   return Status::Ok();
 }
 
-void upsert(std::vector<PropertyEntry>& list, PropertyEntry e) {
-  for (auto& existing : list)
-    if (existing.name == e.name) {
-      existing = std::move(e);
-      return;
-    }
-  list.push_back(std::move(e));
-}
-
 }  // namespace
 
 std::string StarComponent::errorReason() const {
@@ -81,7 +72,7 @@ Expected<ComponentConfig> StarComponent::withOverrides(
     if (o.component != name_) continue;
     const Source src{"--set " + o.text, 0};
     if (o.path.size() == 1) {
-      upsert(cfg.properties, PropertyEntry{o.path[0], o.value, src});
+      upsertProperty(cfg.properties, PropertyEntry{o.path[0], o.value, src});
       continue;
     }
     const std::string& owner = o.path[0];
@@ -92,7 +83,7 @@ Expected<ComponentConfig> StarComponent::withOverrides(
         cfg.activities.push_back(ActivityEntry{owner, src, {}, {}, {}, {}});
         it = cfg.activities.end() - 1;
       }
-      upsert(it->properties, PropertyEntry{o.path[1], o.value, src});
+      upsertProperty(it->properties, PropertyEntry{o.path[1], o.value, src});
       continue;
     }
     bool isSlot = false;
@@ -113,7 +104,7 @@ Expected<ComponentConfig> StarComponent::withOverrides(
       cfg.functionalities.push_back(FunctionalityEntry{owner, "", src, {}});
       it = cfg.functionalities.end() - 1;
     }
-    upsert(it->properties, PropertyEntry{o.path[1], o.value, src});
+    upsertProperty(it->properties, PropertyEntry{o.path[1], o.value, src});
   }
 
   return cfg;
@@ -225,18 +216,17 @@ SlotConfig slotConfig(const ComponentConfig& cfg, const VariantActivity& a,
   return out;
 }
 // The properties a list of entries ends up setting, by name (later entries win), sorted.
-std::vector<PropertyEntry> merged(const std::vector<const FunctionalityEntry*>& entries) {
+std::vector<PropertyEntry> merged(const std::vector<PropertyEntry>& entries) {
   std::vector<PropertyEntry> out;
-  for (const FunctionalityEntry* fe : entries)
-    for (const PropertyEntry& p : fe->properties) upsert(out, p);
+  for (const PropertyEntry& p : entries) upsertProperty(out, p);
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   return out;
 }
-std::vector<PropertyEntry> merged(const std::vector<PropertyEntry>& entries) {
-  std::vector<PropertyEntry> out;
-  for (const PropertyEntry& p : entries) upsert(out, p);
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  return out;
+std::vector<PropertyEntry> merged(const std::vector<const FunctionalityEntry*>& entries) {
+  std::vector<PropertyEntry> all;
+  for (const FunctionalityEntry* fe : entries)
+    all.insert(all.end(), fe->properties.begin(), fe->properties.end());
+  return merged(all);
 }
 bool sameValues(const std::vector<PropertyEntry>& a, const std::vector<PropertyEntry>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {

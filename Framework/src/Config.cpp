@@ -91,11 +91,8 @@ struct Parser {
       e.plugin = f->Attribute("plugin") ? f->Attribute("plugin") : "";
       e.source = at(f);
       if (const char* included = f->Attribute("cfg")) {
-        // The plugin's own file first; properties given here override it. Looked for on
-        // STAR_CFG_PATH, then next to this file and in its parent folder (a deployment in
-        // cfg/deployments names files in cfg/).
-        const std::string dir = file.substr(0, file.find_last_of('/') + 1);
-        auto path = findConfigFile(included, {dir.empty() ? "." : dir, dir + ".."});
+        // The plugin's own file first; properties given here override it.
+        auto path = findConfigFile(included, foldersAround(file));
         if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.reason());
         auto sub = parseFunctionalityConfig(path.value());
         if (!sub) return fail(f, "functionality '" + e.name + "': cfg: " + sub.reason());
@@ -104,14 +101,7 @@ struct Parser {
       }
       std::vector<PropertyEntry> own;
       if (Status s = properties(f, own); !s) return s;
-      for (PropertyEntry& p : own) {
-        auto it = std::find_if(e.properties.begin(), e.properties.end(),
-                               [&](const PropertyEntry& x) { return x.name == p.name; });
-        if (it != e.properties.end())
-          *it = std::move(p);
-        else
-          e.properties.push_back(std::move(p));
-      }
+      for (PropertyEntry& p : own) upsertProperty(e.properties, std::move(p));
       out.push_back(std::move(e));
     }
     return Status::Ok();
@@ -223,6 +213,15 @@ Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
   return parseDocument(doc, err, nameForErrors);
 }
 
+void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry) {
+  for (PropertyEntry& existing : list)
+    if (existing.name == entry.name) {
+      existing = std::move(entry);
+      return;
+    }
+  list.push_back(std::move(entry));
+}
+
 Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
                                                 const std::string& file) {
   return Parser{file}.component(element);
@@ -238,12 +237,7 @@ Entry* findByName(std::vector<Entry>& entries, const std::string& name) {
 }
 
 void mergeProperties(std::vector<PropertyEntry>& base, const std::vector<PropertyEntry>& layer) {
-  for (const PropertyEntry& p : layer) {
-    if (PropertyEntry* b = findByName(base, p.name))
-      *b = p;
-    else
-      base.push_back(p);
-  }
+  for (const PropertyEntry& p : layer) upsertProperty(base, p);
 }
 
 void mergeFunctionalities(std::vector<FunctionalityEntry>& base,
@@ -327,6 +321,11 @@ Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entri
                              "): " + s.reason());
   }
   return Status::Ok();
+}
+
+std::vector<std::string> foldersAround(const std::string& file) {
+  const std::string dir = file.substr(0, file.find_last_of('/') + 1);
+  return {dir.empty() ? "." : dir, dir + ".."};
 }
 
 Expected<std::string> findConfigFile(const std::string& name,

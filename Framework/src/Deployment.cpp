@@ -50,8 +50,7 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
 
 Expected<ComponentConfig> componentConfig(const DeploymentSpec& spec,
                                           const DeploymentSpec::Entry& entry) {
-  const std::string dir = spec.file.substr(0, spec.file.find_last_of('/') + 1);
-  auto path = findConfigFile(entry.cfg, {dir.empty() ? "." : dir, dir + ".."});
+  auto path = findConfigFile(entry.cfg, foldersAround(spec.file));
   if (!path)
     return Status::Failure(entry.source.text() + ": cfg of '" + entry.name + "': " + path.reason());
   auto cfg = parseComponentConfig(path.value());

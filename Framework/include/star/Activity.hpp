@@ -193,9 +193,10 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   std::vector<Trigger> triggers_;
   // Arrival-ordered events (indices into triggers_), a ring sized for every queue slot.
   std::vector<size_t> events_;
-  size_t head_ = 0, count_ = 0;
+  size_t head_ = 0;
   std::mutex eventsMutex_;
-  // count_, readable without the lock: the wait predicate and the poll loop read it.
+  // Events in the ring. Changed only under eventsMutex_; atomic so that the wait predicate and
+  // the poll loop may read it without the lock.
   std::atomic<size_t> queued_{0};
   std::atomic<uint64_t> callbacks_{0}, spinHits_{0};
 };

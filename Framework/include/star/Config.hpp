@@ -90,6 +90,9 @@ Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
 Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
                                                 const std::string& file);
 
+// Sets `entry` in `list`: replaces the entry of the same name, or appends it.
+void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry);
+
 // Lays `layer` over `base`, by name: a property replaces the value; a port replaces the
 // attributes the layer gives (topic, transport, semantics, initial); a functionality that names a
 // plugin replaces the whole entry, one that only gives properties adds them to the entry's;
@@ -106,6 +109,10 @@ struct Override {
   std::string text;  // as given, for messages
 };
 Expected<Override> parseOverride(const std::string& text);
+
+// Where a file names other files: its own folder and that folder's parent (a deployment in
+// cfg/deployments names files in cfg/). For findConfigFile's extraDirs.
+std::vector<std::string> foldersAround(const std::string& file);
 
 // Finds a cfg-relative file: as given if absolute or present, else in each STAR_CFG_PATH
 // directory, then in `extraDirs`.

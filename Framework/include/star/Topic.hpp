@@ -178,7 +178,10 @@ class VSubscriber final : public SubscriberBase {
       }
       accepted = store(sample, endedBurst);
     }
-    accepted ? afterAccepted(endedBurst) : afterDropped();
+    if (accepted)
+      afterAccepted(endedBurst);
+    else
+      dropped_.fetch_add(1);
   }
 
   void setActive(bool active) override {
@@ -230,7 +233,6 @@ class VSubscriber final : public SubscriberBase {
                     endedBurst);
     if (listener_) listener_->onSample(*this);
   }
-  void afterDropped() { dropped_.fetch_add(1); }
 
   mutable std::mutex mutex_;
   std::vector<T> ring_;  // preallocated: steady-state delivery reuses the slots
