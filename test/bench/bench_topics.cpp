@@ -32,12 +32,13 @@ int64_t monotonicNs() {
   return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
-void report(benchmark::State& state, std::vector<double> us) {
+// Median, p99 and count of `us` as counters named prefix + median_us, p99_us, samples.
+void report(benchmark::State& state, std::vector<double> us, const std::string& prefix = "") {
   std::sort(us.begin(), us.end());
   if (us.empty()) return;
-  state.counters["median_us"] = us[us.size() / 2];
-  state.counters["p99_us"] = us[us.size() * 99 / 100];
-  state.counters["samples"] = double(us.size());
+  state.counters[prefix + "median_us"] = us[us.size() / 2];
+  state.counters[prefix + "p99_us"] = us[us.size() * 99 / 100];
+  state.counters[prefix + "samples"] = double(us.size());
 }
 
 constexpr int kLatencyMessages = 2000;
@@ -280,15 +281,8 @@ struct Wakeups {
       intervalDevUs.push_back(std::fabs(double(wakeNs[i] - wakeNs[i - 1]) / 1000.0 - 1000.0));
   }
   void report(benchmark::State& state, const std::string& prefix) const {
-    auto sorted = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      return v;
-    };
-    const auto late = sorted(lateUs), dev = sorted(intervalDevUs);
-    state.counters[prefix + "late_median_us"] = late[late.size() / 2];
-    state.counters[prefix + "late_p99_us"] = late[late.size() * 99 / 100];
-    state.counters[prefix + "interval_dev_median_us"] = dev[dev.size() / 2];
-    state.counters[prefix + "interval_dev_p99_us"] = dev[dev.size() * 99 / 100];
+    ::report(state, lateUs, prefix + "late_");
+    ::report(state, intervalDevUs, prefix + "interval_dev_");
   }
 };
 

@@ -59,6 +59,15 @@ class ChildProcess {
   bool alive() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
   pid_t pid() const { return pid_; }
   const std::string& logFile() const { return log_; }
+  // Polls the log until it holds `text`; false if it did not within `bound`.
+  bool waitForOutput(const std::string& text, std::chrono::milliseconds bound) const {
+    const auto until = std::chrono::steady_clock::now() + bound;
+    do {
+      if (output().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } while (std::chrono::steady_clock::now() < until);
+    return false;
+  }
   std::string output() const {
     std::ifstream f(log_);
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());

@@ -168,11 +168,7 @@ TEST(StarDeploy, SighupSwapsChangedFunctionalitiesAndReportsTheRest) {
       {"/bin/sh", "-c", "exec env " + env() + STAR_DEPLOY_BIN + " " + deployment},
       ::testing::TempDir() + "/reload_run.log");
   auto waitFor = [&](const std::string& text) {
-    for (int i = 0; i < 250; ++i) {
-      if (run.output().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
+    return run.waitForOutput(text, std::chrono::seconds(5));
   };
   ASSERT_TRUE(waitFor("greets: hello, B")) << run.output();
   std::ofstream(cfg) << cfgText("ciao", "0.02");

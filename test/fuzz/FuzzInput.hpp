@@ -1,10 +1,19 @@
 #pragma once
-// Reads typed values off a fuzzer's bytes, running out gracefully: what is missing reads as 0.
+// What the fuzz targets share: reading typed values off a fuzzer's bytes (running out
+// gracefully: what is missing reads as 0), and stopping on a broken contract.
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
 namespace starfuzz {
+
+// Aborts, so that libFuzzer (or the replay driver's test) reports the input.
+[[noreturn]] inline void contractBroken(const char* who, const char* what) {
+  std::fprintf(stderr, "%s: contract broken: %s\n", who, what);
+  std::abort();
+}
 
 class FuzzInput {
  public:

@@ -7,16 +7,8 @@
 #include <string>
 
 #include "ConfigComponent.hpp"
+#include "FuzzInput.hpp"
 #include "star/Component.hpp"
-
-namespace {
-
-[[noreturn]] void contractBroken(const char* what) {
-  std::fprintf(stderr, "contract broken: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
@@ -29,15 +21,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (auto o = star::parseOverride(set))
     overrides.push_back(o.value());
   else if (o.reason().empty())
-    contractBroken("an override error without a message");
+    starfuzz::contractBroken("fuzz_cfg", "an override error without a message");
   if (auto s = star::Semantics::parse(set); !s && s.reason().empty())
-    contractBroken("a semantics error without a message");
+    starfuzz::contractBroken("fuzz_cfg", "a semantics error without a message");
 
   auto cfg = star::parseComponentConfigText(xml, "fuzz.xml");
   if (!cfg) {
     if (cfg.reason().find(".xml:") == std::string::npos) {
       std::fprintf(stderr, "%s\n", cfg.reason().c_str());
-      contractBroken("a cfg error that does not say where");
+      starfuzz::contractBroken("fuzz_cfg", "a cfg error that does not say where");
     }
     return 0;
   }
@@ -46,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   star::Runtime runtime(clock, star::PluginLoader({}));
   startest::ConfigComponent c;
   const star::Status s = c.configure(cfg.value(), overrides, runtime);
-  if (!s && s.reason().empty()) contractBroken("a configure error without a message");
+  if (!s && s.reason().empty())
+    starfuzz::contractBroken("fuzz_cfg", "a configure error without a message");
   c.cleanup();
   return 0;
 }

@@ -14,10 +14,7 @@ namespace {
 
 using star::Transform3D;
 
-[[noreturn]] void contractBroken(const char* plugin, const char* what) {
-  std::fprintf(stderr, "%s: contract broken: %s\n", plugin, what);
-  std::abort();
-}
+using starfuzz::contractBroken;
 
 bool withinLimits(const std::vector<double>& q, const star::JointLimits& l) {
   if (q.size() != l.lower.size()) return false;

@@ -7,15 +7,13 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "FuzzInput.hpp"
 #include "KinematicsPlugins.hpp"
 #include "star/Transform3D.hpp"
 
 namespace {
 
-[[noreturn]] void contractBroken(const char* plugin, const char* what) {
-  std::fprintf(stderr, "%s: contract broken: %s\n", plugin, what);
-  std::abort();
-}
+using starfuzz::contractBroken;
 
 // One file per fuzzing process, rewritten for every input.
 const std::string& urdfFile() {

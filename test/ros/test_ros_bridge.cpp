@@ -40,12 +40,8 @@ class SimNodeProcess {
  public:
   explicit SimNodeProcess(const std::vector<std::string>& params)
       : ns_(uniqueNamespace()), process_(arguments(ns_, params), logFor(ns_)) {
-    const auto until = std::chrono::steady_clock::now() + 15s;
-    while (std::chrono::steady_clock::now() < until) {
-      if (process_.output().find("serving") != std::string::npos) return;
-      std::this_thread::sleep_for(20ms);
-    }
-    ADD_FAILURE() << "myp-sim-node did not start; its log: " << process_.logFile();
+    if (!process_.waitForOutput("serving", 15s))
+      ADD_FAILURE() << "myp-sim-node did not start; its log: " << process_.logFile();
   }
   const std::string& ns() const { return ns_; }
   bool alive() const { return process_.alive(); }
@@ -360,8 +356,7 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
       {"/usr/bin/rosbag", "record", "-O", bag, "/joint_state", "/arm_status",
        "__name:=star_test_record_" + std::to_string(getpid())},
       bag + ".log");
-  for (int i = 0; i < 250 && recorder.output().find("Recording to") == std::string::npos; ++i)
-    std::this_thread::sleep_for(20ms);
+  recorder.waitForOutput("Recording to", 5s);
   std::this_thread::sleep_for(300ms);  // let it connect to the publishers
   DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml"}, "input");
   const int code = input.wait(30s);
