@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages STAR needs (only those missing; apt-get update only then),
 # then configures and builds everything in build/ with -j2.
+#   setup.sh                   install what is missing, build
+#   setup.sh --list-packages   print the package list, one a line (scripts/check-packages.py
+#                              reads it: this list is the only place the names are written)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# Debian's own programs first: a machine image may put its own python3 (pyenv) or node ahead
+# of them on PATH, and what runs here must be what a fresh Debian 12 machine has.
+export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"
 
 packages=(
   build-essential cmake pkg-config git
@@ -11,10 +17,16 @@ packages=(
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
   libeigen3-dev
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
+  libsensor-msgs-dev libtrajectory-msgs-dev   # the ROS transport's standard types
   python3-rosbag   # rosbag record / read, run by a ROS test
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
+  apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
 )
+if [ "${1:-}" = "--list-packages" ]; then
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${packages[@]}"; do
