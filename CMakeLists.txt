@@ -26,6 +26,15 @@ set(STAR_SANITIZE "" CACHE STRING "Build with a sanitizer: thread or address")
 option(STAR_FRAMEWORK_ONLY "Build only the framework and its tests (sanitizer builds)" OFF)
 option(STAR_FUZZ "Build the fuzz targets with libFuzzer (clang), everything with coverage and ASan+UBSan" OFF)
 
+# ccache (set-up installs it): the four build folders and every fresh clone on one machine
+# share compiled objects. CCACHE_BASEDIR makes the cache key relative to the checkout, so a
+# clone in another folder hits the same entries.
+find_program(STAR_CCACHE ccache)
+if(STAR_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+      ${STAR_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(STAR_WERROR)
   add_compile_options(-Werror)

@@ -12,6 +12,7 @@ export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"
 
 packages=(
   build-essential cmake pkg-config git
+  ccache   # the build folders and clones on one machine share compiled objects
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   libtinyxml2-dev libspdlog-dev libcli11-dev nlohmann-json3-dev   # cfg, logging, CLIs, JSON
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
