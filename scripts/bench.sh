@@ -3,6 +3,7 @@
 # free loopback port for the roscpp baselines and stops it afterwards).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"  # Debian's programs first (setup.sh says why)
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck source=/dev/null
 source "$root/env-star.sh" >/dev/null

@@ -29,9 +29,17 @@ if [ "${1:-}" = "--list-packages" ]; then
   exit 0
 fi
 
+# A name counts as present when that package is installed, or when an installed package
+# Provides it. Explicitly so, for one known case: a machine image may carry NodeSource's nodejs,
+# which Provides (and Conflicts with) Debian's npm; installing Debian's npm there would fail or
+# replace the image's Node.js. scripts/check-packages.py applies the same rule.
+provided="$(dpkg-query -W -f='${db:Status-Abbrev}|${Provides}\n' 2>/dev/null |
+  sed -n 's/^ii *|//p' | tr ',' '\n' | sed -E 's/^ *([^ ]+).*/\1/')"
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" && continue
+  grep -qx -- "$p" <<<"$provided" && { echo "setup: $p is provided by an installed package"; continue; }
+  missing+=("$p")
 done
 if ((${#missing[@]})); then
   echo "setup: installing ${missing[*]}"

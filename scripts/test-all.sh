@@ -5,6 +5,7 @@
 # Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"  # Debian's programs first (setup.sh says why)
 "$root/scripts/setup.sh"
 # shellcheck source=/dev/null
 source "$root/env-star.sh" >/dev/null
@@ -41,6 +42,12 @@ run "component tests and soak under AddressSanitizer (build-asan/)" \
   ctest --test-dir "$root/build-asan" -j2 -L component --output-on-failure --timeout 900
 
 run "fuzzing with libFuzzer (build-fuzz/, 60 s per target)" bash "$root/scripts/fuzz.sh" 60
+
+# Last, once every build folder exists: everything they and the tests used from the system
+# comes from a package that setup.sh names (or a dependency of one).
+run "set-up covers every system file used (scripts/check-packages.py)" \
+  python3 "$root/scripts/check-packages.py" "$root/build" "$root/build-tsan" "$root/build-asan" \
+  "$root/build-fuzz"
 
 if [ $status -eq 0 ]; then echo "=== all suites passed"; else echo "=== some suite FAILED"; fi
 exit $status
