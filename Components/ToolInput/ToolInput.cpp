@@ -102,6 +102,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
       logger()->error("goal {} failed: {}", next_, s.reason);
     }
     finalJoints_ = s.joints;
+    r["final_joints"] = s.joints;
     results_.push_back(r);
     waiting_ = 0;
     if (next_ < toolEnd_().size()) {

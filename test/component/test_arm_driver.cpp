@@ -3,6 +3,7 @@
 
 #include "DriverRig.hpp"
 #include "KinematicsFixture.hpp"
+#include "star/Config.hpp"
 
 namespace {
 
@@ -28,10 +29,39 @@ Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, 
   }
 }
 
-// Every setpoint the driver sent since `from`: within the limits, continuous (within the speed
-// limit per period) and, for a line, within 1 mm of it.
+// A property of the shipped cfg files, as the driver reads it (activity or plugin cfg file).
+double shippedProperty(const std::string& cfgFile, const std::string& activity,
+                       const std::string& name) {
+  if (activity.empty()) {
+    auto f = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
+    if (f)
+      for (const auto& p : f->properties)
+        if (p.name == name) return std::stod(p.value);
+  } else {
+    auto c = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
+    if (c)
+      for (const auto& a : c->activities)
+        if (a.name == activity)
+          for (const auto& p : a.properties)
+            if (p.name == name) return std::stod(p.value);
+  }
+  ADD_FAILURE() << "no property " << name << " in cfg/" << cfgFile;
+  return 1.0;
+}
+
+// Every setpoint the driver sent since `from`: within the limits, continuous and, for a line,
+// within 1 mm of it. The bounds are what the plan promises, not the driver's own guards (which
+// allow 1.001x the limits): the planner times every segment within LimitMargin of the limits
+// (the plugin's for lines, ToolControlActivity's for joint motions), its point velocities are
+// averages of neighbouring segments', and the driver interpolates linearly between points, so
+// a setpoint's velocity and its step over one period stay within LimitMargin x the limit, up to
+// rounding. A driver or planner that overshoots the plan fails here before a guard trips.
 void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isometry3d& a,
                            const Eigen::Isometry3d& b, bool line, const std::string& label) {
+  const double margin =
+      line ? shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin")
+           : shippedProperty("ArmDriver.xml", "ToolControlActivity", "LimitMargin");
+  ASSERT_LT(margin, 1.0) << "the test needs a plan below the limits to tell plan from guard";
   const Eigen::Vector3d pa = a.translation(), pb = b.translation();
   const double len2 = (pb - pa).squaredNorm();
   ASSERT_GT(rig.setpoints.size(), from) << label;
@@ -40,14 +70,15 @@ void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isome
     const Q q = arr(s.positions);
     ASSERT_TRUE(prob3ref::withinLimits(q, -1e-12)) << label << " setpoint " << i;
     for (size_t j = 0; j < 6; ++j)
-      ASSERT_LE(std::fabs(s.velocities[j]), prob3ref::kMaxVelocity[j] * 1.001) << label;
+      ASSERT_LE(std::fabs(s.velocities[j]), margin * prob3ref::kMaxVelocity[j] * (1 + 1e-6))
+          << label << " setpoint " << i << " joint " << j + 1;
     if (i > from) {
       const JointState& p = rig.setpoints[i - 1];
       const double dt = s.stamp - p.stamp;
       for (size_t j = 0; j < 6; ++j)
         ASSERT_LE(std::fabs(s.positions[j] - p.positions[j]),
-                  prob3ref::kMaxVelocity[j] * dt * 1.05 + 1e-9)
-            << label << " setpoint " << i;
+                  margin * prob3ref::kMaxVelocity[j] * dt * (1 + 1e-6) + 1e-12)
+            << label << " setpoint " << i << " joint " << j + 1;
     }
     if (!line) continue;
     const Eigen::Vector3d x = prob3ref::fk(q).translation();

@@ -3,6 +3,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "DriverRig.hpp"
 #include "KinematicsFixture.hpp"
@@ -45,6 +46,29 @@ DeploymentRun runDeployment(const std::vector<std::string>& sets,
   return run;
 }
 
+// ToolInput's summary is computed with the driver's own FK: check the joints it reports
+// against the independent reference instead.
+void expectJointsAtGoal(const nlohmann::json& joints, const std::string& toolEnd,
+                        const std::string& label) {
+  ASSERT_EQ(joints.size(), 6u) << label;
+  std::istringstream in(toolEnd);
+  double x, y, z, r, p, yaw;
+  ASSERT_TRUE(in >> x >> y >> z >> r >> p >> yaw) << label;
+  const Eigen::Isometry3d at = prob3ref::fk(arr(joints.get<std::vector<double>>()));
+  EXPECT_LT((at.translation() - Eigen::Vector3d(x, y, z)).norm(), 0.001) << label;
+  EXPECT_LT(rotationAngle(at.linear(), prob3ref::rpy(r, p, yaw)), 0.01) << label;
+}
+
+const char* kDefaultGoal = "0.30 0.20 0.25 3.14159265 0 3.14159265";
+const std::vector<std::string> kSequence = {"0.30 0.20 0.25 3.14159265 0 3.14159265",
+                                            "0.40 0.10 0.30 3.14159265 0 3.14159265",
+                                            "0.35 -0.05 0.22 3.14159265 0.2 3.14159265"};
+std::string toolEndOf(const std::vector<std::string>& goals) {
+  std::string s = "ToolInput.ToolEnd=";
+  for (size_t i = 0; i < goals.size(); ++i) s += (i ? "; " : "") + goals[i];
+  return s;
+}
+
 TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
   DeploymentRun r = runDeployment({});
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
@@ -55,29 +79,42 @@ TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
   EXPECT_LT(r.result["final_orientation_error_rad"].get<double>(), 0.01);
   EXPECT_LT(r.result["max_path_deviation_m"].get<double>(), 0.001);
   EXPECT_GT(r.result["duration_s"].get<double>(), 0.5);
-  EXPECT_EQ(r.result["final_joints"].size(), 6u);
+  expectJointsAtGoal(r.result["final_joints"], kDefaultGoal, "default goal");
 }
 
 TEST(Prob3SimDeployment, SequenceOfGoals) {
-  DeploymentRun r =
-      runDeployment({"ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
-                     "0.40 0.10 0.30 3.14159265 0 3.14159265; "
-                     "0.35 -0.05 0.22 3.14159265 0.2 3.14159265"});
+  DeploymentRun r = runDeployment({toolEndOf(kSequence)});
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   ASSERT_EQ(r.result["goals"].size(), 3u);
-  for (const auto& g : r.result["goals"]) EXPECT_TRUE(g["goal_reached"].get<bool>()) << g.dump();
+  for (size_t i = 0; i < 3; ++i) {
+    const auto& g = r.result["goals"][i];
+    EXPECT_TRUE(g["goal_reached"].get<bool>()) << g.dump();
+    expectJointsAtGoal(g["final_joints"], kSequence[i], "goal " + std::to_string(i + 1));
+  }
 }
 
-TEST(Prob3SimDeployment, AnalyticDeploymentReachesTheSameSequence) {
-  DeploymentRun r = runDeployment({"ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; "
-                                   "0.40 0.10 0.30 3.14159265 0 3.14159265"},
-                                  "prob3_sim_analytic.xml");
+// The closed-form plugin swapped in by the deployment file: the same goals, reached with the
+// same joints as the KDL run (both follow the start's branch).
+TEST(Prob3SimDeployment, AnalyticDeploymentReachesTheSameSequenceWithTheSameJoints) {
+  const std::vector<std::string> goals(kSequence.begin(), kSequence.begin() + 2);
+  DeploymentRun kdl = runDeployment({toolEndOf(goals)});
+  DeploymentRun r = runDeployment({toolEndOf(goals)}, "prob3_sim_analytic.xml");
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   ASSERT_EQ(r.result["goals"].size(), 2u);
+  ASSERT_EQ(kdl.result["goals"].size(), 2u) << kdl.outcome.message;
+  for (size_t i = 0; i < 2; ++i) {
+    const auto& a = r.result["goals"][i]["final_joints"];
+    const auto& k = kdl.result["goals"][i]["final_joints"];
+    expectJointsAtGoal(a, goals[i], "closed form, goal " + std::to_string(i + 1));
+    ASSERT_EQ(a.size(), k.size());
+    for (size_t j = 0; j < a.size(); ++j)
+      EXPECT_NEAR(a[j].get<double>(), k[j].get<double>(), 1e-3)
+          << "goal " << i + 1 << " joint " << j + 1;
+  }
 }
 
 TEST(Prob3SimDeployment, UnreachableGoalInASequenceFailsTheRun) {

@@ -106,7 +106,10 @@ TEST(PeriodicTiming, OverrunWithCatchUpRunsMissedCyclesBackToBack) {
   EXPECT_EQ(a.cycles(), 11u);
 }
 
-TEST(PeriodicTiming, RealtimeClockRunsRoughlyOnTime) {
+// What the real-time clock promises whatever the load: a task never starts before its
+// deadline (start + k periods, absolute, so no drift), and the tasks start in order. How late
+// they are is measured in the benchmarks, not bounded here.
+TEST(PeriodicTiming, RealtimeClockNeverStartsATaskBeforeItsDeadline) {
   star::RealtimeClock clock;
   star::Runtime runtime(clock, startest::testLoader());
   CountingComponent c;
@@ -115,14 +118,19 @@ TEST(PeriodicTiming, RealtimeClockRunsRoughlyOnTime) {
       "<component name=\"C\"><activity name=\"Counting\"><properties>"
       "<property name=\"Period\">0.005</property></properties></activity></component>");
   ASSERT_TRUE(c.configure(cfg, {}, runtime).ok());
+  const star::Time before = clock.now();
   ASSERT_TRUE(c.start().ok());
-  std::this_thread::sleep_for(200ms);
+  // Wait for the cycles themselves; the bound only keeps a broken activity from hanging.
+  const auto giveUp = std::chrono::steady_clock::now() + 30s;
+  while (c.activity.cycles() < 20 && std::chrono::steady_clock::now() < giveUp)
+    std::this_thread::sleep_for(1ms);
   ASSERT_TRUE(c.stop().ok());
-  // Only a sanity bound: the real-time behaviour is measured in the benchmarks.
-  EXPECT_GE(c.activity.cycles(), 10u);
-  EXPECT_LE(c.activity.cycles(), 42u);
-  for (size_t i = 1; i < c.activity.taskTimes.size(); ++i)
-    EXPECT_GT(c.activity.taskTimes[i], c.activity.taskTimes[i - 1]);
+  const auto& times = c.activity.taskTimes;
+  ASSERT_GE(times.size(), 20u);
+  for (size_t i = 0; i < times.size(); ++i) {
+    EXPECT_GE(times[i], before + star::Duration(5ms) * int64_t(i)) << "task " << i << " early";
+    if (i) EXPECT_GT(times[i], times[i - 1]);
+  }
 }
 
 TEST(SimulatedClock, IdleParticipantsLetTimeJumpToEarliestDeadline) {

@@ -225,27 +225,30 @@ TEST(Semantics, ParseAcceptsOnlyValidForms) {
 }
 
 // SpinWindow: after a callback the thread polls instead of sleeping, so a sample that follows
-// within the window is taken without a wake-up.
+// within the window is taken without a wake-up. Each sample is written only once the previous
+// callback has run, so the thread is inside its window (1 s, the longest allowed) when the
+// sample comes: a loaded machine delays both threads but does not make samples pile up (a
+// sample already queued when a callback ends is not a poll hit).
 TEST(Sporadic, SpinWindowTakesTheNextSampleWhilePolling) {
   Rig r;
   r.configure("queue(64)", "queue(8)",
-              "<properties><property name=\"SpinWindow\">0.5</property></properties>");
+              "<properties><property name=\"SpinWindow\">1.0</property></properties>");
   ASSERT_TRUE(r.c.start().ok());
   for (int i = 0; i < 20; ++i) {
     r.pubA.write(i);
-    std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(r.c.rec.waitForEvents(size_t(i) + 1));
   }
-  ASSERT_TRUE(r.c.rec.waitForEvents(20));
   {
     std::lock_guard<std::mutex> l(r.c.rec.m);
     for (int i = 0; i < 20; ++i) EXPECT_EQ(r.c.rec.events[size_t(i)], std::make_pair('a', i));
   }
-  // The first sample wakes a sleeping thread; the others arrive 1 ms after a callback, well
-  // inside the window (a thread preempted for longer than 0.5 s would miss a few).
+  // The first sample wakes a sleeping thread; each later one finds the thread polling, unless
+  // the thread was preempted between recording the event and returning from the callback (the
+  // sample is then already queued: not a poll hit), or kept off the processor for a second.
   EXPECT_GE(r.c.rec.spinHits(), 10u);
   // The thread is polling now; stop must end the poll, not wait the window out (the bound is
-  // shorter than the window).
-  EXPECT_TRUE(r.c.stop(std::chrono::milliseconds(200)).ok());
+  // half the window).
+  EXPECT_TRUE(r.c.stop(std::chrono::milliseconds(500)).ok());
 }
 
 TEST(Sporadic, WithoutSpinWindowTheThreadSleepsBetweenSamples) {

@@ -2,7 +2,7 @@
 // chain that is not of its form.
 #include <fstream>
 
-#include "KinematicsFixture.hpp"
+#include "LineChecks.hpp"
 
 namespace {
 
@@ -119,6 +119,48 @@ TEST_F(AnalyticPlugin, SingleAnswerIsTheSolutionNearestTheSeed) {
   }
 }
 
+// A seed halfway between two branches' solutions (plus noise): the answer must be the in-limit
+// solution nearest the seed in joint space, among the reference's eight branches. (No joint
+// range of the P-Rob 3 spans 2 pi, so there are no 2 pi copies to consider.)
+TEST_F(AnalyticPlugin, SingleAnswerIsTheSolutionNearestASeedBetweenBranches) {
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> noise(-0.1, 0.1);
+  int compared = 0, otherThanEitherNeighbour = 0;
+  for (int i = 0; i < 4000 && compared < 1000; ++i) {
+    const Q q = prob3ref::randomWithinLimits(rng, 0.05);
+    const Eigen::Isometry3d pose = prob3ref::fk(q);
+    std::vector<Q> solutions;
+    for (int b = 0; b < 8; ++b)
+      if (auto s = prob3ref::ik(pose, {bool(b & 1), bool(b & 2), bool(b & 4)}))
+        if (prob3ref::withinLimits(*s)) solutions.push_back(*s);
+    if (solutions.size() < 2) continue;
+    const Q& u = solutions[rng() % solutions.size()];
+    const Q& v = solutions[rng() % solutions.size()];
+    Q seed{};
+    for (size_t j = 0; j < 6; ++j)  // a seed within the limits, so that no clamping interferes
+      seed[j] =
+          std::clamp(0.5 * (u[j] + v[j]) + noise(rng), prob3ref::kLower[j], prob3ref::kUpper[j]);
+    auto distance = [&](const Q& c) {
+      double d = 0;
+      for (size_t j = 0; j < 6; ++j) d += (c[j] - seed[j]) * (c[j] - seed[j]);
+      return d;
+    };
+    std::sort(solutions.begin(), solutions.end(),
+              [&](const Q& x, const Q& y) { return distance(x) < distance(y); });
+    if (distance(solutions[1]) - distance(solutions[0]) < 1e-6) continue;  // a tie: either is right
+    std::vector<double> got;
+    const auto r = a->computeInverseKinematics(toTransform(pose), got, vec(seed));
+    ASSERT_TRUE(r.ok()) << i << ": " << r.message;
+    for (size_t j = 0; j < 6; ++j)
+      ASSERT_NEAR(got[j], solutions[0][j], 1e-7) << i << " joint " << j;
+    if (solutions[0] != u && solutions[0] != v) ++otherThanEitherNeighbour;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 1000);
+  std::cout << "[ measured ] " << otherThanEitherNeighbour
+            << " of 1000 seeds were nearest a third branch\n";
+}
+
 TEST_F(AnalyticPlugin, OutOfReachIsAClearFailure) {
   std::vector<double> q;
   const auto r = a->computeInverseKinematics(Transform3D::fromXYZRPY(1.5, 0, 0.5, 0, M_PI, 0), q);
@@ -160,6 +202,10 @@ TEST_F(AnalyticPlugin, LinesMatchTheKdlPluginsAlongTheWay) {
     const auto rk = k->computeLinearTrajectory(toTransform(s), toTransform(g), tk, vec(q0));
     ASSERT_TRUE(ra.ok()) << ra.message;
     ASSERT_TRUE(rk.ok()) << rk.message;
+    // Every point and midpoint of both lines on the line, within the limits and the margins.
+    expectGoodLine(ta, q0, g, limitMargin(*a), "closed form, line " + std::to_string(compared));
+    expectGoodLine(tk, q0, g, limitMargin(*k), "KDL, line " + std::to_string(compared));
+    if (HasFailure()) return;
     const Eigen::Isometry3d ea = prob3ref::fk(arr(ta.points.back().positions));
     EXPECT_LT((ea.translation() - g.translation()).norm(), 1e-9);
     const Eigen::Isometry3d ek = prob3ref::fk(arr(tk.points.back().positions));

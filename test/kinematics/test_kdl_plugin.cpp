@@ -2,7 +2,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "KinematicsFixture.hpp"
+#include "LineChecks.hpp"
 
 namespace {
 
@@ -131,14 +131,15 @@ TEST_F(KdlPlugin, InverseKinematicsRoundTripSeededNearTheTruth) {
   EXPECT_GE(rate, 0.995);
 }
 
-// The baseline other plugins must beat; measured and reported, not asserted (NR_JL from the
-// upright arm often ends in a joint limit).
-TEST_F(KdlPlugin, InverseKinematicsRoundTripFromZeroSeed) {
-  const double rate = roundTripSuccessRate(*k, false, 10000);
+// The baseline other plugins must beat (NR_JL from the upright arm often ends in a joint
+// limit): docs/kinematics.md gives 36.6 % on 10,000 configurations. 2,000 of the same
+// deterministic sequence keep the test short; the floor catches a solver that got worse.
+TEST_F(KdlPlugin, InverseKinematicsRoundTripFromZeroSeedKeepsItsDocumentedRate) {
+  const double rate = roundTripSuccessRate(*k, false, 2000);
   RecordProperty("success_rate", std::to_string(rate));
   std::cout << "[ measured ] NR_JL from the zero seed: " << 100 * rate
-            << "% success on 10000 random in-limit configurations\n";
-  EXPECT_GT(rate, 0.0);
+            << "% success on 2000 random in-limit configurations\n";
+  EXPECT_GE(rate, 0.33);
 }
 
 // Random lines that the closed-form oracle finds feasible on the start's branch: lines a correct
@@ -171,72 +172,6 @@ std::vector<Line> randomFeasibleLines(int count, unsigned seed) {
   return lines;
 }
 
-// Checks a planned trajectory against the reference: on the line at points and midpoints,
-// within limits, within velocity and acceleration limits, ending at the goal.
-void expectGoodLine(const star::manipulation_msgs::JointTrajectory& traj, const Q& q0,
-                    const Eigen::Isometry3d& goal, const std::string& label) {
-  ASSERT_GE(traj.points.size(), 2u) << label;
-  const Eigen::Isometry3d a = prob3ref::fk(q0);
-  const Eigen::Vector3d pa = a.translation(), pb = goal.translation();
-  // The line's rotation: about one axis at a constant rate. At exactly pi the axis sign is a
-  // free choice; take the one the trajectory's first step turns about.
-  Eigen::AngleAxisd turn(a.linear().transpose() * goal.linear());
-  if (turn.angle() > M_PI - 1e-6 && traj.points.size() > 1) {
-    const Eigen::AngleAxisd first(a.linear().transpose() *
-                                  prob3ref::fk(arr(traj.points[1].positions)).linear());
-    if (first.axis().dot(turn.axis()) < 0) turn.axis() = -turn.axis();
-  }
-  const double len = (pb - pa).norm(), ang = turn.angle();
-  auto offLine = [&](const Q& q, double& dpos, double& drot) {
-    const Eigen::Isometry3d t = prob3ref::fk(q);
-    double f = 0;
-    if (len > 1e-9)
-      f = std::clamp((t.translation() - pa).dot(pb - pa) / (len * len), 0.0, 1.0);
-    else
-      f = std::clamp(Eigen::AngleAxisd(a.linear().transpose() * t.linear()).angle() / ang, 0.0,
-                     1.0);
-    dpos = (t.translation() - (pa + f * (pb - pa))).norm();
-    drot = rotationAngle(t.linear(),
-                         a.linear() * Eigen::AngleAxisd(f * ang, turn.axis()).toRotationMatrix());
-  };
-  EXPECT_EQ(traj.points.front().positions, vec(q0)) << label;
-  EXPECT_EQ(traj.points.front().time_from_start, 0.0);
-  for (size_t i = 0; i < traj.points.size(); ++i) {
-    const auto& p = traj.points[i];
-    ASSERT_EQ(p.positions.size(), 6u);
-    ASSERT_EQ(p.velocities.size(), 6u);
-    EXPECT_TRUE(prob3ref::withinLimits(arr(p.positions), -1e-12)) << label << " point " << i;
-    double dpos = 0, drot = 0;
-    offLine(arr(p.positions), dpos, drot);
-    EXPECT_LE(dpos, 0.001) << label << " point " << i;
-    EXPECT_LE(drot, 0.01) << label << " point " << i;
-    if (i == 0) continue;
-    const auto& prev = traj.points[i - 1];
-    Q mid{};
-    for (size_t j = 0; j < 6; ++j) mid[j] = 0.5 * (p.positions[j] + prev.positions[j]);
-    offLine(mid, dpos, drot);
-    EXPECT_LE(dpos, 0.001) << label << " midpoint before " << i;
-    EXPECT_LE(drot, 0.01) << label << " midpoint before " << i;
-    const double dt = p.time_from_start - prev.time_from_start;
-    ASSERT_GT(dt, 0) << label << " point " << i;
-    for (size_t j = 0; j < 6; ++j) {
-      const double v = (p.positions[j] - prev.positions[j]) / dt;
-      EXPECT_LE(std::fabs(v), prob3ref::kMaxVelocity[j] * (1 + 1e-9)) << label << " " << i;
-      const double vPrev = i == 1 ? 0.0
-                                  : (prev.positions[j] - traj.points[i - 2].positions[j]) /
-                                        (prev.time_from_start - traj.points[i - 2].time_from_start);
-      const double span =
-          i == 1 ? dt : 0.5 * (p.time_from_start - traj.points[i - 2].time_from_start);
-      EXPECT_LE(std::fabs(v - vPrev) / span, prob3ref::kMaxAcceleration[j] * (1 + 1e-6))
-          << label << " accel at " << i << " joint " << j;
-    }
-  }
-  const Eigen::Isometry3d end = prob3ref::fk(arr(traj.points.back().positions));
-  EXPECT_LT((end.translation() - goal.translation()).norm(), 1e-5) << label;
-  EXPECT_LT(rotationAngle(end.linear(), goal.linear()), 1e-5) << label;
-  for (double v : traj.points.back().velocities) EXPECT_EQ(v, 0.0);
-}
-
 TEST_F(KdlPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
   const auto lines = randomFeasibleLines(200, 4);
   int restarts = 0;
@@ -252,7 +187,7 @@ TEST_F(KdlPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
     worstDeviation = std::max(worstDeviation, r.report.maxPathDeviation_m);
     EXPECT_LE(r.report.timeScale, 1.0);
     EXPECT_NEAR(r.report.duration_s, traj.duration(), 1e-12);
-    expectGoodLine(traj, l.start, l.goal, "line " + std::to_string(i));
+    expectGoodLine(traj, l.start, l.goal, limitMargin(*k), "line " + std::to_string(i));
   }
   std::cout << "[ measured ] 200 lines: " << restarts << " restarts in all, worst deviation "
             << worstDeviation * 1000 << " mm\n";
@@ -282,7 +217,7 @@ TEST_F(KdlPlugin, PureRotationAndHalfTurnWork) {
     goal.linear() = a.linear() * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ());
     const auto r = k->computeLinearTrajectory(toTransform(a), toTransform(goal), c.traj, vec(c.q0));
     ASSERT_TRUE(r.ok()) << angle << ": " << r.message;
-    expectGoodLine(c.traj, c.q0, goal, "rotation " + std::to_string(angle));
+    expectGoodLine(c.traj, c.q0, goal, limitMargin(*k), "rotation " + std::to_string(angle));
     EXPECT_GE(c.traj.points.size(), size_t(angle / 0.01));
   }
 }
@@ -392,7 +327,7 @@ TEST(KdlPluginRestarts, ALineFromASingularStartNeedsARestartAndStaysOnTheLine) {
     ASSERT_TRUE(r.ok()) << c.what << ": " << r.message;
     EXPECT_GE(r.report.restarts, 1) << c.what;
     std::cout << "[ measured ] " << c.what << ": " << r.report.restarts << " restarts\n";
-    expectGoodLine(traj, c.q0, goal, c.what);
+    expectGoodLine(traj, c.q0, goal, limitMargin(*withRestarts.k), c.what);
   }
 }
 
