@@ -36,10 +36,12 @@ run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt
 
 run "configure build-asan" cmake -S "$root" -B "$root/build-asan" -DSTAR_SANITIZE=address \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo
-run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests
-run "component tests and soak under AddressSanitizer (build-asan/)" \
+run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests \
+  fuzz_cfg fuzz_urdf fuzz_kinematics
+run "component tests, soak and fuzz replay under AddressSanitizer (build-asan/)" \
   env ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
-  ctest --test-dir "$root/build-asan" -j2 -L component --output-on-failure --timeout 900
+  LSAN_OPTIONS="suppressions=$root/test/fuzz/lsan.supp" \
+  ctest --test-dir "$root/build-asan" -j2 -L "component|fuzz" --output-on-failure --timeout 900
 
 run "fuzzing with libFuzzer (build-fuzz/, 60 s per target)" bash "$root/scripts/fuzz.sh" 60
 

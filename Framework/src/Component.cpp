@@ -6,10 +6,12 @@ namespace star {
 
 namespace {
 
-Status checkRequired(const PropertySet& set, const std::string& owner, const std::string& file) {
+// `where` is the element the property belongs in (the component's, the activity's or the
+// functionality's), so that the error points at where to add it.
+Status checkRequired(const PropertySet& set, const std::string& owner, const Source& where) {
   for (const PropertyBase* p : set.all())
     if (p->required() && !p->isSet())
-      return Status::Failure(file + ": required property '" + p->name() + "' of " + owner +
+      return Status::Failure(where.text() + ": required property '" + p->name() + "' of " + owner +
                              " is not set (" + p->doc() + ")");
   return Status::Ok();
 }
@@ -111,10 +113,9 @@ Expected<ComponentConfig> StarComponent::withOverrides(
 }
 
 Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime*/) {
-  const std::string file = cfg.source.file;
   if (Status s = applyProperties(properties_, cfg.properties, "component '" + name_ + "'"); !s)
     return s;
-  if (Status s = checkRequired(properties_, "component '" + name_ + "'", file); !s) return s;
+  if (Status s = checkRequired(properties_, "component '" + name_ + "'", cfg.source); !s) return s;
 
   for (const ActivityEntry& ae : cfg.activities) {
     VariantActivity* a = findActivity(ae.name);
@@ -157,9 +158,13 @@ Status StarComponent::applyConfig(const ComponentConfig& cfg, Runtime& /*runtime
         return Status::Failure(fe.source.text() + ": " + owner + " has no functionality '" +
                                fe.name + "'");
   }
-  for (VariantActivity* a : activities_)
-    if (Status s = checkRequired(a->properties(), "activity '" + a->path() + "'", file); !s)
+  for (VariantActivity* a : activities_) {
+    const auto entry = std::find_if(cfg.activities.begin(), cfg.activities.end(),
+                                    [&](const ActivityEntry& e) { return e.name == a->name(); });
+    const Source& where = entry != cfg.activities.end() ? entry->source : cfg.source;
+    if (Status s = checkRequired(a->properties(), "activity '" + a->path() + "'", where); !s)
       return s;
+  }
   return Status::Ok();
 }
 
@@ -176,7 +181,7 @@ Expected<std::shared_ptr<void>> makeFunctionality(
   const std::string owner = "functionality " + where + " (plugin " + plugin + ")";
   for (const FunctionalityEntry* fe : entries)
     if (Status s = applyProperties(f->properties(), fe->properties, owner); !s) return s;
-  if (Status s = checkRequired(f->properties(), owner, pluginSource.file); !s) return s;
+  if (Status s = checkRequired(f->properties(), owner, pluginSource); !s) return s;
   FunctionalityContext ctx{&runtime.clock(), makeLogger(where), where};
   Status s = Status::Ok();
   try {

@@ -132,7 +132,7 @@ struct Parser {
 
   Expected<ComponentConfig> document(tinyxml2::XMLDocument& doc) const {
     const XMLElement* root = doc.RootElement();
-    if (!root) return Status::Failure(file + ": empty cfg file");
+    if (!root) return Status::Failure(file + ":1: empty cfg file (no XML element)");
     if (std::string(root->Name()) != "component")
       return fail(root,
                   std::string("root element must be <component>, found <") + root->Name() + ">");
@@ -171,11 +171,7 @@ struct Parser {
 
 Expected<ComponentConfig> parseDocument(tinyxml2::XMLDocument& doc, tinyxml2::XMLError err,
                                         const std::string& file) {
-  if (err != tinyxml2::XML_SUCCESS) {
-    std::string msg = doc.ErrorStr() ? doc.ErrorStr() : "unknown XML error";
-    return Status::Failure(file + ":" + std::to_string(doc.ErrorLineNum()) +
-                           ": malformed XML: " + msg);
-  }
+  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, file);
   return Parser{file}.document(doc);
 }
 
@@ -185,9 +181,7 @@ Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) 
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
   if (cannotRead(err)) return Status::Failure(path + ": cannot open cfg file");
-  if (err != tinyxml2::XML_SUCCESS)
-    return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
-                           ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));
+  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, path);
   Parser parser{path};
   const XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "functionality")

@@ -10,9 +10,7 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
   if (cannotRead(err)) return Status::Failure(path + ": cannot open deployment file");
-  if (err != tinyxml2::XML_SUCCESS)
-    return Status::Failure(path + ":" + std::to_string(doc.ErrorLineNum()) +
-                           ": malformed XML: " + (doc.ErrorStr() ? doc.ErrorStr() : ""));
+  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, path);
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "deployment")
     return Status::Failure(path + ": root element must be <deployment>");

@@ -6,6 +6,13 @@ set(fuzz_targets cfg urdf kinematics)
 set(replay_mutations_cfg 50000)
 set(replay_mutations_urdf 1500)
 set(replay_mutations_kinematics 3000)
+if(STAR_SANITIZE)
+  # The sanitizer build replays every corpus input but a tenth of the mutations: the same
+  # contracts under ASan/LSan within the CI budget.
+  foreach(name ${fuzz_targets})
+    math(EXPR replay_mutations_${name} "${replay_mutations_${name}} / 10")
+  endforeach()
+endif()
 
 foreach(name ${fuzz_targets})
   set(target fuzz_${name})

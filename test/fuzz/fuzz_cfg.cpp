@@ -10,6 +10,20 @@
 #include "FuzzInput.hpp"
 #include "star/Component.hpp"
 
+namespace {
+
+// "fuzz.xml:N" with N > 0, or the --set override.
+bool saysWhere(const std::string& reason) {
+  for (size_t at = reason.find("fuzz.xml:"); at != std::string::npos;
+       at = reason.find("fuzz.xml:", at + 1)) {
+    const char next = at + 9 < reason.size() ? reason[at + 9] : '\0';
+    if (next >= '1' && next <= '9') return true;
+  }
+  return reason.find("--set") != std::string::npos;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   // The first line may be a --set override; the rest is the cfg.
@@ -27,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   auto cfg = star::parseComponentConfigText(xml, "fuzz.xml");
   if (!cfg) {
-    if (cfg.reason().find(".xml:") == std::string::npos) {
+    if (!saysWhere(cfg.reason())) {
       std::fprintf(stderr, "%s\n", cfg.reason().c_str());
       starfuzz::contractBroken("fuzz_cfg", "a cfg error that does not say where");
     }
@@ -38,8 +52,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   star::Runtime runtime(clock, star::PluginLoader({}));
   startest::ConfigComponent c;
   const star::Status s = c.configure(cfg.value(), overrides, runtime);
-  if (!s && s.reason().empty())
-    starfuzz::contractBroken("fuzz_cfg", "a configure error without a message");
+  if (s) {
+    if (c.state() != star::State::Configured)
+      starfuzz::contractBroken("fuzz_cfg",
+                               "configure() succeeded but the component is not Configured");
+  } else if (!saysWhere(s.reason())) {
+    // docs/testing.md: every refusal names the file and line, or the --set it came from.
+    std::fprintf(stderr, "%s\n", s.reason().c_str());
+    starfuzz::contractBroken("fuzz_cfg",
+                             "a configure error that names neither file:line nor --set");
+  }
   c.cleanup();
   return 0;
 }

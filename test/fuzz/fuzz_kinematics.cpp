@@ -35,6 +35,20 @@ Transform3D pose(starfuzz::FuzzInput& in) {
   return Transform3D::fromXYZRPY(x, y, z, r, p, w);
 }
 
+double property(star::ArmKinematicsInterface& k, const char* key) {
+  const star::PropertyBase* p = k.properties().find(key);
+  if (!p) contractBroken("fuzz_kinematics", "a plugin without the documented property");
+  return std::strtod(p->valueText().c_str(), nullptr);
+}
+
+// How far the tool at q is from the segment a-b (m).
+double offLine(star::ArmKinematicsInterface& k, const std::vector<double>& q, const Transform3D& a,
+               const Transform3D& b) {
+  Transform3D at;
+  if (!k.computeDirectKinematics(q, at).ok()) return INFINITY;
+  return star::distanceToSegment(at, a, b);
+}
+
 // Mostly the arm's 6 joints, sometimes a wrong count.
 size_t jointCount(starfuzz::FuzzInput& in) {
   const uint8_t b = in.byte();
@@ -110,13 +124,35 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
       if (traj.points.empty() || traj.points.front().positions != last)
         contractBroken(name, "a line does not start at lastJointState");
+      // What the docs promise of every line (docs/kinematics.md, "Trajectory checks"): within
+      // the limits, timed within the velocity limits (so consecutive points are continuous),
+      // and every point and joint-space midpoint on the line within PathTolerance.
+      const double tolerance = property(k, "PathTolerance") + 1e-9;
+      Transform3D lineStart;
+      k.computeDirectKinematics(traj.points.front().positions, lineStart);
       double t = -1;
-      for (const auto& p : traj.points) {
+      for (size_t i = 0; i < traj.points.size(); ++i) {
+        const auto& p = traj.points[i];
         if (!withinLimits(p.positions, limits)) contractBroken(name, "a line point off limits");
         if (!(p.time_from_start > t)) contractBroken(name, "line times do not increase");
-        t = p.time_from_start;
         for (double v : p.velocities)
           if (!std::isfinite(v)) contractBroken(name, "a non-finite velocity");
+        if (offLine(k, p.positions, lineStart, goal) > tolerance)
+          contractBroken(name, "a line point is off the line");
+        if (i > 0) {
+          const auto& a = traj.points[i - 1];
+          const double dt = p.time_from_start - a.time_from_start;
+          std::vector<double> mid(p.positions.size());
+          for (size_t j = 0; j < mid.size(); ++j) {
+            if (std::fabs(p.positions[j] - a.positions[j]) >
+                limits.maxVelocity[j] * dt * (1 + 1e-9) + 1e-12)
+              contractBroken(name, "a joint jumps between two points (faster than its limit)");
+            mid[j] = 0.5 * (a.positions[j] + p.positions[j]);
+          }
+          if (offLine(k, mid, lineStart, goal) > tolerance)
+            contractBroken(name, "a midpoint between two points is off the line");
+        }
+        t = p.time_from_start;
       }
       Transform3D end;
       k.computeDirectKinematics(traj.points.back().positions, end);
