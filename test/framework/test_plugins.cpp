@@ -1,6 +1,9 @@
 // The plugin loader, with real plugins built as shared libraries.
 #include <link.h>
 
+#include <mutex>
+#include <thread>
+
 #include "TestSupport.hpp"
 #include "plugins/Greeter.hpp"
 
@@ -156,11 +159,23 @@ class GreetsEveryPeriod final : public star::PeriodicActivity {
     registerFunctionality(greeter);
   }
   star::VFunctionality<startest::Greeter> greeter{"Greeter", "startest_greeter_plugin"};
-  std::vector<std::pair<std::string, std::string>> said;  // only its thread writes, until stop
+  std::vector<std::pair<std::string, std::string>> said;  // guarded by m (read while running)
+  mutable std::mutex m;
+  bool spread = false;  // set before start
+
+  std::string lastSaid() const {
+    std::lock_guard<std::mutex> l(m);
+    return said.empty() ? "" : said.back().first;
+  }
 
  protected:
   star::Status task() override {
-    said.emplace_back(greeter->greet("a"), greeter->greet("b"));
+    std::string a = greeter->greet("a");
+    // Widens the window in which a swap that did not wait for the task's end would show.
+    if (spread) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::string b = greeter->greet("b");
+    std::lock_guard<std::mutex> l(m);
+    said.emplace_back(std::move(a), std::move(b));
     return star::Status::Ok();
   }
 };
@@ -206,6 +221,44 @@ TEST(Functionality, RunTimeSwapLandsBetweenTwoTasks) {
   EXPECT_EQ(switched, 1u);
   EXPECT_EQ(said.front().first, "hello, a");
   EXPECT_EQ(said.back().first, "ciao, a");
+  c.cleanup();
+}
+
+// The same on the real-time clock, with the task running for real while thirty swaps come from
+// another thread: each swap lands between two tasks, in order, and no task sees two plugins.
+TEST(Functionality, RepeatedRunTimeSwapsUnderARunningRealtimeTask) {
+  star::RealtimeClock clock;
+  star::Runtime runtime(clock, startest::testLoader());
+  SwapComponent c;
+  auto cfg = startest::cfgFromText(
+      "<component name=\"S\"><activity name=\"Greets\"><properties>"
+      "<property name=\"Period\">0.001</property></properties></activity></component>");
+  ASSERT_TRUE(c.configure(cfg, {}, runtime).ok());
+  c.a.spread = true;
+  ASSERT_TRUE(c.start().ok());
+  const int swaps = 30;
+  for (int k = 0; k < swaps; ++k) {
+    const std::string greeting = "g" + std::to_string(k);
+    const star::Status s =
+        c.swapFunctionality(greeterEntry("startest_greeter_plugin", {{"Greeting", greeting}}));
+    ASSERT_TRUE(s.ok()) << s.reason();
+    // Wait for a task to use it (the bound only keeps a broken swap from hanging the test).
+    const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (c.a.lastSaid() != greeting + ", a" && std::chrono::steady_clock::now() < giveUp)
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    ASSERT_EQ(c.a.lastSaid(), greeting + ", a") << "swap " << k << " never reached a task";
+  }
+  ASSERT_TRUE(c.stop().ok());
+  int current = -1;  // index of the greeting in use; "hello" before the first swap
+  for (size_t i = 0; i < c.a.said.size(); ++i) {
+    const auto& [first, second] = c.a.said[i];
+    const std::string prefix = first.substr(0, first.find(','));
+    EXPECT_EQ(second, prefix + ", b") << "task " << i << " saw two plugins";
+    const int k = prefix == "hello" ? -1 : std::stoi(prefix.substr(1));
+    EXPECT_GE(k, current) << "task " << i << " went back to an older plugin";
+    current = std::max(current, k);
+  }
+  EXPECT_EQ(current, swaps - 1);
   c.cleanup();
 }
 
