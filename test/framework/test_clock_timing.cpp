@@ -129,7 +129,9 @@ TEST(PeriodicTiming, RealtimeClockNeverStartsATaskBeforeItsDeadline) {
   ASSERT_GE(times.size(), 20u);
   for (size_t i = 0; i < times.size(); ++i) {
     EXPECT_GE(times[i], before + star::Duration(5ms) * int64_t(i)) << "task " << i << " early";
-    if (i) EXPECT_GT(times[i], times[i - 1]);
+    if (i > 0) {
+      EXPECT_GT(times[i], times[i - 1]);
+    }
   }
 }
 
