@@ -117,7 +117,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     out["final_joints"] = finalJoints_;
     if (!firstError_.empty()) out["error"] = firstError_;
     if (results_.size() > 1) out["goals"] = results_;
-    done(allReached_, out.dump());
+    done(allReached_, out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   const VProperty<std::vector<PoseRPY>>& toolEnd_;

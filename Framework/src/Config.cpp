@@ -70,6 +70,11 @@ struct Parser {
       if (!s) return s;
       PortEntry e;
       e.name = p->Attribute("name");
+      // An empty topic would otherwise read as "not given" and silently bind the default.
+      if (const char* t = p->Attribute("topic");
+          t && std::string(t).find_first_not_of(" \t\r\n") == std::string::npos)
+        return fail(p, std::string("<") + tag + " name=\"" + e.name +
+                           "\">: topic is empty (leave the attribute out for the default topic)");
       e.topic = p->Attribute("topic") ? p->Attribute("topic") : "";
       e.transport = p->Attribute("transport") ? p->Attribute("transport") : "";
       e.semantics = p->Attribute("semantics") ? p->Attribute("semantics") : "";

@@ -1,8 +1,14 @@
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
+#include <vector>
 
 #include "star/Plugin.hpp"
 
@@ -24,6 +30,92 @@ class PluginLibrary {
   std::string path_;
   const StarPluginExport* export_;
 };
+
+namespace {
+
+#if __SIZEOF_POINTER__ == 8
+using Ehdr = Elf64_Ehdr;
+using Phdr = Elf64_Phdr;
+constexpr unsigned char kElfClass = ELFCLASS64;
+#else
+using Ehdr = Elf32_Ehdr;
+using Phdr = Elf32_Phdr;
+constexpr unsigned char kElfClass = ELFCLASS32;
+#endif
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+constexpr unsigned char kElfData = ELFDATA2LSB;
+#else
+constexpr unsigned char kElfData = ELFDATA2MSB;
+#endif
+#if defined(__x86_64__)
+constexpr int kElfMachine = EM_X86_64;
+#elif defined(__aarch64__)
+constexpr int kElfMachine = EM_AARCH64;
+#elif defined(__arm__)
+constexpr int kElfMachine = EM_ARM;
+#elif defined(__i386__)
+constexpr int kElfMachine = EM_386;
+#else
+constexpr int kElfMachine = -1;  // not checked
+#endif
+
+bool readAt(int fd, void* out, size_t size, off_t offset) {
+  return pread(fd, out, size, offset) == static_cast<ssize_t>(size);
+}
+
+// dlopen maps a library's segments as the program headers say, without comparing them with the
+// file's size: a truncated file is mapped beyond its end, and the first access there raises
+// SIGBUS inside dlopen, which kills the process. So the header and every segment are checked
+// against the file first. Empty when the file looks loadable; otherwise why not.
+std::string elfProblem(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::string("cannot open it: ") + std::strerror(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (fstat(fd, &st) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
+  if (!S_ISREG(st.st_mode)) return "it is not a regular file";
+  const auto fileSize = static_cast<uint64_t>(st.st_size);
+  Ehdr h{};
+  if (fileSize < sizeof h || !readAt(fd, &h, sizeof h, 0))
+    return "it is " + std::to_string(fileSize) + " bytes, shorter than an ELF header";
+  if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return "it is not an ELF file";
+  if (h.e_ident[EI_CLASS] != kElfClass)
+    return std::string("it is a ") + (h.e_ident[EI_CLASS] == ELFCLASS32 ? "32" : "64") +
+           "-bit ELF file, or its header is corrupted";
+  if (h.e_ident[EI_DATA] != kElfData) return "its byte order is not this machine's";
+  if (h.e_type != ET_DYN)
+    return "it is not a shared library (ELF type " + std::to_string(h.e_type) + ")";
+  if (kElfMachine >= 0 && h.e_machine != kElfMachine)
+    return "it is built for another processor (ELF machine " + std::to_string(h.e_machine) + ")";
+  if (h.e_phentsize != sizeof(Phdr) || h.e_phnum == 0 || h.e_phnum == PN_XNUM)
+    return "its program header table is corrupted";
+  const uint64_t tableEnd = uint64_t(h.e_phoff) + uint64_t(h.e_phnum) * sizeof(Phdr);
+  if (h.e_phoff == 0 || tableEnd > fileSize)
+    return "its program header table lies beyond the end of the file (" + std::to_string(fileSize) +
+           " bytes): truncated?";
+  std::vector<Phdr> segments(h.e_phnum);
+  if (!readAt(fd, segments.data(), segments.size() * sizeof(Phdr), off_t(h.e_phoff)))
+    return "its program header table cannot be read";
+  bool loadable = false;
+  for (const Phdr& p : segments) {
+    if (p.p_type == PT_LOAD) {
+      loadable = true;
+      if (p.p_filesz > p.p_memsz) return "a loadable segment is larger in the file than in memory";
+    }
+    if (p.p_filesz == 0) continue;
+    const uint64_t end = uint64_t(p.p_offset) + uint64_t(p.p_filesz);
+    if (end < p.p_offset || end > fileSize)
+      return "a segment ends at byte " + std::to_string(end) + ", beyond the end of the file (" +
+             std::to_string(fileSize) + " bytes): the file is truncated or corrupted";
+  }
+  if (!loadable) return "it has no loadable segment";
+  return {};
+}
+
+}  // namespace
 
 PluginLoader::PluginLoader(std::vector<std::string> searchPath)
     : searchPath_(std::move(searchPath)) {}
@@ -57,6 +149,9 @@ Expected<std::shared_ptr<PluginLibrary>> PluginLoader::open(const std::string& n
     searched += (searched.empty() ? "" : ", ") + path;
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) continue;
+    if (const std::string problem = elfProblem(path); !problem.empty())
+      return Status::Failure("plugin '" + name + "': refused " + path +
+                             " before loading it: " + problem);
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* err = dlerror();

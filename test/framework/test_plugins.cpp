@@ -1,5 +1,11 @@
 // The plugin loader, with real plugins built as shared libraries.
+#include <elf.h>
 #include <link.h>
+#include <sys/stat.h>
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "TestSupport.hpp"
 #include "plugins/Greeter.hpp"
@@ -83,6 +89,86 @@ TEST(PluginLoader, PathsInNamesAreRefused) {
   star::PluginLoader loader = startest::testLoader();
   EXPECT_FALSE(loader.create<startest::Greeter>("../evil").ok());
   EXPECT_FALSE(loader.create<startest::Greeter>("").ok());
+}
+
+// Damaged copies of a real plugin: dlopen would map a truncated one beyond the file's end and
+// die of SIGBUS (this test process with it), so the loader must refuse each before dlopen,
+// naming the file and what is wrong. The undamaged copy still loads.
+TEST(PluginLoader, TruncatedAndCorruptedLibrariesAreRefusedBeforeDlopen) {
+  std::ifstream in(STAR_TEST_PLUGIN_DIR "/libstartest_greeter_plugin.so", std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(good.size(), 8000u);
+  Elf64_Ehdr header{};
+  std::memcpy(&header, good.data(), sizeof header);
+  auto withHeader = [&](auto change) {
+    Elf64_Ehdr h = header;
+    change(h);
+    std::string s = good;
+    std::memcpy(s.data(), &h, sizeof h);
+    return s;
+  };
+  auto firstLoad = [&]() -> size_t {
+    for (size_t i = 0; i < header.e_phnum; ++i) {
+      Elf64_Phdr p{};
+      const size_t at = header.e_phoff + i * sizeof p;
+      std::memcpy(&p, good.data() + at, sizeof p);
+      if (p.p_type == PT_LOAD && p.p_filesz > 0) return at;
+    }
+    return 0;
+  };
+  std::string hugeSegment = good;
+  {
+    const size_t at = firstLoad();
+    ASSERT_NE(at, 0u);
+    Elf64_Phdr p{};
+    std::memcpy(&p, hugeSegment.data() + at, sizeof p);
+    p.p_filesz = p.p_memsz = good.size() * 4;
+    std::memcpy(hugeSegment.data() + at, &p, sizeof p);
+  }
+  struct Case {
+    std::string what, bytes, expected;
+  };
+  const std::vector<Case> cases = {
+      {"first 4000 bytes", good.substr(0, 4000), "beyond the end of the file"},
+      {"first half", good.substr(0, good.size() / 2), "beyond the end of the file"},
+      {"all but the last byte", good.substr(0, good.size() - 1), "beyond the end of the file"},
+      {"100 bytes", good.substr(0, 100), "beyond the end of the file"},
+      {"10 bytes", good.substr(0, 10), "shorter than an ELF header"},
+      {"empty", "", "shorter than an ELF header"},
+      {"text", std::string(200, 'x'), "not an ELF file"},
+      {"bad magic", withHeader([](Elf64_Ehdr& h) { h.e_ident[1] = 'X'; }), "not an ELF file"},
+      {"32-bit class", withHeader([](Elf64_Ehdr& h) { h.e_ident[EI_CLASS] = ELFCLASS32; }),
+       "32-bit"},
+      {"executable", withHeader([](Elf64_Ehdr& h) { h.e_type = ET_EXEC; }), "not a shared library"},
+      {"other machine", withHeader([](Elf64_Ehdr& h) { h.e_machine = EM_SPARC; }),
+       "another processor"},
+      {"header table far away", withHeader([](Elf64_Ehdr& h) { h.e_phoff = 1u << 30; }),
+       "program header table lies beyond"},
+      {"too many headers", withHeader([](Elf64_Ehdr& h) { h.e_phnum = 60000; }),
+       "program header table lies beyond"},
+      {"wrong header size", withHeader([](Elf64_Ehdr& h) { h.e_phentsize = 7; }),
+       "program header table is corrupted"},
+      {"segment beyond the end", hugeSegment, "beyond the end of the file"},
+      {"intact copy", good, ""},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    const std::string dir = ::testing::TempDir() + "/damaged_plugin_" + std::to_string(n++);
+    mkdir(dir.c_str(), 0755);
+    const std::string file = dir + "/libstartest_greeter_plugin.so";
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << c.bytes;
+    star::PluginLoader loader({dir});
+    auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
+    if (c.expected.empty()) {
+      ASSERT_TRUE(g.ok()) << c.what << ": " << g.reason();
+      EXPECT_EQ(g.value()->greet("arm"), "hello, arm");
+      continue;
+    }
+    ASSERT_FALSE(g.ok()) << c.what << " was loaded";
+    EXPECT_THAT(g.reason(), HasSubstr(file)) << c.what;
+    EXPECT_THAT(g.reason(), HasSubstr("before loading it")) << c.what;
+    EXPECT_THAT(g.reason(), HasSubstr(c.expected)) << c.what;
+  }
 }
 
 // A functionality slot filled from the cfg, with the plugin's own properties.

@@ -5,6 +5,9 @@
 #include <kdl_parser/kdl_parser.hpp>
 
 #include <cmath>
+#include <map>
+#include <sstream>
+#include <utility>
 
 namespace star::kinematics {
 
@@ -17,28 +20,118 @@ bool finite(const KDL::Frame& f) {
   }
   return true;
 }
+
+std::string listLinks(const urdf::ModelInterface& model) {
+  std::string links;
+  for (const auto& [name, link] : model.links_) links += (links.empty() ? "" : ", ") + name;
+  return links;
+}
 }  // namespace
 
-Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
-                                      const std::string& tipLink) {
+Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPath) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
   if (!model)
     return Status::Failure("URDF " + urdfPath +
                            ": urdfdom could not parse it (see its message above)");
+  const std::string where = "URDF " + urdfPath + ": ";
+  // The joint graph from the joints themselves: urdfdom's link tree keeps only the last parent
+  // it saw for a link, so a second parent (and with it a loop) is invisible there.
+  std::map<std::string, const urdf::Joint*> parentJoint;  // child link -> the joint into it
+  for (const auto& [name, joint] : model->joints_) {
+    if (!joint) continue;
+    if (joint->parent_link_name == joint->child_link_name)
+      return Status::Failure(where + "joint '" + name + "' has link '" + joint->child_link_name +
+                             "' as both its parent and its child (a loop)");
+    for (const std::string* link : {&joint->parent_link_name, &joint->child_link_name})
+      if (!model->getLink(*link))
+        return Status::Failure(where + "joint '" + name + "' names link '" + *link +
+                               "', which does not exist");
+    auto [it, inserted] = parentJoint.emplace(joint->child_link_name, joint.get());
+    if (!inserted)
+      return Status::Failure(where + "link '" + joint->child_link_name +
+                             "' is the child of two joints ('" + it->second->name + "' and '" +
+                             name + "'); a URDF must be a tree");
+  }
+  std::vector<std::string> roots;
+  for (const auto& [name, link] : model->links_)
+    if (!parentJoint.count(name)) roots.push_back(name);
+  if (roots.size() != 1) {
+    std::string names;
+    for (const auto& r : roots) names += (names.empty() ? "'" : ", '") + r + "'";
+    return Status::Failure(
+        where + (roots.empty() ? std::string("no root link (every link has a parent: a loop)")
+                               : "more than one root link (" + names +
+                                     "); every link but one needs a parent joint"));
+  }
+  // With one parent per link, a loop is a walk up the parents that comes back to where it
+  // started instead of reaching the root.
+  for (const auto& [start, joint] : parentJoint) {
+    std::string link = start;
+    for (size_t steps = 0; parentJoint.count(link); ++steps) {
+      const urdf::Joint* up = parentJoint.at(link);
+      link = up->parent_link_name;
+      if (link == start || steps > parentJoint.size())
+        return Status::Failure(where + "the joints form a loop through link '" + start +
+                               "' (joint '" + up->name + "' leads back to it)");
+    }
+  }
+  return model;
+}
+
+Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
+                                      const std::string& tipLink) {
+  auto loaded = loadUrdfModel(urdfPath);
+  if (!loaded) return loaded.status();
+  const urdf::ModelInterface* model = loaded.value().get();
+  const std::string where = "URDF " + urdfPath + ": ";
+  for (const auto& [property, link] :
+       {std::pair<const char*, const std::string*>{"BaseLink", &baseLink}, {"TipLink", &tipLink}})
+    if (!model->getLink(*link))
+      return Status::Failure(where + "there is no link '" + *link + "' (property " + property +
+                             "; links: " + listLinks(*model) + ")");
+  // BaseLink must be an ancestor of TipLink: KDL would otherwise build a chain through the
+  // common root (swapped links give a chain that runs backwards, which fails later as "did
+  // not converge" instead of saying what is wrong).
+  {
+    bool below = false;
+    for (urdf::LinkConstSharedPtr l = model->getLink(tipLink); l; l = l->getParent())
+      if (l->name == baseLink) {
+        below = true;
+        break;
+      }
+    if (!below) {
+      bool swapped = false;
+      for (urdf::LinkConstSharedPtr l = model->getLink(baseLink); l; l = l->getParent())
+        if (l->name == tipLink) swapped = true;
+      return Status::Failure(where + "TipLink '" + tipLink + "' is not below BaseLink '" +
+                             baseLink + "'" +
+                             (swapped ? " (it is above it: are BaseLink and TipLink swapped?)"
+                                      : " (they are on different branches of the tree)"));
+    }
+  }
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
-    return Status::Failure("URDF " + urdfPath + ": kdl_parser could not build a KDL tree");
+    return Status::Failure(where + "kdl_parser could not build a KDL tree");
   UrdfChain out;
   if (!tree.getChain(baseLink, tipLink, out.chain)) {
-    std::string links;
-    for (const auto& [name, link] : model->links_) links += (links.empty() ? "" : ", ") + name;
     return Status::Failure("URDF " + urdfPath + ": no chain from '" + baseLink + "' to '" +
-                           tipLink + "' (links: " + links + ")");
+                           tipLink + "' (links: " + listLinks(*model) + ")");
   }
   for (const KDL::Segment& seg : out.chain.segments) {
     const KDL::Joint& j = seg.getJoint();
     const bool fixed = j.getType() == KDL::Joint::Fixed;
     urdf::JointConstSharedPtr uj = model->getJoint(j.getName());
+    // kdl_parser turns planar and floating joints into fixed ones without a word, and a
+    // prismatic joint would be read in metres where every limit and message here says rad.
+    if (uj && uj->type != urdf::Joint::REVOLUTE && uj->type != urdf::Joint::CONTINUOUS &&
+        uj->type != urdf::Joint::FIXED) {
+      static const char* const kinds[] = {"unknown",  "revolute", "continuous", "prismatic",
+                                          "floating", "planar",   "fixed"};
+      const auto t = static_cast<size_t>(uj->type);
+      return Status::Failure(where + "joint '" + j.getName() + "' is " +
+                             (t < 7 ? kinds[t] : "of an unknown type") +
+                             "; the kinematics plugins take revolute and fixed joints only");
+    }
     if (!fixed) {
       if (!uj || !uj->limits)
         return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() + "' has no <limit>");
@@ -54,6 +147,14 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
     if (!finite(seg.getFrameToTip()))
       return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
                              "': its <origin> is not finite");
+    for (int i = 0; i < 3; ++i)
+      if (std::fabs(seg.getFrameToTip().p(i)) > kMaxJointOffset_m) {
+        std::ostringstream os;
+        os << where << "joint '" << j.getName() << "': its <origin xyz> puts it "
+           << seg.getFrameToTip().p(i) << " m from its parent link along "
+           << "xyz"[i] << " (more than " << kMaxJointOffset_m << " m: not an arm's dimension)";
+        return Status::Failure(os.str());
+      }
     if (fixed) continue;
     if (!std::isfinite(uj->limits->lower) || !std::isfinite(uj->limits->upper) ||
         !std::isfinite(uj->limits->velocity))

@@ -57,9 +57,12 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
                                             const std::vector<double>& seed) override {
     if (!pose.isFinite())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
-    if (std::string bad = kinematics::checkJoints(seed, limits_, "seed"); !bad.empty())
+    // A seed is a hint: outside the limits it is clamped into them (as TRAC-IK does); only
+    // its size and finiteness are errors.
+    if (std::string bad = kinematics::checkJoints(seed, limits_, "seed", INFINITY); !bad.empty())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
-    const analytic::Joints s = toJoints(seed);
+    analytic::Joints s = toJoints(seed);
+    for (size_t j = 0; j < 6; ++j) s[j] = std::clamp(s[j], limits_.lower[j], limits_.upper[j]);
     KinematicsResult r = solveWithinLimits(pose, s);
     if (!r.ok()) return r;
     const analytic::Joints* best = nearest(s, nullptr);

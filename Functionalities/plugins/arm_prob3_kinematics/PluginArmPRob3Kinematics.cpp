@@ -1,5 +1,6 @@
 #include "PluginArmPRob3Kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -84,7 +85,18 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
     const Transform3D& toolPose, std::vector<double>& jointState) {
   // Seed: all zeros, the arm upright. Built without allocating: the output doubles as input.
   jointState.assign(names_.size(), 0.0);
-  return computeInverseKinematics(toolPose, jointState, jointState);
+  KinematicsResult r = computeInverseKinematics(toolPose, jointState, jointState);
+  if (r.status == KinematicsStatus::DidNotConverge) {
+    // From the upright arm NR_JL often fails for poses well within reach: say that, rather
+    // than suggest the pose is out of reach.
+    std::ostringstream os;
+    os << "NR_JL did not converge in " << maxIterations_()
+       << " iterations from the zero seed (arm upright), a weak start for poses far from it; "
+          "the pose may still be reachable: give a seed near the goal, or use the closed-form "
+          "plugin";
+    r.message = os.str();
+  }
+  return r;
 }
 
 KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
@@ -93,9 +105,13 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
   if (!ik_) return KinematicsResult::failure(KinematicsStatus::InvalidInput, "not set up");
   if (!toolPose.isFinite())
     return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
-  if (std::string bad = kinematics::checkJoints(jointInit, limits_, "seed"); !bad.empty())
+  // A seed is a hint, not where the arm is: one outside the limits (a measured state a hair
+  // beyond them, say) is clamped into them, as TRAC-IK does. Only its size and finiteness
+  // are errors.
+  if (std::string bad = kinematics::checkJoints(jointInit, limits_, "seed", INFINITY); !bad.empty())
     return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
-  for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = jointInit[j];
+  for (unsigned j = 0; j < seed_.rows(); ++j)
+    seed_(j) = std::clamp(jointInit[j], limits_.lower[j], limits_.upper[j]);
   KinematicsResult r = ik(kinematics::toKdl(toolPose), seed_, out_, false);
   if (!r.ok()) return r;
   jointState.resize(names_.size());

@@ -1,5 +1,6 @@
 #pragma once
 // A KDL chain and its joint limits, read from a URDF (urdfdom + kdl_parser).
+#include <urdf_model/model.h>
 #include <kdl/chain.hpp>
 
 #include <string>
@@ -15,8 +16,19 @@ struct UrdfChain {
   std::vector<double> lower, upper, maxVelocity;
 };
 
-// Errors name the file and what is wrong: not parseable, no chain between the links, a joint
-// without position or velocity limits.
+// Joint origins farther than this from their parent link are refused: no arm is a kilometre
+// long, and such a value (1e308) makes every pose unreachable with a message blaming the goal.
+inline constexpr double kMaxJointOffset_m = 1e3;
+
+// Parses a URDF and checks its joint graph, which urdfdom does not do fully: one root link,
+// every link the child of at most one joint, no cycle. A graph that fails these would send
+// kdl_parser into endless recursion (a segfault). Every plugin that reads a URDF goes through
+// here. Errors name the file and the links or joints involved.
+Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPath);
+
+// Errors name the file and what is wrong: not parseable, a broken joint graph, BaseLink or
+// TipLink missing, BaseLink not an ancestor of TipLink (e.g. the two swapped), a joint that is
+// not revolute, without position or velocity limits, or with an absurd origin.
 Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
                                       const std::string& tipLink);
 
