@@ -3,13 +3,13 @@
 # (everything with ASan+UBSan), then runs each for SECONDS (default 30) from the seed corpus
 # in test/fuzz/corpus/<target>. The corpus it grows stays in build-fuzz/corpus/; a crashing or
 # contract-breaking input is written to build-fuzz/artifacts/ and fails the script.
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]     targets: cfg urdf kinematics
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]     targets: cfg urdf kinematics kinematics_cli
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-30}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(cfg urdf kinematics)
+((${#targets[@]})) || targets=(cfg urdf kinematics kinematics_cli)
 
 cmake -S "$root" -B "$root/build-fuzz" -DSTAR_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null

@@ -51,9 +51,14 @@ star_generate_ros_messages(PACKAGE star_manipulation_msgs
          geometry_msgs:/usr/share/geometry_msgs/msg
          std_msgs:/usr/share/std_msgs/msg)
 
+# What every user of roscpp here shares: the master URI check before ros::init.
+add_library(star_ros_common INTERFACE)
+target_include_directories(star_ros_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
 # The ROS transport: framework topics as ROS topics, loaded as plugin star_transport_ros.
 pkg_check_modules(SENSOR_MSGS REQUIRED IMPORTED_TARGET sensor_msgs)
 pkg_check_modules(TRAJECTORY_MSGS REQUIRED IMPORTED_TARGET trajectory_msgs)
 add_library(star_transport_ros MODULE transport/RosTransport.cpp)
-target_link_libraries(star_transport_ros PRIVATE star_interfaces star_manipulation_msgs
+target_link_libraries(star_transport_ros PRIVATE star_interfaces star_ros_common
+  star_manipulation_msgs
   PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS)

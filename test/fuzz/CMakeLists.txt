@@ -2,10 +2,11 @@
 # each links libFuzzer and the whole build carries coverage and sanitizers; otherwise each links
 # fuzz_replay_main.cpp and ctest replays the corpus plus deterministic mutations (label fuzz).
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-set(fuzz_targets cfg urdf kinematics)
+set(fuzz_targets cfg urdf kinematics kinematics_cli)
 set(replay_mutations_cfg 50000)
 set(replay_mutations_urdf 1500)
 set(replay_mutations_kinematics 3000)
+set(replay_mutations_kinematics_cli 1500)
 
 foreach(name ${fuzz_targets})
   set(target fuzz_${name})
@@ -24,7 +25,8 @@ endforeach()
 
 target_link_libraries(fuzz_cfg PRIVATE star_framework)
 target_include_directories(fuzz_cfg PRIVATE ${CMAKE_SOURCE_DIR}/test/framework)
-foreach(target fuzz_urdf fuzz_kinematics)
+target_link_libraries(fuzz_kinematics_cli PRIVATE star_kinematics_cli nlohmann_json::nlohmann_json)
+foreach(target fuzz_urdf fuzz_kinematics fuzz_kinematics_cli)
   target_link_libraries(${target} PRIVATE star_framework star_interfaces)
   # The plugins are loaded at run time, not linked: build them with the target.
   add_dependencies(${target} arm_prob3_kinematics arm_prob3_analytic_kinematics)

@@ -1,11 +1,17 @@
 // Fuzz target: a URDF file as the kinematics plugins read it (the Urdf property). Anything,
 // from a corrupted prob3.urdf to random bytes, must start the plugin or give an error that
 // names the file; a plugin that starts must answer FK at its zero pose.
+// Each input is tried twice: as it is, and with its joint graph changed (parents and children
+// re-pointed, joints duplicated, removed or reversed, loops closed), the edits chosen by a hash
+// of the input so that a failure replays. Byte mutations alone rarely produce a well-formed
+// URDF whose graph is broken, and such graphs once sent kdl_parser into endless recursion.
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <random>
+#include <vector>
 
 #include "FuzzInput.hpp"
 #include "KinematicsPlugins.hpp"
@@ -25,18 +31,109 @@ const std::string& urdfFile() {
   return path;
 }
 
-}  // namespace
+struct Span {
+  size_t at, length;
+};
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  // One object of each plugin lives for the whole run, so that its library is never unloaded:
-  // libFuzzer keeps pointers into an instrumented library's coverage counters.
-  static const std::shared_ptr<star::ArmKinematicsInterface> keepLoaded[2] = {
-      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[0]),
-      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[1])};
-  (void)keepLoaded;
+// The values of `attribute="..."` in every element that starts with `tag`.
+std::vector<Span> attributeValues(const std::string& text, const std::string& tag,
+                                  const std::string& attribute) {
+  std::vector<Span> out;
+  for (size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1)) {
+    const size_t close = text.find('>', at);
+    const size_t attr = text.find(attribute + "=\"", at);
+    if (attr == std::string::npos || attr > close) continue;
+    const size_t begin = attr + attribute.size() + 2, end = text.find('"', begin);
+    if (end == std::string::npos) continue;
+    out.push_back({begin, end - begin});
+  }
+  return out;
+}
+
+std::vector<Span> elements(const std::string& text, const std::string& open,
+                           const std::string& close) {
+  std::vector<Span> out;
+  for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+    const size_t end = text.find(close, at);
+    if (end == std::string::npos) break;
+    out.push_back({at, end + close.size() - at});
+  }
+  return out;
+}
+
+// One to three edits of the joint graph; the text unchanged if it has no joints.
+std::string editJointGraph(std::string text, std::mt19937_64& rng) {
+  const int edits = 1 + int(rng() % 3);
+  for (int e = 0; e < edits; ++e) {
+    const std::vector<Span> parents = attributeValues(text, "<parent", "link");
+    const std::vector<Span> children = attributeValues(text, "<child", "link");
+    const std::vector<Span> joints = elements(text, "<joint", "</joint>");
+    std::vector<std::string> links;
+    for (const Span& l : attributeValues(text, "<link", "name"))
+      links.push_back(text.substr(l.at, l.length));
+    if (joints.empty() || links.empty()) return text;
+    auto pick = [&](size_t n) { return size_t(rng() % n); };
+    const std::string link = links[pick(links.size())];
+    switch (rng() % 7) {
+      case 0:  // a joint's parent becomes any link (a loop, another branch, itself)
+        if (!parents.empty()) {
+          const Span p = parents[pick(parents.size())];
+          text.replace(p.at, p.length, link);
+        }
+        break;
+      case 1:  // a joint's child becomes any link (two parents, a loop, a new root)
+        if (!children.empty()) {
+          const Span c = children[pick(children.size())];
+          text.replace(c.at, c.length, link);
+        }
+        break;
+      case 2: {  // a joint twice, under the same name
+        const Span j = joints[pick(joints.size())];
+        text.insert(j.at + j.length, text.substr(j.at, j.length));
+        break;
+      }
+      case 3: {  // a joint twice, renamed: its child then has two parents
+        const Span j = joints[pick(joints.size())];
+        std::string copy = text.substr(j.at, j.length);
+        if (const size_t n = copy.find("name=\""); n != std::string::npos)
+          copy.insert(n + 6, "copy_");
+        text.insert(j.at + j.length, copy);
+        break;
+      }
+      case 4: {  // a joint removed: its child becomes a second root
+        const Span j = joints[pick(joints.size())];
+        text.erase(j.at, j.length);
+        break;
+      }
+      case 5:  // a joint reversed: parent and child swapped
+        if (!parents.empty() && !children.empty()) {
+          const size_t i = pick(std::min(parents.size(), children.size()));
+          const Span p = parents[i], c = children[i];
+          const std::string pv = text.substr(p.at, p.length), cv = text.substr(c.at, c.length);
+          // The later span first, so that the earlier one's offset stays valid.
+          const Span& first = p.at < c.at ? p : c;
+          const Span& second = p.at < c.at ? c : p;
+          const std::string& firstValue = p.at < c.at ? cv : pv;
+          const std::string& secondValue = p.at < c.at ? pv : cv;
+          text.replace(second.at, second.length, secondValue);
+          text.replace(first.at, first.length, firstValue);
+        }
+        break;
+      default: {  // a fixed joint from the last link back to any link: the loop of issue 11
+        const size_t end = text.rfind("</robot>");
+        if (end == std::string::npos) break;
+        text.insert(end, "<joint name=\"fuzz_loop\" type=\"fixed\"><parent link=\"" + links.back() +
+                             "\"/><child link=\"" + link + "\"/></joint>");
+      }
+    }
+  }
+  return text;
+}
+
+void tryPlugins(const std::string& text) {
   {
     std::ofstream out(urdfFile(), std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    out << text;
   }
   for (const char* plugin : starfuzz::kKinematicsPlugins) {
     auto k = starfuzz::makeKinematics(plugin);
@@ -46,6 +143,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const star::Status s = k->start(starfuzz::fuzzContext(plugin));
     if (!s) {
       if (s.reason().empty()) contractBroken(plugin, "refused a URDF without a reason");
+      if (s.reason().find(urdfFile()) == std::string::npos &&
+          s.reason().find("JointAccelerationLimits") == std::string::npos)
+        contractBroken(plugin, "refused a URDF without naming the file");
       continue;
     }
     const std::vector<double> zero(k->jointCount(), 0.0);
@@ -55,5 +155,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (r.ok() && !t.isFinite()) contractBroken(plugin, "FK at zero is not finite");
     k->dismiss();
   }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  // One object of each plugin lives for the whole run, so that its library is never unloaded:
+  // libFuzzer keeps pointers into an instrumented library's coverage counters.
+  static const std::shared_ptr<star::ArmKinematicsInterface> keepLoaded[2] = {
+      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[0]),
+      starfuzz::makeKinematics(starfuzz::kKinematicsPlugins[1])};
+  (void)keepLoaded;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  tryPlugins(text);
+  uint64_t hash = 1469598103934665603ull;  // FNV-1a: the same input, the same edits
+  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  std::mt19937_64 rng(hash);
+  const std::string edited = editJointGraph(text, rng);
+  if (edited != text) tryPlugins(edited);
   return 0;
 }

@@ -22,6 +22,7 @@
 #include "RosSession.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Plugin.hpp"
+#include "star/ros/MasterUri.hpp"
 
 namespace star {
 
@@ -213,6 +214,10 @@ class PluginArmProb3Ros final : public ArmInterface {
     const char* env = std::getenv("ROS_MASTER_URI");
     const std::string master = !masterUri_().empty() ? masterUri_() : (env ? env : "");
     if (master.empty()) return Status::Failure("no ROS master: set MasterUri or ROS_MASTER_URI");
+    if (const std::string bad = ros_master::uriProblem(master); !bad.empty())
+      return Status::Failure((!masterUri_().empty() ? "property MasterUri: "
+                                                    : "environment variable ROS_MASTER_URI: ") +
+                             bad);
     return ros_bridge::startRos("star_arm_bridge", master);
   }
 

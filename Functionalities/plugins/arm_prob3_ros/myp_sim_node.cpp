@@ -26,11 +26,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
+#include <stdexcept>
 
 #include "star/ArmInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
+#include "star/ros/MasterUri.hpp"
 
 namespace {
 
@@ -59,16 +62,26 @@ std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& nam
 class SimNode {
  public:
   SimNode() : priv_("~") {
-    priv_.param<std::string>("namespace", ns_, "/PRob2R");
-    priv_.param<std::string>("joint_state_units", units_, "rad");
-    priv_.param("refuse_calls", refuse_, false);
-    priv_.param("fail_after", failAfter_, -1);
-    priv_.param("die_after", dieAfter_, -1);
-    priv_.param("delay", delay_, 0.0);
-    priv_.param("rate", rate_, 100.0);
-    std::vector<double> signs;
-    priv_.param("joint_signs", signs, std::vector<double>(6, 1.0));
-    signs_ = signs.size() == 6 ? signs : std::vector<double>(6, 1.0);
+    // Every parameter is checked before anything starts: a wrong one is named, never replaced
+    // by its default in silence.
+    param<std::string>("namespace", ns_, "/PRob2R", "a string");
+    param<std::string>("joint_state_units", units_, "rad", "a string");
+    if (units_ != "rad" && units_ != "deg")
+      bad("joint_state_units", "must be rad or deg, not '" + units_ + "'");
+    param("refuse_calls", refuse_, false, "true or false");
+    param("fail_after", failAfter_, -1, "an integer");
+    param("die_after", dieAfter_, -1, "an integer");
+    if (failAfter_ < -1) bad("fail_after", "must be -1 (never) or a number of calls");
+    if (dieAfter_ < -1) bad("die_after", "must be -1 (never) or a number of calls");
+    param("delay", delay_, 0.0, "a number of seconds");
+    if (!(delay_ >= 0 && delay_ <= 3600)) bad("delay", "must be 0..3600 s");
+    param("rate", rate_, 100.0, "a number (Hz)");
+    if (!(rate_ > 0 && rate_ <= 10000)) bad("rate", "must be > 0 and at most 10000 Hz");
+    param("joint_signs", signs_, std::vector<double>(6, 1.0), "a list of six numbers");
+    if (signs_.size() != 6)
+      bad("joint_signs", "needs six values (one per joint), got " + std::to_string(signs_.size()));
+    for (double sign : signs_)
+      if (sign != 1.0 && sign != -1.0) bad("joint_signs", "every value must be 1 or -1");
 
     star::PluginLoader loader(star::PluginLoader::searchPathFromEnvironment());
     kinematics_ = loadPlugin<star::ArmKinematicsInterface>(loader, "arm_prob3_kinematics", clock_);
@@ -112,6 +125,19 @@ class SimNode {
   }
 
  private:
+  [[noreturn]] static void bad(const std::string& name, const std::string& why) {
+    throw std::runtime_error("parameter ~" + name + ": " + why);
+  }
+  // ~name if it is set (then it must have the right type), `fallback` otherwise.
+  template <class T>
+  void param(const std::string& name, T& out, const T& fallback, const char* type) {
+    if (!priv_.hasParam(name)) {
+      out = fallback;
+      return;
+    }
+    if (!priv_.getParam(name, out)) bad(name, std::string("must be ") + type);
+  }
+
   // Fault injection common to every service; false = fail at the transport level.
   bool enter() {
     if (delay_ > 0) ros::WallDuration(delay_).sleep();
@@ -324,6 +350,25 @@ class SimNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // roscpp ends the process (ROS_BREAK) on a missing or malformed master URI: check it first,
+  // where roscpp takes it from (a __master:= argument before ROS_MASTER_URI).
+  std::string master, from = "argument __master";
+  for (int i = 1; i < argc; ++i)
+    if (std::string a = argv[i]; a.rfind("__master:=", 0) == 0) master = a.substr(10);
+  if (master.empty()) {
+    from = "environment variable ROS_MASTER_URI";
+    const char* env = std::getenv("ROS_MASTER_URI");
+    if (!env) {
+      std::fprintf(stderr, "myp-sim-node: no ROS master: set %s (e.g. http://localhost:11311)\n",
+                   from.c_str());
+      return 2;
+    }
+    master = env;
+  }
+  if (const std::string bad = star::ros_master::uriProblem(master); !bad.empty()) {
+    std::fprintf(stderr, "myp-sim-node: %s: %s\n", from.c_str(), bad.c_str());
+    return 2;
+  }
   ros::init(argc, argv, "myp_sim_node");
   try {
     SimNode node;

@@ -23,6 +23,7 @@
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
+#include "star/ros/MasterUri.hpp"
 
 namespace star::ros_transport {
 
@@ -216,6 +217,14 @@ class RosTransport final : public Transport {
   Status start() {
     if (nh_) return Status::Ok();
     if (!ros::isInitialized()) {
+      // roscpp ends the process (ROS_BREAK) on a missing or malformed master URI.
+      const char* env = std::getenv("ROS_MASTER_URI");
+      if (!env)
+        return Status::Failure(
+            "the ros transport needs the environment variable ROS_MASTER_URI (e.g. "
+            "http://localhost:11311; source scripts/ros-master.sh for a local master)");
+      if (const std::string bad = ros_master::uriProblem(env); !bad.empty())
+        return Status::Failure("the ros transport: environment variable ROS_MASTER_URI: " + bad);
       int argc = 0;
       ros::init(argc, nullptr, "star",
                 ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |

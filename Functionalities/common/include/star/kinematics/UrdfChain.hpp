@@ -1,6 +1,7 @@
 #pragma once
 // A KDL chain and its joint limits, read from a URDF (urdfdom + kdl_parser).
 #include <urdf_model/model.h>
+#include <urdf_world/types.h>
 #include <kdl/chain.hpp>
 
 #include <string>

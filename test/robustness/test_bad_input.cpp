@@ -1,0 +1,481 @@
+// Bad input through the real programs (issue 11): each case checks the exit code, that the
+// message names the bad thing, and for star-deploy that nothing moved (no trajectory was
+// started: no "waypoint" progress, no goal reached).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "ChildProcess.hpp"
+#include "RealBinaries.hpp"
+
+namespace {
+
+using startest::lines;
+using startest::ProgramRun;
+using startest::readFile;
+using startest::runProgram;
+using startest::scratch;
+using startest::writeFile;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using json = nlohmann::json;
+
+const char* const kPlugins[] = {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"};
+const std::string kReady = "0 0.3 1.3 0 1.5415927 0";
+const std::string kGoal = "0.30 0.20 0.25 3.14159265 0 3.14159265";
+
+std::vector<std::string> words(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream is(text);
+  for (std::string w; is >> w;) out.push_back(w);
+  return out;
+}
+
+ProgramRun kinematics(std::vector<std::string> args, const std::string& stdinText = "") {
+  args.insert(args.begin(), STAR_KINEMATICS_BIN);
+  return runProgram(args, {}, stdinText);
+}
+
+ProgramRun deploy(std::vector<std::string> args,
+                  std::map<std::string, std::optional<std::string>> env = {}) {
+  args.insert(args.begin(), STAR_DEPLOY_BIN);
+  return runProgram(args, std::move(env));
+}
+
+// Every line of stdout is one JSON object (and so valid UTF-8).
+std::vector<json> answers(const ProgramRun& r) {
+  std::vector<json> out;
+  for (const std::string& l : lines(r.out)) {
+    try {
+      out.push_back(json::parse(l));
+    } catch (const json::exception& e) {
+      ADD_FAILURE() << "not a JSON line (" << e.what() << "): " << l;
+    }
+  }
+  return out;
+}
+
+// The one answer of a command that must fail: exactly one JSON line, "ok": false.
+std::string soleError(const ProgramRun& r) {
+  const std::vector<json> a = answers(r);
+  EXPECT_EQ(a.size(), 1u) << r.all();
+  if (a.size() != 1 || !a[0].contains("error")) return "";
+  EXPECT_FALSE(a[0]["ok"].get<bool>());
+  return a[0]["error"].get<std::string>();
+}
+
+// A star-deploy run that must have been refused before anything moved.
+void expectNothingMoved(const ProgramRun& r) {
+  EXPECT_THAT(r.all(), Not(HasSubstr("waypoint"))) << r.all();
+  EXPECT_THAT(r.all(), Not(HasSubstr("\"goal_reached\":true"))) << r.all();
+  EXPECT_THAT(r.all(), Not(HasSubstr("started ToolInput"))) << r.all();
+}
+
+std::string prob3Urdf() { return readFile(STAR_SOURCE_DIR "/urdf/prob3.urdf"); }
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// prob3.urdf with a fixed joint from tcp_link back to prob3_link2: urdfdom accepts it, and
+// kdl_parser recursed without end on it (a segfault).
+std::string loopUrdf() {
+  return writeFile(scratch("loop.urdf"),
+                   replaced(prob3Urdf(), "</robot>",
+                            "  <joint name=\"loop_joint\" type=\"fixed\">\n"
+                            "    <parent link=\"tcp_link\"/>\n"
+                            "    <child link=\"prob3_link2\"/>\n  </joint>\n</robot>"));
+}
+
+// A plugin cfg for star-kinematics: the shipped one with some properties replaced.
+std::string pluginCfg(const std::string& plugin, const std::map<std::string, std::string>& set) {
+  std::string text = readFile(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
+  for (const auto& [name, value] : set) {
+    const std::string open = "<property name=\"" + name + "\">";
+    const size_t at = text.find(open);
+    EXPECT_NE(at, std::string::npos) << name;
+    const size_t end = text.find("</property>", at);
+    text.replace(at + open.size(), end - at - open.size(), value);
+  }
+  return writeFile(scratch(plugin + ".xml"), text);
+}
+
+// ---- 1 and 15: broken URDFs and chains are cfg errors, in both plugins and in star-deploy.
+
+struct UrdfCase {
+  std::string what, file, base = "base_link", tip = "tcp_link";
+  std::vector<std::string> expected;
+};
+
+std::vector<UrdfCase> urdfCases() {
+  const std::string good = prob3Urdf();
+  const std::string twoParents =
+      replaced(good, "</robot>",
+               "  <joint name=\"second_parent\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
+               "    <child link=\"prob3_link4\"/>\n  </joint>\n</robot>");
+  const std::string selfLoop =
+      replaced(good, "<child link=\"tcp_link\"/>", "<child link=\"prob3_flange\"/>");
+  return {
+      {"loop",
+       loopUrdf(),
+       "base_link",
+       "tcp_link",
+       {"link 'prob3_link2' is the child of two joints", "loop_joint"}},
+      {"two parents",
+       writeFile(scratch("two_parents.urdf"), twoParents),
+       "base_link",
+       "tcp_link",
+       {"'prob3_link4' is the child of two joints", "second_parent"}},
+      {"self loop",
+       writeFile(scratch("self_loop.urdf"), selfLoop),
+       "base_link",
+       "tcp_link",
+       {"prob3_tcp_joint", "both its parent and its child"}},
+      {"swapped links",
+       STAR_SOURCE_DIR "/urdf/prob3.urdf",
+       "tcp_link",
+       "base_link",
+       {"TipLink 'base_link'", "BaseLink 'tcp_link'", "swapped"}},
+      {"missing tip",
+       STAR_SOURCE_DIR "/urdf/prob3.urdf",
+       "base_link",
+       "hand",
+       {"no link 'hand'", "TipLink"}},
+      {"prismatic",
+       writeFile(scratch("prismatic.urdf"),
+                 replaced(good, "<joint name=\"prob3_joint3\" type=\"revolute\">",
+                          "<joint name=\"prob3_joint3\" type=\"prismatic\">")),
+       "base_link",
+       "tcp_link",
+       {"'prob3_joint3' is prismatic"}},
+      {"absurd origin",
+       writeFile(scratch("far.urdf"), replaced(good, "xyz=\"0 0 0.29\"", "xyz=\"0 0 1e308\"")),
+       "base_link",
+       "tcp_link",
+       {"'prob3_joint1'", "<origin xyz>", "not an arm"}},
+  };
+}
+
+TEST(BrokenUrdf, StarKinematicsRefusesEachWithBothPlugins) {
+  for (const UrdfCase& c : urdfCases()) {
+    for (const char* plugin : kPlugins) {
+      const std::string cfg =
+          pluginCfg(plugin, {{"Urdf", c.file}, {"BaseLink", c.base}, {"TipLink", c.tip}});
+      ProgramRun r =
+          kinematics({"--plugin", plugin, "--cfg", cfg, "fk", "0", "0", "0", "0", "0", "0"});
+      EXPECT_EQ(r.code, 2) << c.what << " " << plugin << "\n" << r.all();
+      const std::string error = soleError(r);
+      for (const std::string& e : c.expected) EXPECT_THAT(error, HasSubstr(e)) << c.what;
+      if (c.what != "swapped links" && c.what != "missing tip")
+        EXPECT_THAT(error, HasSubstr(c.file)) << c.what;
+    }
+  }
+}
+
+TEST(BrokenUrdf, StarDeployRefusesEachBeforeAnythingMoves) {
+  for (const UrdfCase& c : urdfCases()) {
+    ProgramRun r = deploy({STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml", "--clock", "simulated",
+                           "--set", "ArmDriver.Kinematics.Urdf=" + c.file, "--set",
+                           "ArmDriver.Kinematics.BaseLink=" + c.base, "--set",
+                           "ArmDriver.Kinematics.TipLink=" + c.tip});
+    EXPECT_EQ(r.code, 2) << c.what << "\n" << r.all();
+    for (const std::string& e : c.expected) EXPECT_THAT(r.all(), HasSubstr(e)) << c.what;
+    expectNothingMoved(r);
+  }
+}
+
+// A SIGHUP reload that brings in a URDF with a loop is refused with the reason; the run goes
+// on with the plugin it had and reaches its goal.
+TEST(BrokenUrdf, SighupReloadOfALoopIsRefusedAndTheRunGoesOn) {
+  const std::string kinematicsCfg =
+      pluginCfg("arm_prob3_kinematics", {{"Urdf", STAR_SOURCE_DIR "/urdf/prob3.urdf"}});
+  const std::string driverCfg =
+      writeFile(scratch("ArmDriver.xml"), replaced(readFile(STAR_SOURCE_DIR "/cfg/ArmDriver.xml"),
+                                                   "cfg=\"plugins/arm_prob3_kinematics.xml\"",
+                                                   "cfg=\"" + kinematicsCfg + "\""));
+  const std::string deployment = writeFile(
+      scratch("deployment.xml"),
+      "<deployment name=\"reload_loop\">\n"
+      "  <component name=\"ArmDriver\" library=\"arm_driver\" cfg=\"" +
+          driverCfg +
+          "\"/>\n"
+          "  <component name=\"ToolInput\" library=\"tool_input\" cfg=\"ToolInput.xml\"/>\n"
+          "</deployment>\n");
+  const std::string loop = loopUrdf();
+  std::string command = "exec env";
+  for (const auto& [k, v] : startest::starEnvironment()) command += " " + k + "=" + *v;
+  // Slow, so that the reload lands mid-motion on a loaded machine too.
+  command +=
+      std::string(" ") + STAR_DEPLOY_BIN + " " + deployment + " --set ToolInput.SpeedScale=0.3";
+  startest::ChildProcess run({"/bin/sh", "-c", command}, scratch("run.log"));
+  ASSERT_TRUE(run.waitForOutput("waypoint", std::chrono::seconds(60))) << run.output();
+  writeFile(kinematicsCfg,
+            replaced(readFile(kinematicsCfg), STAR_SOURCE_DIR "/urdf/prob3.urdf", loop));
+  ASSERT_EQ(kill(run.pid(), SIGHUP), 0);
+  EXPECT_TRUE(run.waitForOutput("reload refused", std::chrono::seconds(60))) << run.output();
+  const int code = run.wait(std::chrono::seconds(120));
+  const std::string out = run.output();
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_THAT(out, HasSubstr("reload refused, the deployment runs on unchanged"));
+  EXPECT_THAT(out, HasSubstr("link 'prob3_link2' is the child of two joints"));
+  EXPECT_THAT(out, HasSubstr(loop));
+  EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
+}
+
+// ---- 2: invalid UTF-8 anywhere in star-kinematics' input: every error prints, as JSON.
+
+TEST(InvalidUtf8, StarKinematicsAnswersEveryErrorInValidJson) {
+  const std::string bad = "0.\xff\xfe";
+  struct Case {
+    std::vector<std::string> args;
+    std::string stdinText, expected;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {{"fk", "0", bad, "0", "0", "0", "0"}, "", "is not a finite number", 2},
+      {{"ik", "0.3", "0.2", bad, "3.14", "0", "3.14"}, "", "is not a finite number", 2},
+      {{"--cfg",
+        "/nonexistent/\xc3\x28"
+        ".xml",
+        "fk", "0", "0", "0", "0", "0", "0"},
+       "",
+       "/nonexistent/",
+       2},
+      {{"--plugin", "no\xffsuch", "fk", "0", "0", "0", "0", "0", "0"}, "", "plugin", 2},
+      {{"fk", "-"}, "0 0 0 0 0 " + bad + "\n", "is not a finite number", 1},
+      {{"ik", "-"}, "\xff\n", "is not a finite number", 1},
+      {{"ik", "0.3", "0.2", "0.25", "3.14", "0", "3.14", "--seed", bad}, "", "usage", 2},
+      {{"fr\xffob"}, "", "usage", 2},
+  };
+  for (const Case& c : cases) {
+    ProgramRun r = kinematics(c.args, c.stdinText);
+    EXPECT_EQ(r.code, c.code) << c.args[0] << "\n" << r.all();
+    EXPECT_THAT(soleError(r), HasSubstr(c.expected)) << c.args[0];
+    EXPECT_THAT(r.out, HasSubstr("\\ufffd")) << "the bad bytes are shown replaced: " << r.out;
+  }
+}
+
+// ---- 3: a truncated or corrupted plugin library is refused before dlopen (it was SIGBUS).
+
+TEST(DamagedPluginLibrary, IsRefusedWithItsPathByEveryProgram) {
+  const std::string dir = scratch("plugins");
+  mkdir(dir.c_str(), 0755);
+  const std::string lib = dir + "/libarm_prob3_kinematics.so";
+  const std::string good = readFile(STAR_BUILD_LIB_DIR "/libarm_prob3_kinematics.so");
+  ASSERT_GT(good.size(), 4000u);
+  const std::string path = dir + ":" + STAR_BUILD_LIB_DIR;  // the damaged copy first
+  for (const std::string& bytes : {good.substr(0, 4000), good.substr(0, good.size() / 2),
+                                   std::string("\x7f"
+                                               "ELF") +
+                                       std::string(60, '\0')}) {
+    writeFile(lib, bytes);
+    ProgramRun k = runProgram({STAR_KINEMATICS_BIN, "fk", "0", "0", "0", "0", "0", "0"},
+                              {{"STAR_PLUGIN_PATH", path}});
+    EXPECT_EQ(k.code, 2) << k.all();
+    const std::string error = soleError(k);
+    EXPECT_THAT(error, HasSubstr(lib));
+    EXPECT_THAT(error, HasSubstr("before loading it"));
+    ProgramRun d =
+        deploy({STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml", "--clock", "simulated"},
+               {{"STAR_PLUGIN_PATH", path}});
+    EXPECT_EQ(d.code, 2) << d.all();
+    EXPECT_THAT(d.all(), HasSubstr(lib));
+    EXPECT_THAT(d.all(), HasSubstr("before loading it"));
+    expectNothingMoved(d);
+  }
+}
+
+// ---- 4: a malformed master URI is named (roscpp ended the process with SIGTRAP).
+
+TEST(MalformedMasterUri, StarDeployNamesThePropertyOrTheVariable) {
+  const std::string rosSim = STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml";
+  for (const std::string& uri : {"not-a-uri", "http://localhost", "http://localhost:0",
+                                 "http://localhost:99999", "http://:11311", "localhost:11311"}) {
+    ProgramRun p = deploy({rosSim, "--set", "ArmDriver.ArmInterface.MasterUri=" + uri});
+    EXPECT_EQ(p.code, 2) << uri << "\n" << p.all();
+    EXPECT_THAT(p.all(), HasSubstr("MasterUri")) << uri;
+    EXPECT_THAT(p.all(), HasSubstr(uri)) << uri;
+    expectNothingMoved(p);
+    ProgramRun e = deploy({rosSim}, {{"ROS_MASTER_URI", uri}});
+    EXPECT_EQ(e.code, 2) << uri << "\n" << e.all();
+    EXPECT_THAT(e.all(), HasSubstr("ROS_MASTER_URI")) << uri;
+    expectNothingMoved(e);
+  }
+  // The ROS transport (the two-process deployment's input side), bad and unset.
+  const std::string rosInput = STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml";
+  ProgramRun t = deploy({rosInput}, {{"ROS_MASTER_URI", std::string("garbage")}});
+  EXPECT_EQ(t.code, 2) << t.all();
+  EXPECT_THAT(t.all(), HasSubstr("ros transport: environment variable ROS_MASTER_URI"));
+  ProgramRun u = deploy({rosInput}, {{"ROS_MASTER_URI", std::nullopt}});
+  EXPECT_EQ(u.code, 2) << u.all();
+  EXPECT_THAT(u.all(), HasSubstr("needs the environment variable ROS_MASTER_URI"));
+}
+
+TEST(MalformedMasterUri, MypSimNodeNamesTheVariableOrTheArgument) {
+  ProgramRun e = runProgram({MYP_SIM_NODE_BIN}, {{"ROS_MASTER_URI", std::string("garbage")}});
+  EXPECT_EQ(e.code, 2) << e.all();
+  EXPECT_THAT(e.err, HasSubstr("environment variable ROS_MASTER_URI: 'garbage'"));
+  ProgramRun a = runProgram({MYP_SIM_NODE_BIN, "__master:=http://x:0"});
+  EXPECT_EQ(a.code, 2) << a.all();
+  EXPECT_THAT(a.err, HasSubstr("argument __master: 'http://x:0'"));
+  ProgramRun u = runProgram({MYP_SIM_NODE_BIN}, {{"ROS_MASTER_URI", std::nullopt}});
+  EXPECT_EQ(u.code, 2) << u.all();
+  EXPECT_THAT(u.err, HasSubstr("ROS_MASTER_URI"));
+}
+
+// ---- 7: a --csv that cannot be written is one error, checked before the line is planned.
+
+TEST(StarKinematicsLine, UnwritableCsvIsTheOnlyAnswer) {
+  std::vector<std::string> args{"line", "--from"};
+  for (const auto& w : words(kReady)) args.push_back(w);
+  args.push_back("--to");
+  for (const auto& w : words(kGoal)) args.push_back(w);
+  args.push_back("--csv");
+  args.push_back("/nonexistent/dir/out.csv");
+  ProgramRun r = kinematics(args);
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("--csv: cannot write /nonexistent/dir/out.csv"));
+  EXPECT_THAT(r.out, Not(HasSubstr("\"ok\":true")));
+}
+
+// ---- 8: FK outside the limits still answers, and says so.
+
+TEST(StarKinematicsFk, JointsOutsideTheLimitsAreReported) {
+  for (const char* plugin : kPlugins) {
+    ProgramRun r = kinematics({"--plugin", plugin, "fk", "0", "3.0", "1.3", "0", "1.5", "0"});
+    EXPECT_EQ(r.code, 0) << r.all();
+    const std::vector<json> a = answers(r);
+    ASSERT_EQ(a.size(), 1u);
+    EXPECT_TRUE(a[0].contains("position"));
+    EXPECT_FALSE(a[0]["within_limits"].get<bool>());
+    ASSERT_EQ(a[0]["outside_limits"].size(), 1u);
+    EXPECT_EQ(a[0]["outside_limits"][0]["joint"], "prob3_joint2");
+    EXPECT_DOUBLE_EQ(a[0]["outside_limits"][0]["value"].get<double>(), 3.0);
+    EXPECT_DOUBLE_EQ(a[0]["outside_limits"][0]["upper"].get<double>(), 1.91148);
+    EXPECT_THAT(r.err, HasSubstr("warning: joints outside their limits: prob3_joint2 = 3"));
+
+    ProgramRun deg = kinematics({"--plugin", plugin, "fk", "0", "17", "74", "0", "88", "0"});
+    EXPECT_EQ(deg.code, 0) << deg.all();
+    const std::vector<json> d = answers(deg);
+    ASSERT_EQ(d.size(), 1u);
+    EXPECT_EQ(d[0]["outside_limits"].size(), 3u);
+    EXPECT_THAT(deg.err, HasSubstr("degrees given where radians are expected?"));
+
+    ProgramRun in = kinematics({"--plugin", plugin, "fk", "0", "0", "0", "0", "0", "0"});
+    EXPECT_TRUE(answers(in).at(0)["within_limits"].get<bool>());
+    EXPECT_THAT(in.err, Not(HasSubstr("warning")));
+
+    ProgramRun batch =
+        kinematics({"--plugin", plugin, "fk", "-"}, "0 0 0 0 0 0\n0 3.0 1.3 0 1.5 0\n");
+    const std::vector<json> b = answers(batch);
+    ASSERT_EQ(b.size(), 2u) << batch.all();
+    EXPECT_TRUE(b[0]["within_limits"].get<bool>());
+    EXPECT_FALSE(b[1]["within_limits"].get<bool>());
+  }
+}
+
+// ---- 9: an IK seed outside the limits is clamped; a line's start outside them is refused.
+
+TEST(IkSeed, SlightlyOutsideTheLimitsIsClampedInBothPlugins) {
+  const std::string seed = "0 0.3 1.3 -2.97411 1.5415927 0";  // joint 4 just below -2.95153
+  for (const char* plugin : kPlugins) {
+    std::vector<std::string> args{"--plugin", plugin, "ik"};
+    for (const auto& w : words(kGoal)) args.push_back(w);
+    args.push_back("--seed");
+    for (const auto& w : words(seed)) args.push_back(w);
+    ProgramRun r = kinematics(args);
+    EXPECT_EQ(r.code, 0) << plugin << "\n" << r.all();
+    const std::vector<json> a = answers(r);
+    ASSERT_EQ(a.size(), 1u);
+    ASSERT_TRUE(a[0].contains("joints")) << r.out;
+    EXPECT_GE(a[0]["joints"][3].get<double>(), -2.95153);
+
+    std::vector<std::string> line{"--plugin", plugin, "line", "--from"};
+    for (const auto& w : words(seed)) line.push_back(w);
+    line.push_back("--to");
+    for (const auto& w : words(kGoal)) line.push_back(w);
+    ProgramRun l = kinematics(line);
+    EXPECT_EQ(l.code, 1) << l.all();
+    EXPECT_THAT(soleError(l), HasSubstr("joint 4 = -2.97411 rad is outside its limits"));
+  }
+}
+
+// ---- 10: an empty topic is a cfg error with file and line.
+
+TEST(EmptyTopic, IsACfgErrorWithFileAndLine) {
+  for (const char* element : {"subscriber", "publisher"}) {
+    std::string driver = readFile(STAR_SOURCE_DIR "/cfg/ArmDriver.xml");
+    const std::string from =
+        std::string("<") + element + " name=\"joint_state\" topic=\"joint_state\"";
+    const std::string cfg = writeFile(
+        scratch(std::string(element) + "_ArmDriver.xml"),
+        replaced(driver, from, std::string("<") + element + " name=\"joint_state\" topic=\"\""));
+    const std::string deployment = writeFile(
+        scratch(std::string(element) + "_deployment.xml"),
+        "<deployment name=\"empty_topic\">\n  <component name=\"ArmDriver\" library=\"arm_driver\" "
+        "cfg=\"" +
+            cfg +
+            "\"/>\n  <component name=\"ToolInput\" library=\"tool_input\" "
+            "cfg=\"ToolInput.xml\"/>\n</deployment>\n");
+    ProgramRun r = deploy({deployment, "--clock", "simulated"});
+    EXPECT_EQ(r.code, 2) << r.all();
+    // The line of the element in the edited file.
+    const size_t at = readFile(cfg).find(std::string("<") + element + " name=\"joint_state\"");
+    const std::string before = readFile(cfg).substr(0, at);
+    const long line = 1 + std::count(before.begin(), before.end(), '\n');
+    EXPECT_THAT(r.all(), HasSubstr(cfg + ":" + std::to_string(line) + ":")) << r.all();
+    EXPECT_THAT(r.all(), HasSubstr("topic is empty"));
+    expectNothingMoved(r);
+  }
+}
+
+// ---- 12: myp-sim-node refuses bad parameters at start, naming each (needs a master).
+
+TEST(MypSimNodeParameters, EachBadOneIsRefusedByName) {
+  if (!std::getenv("ROS_MASTER_URI")) GTEST_SKIP() << "needs a ROS master (ROS_MASTER_URI)";
+  struct Case {
+    std::string arg, expected;
+  };
+  int n = 0;
+  for (const Case& c :
+       {Case{"_joint_signs:=[1,2]", "~joint_signs: needs six values"},
+        Case{"_joint_signs:=[1,1,1,2,1,1]", "~joint_signs: every value must be 1 or -1"},
+        Case{"_die_after:=abc", "~die_after: must be an integer"},
+        Case{"_rate:=0", "~rate: must be > 0"}, Case{"_rate:=fast", "~rate: must be a number"},
+        Case{"_joint_state_units:=grad", "~joint_state_units: must be rad or deg"},
+        Case{"_delay:=-1", "~delay: must be"}}) {
+    // A node name of its own per case: private parameters stay on the master after the node
+    // is gone, and the next case must not find this one's. A namespace of its own, so that a
+    // running myp-sim-node is not disturbed.
+    const std::string name =
+        "robustness_sim_" + std::to_string(getpid()) + "_" + std::to_string(n++);
+    ProgramRun r =
+        runProgram({MYP_SIM_NODE_BIN, "__name:=" + name, c.arg, "_namespace:=/robustness_params"},
+                   {}, "", std::chrono::seconds(30));
+    EXPECT_EQ(r.code, 1) << c.arg << "\n" << r.all();
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.arg;
+    EXPECT_THAT(r.out, Not(HasSubstr("serving"))) << c.arg;
+  }
+}
+
+// ---- 15: the zero seed is named as a weak start, not the goal as out of reach.
+
+TEST(IkZeroSeed, SaysTheSeedIsWeakAndWhatToDo) {
+  std::vector<std::string> args{"ik"};
+  for (const auto& w : words(kGoal)) args.push_back(w);
+  ProgramRun r = kinematics(args);  // the KDL plugin (the default): NR_JL from the upright arm
+  EXPECT_EQ(r.code, 1) << r.all();
+  const std::string error = soleError(r);
+  EXPECT_THAT(error, HasSubstr("zero seed"));
+  EXPECT_THAT(error, HasSubstr("--seed"));
+  EXPECT_THAT(error, HasSubstr("arm_prob3_analytic_kinematics"));
+  EXPECT_THAT(error, Not(HasSubstr("out of reach")));
+}
+
+}  // namespace
