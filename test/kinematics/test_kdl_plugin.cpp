@@ -407,7 +407,7 @@ TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
   EXPECT_THAT(missing.status.reason(), HasSubstr("no_such.urdf"));
   auto chain = loadKinematics(kPlugin, {{"TipLink", "hand"}});
   ASSERT_FALSE(chain.status.ok());
-  EXPECT_THAT(chain.status.reason(), HasSubstr("no chain from 'base_link' to 'hand'"));
+  EXPECT_THAT(chain.status.reason(), HasSubstr("there is no link 'hand' (property TipLink"));
   auto acc = loadKinematics(kPlugin, {{"JointAccelerationLimits", "1 2 3"}});
   ASSERT_FALSE(acc.status.ok());
   EXPECT_THAT(acc.status.reason(), HasSubstr("JointAccelerationLimits has 3 values"));

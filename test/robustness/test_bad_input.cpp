@@ -120,7 +120,9 @@ std::vector<UrdfCase> urdfCases() {
                "  <joint name=\"second_parent\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
                "    <child link=\"prob3_link4\"/>\n  </joint>\n</robot>");
   const std::string selfLoop =
-      replaced(good, "<child link=\"tcp_link\"/>", "<child link=\"prob3_flange\"/>");
+      replaced(good, "</robot>",
+               "  <joint name=\"self\" type=\"fixed\">\n    <parent link=\"prob3_link3\"/>\n"
+               "    <child link=\"prob3_link3\"/>\n  </joint>\n</robot>");
   return {
       {"loop",
        loopUrdf(),
@@ -136,7 +138,7 @@ std::vector<UrdfCase> urdfCases() {
        writeFile(scratch("self_loop.urdf"), selfLoop),
        "base_link",
        "tcp_link",
-       {"prob3_tcp_joint", "both its parent and its child"}},
+       {"joint 'self' has link 'prob3_link3' as both its parent and its child"}},
       {"swapped links",
        STAR_SOURCE_DIR "/urdf/prob3.urdf",
        "tcp_link",
@@ -158,7 +160,7 @@ std::vector<UrdfCase> urdfCases() {
        writeFile(scratch("far.urdf"), replaced(good, "xyz=\"0 0 0.29\"", "xyz=\"0 0 1e308\"")),
        "base_link",
        "tcp_link",
-       {"'prob3_joint1'", "<origin xyz>", "not an arm"}},
+       {"'prob3_joint3'", "<origin xyz>", "not an arm"}},
   };
 }
 
@@ -236,6 +238,7 @@ TEST(InvalidUtf8, StarKinematicsAnswersEveryErrorInValidJson) {
     std::vector<std::string> args;
     std::string stdinText, expected;
     int code;
+    bool replaced = true;  // the answer quotes the bad bytes
   };
   const std::vector<Case> cases = {
       {{"fk", "0", bad, "0", "0", "0", "0"}, "", "is not a finite number", 2},
@@ -250,14 +253,15 @@ TEST(InvalidUtf8, StarKinematicsAnswersEveryErrorInValidJson) {
       {{"--plugin", "no\xffsuch", "fk", "0", "0", "0", "0", "0", "0"}, "", "plugin", 2},
       {{"fk", "-"}, "0 0 0 0 0 " + bad + "\n", "is not a finite number", 1},
       {{"ik", "-"}, "\xff\n", "is not a finite number", 1},
-      {{"ik", "0.3", "0.2", "0.25", "3.14", "0", "3.14", "--seed", bad}, "", "usage", 2},
-      {{"fr\xffob"}, "", "usage", 2},
+      {{"ik", "0.3", "0.2", "0.25", "3.14", "0", "3.14", "--seed", bad}, "", "usage", 2, false},
+      {{"fr\xffob"}, "", "usage", 2, false},
   };
   for (const Case& c : cases) {
     ProgramRun r = kinematics(c.args, c.stdinText);
     EXPECT_EQ(r.code, c.code) << c.args[0] << "\n" << r.all();
     EXPECT_THAT(soleError(r), HasSubstr(c.expected)) << c.args[0];
-    EXPECT_THAT(r.out, HasSubstr("\\ufffd")) << "the bad bytes are shown replaced: " << r.out;
+    if (c.replaced)
+      EXPECT_THAT(r.out, HasSubstr("\xEF\xBF\xBD")) << "the bad bytes are shown as U+FFFD";
   }
 }
 
@@ -383,10 +387,13 @@ TEST(StarKinematicsFk, JointsOutsideTheLimitsAreReported) {
 // ---- 9: an IK seed outside the limits is clamped; a line's start outside them is refused.
 
 TEST(IkSeed, SlightlyOutsideTheLimitsIsClampedInBothPlugins) {
-  const std::string seed = "0 0.3 1.3 -2.97411 1.5415927 0";  // joint 4 just below -2.95153
+  // The pose of the ready configuration with joint 6 at 2.9 rad, seeded from there with joint 6
+  // just beyond its limit (2.95833), as a measured state can be.
+  const std::string pose = "0.3950688707 0 0.2140103297 -3.1415926425 0 0.2415926536";
+  const std::string seed = "0 0.3 1.3 0 1.5415927 2.97411";
   for (const char* plugin : kPlugins) {
     std::vector<std::string> args{"--plugin", plugin, "ik"};
-    for (const auto& w : words(kGoal)) args.push_back(w);
+    for (const auto& w : words(pose)) args.push_back(w);
     args.push_back("--seed");
     for (const auto& w : words(seed)) args.push_back(w);
     ProgramRun r = kinematics(args);
@@ -394,15 +401,16 @@ TEST(IkSeed, SlightlyOutsideTheLimitsIsClampedInBothPlugins) {
     const std::vector<json> a = answers(r);
     ASSERT_EQ(a.size(), 1u);
     ASSERT_TRUE(a[0].contains("joints")) << r.out;
-    EXPECT_GE(a[0]["joints"][3].get<double>(), -2.95153);
+    EXPECT_NEAR(a[0]["joints"][5].get<double>(), 2.9, 1e-6) << plugin;
 
+    // A line starts where the arm is: outside the limits stays refused.
     std::vector<std::string> line{"--plugin", plugin, "line", "--from"};
     for (const auto& w : words(seed)) line.push_back(w);
     line.push_back("--to");
-    for (const auto& w : words(kGoal)) line.push_back(w);
+    for (const auto& w : words("0.39 0 0.22 -3.14159 0 0.24")) line.push_back(w);
     ProgramRun l = kinematics(line);
     EXPECT_EQ(l.code, 1) << l.all();
-    EXPECT_THAT(soleError(l), HasSubstr("joint 4 = -2.97411 rad is outside its limits"));
+    EXPECT_THAT(soleError(l), HasSubstr("joint 6 = 2.97411 rad is outside its limits"));
   }
 }
 

@@ -50,7 +50,7 @@ Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPat
     if (!inserted)
       return Status::Failure(where + "link '" + joint->child_link_name +
                              "' is the child of two joints ('" + it->second->name + "' and '" +
-                             name + "'); a URDF must be a tree");
+                             name + "'): a loop, or a link attached twice; a URDF must be a tree");
   }
   std::vector<std::string> roots;
   for (const auto& [name, link] : model->links_)
