@@ -96,6 +96,10 @@ std::string elfProblem(const std::string& path) {
   if (h.e_phoff == 0 || tableEnd > fileSize)
     return "its program header table lies beyond the end of the file (" + std::to_string(fileSize) +
            " bytes): truncated?";
+  // Not needed by dlopen, but at the file's end: where a cut-short copy shows first.
+  if (h.e_shoff != 0 && uint64_t(h.e_shoff) + uint64_t(h.e_shnum) * h.e_shentsize > fileSize)
+    return "its section header table lies beyond the end of the file (" + std::to_string(fileSize) +
+           " bytes): the file is truncated";
   std::vector<Phdr> segments(h.e_phnum);
   if (!readAt(fd, segments.data(), segments.size() * sizeof(Phdr), off_t(h.e_phoff)))
     return "its program header table cannot be read";

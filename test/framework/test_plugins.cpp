@@ -131,7 +131,8 @@ TEST(PluginLoader, TruncatedAndCorruptedLibrariesAreRefusedBeforeDlopen) {
   const std::vector<Case> cases = {
       {"first 4000 bytes", good.substr(0, 4000), "beyond the end of the file"},
       {"first half", good.substr(0, good.size() / 2), "beyond the end of the file"},
-      {"all but the last byte", good.substr(0, good.size() - 1), "beyond the end of the file"},
+      {"all but the last byte", good.substr(0, good.size() - 1),
+       "section header table lies beyond"},
       {"100 bytes", good.substr(0, 100), "beyond the end of the file"},
       {"10 bytes", good.substr(0, 10), "shorter than an ELF header"},
       {"empty", "", "shorter than an ELF header"},

@@ -174,8 +174,9 @@ TEST(BrokenUrdf, StarKinematicsRefusesEachWithBothPlugins) {
       EXPECT_EQ(r.code, 2) << c.what << " " << plugin << "\n" << r.all();
       const std::string error = soleError(r);
       for (const std::string& e : c.expected) EXPECT_THAT(error, HasSubstr(e)) << c.what;
-      if (c.what != "swapped links" && c.what != "missing tip")
+      if (c.what != "swapped links" && c.what != "missing tip") {
         EXPECT_THAT(error, HasSubstr(c.file)) << c.what;
+      }
     }
   }
 }
@@ -260,8 +261,9 @@ TEST(InvalidUtf8, StarKinematicsAnswersEveryErrorInValidJson) {
     ProgramRun r = kinematics(c.args, c.stdinText);
     EXPECT_EQ(r.code, c.code) << c.args[0] << "\n" << r.all();
     EXPECT_THAT(soleError(r), HasSubstr(c.expected)) << c.args[0];
-    if (c.replaced)
+    if (c.replaced) {
       EXPECT_THAT(r.out, HasSubstr("\xEF\xBF\xBD")) << "the bad bytes are shown as U+FFFD";
+    }
   }
 }
 
@@ -299,8 +301,8 @@ TEST(DamagedPluginLibrary, IsRefusedWithItsPathByEveryProgram) {
 
 TEST(MalformedMasterUri, StarDeployNamesThePropertyOrTheVariable) {
   const std::string rosSim = STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml";
-  for (const std::string& uri : {"not-a-uri", "http://localhost", "http://localhost:0",
-                                 "http://localhost:99999", "http://:11311", "localhost:11311"}) {
+  for (const std::string uri : {"not-a-uri", "http://localhost", "http://localhost:0",
+                                "http://localhost:99999", "http://:11311", "localhost:11311"}) {
     ProgramRun p = deploy({rosSim, "--set", "ArmDriver.ArmInterface.MasterUri=" + uri});
     EXPECT_EQ(p.code, 2) << uri << "\n" << p.all();
     EXPECT_THAT(p.all(), HasSubstr("MasterUri")) << uri;

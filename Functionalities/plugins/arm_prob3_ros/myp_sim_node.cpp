@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include "star/ArmInterface.hpp"
@@ -77,7 +78,7 @@ class SimNode {
     if (!(delay_ >= 0 && delay_ <= 3600)) bad("delay", "must be 0..3600 s");
     param("rate", rate_, 100.0, "a number (Hz)");
     if (!(rate_ > 0 && rate_ <= 10000)) bad("rate", "must be > 0 and at most 10000 Hz");
-    param("joint_signs", signs_, std::vector<double>(6, 1.0), "a list of six numbers");
+    signs_ = numberList("joint_signs", std::vector<double>(6, 1.0));
     if (signs_.size() != 6)
       bad("joint_signs", "needs six values (one per joint), got " + std::to_string(signs_.size()));
     for (double sign : signs_)
@@ -136,6 +137,45 @@ class SimNode {
       return;
     }
     if (!priv_.getParam(name, out)) bad(name, std::string("must be ") + type);
+  }
+
+  // A list of numbers, from the parameter server (a list, set by rosparam or a launch file) or
+  // from the command line, where roscpp stores `_x:=[1,-1]` as the string "[1,-1]" (it parses
+  // no YAML): that string was once ignored in silence, the default used instead.
+  std::vector<double> numberList(const std::string& name, const std::vector<double>& fallback) {
+    if (!priv_.hasParam(name)) return fallback;
+    const char* expected = "must be a list of numbers, e.g. [1,1,1,1,1,1]";
+    XmlRpc::XmlRpcValue v;
+    if (!priv_.getParam(name, v)) bad(name, expected);
+    std::vector<double> out;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      std::string text = static_cast<std::string>(v);
+      for (char& c : text)
+        if (c == '[' || c == ']' || c == ',') c = ' ';
+      std::istringstream is(text);
+      for (std::string tok; is >> tok;) {
+        size_t used = 0;
+        double d = 0;
+        try {
+          d = std::stod(tok, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != tok.size() || !std::isfinite(d)) bad(name, expected);
+        out.push_back(d);
+      }
+      return out;
+    }
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray) bad(name, expected);
+    for (int i = 0; i < v.size(); ++i) {
+      if (v[i].getType() == XmlRpc::XmlRpcValue::TypeInt)
+        out.push_back(static_cast<int>(v[i]));
+      else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble)
+        out.push_back(static_cast<double>(v[i]));
+      else
+        bad(name, expected);
+    }
+    return out;
   }
 
   // Fault injection common to every service; false = fail at the transport level.
