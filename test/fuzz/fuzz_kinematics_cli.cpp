@@ -75,7 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   bool help = false;
   for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "-h" || args[i].rfind("--help", 0) == 0) help = true;
+    // -h, also with more short flags after it ("-hx"), and --help, --help-all.
+    if (args[i].rfind("-h", 0) == 0 || args[i].rfind("--help", 0) == 0) help = true;
     if (args[i] == "--csv" && i + 1 < args.size()) args[i + 1] = scratchCsv();
     if (args[i].rfind("--csv=", 0) == 0) args[i] = "--csv=" + scratchCsv();
   }
