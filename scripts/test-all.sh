@@ -37,7 +37,7 @@ run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt
 run "configure build-asan" cmake -S "$root" -B "$root/build-asan" -DSTAR_SANITIZE=address \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo
 run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests \
-  fuzz_cfg fuzz_urdf fuzz_kinematics
+  fuzz_cfg fuzz_urdf fuzz_kinematics fuzz_kinematics_cli
 run "component tests, soak and fuzz replay under AddressSanitizer (build-asan/)" \
   env ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
   LSAN_OPTIONS="suppressions=$root/test/fuzz/lsan.supp" \
