@@ -59,6 +59,7 @@ pkg_check_modules(SPDLOG REQUIRED IMPORTED_TARGET spdlog)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)  # the framework's result line, star-kinematics' output
 
 if(NOT STAR_FRAMEWORK_ONLY)
   # KDL, urdfdom and roscpp through pkg-config; kdl_parser linked directly, because its
@@ -69,7 +70,6 @@ if(NOT STAR_FRAMEWORK_ONLY)
   find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
   find_package(Eigen3 REQUIRED NO_MODULE)
   find_package(benchmark REQUIRED)
-  find_package(nlohmann_json REQUIRED)
   pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp)
 endif()
 

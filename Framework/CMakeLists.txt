@@ -13,7 +13,7 @@ add_library(star_framework SHARED
   src/Topic.cpp)
 target_include_directories(star_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(star_framework
-  PUBLIC PkgConfig::SPDLOG Threads::Threads
+  PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})
 
 add_executable(star-deploy tools/star_deploy.cpp)

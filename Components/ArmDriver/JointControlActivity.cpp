@@ -32,7 +32,7 @@ Status JointControlActivity::setup() {
   lastSetpoint_.assign(n, 0.0);
   command_.names = k.jointNames();
   measured_.positions.reserve(n);
-  executing_ = haveLastSetpoint_ = false;
+  executing_ = haveLastSetpoint_ = haveLastCycle_ = false;
   return Status::Ok();
 }
 
@@ -43,6 +43,7 @@ Status JointControlActivity::quit() {
 
 Status JointControlActivity::abort(const std::string& reason) {
   if (arm_) arm_->stop();
+  if (executing_) motionsFailed_.fetch_add(1);
   executing_ = false;
   publishStatus(manipulation_msgs::ArmStatus::State::Error, reason);
   return Status::Failure(reason);
@@ -55,6 +56,7 @@ void JointControlActivity::publishStatus(manipulation_msgs::ArmStatus::State sta
   statusMsg_.tcp = tcp_;
   statusMsg_.joints = measured_.positions;
   statusMsg_.max_path_deviation_m = maxDeviation_;
+  statusMsg_.planned_max_path_deviation_m = plannedDeviation_;
   statusMsg_.distance_to_goal_m = executing_ || state == manipulation_msgs::ArmStatus::State::Done
                                       ? positionDistance(tcp_, lineEnd_)
                                       : 0.0;
@@ -127,6 +129,16 @@ Status JointControlActivity::task() {
   jointState_.write(measured_);
   k.computeDirectKinematics(measured_.positions, tcp_);
   const Time now = clock().now();
+  // Late cycles never make setpoints jump: the time base advances by at most one period.
+  const double period_s = toSeconds(period());
+  const double sinceLast = haveLastCycle_ ? toSeconds(now - lastCycle_) : period_s;
+  lastCycle_ = now;
+  haveLastCycle_ = true;
+  if (sinceLast > 1.25 * period_s) {
+    lateCycles_.fetch_add(1);
+    if (executing_) ++lateThisMotion_;
+  }
+  if (executing_) trajectoryTime_ += std::min(sinceLast, period_s);
 
   if (cycles() == 0) publishStatus(State::Idle);
 
@@ -145,10 +157,12 @@ Status JointControlActivity::task() {
     std::swap(running_, incoming_);
     executing_ = true;
     haveLastSetpoint_ = false;  // the new trajectory starts at the measured joints
-    started_ = now;
+    trajectoryTime_ = 0;
+    lateThisMotion_ = 0;
     segment_ = 0;
     lastProgress_ = -1;
-    maxDeviation_ = 0;
+    maxDeviation_ = plannedDeviation_ = 0;
+    statusMsg_.planned_duration_s = running_.duration();
     k.computeDirectKinematics(running_.points.front().positions, lineStart_);
     k.computeDirectKinematics(running_.points.back().positions, lineEnd_);
     logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
@@ -164,9 +178,9 @@ Status JointControlActivity::task() {
     maxDeviation_ = std::max(maxDeviation_, distanceToSegment(tcp_, lineStart_, lineEnd_));
   // Each setpoint is where the arm should be one period from now: a position-streaming arm
   // gets there by the time the next setpoint comes.
-  const double t = toSeconds(now - started_);
+  const double t = trajectoryTime_;
   const double duration = running_.duration();
-  const double dt = toSeconds(period());
+  const double dt = period_s;
   sample(std::min(t + dt, duration));
 
   // The safety checks: nothing outside the limits, too fast, or far from where the arm is.
@@ -192,6 +206,11 @@ Status JointControlActivity::task() {
     if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
       return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
                    "): " + r.message);
+  if (running_.straight_line) {  // the planned deviation, as sent
+    k.computeDirectKinematics(setpoint_, setpointTcp_);
+    plannedDeviation_ =
+        std::max(plannedDeviation_, distanceToSegment(setpointTcp_, lineStart_, lineEnd_));
+  }
   lastSetpoint_ = setpoint_;
   haveLastSetpoint_ = true;
   command_.stamp = toSeconds(now);
@@ -223,11 +242,15 @@ Status JointControlActivity::task() {
   }
   if (worst <= settleTolerance_() && fastest <= settleVelocity_()) {
     executing_ = false;
+    motionsDone_.fetch_add(1);
     statusMsg_.duration_s = t;
     publishStatus(State::Done);
     const auto& p = tcp_.position();
-    logger()->info("command {}: done in {:.2f} s, tcp ({:.4f}, {:.4f}, {:.4f}) m",
-                   running_.command_id, t, p[0], p[1], p[2]);
+    logger()->info("command {}: done in {:.2f} s, tcp ({:.4f}, {:.4f}, {:.4f}) m{}",
+                   running_.command_id, t, p[0], p[1], p[2],
+                   lateThisMotion_ ? " (" + std::to_string(lateThisMotion_) +
+                                         " late cycles: the time base was held)"
+                                   : std::string());
     haveLastSetpoint_ = false;
     publishStatus(State::Idle);
     return Status::Ok();

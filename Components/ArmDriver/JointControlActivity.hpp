@@ -14,6 +14,11 @@ namespace star::arm_driver {
 class JointControlActivity final : public PeriodicActivity {
  public:
   explicit JointControlActivity(StarComponent& owner);
+  // Cycles that came late (more than a quarter period after one period since the previous one):
+  // the trajectory's time base advanced by one period only, never by the time that passed.
+  uint64_t lateCycles() const { return lateCycles_.load(); }
+  uint64_t motionsDone() const { return motionsDone_.load(); }
+  uint64_t motionsFailed() const { return motionsFailed_.load(); }
 
  protected:
   Status setup() override;
@@ -61,7 +66,15 @@ class JointControlActivity final : public PeriodicActivity {
   manipulation_msgs::JointTrajectory incoming_, running_;
   manipulation_msgs::ArmStatus statusMsg_;
   bool executing_ = false;
-  Time started_{0};
+  // The running trajectory's time: it advances by the time since the previous cycle, but never
+  // by more than one period, so that a late cycle never makes the setpoint jump ahead.
+  double trajectoryTime_ = 0;
+  Time lastCycle_{0};
+  bool haveLastCycle_ = false;
+  std::atomic<uint64_t> lateCycles_{0}, motionsDone_{0}, motionsFailed_{0};
+  uint64_t lateThisMotion_ = 0;
+  double plannedDeviation_ = 0;  // of the sent setpoints from the line
+  Transform3D setpointTcp_;
   double lastProgress_ = -1;
   size_t segment_ = 0;  // index of the trajectory point at or before the sampled time
   std::vector<double> setpoint_, setpointVelocity_, lastSetpoint_;

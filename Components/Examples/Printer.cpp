@@ -1,6 +1,6 @@
 // Printer: a sporadic activity that prints each Tick it receives; after Expect ticks it tells
 // the runner that the deployment is done.
-#include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "Tick.hpp"
 #include "star/Component.hpp"
@@ -20,6 +20,7 @@ class PrintActivity final : public SporadicActivity {
     Tick tick;
     while (ticks_.read(tick) == ReadResult::NewData) {
       ++received_;
+      lastSequence_ = tick.sequence;
       logger()->info("received tick {} sent at t={:.3f} s", tick.sequence, tick.time_s);
       if (received_ == expect_.get()) {
         requestDone(tick);
@@ -29,15 +30,27 @@ class PrintActivity final : public SporadicActivity {
   }
   void requestDone(const Tick& last);
 
+ public:
+  // Read by the component after the thread has ended.
+  int received() const { return received_; }
+  int64_t lastSequence() const { return lastSequence_; }
+
+ private:
   VProperty<int> expect_{"Expect", 5, "", "ticks to receive before the deployment is done",
                          valid::inRange(1, 1000000)};
   VSubscriber<Tick> ticks_{"ticks", Semantics::queue(16)};
   int received_ = 0;
+  int64_t lastSequence_ = 0;
 };
 
 class Printer final : public StarComponent {
  public:
-  void done(bool ok, std::string result) { deploymentDone(ok, std::move(result)); }
+  void done(bool ok, std::string reason) { deploymentDone(ok, std::move(reason)); }
+  // The ticks received so far, also when the run was interrupted.
+  void addResultFields(nlohmann::json& fields) override {
+    fields["ticks_received"] = print_.received();
+    fields["last_sequence"] = print_.lastSequence();
+  }
 
  private:
   PrintActivity print_{*this};
@@ -45,8 +58,8 @@ class Printer final : public StarComponent {
 
 void PrintActivity::requestDone(const Tick& last) {
   static_cast<Printer&>(component())
-      .done(true, "{\"ticks_received\":" + std::to_string(received_) +
-                      ",\"last_sequence\":" + std::to_string(last.sequence) + "}");
+      .done(true, "received " + std::to_string(received_) + " ticks, the last was " +
+                      std::to_string(last.sequence));
 }
 
 }  // namespace star::examples

@@ -1,8 +1,11 @@
 // ToolInput: sends the goal poses of its ToolEnd property, one after the other, as
 // ToolMotionCommands, and reports the outcome; then it tells the deployment it is done.
+// It never waits without a bound: a driver that never says it is ready, never answers a goal,
+// or stops reporting progress mid-motion ends the run with result "timeout" and the reason.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <sstream>
 
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
@@ -13,125 +16,241 @@ namespace star::tool_input {
 using manipulation_msgs::ArmStatus;
 using manipulation_msgs::ToolMotionCommand;
 
-class ToolInput;
+struct ToolInputProperties {
+  const VProperty<std::vector<PoseRPY>>& toolEnd;
+  const VProperty<std::string>& motion;
+  const VProperty<double>& speed;
+  const VProperty<double>& posTol;
+  const VProperty<double>& rotTol;
+  const VProperty<double>& driverTimeout;
+  const VProperty<double>& goalMargin;
+};
 
 class ToolInputCommandActivity final : public SporadicActivity {
  public:
-  ToolInputCommandActivity(StarComponent& owner, const VProperty<std::vector<PoseRPY>>& toolEnd,
-                           const VProperty<std::string>& motion, const VProperty<double>& speed,
-                           const VProperty<double>& posTol, const VProperty<double>& rotTol)
-      : SporadicActivity(owner, "ToolInputCommandActivity"),
-        toolEnd_(toolEnd),
-        motion_(motion),
-        speed_(speed),
-        posTol_(posTol),
-        rotTol_(rotTol) {
+  ToolInputCommandActivity(StarComponent& owner, ToolInputProperties p)
+      : SporadicActivity(owner, "ToolInputCommandActivity"), p_(p) {
     registerSubscriber(status_, [](VariantActivity* va) {
       static_cast<ToolInputCommandActivity*>(va)->onStatus();
     });
     registerPublisher(command_);
   }
   std::function<void(bool, std::string)> done;
+  std::function<void(std::string)> timedOut;
+
+  // The goals so far, however the run ended. Called after the thread has ended.
+  void addResultFields(nlohmann::json& out) const {
+    nlohmann::json goals = results_;
+    size_t reached = 0;
+    for (const auto& g : results_) reached += g.value("goal_reached", false) ? 1 : 0;
+    std::string firstError = firstError_;
+    if (waiting_ != 0) {  // the run ended while this goal was under way
+      const std::string why = "unfinished: the run ended before the driver answered";
+      goals.push_back({{"goal", next_}, {"goal_reached", false}, {"error", why}});
+      if (firstError.empty()) firstError = "goal " + std::to_string(next_) + ": " + why;
+    }
+    const size_t total = p_.toolEnd().size();
+    out["goal_reached"] = reached == total;
+    out["goals_reached"] = reached;
+    out["goals_total"] = total;
+    out["final_position_error_m"] = lastErrors_[0];  // of the last goal that ended (NaN: null)
+    out["final_orientation_error_rad"] = lastErrors_[1];
+    out["max_path_deviation_m"] = maxDeviation_;
+    out["planned_max_path_deviation_m"] = maxPlannedDeviation_;
+    out["duration_s"] = duration_;
+    out["final_joints"] = finalJoints_;
+    if (!firstError.empty()) out["error"] = firstError;
+    if (total > 1) out["goals"] = goals;
+  }
 
  protected:
   Status setup() override {
     next_ = 0;
+    waiting_ = 0;
+    heardFromDriver_ = false;
     results_ = nlohmann::json::array();
-    allReached_ = true;
-    maxDeviation_ = duration_ = 0;
+    maxDeviation_ = maxPlannedDeviation_ = duration_ = 0;
+    lastErrors_ = {NAN, NAN};
+    finalJoints_.clear();
     firstError_.clear();
+    // In process every port is connected before anything starts: no subscriber now means that
+    // no component of this deployment takes the goals, and none ever will.
+    if (command_.transport() == "inprocess" && command_.subscriberCount() == 0)
+      return Status::Failure("nothing subscribes to topic '" + command_.topic() +
+                             "' (port tool_command, transport inprocess): no component of this "
+                             "deployment takes the goals");
+    // A simulated clock jumps ahead whenever every thread of this process waits, which is all
+    // the time when the answers come from another process: every timeout would fire at once.
+    if (!clock().isRealTime() &&
+        (command_.transport() != "inprocess" || status_.transport() != "inprocess"))
+      return Status::Failure(std::string("the ") + clock().name() +
+                             " clock cannot wait for a driver in another process (transport " +
+                             status_.transport() + "): run it on the realtime clock");
+    waitForDriver();
     return Status::Ok();
   }
 
  private:
+  enum class Phase { WaitingForDriver, WaitingForAnswer, Moving };
+
+  // The driver's first status says it is ready; until then, at most DriverTimeout.
+  void waitForDriver() {
+    startTimer(fromSeconds(p_.driverTimeout()), [](VariantActivity* va) {
+      static_cast<ToolInputCommandActivity*>(va)->onTimeout();
+    });
+    phase_ = Phase::WaitingForDriver;
+  }
+  // After a goal is sent, its first answer (progress or the end) within DriverTimeout; after
+  // each progress status, the end within the rest of the planned duration plus the margin.
+  void restartGoalTimer(double seconds, Phase phase) {
+    startTimer(fromSeconds(seconds), [](VariantActivity* va) {
+      static_cast<ToolInputCommandActivity*>(va)->onTimeout();
+    });
+    phase_ = phase;
+  }
+
+  std::string listeners() const {
+    const size_t n = command_.subscriberCount();
+    std::ostringstream os;
+    if (n == 0)
+      os << "nothing subscribes to topic '" << command_.topic() << "' (transport "
+         << command_.transport() << "): is the driver running?";
+    else
+      os << n << " subscriber(s) on topic '" << command_.topic() << "' (transport "
+         << command_.transport() << ")";
+    return os.str();
+  }
+
+  void onTimeout() {
+    std::ostringstream os;
+    switch (phase_) {
+      case Phase::WaitingForDriver:
+        os << "no status from the driver on topic '" << status_.topic() << "' (transport "
+           << status_.transport() << ") within " << p_.driverTimeout() << " s (DriverTimeout); "
+           << listeners();
+        break;
+      case Phase::WaitingForAnswer:
+        os << "goal " << next_ << ": the driver did not answer within " << p_.driverTimeout()
+           << " s (DriverTimeout); " << listeners();
+        break;
+      case Phase::Moving:
+        os << "goal " << next_ << ": no progress or end reported by the driver for " << lastWait_
+           << " s, the rest of the planned motion plus GoalTimeoutMargin (" << p_.goalMargin()
+           << " s); the driver may have died or hung";
+        break;
+    }
+    const std::string reason = os.str();
+    logger()->error("{}", reason);
+    nlohmann::json r;
+    r["goal"] = next_;
+    r["goal_reached"] = false;
+    r["error"] = reason;
+    if (waiting_ != 0) {
+      results_.push_back(r);
+      if (firstError_.empty()) firstError_ = reason;
+      waiting_ = 0;
+    } else if (firstError_.empty()) {
+      firstError_ = reason;
+    }
+    timedOut(reason);
+  }
+
   void send() {
-    const PoseRPY& p = toolEnd_()[next_];
+    const PoseRPY& p = p_.toolEnd()[next_];
     ToolMotionCommand cmd;
     cmd.id = ++lastId_;
     cmd.target = Transform3D::fromPose(p);
-    cmd.motion =
-        motion_() == "JOINT" ? ToolMotionCommand::Motion::Joint : ToolMotionCommand::Motion::Linear;
-    cmd.speed_scale = speed_();
+    cmd.motion = p_.motion() == "JOINT" ? ToolMotionCommand::Motion::Joint
+                                        : ToolMotionCommand::Motion::Linear;
+    cmd.speed_scale = p_.speed();
     logger()->info("goal {} of {}: {} to x={} y={} z={} roll={} pitch={} yaw={}", next_ + 1,
-                   toolEnd_().size(), motion_(), p.x, p.y, p.z, p.roll, p.pitch, p.yaw);
+                   p_.toolEnd().size(), p_.motion(), p.x, p.y, p.z, p.roll, p.pitch, p.yaw);
     ++next_;
     waiting_ = cmd.id;
+    restartGoalTimer(p_.driverTimeout(), Phase::WaitingForAnswer);
     command_.write(cmd);
   }
 
   void onStatus() {
     ArmStatus s;
     while (status_.read(s) == ReadResult::NewData) {
+      if (!s.joints.empty()) finalJoints_ = s.joints;
       // The first status that is not Moving says the driver is ready (over ROS it may be a
       // latched Done or Error of an earlier client): first goal.
-      if (s.state != ArmStatus::State::Moving && waiting_ == 0 && next_ == 0) {
+      if (!heardFromDriver_ && s.state != ArmStatus::State::Moving && next_ == 0) {
+        heardFromDriver_ = true;
+        cancelTimer();
         send();
         continue;
       }
       if (waiting_ == 0 || s.command_id != waiting_) continue;
-      if (s.state == ArmStatus::State::Done || s.state == ArmStatus::State::Error) finishGoal(s);
+      // Deviations so far (a goal that never ends still reports how it went).
+      maxPlannedDeviation_ = std::max(maxPlannedDeviation_, s.planned_max_path_deviation_m);
+      maxDeviation_ = std::max(maxDeviation_, s.max_path_deviation_m);
+      if (s.state == ArmStatus::State::Done || s.state == ArmStatus::State::Error) {
+        finishGoal(s);
+      } else if (s.state == ArmStatus::State::Moving) {
+        // Progress: the end is due after the rest of the planned duration (and the settling).
+        const double rest = std::max(0.0, s.planned_duration_s - s.duration_s);
+        lastWait_ = rest + p_.goalMargin();
+        restartGoalTimer(lastWait_, Phase::Moving);
+      }
     }
   }
 
   void finishGoal(const ArmStatus& s) {
-    const Transform3D goal = Transform3D::fromPose(toolEnd_()[next_ - 1]);
+    cancelTimer();
+    const Transform3D goal = Transform3D::fromPose(p_.toolEnd()[next_ - 1]);
     nlohmann::json r;
     r["goal"] = next_;
     if (s.state == ArmStatus::State::Done) {
       const double pe = positionDistance(s.tcp, goal), re = rotationDistance(s.tcp, goal);
-      const bool reached = pe <= posTol_() && re <= rotTol_();
+      const bool reached = pe <= p_.posTol() && re <= p_.rotTol();
       r["goal_reached"] = reached;
       r["final_position_error_m"] = pe;
       r["final_orientation_error_rad"] = re;
       r["max_path_deviation_m"] = s.max_path_deviation_m;
+      r["planned_max_path_deviation_m"] = s.planned_max_path_deviation_m;
       r["duration_s"] = s.duration_s;
-      allReached_ = allReached_ && reached;
-      maxDeviation_ = std::max(maxDeviation_, s.max_path_deviation_m);
       duration_ += s.duration_s;
       lastErrors_ = {pe, re};
       logger()->info(
           "goal {} {}: position error {:.3f} mm, orientation error {:.5f} rad, "
-          "deviation from the line {:.3f} mm, {:.2f} s",
+          "deviation from the line {:.3f} mm (planned {:.3f} mm), {:.2f} s",
           next_, reached ? "reached" : "NOT reached", pe * 1000, re, s.max_path_deviation_m * 1000,
-          s.duration_s);
+          s.planned_max_path_deviation_m * 1000, s.duration_s);
+      if (!reached && firstError_.empty())
+        firstError_ = "goal " + std::to_string(next_) + ": ended outside the goal tolerance";
     } else {
       r["goal_reached"] = false;
       r["error"] = s.reason;
       if (firstError_.empty()) firstError_ = "goal " + std::to_string(next_) + ": " + s.reason;
-      allReached_ = false;
       logger()->error("goal {} failed: {}", next_, s.reason);
     }
-    finalJoints_ = s.joints;
     results_.push_back(r);
     waiting_ = 0;
-    if (next_ < toolEnd_().size()) {
+    if (next_ < p_.toolEnd().size()) {
       send();
       return;
     }
-    nlohmann::json out;
-    out["goal_reached"] = allReached_;
-    out["final_position_error_m"] = lastErrors_[0];
-    out["final_orientation_error_rad"] = lastErrors_[1];
-    out["max_path_deviation_m"] = maxDeviation_;
-    out["duration_s"] = duration_;
-    out["final_joints"] = finalJoints_;
-    if (!firstError_.empty()) out["error"] = firstError_;
-    if (results_.size() > 1) out["goals"] = results_;
-    done(allReached_, out.dump());
+    size_t reached = 0;
+    for (const auto& g : results_) reached += g.value("goal_reached", false) ? 1 : 0;
+    const bool all = reached == results_.size();
+    done(all, all ? "every goal reached (" + std::to_string(reached) + ")"
+                  : std::to_string(reached) + " of " + std::to_string(results_.size()) +
+                        " goals reached; " + firstError_);
   }
 
-  const VProperty<std::vector<PoseRPY>>& toolEnd_;
-  const VProperty<std::string>& motion_;
-  const VProperty<double>& speed_;
-  const VProperty<double>& posTol_;
-  const VProperty<double>& rotTol_;
+  ToolInputProperties p_;
   VSubscriber<ArmStatus> status_{"arm_status", Semantics::queue(64)};
   VPublisher<ToolMotionCommand> command_{"tool_command"};
+  Phase phase_ = Phase::WaitingForDriver;
+  bool heardFromDriver_ = false;
   size_t next_ = 0;
   uint64_t lastId_ = 0, waiting_ = 0;
-  nlohmann::json results_;
-  bool allReached_ = true;
-  double maxDeviation_ = 0, duration_ = 0;
+  double lastWait_ = 0;
+  nlohmann::json results_ = nlohmann::json::array();
+  double maxDeviation_ = 0, maxPlannedDeviation_ = 0, duration_ = 0;
   std::array<double, 2> lastErrors_{NAN, NAN};
   std::vector<double> finalJoints_;
   std::string firstError_;
@@ -145,8 +264,12 @@ class ToolInput final : public StarComponent {
     registerProperty(speed_);
     registerProperty(positionTolerance_);
     registerProperty(orientationTolerance_);
-    activity_.done = [this](bool ok, std::string result) { deploymentDone(ok, std::move(result)); };
+    registerProperty(driverTimeout_);
+    registerProperty(goalMargin_);
+    activity_.done = [this](bool ok, std::string reason) { deploymentDone(ok, std::move(reason)); };
+    activity_.timedOut = [this](std::string reason) { deploymentTimeout(std::move(reason)); };
   }
+  void addResultFields(nlohmann::json& fields) override { activity_.addResultFields(fields); }
 
  private:
   VProperty<std::vector<PoseRPY>> toolEnd_{
@@ -167,8 +290,20 @@ class ToolInput final : public StarComponent {
   VProperty<double> orientationTolerance_{"GoalOrientationTolerance", 0.01, "rad",
                                           "and within this orientation error",
                                           valid::inRange(1e-7, 1.0)};
-  ToolInputCommandActivity activity_{*this,  toolEnd_,           motion_,
-                                     speed_, positionTolerance_, orientationTolerance_};
+  VProperty<double> driverTimeout_{
+      "DriverTimeout", 10.0, "s",
+      "longest wait for the driver's first status, and for its first answer to each goal "
+      "(planning included); then the run ends with result timeout",
+      valid::inRange(0.01, 3600.0)};
+  VProperty<double> goalMargin_{
+      "GoalTimeoutMargin", 5.0, "s",
+      "after each progress status of a goal, its end is awaited for the rest of the planned "
+      "duration plus this margin (it covers the driver's settling, SettleTimeout); then the run "
+      "ends with result timeout",
+      valid::inRange(0.01, 3600.0)};
+  ToolInputCommandActivity activity_{
+      *this, ToolInputProperties{toolEnd_, motion_, speed_, positionTolerance_,
+                                 orientationTolerance_, driverTimeout_, goalMargin_}};
 };
 
 }  // namespace star::tool_input

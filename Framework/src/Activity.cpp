@@ -285,6 +285,7 @@ void SporadicActivity::prepareRun() {
   events_.assign(capacity, 0);
   head_ = 0;
   queued_.store(0);
+  cancelTimer();  // a timer of an earlier run does not carry over
 }
 
 void SporadicActivity::onSample(SubscriberBase& sub) {
@@ -326,6 +327,16 @@ bool SporadicActivity::spinUntil(std::chrono::steady_clock::time_point until) {
   }
 }
 
+void SporadicActivity::startTimer(Duration after, Callback cb) {
+  timerDeadline_ = clock().now() + after;
+  timerCallback_ = std::move(cb);
+}
+
+void SporadicActivity::cancelTimer() {
+  timerDeadline_ = kForever;
+  timerCallback_ = nullptr;
+}
+
 void SporadicActivity::run() {
   const std::function<bool()> ready = [this] {
     return stopRequested() || queued_.load(std::memory_order_acquire) > 0;
@@ -341,8 +352,19 @@ void SporadicActivity::run() {
     if (spin && queued_.load(std::memory_order_acquire) == 0 && spinUntil(spinEnd))
       spinHits_.fetch_add(1, std::memory_order_relaxed);
     else
-      clock().waitUntil(slot_, kForever, ready);
+      clock().waitUntil(slot_, timerDeadline_, ready);
     if (stopRequested()) break;
+    if (timerRunning() && clock().now() >= timerDeadline_) {
+      Callback cb = std::move(timerCallback_);
+      cancelTimer();  // before the callback, which may start it again
+      installPendingFunctionalities();
+      if (!guard("timer", [&] {
+            cb(this);
+            return Status::Ok();
+          }))
+        return;
+      continue;
+    }
     size_t index = 0;
     {
       std::lock_guard<std::mutex> lock(eventsMutex_);

@@ -475,8 +475,18 @@ void StarComponent::activityFailed(VariantActivity& activity, const std::string&
   if (runtime_) runtime_->reportError(activity.path(), reason);
 }
 
-void StarComponent::deploymentDone(bool success, std::string result) {
-  if (runtime_) runtime_->reportDone(name_, success, std::move(result));
+void StarComponent::deploymentDone(bool success, std::string reason) {
+  if (runtime_) runtime_->reportDone(name_, success, std::move(reason));
+}
+
+void StarComponent::deploymentTimeout(std::string reason) {
+  if (runtime_) runtime_->reportTimeout(name_, std::move(reason));
+}
+
+bool StarComponent::threadsActive() const {
+  for (const VariantActivity* a : activities_)
+    if (a->threadActive()) return true;
+  return false;
 }
 
 }  // namespace star

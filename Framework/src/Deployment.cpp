@@ -2,6 +2,8 @@
 
 #include <tinyxml2.h>
 
+#include <nlohmann/json.hpp>
+
 #include "XmlFiles.hpp"
 
 namespace star {
@@ -151,6 +153,57 @@ Status Deployment::stop(std::chrono::milliseconds bound) {
     logger_->info("stopped {}", (*it)->name());
   }
   return problems.empty() ? Status::Ok() : Status::Failure(problems);
+}
+
+namespace {
+std::string describe(const DeploymentOutcome& o) {
+  using Kind = DeploymentOutcome::Kind;
+  switch (o.kind) {
+    case Kind::Done:
+      if (o.success) return o.message.empty() ? o.who + " reports the deployment done" : o.message;
+      return o.who + ": " + (o.message.empty() ? "finished unsuccessfully" : o.message);
+    case Kind::Failed:
+    case Kind::Timeout:
+      return o.who + ": " + o.message;
+    case Kind::StopRequested:
+      return "stopped by " + o.message;
+  }
+  return o.message;
+}
+}  // namespace
+
+std::string Deployment::resultLine(const DeploymentOutcome& outcome, const Status& stopped) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nlohmann::json fields = nlohmann::json::object();
+  std::string hung;
+  for (auto& c : components_) {
+    if (c->threadsActive()) {  // its thread may still write what the hook would read
+      hung += (hung.empty() ? "" : ", ") + c->name();
+      continue;
+    }
+    try {
+      c->addResultFields(fields);
+    } catch (const std::exception& e) {
+      logger_->error("{}: adding its result fields failed: {}", c->name(), e.what());
+    }
+    if (!fields.is_object()) {
+      logger_->error("{}: its result fields are not a JSON object; dropped", c->name());
+      fields = nlohmann::json::object();
+    }
+  }
+  nlohmann::ordered_json line;
+  line["result"] = stopped ? resultName(outcome) : "timeout";
+  std::string reason = describe(outcome);
+  if (!stopped)
+    reason = "stopping timed out: " + stopped.reason() + " (the run had ended: " + reason + ")";
+  if (!hung.empty()) reason += " (no result fields from " + hung + ": a thread still runs)";
+  line["reason"] = reason;
+  for (auto it = fields.begin(); it != fields.end(); ++it)
+    if (it.key() != "result" && it.key() != "reason")
+      line[it.key()] = nlohmann::ordered_json::parse(
+          it.value().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  // Bytes that are not UTF-8 (a reason quoting a file) are replaced, never thrown on.
+  return line.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 StarComponent* Deployment::find(const std::string& name) const {

@@ -43,6 +43,24 @@ void Runtime::reportError(const std::string& who, std::string reason) {
   report({DeploymentOutcome::Kind::Failed, false, who, std::move(reason)});
 }
 
+void Runtime::reportTimeout(const std::string& who, std::string reason) {
+  report({DeploymentOutcome::Kind::Timeout, false, who, std::move(reason)});
+}
+
+const char* resultName(const DeploymentOutcome& o) {
+  switch (o.kind) {
+    case DeploymentOutcome::Kind::Done:
+      return o.success ? "done" : "failed";
+    case DeploymentOutcome::Kind::Failed:
+      return "failed";
+    case DeploymentOutcome::Kind::StopRequested:
+      return "interrupted";
+    case DeploymentOutcome::Kind::Timeout:
+      return "timeout";
+  }
+  return "failed";
+}
+
 void Runtime::requestStop(std::string why) {
   report({DeploymentOutcome::Kind::StopRequested, false, "runner", std::move(why)});
 }

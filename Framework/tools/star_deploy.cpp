@@ -1,8 +1,11 @@
 // star-deploy: loads a deployment into this process, runs it, stops it cleanly.
-// Exit codes: 0 finished successfully; 1 finished unsuccessfully or a component failed;
-// 2 usage, deployment or cfg error (nothing was started); 3 a thread hung while stopping;
-// 130 interrupted by SIGINT or SIGTERM. SIGHUP reloads the cfg files: changed functionalities
-// (plugin or properties) are swapped at run time, anything else is reported as needing a restart.
+// Exit codes: 0 finished successfully; 1 finished unsuccessfully, a component failed or timed
+// out; 2 usage, deployment or cfg error (nothing was started); 3 a thread hung while stopping;
+// 130 interrupted by SIGINT or SIGTERM. Every run that started components ends with one JSON
+// line on stdout, its last: result (done, failed, interrupted, timeout), reason, and what the
+// components add (Deployment::resultLine). SIGHUP reloads the cfg files: changed
+// functionalities (plugin or properties) are swapped at run time, anything else is reported as
+// needing a restart.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
@@ -120,32 +123,47 @@ int main(int argc, char** argv) {
     for (const std::string& what : needRestart)
       log->warn("changed, but read at start only (restart to apply): {}", what);
   });
+  const auto bound = std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000));
+  // The result line is the last thing on stdout; logs go to stderr.
+  auto printResult = [&](const star::DeploymentOutcome& outcome, const star::Status& stopped) {
+    std::cout << deployment.resultLine(outcome, stopped) << std::endl;
+  };
   if (star::Status s = deployment.start(); !s) {
     std::cerr << "star-deploy: start failed: " << s.reason() << "\n";
+    // Some components may have run: they were stopped, and report what they did.
+    printResult({star::DeploymentOutcome::Kind::Failed, false, "star-deploy",
+                 "start failed: " + s.reason()},
+                star::Status::Ok());
     return 1;
   }
   const star::DeploymentOutcome outcome = runtime.waitForOutcome();
-  const auto bound = std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000));
   const star::Status stopped = deployment.stop(bound);
   if (!stopped) {
     log->error("stop did not complete: {}", stopped.reason());
+    printResult(outcome, stopped);
     std::fflush(nullptr);
     // A hung thread still references the components: leave without destroying them.
     std::_Exit(3);
   }
   using Kind = star::DeploymentOutcome::Kind;
+  int code = 1;
   switch (outcome.kind) {
     case Kind::Done:
       log->info("{} reports the deployment done ({})", outcome.who,
                 outcome.success ? "success" : "failure");
-      std::cout << outcome.message << std::endl;
-      return outcome.success ? 0 : 1;
+      code = outcome.success ? 0 : 1;
+      break;
     case Kind::Failed:
       log->error("{} failed: {}", outcome.who, outcome.message);
-      return 1;
+      break;
+    case Kind::Timeout:
+      log->error("{} timed out: {}", outcome.who, outcome.message);
+      break;
     case Kind::StopRequested:
       log->info("stopped on {}", outcome.message);
-      return 130;
+      code = 130;
+      break;
   }
-  return 1;
+  printResult(outcome, stopped);
+  return code;
 }

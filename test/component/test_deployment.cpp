@@ -39,9 +39,9 @@ DeploymentRun runDeployment(const std::vector<std::string>& sets,
   if (!run.loaded) return run;
   EXPECT_TRUE(d.start().ok());
   run.outcome = runtime.waitForOutcome();
-  EXPECT_TRUE(d.stop().ok());
-  if (run.outcome.kind == star::DeploymentOutcome::Kind::Done)
-    run.result = nlohmann::json::parse(run.outcome.message);
+  const star::Status stopped = d.stop();
+  EXPECT_TRUE(stopped.ok());
+  run.result = nlohmann::json::parse(d.resultLine(run.outcome, stopped));
   return run;
 }
 
@@ -50,7 +50,10 @@ TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success);
+  EXPECT_EQ(r.result["result"], "done") << r.result.dump();
   EXPECT_TRUE(r.result["goal_reached"].get<bool>());
+  EXPECT_EQ(r.result["goals_reached"], 1);
+  EXPECT_EQ(r.result["motions_done"], 1);  // the driver's own fields
   EXPECT_LT(r.result["final_position_error_m"].get<double>(), 0.001);
   EXPECT_LT(r.result["final_orientation_error_rad"].get<double>(), 0.01);
   EXPECT_LT(r.result["max_path_deviation_m"].get<double>(), 0.001);
@@ -87,6 +90,8 @@ TEST(Prob3SimDeployment, UnreachableGoalInASequenceFailsTheRun) {
   ASSERT_TRUE(r.loaded.ok());
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done);
   EXPECT_FALSE(r.outcome.success);
+  EXPECT_EQ(r.result["result"], "failed");
+  EXPECT_THAT(r.result["reason"].get<std::string>(), HasSubstr("1 of 2 goals reached"));
   EXPECT_FALSE(r.result["goal_reached"].get<bool>());
   EXPECT_FALSE(r.result["goals"][0]["goal_reached"].get<bool>());
   EXPECT_THAT(r.result["goals"][0]["error"].get<std::string>(), HasSubstr("no straight line"));

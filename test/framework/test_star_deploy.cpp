@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "ChildProcess.hpp"
 #include "TestSupport.hpp"
 
@@ -17,8 +19,27 @@ using ::testing::Not;
 
 struct DeployRun {
   int exitCode = -1;
-  std::string out;  // stdout and stderr
+  std::string out;         // stdout and stderr
+  std::string stdoutText;  // alone: the result line is its last line
 };
+
+// The last line of `text` (without its newline).
+std::string lastLine(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  const size_t nl = t.rfind('\n');
+  return nl == std::string::npos ? t : t.substr(nl + 1);
+}
+
+// The result line: the last line of stdout, a JSON object with result and reason.
+nlohmann::json resultOf(const DeployRun& r) {
+  const auto j = nlohmann::json::parse(lastLine(r.stdoutText), nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("result") || !j.contains("reason")) {
+    ADD_FAILURE() << "the last line of stdout is no result line:\n" << r.stdoutText;
+    return nlohmann::json::object();
+  }
+  return j;
+}
 
 std::string env() {
   return std::string("STAR_PLUGIN_PATH=") + STAR_BUILD_LIB_DIR + ":" + STAR_TEST_PLUGIN_DIR +
@@ -26,14 +47,18 @@ std::string env() {
 }
 
 DeployRun deploy(const std::string& args) {
-  const std::string cmd = env() + STAR_DEPLOY_BIN + " " + args + " 2>&1";
+  const std::string err = ::testing::TempDir() + "/star_deploy_stderr_" + std::to_string(getpid());
+  const std::string cmd = env() + STAR_DEPLOY_BIN + " " + args + " 2>" + err;
   DeployRun r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
   size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.stdoutText.append(buf.data(), n);
   const int status = pclose(p);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream e(err);
+  r.out = std::string((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>()) +
+          r.stdoutText;
   return r;
 }
 
@@ -62,8 +87,9 @@ TEST(StarDeploy, ExampleRunsAndPrintsItsResultLast) {
   EXPECT_EQ(r.exitCode, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("[Ticker.TickActivity] tick 5 of 5"));
   EXPECT_THAT(r.out, HasSubstr("[Printer.PrintActivity] received tick 5"));
-  const std::string lastLine = r.out.substr(r.out.rfind('{'));
-  EXPECT_EQ(lastLine, "{\"ticks_received\":5,\"last_sequence\":5}\n");
+  EXPECT_EQ(lastLine(r.stdoutText),
+            "{\"result\":\"done\",\"reason\":\"received 5 ticks, the last was 5\","
+            "\"last_sequence\":5,\"ticks_received\":5}");
 }
 
 TEST(StarDeploy, SetOverridesAreApplied) {
@@ -72,7 +98,7 @@ TEST(StarDeploy, SetOverridesAreApplied) {
              "/cfg/deployments/example.xml --clock simulated --set Ticker.TickActivity.Count=2 "
              "--set Printer.PrintActivity.Expect=2");
   EXPECT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("{\"ticks_received\":2,\"last_sequence\":2}"));
+  EXPECT_EQ(resultOf(r)["ticks_received"], 2);
 }
 
 TEST(StarDeploy, BadOverrideStopsBeforeAnythingStarts) {
@@ -111,7 +137,7 @@ TEST(StarDeploy, ADeploymentLaysItsChangesOverTheCfgFiles) {
       "</deployment>\n");
   DeployRun r = deploy(file + " --clock simulated --set Ticker.TickActivity.Period=0.1");
   EXPECT_EQ(r.exitCode, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("{\"ticks_received\":3,\"last_sequence\":3}"));
+  EXPECT_EQ(resultOf(r)["ticks_received"], 3);
   EXPECT_THAT(r.out, HasSubstr("with the changes at " + file + ":2"));
   EXPECT_THAT(r.out, HasSubstr("with the changes at " + file + ":8"));
 }
@@ -184,7 +210,7 @@ TEST(StarDeploy, SighupSwapsChangedFunctionalitiesAndReportsTheRest) {
   ASSERT_EQ(kill(run.pid(), SIGHUP), 0);
   EXPECT_TRUE(waitFor("libraries or cfg files changed; that needs a restart")) << run.output();
   EXPECT_EQ(run.wait(std::chrono::seconds(20)), 0) << run.output();  // DoneAfter, at 10 ms
-  EXPECT_THAT(run.output(), HasSubstr("{\"ok\":true}"));
+  EXPECT_THAT(run.output(), HasSubstr("\"ok\":true"));
 }
 
 TEST(StarDeploy, UsageAndFileErrorsExit2) {
@@ -213,18 +239,26 @@ TEST(StarDeploy, ComponentFailureExits1) {
   EXPECT_EQ(r.exitCode, 1) << r.out;
   EXPECT_THAT(r.out, HasSubstr("B.BehaviourActivity"));
   EXPECT_THAT(r.out, HasSubstr("failing on purpose after 3 cycles"));
+  const auto result = resultOf(r);
+  EXPECT_EQ(result["result"], "failed");
+  EXPECT_THAT(result["reason"].get<std::string>(),
+              HasSubstr("B.BehaviourActivity: task failed: failing on purpose after 3 cycles"));
 }
 
 TEST(StarDeploy, DoneWithSuccessOrFailureSetsTheExitCode) {
   DeployRun ok = deploy(behaviourDeployment("<property name=\"DoneAfter\">5</property>") +
                         " --clock simulated");
   EXPECT_EQ(ok.exitCode, 0) << ok.out;
-  EXPECT_THAT(ok.out, HasSubstr("{\"ok\":true}"));
+  EXPECT_EQ(resultOf(ok)["result"], "done");
+  EXPECT_EQ(resultOf(ok)["ok"], true);
   DeployRun notOk = deploy(behaviourDeployment("<property name=\"DoneAfter\">5</property>"
                                                "<property name=\"DoneSuccess\">false</property>") +
                            " --clock simulated");
   EXPECT_EQ(notOk.exitCode, 1) << notOk.out;
-  EXPECT_THAT(notOk.out, HasSubstr("{\"ok\":false}"));
+  EXPECT_EQ(resultOf(notOk)["result"], "failed");
+  EXPECT_EQ(resultOf(notOk)["ok"], false);
+  EXPECT_THAT(resultOf(notOk)["reason"].get<std::string>(),
+              HasSubstr("done unsuccessfully on purpose"));
 }
 
 TEST(StarDeploy, HangWhileStoppingExits3) {
@@ -233,23 +267,34 @@ TEST(StarDeploy, HangWhileStoppingExits3) {
                        " --stop-timeout 0.3");
   EXPECT_EQ(r.exitCode, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("did not finish within 300 ms"));
+  // Still one result line, last: a timeout, naming the hung thread and how the run had ended.
+  const auto result = resultOf(r);
+  EXPECT_EQ(result["result"], "timeout");
+  EXPECT_THAT(result["reason"].get<std::string>(), HasSubstr("B.BehaviourActivity"));
+  EXPECT_THAT(result["reason"].get<std::string>(), HasSubstr("did not finish within 300 ms"));
+  EXPECT_THAT(result["reason"].get<std::string>(), HasSubstr("done on purpose"));
+  EXPECT_FALSE(result.contains("ok"));  // the hung component adds nothing
 }
 
-TEST(StarDeploy, SigintStopsCleanlyWithExit130) {
+// SIGINT and SIGTERM: a clean stop, exit 130, and the result line "interrupted" last on stdout.
+TEST(StarDeploy, SigintAndSigtermStopCleanlyWithExit130AndAResultLine) {
   const std::string file = behaviourDeployment("");  // runs until stopped
-  const std::string cmd = env() + "exec " + STAR_DEPLOY_BIN + " " + file + " >/dev/null 2>&1";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = ::testing::TempDir() + "/sig_" + std::to_string(sig) + ".out";
+    startest::ChildProcess run(
+        {"/bin/sh", "-c", "exec env " + env() + STAR_DEPLOY_BIN + " " + file + " >" + out},
+        ::testing::TempDir() + "/sig_" + std::to_string(sig) + ".log");
+    ASSERT_TRUE(run.waitForOutput("started B", std::chrono::seconds(10))) << run.output();
+    ASSERT_EQ(kill(run.pid(), sig), 0);
+    EXPECT_EQ(run.wait(std::chrono::seconds(10)), 130) << run.output();
+    DeployRun r;
+    std::ifstream f(out);
+    r.stdoutText =
+        std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const auto result = resultOf(r);
+    EXPECT_EQ(result["result"], "interrupted");
+    EXPECT_EQ(result["reason"], sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM");
   }
-  usleep(500 * 1000);
-  kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
 }
 
 }  // namespace

@@ -188,6 +188,7 @@ TEST(RosBridge, DegreesAndSignsOnTheWire) {
 struct RunResult {
   star::Status loaded = star::Status::Ok();
   star::DeploymentOutcome outcome;
+  nlohmann::json result;  // the result line
   double seconds = 0;
 };
 
@@ -206,7 +207,8 @@ RunResult runDeployment(const std::string& ns, const std::vector<std::string>& s
   EXPECT_TRUE(d.start().ok());
   out.outcome = runtime.waitForOutcome();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  d.stop();
+  const star::Status stopped = d.stop();
+  out.result = nlohmann::json::parse(d.resultLine(out.outcome, stopped));
   return out;
 }
 
@@ -216,7 +218,8 @@ TEST(RosBridge, LineMotionThroughTheSimulatedNodeReachesTheGoal) {
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
-  const auto j = nlohmann::json::parse(r.outcome.message);
+  const auto& j = r.result;
+  EXPECT_EQ(j["result"], "done");
   EXPECT_TRUE(j["goal_reached"].get<bool>());
   EXPECT_LT(j["final_position_error_m"].get<double>(), 0.001);
 }
@@ -241,9 +244,12 @@ TEST(RosBridge, RefusedMoveStopsTheDriver) {
   RunResult r = runDeployment(node.ns(), {});
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   // The driver's error reaches the runner directly, or through ToolInput's result: either way
-  // the run fails and says why.
+  // the run fails, says why, and the result line has ToolInput's fields.
   EXPECT_FALSE(r.outcome.success);
   EXPECT_THAT(r.outcome.message, HasSubstr("success=false: fault injection"));
+  EXPECT_EQ(r.result["result"], "failed") << r.result.dump();
+  EXPECT_THAT(r.result["reason"].get<std::string>(), HasSubstr("success=false: fault injection"));
+  EXPECT_FALSE(r.result["goal_reached"].get<bool>());
   EXPECT_LT(r.seconds, 5.0);
   // 40 accepted, the 41st refused, and no further command.
   EXPECT_EQ(moveJointCalls(node.ns()), 41);
@@ -273,7 +279,7 @@ TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
   ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
-  const auto j = nlohmann::json::parse(r.outcome.message);
+  const auto& j = r.result;
   EXPECT_LT(j["final_position_error_m"].get<double>(), 0.001);
   EXPECT_EQ(moveJointCalls(node.ns()), -1);  // the path went at once: no move_joint at all
 }
@@ -316,6 +322,8 @@ TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
   // the run fails and says why.
   EXPECT_FALSE(r.outcome.success);
   EXPECT_THAT(r.outcome.message, HasSubstr("move_joint"));
+  EXPECT_EQ(r.result["result"], "failed") << r.result.dump();
+  EXPECT_THAT(r.result["reason"].get<std::string>(), HasSubstr("move_joint"));
   EXPECT_LT(r.seconds, 5.0);
   EXPECT_FALSE(node.alive());
 }

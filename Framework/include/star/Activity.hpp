@@ -172,6 +172,16 @@ class SporadicActivity : public VariantActivity, public SampleListener {
 
   void onSample(SubscriberBase& sub) override;
 
+ protected:
+  // A timeout without a thread of its own: `cb` runs in this activity's thread once `after`
+  // has passed on its clock, unless a sample's callback cancels or restarts it first (the
+  // thread sleeps until the earlier of the next sample and the timer; it never polls for it).
+  // One timer per activity: a later start replaces it. Only from the activity's own thread
+  // (setup() or a callback).
+  void startTimer(Duration after, Callback cb);
+  void cancelTimer();
+  bool timerRunning() const { return timerDeadline_ != kForever; }
+
  private:
   void run() override;
   void addSubscriber(SubscriberBase& s, Callback cb) override;
@@ -199,6 +209,9 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   // the poll loop may read it without the lock.
   std::atomic<size_t> queued_{0};
   std::atomic<uint64_t> callbacks_{0}, spinHits_{0};
+  // Read and written by the activity's thread only.
+  Time timerDeadline_ = kForever;
+  Callback timerCallback_;
 };
 
 }  // namespace star

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,14 @@ class StarComponent {
 
   // Called by an activity whose hook failed.
   void activityFailed(VariantActivity& activity, const std::string& reason);
+
+  // What this component adds to the deployment's result line (a JSON object), however the run
+  // ended: done, failed, interrupted or timed out. The runner calls it once, after every
+  // activity's thread has ended (so it may read what they left without locks), and never for
+  // a component whose thread hung. Fields of later components replace equal names.
+  virtual void addResultFields(nlohmann::json& /*fields*/) {}
+  // Some activity's thread has not finished.
+  bool threadsActive() const;
   void addActivity(VariantActivity& activity) { activities_.push_back(&activity); }
 
  protected:
@@ -78,8 +87,11 @@ class StarComponent {
   // refuses it otherwise, and reconfigure reports it as needing a restart). A component says no
   // for a functionality it prepares in an activity's setup(), such as a connection.
   virtual bool swappableAtRunTime(const std::string& /*name*/) const { return true; }
-  // Tells the runner that this deployment has finished; `result` is printed as its last line.
-  void deploymentDone(bool success, std::string result);
+  // Tells the runner that this deployment has finished, successfully or not, and why (in words;
+  // the fields of the result line come from addResultFields).
+  void deploymentDone(bool success, std::string reason);
+  // Tells the runner that this component gave up waiting: the result is "timeout".
+  void deploymentTimeout(std::string reason);
   const Logger& logger() const { return logger_; }
 
  private:

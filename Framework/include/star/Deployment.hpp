@@ -53,6 +53,11 @@ class Deployment {
   // (StarComponent::reconfigure: changed functionalities are swapped at run time; what needs a
   // restart is named in `needRestart`). The components themselves must not have changed.
   Status reload(std::vector<std::string>& needRestart);
+  // The run's one result line (a JSON object, no newline): `result` (done, failed, interrupted,
+  // timeout), `reason`, then the fields every component adds (addResultFields), in deployment
+  // order. Call it after stop(); `stopped` is what stop() returned: a thread that hung makes the
+  // result "timeout" and its component adds nothing.
+  std::string resultLine(const DeploymentOutcome& outcome, const Status& stopped = Status::Ok());
   StarComponent* find(const std::string& name) const;
   const std::vector<std::shared_ptr<StarComponent>>& components() const { return components_; }
 

@@ -14,13 +14,22 @@
 
 namespace star {
 
+// How a deployment ended. The runner turns it, with what the components add
+// (StarComponent::addResultFields), into the one result line (Deployment::result).
 struct DeploymentOutcome {
-  enum class Kind { Done, Failed, StopRequested };
+  enum class Kind {
+    Done,           // a component said the deployment is done (success or not)
+    Failed,         // an activity failed (Error)
+    StopRequested,  // the runner was asked to stop (SIGINT, SIGTERM)
+    Timeout,        // a component gave up waiting (e.g. for an answer that never came)
+  };
   Kind kind = Kind::StopRequested;
   bool success = false;
   std::string who;      // component or activity path
-  std::string message;  // result line (Done) or reason (Failed, StopRequested)
+  std::string message;  // the reason, in words
 };
+// "done", "failed", "interrupted" or "timeout": the `result` of the result line.
+const char* resultName(const DeploymentOutcome& o);
 
 class Runtime {
  public:
@@ -40,6 +49,7 @@ class Runtime {
   // Called from any thread. The first outcome wins; later ones are logged only.
   void reportDone(const std::string& who, bool success, std::string result);
   void reportError(const std::string& who, std::string reason);
+  void reportTimeout(const std::string& who, std::string reason);
   void requestStop(std::string why);
 
   // Blocks the calling thread (not an activity) until an outcome is reported.

@@ -68,6 +68,10 @@ class PortBase {
 
   // Publishers link to subscribers of the same type (checked by the caller).
   virtual void linkSubscriber(PortBase& /*sub*/, bool /*on*/) {}
+  // A publisher: how many subscribers its samples reach now, in process and over its other
+  // transport (e.g. ROS nodes subscribed to the topic), so that "nobody listens" can be said.
+  // 0 for a subscriber.
+  virtual size_t subscriberCount() const { return 0; }
 
  private:
   std::string name_, topic_, transport_ = "inprocess", path_;
@@ -259,7 +263,16 @@ class VPublisher final : public PortBase {
    public:
     virtual ~Sink() = default;
     virtual void write(const T& sample) = 0;
+    // The subscribers it reaches (e.g. the ROS nodes connected to the topic).
+    virtual size_t subscribers() const = 0;
   };
+
+  size_t subscriberCount() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    size_t n = subscribers_.size();
+    for (const auto& sink : sinks_) n += sink->subscribers();
+    return n;
+  }
 
   void linkSubscriber(PortBase& sub, bool on) override {
     auto* s = static_cast<VSubscriber<T>*>(&sub);
@@ -278,7 +291,7 @@ class VPublisher final : public PortBase {
   }
 
  private:
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::vector<VSubscriber<T>*> subscribers_;
   std::vector<std::unique_ptr<Sink>> sinks_;
 };

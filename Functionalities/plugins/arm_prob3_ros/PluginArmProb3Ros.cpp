@@ -9,7 +9,9 @@
 #include <fp_core_msgs/MoveJoint.h>
 #include <fp_core_msgs/RequestData.h>
 #include <fp_core_msgs/SimplePath.h>
+#include <ros/network.h>
 #include <sensor_msgs/JointState.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <algorithm>
 #include <atomic>
@@ -55,6 +57,15 @@ class PluginArmProb3Ros final : public ArmInterface {
         return fail(ArmResult::Code::Refused, "JointSigns must be 1 or -1");
     arm_ = arm;
     nh_ = std::make_unique<ros::NodeHandle>(namespace_());
+    // One driver per robot: the robot's node serves any caller, so a second driver would
+    // command the same arm. The lease on the master says who drives it.
+    if (ArmResult r = takeLease(); !r.ok()) return r;
+    ArmResult r = connectRobot();
+    if (!r.ok()) releaseLease();
+    return r;
+  }
+
+  ArmResult connectRobot() {
     if (!ros::service::waitForService(nh_->resolveName("core/connect"),
                                       int32_t(callTimeout_() * 1000)))
       return fail(ArmResult::Code::NotConnected, "service " + nh_->resolveName("core/connect") +
@@ -106,6 +117,7 @@ class PluginArmProb3Ros final : public ArmInterface {
           state.positions[j] = toUrdf(j, statePositions_[j]);
           state.velocities[j] = signs_()[j] * stateVelocities_[j];
         }
+        if (ArmResult r = checkStateUnits(state.positions); !r.ok()) return r;
         state.names = arm_.jointNames;
         state.stamp = toSeconds(clock().now());
         return ArmResult::success();
@@ -157,6 +169,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     ArmResult r = call("core/stop", stop);
     ArmResult d = call("core/disconnect", disconnect);
     connected_ = false;
+    releaseLease();
     status_ = ArmStatusCode::Stopped;
     return r.ok() ? d : r;
   }
@@ -200,6 +213,7 @@ class PluginArmProb3Ros final : public ArmInterface {
 
   void dismiss() override {
     if (connected_) stop();
+    releaseLease();
     if (spinner_) spinner_->stop();
     jointStates_.shutdown();
     masterWatch_.stop();
@@ -217,6 +231,107 @@ class PluginArmProb3Ros final : public ArmInterface {
   }
 
  private:
+  // The lease: a parameter <Namespace>/star_driver_lease on the master holding the driving
+  // node's name. A lease whose node no longer answers (killed, even with SIGKILL, which leaves
+  // its registrations on the master) is taken over.
+  std::string leaseKey() const { return nh_->resolveName("star_driver_lease"); }
+
+  ArmResult takeLease() {
+    const std::string key = leaseKey(), me = ros::this_node::getName();
+    std::string holder;
+    if (ros::param::get(key, holder) && !holder.empty() && holder != me) {
+      std::string why;
+      if (nodeAnswers(holder, why))
+        return fail(ArmResult::Code::Refused,
+                    "another driver holds the robot at " + nh_->resolveName("core") + ": node " +
+                        holder + " (lease " + key +
+                        " on the ROS master); one driver at a time: stop that one first");
+      if (logger()) logger()->warn("taking over the lease {} of {}: {}", key, holder, why);
+    }
+    ros::param::set(key, me);
+    // Two drivers starting at the same moment may both have found it free: the later write
+    // wins, and the one that reads back another name after a moment gives way.
+    ros::WallDuration(0.1).sleep();
+    std::string now;
+    if (!ros::param::get(key, now) || now != me)
+      return fail(ArmResult::Code::Refused, "another driver took the robot at " +
+                                                nh_->resolveName("core") +
+                                                " at the same time: "
+                                                "node " +
+                                                now + " (lease " + key + ")");
+    leaseHeld_ = true;
+    return ArmResult::success();
+  }
+
+  void releaseLease() {
+    if (!leaseHeld_ || !nh_) return;
+    leaseHeld_ = false;
+    std::string holder;
+    const std::string key = leaseKey();
+    if (ros::param::get(key, holder) && holder == ros::this_node::getName()) ros::param::del(key);
+  }
+
+  // Whether node `name` is registered on the master and its XML-RPC server answers.
+  bool nodeAnswers(const std::string& name, std::string& why) {
+    XmlRpc::XmlRpcValue request, response, payload;
+    request[0] = ros::this_node::getName();
+    request[1] = name;
+    if (!ros::master::execute("lookupNode", request, response, payload, false)) {
+      why = "it is not registered on the master";
+      return false;
+    }
+    std::string host;
+    uint32_t port = 0;
+    if (payload.getType() != XmlRpc::XmlRpcValue::TypeString ||
+        !ros::network::splitURI(std::string(payload), host, port)) {
+      why = "the master gives no usable address for it";
+      return false;
+    }
+    // getPid on its own server, bounded by CallTimeout (the probe's thread owns its state).
+    auto client = std::make_shared<XmlRpc::XmlRpcClient>(host.c_str(), int(port), "/");
+    auto result = std::make_shared<XmlRpc::XmlRpcValue>();
+    XmlRpc::XmlRpcValue params;
+    params[0] = ros::this_node::getName();
+    ros_bridge::TimedCaller probe;
+    const Status s =
+        probe.run("getPid of " + name, std::chrono::milliseconds(int64_t(callTimeout_() * 1000)),
+                  [client, result, params] {
+                    return client->execute("getPid", params, *result) && !client->isFault();
+                  });
+    if (!s) {
+      why = "it is registered at " + std::string(payload) + " but does not answer (" + s.reason() +
+            ")";
+      return false;
+    }
+    return true;
+  }
+
+  // Measured joints far outside the limits are no state to move from; in radians where the
+  // values read as degrees would fit, it is a unit mismatch, and the message says so.
+  ArmResult checkStateUnits(const std::vector<double>& q) {
+    constexpr double kFar = 0.5;  // rad beyond a limit: no calibration error is that large
+    for (size_t j = 0; j < q.size(); ++j) {
+      const double lo = arm_.limits.lower[j], hi = arm_.limits.upper[j];
+      if (q[j] >= lo - kFar && q[j] <= hi + kFar) continue;
+      std::ostringstream os;
+      os << "joint_states: joint " << j + 1 << " = " << q[j] << " rad is far outside its limits ["
+         << lo << ", " << hi << "]";
+      bool allFitAsDegrees = stateUnits_() == "rad";
+      for (size_t i = 0; i < q.size() && allFitAsDegrees; ++i) {
+        const double asRad = toUrdf(i, signs_()[i] * (q[i] - offsets_()[i]) / kDeg);
+        allFitAsDegrees = asRad >= arm_.limits.lower[i] && asRad <= arm_.limits.upper[i];
+      }
+      if (allFitAsDegrees)
+        os << ": probably a unit mismatch, the values read as degrees fit the limits "
+              "(JointStateUnits is rad; set JointStateUnits=deg if the node publishes degrees)";
+      else
+        os << " (JointStateUnits is " << stateUnits_()
+           << "; check it, JointSigns and JointOffsets)";
+      return fail(ArmResult::Code::CommunicationError, os.str());
+    }
+    return ArmResult::success();
+  }
+
   // myP joint angle (rad) = sign * (URDF angle - offset).
   double toMyp(size_t j, double urdf) const { return signs_()[j] * (urdf - offsets_()[j]); }
   double toUrdf(size_t j, double myp) const { return signs_()[j] * myp + offsets_()[j]; }
@@ -311,6 +426,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   std::chrono::steady_clock::time_point lastState_{};
   bool haveState_ = false;
   std::atomic<bool> connected_{false};
+  bool leaseHeld_ = false;
   ArmStatusCode status_ = ArmStatusCode::Disconnected;
 };
 

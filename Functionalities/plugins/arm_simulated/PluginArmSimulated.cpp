@@ -1,7 +1,9 @@
-// PluginArmSimulated: an arm that follows position setpoints, with their velocities as
-// feed-forward, within each joint's velocity and acceleration limits, on the framework's clock (so
-// it runs as fast as a simulated clock goes). It refuses setpoints outside the joint limits. Fault
-// injection for tests: refuse setpoints after N, stop answering after N reads.
+// PluginArmSimulated: an arm whose drives take position and velocity setpoints and interpolate
+// between them (cubic Hermite, position-velocity-time, as servo drives fed a setpoint stream
+// do), each joint tracking that reference within its velocity and acceleration limits, on the
+// framework's clock (so it runs as fast as a simulated clock goes). It refuses setpoints outside
+// the joint limits. Fault injection for tests: refuse setpoints after N, stop answering after N
+// reads.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -39,9 +41,10 @@ class PluginArmSimulated final : public ArmInterface {
     arm_ = arm;
     q_ = initial_();
     v_.assign(n, 0.0);
-    target_ = q_;
+    target_ = fromPos_ = q_;
     targetVelocity_.assign(n, 0.0);
-    last_ = lastSetpoint_ = due_ = clock().now();
+    fromVel_.assign(n, 0.0);
+    last_ = lastSetpoint_ = due_ = from_ = clock().now();
     connected_ = true;
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("simulated arm connected, {} joints", n);
@@ -106,11 +109,31 @@ class PluginArmSimulated final : public ArmInterface {
     return ArmResult::failure(ArmResult::Code::NotConnected, "simulated arm is not connected");
   }
 
-  // Integrates the joint model from the last update to `now` in steps of at most 1 ms. A
-  // setpoint is where the joint should be when the next one is due; in between the joint
-  // follows the straight segment towards it (the setpoint's velocity as feed-forward, plus a
-  // proportional correction), as a servo drive interpolating a position stream does.
-  // Acceleration and velocity are limited throughout.
+  // The reference of each joint: a cubic Hermite segment from where the reference was when the
+  // setpoint came (position and velocity) to the setpoint, due one setpoint interval later.
+  // Past its end it goes on at the setpoint's velocity for one more interval (a drive
+  // bridging one missing setpoint), then holds still.
+  void reference(size_t j, Time t, double& r, double& rd) const {
+    const double span = toSeconds(due_ - from_);
+    const double s = span > 0 ? toSeconds(t - from_) / span : 1.0;
+    const double p0 = fromPos_[j], v0 = fromVel_[j], p1 = target_[j], v1 = targetVelocity_[j];
+    if (s >= 1.0) {
+      const double past = std::min(toSeconds(t - due_), span);
+      r = p1 + v1 * past;
+      rd = toSeconds(t - due_) < span ? v1 : 0.0;
+      return;
+    }
+    const double s2 = s * s, s3 = s2 * s;
+    r = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * span * v0 + (-2 * s3 + 3 * s2) * p1 +
+        (s3 - s2) * span * v1;
+    rd = (6 * s2 - 6 * s) / span * p0 + (3 * s2 - 4 * s + 1) * v0 + (-6 * s2 + 6 * s) / span * p1 +
+         (3 * s2 - 2 * s) * v1;
+  }
+
+  // Integrates the joint model from the last update to `now` in steps of at most 1 ms: each
+  // joint's velocity follows the reference's velocity plus TrackingGain times the position
+  // error, with acceleration and velocity limited throughout (a lag, where the reference asks
+  // for more than the limits, stays a lag).
   void advanceTo(Time now) {
     constexpr double kStep = 0.001;
     double remaining = toSeconds(now - last_);
@@ -120,23 +143,27 @@ class PluginArmSimulated final : public ArmInterface {
       const double dt = std::min(kStep, remaining);
       remaining -= dt;
       t += fromSeconds(dt);
-      const double ahead = std::max(0.0, toSeconds(due_ - t));  // until the setpoint is due
       for (size_t j = 0; j < q_.size(); ++j) {
         const double amax = arm_.limits.maxAcceleration[j], vmax = arm_.limits.maxVelocity[j];
-        const double reference = target_[j] - (ahead > 0 ? targetVelocity_[j] * ahead : 0.0);
-        const double feedForward = ahead > 0 ? targetVelocity_[j] : 0.0;
-        const double wanted = feedForward + gain_() * (reference - q_[j]);
+        double r = 0, rd = 0;
+        reference(j, t, r, rd);
+        const double wanted = rd + gain_() * (r - q_[j]);
         const double a = std::clamp((wanted - v_[j]) / dt, -amax, amax);
-        v_[j] = std::clamp(v_[j] + a * dt, -vmax, vmax);
-        q_[j] = std::clamp(q_[j] + v_[j] * dt, arm_.limits.lower[j], arm_.limits.upper[j]);
+        const double v = std::clamp(v_[j] + a * dt, -vmax, vmax);
+        q_[j] =
+            std::clamp(q_[j] + 0.5 * (v_[j] + v) * dt, arm_.limits.lower[j], arm_.limits.upper[j]);
+        v_[j] = v;
       }
     }
   }
 
+  // A new setpoint: the reference goes on from where it is now (continuous in position and
+  // velocity, however early or late the setpoint comes) and reaches it one interval from now.
   void command(const std::vector<double>& positions, const std::vector<double>& velocities) {
     double interval = toSeconds(last_ - lastSetpoint_);
     if (!(interval >= 0.0005 && interval <= 0.2)) interval = 0.01;  // first one, or a pause
-    lastSetpoint_ = last_;
+    for (size_t j = 0; j < q_.size(); ++j) reference(j, last_, fromPos_[j], fromVel_[j]);
+    lastSetpoint_ = from_ = last_;
     due_ = last_ + fromSeconds(interval);
     target_ = positions;
     targetVelocity_ = velocities;
@@ -162,8 +189,8 @@ class PluginArmSimulated final : public ArmInterface {
                               valid::inRange(-1, 1 << 30)};
 
   ArmDescription arm_;
-  std::vector<double> q_, v_, target_, targetVelocity_;
-  Time last_{0}, lastSetpoint_{0}, due_{0};
+  std::vector<double> q_, v_, target_, targetVelocity_, fromPos_, fromVel_;
+  Time last_{0}, lastSetpoint_{0}, due_{0}, from_{0};
   bool connected_ = false;
   ArmStatusCode status_ = ArmStatusCode::Disconnected;
   int reads_ = 0, setpoints_ = 0;

@@ -147,7 +147,9 @@ star_manipulation_msgs::ArmStatus toRos(const mm::ArmStatus& s) {
   m.tcp = toRos(s.tcp);
   m.distance_to_goal_m = s.distance_to_goal_m;
   m.max_path_deviation_m = s.max_path_deviation_m;
+  m.planned_max_path_deviation_m = s.planned_max_path_deviation_m;
   m.duration_s = s.duration_s;
+  m.planned_duration_s = s.planned_duration_s;
   m.joints = s.joints;
   m.reason = s.reason;
   return m;
@@ -162,7 +164,9 @@ mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
   s.tcp = fromRos(m.tcp);
   s.distance_to_goal_m = m.distance_to_goal_m;
   s.max_path_deviation_m = m.max_path_deviation_m;
+  s.planned_max_path_deviation_m = m.planned_max_path_deviation_m;
   s.duration_s = m.duration_s;
+  s.planned_duration_s = m.planned_duration_s;
   s.joints = m.joints;
   s.reason = m.reason;
   return s;
@@ -174,6 +178,9 @@ class RosSink final : public VPublisher<T>::Sink {
  public:
   explicit RosSink(const ros::Publisher& pub) : pub_(pub) {}  // ros::Publisher only copies
   void write(const T& sample) override { pub_.publish(toRos(sample)); }
+  // roscpp counts the subscriber links of this process's publisher (remote nodes and, through
+  // the intraprocess path, subscribers of this node).
+  size_t subscribers() const override { return pub_.getNumSubscribers(); }
 
  private:
   ros::Publisher pub_;

@@ -1,5 +1,7 @@
 // A component whose behaviour is set by properties, for star-deploy's exit-code and reload
 // tests. Its Greeter functionality is asked every cycle; a new answer is logged.
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "Greeter.hpp"
@@ -52,12 +54,17 @@ class BehaviourComponent final : public star::StarComponent {
  public:
   BehaviourComponent() {
     activity_.onDone = [this](bool ok) {
-      deploymentDone(ok, ok ? "{\"ok\":true}" : "{\"ok\":false}");
+      ok_ = ok;
+      deploymentDone(ok, ok ? "done on purpose" : "done unsuccessfully on purpose");
     };
+  }
+  void addResultFields(nlohmann::json& fields) override {
+    if (ok_) fields["ok"] = *ok_;
   }
 
  private:
   BehaviourActivity activity_{*this};
+  std::optional<bool> ok_;
 };
 
 }  // namespace startest

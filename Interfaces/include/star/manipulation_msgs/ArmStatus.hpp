@@ -22,9 +22,12 @@ struct ArmStatus {
   double progress = 0;  // 0..1 of the trajectory's duration
   Transform3D tcp;      // measured tool pose
   double distance_to_goal_m = 0;
-  double max_path_deviation_m = 0;  // measured, for straight lines
-  double duration_s = 0;
-  std::vector<double> joints;  // measured
+  double max_path_deviation_m = 0;  // executed: the measured tool's, for straight lines
+  // Planned: the sent setpoints' (their forward kinematics) deviation from the line.
+  double planned_max_path_deviation_m = 0;
+  double duration_s = 0;          // of the motion so far (trajectory time)
+  double planned_duration_s = 0;  // of the running trajectory, as planned
+  std::vector<double> joints;     // measured
   std::string reason;
 };
 

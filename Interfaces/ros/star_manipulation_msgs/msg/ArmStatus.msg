@@ -11,6 +11,8 @@ float64 progress
 geometry_msgs/Pose tcp
 float64 distance_to_goal_m
 float64 max_path_deviation_m
+float64 planned_max_path_deviation_m
 float64 duration_s
+float64 planned_duration_s
 float64[] joints
 string reason
