@@ -108,12 +108,22 @@ void JointControlActivity::sample(double t) {
     std::fill(setpointVelocity_.begin(), setpointVelocity_.end(), 0.0);
     return;
   }
+  // Cubic Hermite between the two points, from their positions and velocities: position and
+  // velocity agree (a straight segment with interpolated velocities would not, and a drive
+  // tracking both would be asked for an acceleration jump at every point, worst where points
+  // are far apart in time: at the start and end of a motion).
   const auto& a = pts[segment_];
   const auto& b = pts[segment_ + 1];
-  const double f = (t - a.time_from_start) / (b.time_from_start - a.time_from_start);
+  const double h = b.time_from_start - a.time_from_start;
+  const double s = std::clamp((t - a.time_from_start) / h, 0.0, 1.0);
+  const double s2 = s * s, s3 = s2 * s;
   for (size_t j = 0; j < setpoint_.size(); ++j) {
-    setpoint_[j] = a.positions[j] + f * (b.positions[j] - a.positions[j]);
-    setpointVelocity_[j] = a.velocities[j] + f * (b.velocities[j] - a.velocities[j]);
+    const double p0 = a.positions[j], v0 = a.velocities[j];
+    const double p1 = b.positions[j], v1 = b.velocities[j];
+    setpoint_[j] = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 +
+                   (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * v1;
+    setpointVelocity_[j] = (6 * s2 - 6 * s) / h * p0 + (3 * s2 - 4 * s + 1) * v0 +
+                           (-6 * s2 + 6 * s) / h * p1 + (3 * s2 - 2 * s) * v1;
   }
 }
 

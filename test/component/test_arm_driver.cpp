@@ -90,6 +90,7 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
     const ArmStatus done = runRandomLine(rig, q, rng, 0.2, "line " + std::to_string(i));
     if (HasFailure()) return;
     worstMeasured = std::max(worstMeasured, done.max_path_deviation_m);
+    if (getenv("DIAG")) std::cout << "line " << i << " exec " << done.max_path_deviation_m*1000 << " planned " << done.planned_max_path_deviation_m*1000 << " dur " << done.duration_s << "\n";
   }
   // The setpoints are on the line (checked above); the simulated servo's lag moves the measured
   // tool off it where a joint brakes at its limit. Reported, see docs/application.md.

@@ -297,15 +297,25 @@ KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::Join
       report.duration_s = t.back();
       out.joint_names = names_;
       out.points.resize(m);
+      // Velocities: the joints' rate along the path (dq/ds, central differences over the
+      // evenly spaced path parameter) times the profile's path speed at that time. Central
+      // differences in time would be wrong where the points are unevenly spaced in time
+      // (accelerating, braking), and a drive interpolating positions and velocities would be
+      // asked for accelerations the plan does not have.
+      KDL::VelocityProfile_Trap profile(settings_.maxToolSpeed * scale,
+                                        settings_.maxToolAcceleration * scale * scale);
+      profile.SetProfile(0.0, a.length);
       for (size_t i = 0; i < m; ++i) {
         auto& p = out.points[i];
         p.positions.resize(n_);
         p.velocities.assign(n_, 0.0);
         p.time_from_start = t[i];
+        const double speed = i > 0 && i + 1 < m ? profile.Vel(t[i]) : 0.0;
         for (unsigned j = 0; j < n_; ++j) {
           p.positions[j] = a.points[i](j);
-          if (i > 0 && i + 1 < m)
-            p.velocities[j] = (a.points[i + 1](j) - a.points[i - 1](j)) / (t[i + 1] - t[i - 1]);
+          if (i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1])
+            p.velocities[j] =
+                (a.points[i + 1](j) - a.points[i - 1](j)) / (a.s[i + 1] - a.s[i - 1]) * speed;
         }
       }
       return KinematicsResult::success();
