@@ -13,3 +13,21 @@ gtest_discover_tests(component_tests
   PROPERTIES LABELS component
              ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
   DISCOVERY_TIMEOUT 60)
+
+# Faults and the runtime's answers (issue 11): result lines, timeouts, late cycles; in process
+# and through star-deploy.
+add_executable(fault_tests test_faults.cpp)
+target_include_directories(fault_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/common)
+target_link_libraries(fault_tests PRIVATE star_interfaces Eigen3::Eigen
+  nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
+target_compile_definitions(fault_tests PRIVATE
+  STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  STAR_DEPLOY_BIN="$<TARGET_FILE:star-deploy>")
+add_dependencies(fault_tests star-deploy arm_driver tool_input arm_prob3_kinematics
+  arm_simulated)
+gtest_discover_tests(fault_tests
+  PROPERTIES LABELS "component;robustness"
+             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+  DISCOVERY_TIMEOUT 60)

@@ -85,18 +85,23 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   ASSERT_TRUE(rig.start().ok());
   std::mt19937 rng(7);
   Q q = kReady;
-  double worstMeasured = 0;
+  double worstMeasured = 0, worstPlanned = 0;
   for (int i = 0; i < 50; ++i) {
     const ArmStatus done = runRandomLine(rig, q, rng, 0.2, "line " + std::to_string(i));
     if (HasFailure()) return;
     worstMeasured = std::max(worstMeasured, done.max_path_deviation_m);
-    if (getenv("DIAG")) std::cout << "line " << i << " exec " << done.max_path_deviation_m*1000 << " planned " << done.planned_max_path_deviation_m*1000 << " dur " << done.duration_s << "\n";
+    worstPlanned = std::max(worstPlanned, done.planned_max_path_deviation_m);
   }
-  // The setpoints are on the line (checked above); the simulated servo's lag moves the measured
-  // tool off it where a joint brakes at its limit. Reported, see docs/application.md.
+  // The setpoints are on the line (checked above, and as the driver reports them); the
+  // simulated drive interpolates them (position and velocity) and tracks the plan, so the
+  // measured tool stays within the plan's PathTolerance (1 mm) too. See docs/application.md.
   RecordProperty("worst_measured_deviation_m", std::to_string(worstMeasured));
-  std::cout << "[ measured ] worst measured tool deviation from the line: " << worstMeasured * 1000
-            << " mm\n";
+  RecordProperty("worst_planned_deviation_m", std::to_string(worstPlanned));
+  std::cout << "[ measured ] worst tool deviation from the line: executed "
+            << worstMeasured * 1000 << " mm, planned " << worstPlanned * 1000 << " mm\n";
+  EXPECT_GT(worstPlanned, 0.0);  // reported at all
+  EXPECT_LE(worstPlanned, 0.001);
+  EXPECT_LE(worstMeasured, 0.001);
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
 
