@@ -257,21 +257,59 @@ TEST(RosBridge, RefusedMoveStopsTheDriver) {
   EXPECT_EQ(moveJointCalls(node.ns()), 41);
 }
 
-// A star-deploy process, its output in a file.
-// star-deploy with these arguments in a child process.
+std::string readFile(const std::string& path) {
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// star-deploy with these arguments in a child process: stdout in the ChildProcess's log, stderr
+// in a file of its own, so that the result line can be checked to be the last line of stdout.
 class DeployProcess : public startest::ChildProcess {
  public:
   DeployProcess(const std::vector<std::string>& args, const std::string& tag)
-      : ChildProcess(withProgram(args), ::testing::TempDir() + "/star_deploy_" + tag + "_" +
-                                            std::to_string(getpid()) + ".log") {}
+      : ChildProcess(withProgram(args, errFile(tag)), ::testing::TempDir() + "/star_deploy_" + tag +
+                                                          "_" + std::to_string(getpid()) + ".log"),
+        err_(errFile(tag)) {}
+  // stderr and stdout.
+  std::string output() const { return readFile(err_) + ChildProcess::output(); }
+  std::string stdoutText() const { return ChildProcess::output(); }
+  bool waitForLog(const std::string& text, std::chrono::milliseconds bound) const {
+    const auto until = std::chrono::steady_clock::now() + bound;
+    do {
+      if (output().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(20ms);
+    } while (std::chrono::steady_clock::now() < until);
+    return false;
+  }
+  // The last line of stdout as JSON (discarded if it is none).
+  nlohmann::json result() const {
+    std::string out = stdoutText();
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    const size_t nl = out.rfind('\n');
+    return nlohmann::json::parse(nl == std::string::npos ? out : out.substr(nl + 1), nullptr,
+                                 false);
+  }
 
  private:
-  static std::vector<std::string> withProgram(const std::vector<std::string>& args) {
-    std::vector<std::string> argv = {STAR_BIN_DIR "/star-deploy"};
+  static std::string errFile(const std::string& tag) {
+    return ::testing::TempDir() + "/star_deploy_" + tag + "_" + std::to_string(getpid()) + ".err";
+  }
+  static std::vector<std::string> withProgram(const std::vector<std::string>& args,
+                                              const std::string& err) {
+    std::vector<std::string> argv = {"/bin/sh", "-c", "exec \"$0\" \"$@\" 2>" + err,
+                                     STAR_BIN_DIR "/star-deploy"};
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
+  std::string err_;
 };
+
+void expectResultLine(const DeployProcess& p, const std::string& result, const std::string& names) {
+  const nlohmann::json j = p.result();
+  ASSERT_TRUE(j.is_object()) << "no result line last on stdout:\n" << p.output();
+  EXPECT_EQ(j["result"], result) << j.dump();
+  EXPECT_THAT(j["reason"].get<std::string>(), HasSubstr(names)) << j.dump();
+}
 
 TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
   SimNodeProcess node({});
@@ -376,6 +414,10 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
   EXPECT_EQ(recorder.wait(10s), 0) << recorder.output();
   driver.interrupt();
   EXPECT_EQ(driver.wait(10s), 130) << driver.output();
+  // Both processes end with their result line: the input's goals, the driver's own fields.
+  expectResultLine(input, "done", "every goal reached");
+  expectResultLine(driver, "interrupted", "stopped by SIGINT");
+  EXPECT_EQ(driver.result()["motions_done"], 1) << driver.stdoutText();
 
   const std::string summary =
       capture("/usr/bin/python3 " STAR_SOURCE_DIR "/test/ros/read_bag.py " + bag);
@@ -401,6 +443,123 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
   const std::vector<int> seen = j["arm_status_states"].get<std::vector<int>>();
   EXPECT_NE(std::find(seen.begin(), seen.end(), 1), seen.end()) << "no MOVING in " << summary;
   EXPECT_NE(std::find(seen.begin(), seen.end(), 2), seen.end()) << "no DONE in " << summary;
+}
+
+// Issue 11, item 11: a second driver against the same robot is refused at connect, naming the
+// first (the lease on the master); a driver killed with SIGKILL leaves its lease behind, and
+// the next driver takes it over, since the killed node no longer answers.
+TEST(RosBridge, ASecondDriverIsRefusedNamingTheFirstAndAKilledDriversLeaseIsTakenOver) {
+  SimNodeProcess node({});
+  const std::string lease = node.ns() + "/star_driver_lease";
+  DeployProcess first({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_driver.xml", "--set",
+                       "ArmDriver.ArmInterface.Namespace=" + node.ns()},
+                      "lease_first");
+  ASSERT_TRUE(first.waitForLog("(READY)", 20s)) << first.output();
+  ensureRosNode();
+  std::string holder;
+  ASSERT_TRUE(ros::param::get(lease, holder)) << "no lease " << lease;
+  ASSERT_FALSE(holder.empty());
+
+  DeployProcess second({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
+                        "ArmDriver.ArmInterface.Namespace=" + node.ns()},
+                       "lease_second");
+  EXPECT_EQ(second.wait(30s), 1) << second.output();
+  expectResultLine(second, "failed", "another driver holds the robot");
+  EXPECT_THAT(second.result()["reason"].get<std::string>(), HasSubstr(holder));
+  EXPECT_EQ(second.result()["motions_done"], 0);
+  EXPECT_EQ(moveJointCalls(node.ns()), -1);  // nothing moved
+  EXPECT_TRUE(first.alive());
+
+  kill(first.pid(), SIGKILL);
+  EXPECT_EQ(first.wait(10s), 128 + SIGKILL);
+  {
+    Bridge third({{"Namespace", node.ns()}});
+    ASSERT_TRUE(third.status.ok()) << third.status.reason();
+    const star::ArmResult r = third.connect();
+    ASSERT_TRUE(r.ok()) << r.message;
+    std::string now;
+    ASSERT_TRUE(ros::param::get(lease, now));
+    EXPECT_EQ(now, ros::this_node::getName());
+    EXPECT_TRUE(third.arm->stop().ok());  // disconnect releases it
+    EXPECT_FALSE(ros::param::has(lease));
+  }
+}
+
+// Issue 11, item 15: a node publishing degrees on joint_states to a bridge set to radians is
+// named as a probable unit mismatch before anything moves.
+TEST(RosBridge, DegreesOnJointStatesAreNamedAsAUnitMismatchAndNothingMoves) {
+  SimNodeProcess node({"_joint_state_units:=deg"});
+  RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.StateTimeout=1.0"});
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  EXPECT_FALSE(r.outcome.success);
+  EXPECT_EQ(r.result["result"], "failed") << r.result.dump();
+  const std::string reason = r.result["reason"];
+  EXPECT_THAT(reason, HasSubstr("far outside its limits"));
+  EXPECT_THAT(reason, HasSubstr("probably a unit mismatch"));
+  EXPECT_THAT(reason, HasSubstr("JointStateUnits"));
+  EXPECT_EQ(moveJointCalls(node.ns()), -1);
+}
+
+// Issue 11, item 5: ToolInput alone (the two-process deployment) with no driver: it gives up
+// after DriverTimeout and says that nothing subscribes to tool_command; while it waits it does
+// not spin (its CPU time stays far below the time it waited).
+TEST(RosTransport, InputWithoutADriverTimesOutNamingTheTopic) {
+  DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml", "--set",
+                       "ToolInput.DriverTimeout=2"},
+                      "no_driver");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(input.wait(30s), 1) << input.output();
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 2s);
+  expectResultLine(input, "timeout", "no status from the driver on topic 'arm_status'");
+  EXPECT_THAT(input.result()["reason"].get<std::string>(),
+              HasSubstr("nothing subscribes to topic 'tool_command' (transport ros)"));
+  EXPECT_EQ(input.result()["goals_reached"], 0);
+}
+
+// The CPU time (user + system) a process has used so far, in seconds.
+double cpuSeconds(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+  std::string skip;
+  for (int i = 3; i < 14; ++i) fields >> skip;  // fields 3..13
+  double utime = 0, stime = 0;
+  fields >> utime >> stime;
+  return (utime + stime) / double(sysconf(_SC_CLK_TCK));
+}
+
+// The driver killed with SIGKILL mid-motion: the input ends with a timeout within the rest of
+// the planned motion plus GoalTimeoutMargin, and does not spin while it waits.
+TEST(RosTransport, DriverKilledMidMotionEndsTheInputWithATimeout) {
+  SimNodeProcess node({});
+  DeployProcess driver({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_driver.xml", "--set",
+                        "ArmDriver.ArmInterface.Namespace=" + node.ns()},
+                       "killed_driver");
+  ASSERT_TRUE(driver.waitForLog("(READY)", 20s)) << driver.output();
+  DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml", "--set",
+                       "ToolInput.SpeedScale=0.3", "--set", "ToolInput.GoalTimeoutMargin=1"},
+                      "orphaned_input");
+  ASSERT_TRUE(driver.waitForLog("waypoint", 20s)) << driver.output();
+  kill(driver.pid(), SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  const double cpuBefore = cpuSeconds(input.pid());
+  std::this_thread::sleep_for(1s);
+  const double waitingCpu = cpuSeconds(input.pid()) - cpuBefore;
+  EXPECT_LT(waitingCpu, 0.5) << "ToolInput used " << waitingCpu << " s of CPU in 1 s of waiting";
+  EXPECT_EQ(input.wait(30s), 1) << input.output();
+  EXPECT_LT(std::chrono::steady_clock::now() - killed, 15s);
+  expectResultLine(input, "timeout", "goal 1: no progress or end reported by the driver");
+  EXPECT_EQ(input.result()["goal_reached"], false);
+}
+
+// The simulated clock jumps whenever every thread of the process waits: it cannot wait for a
+// driver in another process. Refused with the reason, not a timeout at once.
+TEST(RosTransport, InputOnTheSimulatedClockOverRosIsRefused) {
+  DeployProcess input(
+      {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml", "--clock", "simulated"},
+      "simulated_input");
+  EXPECT_EQ(input.wait(30s), 1) << input.output();
+  expectResultLine(input, "failed", "clock cannot wait for a driver in another process");
 }
 
 }  // namespace

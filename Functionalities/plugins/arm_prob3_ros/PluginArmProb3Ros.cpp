@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -94,6 +95,22 @@ class PluginArmProb3Ros final : public ArmInterface {
         [this](const ros::WallTimerEvent&) { masterAlive_ = ros::master::check(); });
     spinner_ = std::make_unique<ros::AsyncSpinner>(1);
     spinner_->start();
+    // The robot publishes joint_states once connected: the first one (within StateTimeout)
+    // is checked before anything can move, so that wrong units are refused at connect.
+    {
+      std::unique_lock<std::mutex> lock(stateMutex_);
+      if (stateCv_.wait_for(lock, std::chrono::duration<double>(stateTimeout_()),
+                            [this] { return haveState_; })) {
+        std::vector<double> q(arm_.jointNames.size());
+        for (size_t j = 0; j < q.size(); ++j) q[j] = toUrdf(j, statePositions_[j]);
+        lock.unlock();
+        if (ArmResult r = checkStateUnits(q); !r.ok()) {
+          fp_core_msgs::RequestData disconnect;
+          call("core/disconnect", disconnect);
+          return r;
+        }
+      }
+    }
     connected_ = true;
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("connected to {} (READY)", nh_->resolveName("core"));
@@ -349,6 +366,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     }
     lastState_ = std::chrono::steady_clock::now();
     haveState_ = true;
+    stateCv_.notify_all();
   }
 
   // A persistent client per service (one TCP connection, no master lookup per call); the call
@@ -422,6 +440,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   ros_bridge::TimedCaller caller_;
   std::map<std::string, ros::ServiceClient> clients_;
   std::mutex stateMutex_;
+  std::condition_variable stateCv_;
   std::vector<double> statePositions_, stateVelocities_;
   std::chrono::steady_clock::time_point lastState_{};
   bool haveState_ = false;
