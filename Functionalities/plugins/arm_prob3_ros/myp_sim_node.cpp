@@ -186,8 +186,12 @@ class SimNode {
     const ros::WallTime now = ros::WallTime::now();
     std::vector<double> velocity(6, 0.0);
     const double dt = (now - lastMove_).toSec();
-    if (!lastTarget_.empty() && dt > 1e-4 && dt < 0.2)
-      for (size_t j = 0; j < 6; ++j) velocity[j] = (target[j] - lastTarget_[j]) / dt;
+    // Over the averaged call period: one call that comes early or late (a loaded machine)
+    // would make the velocity of that step wrong by the same factor.
+    if (!lastTarget_.empty() && dt > 1e-4 && dt < 0.2) {
+      movePeriod_ += 0.2 * (dt - movePeriod_);
+      for (size_t j = 0; j < 6; ++j) velocity[j] = (target[j] - lastTarget_[j]) / movePeriod_;
+    }
     lastTarget_ = target;
     lastMove_ = now;
     const star::ArmResult r = arm_->sendJointSetpoint(target, velocity);
@@ -319,6 +323,7 @@ class SimNode {
   std::vector<double> pathSpeed_, reference_;
   size_t pathIndex_ = 0;
   ros::WallTime lastMove_;
+  double movePeriod_ = 0.01;  // s, the averaged time between move_joint calls
 };
 
 }  // namespace

@@ -160,8 +160,12 @@ class PluginArmSimulated final : public ArmInterface {
   // A new setpoint: the reference goes on from where it is now (continuous in position and
   // velocity, however early or late the setpoint comes) and reaches it one interval from now.
   void command(const std::vector<double>& positions, const std::vector<double>& velocities) {
-    double interval = toSeconds(last_ - lastSetpoint_);
-    if (!(interval >= 0.0005 && interval <= 0.2)) interval = 0.01;  // first one, or a pause
+    // The stream's period, averaged: a setpoint that comes early or late (a loaded machine, a
+    // network) moves one arrival, not the period the drive interpolates over.
+    const double since = toSeconds(last_ - lastSetpoint_);
+    if (since >= 0.0005 && since <= 0.2)
+      interval_ += 0.2 * (since - interval_);  // else the first one, or after a pause
+    const double interval = interval_;
     for (size_t j = 0; j < q_.size(); ++j) reference(j, last_, fromPos_[j], fromVel_[j]);
     lastSetpoint_ = from_ = last_;
     due_ = last_ + fromSeconds(interval);
@@ -191,6 +195,7 @@ class PluginArmSimulated final : public ArmInterface {
   ArmDescription arm_;
   std::vector<double> q_, v_, target_, targetVelocity_, fromPos_, fromVel_;
   Time last_{0}, lastSetpoint_{0}, due_{0}, from_{0};
+  double interval_ = 0.01;  // s, the setpoint stream's period as measured
   bool connected_ = false;
   ArmStatusCode status_ = ArmStatusCode::Disconnected;
   int reads_ = 0, setpoints_ = 0;
