@@ -22,6 +22,7 @@ packages=(
   python3-rosbag   # rosbag record / read, run by a ROS test
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
+  stress-ng   # CPU load for the realtime runs of scripts/load-test.sh (late driver cycles)
   apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
 )
 if [ "${1:-}" = "--list-packages" ]; then

@@ -25,6 +25,7 @@ run() {  # name, then the command; keeps going so that every suite reports
 source "$root/scripts/ros-master.sh"
 
 run "all tests (build/)" ctest --test-dir "$root/build" -j2 --output-on-failure --timeout 600
+run "20 realtime runs of prob3_sim and of prob3_ros_sim under stress-ng --cpu 2" bash "$root/scripts/load-test.sh" 20
 
 run "configure build-tsan" cmake -S "$root" -B "$root/build-tsan" -DSTAR_FRAMEWORK_ONLY=ON \
   -DSTAR_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo

@@ -97,8 +97,8 @@ TEST(ArmDriver, FiftyRandomLinesInARowReachTheirGoalsAlongTheLine) {
   // measured tool stays within the plan's PathTolerance (1 mm) too. See docs/application.md.
   RecordProperty("worst_measured_deviation_m", std::to_string(worstMeasured));
   RecordProperty("worst_planned_deviation_m", std::to_string(worstPlanned));
-  std::cout << "[ measured ] worst tool deviation from the line: executed "
-            << worstMeasured * 1000 << " mm, planned " << worstPlanned * 1000 << " mm\n";
+  std::cout << "[ measured ] worst tool deviation from the line: executed " << worstMeasured * 1000
+            << " mm, planned " << worstPlanned * 1000 << " mm\n";
   EXPECT_GT(worstPlanned, 0.0);  // reported at all
   EXPECT_LE(worstPlanned, 0.001);
   EXPECT_LE(worstMeasured, 0.001);
