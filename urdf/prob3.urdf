@@ -3,10 +3,36 @@
      Zero joint angles: arm straight up, tool pointing up (+z). Every joint origin is a pure
      translation along the parent's +z. tcp_link is the tool centre point of a P-Grip.
      Acceleration limits are not part of URDF: they live in the kinematics plugin's cfg.
-     No inertial data: the model is for kinematics only (link masses are in prob3.md). -->
+     No inertial data: the model is for kinematics only (link masses are in prob3.md).
+     Collision shapes: the coarse bounding shapes of prob3.md's "Collision geometry" table, in
+     each link's frame (a cylinder's axis is its z: "cyl y" shapes are turned by pi/2 about x).
+     The collision functionality pads every shape (Padding, docs/collision.md). -->
 <robot name="prob3">
-  <link name="base_link"/>
-  <link name="prob3_link1"/>
+  <link name="base_link">
+    <collision>
+      <origin xyz="0 0 0.051" rpy="0 0 0"/>
+      <geometry><box size="0.21 0.32 0.10"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.151" rpy="0 0 0"/>
+      <geometry><box size="0.21 0.22 0.10"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.173" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.10"/></geometry>
+    </collision>
+  </link>
+  <link name="prob3_link1">
+    <collision>
+      <origin xyz="0 0 0.0555" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.07"/></geometry>
+    </collision>
+    <!-- shoulder motor -->
+    <collision>
+      <origin xyz="0 0.05 0.1485" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.085" length="0.09"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint1" type="revolute">
     <parent link="base_link"/>
     <child link="prob3_link1"/>
@@ -14,7 +40,26 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.95903" upper="2.95903" velocity="1.74533" effort="159.6959"/>
   </joint>
-  <link name="prob3_link2"/>
+  <link name="prob3_link2">
+    <!-- shoulder -->
+    <collision>
+      <origin xyz="0 -0.05 0.005" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.09"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.115" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.06"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.180" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.085" length="0.07"/></geometry>
+    </collision>
+    <!-- elbow motor -->
+    <collision>
+      <origin xyz="0 -0.055 0.285" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.070" length="0.10"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint2" type="revolute">
     <parent link="prob3_link1"/>
     <child link="prob3_link2"/>
@@ -22,7 +67,17 @@
     <axis xyz="0 1 0"/>
     <limit lower="-1.91148" upper="1.91148" velocity="1.74533" effort="159.6959"/>
   </joint>
-  <link name="prob3_link3"/>
+  <link name="prob3_link3">
+    <!-- elbow -->
+    <collision>
+      <origin xyz="0 0.055 -0.0005" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.070" length="0.10"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.1225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.09"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint3" type="revolute">
     <parent link="prob3_link2"/>
     <child link="prob3_link3"/>
@@ -30,7 +85,17 @@
     <axis xyz="0 1 0"/>
     <limit lower="-1.99927" upper="1.99927" velocity="2.44346" effort="80.1455"/>
   </joint>
-  <link name="prob3_link4"/>
+  <link name="prob3_link4">
+    <collision>
+      <origin xyz="0 0 0.049" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.07"/></geometry>
+    </collision>
+    <!-- wrist motor -->
+    <collision>
+      <origin xyz="0 0.05 0.142" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.069" length="0.09"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint4" type="revolute">
     <parent link="prob3_link3"/>
     <child link="prob3_link4"/>
@@ -38,7 +103,17 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.95153" upper="2.95153" velocity="2.79253" effort="30.1005"/>
   </joint>
-  <link name="prob3_link5"/>
+  <link name="prob3_link5">
+    <!-- wrist -->
+    <collision>
+      <origin xyz="0 -0.05 -0.0055" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.071" length="0.095"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.1045" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.073" length="0.07"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint5" type="revolute">
     <parent link="prob3_link4"/>
     <child link="prob3_link5"/>
@@ -46,7 +121,12 @@
     <axis xyz="0 1 0"/>
     <limit lower="-1.9977" upper="1.9977" velocity="2.79253" effort="30.1005"/>
   </joint>
-  <link name="prob3_link6"/>
+  <link name="prob3_link6">
+    <collision>
+      <origin xyz="0 0 0.02775" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0683" length="0.04"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_joint6" type="revolute">
     <parent link="prob3_link5"/>
     <child link="prob3_link6"/>
@@ -54,7 +134,23 @@
     <axis xyz="0 0 1"/>
     <limit lower="-2.95833" upper="2.95833" velocity="2.79253" effort="16.4816"/>
   </joint>
-  <link name="prob3_flange"/>
+  <link name="prob3_flange">
+    <!-- P-Grip body -->
+    <collision>
+      <origin xyz="0 0 -0.014" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.07"/></geometry>
+    </collision>
+    <!-- P-Grip body -->
+    <collision>
+      <origin xyz="0 0 0.026" rpy="0 0 0"/>
+      <geometry><sphere radius="0.080"/></geometry>
+    </collision>
+    <!-- P-Grip fingers, open: a box around both -->
+    <collision>
+      <origin xyz="0 0 0.1235" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.14 0.131"/></geometry>
+    </collision>
+  </link>
   <joint name="prob3_flange_joint" type="fixed">
     <parent link="prob3_link6"/>
     <child link="prob3_flange"/>
