@@ -16,6 +16,8 @@ const char* toString(KinematicsStatus s) {
       return "discontinuity";
     case KinematicsStatus::LimitsExceeded:
       return "limits exceeded";
+    case KinematicsStatus::Collision:
+      return "collision";
   }
   return "?";
 }

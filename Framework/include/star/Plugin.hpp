@@ -11,7 +11,8 @@
 namespace star {
 
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
-inline constexpr uint32_t kPluginAbiVersion = 3;
+// 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged.
+inline constexpr uint32_t kPluginAbiVersion = 4;
 
 extern "C" {
 struct StarPluginExport {

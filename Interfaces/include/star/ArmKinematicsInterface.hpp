@@ -24,6 +24,7 @@ enum class KinematicsStatus {
   DidNotConverge,          // the numerical solver ran out of iterations
   Discontinuity,           // consecutive waypoints are not joined by a continuous motion
   LimitsExceeded,          // no timing keeps every joint within its velocity/acceleration
+  Collision,               // the motion would collide (the caller's collision check says so)
 };
 const char* toString(KinematicsStatus s);
 
