@@ -17,6 +17,7 @@ packages=(
   libtinyxml2-dev libspdlog-dev libcli11-dev nlohmann-json3-dev   # cfg, logging, CLIs, JSON
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
   libeigen3-dev
+  libfcl-dev   # collision checking (fcl_collision plugin): FCL, the library MoveIt uses
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
   libsensor-msgs-dev libtrajectory-msgs-dev   # the ROS transport's standard types
   python3-rosbag   # rosbag record / read, run by a ROS test

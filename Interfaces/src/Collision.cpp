@@ -20,8 +20,7 @@ const char* toString(CollisionStatus s) {
 const std::string& CollisionInterface::bodyName(int index) const {
   static const std::string none = "(none)";
   const auto& b = bodies();
-  return index >= 0 && static_cast<size_t>(index) < b.size() ? b[static_cast<size_t>(index)]
-                                                               : none;
+  return index >= 0 && static_cast<size_t>(index) < b.size() ? b[static_cast<size_t>(index)] : none;
 }
 
 std::string CollisionInterface::describe(const TrajectoryCollisionResult& r) const {
