@@ -1,6 +1,8 @@
 #include "star/Component.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 namespace star {
 
@@ -12,6 +14,28 @@ Status checkRequired(const PropertySet& set, const std::string& owner, const std
       return Status::Failure(file + ": required property '" + p->name() + "' of " + owner +
                              " is not set (" + p->doc() + ")");
   return Status::Ok();
+}
+
+// What a file holds now (its whole text: input files are small cfg files), or a mark that it
+// cannot be read.
+std::string fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "\x01unreadable";
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+FunctionalitySlot::Inputs inputsOf(const Functionality& f) {
+  FunctionalitySlot::Inputs out;
+  for (const std::string& p : f.inputFiles()) out.emplace_back(p, fingerprint(p));
+  return out;
+}
+
+bool inputsChanged(const FunctionalitySlot& slot) {
+  for (const auto& [path, was] : slot.inputs())
+    if (fingerprint(path) != was) return true;
+  return false;
 }
 
 }  // namespace
@@ -254,6 +278,7 @@ Status StarComponent::loadFunctionalities(const ComponentConfig& cfg, Runtime& r
                                     name_ + "." + slot->name());
       if (!made) return made.status();
       slot->setPlugin(sc.plugin);
+      slot->setInputs(inputsOf(*slot->as(made.value())));
       slot->assign(made.value());
     }
   }
@@ -277,7 +302,9 @@ Status StarComponent::reconfigure(const ComponentConfig& cfgIn,
       const SlotConfig before = slotConfig(effective_, *a, *slot);
       const SlotConfig after = slotConfig(next.value(), *a, *slot);
       const std::vector<PropertyEntry> props = merged(after.entries);
-      if (before.plugin == after.plugin && sameValues(merged(before.entries), props)) continue;
+      if (before.plugin == after.plugin && sameValues(merged(before.entries), props) &&
+          !inputsChanged(*slot))
+        continue;
       if (!swappableAtRunTime(slot->name())) {
         needRestart.push_back(a->path() + "." + slot->name() +
                               ": plugin or properties (not swapped at run time)");
@@ -350,7 +377,10 @@ Status StarComponent::swapFunctionality(const FunctionalityEntry& entry,
   if (made.empty())
     return Status::Failure(entry.source.text() + ": component '" + name_ +
                            "' has no functionality '" + entry.name + "'");
-  for (Made& m : made) m.slot->offer(std::move(m.raw), m.plugin);
+  for (Made& m : made) {
+    m.slot->setInputs(inputsOf(*m.slot->as(m.raw)));
+    m.slot->offer(std::move(m.raw), m.plugin);
+  }
   // An activity whose thread does not run takes it now; a running one before its next task()
   // or callback (one that stopped, when it starts again).
   for (VariantActivity* a : activities_)

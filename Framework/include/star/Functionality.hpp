@@ -4,6 +4,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "star/Clock.hpp"
 #include "star/Logging.hpp"
@@ -36,6 +38,10 @@ class Functionality {
 
   // Releases what setup() acquired; called before the object is destroyed.
   virtual void dismiss() {}
+
+  // Files setup() read besides its properties (e.g. a scene of obstacles). A reload swaps the
+  // object when one of them changed, even if no property did. Called after setup().
+  virtual std::vector<std::string> inputFiles() const { return {}; }
 
  protected:
   // Reads the properties and prepares everything the calls will need.
@@ -75,6 +81,17 @@ class FunctionalitySlot {
   }
   const std::string& interfaceName() const { return interface_; }
   virtual Functionality* base() const = 0;
+  // The object's inputFiles() and their fingerprints, taken by the thread that set it up (the
+  // reload thread must not touch an object another thread may be installing).
+  using Inputs = std::vector<std::pair<std::string, std::string>>;
+  void setInputs(Inputs inputs) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    inputs_ = std::move(inputs);
+  }
+  Inputs inputs() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return inputs_;
+  }
   // Dismisses and drops the object, and one offered but not yet installed.
   void reset() {
     std::shared_ptr<void> pending;
@@ -130,6 +147,7 @@ class FunctionalitySlot {
   std::string interface_;
   std::shared_ptr<void> pending_;
   std::string pendingPlugin_;
+  Inputs inputs_;
   std::atomic<bool> hasPending_{false};
 };
 
