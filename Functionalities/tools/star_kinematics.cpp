@@ -2,6 +2,9 @@
 //   star-kinematics [--plugin NAME] [--cfg FILE] fk Q1..Q6 | fk -
 //   star-kinematics [--plugin NAME] [--cfg FILE] ik X Y Z ROLL PITCH YAW [--seed Q1..Q6] | ik -
 //   star-kinematics [--plugin NAME] [--cfg FILE] line --from Q1..Q6 --to X Y Z R P Y [--csv FILE]
+//   star-kinematics [--collision-cfg FILE] [--scene FILE] check Q1..Q6
+// ik and line refuse answers that collide (the collision plugin fcl_collision, its shipped cfg);
+// ik --all lists every in-limit branch with its collision flag.
 // Exit codes: 0 success, 1 a computation failed, 2 usage or set-up error.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -12,6 +15,7 @@
 #include <sstream>
 
 #include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
 
@@ -19,6 +23,7 @@ namespace {
 
 using nlohmann::json;
 using star::ArmKinematicsInterface;
+using star::CollisionInterface;
 
 json failure(const std::string& why) { return json{{"ok", false}, {"error", why}}; }
 
@@ -52,18 +57,53 @@ json fk(ArmKinematicsInterface& k, const std::vector<double>& q) {
   return r.ok() ? poseJson(pose) : failure(r.message);
 }
 
-json ik(ArmKinematicsInterface& k, const std::vector<double>& v, const std::vector<double>& seed) {
+json collisionJson(CollisionInterface& c, const star::CollisionResult& r) {
+  json out{{"colliding", r.colliding()}};
+  out["pair"] = r.first >= 0 ? json{c.bodyName(r.first), c.bodyName(r.second)} : json(nullptr);
+  out["clearance"] = std::isfinite(r.clearance) ? json(r.clearance) : json(nullptr);
+  return out;
+}
+
+json collisionFailure(CollisionInterface& c, const star::CollisionResult& r) {
+  json out = failure(std::string(star::toString(star::KinematicsStatus::Collision)) + ": " +
+                     c.describe(r));
+  out["colliding"] = true;
+  out["pair"] = {c.bodyName(r.first), c.bodyName(r.second)};
+  return out;
+}
+
+json ik(ArmKinematicsInterface& k, CollisionInterface& c, const std::vector<double>& v,
+        const std::vector<double>& seed, bool all = false) {
   if (v.size() != 6)
     return failure("ik needs X Y Z ROLL PITCH YAW, got " + std::to_string(v.size()) + " numbers");
   const auto pose = star::Transform3D::fromXYZRPY(v[0], v[1], v[2], v[3], v[4], v[5]);
+  if (all) {
+    std::vector<std::vector<double>> solutions;
+    const star::KinematicsResult r = k.computeInverseKinematicsAll(pose, solutions);
+    if (!r.ok()) return failure(std::string(star::toString(r.status)) + ": " + r.message);
+    json list = json::array();
+    for (const auto& q : solutions) {
+      const star::CollisionResult cr = c.checkConfiguration(q, star::CollisionQuery::Clearance);
+      json one = collisionJson(c, cr);
+      one["joints"] = q;
+      list.push_back(one);
+    }
+    return json{{"solutions", list}};
+  }
   std::vector<double> q;
   const star::KinematicsResult r = seed.empty() ? k.computeInverseKinematics(pose, q)
                                                 : k.computeInverseKinematics(pose, q, seed);
   if (!r.ok()) return failure(std::string(star::toString(r.status)) + ": " + r.message);
-  return json{{"joints", q}};
+  const star::CollisionResult cr = c.checkConfiguration(q, star::CollisionQuery::Clearance);
+  if (!cr.clear()) {
+    json out = collisionFailure(c, cr);
+    out["joints"] = q;
+    return out;
+  }
+  return json{{"joints", q}, {"clearance", cr.clearance}};
 }
 
-int batch(ArmKinematicsInterface& k, bool isFk) {
+int batch(ArmKinematicsInterface& k, CollisionInterface& c, bool isFk) {
   std::string line;
   bool allOk = true;
   while (std::getline(std::cin, line)) {
@@ -77,7 +117,7 @@ int batch(ArmKinematicsInterface& k, bool isFk) {
       out = fk(k, v);
     } else if (v.size() == 6 || v.size() == 12) {
       out =
-          ik(k, std::vector<double>(v.begin(), v.begin() + 6),
+          ik(k, c, std::vector<double>(v.begin(), v.begin() + 6),
              v.size() == 12 ? std::vector<double>(v.begin() + 6, v.end()) : std::vector<double>{});
     } else {
       out = failure("ik needs 6 numbers, or 12 with a seed, got " + std::to_string(v.size()));
@@ -94,9 +134,12 @@ int batch(ArmKinematicsInterface& k, bool isFk) {
 int main(int argc, char** argv) {
   CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
   app.require_subcommand(1);
-  std::string plugin = "arm_prob3_kinematics", cfgFile;
+  std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene;
   app.add_option("--plugin", plugin, "plugin name, found on STAR_PLUGIN_PATH");
   app.add_option("--cfg", cfgFile, "the plugin's properties (default: cfg/plugins/NAME.xml)");
+  app.add_option("--collision-cfg", collisionCfg,
+                 "the collision plugin's cfg (default: cfg/plugins/fcl_collision.xml)");
+  app.add_option("--scene", scene, "scene file of obstacles (default: the collision cfg's Scene)");
 
   std::vector<std::string> fkArgs, ikArgs;
   std::vector<double> seed, from, to;
@@ -106,6 +149,11 @@ int main(int argc, char** argv) {
   CLI::App* ikCmd = app.add_subcommand("ik", "joint configuration for a tool pose");
   ikCmd->add_option("pose", ikArgs, "X Y Z ROLL PITCH YAW (m, rad), or - for stdin")->required();
   ikCmd->add_option("--seed", seed, "initial joints Q1..Q6 (default: zeros)");
+  bool allBranches = false;
+  ikCmd->add_flag("--all", allBranches, "every in-limit solution, each with a collision flag");
+  std::vector<std::string> checkArgs;
+  CLI::App* checkCmd = app.add_subcommand("check", "collision check of a joint configuration");
+  checkCmd->add_option("joints", checkArgs, "Q1..Q6 in rad")->required();
   CLI::App* lineCmd = app.add_subcommand("line", "straight line from a joint state to a pose");
   lineCmd->add_option("--from", from, "start joints Q1..Q6 (rad)")->required();
   lineCmd->add_option("--to", to, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
@@ -142,6 +190,29 @@ int main(int argc, char** argv) {
   if (star::Status s = k.start({&clock, star::makeLogger(plugin), plugin}); !s)
     return usage("plugin " + plugin + ": setup failed: " + s.reason());
 
+  // The collision functionality, as ArmDriver.xml configures it.
+  auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
+  if (!madeCollision) return usage(madeCollision.reason());
+  CollisionInterface& c = *madeCollision.value();
+  if (collisionCfg.empty()) {
+    auto shipped = star::findConfigFile("plugins/fcl_collision.xml");
+    if (shipped) collisionCfg = shipped.value();
+  }
+  if (!collisionCfg.empty()) {
+    auto cfg = star::parseFunctionalityConfig(collisionCfg);
+    if (!cfg) return usage(cfg.reason());
+    if (star::Status s =
+            star::applyProperties(c.properties(), cfg->properties, "plugin fcl_collision");
+        !s)
+      return usage(s.reason());
+  }
+  if (!scene.empty())
+    if (star::Status s = c.properties().find("Scene")->setFromText(scene); !s)
+      return usage("--scene: " + s.reason());
+  if (star::Status s = c.start({&clock, star::makeLogger("fcl_collision"), "fcl_collision"}); !s)
+    return usage("plugin fcl_collision: setup failed: " + s.reason());
+  if (std::string bad = star::chainMismatch(k, c); !bad.empty()) return usage(bad);
+
   const size_t n = k.jointCount();
   auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& out,
                       std::string& why) {
@@ -151,7 +222,7 @@ int main(int argc, char** argv) {
   };
   std::string why;
   if (fkCmd->parsed()) {
-    if (fkArgs.size() == 1 && fkArgs[0] == "-") return batch(k, true);
+    if (fkArgs.size() == 1 && fkArgs[0] == "-") return batch(k, c, true);
     std::vector<double> q;
     if (!parseArgs(fkArgs, q, why)) return usage(why);
     if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
@@ -160,15 +231,24 @@ int main(int argc, char** argv) {
     return out.contains("ok") ? 1 : 0;
   }
   if (ikCmd->parsed()) {
-    if (ikArgs.size() == 1 && ikArgs[0] == "-") return batch(k, false);
+    if (ikArgs.size() == 1 && ikArgs[0] == "-") return batch(k, c, false);
     std::vector<double> v;
     if (!parseArgs(ikArgs, v, why)) return usage(why);
     if (v.size() != 6) return usage("ik needs X Y Z ROLL PITCH YAW");
     if (!seed.empty() && seed.size() != n)
       return usage("--seed needs " + std::to_string(n) + " joint values");
-    json out = ik(k, v, seed);
+    json out = ik(k, c, v, seed, allBranches);
     std::cout << out.dump() << std::endl;
     return out.contains("ok") ? 1 : 0;
+  }
+  if (checkCmd->parsed()) {
+    std::vector<double> q;
+    if (!parseArgs(checkArgs, q, why)) return usage(why);
+    if (q.size() != n) return usage("check needs " + std::to_string(n) + " joint values");
+    const star::CollisionResult r = c.checkConfiguration(q, star::CollisionQuery::Clearance);
+    if (r.status == star::CollisionStatus::InvalidInput) return usage(c.describe(r));
+    std::cout << collisionJson(c, r).dump() << std::endl;
+    return 0;
   }
   // line
   if (from.size() != n) return usage("--from needs " + std::to_string(n) + " joint values");
@@ -188,6 +268,17 @@ int main(int argc, char** argv) {
     std::cout << out.dump() << std::endl;
     return 1;
   }
+  const star::TrajectoryCollisionResult cr = c.checkTrajectory(traj, true);
+  if (!cr.clear()) {
+    json out = failure(std::string(star::toString(star::KinematicsStatus::Collision)) + ": " +
+                       c.describe(cr));
+    out["colliding"] = true;
+    out["pair"] = {c.bodyName(cr.result.first), c.bodyName(cr.result.second)};
+    out["waypoint"] = cr.waypoint;
+    out["path_fraction"] = cr.pathFraction;
+    std::cout << out.dump() << std::endl;
+    return 1;
+  }
   json points = json::array();
   for (const auto& p : traj.points)
     points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
@@ -198,7 +289,9 @@ int main(int argc, char** argv) {
                     {"max_joint_step_rad", r.report.maxJointStep_rad},
                     {"duration_s", r.report.duration_s},
                     {"restarts", r.report.restarts},
-                    {"time_scale", r.report.timeScale}}
+                    {"time_scale", r.report.timeScale},
+                    {"min_clearance_m", cr.result.clearance},
+                    {"closest_pair", {c.bodyName(cr.result.first), c.bodyName(cr.result.second)}}}
                    .dump()
             << std::endl;
   if (!csv.empty()) {
