@@ -1,9 +1,11 @@
 <?xml version="1.0"?>
-<!-- ArmDriver: the kinematics plugin fills Kinematics in both activities; the ArmInterface is the
-     simulated arm unless a deployment overrides it. -->
+<!-- ArmDriver: the kinematics plugin fills Kinematics in both activities, the collision plugin
+     Collision (every plan, every received trajectory and every setpoint is checked); the
+     ArmInterface is the simulated arm unless a deployment overrides it. -->
 <component name="ArmDriver">
   <functionalities>
     <functionality name="Kinematics" cfg="plugins/arm_prob3_kinematics.xml"/>
+    <functionality name="Collision" cfg="plugins/fcl_collision.xml"/>
   </functionalities>
   <activity name="JointControlActivity">
     <properties>

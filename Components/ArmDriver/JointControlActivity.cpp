@@ -16,6 +16,7 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerProperty(progressInterval_);
   registerFunctionality(arm_);
   registerFunctionality(kinematics_);
+  registerFunctionality(collision_);
   registerSubscriber(trajectoryIn_);
   registerPublisher(jointState_);
   registerPublisher(jointCommand_);
@@ -95,7 +96,7 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
       return os.str();
     }
   }
-  return {};
+  return collisionGuard_.accept(k, collision_.get(), t);  // last: it becomes the running one's
 }
 
 void JointControlActivity::sample(double t) {
@@ -187,6 +188,8 @@ Status JointControlActivity::task() {
       return abort(os.str() + " (TrackingTolerance)");
     }
   }
+  if (std::string c = collisionGuard_.check(collision_.get(), setpoint_); !c.empty())
+    return abort(c);
   // An arm that took the whole trajectory is only watched; the others get the setpoint.
   if (!arm_->takesWholeTrajectories())
     if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())

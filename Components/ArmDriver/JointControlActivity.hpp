@@ -3,6 +3,7 @@
 // streams the trajectory received on joint_trajectory to the arm, checking each setpoint
 // against the joint limits, the speed limits and the measured state first. On any failure it
 // stops the arm, reports on arm_status and goes to Error: nothing more is sent.
+#include "CollisionGuard.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
@@ -51,6 +52,8 @@ class JointControlActivity final : public PeriodicActivity {
 
   VFunctionality<ArmInterface> arm_{"ArmInterface", "arm_simulated"};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
+  VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
+  mutable SetpointGuard collisionGuard_;  // check() accepts, task() checks each setpoint
   VSubscriber<manipulation_msgs::JointTrajectory> trajectoryIn_{"joint_trajectory",
                                                                 Semantics::queue(4)};
   VPublisher<manipulation_msgs::JointState> jointState_{"joint_state"};

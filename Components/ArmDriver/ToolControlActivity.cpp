@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "CollisionGuard.hpp"
 #include "JointMotion.hpp"
 
 namespace star::arm_driver {
@@ -13,12 +14,18 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerProperty(jointMotionStep_);
   registerProperty(limitMargin_);
   registerFunctionality(kinematics_);
+  registerFunctionality(collision_);
   registerSubscriber(command_, [](VariantActivity* va) {
     static_cast<ToolControlActivity*>(va)->onToolCommand();
   });
   registerSubscriber(jointState_);
   registerPublisher(trajectory_);
   registerPublisher(status_);
+}
+
+Status ToolControlActivity::init() {
+  const std::string bad = chainMismatch(kinematics_.get(), collision_.get());
+  return bad.empty() ? Status::Ok() : Status::Failure("functionality Collision: " + bad);
 }
 
 std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
@@ -50,18 +57,18 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
          << 100 * r.report.completedFraction << "% of the line was feasible)";
       return os.str();
     }
+    if (std::string c = collisionRefusal(k, collision_.get(), out); !c.empty())
+      return "the straight line to the target is refused: " + c;
     out.straight_line = true;
     logger()->info(
         "command {}: line of {:.1f} mm, {} points, {:.2f} s, {} restarts, time scale {:.2f}",
         cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
-    std::vector<double> goal;
-    if (auto r = k.computeInverseKinematics(cmd.target, goal, q); !r.ok())
-      return std::string("no joint solution for the target: ") + toString(r.status) + ": " +
-             r.message;
-    out = jointSpaceTrajectory(q, goal, k.limits(), limitMargin_(), jointMotionStep_());
-    out.joint_names = k.jointNames();
+    if (std::string why = planJointMotion(k, collision_.get(), q, cmd.target, limitMargin_(),
+                                          jointMotionStep_(), out);
+        !why.empty())
+      return why;
     out.straight_line = false;
   }
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);

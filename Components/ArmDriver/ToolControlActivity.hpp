@@ -4,6 +4,7 @@
 // target (JOINT), and publishes it on joint_trajectory, or says on arm_status why not and
 // sends nothing.
 #include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
@@ -15,6 +16,9 @@ namespace star::arm_driver {
 class ToolControlActivity final : public SporadicActivity {
  public:
   explicit ToolControlActivity(StarComponent& owner);
+
+ protected:
+  Status init() override;  // the collision model's chain must be the kinematics'
 
  private:
   void onToolCommand();
@@ -34,6 +38,7 @@ class ToolControlActivity final : public SporadicActivity {
                                  "is headroom for tracking",
                                  valid::inRange(0.05, 1.0)};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
+  VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
   VSubscriber<manipulation_msgs::ToolMotionCommand> command_{"tool_command", Semantics::queue(8)};
   VSubscriber<manipulation_msgs::JointState> jointState_{"joint_state", Semantics::latest()};
   VPublisher<manipulation_msgs::JointTrajectory> trajectory_{"joint_trajectory"};

@@ -6,7 +6,7 @@ target_link_libraries(component_tests PRIVATE star_interfaces Eigen3::Eigen
 target_compile_definitions(component_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(component_tests arm_driver tool_input arm_prob3_kinematics
+add_dependencies(component_tests arm_driver tool_input arm_prob3_kinematics fcl_collision
   arm_prob3_analytic_kinematics arm_simulated)
 include(GoogleTest)
 gtest_discover_tests(component_tests

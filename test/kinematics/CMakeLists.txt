@@ -8,7 +8,7 @@ target_compile_definitions(kinematics_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(kinematics_tests arm_prob3_kinematics arm_prob3_analytic_kinematics
+add_dependencies(kinematics_tests arm_prob3_kinematics arm_prob3_analytic_kinematics fcl_collision
   star-kinematics)
 include(GoogleTest)
 gtest_discover_tests(kinematics_tests

@@ -1,0 +1,52 @@
+#pragma once
+// The driver's use of the collision functionality: every planned or received trajectory is
+// checked whole (each point and the motion between consecutive points), and each setpoint
+// again before it goes out. A trajectory that starts in collision is accepted only if it moves
+// that pair apart along its whole length; its setpoints then skip that pair.
+#include <string>
+#include <vector>
+
+#include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
+
+namespace star::arm_driver {
+
+// Empty when `t` may run; else "collision: ..." naming the bodies, the waypoint and the
+// fraction of the path. `leaving`, if given, gets the start pair a clear trajectory leaves
+// (kNone when the start is clear).
+std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
+                             const manipulation_msgs::JointTrajectory& t,
+                             std::pair<int, int>* leaving = nullptr);
+
+// A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
+// from q, then every branch the plugin enumerates), the first whose joint-space motion is
+// clear. Empty on success (`out` filled); else why not.
+std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                            const std::vector<double>& q, const Transform3D& target,
+                            double limitMargin, double step,
+                            manipulation_msgs::JointTrajectory& out);
+
+// The driver's last guard, for JointControlActivity: remembers what the running trajectory
+// may leave, and checks setpoints without allocating (unless it refuses).
+class SetpointGuard {
+ public:
+  // For a received trajectory; on success it becomes the running one's allowance.
+  std::string accept(const ArmKinematicsInterface& k, CollisionInterface& c,
+                     const manipulation_msgs::JointTrajectory& t) {
+    std::pair<int, int> leaving{CollisionResult::kNone, CollisionResult::kNone};
+    std::string why = collisionRefusal(k, c, t, &leaving);
+    if (why.empty()) leaving_ = leaving;
+    return why;
+  }
+  std::string check(CollisionInterface& c, const std::vector<double>& setpoint) const {
+    const CollisionResult r =
+        c.checkConfiguration(setpoint, CollisionQuery::Collision, leaving_.first, leaving_.second);
+    if (r.clear()) return {};
+    return "setpoint refused: " + c.describe(r);
+  }
+
+ private:
+  std::pair<int, int> leaving_{CollisionResult::kNone, CollisionResult::kNone};
+};
+
+}  // namespace star::arm_driver
