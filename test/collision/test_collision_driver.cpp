@@ -1,0 +1,231 @@
+// Collision checks where motions are made: ArmDriver on the simulated clock (DriverRig),
+// star-deploy with the shipped deployment, star-kinematics.
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "CollisionFixture.hpp"
+#include "DriverRig.hpp"
+#include "KinematicsFixture.hpp"
+
+namespace {
+
+using namespace startest;
+using star::Transform3D;
+using ::testing::HasSubstr;
+
+const std::vector<double> kReady = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+const Transform3D kUnderTheTable = Transform3D::fromXYZRPY(0.5, 0, -0.15, M_PI, 0, M_PI);
+const Transform3D kShippedGoal = Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI);
+
+std::string scene(const std::string& obstacles) {
+  return "<?xml version=\"1.0\"?>\n<scene>\n  <halfspace name=\"table\" normal=\"0 0 1\"/>\n" +
+         obstacles + "</scene>\n";
+}
+// A box on the shipped line (from the ready pose to the shipped goal), halfway along it.
+const char* kCrate = "  <box name=\"crate\" size=\"0.06 0.06 0.06\" xyz=\"0.35 0.1 0.22\"/>\n";
+
+void expectArmStill(DriverRig& rig, const std::vector<double>& before) {
+  rig.step(0.5);
+  EXPECT_TRUE(rig.setpoints.empty());  // nothing was sent to the motors
+  EXPECT_EQ(rig.jointState().positions, before);
+  EXPECT_EQ(rig.driver->state(), star::State::Running);  // a refused goal is not a fault
+}
+
+TEST(CollisionDriver, GoalsUnderTheTableAreRefusedAndTheArmDoesNotMove) {
+  for (auto motion : {ToolMotionCommand::Motion::Linear, ToolMotionCommand::Motion::Joint}) {
+    DriverRig rig;
+    ASSERT_TRUE(rig.configure().ok());
+    ASSERT_TRUE(rig.start().ok());
+    const std::vector<double> before = rig.jointState().positions;
+    auto r = rig.waitFor(rig.send(kUnderTheTable, motion));
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->state, ArmStatus::State::Error);
+    EXPECT_THAT(r->reason, HasSubstr("collision"));
+    EXPECT_THAT(r->reason, HasSubstr("scene:table"));
+    if (motion == ToolMotionCommand::Motion::Linear) {
+      EXPECT_THAT(r->reason, HasSubstr("prob3_flange"));
+      EXPECT_THAT(r->reason, HasSubstr("waypoint"));
+      EXPECT_THAT(r->reason, HasSubstr("% of the path"));
+    } else {
+      EXPECT_THAT(r->reason, HasSubstr("in-limit joint solutions collide"));
+    }
+    expectArmStill(rig, before);
+  }
+}
+
+TEST(CollisionDriver, ALineThroughAConfiguredBoxIsRefusedAndReachedWithoutIt) {
+  const std::string crate = writeFile("crate_scene.xml", scene(kCrate));
+  {
+    DriverRig rig;
+    ASSERT_TRUE(rig.configure({"ArmDriver.Collision.Scene=" + crate}).ok());
+    ASSERT_TRUE(rig.start().ok());
+    const std::vector<double> before = rig.jointState().positions;
+    auto r = rig.waitFor(rig.send(kShippedGoal));
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->state, ArmStatus::State::Error);
+    EXPECT_THAT(r->reason, HasSubstr("scene:crate"));
+    EXPECT_THAT(r->reason, HasSubstr("waypoint"));
+    expectArmStill(rig, before);
+  }
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  auto r = rig.waitFor(rig.send(kShippedGoal));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->state, ArmStatus::State::Done) << r->reason;
+}
+
+TEST(CollisionDriver, ATrajectoryPublishedDirectlyThatCollidesIsRefused) {
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  star::VPublisher<star::manipulation_msgs::JointTrajectory> out{"test_trajectory"};
+  out.bind("joint_trajectory", "inprocess");
+  out.setPath("test.trajectory");
+  ASSERT_TRUE(rig.runtime.inProcess().connect(out).ok());
+  ASSERT_TRUE(rig.start().ok());
+  const std::vector<double> before = rig.jointState().positions;
+  // From where the arm is, joint 3 folds the gripper down through the table, within limits and
+  // speeds (as another process could send it over ROS).
+  star::manipulation_msgs::JointTrajectory t;
+  t.command_id = 77;
+  t.joint_names = {"prob3_joint1", "prob3_joint2", "prob3_joint3",
+                   "prob3_joint4", "prob3_joint5", "prob3_joint6"};
+  for (int i = 0; i <= 100; ++i) {
+    std::vector<double> q = before;
+    q[1] = before[1] + 0.8 * i / 100.0;
+    t.points.push_back({q, std::vector<double>(6, 0.0), 0.02 * i});
+  }
+  out.write(t);
+  rig.step(0.2);
+  bool refused = false;
+  for (const ArmStatus& s : rig.statuses)
+    if (s.command_id == 77 && s.state == ArmStatus::State::Error) {
+      refused = true;
+      EXPECT_THAT(s.reason, HasSubstr("trajectory rejected: collision"));
+      EXPECT_THAT(s.reason, HasSubstr("scene:table"));
+      EXPECT_THAT(s.reason, HasSubstr("waypoint"));
+    }
+  EXPECT_TRUE(refused);
+  expectArmStill(rig, before);
+  rig.runtime.inProcess().disconnect(out);
+}
+
+TEST(CollisionDriver, AReloadPicksUpAChangedSceneFile) {
+  const std::string file = writeFile("reload_scene.xml", scene(""));
+  const std::vector<std::string> sets = {"ArmDriver.Collision.Scene=" + file};
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure(sets).ok());
+  ASSERT_TRUE(rig.start().ok());
+  // The same cfg and overrides, the scene file's contents changed: what SIGHUP does.
+  std::ofstream(file) << scene(kCrate);
+  auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/ArmDriver.xml");
+  ASSERT_TRUE(cfg.ok());
+  std::vector<star::Override> overrides{star::parseOverride(sets[0]).value()};
+  std::vector<std::string> needRestart;
+  const star::Status s = rig.driver->reconfigure(cfg.value(), overrides, needRestart);
+  ASSERT_TRUE(s.ok()) << s.reason();
+  EXPECT_TRUE(needRestart.empty());
+  rig.step(0.05);  // each activity installs its new object between two task() calls
+  auto r = rig.waitFor(rig.send(kShippedGoal));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->state, ArmStatus::State::Error);
+  EXPECT_THAT(r->reason, HasSubstr("scene:crate"));
+  // And back.
+  std::ofstream(file) << scene("");
+  ASSERT_TRUE(rig.driver->reconfigure(cfg.value(), overrides, needRestart).ok());
+  rig.step(0.05);
+  auto again = rig.waitFor(rig.send(kShippedGoal));
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->state, ArmStatus::State::Done) << again->reason;
+}
+
+TEST(CollisionDriver, AMismatchedCollisionChainStopsTheDriverAtConfigure) {
+  DriverRig rig;
+  const star::Status s = rig.configure({"ArmDriver.Collision.BaseLink=prob3_link1"});
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.reason(), HasSubstr("functionality Collision"));
+  EXPECT_THAT(s.reason(), HasSubstr("prob3_joint1"));
+}
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+};
+ToolRun run(const std::string& command) {
+  ToolRun r;
+  FILE* p =
+      popen(("env STAR_PLUGIN_PATH=" STAR_BUILD_LIB_DIR " " + command + " 2>&1").c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+nlohmann::json lastJsonLine(const std::string& out) {
+  const size_t at = out.rfind("\n{");
+  return nlohmann::json::parse(out.substr(at == std::string::npos ? 0 : at + 1));
+}
+
+TEST(CollisionDeploy, TheMainJobRefusesAGoalUnderTheTableWithTheArmStill) {
+  const ToolRun r = run(STAR_BIN_DIR "/star-deploy " STAR_SOURCE_DIR
+                                     "/cfg/deployments/prob3_sim.xml --clock simulated --set "
+                                     "ToolInput.ToolEnd='0.5 0 -0.15 3.14159265 0 3.14159265'");
+  EXPECT_NE(r.code, 0) << r.out;
+  const auto j = lastJsonLine(r.out);
+  EXPECT_EQ(j["goal_reached"], false) << r.out;
+  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("scene:table"));
+  const auto joints = j["final_joints"].get<std::vector<double>>();
+  ASSERT_EQ(joints.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(joints[i], kReady[i]);
+}
+
+TEST(CollisionDeploy, ShippedSimulatedDeploymentsStillReachTheirGoals) {
+  for (const char* d : {"prob3_sim.xml", "prob3_sim_analytic.xml"}) {
+    const ToolRun r = run(STAR_BIN_DIR "/star-deploy " STAR_SOURCE_DIR "/cfg/deployments/" +
+                          std::string(d) + " --clock simulated");
+    EXPECT_EQ(r.code, 0) << d << "\n" << r.out;
+    EXPECT_EQ(lastJsonLine(r.out)["goal_reached"], true) << d;
+  }
+}
+
+TEST(CollisionTool, CheckLineAndIkReportCollisions) {
+  const std::string tool = STAR_BIN_DIR "/star-kinematics ";
+  ToolRun r = run(tool + "check 0 0.3 1.3 0 1.5415927 0");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["colliding"], false);
+  EXPECT_GT(j["clearance"].get<double>(), 0.005);
+  r = run(tool + "check 0 0 1.99 0 1.99 0");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["colliding"], true);
+  EXPECT_EQ(j["pair"].size(), 2u);
+  r = run(tool + "line --from 0 0.3 1.3 0 1.5415927 0 --to 0.5 0 -0.15 3.14159265 0 3.14159265");
+  EXPECT_EQ(r.code, 1) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("collision: prob3_flange and scene:table"));
+  EXPECT_GT(j["waypoint"].get<int>(), 1);
+  r = run(tool + "line --from 0 0.3 1.3 0 1.5415927 0 --to 0.30 0.20 0.25 3.14159265 0 3.14159265");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(nlohmann::json::parse(r.out)["min_clearance_m"].get<double>(), 0.005);
+  const std::string crate = writeFile("tool_crate.xml", scene(kCrate));
+  r = run(tool + "--scene " + crate +
+          " line --from 0 0.3 1.3 0 1.5415927 0 --to 0.30 0.20 0.25 3.14159265 0 3.14159265");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("scene:crate"));
+  r = run(tool +
+          "--plugin arm_prob3_analytic_kinematics ik --all 0.4 0 0.2 3.14159265 0 3.14159265");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_GE(j["solutions"].size(), 1u);
+  for (const auto& s : j["solutions"]) EXPECT_TRUE(s.contains("colliding"));
+  // The fingertips 5 mm above the table: inside the 10 mm padding, refused with the reason.
+  r = run(tool + "--plugin arm_prob3_analytic_kinematics ik 0.4 0 0.005 3.14159265 0 3.14159265");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("collision"));
+}
+
+}  // namespace
