@@ -15,3 +15,11 @@ add_executable(bench_ros_bridge bench_ros_bridge.cpp)
 target_link_libraries(bench_ros_bridge PRIVATE star_interfaces benchmark::benchmark)
 target_compile_definitions(bench_ros_bridge PRIVATE STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(bench_ros_bridge myp-sim-node arm_prob3_ros arm_prob3_kinematics arm_simulated)
+
+add_executable(bench_collision bench_collision.cpp)
+target_include_directories(bench_collision PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics)
+target_link_libraries(bench_collision PRIVATE star_interfaces Eigen3::Eigen GTest::gmock
+  benchmark::benchmark)
+target_compile_definitions(bench_collision PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_collision fcl_collision arm_prob3_kinematics arm_prob3_analytic_kinematics)

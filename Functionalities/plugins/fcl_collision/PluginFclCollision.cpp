@@ -3,7 +3,7 @@
 // each grown by Padding. Link frames: the KDL chain the kinematics plugins use. Exact distances:
 // FCL's own GJK solver (GJKSolver_indep: no allocation, unlike the libccd path for cylinders);
 // half-spaces by their closed form. A bounding-sphere pass skips the pairs that cannot touch
-// (or cannot be the closest).
+// (or cannot be the closest), then a separating-axis pass.
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -100,6 +100,50 @@ double halfSpaceDistance(const Shape& s, const Tf& t, const Shape& h) {
       break;
   }
   return centre - extent;
+}
+
+// Half the width of a shape's projection on the unit axis n.
+double extent(const Shape& s, const Tf& t, const Vec& n) {
+  const auto& R = t.linear();
+  switch (s.kind) {
+    case Kind::Box:
+      return s.halfX * std::fabs(n.dot(R.col(0))) + s.halfY * std::fabs(n.dot(R.col(1))) +
+             s.halfZ * std::fabs(n.dot(R.col(2)));
+    case Kind::Cylinder: {
+      const double c = std::fabs(n.dot(R.col(2)));
+      return s.halfZ * c + s.halfX * std::sqrt(std::max(0.0, 1 - c * c));
+    }
+    case Kind::Sphere:
+      return s.halfX;
+    case Kind::HalfSpace:
+      break;
+  }
+  return INFINITY;
+}
+
+// A lower bound on the distance of two convex shapes: the widest gap between their projections
+// on a few axes (the line between their centres, their own axes and face normals). Projection
+// does not lengthen distances, so a gap > 0 proves them apart; it is exact for two spheres.
+double separation(const Shape& a, const Tf& ta, const Shape& b, const Tf& tb) {
+  const Vec d = tb.translation() - ta.translation();
+  double best = -INFINITY;
+  auto axis = [&](const Vec& n) {
+    const double len = n.norm();
+    if (!(len > 1e-12)) return;
+    const Vec u = n / len;
+    best = std::max(best, std::fabs(u.dot(d)) - extent(a, ta, u) - extent(b, tb, u));
+  };
+  axis(d);
+  for (const auto* s : {&a, &b}) {
+    const Tf& t = s == &a ? ta : tb;
+    if (s->kind == Kind::Sphere) continue;
+    axis(t.linear().col(2));
+    if (s->kind == Kind::Box) {
+      axis(t.linear().col(0));
+      axis(t.linear().col(1));
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -316,6 +360,11 @@ class PluginFclCollision final : public CollisionInterface {
               : (ta.translation() - world_[static_cast<size_t>(p.b)].translation()).norm() -
                     a.bound - b.bound;
       if (lower > 0 && (!wantClearance || lower >= best)) continue;
+      // Then the separating axes; FCL's exact distance only for what is still close.
+      if (b.kind != Kind::HalfSpace) {
+        const double gap = separation(a, ta, b, world_[static_cast<size_t>(p.b)]);
+        if (gap > 0 && (!wantClearance || gap >= best)) continue;
+      }
       const double d = distance(p.a, p.b);
       if (d <= 0) {
         r.status = CollisionStatus::Collision;
