@@ -197,4 +197,40 @@ inline Verdict judge(const prob3ref::Q& q, double padding, double spacing) {
   return v;
 }
 
+// A quick, conservative test for goal generators: every moving shape's bounding sphere
+// (padded) is above the table, and those of the forearm, wrist and gripper (prob3_link3 on)
+// are clear of the base's bounding cylinder (radius 0.2, height 0.233 with the padding).
+inline bool clearOfTableAndBase(const prob3ref::Q& q, double padding = 0.01) {
+  for (const Placed& p : place(q, padding)) {
+    if (p.shape.link == 0) continue;
+    const Eigen::Vector3d& s = p.shape.size;
+    const double bound = p.shape.kind == 'b'   ? (s / 2).norm()
+                         : p.shape.kind == 'c' ? std::hypot(s[0], s[1] / 2)
+                                               : s[0];
+    const Eigen::Vector3d c = p.at.translation();
+    if (c.z() - bound <= 0.0) return false;
+    if (p.shape.link >= 3 && std::hypot(c.x(), c.y()) - bound <= 0.2 && c.z() - bound <= 0.233)
+      return false;
+  }
+  return true;
+}
+
+// The same for every waypoint of the line from q0 to goal on q0's branch (1 mm steps).
+inline bool lineClearOfTableAndBase(const prob3ref::Q& q0, const Eigen::Isometry3d& goal) {
+  const prob3ref::Branch branch = prob3ref::branchOf(q0);
+  const Eigen::Isometry3d a = prob3ref::fk(q0);
+  const Eigen::Quaterniond qa(a.linear()), qb(goal.linear());
+  const double len = (goal.translation() - a.translation()).norm();
+  const int n = std::max(1, int(std::ceil(std::max(len / 0.001, qa.angularDistance(qb) / 0.01))));
+  for (int i = 0; i <= n; ++i) {
+    const double f = double(i) / n;
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.translation() = a.translation() + f * (goal.translation() - a.translation());
+    p.linear() = qa.slerp(f, qb).toRotationMatrix();
+    const auto q = prob3ref::ik(p, branch);
+    if (!q || !clearOfTableAndBase(*q)) return false;
+  }
+  return true;
+}
+
 }  // namespace collref

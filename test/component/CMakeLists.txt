@@ -1,6 +1,6 @@
 add_executable(component_tests test_arm_driver.cpp test_deployment.cpp)
 target_include_directories(component_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${CMAKE_SOURCE_DIR}/test/kinematics)
+  ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
 target_link_libraries(component_tests PRIVATE star_interfaces Eigen3::Eigen
   nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
 target_compile_definitions(component_tests PRIVATE

@@ -1,6 +1,7 @@
 // ArmDriver with the KDL plugin and the simulated arm, on the simulated clock.
 #include <fstream>
 
+#include "CollisionReference.hpp"
 #include "DriverRig.hpp"
 #include "KinematicsFixture.hpp"
 
@@ -24,7 +25,9 @@ Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, 
     g.linear() = a.linear() * Eigen::AngleAxisd(std::uniform_real_distribution<double>(0, 0.3)(rng),
                                                 axis.normalized())
                                   .toRotationMatrix();
-    if (prob3ref::lineFeasibleOnBranch(q0, g, 0.1, 0.2, 0.1)) return g;
+    if (prob3ref::lineFeasibleOnBranch(q0, g, 0.1, 0.2, 0.1) &&
+        collref::lineClearOfTableAndBase(q0, g))  // the driver refuses collisions
+      return g;
   }
 }
 

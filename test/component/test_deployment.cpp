@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "CollisionReference.hpp"
 #include "DriverRig.hpp"
 #include "KinematicsFixture.hpp"
 
@@ -130,7 +131,9 @@ TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
       goal.translation() +=
           d.normalized() * std::uniform_real_distribution<double>(0.01, 0.08)(rng);
       goal.linear() = a.linear() * Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitZ());
-      if (prob3ref::lineFeasibleOnBranch(q, goal, 0.1, 0.2, 0.1)) break;
+      if (prob3ref::lineFeasibleOnBranch(q, goal, 0.1, 0.2, 0.1) &&
+          collref::lineClearOfTableAndBase(q, goal))  // the driver refuses collisions
+        break;
     }
     auto done = rig.waitFor(rig.send(toTransform(goal)));
     ASSERT_TRUE(done.has_value()) << "goal " << i;
