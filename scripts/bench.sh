@@ -9,5 +9,6 @@ source "$root/env-star.sh" >/dev/null
 # shellcheck source=/dev/null
 source "$root/scripts/ros-master.sh"
 "$root/build/bin/bench_kinematics" "$@"
+"$root/build/bin/bench_collision" "$@"
 "$root/build/bin/bench_topics" "$@"
 "$root/build/bin/bench_ros_bridge" "$@"
