@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
 
@@ -54,10 +55,25 @@ bool numbers(const std::string& line, std::vector<double>& out, std::string& why
   return true;
 }
 
+json collisionJson(CollisionInterface& c, const CollisionResult& r) {
+  json out{{"colliding", r.colliding()}};
+  out["pair"] = r.first >= 0 ? json{c.bodyName(r.first), c.bodyName(r.second)} : json(nullptr);
+  out["clearance"] = std::isfinite(r.clearance) ? json(r.clearance) : json(nullptr);
+  return out;
+}
+
+json collisionFailure(CollisionInterface& c, const CollisionResult& r) {
+  json out =
+      failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c.describe(r));
+  out["colliding"] = true;
+  out["pair"] = {c.bodyName(r.first), c.bodyName(r.second)};
+  return out;
+}
+
 class Cli {
  public:
-  Cli(ArmKinematicsInterface& k, std::ostream& out, std::ostream& err)
-      : k_(k), out_(out), err_(err) {}
+  Cli(ArmKinematicsInterface& k, CollisionInterface& c, std::ostream& out, std::ostream& err)
+      : k_(k), c_(c), out_(out), err_(err) {}
 
   // FK is defined everywhere, so joints outside the limits still get their pose, but the
   // answer says so (a configuration the arm cannot take, or degrees given for radians).
@@ -89,10 +105,23 @@ class Cli {
     return out;
   }
 
-  json ik(const std::vector<double>& v, const std::vector<double>& seed, bool seedGiven) {
+  json ik(const std::vector<double>& v, const std::vector<double>& seed, bool seedGiven,
+         bool all = false) {
     if (v.size() != 6)
       return failure("ik needs X Y Z ROLL PITCH YAW, got " + std::to_string(v.size()) + " numbers");
     const auto pose = Transform3D::fromXYZRPY(v[0], v[1], v[2], v[3], v[4], v[5]);
+    if (all) {
+      std::vector<std::vector<double>> solutions;
+      const KinematicsResult r = k_.computeInverseKinematicsAll(pose, solutions);
+      if (!r.ok()) return failure(std::string(toString(r.status)) + ": " + r.message);
+      json list = json::array();
+      for (const auto& q : solutions) {
+        json one = collisionJson(c_, c_.checkConfiguration(q, CollisionQuery::Clearance));
+        one["joints"] = q;
+        list.push_back(one);
+      }
+      return json{{"solutions", list}};
+    }
     std::vector<double> q;
     const KinematicsResult r = seedGiven ? k_.computeInverseKinematics(pose, q, seed)
                                          : k_.computeInverseKinematics(pose, q);
@@ -104,7 +133,20 @@ class Cli {
             "--plugin arm_prob3_analytic_kinematics)";
       return failure(why);
     }
-    return json{{"joints", q}};
+    const CollisionResult cr = c_.checkConfiguration(q, CollisionQuery::Clearance);
+    if (!cr.clear()) {
+      json out = collisionFailure(c_, cr);
+      out["joints"] = q;
+      return out;
+    }
+    return json{{"joints", q}, {"clearance", cr.clearance}};
+  }
+
+  int check(const std::vector<double>& q) {
+    const CollisionResult r = c_.checkConfiguration(q, CollisionQuery::Clearance);
+    if (r.status == CollisionStatus::InvalidInput) return usage(c_.describe(r));
+    out_ << text(collisionJson(c_, r)) << std::endl;
+    return 0;
   }
 
   int batch(std::istream& in, bool isFk) {
@@ -161,6 +203,17 @@ class Cli {
       out_ << text(out) << std::endl;
       return 1;
     }
+    const TrajectoryCollisionResult cr = c_.checkTrajectory(traj, true);
+    if (!cr.clear()) {
+      json out =
+          failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_.describe(cr));
+      out["colliding"] = true;
+      out["pair"] = {c_.bodyName(cr.result.first), c_.bodyName(cr.result.second)};
+      out["waypoint"] = cr.waypoint;
+      out["path_fraction"] = cr.pathFraction;
+      out_ << text(out) << std::endl;
+      return 1;
+    }
     if (f.is_open()) {
       f << "t";
       for (size_t j = 1; j <= n; ++j) f << ",q" << j;
@@ -190,7 +243,10 @@ class Cli {
                       {"max_joint_step_rad", r.report.maxJointStep_rad},
                       {"duration_s", r.report.duration_s},
                       {"restarts", r.report.restarts},
-                      {"time_scale", r.report.timeScale}})
+                      {"time_scale", r.report.timeScale},
+                      {"min_clearance_m", cr.result.clearance},
+                      {"closest_pair",
+                       {c_.bodyName(cr.result.first), c_.bodyName(cr.result.second)}}})
          << std::endl;
     return 0;
   }
@@ -202,6 +258,7 @@ class Cli {
 
  private:
   ArmKinematicsInterface& k_;
+  CollisionInterface& c_;
   std::ostream& out_;
   std::ostream& err_;
 };
@@ -216,9 +273,12 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   };
   CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
   app.require_subcommand(1);
-  std::string plugin = "arm_prob3_kinematics", cfgFile;
+  std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene;
   app.add_option("--plugin", plugin, "plugin name, found on STAR_PLUGIN_PATH");
   app.add_option("--cfg", cfgFile, "the plugin's properties (default: cfg/plugins/NAME.xml)");
+  app.add_option("--collision-cfg", collisionCfg,
+                 "the collision plugin's cfg (default: cfg/plugins/fcl_collision.xml)");
+  app.add_option("--scene", scene, "scene file of obstacles (default: the collision cfg's Scene)");
 
   std::vector<std::string> fkArgs, ikArgs;
   std::vector<double> seed, from, to;
@@ -229,6 +289,11 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   ikCmd->add_option("pose", ikArgs, "X Y Z ROLL PITCH YAW (m, rad), or - for stdin")->required();
   ikCmd->add_option("--seed", seed,
                     "initial joints Q1..Q6 (default: zeros); clamped into the joint limits");
+  bool allBranches = false;
+  ikCmd->add_flag("--all", allBranches, "every in-limit solution, each with a collision flag");
+  std::vector<std::string> checkArgs;
+  CLI::App* checkCmd = app.add_subcommand("check", "collision check of a joint configuration");
+  checkCmd->add_option("joints", checkArgs, "Q1..Q6 in rad")->required();
   CLI::App* lineCmd = app.add_subcommand("line", "straight line from a joint state to a pose");
   lineCmd->add_option("--from", from, "start joints Q1..Q6 (rad)")->required();
   lineCmd->add_option("--to", to, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
@@ -262,11 +327,34 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   if (Status s = k.start({&clock, makeLogger(plugin), plugin}); !s)
     return usage("plugin " + plugin + ": setup failed: " + s.reason());
   struct Dismiss {
-    ArmKinematicsInterface& k;
-    ~Dismiss() { k.dismiss(); }
+    Functionality& f;
+    ~Dismiss() { f.dismiss(); }
   } dismiss{k};
 
-  Cli cli(k, out, err);
+  // The collision functionality, as ArmDriver.xml configures it: ik and line refuse answers
+  // that collide.
+  auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
+  if (!madeCollision) return usage(madeCollision.reason());
+  CollisionInterface& c = *madeCollision.value();
+  if (collisionCfg.empty()) {
+    auto shipped = findConfigFile("plugins/fcl_collision.xml");
+    if (shipped) collisionCfg = shipped.value();
+  }
+  if (!collisionCfg.empty()) {
+    auto cfg = parseFunctionalityConfig(collisionCfg);
+    if (!cfg) return usage(cfg.reason());
+    if (Status s = applyProperties(c.properties(), cfg->properties, "plugin fcl_collision"); !s)
+      return usage(s.reason());
+  }
+  if (!scene.empty())
+    if (Status s = c.properties().find("Scene")->setFromText(scene); !s)
+      return usage("--scene: " + s.reason());
+  if (Status s = c.start({&clock, makeLogger("fcl_collision"), "fcl_collision"}); !s)
+    return usage("plugin fcl_collision: setup failed: " + s.reason());
+  Dismiss dismissCollision{c};
+  if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
+
+  Cli cli(k, c, out, err);
   const size_t n = k.jointCount();
   auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& v,
                       std::string& why) {
@@ -291,9 +379,15 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
     if (v.size() != 6) return usage("ik needs X Y Z ROLL PITCH YAW");
     if (!seed.empty() && seed.size() != n)
       return usage("--seed needs " + std::to_string(n) + " joint values");
-    json answer = cli.ik(v, seed, !seed.empty());
+    json answer = cli.ik(v, seed, !seed.empty(), allBranches);
     out << text(answer) << std::endl;
     return failed(answer) ? 1 : 0;
+  }
+  if (checkCmd->parsed()) {
+    std::vector<double> q;
+    if (!parseArgs(checkArgs, q, why)) return usage(why);
+    if (q.size() != n) return usage("check needs " + std::to_string(n) + " joint values");
+    return cli.check(q);
   }
   return cli.line(from, to, csv);
 }

@@ -36,5 +36,5 @@ target_link_libraries(fuzz_kinematics_cli PRIVATE star_kinematics_cli nlohmann_j
 foreach(target fuzz_urdf fuzz_kinematics fuzz_kinematics_cli)
   target_link_libraries(${target} PRIVATE star_framework star_interfaces)
   # The plugins are loaded at run time, not linked: build them with the target.
-  add_dependencies(${target} arm_prob3_kinematics arm_prob3_analytic_kinematics)
+  add_dependencies(${target} arm_prob3_kinematics arm_prob3_analytic_kinematics fcl_collision)
 endforeach()

@@ -12,7 +12,7 @@ target_compile_definitions(robustness_tests PRIVATE
   MYP_SIM_NODE_BIN="$<TARGET_FILE:myp-sim-node>")
 add_dependencies(robustness_tests star-deploy star-kinematics myp-sim-node arm_driver tool_input
   arm_prob3_kinematics arm_prob3_analytic_kinematics arm_simulated arm_prob3_ros
-  star_transport_ros)
+  star_transport_ros fcl_collision)
 include(GoogleTest)
 gtest_discover_tests(robustness_tests
   PROPERTIES LABELS robustness TIMEOUT 300
