@@ -37,11 +37,13 @@ Status JointControlActivity::setup() {
 }
 
 Status JointControlActivity::quit() {
+  // guard: stop-at-quit
   if (arm_) arm_->stop();
   return Status::Ok();
 }
 
 Status JointControlActivity::abort(const std::string& reason) {
+  // guard: stop-on-fault
   if (arm_) arm_->stop();
   executing_ = false;
   publishStatus(manipulation_msgs::ArmStatus::State::Error, reason);
@@ -65,21 +67,27 @@ void JointControlActivity::publishStatus(manipulation_msgs::ArmStatus::State sta
 std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) const {
   const ArmKinematicsInterface& k = kinematics_.get();
   const size_t n = k.jointCount();
+  // guard: trajectory-empty
   if (t.points.empty()) return "trajectory has no point";
+  // guard: trajectory-names
   if (t.joint_names != k.jointNames()) return "trajectory's joint names are not the arm's";
   double last = -1;
   for (size_t i = 0; i < t.points.size(); ++i) {
     const auto& p = t.points[i];
     std::ostringstream os;
     os << "trajectory point " << i + 1 << " of " << t.points.size() << ": ";
+    // guard: trajectory-sizes
     if (p.positions.size() != n || p.velocities.size() != n)
       return os.str() + "wrong number of joint values";
+    // guard: trajectory-times
     if (!std::isfinite(p.time_from_start) || p.time_from_start <= last)
       return os.str() + "time_from_start does not increase";
     last = p.time_from_start;
     for (size_t j = 0; j < n; ++j) {
+      // guard: trajectory-finite
       if (!std::isfinite(p.positions[j]) || !std::isfinite(p.velocities[j]))
         return os.str() + "not finite";
+      // guard: trajectory-limits
       if (p.positions[j] < k.limits().lower[j] || p.positions[j] > k.limits().upper[j]) {
         os << "joint " << j + 1 << " = " << p.positions[j] << " rad is outside its limits";
         return os.str();
@@ -88,6 +96,7 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
   }
   for (size_t j = 0; j < n; ++j) {
     const double off = std::fabs(t.points.front().positions[j] - measured_.positions[j]);
+    // guard: start-tolerance
     if (off > startTolerance_()) {
       std::ostringstream os;
       os << "trajectory starts " << off << " rad from the arm's joint " << j + 1
@@ -119,8 +128,10 @@ Status JointControlActivity::task() {
   using State = manipulation_msgs::ArmStatus::State;
   ArmKinematicsInterface& k = kinematics_.get();
   const JointLimits& lim = k.limits();
+  // guard: read-fails
   if (ArmResult r = arm_->readJointState(measured_); !r.ok())
     return abort(std::string("reading the arm failed (") + toString(r.code) + "): " + r.message);
+  // guard: joint-count
   if (measured_.positions.size() != k.jointCount())
     return abort("the arm reported " + std::to_string(measured_.positions.size()) +
                  " joints, the kinematics has " + std::to_string(k.jointCount()));
@@ -154,6 +165,7 @@ Status JointControlActivity::task() {
     logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
                    running_.duration());
     if (arm_->takesWholeTrajectories())
+      // guard: trajectory-refused
       if (ArmResult r = arm_->sendTrajectory(running_); !r.ok())
         return abort(std::string("the arm refused the trajectory (") + toString(r.code) +
                      "): " + r.message);
@@ -173,15 +185,19 @@ Status JointControlActivity::task() {
   for (size_t j = 0; j < setpoint_.size(); ++j) {
     std::ostringstream os;
     os << "setpoint for joint " << j + 1 << " at t=" << t << " s: ";
+    // guard: setpoint-limits
     if (setpoint_[j] < lim.lower[j] || setpoint_[j] > lim.upper[j])
       return abort(os.str() + "outside the joint limits");
+    // guard: setpoint-velocity
     if (std::fabs(setpointVelocity_[j]) > lim.maxVelocity[j] * 1.001)
       return abort(os.str() + "velocity above the joint's limit");
+    // guard: setpoint-step
     if (haveLastSetpoint_ &&
         std::fabs(setpoint_[j] - lastSetpoint_[j]) > lim.maxVelocity[j] * dt * 1.05 + 1e-9) {
       os << "step of " << std::fabs(setpoint_[j] - lastSetpoint_[j]) << " rad in one period";
       return abort(os.str() + " exceeds the speed limit");
     }
+    // guard: tracking-tolerance
     if (std::fabs(setpoint_[j] - measured_.positions[j]) > trackingTolerance_()) {
       os << std::fabs(setpoint_[j] - measured_.positions[j]) << " rad from the measured joint";
       return abort(os.str() + " (TrackingTolerance)");
@@ -189,6 +205,7 @@ Status JointControlActivity::task() {
   }
   // An arm that took the whole trajectory is only watched; the others get the setpoint.
   if (!arm_->takesWholeTrajectories())
+    // guard: setpoint-refused
     if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
       return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
                    "): " + r.message);
@@ -232,6 +249,7 @@ Status JointControlActivity::task() {
     publishStatus(State::Idle);
     return Status::Ok();
   }
+  // guard: settle-timeout
   if (t - duration > settleTimeout_()) {
     std::ostringstream os;
     os << "the arm did not settle within " << settleTimeout_() << " s after the trajectory (off by "

@@ -27,6 +27,7 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
   if (jointState_.read(lastJointState_) != ReadResult::NoData) haveJointState_ = true;
   if (!haveJointState_) return "no joint state received yet";
   const double age = toSeconds(clock().now()) - lastJointState_.stamp;
+  // guard: joint-state-stale
   if (age > staleAfter_()) {
     std::ostringstream os;
     os << "the last joint state is " << age << " s old (JointStateTimeout " << staleAfter_()
@@ -34,10 +35,13 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
     return os.str();
   }
   const std::vector<double>& q = lastJointState_.positions;
+  // guard: joint-state-size
   if (q.size() != k.jointCount())
     return "the joint state has " + std::to_string(q.size()) + " positions, the arm has " +
            std::to_string(k.jointCount());
+  // guard: target-finite
   if (!cmd.target.isFinite()) return "the target pose is not finite (NaN or inf)";
+  // guard: speed-scale
   if (!(cmd.speed_scale > 0 && cmd.speed_scale <= 1)) return "speed_scale must be in (0, 1]";
 
   Transform3D here;

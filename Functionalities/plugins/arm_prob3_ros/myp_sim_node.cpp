@@ -3,13 +3,18 @@
 // under the namespace (degrees on the wire, actuator ids 1..6, READY only after connect), with
 // the simulated arm (plugin arm_simulated, limits from arm_prob3_kinematics) behind them.
 // It also publishes what move_joint received (~received_move_joint, degrees) and how many
-// move_joint calls came (~move_joint_calls, latched), for tests and for watching.
+// move_joint calls came (~move_joint_calls, latched), for tests and for watching. Each stop and
+// disconnect call is logged on stdout with its count and the move_joint calls before it
+// ("myp-sim-node: core/stop call 1 (after 57 move_joint calls)"), and the totals when the node
+// ends ("myp-sim-node: ending after 57 move_joint, 1 stop, 1 disconnect calls"): tests read
+// them to check that the robot was stopped and nothing was sent after it.
 //
 // Private parameters (~name): namespace (/PRob2R), joint_state_units (rad), joint_signs
 // (six 1/-1: myP angle = sign * simulated angle), rate (100 Hz), and fault injection:
 // refuse_calls (bool: every call fails at the transport), fail_after (int: move_joint answers
 // success=false after N calls), delay (s: every answer is late), die_after (int: the node exits
-// after N move_joint calls, as a robot that dies mid-motion).
+// after N move_joint calls, as a robot that dies mid-motion), fail_path (bool: run_simple_path
+// answers success=false).
 #include <fp_core_msgs/Calibrate.h>
 #include <fp_core_msgs/ForwardKinematics.h>
 #include <fp_core_msgs/GetListFloat.h>
@@ -65,6 +70,7 @@ class SimNode {
     priv_.param("fail_after", failAfter_, -1);
     priv_.param("die_after", dieAfter_, -1);
     priv_.param("delay", delay_, 0.0);
+    priv_.param("fail_path", failPath_, false);
     priv_.param("rate", rate_, 100.0);
     std::vector<double> signs;
     priv_.param("joint_signs", signs, std::vector<double>(6, 1.0));
@@ -109,6 +115,10 @@ class SimNode {
       publishState();
       rate.sleep();
     }
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::printf("myp-sim-node: ending after %d move_joint, %d stop, %d disconnect calls\n", moves_,
+                stops_, disconnects_);
+    std::fflush(stdout);
   }
 
  private:
@@ -116,6 +126,11 @@ class SimNode {
   bool enter() {
     if (delay_ > 0) ros::WallDuration(delay_).sleep();
     return !refuse_;
+  }
+  // With the mutex held.
+  void logCall(const char* service, int count) {
+    std::printf("myp-sim-node: %s call %d (after %d move_joint calls)\n", service, count, moves_);
+    std::fflush(stdout);
   }
   template <class Res>
   bool answer(Res& res, bool ok, const std::string& message) {
@@ -139,6 +154,7 @@ class SimNode {
   bool onDisconnect(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
+    logCall("core/disconnect", ++disconnects_);
     connected_ = false;
     status_ = GetStatus::Response::DISCONNECT;
     return answer(res, true, "disconnected");
@@ -146,6 +162,7 @@ class SimNode {
   bool onStop(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
+    logCall("core/stop", ++stops_);
     arm_->stop();
     path_.clear();
     pathIndex_ = 0;
@@ -201,6 +218,7 @@ class SimNode {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
     if (!connected_) return answer(res, false, "not connected");
+    if (failPath_) return answer(res, false, "fault injection");
     if (req.path_poses.empty() || req.velocity.size() != req.path_poses.size())
       return answer(res, false, "path_poses and velocity must have the same, non-zero size");
     path_.clear();
@@ -303,7 +321,8 @@ class SimNode {
   ros::NodeHandle priv_;
   std::string ns_, units_;
   bool refuse_ = false;
-  int failAfter_ = -1, dieAfter_ = -1, moves_ = 0;
+  bool failPath_ = false;
+  int failAfter_ = -1, dieAfter_ = -1, moves_ = 0, stops_ = 0, disconnects_ = 0;
   double delay_ = 0, rate_ = 100;
   std::vector<double> signs_;
   star::RealtimeClock clock_;

@@ -1,18 +1,22 @@
 // PluginArmSimulated: an arm that follows position setpoints, with their velocities as
 // feed-forward, within each joint's velocity and acceleration limits, on the framework's clock (so
 // it runs as fast as a simulated clock goes). It refuses setpoints outside the joint limits. Fault
-// injection for tests: refuse setpoints after N, stop answering after N reads.
+// injection for tests: refuse setpoints after N, stop answering after N reads, freeze (hold
+// still, ignoring setpoints) after N setpoints, report one joint too few after N reads. It
+// counts what it received (ArmProbe), so that tests see the driver's effect on the arm.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <random>
 #include <sstream>
 
 #include "star/ArmInterface.hpp"
+#include "star/ArmProbe.hpp"
 #include "star/Plugin.hpp"
 
 namespace star {
 
-class PluginArmSimulated final : public ArmInterface {
+class PluginArmSimulated final : public ArmInterface, public ArmProbe {
  public:
   PluginArmSimulated() {
     registerProperty(initial_);
@@ -20,6 +24,8 @@ class PluginArmSimulated final : public ArmInterface {
     registerProperty(refuseAfter_);
     registerProperty(silentAfter_);
     registerProperty(gain_);
+    registerProperty(freezeAfter_);
+    registerProperty(fewerJointsAfter_);
   }
 
   ArmResult connect(const ArmDescription& arm) override {
@@ -49,6 +55,32 @@ class PluginArmSimulated final : public ArmInterface {
   }
 
   ArmResult readJointState(manipulation_msgs::JointState& state) override {
+    const ArmResult r = measure(state);
+    if (r.ok()) injectReadFaults(state);
+    return r;
+  }
+
+  ArmResult sendJointSetpoint(const std::vector<double>& positions,
+                              const std::vector<double>& velocities) override {
+    ++counts_.sinceStop;
+    const ArmResult r = frozen() ? follow(frozenAt_, std::vector<double>(frozenAt_.size(), 0.0))
+                                 : follow(positions, velocities);
+    ++(r.ok() ? counts_.setpoints : counts_.refused);
+    return r;
+  }
+
+  ArmCallCounts callCounts() const override {
+    ArmCallCounts c;
+    c.reads = counts_.reads;
+    c.setpoints = counts_.setpoints;
+    c.refusedSetpoints = counts_.refused;
+    c.stops = counts_.stops;
+    c.setpointsSinceStop = counts_.sinceStop;
+    return c;
+  }
+
+ private:
+  ArmResult measure(manipulation_msgs::JointState& state) {
     if (!connected_) return notConnected();
     if (silentAfter_() >= 0 && reads_ >= silentAfter_())
       return ArmResult::failure(ArmResult::Code::Timeout,
@@ -65,8 +97,7 @@ class PluginArmSimulated final : public ArmInterface {
     return ArmResult::success();
   }
 
-  ArmResult sendJointSetpoint(const std::vector<double>& positions,
-                              const std::vector<double>& velocities) override {
+  ArmResult follow(const std::vector<double>& positions, const std::vector<double>& velocities) {
     if (!connected_) return notConnected();
     if (refuseAfter_() >= 0 && setpoints_ >= refuseAfter_())
       return ArmResult::failure(ArmResult::Code::Refused,
@@ -91,7 +122,10 @@ class PluginArmSimulated final : public ArmInterface {
     return ArmResult::success();
   }
 
+ public:
   ArmResult stop() override {
+    ++counts_.stops;
+    counts_.sinceStop = 0;
     if (!connected_) return notConnected();
     advanceTo(clock().now());
     command(q_, std::vector<double>(q_.size(), 0.0));  // rest here, braking within the limits
@@ -102,6 +136,22 @@ class PluginArmSimulated final : public ArmInterface {
   ArmStatusCode status() const override { return status_; }
 
  private:
+  // Fault injection on a state just read, and its count.
+  void injectReadFaults(manipulation_msgs::JointState& state) {
+    ++counts_.reads;
+    if (fewerJointsAfter_() >= 0 && counts_.reads > uint64_t(fewerJointsAfter_()) &&
+        !state.positions.empty()) {
+      state.positions.pop_back();
+      state.velocities.pop_back();
+    }
+  }
+  // After FreezeAfter accepted setpoints the arm holds where it was then, whatever it is sent.
+  bool frozen() {
+    if (freezeAfter_() < 0 || counts_.setpoints < uint64_t(freezeAfter_())) return false;
+    if (frozenAt_.empty()) frozenAt_ = q_;
+    return true;
+  }
+
   ArmResult notConnected() const {
     return ArmResult::failure(ArmResult::Code::NotConnected, "simulated arm is not connected");
   }
@@ -160,6 +210,21 @@ class PluginArmSimulated final : public ArmInterface {
   VProperty<int> silentAfter_{"StopAnsweringAfter", -1, "reads",
                               "fault injection: time out every read after this many (-1: never)",
                               valid::inRange(-1, 1 << 30)};
+
+  VProperty<int> freezeAfter_{"FreezeAfter", -1, "setpoints",
+                              "fault injection: after this many setpoints the arm brakes and "
+                              "holds still, accepting but ignoring every further one (-1: never)",
+                              valid::inRange(-1, 1 << 30)};
+  VProperty<int> fewerJointsAfter_{"ReportFewerJointsAfter", -1, "reads",
+                                   "fault injection: after this many reads every state misses "
+                                   "its last joint (-1: never)",
+                                   valid::inRange(-1, 1 << 30)};
+
+  // What the arm received (ArmProbe); atomics, as a test reads them from its own thread.
+  struct Counts {
+    std::atomic<uint64_t> reads{0}, setpoints{0}, refused{0}, stops{0}, sinceStop{0};
+  } counts_;
+  std::vector<double> frozenAt_;
 
   ArmDescription arm_;
   std::vector<double> q_, v_, target_, targetVelocity_;

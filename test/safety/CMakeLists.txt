@@ -1,0 +1,14 @@
+# Label safety: every guard of ArmDriver triggered on purpose and its effect on the arm checked
+# (docs/testing.md). scripts/mutation-test.sh builds these targets in a copy of the tree.
+add_executable(safety_tests test_driver_guards.cpp)
+target_include_directories(safety_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/component)
+target_link_libraries(safety_tests PRIVATE star_interfaces GTest::gmock GTest::gtest_main)
+target_compile_definitions(safety_tests PRIVATE
+  STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(safety_tests arm_driver arm_prob3_kinematics arm_simulated)
+include(GoogleTest)
+gtest_discover_tests(safety_tests
+  PROPERTIES LABELS safety
+             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,131 @@
+#pragma once
+// DriverRig (test/component) plus what the safety tests need: hand-made trajectories published
+// on joint_trajectory, what ToolControlActivity published there, and the counts of what the
+// simulated arm itself received (ArmProbe).
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "DriverRig.hpp"
+#include "star/ArmProbe.hpp"
+#include "star/Config.hpp"
+#include "star/manipulation_msgs/JointTrajectory.hpp"
+
+namespace startest {
+
+using star::ArmCallCounts;
+using star::manipulation_msgs::JointTrajectory;
+using star::manipulation_msgs::JointTrajectoryPoint;
+
+// The P-Rob 3's limits as urdf/prob3.urdf and the kinematics cfg give them.
+constexpr double kMaxVelocity1 = 1.74533;  // rad/s, joint 1
+
+struct SafetyRig : DriverRig {
+  star::VPublisher<JointTrajectory> trajectoryOut{"test_trajectory"};
+  star::VSubscriber<JointTrajectory> plannedIn{"test_planned", star::Semantics::queue(64)};
+  std::vector<JointTrajectory> planned;  // what ToolControlActivity published
+  uint64_t nextTrajectoryId = 1000;
+
+  star::Status configure(const std::vector<std::string>& sets = {}) {
+    if (star::Status s = DriverRig::configure(sets); !s) return s;
+    trajectoryOut.bind("joint_trajectory", "inprocess");
+    plannedIn.bind("joint_trajectory", "inprocess");
+    for (star::PortBase* p : std::initializer_list<star::PortBase*>{&trajectoryOut, &plannedIn}) {
+      p->setPath("safety." + p->name());
+      if (star::Status s = runtime.inProcess().connect(*p); !s) return s;
+    }
+    plannedIn.setActive(true);
+    return star::Status::Ok();
+  }
+  ~SafetyRig() {
+    if (!driver) return;
+    driver->stop();
+    for (star::PortBase* p : std::initializer_list<star::PortBase*>{&trajectoryOut, &plannedIn})
+      runtime.inProcess().disconnect(*p);
+  }
+
+  void step(double seconds) {
+    DriverRig::step(seconds);
+    JointTrajectory t;
+    while (plannedIn.read(t) == star::ReadResult::NewData)
+      if (t.command_id < 1000) planned.push_back(t);  // not the test's own
+  }
+
+  // The simulated arm behind the driver, as the driver's ArmInterface slot holds it.
+  const star::ArmProbe* probe() const {
+    for (star::VariantActivity* a : driver->activities())
+      for (star::FunctionalitySlot* f : a->functionalities())
+        if (f->name() == "ArmInterface") return dynamic_cast<const star::ArmProbe*>(f->base());
+    return nullptr;
+  }
+  ArmCallCounts counts() const {
+    const star::ArmProbe* p = probe();
+    EXPECT_NE(p, nullptr) << "the ArmInterface is not the simulated arm";
+    return p ? p->callCounts() : ArmCallCounts{};
+  }
+
+  uint64_t publish(JointTrajectory t) {
+    t.command_id = ++nextTrajectoryId;
+    if (t.joint_names.empty()) t.joint_names = jointState().names;
+    trajectoryOut.write(t);
+    return t.command_id;
+  }
+
+  // Steps until the command has a status in `states` (Done or Error by default).
+  std::optional<ArmStatus> waitForStatus(uint64_t id, double timeout = 30) {
+    for (double t = 0; t < timeout; t += 0.05) {
+      for (const ArmStatus& s : statuses)
+        if (s.command_id == id &&
+            (s.state == ArmStatus::State::Done || s.state == ArmStatus::State::Error))
+          return s;
+      step(0.05);
+    }
+    return std::nullopt;
+  }
+};
+
+// A smooth move of one joint by `delta` rad in `duration` s (cosine profile: at rest at both
+// ends), points every `dt` s, velocities the profile's derivative.
+inline JointTrajectory smoothMove(const std::vector<double>& q0, size_t joint, double delta,
+                                  double duration, double dt = 0.01) {
+  JointTrajectory t;
+  const size_t steps = static_cast<size_t>(std::ceil(duration / dt));
+  for (size_t i = 0; i <= steps; ++i) {
+    const double time = std::min(duration, static_cast<double>(i) * dt);
+    JointTrajectoryPoint p{q0, std::vector<double>(q0.size(), 0.0), time};
+    p.positions[joint] += delta * 0.5 * (1 - std::cos(M_PI * time / duration));
+    p.velocities[joint] = delta * 0.5 * M_PI / duration * std::sin(M_PI * time / duration);
+    t.points.push_back(std::move(p));
+  }
+  return t;
+}
+
+// urdf/prob3.urdf with joint 1's upper limit at `upper` rad, written to a temporary file.
+inline std::string urdfWithJoint1Upper(double upper) {
+  std::ifstream in(STAR_SOURCE_DIR "/urdf/prob3.urdf");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "upper=\"2.95903\"";  // joint 1's, the first in the file
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "no " << from << " in prob3.urdf";
+  if (at != std::string::npos)
+    text.replace(at, from.size(), "upper=\"" + std::to_string(upper) + "\"");
+  const std::string path = ::testing::TempDir() + "/prob3_joint1_upper.urdf";
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The KDL plugin's shipped properties with another URDF, for a run-time swap.
+inline star::FunctionalityEntry kinematicsWithUrdf(const std::string& urdf) {
+  star::FunctionalityEntry e{"Kinematics", "arm_prob3_kinematics", {"safety test", 0}, {}};
+  auto cfg =
+      star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/arm_prob3_kinematics.xml");
+  EXPECT_TRUE(cfg.ok()) << cfg.reason();
+  if (cfg)
+    for (star::PropertyEntry p : cfg->properties) {
+      if (p.name == "Urdf") p.value = urdf;
+      e.properties.push_back(p);
+    }
+  return e;
+}
+
+}  // namespace startest

@@ -1,0 +1,304 @@
+// Every guard of ArmDriver triggered on purpose, on the simulated arm and clock, and its effect
+// checked on the arm itself: the reason on arm_status names the guard, the arm received stop,
+// and nothing reached the arm after it. scripts/mutation-test.sh disables each guard (marked
+// `// guard: <name>` in the driver) in turn and requires these tests to fail.
+#include "SafetyRig.hpp"
+
+namespace {
+
+using namespace startest;
+using ::testing::HasSubstr;
+using State = ArmStatus::State;
+
+const std::vector<double> kReady = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+
+// After a fault: the driver is in Error and says why; the arm was stopped at the fault and
+// again when the activity quit (two stop calls, no setpoint after the first); every setpoint
+// the arm accepted was published on joint_command and nothing else; and a second later still
+// nothing more has reached the arm.
+void expectStoppedAtTheFault(SafetyRig& rig, const std::optional<ArmStatus>& status,
+                             const std::string& guard) {
+  ASSERT_TRUE(status.has_value()) << "no Done or Error for the command";
+  EXPECT_EQ(status->state, State::Error) << status->reason;
+  EXPECT_THAT(status->reason, HasSubstr(guard));
+  EXPECT_EQ(rig.driver->state(), star::State::Error);
+  EXPECT_THAT(rig.driver->errorReason(), HasSubstr(guard));
+  const ArmCallCounts at = rig.counts();
+  EXPECT_EQ(at.stops, 2u) << "stop at the fault, and again at quit";
+  EXPECT_EQ(at.setpointsSinceStop, 0u);
+  EXPECT_EQ(rig.setpoints.size(), at.setpoints);
+  const size_t commands = rig.setpoints.size();
+  rig.step(1.0);
+  const ArmCallCounts later = rig.counts();
+  EXPECT_EQ(later.setpoints, at.setpoints);
+  EXPECT_EQ(later.refusedSetpoints, at.refusedSetpoints);
+  EXPECT_EQ(later.stops, at.stops);
+  EXPECT_EQ(rig.setpoints.size(), commands);
+}
+
+struct Started {
+  SafetyRig rig;
+  explicit Started(const std::vector<std::string>& sets = {}) {
+    const star::Status c = rig.configure(sets);
+    EXPECT_TRUE(c.ok()) << c.reason();
+    if (c) {
+      EXPECT_TRUE(rig.start().ok());
+    }
+  }
+};
+
+// --- the per-setpoint checks ------------------------------------------------------------------
+
+// A trajectory's points are checked against the limits when it arrives, and the setpoints lie
+// between them, so no trajectory alone reaches this guard: the limits narrow under a running
+// trajectory, through a run-time swap of the kinematics (which the driver allows) to a URDF
+// whose joint 1 ends at 0.15 rad.
+TEST(SafetyGuards, SetpointOutsideTheLimitsAfterTheLimitsNarrowed) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  rig.step(0.3);
+  ASSERT_FALSE(rig.setpoints.empty());
+  ASSERT_LT(rig.setpoints.back().positions[0], 0.1);
+  const star::Status swapped =
+      rig.driver->swapFunctionality(kinematicsWithUrdf(urdfWithJoint1Upper(0.15)));
+  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  expectStoppedAtTheFault(rig, rig.waitForStatus(id), "outside the joint limits");
+  for (const JointState& c : rig.setpoints) EXPECT_LE(c.positions[0], 0.15);
+}
+
+// check() does not bound the velocities, only their finiteness: the feed-forward between two
+// points rises to 3 rad/s on joint 1 (limit 1.745) while the positions stand still.
+TEST(SafetyGuards, SetpointVelocityAboveTheLimit) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  JointTrajectory t;
+  const std::vector<double> rest(6, 0.0);
+  std::vector<double> fast = rest;
+  fast[0] = 3.0;
+  t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.5}, {kReady, fast, 0.6}, {kReady, rest, 1.0}};
+  const uint64_t id = rig.publish(t);
+  const auto status = rig.waitForStatus(id);
+  EXPECT_GT(rig.setpoints.size(), 30u);  // the still part went out
+  expectStoppedAtTheFault(rig, status, "velocity above the joint's limit");
+  for (const JointState& c : rig.setpoints) EXPECT_LE(std::fabs(c.velocities[0]), kMaxVelocity1);
+}
+
+// Points within the limits, at rest, but 0.05 rad apart in 10 ms on joint 1: each setpoint is
+// within TrackingTolerance of the arm, the step between two is not within the speed limit.
+TEST(SafetyGuards, StepTooLargeForOnePeriod) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  std::vector<double> ahead = kReady;
+  ahead[0] += 0.05;
+  const std::vector<double> rest(6, 0.0);
+  JointTrajectory t;
+  t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.3}, {ahead, rest, 0.31}, {ahead, rest, 1.0}};
+  const uint64_t id = rig.publish(t);
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "exceeds the speed limit");
+  EXPECT_GT(rig.setpoints.size(), 20u);  // the still part went out
+  for (const JointState& c : rig.setpoints) EXPECT_LT(c.positions[0] - kReady[0], 0.025);
+}
+
+// The arm's drives stop following after 20 setpoints (FreezeAfter): the setpoints run away
+// from the measured joints until TrackingTolerance (0.1 rad) trips.
+TEST(SafetyGuards, TrackingToleranceWhenTheArmFreezes) {
+  Started s({"ArmDriver.ArmInterface.FreezeAfter=20"});
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.4, 1.5));
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "(TrackingTolerance)");
+  EXPECT_GT(rig.counts().setpoints, 20u);
+  // It tripped on the way, not at the end: the last setpoint is short of the goal.
+  ASSERT_FALSE(rig.setpoints.empty());
+  EXPECT_LT(rig.setpoints.back().positions[0], 0.3);
+}
+
+// The arm never moves (frozen from the start), the trajectory is shorter than
+// TrackingTolerance: it ends with the arm 0.05 rad off, and SettleTimeout (2 s) trips.
+TEST(SafetyGuards, SettleTimeoutWhenTheArmDoesNotArrive) {
+  Started s({"ArmDriver.ArmInterface.FreezeAfter=0"});
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.05, 0.5));
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "did not settle within 2 s");
+  for (const ArmStatus& st : rig.statuses) EXPECT_NE(st.state, State::Done);
+}
+
+// --- the arm's own refusals and failures ------------------------------------------------------
+
+TEST(SafetyGuards, RefusedSetpoint) {
+  Started s({"ArmDriver.ArmInterface.RefuseSetpointsAfter=30"});
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "refused the setpoint");
+  EXPECT_EQ(rig.counts().setpoints, 30u);
+  EXPECT_EQ(rig.counts().refusedSetpoints, 1u);  // the driver did not try again
+}
+
+TEST(SafetyGuards, ReadThatFails) {
+  Started s({"ArmDriver.ArmInterface.StopAnsweringAfter=40"});
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "reading the arm failed");
+  EXPECT_THAT(status->reason, HasSubstr("stopped answering"));
+  EXPECT_EQ(rig.counts().reads, 40u);
+}
+
+TEST(SafetyGuards, ArmReportingTheWrongNumberOfJoints) {
+  Started s({"ArmDriver.ArmInterface.ReportFewerJointsAfter=40"});
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  const auto status = rig.waitForStatus(id);
+  expectStoppedAtTheFault(rig, status, "the arm reported 5 joints, the kinematics has 6");
+}
+
+// --- quitting -----------------------------------------------------------------------------------
+
+// Stopping the component mid-motion (what star-deploy does on SIGINT) stops the arm: one stop,
+// nothing after it.
+TEST(SafetyGuards, QuitMidMotionStopsTheArm) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  rig.step(0.5);
+  const ArmCallCounts moving = rig.counts();
+  ASSERT_GT(moving.setpoints, 20u);
+  EXPECT_EQ(moving.stops, 0u);
+  ASSERT_TRUE(rig.driver->stop().ok());
+  const ArmCallCounts stopped = rig.counts();
+  EXPECT_EQ(stopped.stops, 1u);
+  EXPECT_EQ(stopped.setpointsSinceStop, 0u);
+  rig.step(0.5);
+  EXPECT_EQ(rig.counts().setpoints, stopped.setpoints);
+}
+
+// --- trajectories refused by check() while another motion runs ------------------------------
+
+// Each bad trajectory is otherwise valid and would move joint 6, which the running motion
+// (joint 1 by 0.3 rad) leaves alone: if it were taken, joint 6 would move and the running
+// motion would not reach its goal.
+struct BadTrajectory {
+  const char* name;
+  const char* reason;
+  std::function<void(JointTrajectory&)> spoil;
+};
+
+void PrintTo(const BadTrajectory& b, std::ostream* os) { *os << b.name; }
+
+class RejectedWhileMoving : public ::testing::TestWithParam<BadTrajectory> {};
+
+TEST_P(RejectedWhileMoving, TheRunningMotionGoesOnAndReachesItsGoal) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  const uint64_t running = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  rig.step(0.5);  // moving
+  ASSERT_GT(rig.setpoints.size(), 20u);
+  const JointState here = rig.jointState();
+  JointTrajectory bad = smoothMove(here.positions, 5, 0.2, 1.0);
+  bad.joint_names = here.names;
+  GetParam().spoil(bad);
+  const size_t before = rig.statuses.size();
+  const uint64_t refused = rig.publish(bad);
+  const auto rejection = rig.waitForStatus(refused, 1.0);
+  ASSERT_TRUE(rejection.has_value()) << "no answer to the bad trajectory";
+  EXPECT_EQ(rejection->state, State::Error);
+  EXPECT_THAT(rejection->reason, HasSubstr("trajectory rejected: "));
+  EXPECT_THAT(rejection->reason, HasSubstr(GetParam().reason));
+  EXPECT_GT(rig.statuses.size(), before);
+  const auto done = rig.waitForStatus(running);
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+  EXPECT_NEAR(done->joints[0], 0.3, 1e-3);
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+  for (const JointState& c : rig.setpoints) EXPECT_EQ(c.positions[5], kReady[5]);
+  EXPECT_EQ(rig.counts().stops, 0u);
+}
+
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+INSTANTIATE_TEST_SUITE_P(
+    SafetyGuards, RejectedWhileMoving,
+    ::testing::Values(
+        BadTrajectory{"NoPoint", "trajectory has no point",
+                      [](JointTrajectory& t) { t.points.clear(); }},
+        BadTrajectory{"OtherJointNames", "joint names are not the arm's",
+                      [](JointTrajectory& t) { t.joint_names[5] = "wrist"; }},
+        BadTrajectory{"TooFewPositions", "wrong number of joint values",
+                      [](JointTrajectory& t) { t.points[3].positions.pop_back(); }},
+        BadTrajectory{"TooManyVelocities", "wrong number of joint values",
+                      [](JointTrajectory& t) { t.points[3].velocities.push_back(0.0); }},
+        BadTrajectory{"NanPosition", "not finite",
+                      [](JointTrajectory& t) { t.points[3].positions[5] = kNan; }},
+        BadTrajectory{"InfiniteVelocity", "not finite",
+                      [](JointTrajectory& t) { t.points[3].velocities[5] = kInf; }},
+        BadTrajectory{"TimeGoingBack", "time_from_start does not increase",
+                      [](JointTrajectory& t) { t.points[3].time_from_start = 0.01; }},
+        BadTrajectory{"NanTime", "time_from_start does not increase",
+                      [](JointTrajectory& t) { t.points[3].time_from_start = kNan; }},
+        BadTrajectory{"OutsideTheLimits", "outside its limits",
+                      [](JointTrajectory& t) { t.points[50].positions[5] = 3.0; }},  // 2.958
+        BadTrajectory{"StartsAwayFromTheArm", "(StartTolerance",
+                      [](JointTrajectory& t) {
+                        for (auto& p : t.points) p.positions[5] += 0.05;
+                      }}),
+    [](const ::testing::TestParamInfo<BadTrajectory>& i) { return std::string(i.param.name); });
+
+// --- ToolControlActivity: refused commands send nothing --------------------------------------
+
+// A refused command: an Error with the reason, no trajectory planned, nothing sent to the arm.
+void expectRefused(SafetyRig& rig, uint64_t id, const std::string& guard) {
+  const auto status = rig.waitForStatus(id, 2.0);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->state, State::Error);
+  EXPECT_THAT(status->reason, HasSubstr(guard));
+  rig.step(0.5);
+  EXPECT_TRUE(rig.planned.empty()) << rig.planned.size() << " trajectories published";
+  EXPECT_EQ(rig.counts().setpoints, 0u);
+  EXPECT_TRUE(rig.setpoints.empty());
+  EXPECT_EQ(rig.driver->state(), star::State::Running);  // a refused command is not a fault
+}
+
+const star::Transform3D kNear = star::Transform3D::fromXYZRPY(0.38, 0.02, 0.22, M_PI, 0, M_PI);
+
+TEST(SafetyGuards, CommandWithANonFiniteTargetIsRefused) {
+  Started s;
+  const auto target = star::Transform3D::fromXYZRPY(0.38, 0.02, NAN, M_PI, 0, M_PI);
+  expectRefused(s.rig, s.rig.send(target), "the target pose is not finite");
+}
+
+TEST(SafetyGuards, CommandWithASpeedScaleOutOfRangeIsRefused) {
+  for (double scale : {0.0, -0.5, 1.5, kNan}) {
+    Started s;
+    ToolMotionCommand c;
+    c.id = ++s.rig.nextId;
+    c.target = kNear;
+    c.speed_scale = scale;
+    s.rig.commandOut.write(c);
+    expectRefused(s.rig, c.id, "speed_scale must be in (0, 1]");
+  }
+}
+
+// Between two driver periods, a joint state of another size or an old one takes the place of
+// the driver's own: the command is planned from it, and refused.
+TEST(SafetyGuards, CommandOnAWrongSizedJointStateIsRefused) {
+  Started s;
+  JointState bad = s.rig.jointState();
+  bad.positions.resize(3);
+  s.rig.jointStateOut.write(bad);
+  expectRefused(s.rig, s.rig.send(kNear), "joint state has 3 positions, the arm has 6");
+}
+
+TEST(SafetyGuards, CommandOnAStaleJointStateIsRefused) {
+  Started s;
+  JointState stale = s.rig.jointState();
+  stale.stamp -= 5.0;
+  s.rig.jointStateOut.write(stale);
+  expectRefused(s.rig, s.rig.send(kNear), "(JointStateTimeout");
+}
+
+}  // namespace
