@@ -12,3 +12,17 @@ gtest_discover_tests(safety_tests
   PROPERTIES LABELS safety
              ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
   DISCOVERY_TIMEOUT 60)
+
+# The same over ROS, through star-deploy and myp-sim-node in child processes: labels safety and
+# ros (they need ROS_MASTER_URI, as the ros tests do).
+add_executable(safety_ros_tests test_ros_guards.cpp)
+target_include_directories(safety_ros_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/common)
+target_link_libraries(safety_ros_tests PRIVATE GTest::gmock GTest::gtest_main)
+target_compile_definitions(safety_ros_tests PRIVATE
+  STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin" STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(safety_ros_tests myp-sim-node star-deploy arm_prob3_ros arm_driver tool_input
+  arm_prob3_kinematics arm_simulated)
+gtest_discover_tests(safety_ros_tests
+  PROPERTIES LABELS "safety;ros" RUN_SERIAL TRUE
+             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf;STAR_PLUGIN_PATH=${CMAKE_BINARY_DIR}/lib"
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,160 @@
+// The driver's guards over ROS, through star-deploy (prob3_ros_sim.xml) and myp-sim-node in
+// child processes, against the ROS master of ROS_MASTER_URI: that stop and disconnect reach the
+// robot, on a signal mid-motion and on a fault, and nothing is sent after the stop. What the
+// robot received is read from myp-sim-node's log: a line per stop and disconnect call, with
+// the move_joint calls before it, and the totals when it ends.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <regex>
+#include <thread>
+
+#include "ChildProcess.hpp"  // test/common
+
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+
+std::string uniqueTag() {
+  static int counter = 0;
+  return "star_safety_" + std::to_string(getpid()) + "_" + std::to_string(++counter);
+}
+
+// What myp-sim-node counted until it ended.
+struct RobotCalls {
+  int moves = -1, stops = -1, disconnects = -1;
+  int movesBeforeFirstStop = -1;
+};
+
+// myp-sim-node in its own namespace.
+class SimNode {
+ public:
+  explicit SimNode(const std::vector<std::string>& params)
+      : tag_(uniqueTag()),
+        process_(arguments(tag_, params), ::testing::TempDir() + "/" + tag_ + ".log") {
+    if (!process_.waitForOutput("serving", 15s))
+      ADD_FAILURE() << "myp-sim-node did not start: " << process_.output();
+  }
+  std::string ns() const { return "/" + tag_; }
+
+  // Ends the node (SIGINT) and reads what it counted.
+  RobotCalls finish() {
+    process_.interrupt();
+    EXPECT_EQ(process_.wait(10s), 0) << process_.output();
+    const std::string log = process_.output();
+    RobotCalls c;
+    std::smatch m;
+    if (std::regex_search(
+            log, m,
+            std::regex(R"(ending after (\d+) move_joint, (\d+) stop, (\d+) disconnect calls)"))) {
+      c.moves = std::stoi(m[1]);
+      c.stops = std::stoi(m[2]);
+      c.disconnects = std::stoi(m[3]);
+    } else {
+      ADD_FAILURE() << "no totals in myp-sim-node's log:\n" << log;
+    }
+    if (std::regex_search(log, m,
+                          std::regex(R"(core/stop call 1 \(after (\d+) move_joint calls\))")))
+      c.movesBeforeFirstStop = std::stoi(m[1]);
+    return c;
+  }
+  std::string output() const { return process_.output(); }
+
+ private:
+  static std::vector<std::string> arguments(const std::string& tag,
+                                            const std::vector<std::string>& params) {
+    std::vector<std::string> args = {STAR_BIN_DIR "/myp-sim-node", "__name:=myp_" + tag,
+                                     "_namespace:=/" + tag};
+    args.insert(args.end(), params.begin(), params.end());
+    return args;
+  }
+  std::string tag_;
+  startest::ChildProcess process_;
+};
+
+// star-deploy running prob3_ros_sim.xml against the node.
+class Deploy : public startest::ChildProcess {
+ public:
+  Deploy(const SimNode& node, const std::vector<std::string>& sets)
+      : ChildProcess(arguments(node, sets),
+                     ::testing::TempDir() + "/deploy" + node.ns().substr(1) + ".log") {}
+
+ private:
+  static std::vector<std::string> arguments(const SimNode& node,
+                                            const std::vector<std::string>& sets) {
+    std::vector<std::string> a = {STAR_BIN_DIR "/star-deploy",
+                                  STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
+                                  "ArmDriver.ArmInterface.Namespace=" + node.ns()};
+    for (const auto& s : sets) {
+      a.push_back("--set");
+      a.push_back(s);
+    }
+    return a;
+  }
+};
+
+// The robot was stopped and disconnected once, and no move_joint came after the stop.
+void expectStoppedAndDisconnected(const RobotCalls& c, bool moved) {
+  EXPECT_EQ(c.stops, 1);
+  EXPECT_EQ(c.disconnects, 1);
+  EXPECT_EQ(c.movesBeforeFirstStop, c.moves) << "move_joint calls after the stop";
+  if (moved) {
+    EXPECT_GT(c.moves, 10);
+  }
+}
+
+// A signal while the arm moves (slowly: SpeedScale 0.2): star-deploy ends with 130, and stop and
+// disconnect reached the robot, nothing after them.
+void interruptMidMotion(int signal) {
+  SimNode node({});
+  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
+  // Well into the motion: the third progress line (one every 0.25 s).
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  auto progressLines = [&] {
+    const std::string out = run.output();
+    int n = 0;
+    for (size_t at = out.find("mm to the goal"); at != std::string::npos;
+         at = out.find("mm to the goal", at + 1))
+      ++n;
+    return n;
+  };
+  while (progressLines() < 3 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(20ms);
+  ASSERT_GE(progressLines(), 3) << run.output();
+  kill(run.pid(), signal);
+  EXPECT_EQ(run.wait(20s), 130) << run.output();
+  EXPECT_THAT(run.output(), ::testing::Not(HasSubstr("done in")));  // it was still moving
+  expectStoppedAndDisconnected(node.finish(), true);
+}
+
+TEST(SafetyRos, SigintMidMotionStopsAndDisconnectsTheRobot) { interruptMidMotion(SIGINT); }
+
+TEST(SafetyRos, SigtermMidMotionStopsAndDisconnectsTheRobot) { interruptMidMotion(SIGTERM); }
+
+// move_joint answers success=false after 40 calls: the driver's guard stops the robot.
+TEST(SafetyRos, RefusedMoveStopsAndDisconnectsTheRobot) {
+  SimNode node({"_fail_after:=40"});
+  Deploy run(node, {});
+  EXPECT_EQ(run.wait(30s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("the arm refused the setpoint"));
+  const RobotCalls c = node.finish();
+  expectStoppedAndDisconnected(c, true);
+  EXPECT_EQ(c.moves, 41);  // 40 accepted, the 41st refused, none after
+}
+
+// StreamMode run_simple_path, and the robot refuses the path: the driver's guard stops it.
+TEST(SafetyRos, RefusedPathStopsAndDisconnectsTheRobot) {
+  SimNode node({"_fail_path:=true"});
+  Deploy run(node, {"ArmDriver.ArmInterface.StreamMode=run_simple_path"});
+  EXPECT_EQ(run.wait(30s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("the arm refused the trajectory"));
+  const RobotCalls c = node.finish();
+  expectStoppedAndDisconnected(c, false);
+  EXPECT_EQ(c.moves, 0);
+}
+
+}  // namespace
