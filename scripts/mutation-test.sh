@@ -1,37 +1,124 @@
 #!/usr/bin/env bash
 # Mutation test of the driver's safety net (docs/testing.md): disables each guard of the driver
-# in turn, in a copy of the tree, rebuilds what the safety tests need and requires them to fail.
-# Prints which guard survived and exits 1 if any did (2 if the run itself could not be made).
+# in turn, in a copy of the tree, and requires the safety tests to fail for every one. Prints
+# which guard survived and exits 1 if any did (2 if the run itself could not be made).
 #
-# A guard is the statement right after a `// guard: <name>` comment, in any tracked file. It is
-# disabled thus: an `if (...)` gets `false` as its condition (after the init-statement of an
-# `if (init; cond)`, which still runs); any other statement becomes `(void)0;`. A guard whose
-# mutant does not compile is an error: the marker is on a statement this script cannot disable.
+# A guard is the statement right after a `// guard: <name>` comment, in any tracked C++ file.
+# Disabled, an `if (...)` has `false` for its condition (after the init-statement of an
+# `if (init; cond)`, which still runs); any other statement is left out. So that the whole run
+# costs one build, the copy is compiled once with every guard switchable at run time (a
+# mutation schema): `if (cond)` becomes `if (!starMutant("<name>") && (cond))`, and the tests
+# run once per guard with STAR_MUTANT=<name> (the ROS tests' child processes inherit it). With
+# STAR_MUTANT unset the copy is the tree, and the tests must pass: that is checked first. A
+# marker on a statement the script cannot rewrite fails the build: an error, not a survivor.
 #
 #   bash scripts/mutation-test.sh [NAME...]   only the guards named (default: all)
 #   bash scripts/mutation-test.sh --list      the guards found, and where
-#   bash scripts/mutation-test.sh --diff NAME the mutant of one guard, as a diff
+#   bash scripts/mutation-test.sh --diff NAME the guard disabled, as a diff of its file
 #
-# The copy lives in build-mutation/tree (its build in build-mutation/tree/build, reused across
-# mutants and runs; ccache makes a rebuild of an already seen mutant a cache hit). Only the
-# safety tests run, each binary stopping at its first failure (--gtest_fail_fast); the ROS
-# safety tests (they need a ROS master; one is started when ROS_MASTER_URI is not set) run only
-# for a mutant that survived the simulated ones.
+# The copy lives in build-mutation/tree, its build in build-mutation/tree/build (reused across
+# runs: only what changed is rebuilt, through ccache). Only the safety tests run, each binary
+# stopping at its first failure (--gtest_fail_fast); the ROS safety tests (they need a ROS
+# master: one is started when ROS_MASTER_URI is not set) run only for a guard that survived
+# the simulated ones.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 work="$root/build-mutation"
 tree="$work/tree"
 build="$tree/build"
-sim_targets=(safety_tests)
-ros_targets=(safety_ros_tests)
+sim_tests=safety_tests
+ros_tests=safety_ros_tests
 
-# The guards: "file:line:name" for each marker in the tracked files.
+# The guards: "file:line:name" for each marker in the tracked (and new) C++ files.
 list_guards() {
   (cd "$root" && git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' |
     while read -r f; do
       [ -f "$f" ] && grep -n -E '^[[:space:]]*// guard: [A-Za-z0-9_-]+' "$f" |
         sed -E "s|^([0-9]+):[[:space:]]*// guard: ([A-Za-z0-9_-]+).*|$f:\1:\2|" || true
     done)
+}
+
+# rewrite MODE SRC OUT NAME...: MODE "false" disables the guards named; "schema" makes each
+# switchable by STAR_MUTANT. Fails when a marker is not followed by a statement it can rewrite.
+rewrite() {
+  python3 - "$@" <<'PY'
+import re, sys
+mode, src, out, names = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+text = open(src).read()
+
+def skip_quoted(s, k):
+    q = s[k]
+    k += 1
+    while s[k] != q:
+        k += 2 if s[k] == '\\' else 1
+    return k
+
+def scan(s, pos, stop):
+    """Index of the first char in `stop` at nesting depth 0 from pos, skipping literals."""
+    depth = 0
+    while pos < len(s):
+        c = s[pos]
+        if c in '"\'':
+            pos = skip_quoted(s, pos)
+        elif c in '([{':
+            depth += 1
+        elif c in ')]}':
+            if depth == 0 and c in stop:
+                return pos
+            depth -= 1
+        elif depth == 0 and c in stop:
+            return pos
+        pos += 1
+    sys.exit("mutation-test: unbalanced statement after a guard marker in " + src)
+
+for name in names:
+    m = re.search(r'^[ \t]*// guard: ' + re.escape(name) + r'\b[^\n]*\n', text, re.M)
+    if not m:
+        sys.exit("mutation-test: no marker for " + name + " in " + src)
+    i = m.end()
+    while True:  # blank and comment lines up to the statement
+        end = text.find('\n', i)
+        line = text[i:end if end >= 0 else len(text)]
+        if line.strip() == '' or line.strip().startswith('//'):
+            i = end + 1
+            continue
+        break
+    i += len(line) - len(line.lstrip())
+    off = '!starMutant("%s")' % name
+    if re.match(r'if\s*\(', text[i:]):
+        open_paren = text.index('(', i)
+        close = scan(text, open_paren + 1, ')')
+        inner = text[open_paren + 1:close]
+        cut, depth, k = 0, 0, 0  # the condition starts after the last top-level ';'
+        while k < len(inner):
+            c = inner[k]
+            if c in '"\'':
+                k = skip_quoted(inner, k)
+            elif c in '([{':
+                depth += 1
+            elif c in ')]}':
+                depth -= 1
+            elif c == ';' and depth == 0:
+                cut = k + 1
+            k += 1
+        start = open_paren + 1 + cut
+        cond = text[start:close].strip()
+        new = 'false' if mode == 'false' else '%s && (%s)' % (off, cond)
+        text = text[:start] + (' ' if cut else '') + new + text[close:]
+    else:
+        end = scan(text, i, ';')
+        stmt = text[i:end + 1]
+        new = '(void)0;' if mode == 'false' else 'if (%s) { %s }' % (off, stmt)
+        text = text[:i] + new + text[end + 1:]
+
+if mode == 'schema' and names:
+    text = ('// Mutation schema written by scripts/mutation-test.sh: STAR_MUTANT names the guard\n'
+            '// that is disabled.\n#include <cstdlib>\n#include <cstring>\n'
+            'namespace {\n[[maybe_unused]] bool starMutant(const char* name) {\n'
+            '  static const char* const active = std::getenv("STAR_MUTANT");\n'
+            '  return active && std::strcmp(active, name) == 0;\n}\n}  // namespace\n' + text)
+open(out, 'w').write(text)
+PY
 }
 
 mapfile -t guards < <(list_guards)
@@ -44,148 +131,71 @@ if [ -n "$dups" ]; then
   echo "mutation-test: guard names used twice: $dups" >&2
   exit 2
 fi
-if [ "${1:-}" = "--list" ]; then
-  printf '%s\n' "${guards[@]}"
-  exit 0
-fi
-if [ $# -gt 0 ] && [ "$1" != "--diff" ]; then
+find_guard() { printf '%s\n' "${guards[@]}" | awk -F: -v n="$1" '$3 == n'; }
+case "${1:-}" in
+  --list)
+    printf '%s\n' "${guards[@]}"
+    exit 0
+    ;;
+  --diff)
+    g="$(find_guard "${2:-}")"
+    [ -n "$g" ] || { echo "mutation-test: no guard named '${2:-}' (see --list)" >&2; exit 2; }
+    out="$(mktemp)"
+    rewrite false "$root/${g%%:*}" "$out" "$2"
+    diff -u "$root/${g%%:*}" "$out" || true
+    rm -f "$out"
+    exit 0
+    ;;
+esac
+if [ $# -gt 0 ]; then
   selected=()
   for name in "$@"; do
-    match="$(printf '%s\n' "${guards[@]}" | awk -F: -v n="$name" '$3 == n' || true)"
-    if [ -z "$match" ]; then
-      echo "mutation-test: no guard named '$name' (see --list)" >&2
-      exit 2
-    fi
-    selected+=("$match")
+    g="$(find_guard "$name")"
+    [ -n "$g" ] || { echo "mutation-test: no guard named '$name' (see --list)" >&2; exit 2; }
+    selected+=("$g")
   done
   guards=("${selected[@]}")
 fi
 
-# Writes FILE with the guard NAME disabled to OUT; fails when the statement is not found.
-mutate() {
-  python3 - "$1" "$2" "$3" <<'PY'
-import re, sys
-src, name, out = sys.argv[1], sys.argv[2], sys.argv[3]
-text = open(src).read()
-m = re.search(r'^[ \t]*// guard: ' + re.escape(name) + r'\b[^\n]*\n', text, re.M)
-if not m:
-    sys.exit("no marker for " + name)
-i = m.end()
-# Skip blank and comment lines up to the statement.
-while True:
-    line_end = text.find('\n', i)
-    line = text[i:line_end if line_end >= 0 else len(text)]
-    if line.strip() == '' or line.strip().startswith('//'):
-        i = line_end + 1
-        continue
-    break
-i += len(line) - len(line.lstrip())
-
-def scan(pos, stop):
-    """Index of the first top-level char in `stop` from pos, skipping strings and nesting."""
-    depth = 0
-    while pos < len(text):
-        c = text[pos]
-        if c in '"\'':
-            q = c
-            pos += 1
-            while text[pos] != q:
-                pos += 2 if text[pos] == '\\' else 1
-        elif c in '([{':
-            depth += 1
-        elif c in ')]}':
-            if depth == 0 and c in stop:
-                return pos
-            depth -= 1
-        elif depth == 0 and c in stop:
-            return pos
-        pos += 1
-    sys.exit("unbalanced statement after the marker of " + name)
-
-if re.match(r'if\s*\(', text[i:]):
-    open_paren = text.index('(', i)
-    close = scan(open_paren + 1, ')')
-    inner = text[open_paren + 1:close]
-    # The condition starts after the last top-level ';' (the init-statement stays).
-    cut, depth, k = 0, 0, 0
-    while k < len(inner):
-        c = inner[k]
-        if c in '"\'':
-            q = c
-            k += 1
-            while inner[k] != q:
-                k += 2 if inner[k] == '\\' else 1
-        elif c in '([{':
-            depth += 1
-        elif c in ')]}':
-            depth -= 1
-        elif c == ';' and depth == 0:
-            cut = k + 1
-        k += 1
-    cond_start = open_paren + 1 + cut
-    text = text[:cond_start] + (' false' if cut else 'false') + text[close:]
-else:
-    end = scan(i, ';')
-    text = text[:i] + '(void)0' + text[end:]
-open(out, 'w').write(text)
-PY
-}
-
-if [ "${1:-}" = "--diff" ]; then
-  g="$(printf '%s\n' "${guards[@]}" | awk -F: -v n="${2:-}" '$3 == n')"
-  [ -n "$g" ] || { echo "mutation-test: no guard named '${2:-}'" >&2; exit 2; }
-  out="$(mktemp)"
-  mutate "$root/${g%%:*}" "${2}" "$out"
-  diff -u "$root/${g%%:*}" "$out" || true
-  rm -f "$out"
-  exit 0
-fi
-
-# The copy: every tracked (and untracked, not ignored) file, copied only when it differs so that
-# make rebuilds only what changed since the last run.
-sync_tree() {
-  mkdir -p "$tree"
-  (cd "$root" && git ls-files -co --exclude-standard) | while read -r f; do
-    [ -f "$root/$f" ] || continue
-    if ! cmp -s "$root/$f" "$tree/$f"; then
-      mkdir -p "$(dirname "$tree/$f")"
-      cp "$root/$f" "$tree/$f"  # a new mtime: make rebuilds what depends on it
-    fi
-  done
-}
-
-build_targets() {  # quiet; the log is kept for a failure
-  cmake --build "$build" -j2 --target "$@" >"$work/build.log" 2>&1
-}
-
-# Runs one test binary, stopping at its first failure; prints the first failed test, if any.
-run_tests() {
-  local bin="$1" log="$work/test.log"
-  if env STAR_CFG_PATH="$tree/cfg:$tree/urdf" STAR_PLUGIN_PATH="$build/lib" \
-    timeout 600 "$build/bin/$bin" --gtest_fail_fast >"$log" 2>&1; then
-    return 0
-  fi
-  local failed
-  failed="$(grep -m1 -E '^\[  FAILED  \] [A-Za-z]' "$log" | sed -E 's/^\[  FAILED  \] ([^ ,]+).*/\1/' || true)"
-  echo "${failed:-$bin crashed or timed out (see $log)}"
-  return 1
-}
-
 start=$(date +%s)
-sync_tree
+mkdir -p "$tree"
+# The copy: every file as in the tree (the files with markers as their schema), written only
+# when it differs, so that make rebuilds only what changed since the last run.
+marked="$(list_guards | cut -d: -f1 | sort -u)"
+staged="$work/staged"
+(cd "$root" && git ls-files -co --exclude-standard) | while read -r f; do
+  [ -f "$root/$f" ] || continue
+  if grep -qxF "$f" <<<"$marked"; then
+    mapfile -t names < <(list_guards | awk -F: -v f="$f" '$1 == f {print $3}')
+    rewrite schema "$root/$f" "$staged" "${names[@]}"
+  else
+    cp "$root/$f" "$staged"
+  fi
+  if ! cmp -s "$staged" "$tree/$f"; then
+    mkdir -p "$(dirname "$tree/$f")"
+    mv "$staged" "$tree/$f"
+  fi
+done
+rm -f "$staged"
+
 werror=OFF
-if [ -f "$root/build/CMakeCache.txt" ]; then  # the same flags: ccache entries are shared
+if [ -f "$root/build/CMakeCache.txt" ]; then  # the same flags as build/: shared ccache entries
   werror="$(sed -n 's/^STAR_WERROR:BOOL=//p' "$root/build/CMakeCache.txt")"
   werror="${werror:-OFF}"
 fi
-cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSTAR_WERROR="$werror" >"$work/configure.log" 2>&1 ||
-  { echo "mutation-test: configure failed, see $work/configure.log" >&2; exit 2; }
-
-have_ros=1
-if ! build_targets "${sim_targets[@]}" "${ros_targets[@]}"; then
-  echo "mutation-test: the unmutated tree does not build, see $work/build.log" >&2
+cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSTAR_WERROR="$werror" \
+  >"$work/configure.log" 2>&1 || {
+  echo "mutation-test: configure failed, see $work/configure.log" >&2
+  exit 2
+}
+if ! cmake --build "$build" -j2 --target "$sim_tests" "$ros_tests" >"$work/build.log" 2>&1; then
+  echo "mutation-test: the copy with its guards made switchable does not build (a marker on a" \
+    "statement the script cannot rewrite?), see $work/build.log" >&2
   exit 2
 fi
+echo "mutation-test: ${#guards[@]} guards, copy built ($(($(date +%s) - start)) s)"
+
+have_ros=1
 if [ -z "${ROS_MASTER_URI:-}" ]; then
   if command -v rosmaster >/dev/null; then
     # shellcheck source=/dev/null
@@ -196,34 +206,50 @@ if [ -z "${ROS_MASTER_URI:-}" ]; then
   fi
 fi
 
-# The unmutated tree must pass, or a failure would prove nothing.
-for bin in "${sim_targets[@]}" $([ $have_ros = 1 ] && echo "${ros_targets[@]}"); do
-  if ! why="$(run_tests "$bin")"; then
-    echo "mutation-test: the unmutated tree fails $why (see $work/test.log)" >&2
+# Runs one test binary with STAR_MUTANT=$1 (empty: none), stopping at its first failure, and
+# more gtest arguments after the binary; prints the first failed test.
+run_tests() {
+  local mutant="$1" bin="$2" log="$work/test-$2.log"
+  shift 2
+  if env STAR_MUTANT="$mutant" STAR_CFG_PATH="$tree/cfg:$tree/urdf" STAR_PLUGIN_PATH="$build/lib" \
+    timeout 600 "$build/bin/$bin" --gtest_fail_fast "$@" >"$log" 2>&1; then
+    return 0
+  fi
+  local failed
+  failed="$(grep -m1 -E '^\[  FAILED  \] [A-Za-z]' "$log" |
+    sed -E 's/^\[  FAILED  \] ([^ ,]+).*/\1/' || true)"
+  echo "${failed:-$bin crashed or timed out}"
+  cp "$log" "$work/failed-${mutant:-none}-$bin.log"
+  return 1
+}
+
+# Unmutated, the copy must pass, or a failure would prove nothing.
+bins=("$sim_tests")
+[ $have_ros = 1 ] && bins+=("$ros_tests")
+for bin in "${bins[@]}"; do
+  if ! why="$(run_tests "" "$bin")"; then
+    echo "mutation-test: with no guard disabled, $bin fails: $why" \
+      "(see $work/failed-none-$bin.log)" >&2
     exit 2
   fi
 done
-echo "mutation-test: ${#guards[@]} guards, baseline passes ($(($(date +%s) - start)) s)"
+echo "mutation-test: with no guard disabled the safety tests pass ($(($(date +%s) - start)) s)"
 
 survived=()
-broken=()
+inconclusive=()
 for g in "${guards[@]}"; do
   file="${g%%:*}"
   name="${g##*:}"
   t0=$(date +%s)
-  if ! mutate "$root/$file" "$name" "$tree/$file"; then
-    broken+=("$name")
-    cp "$root/$file" "$tree/$file"
-    continue
-  fi
-  verdict=""
-  if ! build_targets "${sim_targets[@]}" $([ $have_ros = 1 ] && echo "${ros_targets[@]}"); then
-    verdict="DOES NOT COMPILE (see $work/build-$name.log)"
-    cp "$work/build.log" "$work/build-$name.log"
-    broken+=("$name")
-  elif why="$(run_tests "${sim_targets[0]}")"; then
-    if [ $have_ros = 1 ] && ! why="$(run_tests "${ros_targets[0]}")"; then
-      verdict="killed by $why"
+  if why="$(run_tests "$name" "$sim_tests")"; then
+    if [ $have_ros = 1 ] && ! why="$(run_tests "$name" "$ros_tests")"; then
+      # The ROS tests run in real time: a kill counts only if that test passes unmutated.
+      if run_tests "" "$ros_tests" --gtest_filter="$why" >/dev/null; then
+        verdict="killed by $why"
+      else
+        verdict="INCONCLUSIVE: $why fails with no guard disabled too"
+        inconclusive+=("$name")
+      fi
     else
       verdict="SURVIVED"
       survived+=("$name")
@@ -231,17 +257,15 @@ for g in "${guards[@]}"; do
   else
     verdict="killed by $why"
   fi
-  printf '  %-22s %-40s %s (%d s)\n' "$name" "$file" "$verdict" $(($(date +%s) - t0))
-  cp "$root/$file" "$tree/$file"  # restored; the next build recompiles it (a cache hit)
+  printf '  %-20s %-46s %s (%d s)\n' "$name" "$file" "$verdict" $(($(date +%s) - t0))
 done
-build_targets "${sim_targets[@]}" || true  # leave the copy built as the tree is
 
-echo "mutation-test: $((${#guards[@]} - ${#survived[@]} - ${#broken[@]})) of ${#guards[@]} guards killed in $(($(date +%s) - start)) s"
-if [ ${#broken[@]} -gt 0 ]; then
-  echo "mutation-test: could not disable: ${broken[*]}" >&2
+echo "mutation-test: $((${#guards[@]} - ${#survived[@]} - ${#inconclusive[@]})) of ${#guards[@]} guards killed" \
+  "in $(($(date +%s) - start)) s"
+if [ ${#inconclusive[@]} -gt 0 ]; then
+  echo "mutation-test: INCONCLUSIVE (a ROS test failed also unmutated): ${inconclusive[*]}" >&2
 fi
 if [ ${#survived[@]} -gt 0 ]; then
   echo "mutation-test: SURVIVED (no safety test fails without them): ${survived[*]}" >&2
-  exit 1
 fi
-[ ${#broken[@]} -eq 0 ] || exit 2
+[ ${#survived[@]} -eq 0 ] && [ ${#inconclusive[@]} -eq 0 ]

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, then runs every test: the full suite in build/, the framework tests under
 # ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/,
-# and each fuzz target under libFuzzer for a minute in build-fuzz/.
+# the mutation test of the driver's guards in build-mutation/, and each fuzz target under
+# libFuzzer for a minute in build-fuzz/.
 # Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,6 +26,7 @@ run() {  # name, then the command; keeps going so that every suite reports
 source "$root/scripts/ros-master.sh"
 
 run "all tests (build/)" ctest --test-dir "$root/build" -j2 --output-on-failure --timeout 600
+run "mutation test of the driver's guards (build-mutation/)" bash "$root/scripts/mutation-test.sh"
 
 run "configure build-tsan" cmake -S "$root" -B "$root/build-tsan" -DSTAR_FRAMEWORK_ONLY=ON \
   -DSTAR_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo

@@ -138,7 +138,8 @@ TEST(SafetyRos, SigtermMidMotionStopsAndDisconnectsTheRobot) { interruptMidMotio
 // move_joint answers success=false after 40 calls: the driver's guard stops the robot.
 TEST(SafetyRos, RefusedMoveStopsAndDisconnectsTheRobot) {
   SimNode node({"_fail_after:=40"});
-  Deploy run(node, {});
+  // Slowly, as a late period on a loaded machine must not trip the step check first.
+  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
   EXPECT_EQ(run.wait(30s), 1) << run.output();
   EXPECT_THAT(run.output(), HasSubstr("the arm refused the setpoint"));
   const RobotCalls c = node.finish();
