@@ -1,3 +1,5 @@
+// A `// guard: <name>` line marks each safety check for scripts/mutation-test.sh, which
+// disables them one by one and requires the safety tests to fail (docs/testing.md).
 #include "JointControlActivity.hpp"
 
 #include <algorithm>
@@ -37,12 +39,14 @@ Status JointControlActivity::setup() {
 }
 
 Status JointControlActivity::quit() {
+  // Every way out stops the arm, whatever it was doing.
   // guard: stop-at-quit
   if (arm_) arm_->stop();
   return Status::Ok();
 }
 
 Status JointControlActivity::abort(const std::string& reason) {
+  // Braking starts here, before the error is reported and the other activities are stopped.
   // guard: stop-on-fault
   if (arm_) arm_->stop();
   executing_ = false;

@@ -1,3 +1,4 @@
+// `// guard: <name>` lines: see JointControlActivity.cpp.
 #include "ToolControlActivity.hpp"
 
 #include <cmath>
