@@ -158,4 +158,16 @@ TEST(SafetyRos, RefusedPathStopsAndDisconnectsTheRobot) {
   EXPECT_EQ(c.moves, 0);
 }
 
+// StreamMode run_simple_path: the robot takes the whole path and the driver only watches it.
+// The path freezes after 30 ticks (0.3 s): TrackingTolerance stops the robot.
+TEST(SafetyRos, FrozenPathTripsTrackingToleranceAndStopsTheRobot) {
+  SimNode node({"_freeze_path_after:=30"});
+  Deploy run(node, {"ArmDriver.ArmInterface.StreamMode=run_simple_path"});
+  EXPECT_EQ(run.wait(30s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("(TrackingTolerance)"));
+  const RobotCalls c = node.finish();
+  expectStoppedAndDisconnected(c, false);
+  EXPECT_EQ(c.moves, 0);
+}
+
 }  // namespace

@@ -14,7 +14,8 @@
 // refuse_calls (bool: every call fails at the transport), fail_after (int: move_joint answers
 // success=false after N calls), delay (s: every answer is late), die_after (int: the node exits
 // after N move_joint calls, as a robot that dies mid-motion), fail_path (bool: run_simple_path
-// answers success=false).
+// answers success=false), freeze_path_after (int: a path stops moving after N ticks of the
+// loop, as a robot whose drives stop following, and answers nothing about it).
 #include <fp_core_msgs/Calibrate.h>
 #include <fp_core_msgs/ForwardKinematics.h>
 #include <fp_core_msgs/GetListFloat.h>
@@ -71,6 +72,7 @@ class SimNode {
     priv_.param("die_after", dieAfter_, -1);
     priv_.param("delay", delay_, 0.0);
     priv_.param("fail_path", failPath_, false);
+    priv_.param("freeze_path_after", freezePathAfter_, -1);
     priv_.param("rate", rate_, 100.0);
     std::vector<double> signs;
     priv_.param("joint_signs", signs, std::vector<double>(6, 1.0));
@@ -240,6 +242,7 @@ class SimNode {
   // Called by the loop with the mutex held: one tick of the path.
   void stepPath(double dt) {
     if (pathIndex_ >= path_.size()) return;
+    if (freezePathAfter_ >= 0 && pathTicks_++ >= freezePathAfter_) return;
     double budget = pathSpeed_[pathIndex_] * dt;  // rad the fastest joint may move this tick
     std::vector<double> velocity(6, 0.0);
     while (pathIndex_ < path_.size() && budget > 0) {
@@ -322,6 +325,7 @@ class SimNode {
   std::string ns_, units_;
   bool refuse_ = false;
   bool failPath_ = false;
+  int freezePathAfter_ = -1, pathTicks_ = 0;
   int failAfter_ = -1, dieAfter_ = -1, moves_ = 0, stops_ = 0, disconnects_ = 0;
   double delay_ = 0, rate_ = 100;
   std::vector<double> signs_;
