@@ -159,10 +159,12 @@ TEST(SafetyRos, RefusedPathStopsAndDisconnectsTheRobot) {
 }
 
 // StreamMode run_simple_path: the robot takes the whole path and the driver only watches it.
-// The path freezes after 30 ticks (0.3 s): TrackingTolerance stops the robot.
+// The path freezes after 30 ticks (0.3 s): TrackingTolerance stops the robot. Slowly, as in
+// RefusedMove.
 TEST(SafetyRos, FrozenPathTripsTrackingToleranceAndStopsTheRobot) {
   SimNode node({"_freeze_path_after:=30"});
-  Deploy run(node, {"ArmDriver.ArmInterface.StreamMode=run_simple_path"});
+  Deploy run(node,
+             {"ArmDriver.ArmInterface.StreamMode=run_simple_path", "ToolInput.SpeedScale=0.2"});
   EXPECT_EQ(run.wait(30s), 1) << run.output();
   EXPECT_THAT(run.output(), HasSubstr("(TrackingTolerance)"));
   const RobotCalls c = node.finish();
