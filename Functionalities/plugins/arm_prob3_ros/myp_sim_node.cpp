@@ -3,13 +3,19 @@
 // under the namespace (degrees on the wire, actuator ids 1..6, READY only after connect), with
 // the simulated arm (plugin arm_simulated, limits from arm_prob3_kinematics) behind them.
 // It also publishes what move_joint received (~received_move_joint, degrees) and how many
-// move_joint calls came (~move_joint_calls, latched), for tests and for watching.
+// move_joint calls came (~move_joint_calls, latched), for tests and for watching. Each stop and
+// disconnect call is logged on stdout with its count and the move_joint calls before it
+// ("myp-sim-node: core/stop call 1 (after 57 move_joint calls)"), and the totals when the node
+// ends ("myp-sim-node: ending after 57 move_joint, 1 stop, 1 disconnect calls"): tests read
+// them to check that the robot was stopped and nothing was sent after it.
 //
 // Private parameters (~name): namespace (/PRob2R), joint_state_units (rad), joint_signs
 // (six 1/-1: myP angle = sign * simulated angle), rate (100 Hz), and fault injection:
 // refuse_calls (bool: every call fails at the transport), fail_after (int: move_joint answers
 // success=false after N calls), delay (s: every answer is late), die_after (int: the node exits
-// after N move_joint calls, as a robot that dies mid-motion).
+// after N move_joint calls, as a robot that dies mid-motion), fail_path (bool: run_simple_path
+// answers success=false), freeze_path_after (int: a path stops moving after N ticks of the
+// loop, as a robot whose drives stop following, and answers nothing about it).
 #include <fp_core_msgs/Calibrate.h>
 #include <fp_core_msgs/ForwardKinematics.h>
 #include <fp_core_msgs/GetListFloat.h>
@@ -76,6 +82,9 @@ class SimNode {
     if (dieAfter_ < -1) bad("die_after", "must be -1 (never) or a number of calls");
     param("delay", delay_, 0.0, "a number of seconds");
     if (!(delay_ >= 0 && delay_ <= 3600)) bad("delay", "must be 0..3600 s");
+    param("fail_path", failPath_, false, "true or false");
+    param("freeze_path_after", freezePathAfter_, -1, "an integer");
+    if (freezePathAfter_ < -1) bad("freeze_path_after", "must be -1 (never) or a number of cycles");
     param("rate", rate_, 100.0, "a number (Hz)");
     if (!(rate_ > 0 && rate_ <= 10000)) bad("rate", "must be > 0 and at most 10000 Hz");
     signs_ = numberList("joint_signs", std::vector<double>(6, 1.0));
@@ -123,6 +132,10 @@ class SimNode {
       publishState();
       rate.sleep();
     }
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::printf("myp-sim-node: ending after %d move_joint, %d stop, %d disconnect calls\n", moves_,
+                stops_, disconnects_);
+    std::fflush(stdout);
   }
 
  private:
@@ -183,6 +196,11 @@ class SimNode {
     if (delay_ > 0) ros::WallDuration(delay_).sleep();
     return !refuse_;
   }
+  // With the mutex held.
+  void logCall(const char* service, int count) {
+    std::printf("myp-sim-node: %s call %d (after %d move_joint calls)\n", service, count, moves_);
+    std::fflush(stdout);
+  }
   template <class Res>
   bool answer(Res& res, bool ok, const std::string& message) {
     res.success = ok;
@@ -205,6 +223,7 @@ class SimNode {
   bool onDisconnect(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
+    logCall("core/disconnect", ++disconnects_);
     connected_ = false;
     status_ = GetStatus::Response::DISCONNECT;
     return answer(res, true, "disconnected");
@@ -212,6 +231,7 @@ class SimNode {
   bool onStop(fp_core_msgs::RequestData::Request&, fp_core_msgs::RequestData::Response& res) {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
+    logCall("core/stop", ++stops_);
     arm_->stop();
     path_.clear();
     pathIndex_ = 0;
@@ -271,6 +291,7 @@ class SimNode {
     if (!enter()) return false;
     std::lock_guard<std::mutex> lock(mutex_);
     if (!connected_) return answer(res, false, "not connected");
+    if (failPath_) return answer(res, false, "fault injection");
     if (req.path_poses.empty() || req.velocity.size() != req.path_poses.size())
       return answer(res, false, "path_poses and velocity must have the same, non-zero size");
     path_.clear();
@@ -292,6 +313,7 @@ class SimNode {
   // Called by the loop with the mutex held: one tick of the path.
   void stepPath(double dt) {
     if (pathIndex_ >= path_.size()) return;
+    if (freezePathAfter_ >= 0 && pathTicks_++ >= freezePathAfter_) return;
     double budget = pathSpeed_[pathIndex_] * dt;  // rad the fastest joint may move this tick
     std::vector<double> velocity(6, 0.0);
     while (pathIndex_ < path_.size() && budget > 0) {
@@ -373,7 +395,9 @@ class SimNode {
   ros::NodeHandle priv_;
   std::string ns_, units_;
   bool refuse_ = false;
-  int failAfter_ = -1, dieAfter_ = -1, moves_ = 0;
+  bool failPath_ = false;
+  int freezePathAfter_ = -1, pathTicks_ = 0;
+  int failAfter_ = -1, dieAfter_ = -1, moves_ = 0, stops_ = 0, disconnects_ = 0;
   double delay_ = 0, rate_ = 100;
   std::vector<double> signs_;
   star::RealtimeClock clock_;
