@@ -111,7 +111,10 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
       return os.str();
     }
   }
-  return collisionGuard_.accept(k, collision_.get(), t);  // last: it becomes the running one's
+  // Last: what it accepts becomes the running trajectory's collision state.
+  // guard: trajectory-collision
+  if (std::string c = collisionGuard_.accept(k, collision_.get(), t); !c.empty()) return c;
+  return {};
 }
 
 void JointControlActivity::sample(double t) {
@@ -232,6 +235,7 @@ Status JointControlActivity::task() {
       return abort(os.str() + " (TrackingTolerance)");
     }
   }
+  // guard: setpoint-collision
   if (std::string c = collisionGuard_.check(collision_.get(), setpoint_); !c.empty())
     return abort(c);
   // An arm that took the whole trajectory is only watched; the others get the setpoint.

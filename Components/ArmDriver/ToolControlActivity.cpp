@@ -62,6 +62,7 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
          << 100 * r.report.completedFraction << "% of the line was feasible)";
       return os.str();
     }
+    // guard: plan-collision
     if (std::string c = collisionRefusal(k, collision_.get(), out); !c.empty())
       return "the straight line to the target is refused: " + c;
     out.straight_line = true;

@@ -6,7 +6,7 @@ target_link_libraries(safety_tests PRIVATE star_interfaces GTest::gmock GTest::g
 target_compile_definitions(safety_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(safety_tests arm_driver arm_prob3_kinematics arm_simulated)
+add_dependencies(safety_tests arm_driver arm_prob3_kinematics arm_simulated fcl_collision)
 include(GoogleTest)
 gtest_discover_tests(safety_tests
   PROPERTIES LABELS safety
@@ -21,7 +21,7 @@ target_link_libraries(safety_ros_tests PRIVATE GTest::gmock GTest::gtest_main)
 target_compile_definitions(safety_ros_tests PRIVATE
   STAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin" STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(safety_ros_tests myp-sim-node star-deploy arm_prob3_ros arm_driver tool_input
-  arm_prob3_kinematics arm_simulated)
+  arm_prob3_kinematics arm_simulated fcl_collision)
 gtest_discover_tests(safety_ros_tests
   PROPERTIES LABELS "safety;ros" RUN_SERIAL TRUE
              ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf;STAR_PLUGIN_PATH=${CMAKE_BINARY_DIR}/lib"

@@ -2,6 +2,8 @@
 // checked on the arm itself: the reason on arm_status names the guard, the arm received stop,
 // and nothing reached the arm after it. scripts/mutation-test.sh disables each guard (marked
 // `// guard: <name>` in the driver) in turn and requires these tests to fail.
+#include <fstream>
+
 #include "SafetyRig.hpp"
 
 namespace {
@@ -245,6 +247,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrajectory{"StartsAwayFromTheArm", "(StartTolerance",
                       [](JointTrajectory& t) {
                         for (auto& p : t.points) p.positions[5] += 0.05;
+                      }},
+        // Joint 2 tips the arm forward and down through the table, within limits and speeds.
+        BadTrajectory{"ThroughTheTable", "collision",
+                      [](JointTrajectory& t) {
+                        for (size_t i = 0; i < t.points.size(); ++i)
+                          t.points[i].positions[1] += 0.8 * double(i) / double(t.points.size() - 1);
                       }}),
     [](const ::testing::TestParamInfo<BadTrajectory>& i) { return std::string(i.param.name); });
 
@@ -302,3 +310,55 @@ TEST(SafetyGuards, CommandOnAStaleJointStateIsRefused) {
 }
 
 }  // namespace
+
+// --- collision ---------------------------------------------------------------------------------
+
+namespace {
+
+// The shipped scene plus a box halfway along the line from the ready pose to the shipped goal.
+const char* kCrateScene =
+    "<?xml version=\"1.0\"?>\n<scene>\n  <halfspace name=\"table\" normal=\"0 0 1\"/>\n"
+    "  <box name=\"crate\" size=\"0.06 0.06 0.06\" xyz=\"0.35 0.1 0.22\"/>\n</scene>\n";
+const char* kTableScene =
+    "<?xml version=\"1.0\"?>\n<scene>\n  <halfspace name=\"table\" normal=\"0 0 1\"/>\n"
+    "</scene>\n";
+const star::Transform3D kShippedGoal =
+    star::Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI);
+
+std::string writeScene(const std::string& name, const char* text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+// The planner's own check: a line through the crate is refused before anything is published.
+// (Without it the driver's check of received trajectories would refuse it, for another reason
+// and after the trajectory was published.)
+TEST(SafetyGuards, ALineThroughAnObstacleIsRefusedWhenPlanned) {
+  Started s({"ArmDriver.Collision.Scene=" + writeScene("safety_crate.xml", kCrateScene)});
+  expectRefused(s.rig, s.rig.send(kShippedGoal),
+                "the straight line to the target is refused: collision");
+}
+
+// The last guard: the scene changes under a running trajectory (the crate appears, as a SIGHUP
+// reload of the scene file does), so the trajectory that was clear when it came now runs into
+// it. The setpoint check stops the arm before the crate.
+TEST(SafetyGuards, SetpointIntoAnObstacleThatAppearedMidMotion) {
+  const std::string file = writeScene("safety_appearing.xml", kTableScene);
+  const std::vector<std::string> sets = {"ArmDriver.Collision.Scene=" + file};
+  Started s(sets);
+  SafetyRig& rig = s.rig;
+  const uint64_t id = rig.send(kShippedGoal);
+  rig.step(0.2);
+  ASSERT_FALSE(rig.setpoints.empty()) << "the motion did not start";
+  std::ofstream(file) << kCrateScene;
+  auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/ArmDriver.xml");
+  ASSERT_TRUE(cfg.ok()) << cfg.reason();
+  std::vector<star::Override> overrides{star::parseOverride(sets[0]).value()};
+  std::vector<std::string> needRestart;
+  const star::Status swapped = rig.driver->reconfigure(cfg.value(), overrides, needRestart);
+  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  expectStoppedAtTheFault(rig, rig.waitForStatus(id), "scene:crate");
+}
