@@ -2,6 +2,8 @@
 // DriverRig (test/component) plus what the safety tests need: hand-made trajectories published
 // on joint_trajectory, what ToolControlActivity published there, and the counts of what the
 // simulated arm itself received (ArmProbe).
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -109,7 +111,8 @@ inline std::string urdfWithJoint1Upper(double upper) {
   EXPECT_NE(at, std::string::npos) << "no " << from << " in prob3.urdf";
   if (at != std::string::npos)
     text.replace(at, from.size(), "upper=\"" + std::to_string(upper) + "\"");
-  const std::string path = ::testing::TempDir() + "/prob3_joint1_upper.urdf";
+  const std::string path =
+      ::testing::TempDir() + "/prob3_joint1_upper_" + std::to_string(getpid()) + ".urdf";
   std::ofstream(path) << text;
   return path;
 }
