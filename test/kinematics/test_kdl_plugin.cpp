@@ -444,3 +444,38 @@ TEST(KinematicsPluginSetup, UrdfsThatWouldGiveNaNAreRefusedNamingTheJoint) {
 }
 
 }  // namespace
+
+namespace {
+
+// A seed is a hint (issue 11): outside the limits it is clamped into them, in both plugins;
+// a wrong size or a non-finite value stays an error. A line's start outside them is refused.
+TEST(KinematicsSeed, OutsideTheLimitsIsClampedInBothPlugins) {
+  for (const char* plugin : {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"}) {
+    auto loaded = loadKinematics(plugin, {});
+    ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+    star::ArmKinematicsInterface& k = *loaded.k;
+    const std::vector<double> truth = {0, 0.3, 1.3, 0, 1.5415927, 2.9};
+    star::Transform3D pose;
+    ASSERT_TRUE(k.computeDirectKinematics(truth, pose).ok());
+    std::vector<double> seed = truth;
+    seed[5] = k.limits().upper[5] + 0.016;  // a measured state a hair beyond the limit
+    std::vector<double> q;
+    auto r = k.computeInverseKinematics(pose, q, seed);
+    ASSERT_TRUE(r.ok()) << plugin << ": " << r.message;
+    EXPECT_NEAR(q[5], 2.9, 1e-6) << plugin;
+    seed[5] = NAN;
+    EXPECT_EQ(k.computeInverseKinematics(pose, q, seed).status,
+              star::KinematicsStatus::InvalidInput);
+    EXPECT_EQ(k.computeInverseKinematics(pose, q, std::vector<double>(5, 0.0)).status,
+              star::KinematicsStatus::InvalidInput);
+    seed[5] = k.limits().upper[5] + 0.016;
+    star::Transform3D start;
+    ASSERT_TRUE(k.computeDirectKinematics(seed, start).ok());  // FK is defined everywhere
+    star::manipulation_msgs::JointTrajectory traj;
+    auto line = k.computeLinearTrajectory(start, pose, traj, seed);
+    EXPECT_EQ(line.status, star::KinematicsStatus::InvalidInput) << plugin;
+    EXPECT_THAT(line.message, HasSubstr("outside its limits")) << plugin;
+  }
+}
+
+}  // namespace

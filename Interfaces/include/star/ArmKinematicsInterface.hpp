@@ -68,6 +68,8 @@ class ArmKinematicsInterface : public Functionality {
   // Seeded with all zeros: the arm upright.
   virtual KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
                                                     std::vector<double>& jointState) = 0;
+  // jointInit is a hint: outside the joint limits it is clamped into them (as TRAC-IK does);
+  // only a wrong size or a non-finite value is refused.
   virtual KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
                                                     std::vector<double>& jointState,
                                                     const std::vector<double>& jointInit) = 0;
