@@ -1,12 +1,15 @@
 // The ROS bridge against myp-sim-node over a real ROS master (ROS_MASTER_URI, started by
 // scripts/test-all.sh on a free loopback port). Each test runs its own node in its own namespace.
+#include <arpa/inet.h>
 #include <fp_core_msgs/JointAngles.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <signal.h>
 #include <std_msgs/UInt64.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +36,44 @@ void ensureRosNode() {
   int argc = 0;
   ros::init(argc, nullptr, "star_ros_test",
             ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
+}
+
+// Waits for an event, not for time: `done` is polled until it holds or `bound` passes (the bound
+// only keeps a broken peer from hanging the test).
+template <typename Done>
+bool waitUntil(Done done, std::chrono::milliseconds bound) {
+  const auto until = std::chrono::steady_clock::now() + bound;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+// The master says `node` subscribes to `topic` (getSystemState).
+bool subscribes(const std::string& node, const std::string& topic) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, false)) return false;
+  XmlRpc::XmlRpcValue& subscribers = payload[1];
+  for (int i = 0; i < subscribers.size(); ++i) {
+    if (std::string(subscribers[i][0]) != topic) continue;
+    for (int k = 0; k < subscribers[i][1].size(); ++k)
+      if (std::string(subscribers[i][1][k]) == node) return true;
+  }
+  return false;
+}
+
+// Something accepts connections on 127.0.0.1:port (a master that has started).
+bool listening(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  close(fd);
+  return ok;
 }
 
 // myp-sim-node in a child process, with private parameters; killed when the test ends.
@@ -165,7 +206,8 @@ TEST(RosBridge, DegreesAndSignsOnTheWire) {
         std::lock_guard<std::mutex> l(m);
         seen.push_back(*msg);
       });
-  std::this_thread::sleep_for(300ms);  // let the subscription connect
+  ASSERT_TRUE(waitUntil([&] { return sub.getNumPublishers() > 0; }, 20s))
+      << "the subscription never connected";
   const std::vector<double> target = {0.01, 0.31, 1.29, 0.0, 1.5415927, 0.02};
   ASSERT_TRUE(b.arm->sendJointSetpoint(target, std::vector<double>(6, 0.0)).ok());
   for (int i = 0; i < 100; ++i) {
@@ -335,14 +377,14 @@ TEST(RosBridge, LostMasterIsReportedByTheBridge) {
   const char* suiteMaster = std::getenv("ROS_MASTER_URI");
   const std::string restore = suiteMaster ? suiteMaster : "";
   setenv("ROS_MASTER_URI", uri.c_str(), 1);
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(waitUntil([&] { return listening(std::stoi(port)); }, 30s)) << "no master";
   {
     SimNodeProcess node({});
     DeployProcess run(
         {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--set",
          "ArmDriver.ArmInterface.Namespace=" + node.ns(), "--set", "ToolInput.SpeedScale=0.2"},
         "lost_master");
-    std::this_thread::sleep_for(2500ms);  // moving by now
+    ASSERT_TRUE(run.waitForLog("waypoint", 30s)) << run.output();  // moving
     kill(master, SIGKILL);
     waitpid(master, nullptr, 0);
     const int code = run.wait(20s);
@@ -403,13 +445,21 @@ TEST(RosTransport, DriverAndInputInTwoProcessesReachTheGoal) {
        "__name:=star_test_record_" + std::to_string(getpid())},
       bag + ".log");
   recorder.waitForOutput("Recording to", 5s);
-  std::this_thread::sleep_for(300ms);  // let it connect to the publishers
+  const std::string recorderNode = "/star_test_record_" + std::to_string(getpid());
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        return subscribes(recorderNode, "/joint_state") && subscribes(recorderNode, "/arm_status");
+      },
+      20s))
+      << "rosbag never subscribed";
   DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml"}, "input");
   const int code = input.wait(30s);
   const std::string out = input.output();
   EXPECT_EQ(code, 0) << out << "\n--- driver:\n" << driver.output();
   EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
-  std::this_thread::sleep_for(200ms);  // a few more joint states, at rest
+  // A few more joint states, at rest, before the recording ends.
+  const int seenAtTheEnd = states.load();
+  EXPECT_TRUE(waitUntil([&] { return states.load() >= seenAtTheEnd + 5; }, 20s));
   recorder.interrupt();
   EXPECT_EQ(recorder.wait(10s), 0) << recorder.output();
   driver.interrupt();
