@@ -225,10 +225,12 @@ TEST(Semantics, ParseAcceptsOnlyValidForms) {
 }
 
 // SpinWindow: after a callback the thread polls instead of sleeping, so a sample that follows
-// within the window is taken without a wake-up. Each sample is written only once the previous
-// callback has run, so the thread is inside its window (1 s, the longest allowed) when the
-// sample comes: a loaded machine delays both threads but does not make samples pile up (a
-// sample already queued when a callback ends is not a poll hit).
+// within the window is taken without a wake-up. Each sample is written once the previous
+// callback has run and a pause later: the callback's notify wakes this thread, which on a busy
+// machine tends to preempt the activity's thread before it has returned from the callback (a
+// sample already queued then is no poll hit). The pause lets it return and start polling; it is
+// far inside the window (1 s, the longest allowed). Measured under four and sixteen busy loops
+// on two cores: docs/testing.md.
 TEST(Sporadic, SpinWindowTakesTheNextSampleWhilePolling) {
   Rig r;
   r.configure("queue(64)", "queue(8)",
@@ -237,6 +239,7 @@ TEST(Sporadic, SpinWindowTakesTheNextSampleWhilePolling) {
   for (int i = 0; i < 20; ++i) {
     r.pubA.write(i);
     ASSERT_TRUE(r.c.rec.waitForEvents(size_t(i) + 1));
+    std::this_thread::sleep_for(50ms);
   }
   {
     std::lock_guard<std::mutex> l(r.c.rec.m);
