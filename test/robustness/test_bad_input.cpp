@@ -213,9 +213,12 @@ TEST(BrokenUrdf, SighupReloadOfALoopIsRefusedAndTheRunGoesOn) {
   const std::string loop = loopUrdf();
   std::string command = "exec env";
   for (const auto& [k, v] : startest::starEnvironment()) command += " " + k + "=" + *v;
-  // Slow, so that the reload lands mid-motion on a loaded machine too.
-  command +=
-      std::string(" ") + STAR_DEPLOY_BIN + " " + deployment + " --set ToolInput.SpeedScale=0.3";
+  // A short, slow line (60 mm at 20 mm/s, about 3 s): the reload lands mid-motion, and the
+  // joints move so little per period that a late cycle on a loaded machine cannot make a
+  // setpoint step exceed a speed limit (issue 11 item 14, not this test's subject).
+  command += std::string(" ") + STAR_DEPLOY_BIN + " " + deployment +
+             " --set 'ToolInput.ToolEnd=0.3951 0.06 0.2140 3.14159265 0 3.14159265'" +
+             " --set ArmDriver.Kinematics.MaxToolSpeed=0.02";
   startest::ChildProcess run({"/bin/sh", "-c", command}, scratch("run.log"));
   ASSERT_TRUE(run.waitForOutput("waypoint", std::chrono::seconds(60))) << run.output();
   writeFile(kinematicsCfg,
@@ -229,6 +232,10 @@ TEST(BrokenUrdf, SighupReloadOfALoopIsRefusedAndTheRunGoesOn) {
   EXPECT_THAT(out, HasSubstr("link 'prob3_link2' is the child of two joints"));
   EXPECT_THAT(out, HasSubstr(loop));
   EXPECT_THAT(out, HasSubstr("\"goal_reached\":true"));
+  // Mid-motion: progress went on after the refusal.
+  const size_t refused = out.find("reload refused");
+  ASSERT_NE(refused, std::string::npos);
+  EXPECT_NE(out.find("waypoint", refused), std::string::npos) << out;
 }
 
 // ---- 2: invalid UTF-8 anywhere in star-kinematics' input: every error prints, as JSON.
