@@ -36,7 +36,7 @@ run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt
 
 run "configure build-asan" cmake -S "$root" -B "$root/build-asan" -DSTAR_SANITIZE=address \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo
-run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests
+run "build build-asan" cmake --build "$root/build-asan" -j2 --target component_tests fault_tests
 run "component tests and soak under AddressSanitizer (build-asan/)" \
   env ASAN_OPTIONS="detect_leaks=1:halt_on_error=1" \
   ctest --test-dir "$root/build-asan" -j2 -L component --output-on-failure --timeout 900

@@ -27,7 +27,9 @@ target_compile_definitions(fault_tests PRIVATE
   STAR_DEPLOY_BIN="$<TARGET_FILE:star-deploy>")
 add_dependencies(fault_tests star-deploy arm_driver tool_input arm_prob3_kinematics
   arm_simulated)
-gtest_discover_tests(fault_tests
-  PROPERTIES LABELS "component;robustness"
-             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
-  DISCOVERY_TIMEOUT 60)
+# Two labels: gtest_discover_tests cannot pass a list property, so the tests are found in the
+# source (plain TEST() cases) and labelled here.
+gtest_add_tests(TARGET fault_tests SOURCES test_faults.cpp TEST_LIST fault_test_names)
+set_tests_properties(${fault_test_names} PROPERTIES
+  LABELS "component;robustness"
+  ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf")
