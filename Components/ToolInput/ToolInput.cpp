@@ -79,13 +79,6 @@ class ToolInputCommandActivity final : public SporadicActivity {
       return Status::Failure("nothing subscribes to topic '" + command_.topic() +
                              "' (port tool_command, transport inprocess): no component of this "
                              "deployment takes the goals");
-    // A simulated clock jumps ahead whenever every thread of this process waits, which is all
-    // the time when the answers come from another process: every timeout would fire at once.
-    if (!clock().isRealTime() &&
-        (command_.transport() != "inprocess" || status_.transport() != "inprocess"))
-      return Status::Failure(std::string("the ") + clock().name() +
-                             " clock cannot wait for a driver in another process (transport " +
-                             status_.transport() + "): run it on the realtime clock");
     waitForDriver();
     return Status::Ok();
   }

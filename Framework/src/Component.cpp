@@ -382,6 +382,15 @@ Status StarComponent::connectPorts(const ComponentConfig& cfg, Runtime& runtime)
       if (!t)
         return Status::Failure(whereBound(cfg, *a, *p) + ": port '" + p->path() +
                                "': unknown transport '" + p->transport() + "' (" + why + ")");
+      // Samples from another process come in real time, while a simulated clock jumps ahead
+      // whenever every thread of this process waits: it would race through its periods (a
+      // core kept busy) and every timeout would fire at once.
+      if (t != &runtime.inProcess() && !runtime.clock().isRealTime())
+        return Status::Failure(whereBound(cfg, *a, *p) + ": port '" + p->path() + "': transport '" +
+                               p->transport() +
+                               "' needs the realtime clock, "
+                               "not the " +
+                               runtime.clock().name() + " one");
       // A publisher always delivers in process too; another transport adds a way out.
       const bool alsoInProcess =
           p->direction() == PortBase::Direction::Publisher && t != &runtime.inProcess();

@@ -552,14 +552,24 @@ TEST(RosTransport, DriverKilledMidMotionEndsTheInputWithATimeout) {
   EXPECT_EQ(input.result()["goal_reached"], false);
 }
 
-// The simulated clock jumps whenever every thread of the process waits: it cannot wait for a
-// driver in another process. Refused with the reason, not a timeout at once.
-TEST(RosTransport, InputOnTheSimulatedClockOverRosIsRefused) {
+// The simulated clock jumps whenever every thread of the process waits: it cannot wait for
+// another process (it would race through its periods and time out at once), nor drive the
+// robot's node. Refused before anything starts, naming the port or the plugin.
+TEST(RosTransport, TheSimulatedClockIsRefusedOverRos) {
   DeployProcess input(
       {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml", "--clock", "simulated"},
       "simulated_input");
-  EXPECT_EQ(input.wait(30s), 1) << input.output();
-  expectResultLine(input, "failed", "clock cannot wait for a driver in another process");
+  EXPECT_EQ(input.wait(30s), 2) << input.output();
+  EXPECT_THAT(
+      input.output(),
+      HasSubstr("prob3_ros_input.xml:11: port 'ToolInput.ToolInputCommandActivity.arm_status'"));
+  EXPECT_THAT(input.output(), HasSubstr("transport 'ros' needs the realtime clock"));
+  DeployProcess driver(
+      {STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_sim.xml", "--clock", "simulated"},
+      "simulated_bridge");
+  EXPECT_EQ(driver.wait(30s), 2) << driver.output();
+  EXPECT_THAT(driver.output(), HasSubstr("ArmInterface"));
+  EXPECT_THAT(driver.output(), HasSubstr("clock cannot drive it"));
 }
 
 }  // namespace

@@ -241,6 +241,11 @@ class PluginArmProb3Ros final : public ArmInterface {
 
  protected:
   Status setup() override {
+    // The robot moves in real time; on a simulated clock the driver would race through its
+    // periods, streaming setpoints far faster than the arm can follow.
+    if (!clock().isRealTime())
+      return Status::Failure(std::string("the robot's node runs in real time: the ") +
+                             clock().name() + " clock cannot drive it (use --clock realtime)");
     const char* env = std::getenv("ROS_MASTER_URI");
     const std::string master = !masterUri_().empty() ? masterUri_() : (env ? env : "");
     if (master.empty()) return Status::Failure("no ROS master: set MasterUri or ROS_MASTER_URI");
