@@ -67,7 +67,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   Status setup() override {
     next_ = 0;
     waiting_ = 0;
-    heardFromDriver_ = false;
+    heardFromDriver_ = finished_ = false;
     results_ = nlohmann::json::array();
     maxDeviation_ = maxPlannedDeviation_ = duration_ = 0;
     lastErrors_ = {NAN, NAN};
@@ -134,6 +134,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     }
     const std::string reason = os.str();
     logger()->error("{}", reason);
+    finished_ = true;  // nothing more is sent: a late "ready" must not start a goal now
     nlohmann::json r;
     r["goal"] = next_;
     r["goal_reached"] = false;
@@ -167,6 +168,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   void onStatus() {
     ArmStatus s;
     while (status_.read(s) == ReadResult::NewData) {
+      if (finished_) continue;
       if (!s.joints.empty()) finalJoints_ = s.joints;
       // The first status that is not Moving says the driver is ready (over ROS it may be a
       // latched Done or Error of an earlier client): first goal.
@@ -229,6 +231,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     size_t reached = 0;
     for (const auto& g : results_) reached += g.value("goal_reached", false) ? 1 : 0;
     const bool all = reached == results_.size();
+    finished_ = true;
     done(all, all ? "every goal reached (" + std::to_string(reached) + ")"
                   : std::to_string(reached) + " of " + std::to_string(results_.size()) +
                         " goals reached; " + firstError_);
@@ -238,7 +241,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   VSubscriber<ArmStatus> status_{"arm_status", Semantics::queue(64)};
   VPublisher<ToolMotionCommand> command_{"tool_command"};
   Phase phase_ = Phase::WaitingForDriver;
-  bool heardFromDriver_ = false;
+  bool heardFromDriver_ = false, finished_ = false;
   size_t next_ = 0;
   uint64_t lastId_ = 0, waiting_ = 0;
   double lastWait_ = 0;
