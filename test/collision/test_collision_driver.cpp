@@ -77,6 +77,30 @@ TEST(CollisionDriver, ALineThroughAConfiguredBoxIsRefusedAndReachedWithoutIt) {
   EXPECT_EQ(r->state, ArmStatus::State::Done) << r->reason;
 }
 
+// A JOINT motion takes the nearest in-limit branch whose motion is clear: a small box on the
+// way of the near (shoulder-front) branch sends the arm over the back (the closed form
+// enumerates both branches).
+TEST(CollisionDriver, AJointMotionTakesTheNearestBranchWhoseMotionIsClear) {
+  const Transform3D target = Transform3D::fromXYZRPY(0.3, 0.1, 0.3, M_PI, 0, M_PI);
+  const std::string box =
+      writeFile("branch_scene.xml", scene("  <box name=\"block\" size=\"0.04 0.04 0.04\" "
+                                          "xyz=\"0.33 0.05 0.25\"/>\n"));
+  auto finalJ1 = [&](const std::vector<std::string>& sets, const std::string& deployment) {
+    DriverRig rig;
+    EXPECT_TRUE(rig.configureFromDeployment(deployment, sets).ok());
+    EXPECT_TRUE(rig.start().ok());
+    auto r = rig.waitFor(rig.send(target, ToolMotionCommand::Motion::Joint));
+    EXPECT_TRUE(r.has_value());
+    return r ? *r : ArmStatus{};
+  };
+  const ArmStatus open = finalJ1({}, "prob3_sim_analytic.xml");
+  ASSERT_EQ(open.state, ArmStatus::State::Done) << open.reason;
+  EXPECT_NEAR(open.joints[0], 0.322, 0.01);  // the near branch
+  const ArmStatus blocked = finalJ1({"ArmDriver.Collision.Scene=" + box}, "prob3_sim_analytic.xml");
+  ASSERT_EQ(blocked.state, ArmStatus::State::Done) << blocked.reason;
+  EXPECT_NEAR(blocked.joints[0], 0.322 - M_PI, 0.01);  // over the back
+}
+
 TEST(CollisionDriver, ATrajectoryPublishedDirectlyThatCollidesIsRefused) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
