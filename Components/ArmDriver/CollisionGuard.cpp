@@ -10,10 +10,11 @@ namespace star::arm_driver {
 
 std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
                              const manipulation_msgs::JointTrajectory& t,
-                             std::pair<int, int>* leaving) {
+                             std::pair<int, int>* leaving, const Logger* log) {
   if (std::string bad = chainMismatch(k, c); !bad.empty()) return "collision check: " + bad;
   const TrajectoryCollisionResult r = c.checkTrajectory(t);
   if (!r.clear()) return std::string(toString(KinematicsStatus::Collision)) + ": " + c.describe(r);
+  if (r.startInCollision && log && *log) (*log)->warn("{}: allowed, the way out", c.describe(r));
   if (leaving) {
     *leaving = r.startInCollision ? std::make_pair(r.start.first, r.start.second)
                                   : std::make_pair(CollisionResult::kNone, CollisionResult::kNone);
@@ -24,7 +25,7 @@ std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface
 std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
                             const std::vector<double>& q, const Transform3D& target,
                             double limitMargin, double step,
-                            manipulation_msgs::JointTrajectory& out) {
+                            manipulation_msgs::JointTrajectory& out, const Logger* log) {
   std::vector<std::vector<double>> candidates;
   std::vector<double> seeded;
   const KinematicsResult first = k.computeInverseKinematics(target, seeded, q);
@@ -54,7 +55,7 @@ std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
     manipulation_msgs::JointTrajectory t =
         jointSpaceTrajectory(q, goal, k.limits(), limitMargin, step);
     t.joint_names = k.jointNames();
-    std::string why = collisionRefusal(k, c, t);
+    std::string why = collisionRefusal(k, c, t, nullptr, log);
     if (why.empty()) {
       out = std::move(t);
       return {};

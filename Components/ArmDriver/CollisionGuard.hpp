@@ -8,15 +8,16 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
+#include "star/Logging.hpp"
 
 namespace star::arm_driver {
 
 // Empty when `t` may run; else "collision: ..." naming the bodies, the waypoint and the
 // fraction of the path. `leaving`, if given, gets the start pair a clear trajectory leaves
-// (kNone when the start is clear).
+// (kNone when the start is clear); `log`, if given, is told when the start is in collision.
 std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
                              const manipulation_msgs::JointTrajectory& t,
-                             std::pair<int, int>* leaving = nullptr);
+                             std::pair<int, int>* leaving = nullptr, const Logger* log = nullptr);
 
 // A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
 // from q, then every branch the plugin enumerates), the first whose joint-space motion is
@@ -24,7 +25,7 @@ std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface
 std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
                             const std::vector<double>& q, const Transform3D& target,
                             double limitMargin, double step,
-                            manipulation_msgs::JointTrajectory& out);
+                            manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
 
 // The driver's last guard, for JointControlActivity: remembers what the running trajectory
 // may leave, and checks setpoints without allocating (unless it refuses).
@@ -32,9 +33,9 @@ class SetpointGuard {
  public:
   // For a received trajectory; on success it becomes the running one's allowance.
   std::string accept(const ArmKinematicsInterface& k, CollisionInterface& c,
-                     const manipulation_msgs::JointTrajectory& t) {
+                     const manipulation_msgs::JointTrajectory& t, const Logger* log = nullptr) {
     std::pair<int, int> leaving{CollisionResult::kNone, CollisionResult::kNone};
-    std::string why = collisionRefusal(k, c, t, &leaving);
+    std::string why = collisionRefusal(k, c, t, &leaving, log);
     if (why.empty()) leaving_ = leaving;
     return why;
   }

@@ -96,7 +96,7 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
       return os.str();
     }
   }
-  return collisionGuard_.accept(k, collision_.get(), t);  // last: it becomes the running one's
+  return collisionGuard_.accept(k, collision_.get(), t, &logger());  // last: the running one's
 }
 
 void JointControlActivity::sample(double t) {

@@ -57,7 +57,7 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
          << 100 * r.report.completedFraction << "% of the line was feasible)";
       return os.str();
     }
-    if (std::string c = collisionRefusal(k, collision_.get(), out); !c.empty())
+    if (std::string c = collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c.empty())
       return "the straight line to the target is refused: " + c;
     out.straight_line = true;
     logger()->info(
@@ -66,7 +66,7 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
     if (std::string why = planJointMotion(k, collision_.get(), q, cmd.target, limitMargin_(),
-                                          jointMotionStep_(), out);
+                                          jointMotionStep_(), out, &logger());
         !why.empty())
       return why;
     out.straight_line = false;
