@@ -12,6 +12,11 @@ target_compile_definitions(collision_tests PRIVATE
 add_dependencies(collision_tests fcl_collision arm_driver tool_input arm_prob3_kinematics
   arm_prob3_analytic_kinematics arm_simulated star-deploy star-kinematics)
 
+# It replaces malloc for the whole process, which a sanitizer's runtime does too: plain builds
+# only.
+set(STAR_COLLISION_TESTS collision_tests)
+if(NOT STAR_SANITIZE AND NOT STAR_FUZZ)
+list(APPEND STAR_COLLISION_TESTS collision_alloc_test)
 add_executable(collision_alloc_test test_collision_alloc.cpp)
 target_include_directories(collision_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics)
@@ -21,9 +26,10 @@ target_compile_definitions(collision_alloc_test PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(collision_alloc_test fcl_collision)
+endif()
 
 include(GoogleTest)
-foreach(t collision_tests collision_alloc_test)
+foreach(t ${STAR_COLLISION_TESTS})
   gtest_discover_tests(${t}
     PROPERTIES LABELS collision
                ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
