@@ -344,14 +344,38 @@ class PluginFclCollision final : public CollisionInterface {
     return deepest;
   }
 
-  CollisionResult checkPairs(CollisionQuery query, int skipA, int skipB) const {
+  CollisionResult checkPairs(CollisionQuery query, int skipA, int skipB) {
     CollisionResult r;
     const bool wantClearance = query == CollisionQuery::Clearance;
     double best = INFINITY;
-    for (const ShapePair& p : pairs_) {
+    auto skipped = [&](const Shape& a, const Shape& b) {
+      return (a.body == skipA && b.body == skipB) || (a.body == skipB && b.body == skipA);
+    };
+    // The clearance starts from the pair that was closest last time (the arm moves little
+    // between two queries): with a small best distance at once, most pairs are skipped below.
+    int seeded = -1;
+    if (wantClearance && lastClosest_ >= 0) {
+      const ShapePair& p = pairs_[static_cast<size_t>(lastClosest_)];
       const Shape& a = shapes_[static_cast<size_t>(p.a)];
       const Shape& b = shapes_[static_cast<size_t>(p.b)];
-      if ((a.body == skipA && b.body == skipB) || (a.body == skipB && b.body == skipA)) continue;
+      if (!skipped(a, b)) {
+        seeded = lastClosest_;
+        best = distance(p.a, p.b);
+        r.first = a.body;
+        r.second = b.body;
+        if (best <= 0) {
+          r.status = CollisionStatus::Collision;
+          r.clearance = best;
+          return r;
+        }
+      }
+    }
+    for (size_t i = 0; i < pairs_.size(); ++i) {
+      if (static_cast<int>(i) == seeded) continue;
+      const ShapePair& p = pairs_[i];
+      const Shape& a = shapes_[static_cast<size_t>(p.a)];
+      const Shape& b = shapes_[static_cast<size_t>(p.b)];
+      if (skipped(a, b)) continue;
       const Tf& ta = world_[static_cast<size_t>(p.a)];
       // The bounding spheres: a pair whose spheres are farther apart than what counts is skipped.
       const double lower =
@@ -371,12 +395,14 @@ class PluginFclCollision final : public CollisionInterface {
         r.first = a.body;
         r.second = b.body;
         r.clearance = wantClearance ? d : INFINITY;
+        if (wantClearance) lastClosest_ = static_cast<int>(i);
         return r;
       }
       if (d < best) {
         best = d;
         r.first = a.body;
         r.second = b.body;
+        if (wantClearance) lastClosest_ = static_cast<int>(i);
       }
     }
     if (wantClearance) {
@@ -468,6 +494,7 @@ class PluginFclCollision final : public CollisionInterface {
   std::vector<double> reach_;    // per joint: bound on a robot point's speed per rad (m/rad)
   std::vector<double> scratch_;  // an interpolated configuration
   double step_ = 0.01;
+  int lastClosest_ = -1;  // index in pairs_ of the last clearance's closest pair
   std::string scenePath_;
   fcl::detail::GJKSolver_indep<double> solver_;
 };
@@ -674,6 +701,7 @@ Status PluginFclCollision::buildPairs(const std::vector<std::string>& links, siz
     return false;
   };
   pairs_.clear();
+  lastClosest_ = -1;
   const auto moving = [&](const Shape& s) { return s.link >= static_cast<int>(firstMoving); };
   for (size_t i = 0; i < robotShapes_; ++i) {
     const Shape& a = shapes_[i];
