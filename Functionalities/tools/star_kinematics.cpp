@@ -103,7 +103,7 @@ json ik(ArmKinematicsInterface& k, CollisionInterface& c, const std::vector<doub
   return json{{"joints", q}, {"clearance", cr.clearance}};
 }
 
-int batch(ArmKinematicsInterface& k, CollisionInterface& c, bool isFk) {
+int batch(ArmKinematicsInterface& k, CollisionInterface* c, bool isFk) {
   std::string line;
   bool allOk = true;
   while (std::getline(std::cin, line)) {
@@ -117,7 +117,7 @@ int batch(ArmKinematicsInterface& k, CollisionInterface& c, bool isFk) {
       out = fk(k, v);
     } else if (v.size() == 6 || v.size() == 12) {
       out =
-          ik(k, c, std::vector<double>(v.begin(), v.begin() + 6),
+          ik(k, *c, std::vector<double>(v.begin(), v.begin() + 6),
              v.size() == 12 ? std::vector<double>(v.begin() + 6, v.end()) : std::vector<double>{});
     } else {
       out = failure("ik needs 6 numbers, or 12 with a seed, got " + std::to_string(v.size()));
@@ -190,7 +190,24 @@ int main(int argc, char** argv) {
   if (star::Status s = k.start({&clock, star::makeLogger(plugin), plugin}); !s)
     return usage("plugin " + plugin + ": setup failed: " + s.reason());
 
-  // The collision functionality, as ArmDriver.xml configures it.
+  const size_t n = k.jointCount();
+  auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& out,
+                      std::string& why) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    return numbers(joined, out, why);
+  };
+  std::string why;
+  if (fkCmd->parsed()) {
+    if (fkArgs.size() == 1 && fkArgs[0] == "-") return batch(k, nullptr, true);
+    std::vector<double> q;
+    if (!parseArgs(fkArgs, q, why)) return usage(why);
+    if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
+    json out = fk(k, q);
+    std::cout << out.dump() << std::endl;
+    return out.contains("ok") ? 1 : 0;
+  }
+  // The collision functionality, as ArmDriver.xml configures it (fk needs none).
   auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
   if (!madeCollision) return usage(madeCollision.reason());
   CollisionInterface& c = *madeCollision.value();
@@ -213,25 +230,8 @@ int main(int argc, char** argv) {
     return usage("plugin fcl_collision: setup failed: " + s.reason());
   if (std::string bad = star::chainMismatch(k, c); !bad.empty()) return usage(bad);
 
-  const size_t n = k.jointCount();
-  auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& out,
-                      std::string& why) {
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    return numbers(joined, out, why);
-  };
-  std::string why;
-  if (fkCmd->parsed()) {
-    if (fkArgs.size() == 1 && fkArgs[0] == "-") return batch(k, c, true);
-    std::vector<double> q;
-    if (!parseArgs(fkArgs, q, why)) return usage(why);
-    if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
-    json out = fk(k, q);
-    std::cout << out.dump() << std::endl;
-    return out.contains("ok") ? 1 : 0;
-  }
   if (ikCmd->parsed()) {
-    if (ikArgs.size() == 1 && ikArgs[0] == "-") return batch(k, c, false);
+    if (ikArgs.size() == 1 && ikArgs[0] == "-") return batch(k, &c, false);
     std::vector<double> v;
     if (!parseArgs(ikArgs, v, why)) return usage(why);
     if (v.size() != 6) return usage("ik needs X Y Z ROLL PITCH YAW");
