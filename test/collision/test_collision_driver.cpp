@@ -101,6 +101,35 @@ TEST(CollisionDriver, AJointMotionTakesTheNearestBranchWhoseMotionIsClear) {
   EXPECT_NEAR(blocked.joints[0], 0.322 - M_PI, 0.01);  // over the back
 }
 
+// The arm starts with its fingers in a crate: the way up and out runs (every setpoint of it
+// too), the way deeper is refused.
+TEST(CollisionDriver, FromAStartInCollisionOnlyTheWayOutRuns) {
+  const std::string crate =
+      writeFile("start_crate.xml",
+                scene("  <box name=\"crate\" size=\"0.1 0.1 0.1\" xyz=\"0.395 0 0.2\"/>\n"));
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure({"ArmDriver.Collision.Scene=" + crate}).ok());
+  ASSERT_TRUE(rig.start().ok());
+  const std::vector<double> before = rig.jointState().positions;
+  auto deeper = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.19, M_PI, 0, M_PI)));
+  ASSERT_TRUE(deeper.has_value());
+  EXPECT_EQ(deeper->state, ArmStatus::State::Error);
+  EXPECT_THAT(deeper->reason, HasSubstr("the start is in collision"));
+  EXPECT_THAT(deeper->reason, HasSubstr("does not move them apart"));
+  EXPECT_TRUE(rig.setpoints.empty());
+  EXPECT_EQ(rig.jointState().positions, before);
+  auto out = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.3, M_PI, 0, M_PI)));
+  ASSERT_TRUE(out.has_value());
+  EXPECT_EQ(out->state, ArmStatus::State::Done) << out->reason;
+  EXPECT_FALSE(rig.setpoints.empty());
+  // Out of it, going back in is refused like any collision.
+  auto back = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.214, M_PI, 0, M_PI)));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->state, ArmStatus::State::Error);
+  EXPECT_THAT(back->reason, HasSubstr("scene:crate"));
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
 TEST(CollisionDriver, ATrajectoryPublishedDirectlyThatCollidesIsRefused) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
