@@ -113,7 +113,8 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
   }
   // Last: what it accepts becomes the running trajectory's collision state.
   // guard: trajectory-collision
-  if (std::string c = collisionGuard_.accept(k, collision_.get(), t); !c.empty()) return c;
+  if (std::string c = collisionGuard_.accept(k, collision_.get(), t, &logger()); !c.empty())
+    return c;
   return {};
 }
 

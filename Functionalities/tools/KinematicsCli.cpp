@@ -63,8 +63,7 @@ json collisionJson(CollisionInterface& c, const CollisionResult& r) {
 }
 
 json collisionFailure(CollisionInterface& c, const CollisionResult& r) {
-  json out =
-      failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c.describe(r));
+  json out = failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c.describe(r));
   out["colliding"] = true;
   out["pair"] = {c.bodyName(r.first), c.bodyName(r.second)};
   return out;
@@ -72,7 +71,8 @@ json collisionFailure(CollisionInterface& c, const CollisionResult& r) {
 
 class Cli {
  public:
-  Cli(ArmKinematicsInterface& k, CollisionInterface& c, std::ostream& out, std::ostream& err)
+  // `c` may be null for fk, which checks no collision.
+  Cli(ArmKinematicsInterface& k, CollisionInterface* c, std::ostream& out, std::ostream& err)
       : k_(k), c_(c), out_(out), err_(err) {}
 
   // FK is defined everywhere, so joints outside the limits still get their pose, but the
@@ -106,7 +106,7 @@ class Cli {
   }
 
   json ik(const std::vector<double>& v, const std::vector<double>& seed, bool seedGiven,
-         bool all = false) {
+          bool all = false) {
     if (v.size() != 6)
       return failure("ik needs X Y Z ROLL PITCH YAW, got " + std::to_string(v.size()) + " numbers");
     const auto pose = Transform3D::fromXYZRPY(v[0], v[1], v[2], v[3], v[4], v[5]);
@@ -116,7 +116,7 @@ class Cli {
       if (!r.ok()) return failure(std::string(toString(r.status)) + ": " + r.message);
       json list = json::array();
       for (const auto& q : solutions) {
-        json one = collisionJson(c_, c_.checkConfiguration(q, CollisionQuery::Clearance));
+        json one = collisionJson(*c_, c_->checkConfiguration(q, CollisionQuery::Clearance));
         one["joints"] = q;
         list.push_back(one);
       }
@@ -133,9 +133,9 @@ class Cli {
             "--plugin arm_prob3_analytic_kinematics)";
       return failure(why);
     }
-    const CollisionResult cr = c_.checkConfiguration(q, CollisionQuery::Clearance);
+    const CollisionResult cr = c_->checkConfiguration(q, CollisionQuery::Clearance);
     if (!cr.clear()) {
-      json out = collisionFailure(c_, cr);
+      json out = collisionFailure(*c_, cr);
       out["joints"] = q;
       return out;
     }
@@ -143,9 +143,9 @@ class Cli {
   }
 
   int check(const std::vector<double>& q) {
-    const CollisionResult r = c_.checkConfiguration(q, CollisionQuery::Clearance);
-    if (r.status == CollisionStatus::InvalidInput) return usage(c_.describe(r));
-    out_ << text(collisionJson(c_, r)) << std::endl;
+    const CollisionResult r = c_->checkConfiguration(q, CollisionQuery::Clearance);
+    if (r.status == CollisionStatus::InvalidInput) return usage(c_->describe(r));
+    out_ << text(collisionJson(*c_, r)) << std::endl;
     return 0;
   }
 
@@ -203,12 +203,12 @@ class Cli {
       out_ << text(out) << std::endl;
       return 1;
     }
-    const TrajectoryCollisionResult cr = c_.checkTrajectory(traj, true);
+    const TrajectoryCollisionResult cr = c_->checkTrajectory(traj, true);
     if (!cr.clear()) {
       json out =
-          failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_.describe(cr));
+          failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_->describe(cr));
       out["colliding"] = true;
-      out["pair"] = {c_.bodyName(cr.result.first), c_.bodyName(cr.result.second)};
+      out["pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
       out["waypoint"] = cr.waypoint;
       out["path_fraction"] = cr.pathFraction;
       out_ << text(out) << std::endl;
@@ -236,17 +236,17 @@ class Cli {
     json points = json::array();
     for (const auto& p : traj.points)
       points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
-    out_ << text(json{{"ok", true},
-                      {"points", points},
-                      {"max_path_deviation_m", r.report.maxPathDeviation_m},
-                      {"max_rotation_deviation_rad", r.report.maxRotationDeviation_rad},
-                      {"max_joint_step_rad", r.report.maxJointStep_rad},
-                      {"duration_s", r.report.duration_s},
-                      {"restarts", r.report.restarts},
-                      {"time_scale", r.report.timeScale},
-                      {"min_clearance_m", cr.result.clearance},
-                      {"closest_pair",
-                       {c_.bodyName(cr.result.first), c_.bodyName(cr.result.second)}}})
+    out_ << text(json{
+                {"ok", true},
+                {"points", points},
+                {"max_path_deviation_m", r.report.maxPathDeviation_m},
+                {"max_rotation_deviation_rad", r.report.maxRotationDeviation_rad},
+                {"max_joint_step_rad", r.report.maxJointStep_rad},
+                {"duration_s", r.report.duration_s},
+                {"restarts", r.report.restarts},
+                {"time_scale", r.report.timeScale},
+                {"min_clearance_m", cr.result.clearance},
+                {"closest_pair", {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)}}})
          << std::endl;
     return 0;
   }
@@ -258,7 +258,7 @@ class Cli {
 
  private:
   ArmKinematicsInterface& k_;
-  CollisionInterface& c_;
+  CollisionInterface* c_;
   std::ostream& out_;
   std::ostream& err_;
 };
@@ -331,8 +331,26 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
     ~Dismiss() { f.dismiss(); }
   } dismiss{k};
 
-  // The collision functionality, as ArmDriver.xml configures it: ik and line refuse answers
-  // that collide.
+  const size_t n = k.jointCount();
+  auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& v,
+                      std::string& why) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    return numbers(joined, v, why);
+  };
+  std::string why;
+  if (fkCmd->parsed()) {
+    Cli cli(k, nullptr, out, err);
+    if (fkArgs.size() == 1 && fkArgs[0] == "-") return cli.batch(in, true);
+    std::vector<double> q;
+    if (!parseArgs(fkArgs, q, why)) return usage(why);
+    if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
+    json answer = cli.fk(q);
+    out << text(answer) << std::endl;
+    return failed(answer) ? 1 : 0;
+  }
+  // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
+  // refuse answers that collide.
   auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
   if (!madeCollision) return usage(madeCollision.reason());
   CollisionInterface& c = *madeCollision.value();
@@ -354,24 +372,7 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   Dismiss dismissCollision{c};
   if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
 
-  Cli cli(k, c, out, err);
-  const size_t n = k.jointCount();
-  auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& v,
-                      std::string& why) {
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    return numbers(joined, v, why);
-  };
-  std::string why;
-  if (fkCmd->parsed()) {
-    if (fkArgs.size() == 1 && fkArgs[0] == "-") return cli.batch(in, true);
-    std::vector<double> q;
-    if (!parseArgs(fkArgs, q, why)) return usage(why);
-    if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
-    json answer = cli.fk(q);
-    out << text(answer) << std::endl;
-    return failed(answer) ? 1 : 0;
-  }
+  Cli cli(k, &c, out, err);
   if (ikCmd->parsed()) {
     if (ikArgs.size() == 1 && ikArgs[0] == "-") return cli.batch(in, false);
     std::vector<double> v;

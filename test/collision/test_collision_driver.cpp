@@ -77,6 +77,59 @@ TEST(CollisionDriver, ALineThroughAConfiguredBoxIsRefusedAndReachedWithoutIt) {
   EXPECT_EQ(r->state, ArmStatus::State::Done) << r->reason;
 }
 
+// A JOINT motion takes the nearest in-limit branch whose motion is clear: a small box on the
+// way of the near (shoulder-front) branch sends the arm over the back (the closed form
+// enumerates both branches).
+TEST(CollisionDriver, AJointMotionTakesTheNearestBranchWhoseMotionIsClear) {
+  const Transform3D target = Transform3D::fromXYZRPY(0.3, 0.1, 0.3, M_PI, 0, M_PI);
+  const std::string box =
+      writeFile("branch_scene.xml", scene("  <box name=\"block\" size=\"0.04 0.04 0.04\" "
+                                          "xyz=\"0.33 0.05 0.25\"/>\n"));
+  auto finalJ1 = [&](const std::vector<std::string>& sets, const std::string& deployment) {
+    DriverRig rig;
+    EXPECT_TRUE(rig.configureFromDeployment(deployment, sets).ok());
+    EXPECT_TRUE(rig.start().ok());
+    auto r = rig.waitFor(rig.send(target, ToolMotionCommand::Motion::Joint));
+    EXPECT_TRUE(r.has_value());
+    return r ? *r : ArmStatus{};
+  };
+  const ArmStatus open = finalJ1({}, "prob3_sim_analytic.xml");
+  ASSERT_EQ(open.state, ArmStatus::State::Done) << open.reason;
+  EXPECT_NEAR(open.joints[0], 0.322, 0.01);  // the near branch
+  const ArmStatus blocked = finalJ1({"ArmDriver.Collision.Scene=" + box}, "prob3_sim_analytic.xml");
+  ASSERT_EQ(blocked.state, ArmStatus::State::Done) << blocked.reason;
+  EXPECT_NEAR(blocked.joints[0], 0.322 - M_PI, 0.01);  // over the back
+}
+
+// The arm starts with its fingers in a crate: the way up and out runs (every setpoint of it
+// too), the way deeper is refused.
+TEST(CollisionDriver, FromAStartInCollisionOnlyTheWayOutRuns) {
+  const std::string crate =
+      writeFile("start_crate.xml",
+                scene("  <box name=\"crate\" size=\"0.1 0.1 0.1\" xyz=\"0.395 0 0.2\"/>\n"));
+  DriverRig rig;
+  ASSERT_TRUE(rig.configure({"ArmDriver.Collision.Scene=" + crate}).ok());
+  ASSERT_TRUE(rig.start().ok());
+  const std::vector<double> before = rig.jointState().positions;
+  auto deeper = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.19, M_PI, 0, M_PI)));
+  ASSERT_TRUE(deeper.has_value());
+  EXPECT_EQ(deeper->state, ArmStatus::State::Error);
+  EXPECT_THAT(deeper->reason, HasSubstr("the start is in collision"));
+  EXPECT_THAT(deeper->reason, HasSubstr("does not move them apart"));
+  EXPECT_TRUE(rig.setpoints.empty());
+  EXPECT_EQ(rig.jointState().positions, before);
+  auto out = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.3, M_PI, 0, M_PI)));
+  ASSERT_TRUE(out.has_value());
+  EXPECT_EQ(out->state, ArmStatus::State::Done) << out->reason;
+  EXPECT_FALSE(rig.setpoints.empty());
+  // Out of it, going back in is refused like any collision.
+  auto back = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.214, M_PI, 0, M_PI)));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->state, ArmStatus::State::Error);
+  EXPECT_THAT(back->reason, HasSubstr("scene:crate"));
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
 TEST(CollisionDriver, ATrajectoryPublishedDirectlyThatCollidesIsRefused) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
