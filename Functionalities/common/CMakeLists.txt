@@ -3,4 +3,4 @@ add_library(star_kinematics_common STATIC src/LinePlanner.cpp src/UrdfChain.cpp)
 target_include_directories(star_kinematics_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${KDL_PARSER_INCLUDE_DIR})
 target_link_libraries(star_kinematics_common PUBLIC star_interfaces PkgConfig::KDL
-  PkgConfig::URDFDOM PRIVATE ${KDL_PARSER_LIBRARY})
+  PkgConfig::URDFDOM PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::TINYXML2)

@@ -1,6 +1,6 @@
 // Fuzz target: a URDF file as the kinematics plugins read it (the Urdf property). Anything,
 // from a corrupted prob3.urdf to random bytes, must start the plugin or give an error that
-// names the file; a plugin that starts must answer FK at its zero pose.
+// names the file and line; a plugin that starts must answer FK at its zero pose.
 // Each input is tried twice: as it is, and with its joint graph changed (parents and children
 // re-pointed, joints duplicated, removed or reversed, loops closed), the edits chosen by a hash
 // of the input so that a failure replays. Byte mutations alone rarely produce a well-formed
@@ -143,9 +143,17 @@ void tryPlugins(const std::string& text) {
     const star::Status s = k->start(starfuzz::fuzzContext(plugin));
     if (!s) {
       if (s.reason().empty()) contractBroken(plugin, "refused a URDF without a reason");
-      if (s.reason().find(urdfFile()) == std::string::npos &&
-          s.reason().find("JointAccelerationLimits") == std::string::npos)
-        contractBroken(plugin, "refused a URDF without naming the file");
+      // docs/testing.md: a refusal names the file and the line ("FILE:LINE:", LINE > 0) of
+      // what is wrong; a property that does not fit the chain is the cfg's, not the URDF's.
+      const std::string at = urdfFile() + ":";
+      const size_t where = s.reason().find(at);
+      const bool line = where != std::string::npos && where + at.size() < s.reason().size() &&
+                        s.reason()[where + at.size()] >= '1' &&
+                        s.reason()[where + at.size()] <= '9';
+      if (!line && s.reason().find("JointAccelerationLimits") == std::string::npos) {
+        std::fprintf(stderr, "%s\n", s.reason().c_str());
+        contractBroken(plugin, "refused a URDF without naming the file and line");
+      }
       continue;
     }
     const std::vector<double> zero(k->jointCount(), 0.0);

@@ -1,5 +1,6 @@
 #include "star/kinematics/UrdfChain.hpp"
 
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
@@ -21,6 +22,42 @@ bool finite(const KDL::Frame& f) {
   return true;
 }
 
+// Where each <joint> and <link> of a URDF file stands, so that every refusal can say
+// "URDF FILE:LINE:" as the cfg errors do (urdfdom keeps no line numbers). Read with tinyxml2;
+// a file it cannot parse has its error line instead.
+struct UrdfLines {
+  std::string file;
+  int robot = 1, xmlError = 0;
+  std::map<std::string, int> joints, links;
+
+  explicit UrdfLines(const std::string& path) : file(path) {
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      xmlError = doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1;
+      return;
+    }
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (!root) return;
+    robot = root->GetLineNum();
+    for (const tinyxml2::XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement())
+      if (const char* name = e->Attribute("name")) {
+        const std::string tag = e->Name();
+        if (tag == "joint") joints.emplace(name, e->GetLineNum());
+        if (tag == "link") links.emplace(name, e->GetLineNum());
+      }
+  }
+  std::string at(int line) const { return "URDF " + file + ":" + std::to_string(line) + ": "; }
+  std::string atRobot() const { return at(robot); }
+  std::string atJoint(const std::string& name) const {
+    auto it = joints.find(name);
+    return at(it != joints.end() ? it->second : robot);
+  }
+  std::string atLink(const std::string& name) const {
+    auto it = links.find(name);
+    return at(it != links.end() ? it->second : robot);
+  }
+};
+
 std::string listLinks(const urdf::ModelInterface& model) {
   std::string links;
   for (const auto& [name, link] : model.links_) links += (links.empty() ? "" : ", ") + name;
@@ -28,27 +65,35 @@ std::string listLinks(const urdf::ModelInterface& model) {
 }
 }  // namespace
 
+std::string urdfWhere(const std::string& urdfPath, const std::string& joint) {
+  const UrdfLines lines(urdfPath);
+  return joint.empty() ? lines.atRobot() : lines.atJoint(joint);
+}
+
 Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPath) {
+  const UrdfLines lines(urdfPath);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
   if (!model)
-    return Status::Failure("URDF " + urdfPath +
-                           ": urdfdom could not parse it (see its message above)");
-  const std::string where = "URDF " + urdfPath + ": ";
+    return Status::Failure(lines.at(lines.xmlError ? lines.xmlError : lines.robot) +
+                           (lines.xmlError ? "malformed XML" : "urdfdom could not parse it") +
+                           " (see its message above)");
+  const std::string where = lines.atRobot();
   // The joint graph from the joints themselves: urdfdom's link tree keeps only the last parent
   // it saw for a link, so a second parent (and with it a loop) is invisible there.
   std::map<std::string, const urdf::Joint*> parentJoint;  // child link -> the joint into it
   for (const auto& [name, joint] : model->joints_) {
     if (!joint) continue;
     if (joint->parent_link_name == joint->child_link_name)
-      return Status::Failure(where + "joint '" + name + "' has link '" + joint->child_link_name +
+      return Status::Failure(lines.atJoint(name) + "joint '" + name + "' has link '" +
+                             joint->child_link_name +
                              "' as both its parent and its child (a loop)");
     for (const std::string* link : {&joint->parent_link_name, &joint->child_link_name})
       if (!model->getLink(*link))
-        return Status::Failure(where + "joint '" + name + "' names link '" + *link +
+        return Status::Failure(lines.atJoint(name) + "joint '" + name + "' names link '" + *link +
                                "', which does not exist");
     auto [it, inserted] = parentJoint.emplace(joint->child_link_name, joint.get());
     if (!inserted)
-      return Status::Failure(where + "link '" + joint->child_link_name +
+      return Status::Failure(lines.atJoint(name) + "link '" + joint->child_link_name +
                              "' is the child of two joints ('" + it->second->name + "' and '" +
                              name + "'): a loop, or a link attached twice; a URDF must be a tree");
   }
@@ -71,8 +116,8 @@ Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPat
       const urdf::Joint* up = parentJoint.at(link);
       link = up->parent_link_name;
       if (link == start || steps > parentJoint.size())
-        return Status::Failure(where + "the joints form a loop through link '" + start +
-                               "' (joint '" + up->name + "' leads back to it)");
+        return Status::Failure(lines.atJoint(up->name) + "the joints form a loop through link '" +
+                               start + "' (joint '" + up->name + "' leads back to it)");
     }
   }
   return model;
@@ -83,7 +128,8 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
   auto loaded = loadUrdfModel(urdfPath);
   if (!loaded) return loaded.status();
   const urdf::ModelInterface* model = loaded.value().get();
-  const std::string where = "URDF " + urdfPath + ": ";
+  const UrdfLines lines(urdfPath);
+  const std::string where = lines.atRobot();
   for (const auto& [property, link] :
        {std::pair<const char*, const std::string*>{"BaseLink", &baseLink}, {"TipLink", &tipLink}})
     if (!model->getLink(*link))
@@ -114,8 +160,8 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
     return Status::Failure(where + "kdl_parser could not build a KDL tree");
   UrdfChain out;
   if (!tree.getChain(baseLink, tipLink, out.chain)) {
-    return Status::Failure("URDF " + urdfPath + ": no chain from '" + baseLink + "' to '" +
-                           tipLink + "' (links: " + listLinks(*model) + ")");
+    return Status::Failure(where + "no chain from '" + baseLink + "' to '" + tipLink +
+                           "' (links: " + listLinks(*model) + ")");
   }
   for (const KDL::Segment& seg : out.chain.segments) {
     const KDL::Joint& j = seg.getJoint();
@@ -128,46 +174,48 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
       static const char* const kinds[] = {"unknown",  "revolute", "continuous", "prismatic",
                                           "floating", "planar",   "fixed"};
       const auto t = static_cast<size_t>(uj->type);
-      return Status::Failure(where + "joint '" + j.getName() + "' is " +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() + "' is " +
                              (t < 7 ? kinds[t] : "of an unknown type") +
                              "; the kinematics plugins take revolute and fixed joints only");
     }
     if (!fixed) {
       if (!uj || !uj->limits)
-        return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() + "' has no <limit>");
+        return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
+                               "' has no <limit>");
       // An <axis> without xyz, or "0 0 0", reads as a zero axis, which KDL normalises to NaN
       // (found by fuzzing).
       const double axisLength =
           std::sqrt(uj->axis.x * uj->axis.x + uj->axis.y * uj->axis.y + uj->axis.z * uj->axis.z);
       if (!(axisLength > 1e-9) || !std::isfinite(axisLength))
-        return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+        return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                                "': its <axis xyz> is missing, zero or not finite");
     }
     // urdfdom takes "nan" and "1e999" as numbers: FK would be NaN for every configuration.
     if (!finite(seg.getFrameToTip()))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                              "': its <origin> is not finite");
     for (int i = 0; i < 3; ++i)
       if (std::fabs(seg.getFrameToTip().p(i)) > kMaxJointOffset_m) {
         std::ostringstream os;
-        os << where << "joint '" << j.getName() << "': its <origin xyz> puts it "
-           << seg.getFrameToTip().p(i) << " m from its parent link along "
+        os << lines.atJoint(j.getName()) << "joint '" << j.getName()
+           << "': its <origin xyz> puts it " << seg.getFrameToTip().p(i)
+           << " m from its parent link along "
            << "xyz"[i] << " (more than " << kMaxJointOffset_m << " m: not an arm's dimension)";
         return Status::Failure(os.str());
       }
     if (fixed) continue;
     if (!std::isfinite(uj->limits->lower) || !std::isfinite(uj->limits->upper) ||
         !std::isfinite(uj->limits->velocity))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                              "': its <limit> values must be finite");
     if (uj->type == urdf::Joint::CONTINUOUS)
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                              "' is continuous; this plugin needs position limits");
     if (!(uj->limits->velocity > 0))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                              "' has no velocity limit");
     if (!(uj->limits->lower < uj->limits->upper))
-      return Status::Failure("URDF " + urdfPath + ": joint '" + j.getName() +
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                              "' has lower >= upper limit");
     out.jointNames.push_back(j.getName());
     out.lower.push_back(uj->limits->lower);
@@ -175,8 +223,8 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
     out.maxVelocity.push_back(uj->limits->velocity);
   }
   if (out.jointNames.empty())
-    return Status::Failure("URDF " + urdfPath + ": the chain from '" + baseLink + "' to '" +
-                           tipLink + "' has no movable joint");
+    return Status::Failure(where + "the chain from '" + baseLink + "' to '" + tipLink +
+                           "' has no movable joint");
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "Prob3Geometry.hpp"
 #include "star/ArmKinematicsInterface.hpp"
+#include "star/Config.hpp"
 #include "star/Plugin.hpp"
 #include "star/kinematics/PluginProperties.hpp"
 
@@ -116,8 +117,9 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     if (!loaded) return loaded.status();
     auto params = analytic::parametersFromChain(loaded->chain);
     if (!params)
-      return Status::Failure("URDF " + chainProps_.urdf() +
-                             " is not of the P-Rob 3's closed-form kind: " + params.reason());
+      return Status::Failure(
+          kinematics::urdfWhere(findConfigFile(chainProps_.urdf()).value()) +
+          "the chain is not of the P-Rob 3's closed-form kind: " + params.reason());
     params_ = params.value();
     candidates_.reserve(64);
     raw_.reserve(8);

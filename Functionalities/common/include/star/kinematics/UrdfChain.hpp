@@ -27,6 +27,10 @@ inline constexpr double kMaxJointOffset_m = 1e3;
 // here. Errors name the file and the links or joints involved.
 Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPath);
 
+// "URDF FILE:LINE: " for a refusal about the URDF: the line of joint `joint`'s element, or of
+// the <robot> element when `joint` is empty or not there.
+std::string urdfWhere(const std::string& urdfPath, const std::string& joint = "");
+
 // Errors name the file and what is wrong: not parseable, a broken joint graph, BaseLink or
 // TipLink missing, BaseLink not an ancestor of TipLink (e.g. the two swapped), a joint that is
 // not revolute, without position or velocity limits, or with an absurd origin.
