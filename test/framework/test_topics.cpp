@@ -229,8 +229,8 @@ TEST(Semantics, ParseAcceptsOnlyValidForms) {
 // callback has run and a pause later: the callback's notify wakes this thread, which on a busy
 // machine tends to preempt the activity's thread before it has returned from the callback (a
 // sample already queued then is no poll hit). The pause lets it return and start polling; it is
-// far inside the window (1 s, the longest allowed). Measured under four and sixteen busy loops
-// on two cores: docs/testing.md.
+// far inside the window (1 s, the longest allowed). Tried under four and sixteen busy loops on
+// two cores: docs/testing.md.
 TEST(Sporadic, SpinWindowTakesTheNextSampleWhilePolling) {
   Rig r;
   r.configure("queue(64)", "queue(8)",
