@@ -169,7 +169,9 @@ def evidence_of_build(build, build_dirs, uses):
     if not cache.exists():
         sys.exit(f"check-packages: {build} is not a configured build folder (no CMakeCache.txt)")
     values = compiler_of(cache)
-    for key in ("CMAKE_CXX_COMPILER", "CMAKE_AR", "CMAKE_RANLIB", "CMAKE_LINKER", "CMAKE_MAKE_PROGRAM",
+    # Not CMAKE_LINKER: the Makefile generator links through the compiler (link.txt, below,
+    # shows what really runs), so a linker CMake merely found is not used.
+    for key in ("CMAKE_CXX_COMPILER", "CMAKE_AR", "CMAKE_RANLIB", "CMAKE_MAKE_PROGRAM",
                 "CMAKE_COMMAND", "CMAKE_CTEST_COMMAND"):
         if values.get(key, "").startswith("/"):
             uses.setdefault(values[key], f"{cache} ({key})")

@@ -11,8 +11,10 @@ shift || true
 targets=("$@")
 ((${#targets[@]})) || targets=(cfg urdf kinematics kinematics_cli)
 
+# binutils' ar and ranlib (build-essential has them): CMake would otherwise take llvm-ar where a
+# machine happens to have it, a package setup.sh does not install (scripts/check-packages.py).
 cmake -S "$root" -B "$root/build-fuzz" -DSTAR_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  -DCMAKE_AR=/usr/bin/ar -DCMAKE_RANLIB=/usr/bin/ranlib -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$root/build-fuzz" -j2 --target "${targets[@]/#/fuzz_}"
 
 status=0

@@ -131,7 +131,11 @@ if [ -n "$dups" ]; then
   echo "mutation-test: guard names used twice: $dups" >&2
   exit 2
 fi
-find_guard() { printf '%s\n' "${guards[@]}" | awk -F: -v n="$1" '$3 == n'; }
+find_guard() {  # the "file:line:name" entry of guard $1 (plain bash: no awk on a bare Debian)
+  local g
+  for g in "${guards[@]}"; do [ "${g##*:}" = "$1" ] && printf '%s\n' "$g"; done
+  return 0
+}
 case "${1:-}" in
   --list)
     printf '%s\n' "${guards[@]}"
@@ -166,7 +170,8 @@ staged="$work/staged"
 (cd "$root" && git ls-files -co --exclude-standard) | while read -r f; do
   [ -f "$root/$f" ] || continue
   if grep -qxF "$f" <<<"$marked"; then
-    mapfile -t names < <(list_guards | awk -F: -v f="$f" '$1 == f {print $3}')
+    names=()
+    while IFS= read -r g; do [ "${g%%:*}" = "$f" ] && names+=("${g##*:}"); done < <(list_guards)
     rewrite schema "$root/$f" "$staged" "${names[@]}"
   else
     cp "$root/$f" "$staged"
