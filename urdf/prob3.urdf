@@ -6,28 +6,57 @@
      No inertial data: the model is for kinematics only (link masses are in prob3.md).
      Collision shapes: the coarse bounding shapes of prob3.md's "Collision geometry" table, in
      each link's frame (a cylinder's axis is its z: "cyl y" shapes are turned by pi/2 about x).
-     The collision functionality pads every shape (Padding, docs/collision.md). -->
+     The collision functionality pads every shape (Padding, docs/collision.md).
+     Visual shapes: the same shapes, coloured, so a viewer (RViz, the web view) draws exactly what
+     the collision check uses. -->
 <robot name="prob3">
+  <material name="prob3_white"><color rgba="0.92 0.92 0.90 1"/></material>
+  <material name="prob3_grey"><color rgba="0.35 0.37 0.40 1"/></material>
   <link name="base_link">
+    <visual>
+      <origin xyz="0 0 0.051" rpy="0 0 0"/>
+      <geometry><box size="0.21 0.32 0.10"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.051" rpy="0 0 0"/>
       <geometry><box size="0.21 0.32 0.10"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.151" rpy="0 0 0"/>
+      <geometry><box size="0.21 0.22 0.10"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.151" rpy="0 0 0"/>
       <geometry><box size="0.21 0.22 0.10"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.173" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.10"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.173" rpy="0 0 0"/>
       <geometry><cylinder radius="0.090" length="0.10"/></geometry>
     </collision>
   </link>
   <link name="prob3_link1">
+    <visual>
+      <origin xyz="0 0 0.0555" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.07"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.0555" rpy="0 0 0"/>
       <geometry><cylinder radius="0.090" length="0.07"/></geometry>
     </collision>
     <!-- shoulder motor -->
+    <visual>
+      <origin xyz="0 0.05 0.1485" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.085" length="0.09"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0.05 0.1485" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.085" length="0.09"/></geometry>
@@ -42,19 +71,39 @@
   </joint>
   <link name="prob3_link2">
     <!-- shoulder -->
+    <visual>
+      <origin xyz="0 -0.05 0.005" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.090" length="0.09"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 -0.05 0.005" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.090" length="0.09"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.115" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.06"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.115" rpy="0 0 0"/>
       <geometry><cylinder radius="0.080" length="0.06"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.180" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.085" length="0.07"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.180" rpy="0 0 0"/>
       <geometry><cylinder radius="0.085" length="0.07"/></geometry>
     </collision>
     <!-- elbow motor -->
+    <visual>
+      <origin xyz="0 -0.055 0.285" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.070" length="0.10"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 -0.055 0.285" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.070" length="0.10"/></geometry>
@@ -69,10 +118,20 @@
   </joint>
   <link name="prob3_link3">
     <!-- elbow -->
+    <visual>
+      <origin xyz="0 0.055 -0.0005" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.070" length="0.10"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0.055 -0.0005" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.070" length="0.10"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.1225" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.09"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.1225" rpy="0 0 0"/>
       <geometry><cylinder radius="0.080" length="0.09"/></geometry>
@@ -86,11 +145,21 @@
     <limit lower="-1.99927" upper="1.99927" velocity="2.44346" effort="80.1455"/>
   </joint>
   <link name="prob3_link4">
+    <visual>
+      <origin xyz="0 0 0.049" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.07"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.049" rpy="0 0 0"/>
       <geometry><cylinder radius="0.080" length="0.07"/></geometry>
     </collision>
     <!-- wrist motor -->
+    <visual>
+      <origin xyz="0 0.05 0.142" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.069" length="0.09"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0.05 0.142" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.069" length="0.09"/></geometry>
@@ -105,10 +174,20 @@
   </joint>
   <link name="prob3_link5">
     <!-- wrist -->
+    <visual>
+      <origin xyz="0 -0.05 -0.0055" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.071" length="0.095"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 -0.05 -0.0055" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.071" length="0.095"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0 0 0.1045" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.073" length="0.07"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.1045" rpy="0 0 0"/>
       <geometry><cylinder radius="0.073" length="0.07"/></geometry>
@@ -122,6 +201,11 @@
     <limit lower="-1.9977" upper="1.9977" velocity="2.79253" effort="30.1005"/>
   </joint>
   <link name="prob3_link6">
+    <visual>
+      <origin xyz="0 0 0.02775" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0683" length="0.04"/></geometry>
+      <material name="prob3_white"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.02775" rpy="0 0 0"/>
       <geometry><cylinder radius="0.0683" length="0.04"/></geometry>
@@ -136,16 +220,31 @@
   </joint>
   <link name="prob3_flange">
     <!-- P-Grip body -->
+    <visual>
+      <origin xyz="0 0 -0.014" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.080" length="0.07"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 -0.014" rpy="0 0 0"/>
       <geometry><cylinder radius="0.080" length="0.07"/></geometry>
     </collision>
     <!-- P-Grip body -->
+    <visual>
+      <origin xyz="0 0 0.026" rpy="0 0 0"/>
+      <geometry><sphere radius="0.080"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.026" rpy="0 0 0"/>
       <geometry><sphere radius="0.080"/></geometry>
     </collision>
     <!-- P-Grip fingers, open: a box around both -->
+    <visual>
+      <origin xyz="0 0 0.1235" rpy="0 0 0"/>
+      <geometry><box size="0.04 0.14 0.131"/></geometry>
+      <material name="prob3_grey"/>
+    </visual>
     <collision>
       <origin xyz="0 0 0.1235" rpy="0 0 0"/>
       <geometry><box size="0.04 0.14 0.131"/></geometry>

@@ -287,8 +287,9 @@ TEST(CollisionPlugin, AUrdfWithoutCollisionShapesIsAClearError) {
   ASSERT_FALSE(loaded.status.ok());
   EXPECT_THAT(loaded.status.reason(), HasSubstr(file));
   EXPECT_THAT(loaded.status.reason(), HasSubstr("has a <collision> element"));
-  // A mesh is named, with the link.
-  std::string mesh = shippedUrdf();
+  // A mesh is named, with the link (visual shapes may be meshes; only collision shapes count).
+  std::string mesh =
+      std::regex_replace(shippedUrdf(), std::regex("<visual>[\\s\\S]*?</visual>"), "");
   const size_t at = mesh.find("<sphere radius=\"0.080\"/>");
   ASSERT_NE(at, std::string::npos);
   mesh.replace(at, std::string("<sphere radius=\"0.080\"/>").size(),
