@@ -8,24 +8,26 @@
 
 namespace star::arm_driver {
 
-std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
-                             const manipulation_msgs::JointTrajectory& t,
-                             std::pair<int, int>* leaving, const Logger* log) {
-  if (std::string bad = chainMismatch(k, c); !bad.empty()) return "collision check: " + bad;
+Status collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
+                        const manipulation_msgs::JointTrajectory& t, std::pair<int, int>* leaving,
+                        const Logger* log) {
+  if (std::string bad = chainMismatch(k, c); !bad.empty())
+    return Status::Failure("collision check: " + bad);
   const TrajectoryCollisionResult r = c.checkTrajectory(t);
-  if (!r.clear()) return std::string(toString(KinematicsStatus::Collision)) + ": " + c.describe(r);
+  if (!r.clear())
+    return Status::Failure(std::string(toString(KinematicsStatus::Collision)) + ": " +
+                           c.describe(r));
   if (r.startInCollision && log && *log) (*log)->warn("{}: allowed, the way out", c.describe(r));
   if (leaving) {
     *leaving = r.startInCollision ? std::make_pair(r.start.first, r.start.second)
                                   : std::make_pair(CollisionResult::kNone, CollisionResult::kNone);
   }
-  return {};
+  return Status::Ok();
 }
 
-std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                            const std::vector<double>& q, const Transform3D& target,
-                            double limitMargin, double step,
-                            manipulation_msgs::JointTrajectory& out, const Logger* log) {
+Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                       const std::vector<double>& q, const Transform3D& target, double limitMargin,
+                       double step, manipulation_msgs::JointTrajectory& out, const Logger* log) {
   std::vector<std::vector<double>> candidates;
   std::vector<double> seeded;
   const KinematicsResult first = k.computeInverseKinematics(target, seeded, q);
@@ -41,8 +43,8 @@ std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
       if (!known) candidates.push_back(s);
     }
   if (candidates.empty())
-    return std::string("no joint solution for the target: ") + toString(first.status) + ": " +
-           first.message;
+    return Status::Failure(std::string("no joint solution for the target: ") +
+                           toString(first.status) + ": " + first.message);
   auto distance = [&](const std::vector<double>& s) {
     double d = 0;
     for (size_t j = 0; j < s.size(); ++j) d += (s[j] - q[j]) * (s[j] - q[j]);
@@ -55,17 +57,17 @@ std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
     manipulation_msgs::JointTrajectory t =
         jointSpaceTrajectory(q, goal, k.limits(), limitMargin, step);
     t.joint_names = k.jointNames();
-    std::string why = collisionRefusal(k, c, t, nullptr, log);
-    if (why.empty()) {
+    Status why = collisionRefusal(k, c, t, nullptr, log);
+    if (why) {
       out = std::move(t);
-      return {};
+      return why;
     }
-    if (nearestRefusal.empty()) nearestRefusal = why;
+    if (nearestRefusal.empty()) nearestRefusal = why.reason();
   }
   std::ostringstream os;
   os << "every one of the " << candidates.size()
      << " in-limit joint solutions collides on the way; the nearest: " << nearestRefusal;
-  return os.str();
+  return Status::Failure(os.str());
 }
 
 }  // namespace star::arm_driver

@@ -12,38 +12,38 @@
 
 namespace star::arm_driver {
 
-// Empty when `t` may run; else "collision: ..." naming the bodies, the waypoint and the
+// Ok when `t` may run; else "collision: ..." naming the bodies, the waypoint and the
 // fraction of the path. `leaving`, if given, gets the start pair a clear trajectory leaves
 // (kNone when the start is clear); `log`, if given, is told when the start is in collision.
-std::string collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
-                             const manipulation_msgs::JointTrajectory& t,
-                             std::pair<int, int>* leaving = nullptr, const Logger* log = nullptr);
+Status collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
+                        const manipulation_msgs::JointTrajectory& t,
+                        std::pair<int, int>* leaving = nullptr, const Logger* log = nullptr);
 
 // A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
 // from q, then every branch the plugin enumerates), the first whose joint-space motion is
-// clear. Empty on success (`out` filled); else why not.
-std::string planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                            const std::vector<double>& q, const Transform3D& target,
-                            double limitMargin, double step,
-                            manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
+// clear. Ok with `out` filled; else why not.
+Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                       const std::vector<double>& q, const Transform3D& target, double limitMargin,
+                       double step, manipulation_msgs::JointTrajectory& out,
+                       const Logger* log = nullptr);
 
 // The driver's last guard, for JointControlActivity: remembers what the running trajectory
 // may leave, and checks setpoints without allocating (unless it refuses).
 class SetpointGuard {
  public:
   // For a received trajectory; on success it becomes the running one's allowance.
-  std::string accept(const ArmKinematicsInterface& k, CollisionInterface& c,
-                     const manipulation_msgs::JointTrajectory& t, const Logger* log = nullptr) {
+  Status accept(const ArmKinematicsInterface& k, CollisionInterface& c,
+                const manipulation_msgs::JointTrajectory& t, const Logger* log = nullptr) {
     std::pair<int, int> leaving{CollisionResult::kNone, CollisionResult::kNone};
-    std::string why = collisionRefusal(k, c, t, &leaving, log);
-    if (why.empty()) leaving_ = leaving;
+    Status why = collisionRefusal(k, c, t, &leaving, log);
+    if (why) leaving_ = leaving;
     return why;
   }
-  std::string check(CollisionInterface& c, const std::vector<double>& setpoint) const {
+  Status check(CollisionInterface& c, const std::vector<double>& setpoint) const {
     const CollisionResult r =
         c.checkConfiguration(setpoint, CollisionQuery::Collision, leaving_.first, leaving_.second);
-    if (r.clear()) return {};
-    return "setpoint refused: " + c.describe(r);
+    if (r.clear()) return Status::Ok();
+    return Status::Failure("setpoint refused: " + c.describe(r));
   }
 
  private:

@@ -8,6 +8,12 @@
 
 namespace star::arm_driver {
 
+namespace {
+std::string armSays(const ArmResult& r) {
+  return std::string("(") + toString(r.code) + "): " + r.message;
+}
+}  // namespace
+
 JointControlActivity::JointControlActivity(StarComponent& owner)
     : PeriodicActivity(owner, "JointControlActivity", 0.01) {
   registerProperty(startTolerance_);
@@ -16,10 +22,13 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerProperty(settleVelocity_);
   registerProperty(settleTimeout_);
   registerProperty(progressInterval_);
+  registerProperty(endOnFault_);
   registerFunctionality(arm_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
   registerSubscriber(trajectoryIn_);
+  registerSubscriber(stopIn_);
+  registerSubscriber(recoverIn_);
   registerPublisher(jointState_);
   registerPublisher(jointCommand_);
   registerPublisher(status_);
@@ -28,78 +37,168 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
 Status JointControlActivity::setup() {
   const ArmKinematicsInterface& k = kinematics_.get();
   const ArmResult r = arm_->connect(ArmDescription{k.jointNames(), k.limits()});
-  if (!r.ok()) return Status::Failure("arm connect: " + r.message);
+  if (!r.ok()) {
+    arm_->disconnect();  // a half-made connection (a lease taken) is let go
+    return Status::Failure("arm connect: " + r.message);
+  }
+  // Everything a period touches is sized here, so that the periods allocate nothing.
   const size_t n = k.jointCount();
   setpoint_.assign(n, 0.0);
   setpointVelocity_.assign(n, 0.0);
   lastSetpoint_.assign(n, 0.0);
   command_.names = k.jointNames();
+  command_.positions.assign(n, 0.0);
+  command_.velocities.assign(n, 0.0);
   measured_.positions.reserve(n);
-  executing_ = haveLastSetpoint_ = haveLastCycle_ = false;
+  measured_.velocities.reserve(n);
+  statusMsg_.joints.reserve(n);
+  statusMsg_.reason.reserve(256);
+  executing_ = faulted_ = haveLastSetpoint_ = haveLastCycle_ = false;
+  faultReason_.clear();
   return Status::Ok();
 }
 
 Status JointControlActivity::quit() {
-  // Every way out stops the arm, whatever it was doing.
+  // Every way out stops the arm, whatever it was doing, and lets it go.
   // guard: stop-at-quit
   if (arm_) arm_->stop();
+  if (arm_) arm_->disconnect();
   return Status::Ok();
 }
 
-Status JointControlActivity::abort(const std::string& reason) {
-  // Braking starts here, before the error is reported and the other activities are stopped.
-  // guard: stop-on-fault
-  if (arm_) arm_->stop();
-  if (executing_) motionsFailed_.fetch_add(1);
+Status JointControlActivity::task() {
+  measuredOk_ = readArm();
+  advanceTime();
+  if (cycles() == 0 && measuredOk_) publishStatus(State::Idle);
+  handleRequests();
+  acceptTrajectories();
+  if (executing_) stream();
+  if (faulted_ && endOnFault_()) return Status::Failure(faultReason_);
+  return Status::Ok();
+}
+
+// --- read: the measured joints, published, and the tool pose from them -------------------
+
+bool JointControlActivity::readArm() {
+  ArmKinematicsInterface& k = kinematics_.get();
+  // A held fault is not raised again every period; recover() reads again before it clears.
+  // guard: read-fails
+  if (ArmResult r = arm_->readJointState(measured_); !r.ok()) {
+    if (!faulted_) fault("reading the arm failed " + armSays(r));
+    return false;
+  }
+  // guard: joint-count
+  if (measured_.positions.size() != k.jointCount()) {
+    if (!faulted_)
+      fault("the arm reported " + std::to_string(measured_.positions.size()) +
+            " joints, the kinematics has " + std::to_string(k.jointCount()));
+    return false;
+  }
+  jointState_.write(measured_);
+  if (KinematicsResult r = k.computeDirectKinematics(measured_.positions, tcp_); !r.ok()) {
+    if (!faulted_) fault("forward kinematics of the measured joints failed: " + r.message);
+    return false;
+  }
+  return true;
+}
+
+void JointControlActivity::advanceTime() {
+  // Late cycles never make setpoints jump: the time base advances by at most one period.
+  const Time now = clock().now();
+  const double period_s = toSeconds(period());
+  const double sinceLast = haveLastCycle_ ? toSeconds(now - lastCycle_) : period_s;
+  lastCycle_ = now;
+  haveLastCycle_ = true;
+  if (sinceLast > 1.25 * period_s) {
+    lateCycles_.fetch_add(1);
+    if (executing_) ++lateThisMotion_;
+  }
+  if (executing_) trajectoryTime_ += std::min(sinceLast, period_s);
+}
+
+// --- requests: stop and recover ------------------------------------------------------------
+
+void JointControlActivity::handleRequests() {
+  while (stopIn_.read(stopMsg_) == ReadResult::NewData) stopMotion(stopMsg_.source);
+  while (recoverIn_.read(recoverMsg_) == ReadResult::NewData) recover(recoverMsg_.source);
+}
+
+void JointControlActivity::stopMotion(const std::string& source) {
+  // Stop is not an error: the arm brakes, the trajectory is dropped, the driver stays ready.
+  ArmResult r = ArmResult::success();
+  // guard: stop-command
+  r = arm_->stop();
+  if (!r.ok() && !faulted_) {
+    fault("stop requested by " + source + ", but the arm refused it " + armSays(r));
+    return;
+  }
+  logger()->info("stop requested by {}{}", source.empty() ? "(unnamed)" : source,
+                 executing_ ? ": motion " + std::to_string(running_.command_id) + " dropped" : "");
+  if (executing_) motionsStopped_.fetch_add(1);
   executing_ = false;
-  publishStatus(manipulation_msgs::ArmStatus::State::Error, reason);
-  return Status::Failure(reason);
+  haveLastSetpoint_ = false;
+  if (!faulted_) publishStatus(State::Idle, "stopped");
 }
 
-void JointControlActivity::publishStatus(manipulation_msgs::ArmStatus::State state,
-                                         const std::string& reason) {
-  statusMsg_.state = state;
-  statusMsg_.command_id = running_.command_id;
-  statusMsg_.tcp = tcp_;
-  statusMsg_.joints = measured_.positions;
-  statusMsg_.max_path_deviation_m = maxDeviation_;
-  statusMsg_.planned_max_path_deviation_m = plannedDeviation_;
-  statusMsg_.distance_to_goal_m = executing_ || state == manipulation_msgs::ArmStatus::State::Done
-                                      ? positionDistance(tcp_, lineEnd_)
-                                      : 0.0;
-  statusMsg_.reason = reason;
-  status_.write(statusMsg_);
+void JointControlActivity::recover(const std::string& source) {
+  if (!faulted_) {
+    logger()->info("recover requested by {}: no fault to recover from", source);
+    if (!executing_) publishStatus(State::Idle, "no fault to recover from");
+    return;
+  }
+  const ArmKinematicsInterface& k = kinematics_.get();
+  // A dropped or failed session (a robot node that went away) is made again first.
+  if (arm_->status() == ArmStatusCode::Disconnected || arm_->status() == ArmStatusCode::Fault)
+    if (ArmResult r = arm_->connect(ArmDescription{k.jointNames(), k.limits()}); !r.ok()) {
+      publishStatus(State::Error, "recover failed: arm connect " + armSays(r));
+      return;
+    }
+  // The cause is gone when the arm answers again with the arm's joints.
+  const std::string before = faultReason_;
+  faulted_ = false;
+  if (!readArm()) {
+    const std::string now = faultReason_;
+    faultReason_ = before;  // still the original cause, with what stands in the way now
+    publishStatus(State::Error, "recover failed: " + now);
+    return;
+  }
+  logger()->info("recovered (requested by {}) from: {}", source, before);
+  haveLastSetpoint_ = false;
+  publishStatus(State::Idle, "recovered");
 }
 
-std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) const {
+// --- accept: received trajectories, checked whole -----------------------------------------
+
+Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) const {
   const ArmKinematicsInterface& k = kinematics_.get();
   const size_t n = k.jointCount();
   // guard: trajectory-empty
-  if (t.points.empty()) return "trajectory has no point";
+  if (t.points.empty()) return Status::Failure("trajectory has no point");
   // guard: trajectory-names
-  if (t.joint_names != k.jointNames()) return "trajectory's joint names are not the arm's";
+  if (t.joint_names != k.jointNames())
+    return Status::Failure("trajectory's joint names are not the arm's");
   double last = -1;
   for (size_t i = 0; i < t.points.size(); ++i) {
     const auto& p = t.points[i];
-    std::ostringstream os;
-    os << "trajectory point " << i + 1 << " of " << t.points.size() << ": ";
+    auto at = [&](const std::string& what) {
+      return Status::Failure("trajectory point " + std::to_string(i + 1) + " of " +
+                             std::to_string(t.points.size()) + ": " + what);
+    };
     // guard: trajectory-sizes
-    if (p.positions.size() != n || p.velocities.size() != n)
-      return os.str() + "wrong number of joint values";
+    if (p.velocities.size() != n)
+      return at(std::to_string(p.velocities.size()) + " velocities for a " + std::to_string(n) +
+                "-joint arm");
     // guard: trajectory-times
     if (!std::isfinite(p.time_from_start) || p.time_from_start <= last)
-      return os.str() + "time_from_start does not increase";
+      return at("time_from_start does not increase");
     last = p.time_from_start;
-    for (size_t j = 0; j < n; ++j) {
+    for (size_t j = 0; j < n; ++j)
       // guard: trajectory-finite
-      if (!std::isfinite(p.positions[j]) || !std::isfinite(p.velocities[j]))
-        return os.str() + "not finite";
-      // guard: trajectory-limits
-      if (p.positions[j] < k.limits().lower[j] || p.positions[j] > k.limits().upper[j]) {
-        os << "joint " << j + 1 << " = " << p.positions[j] << " rad is outside its limits";
-        return os.str();
-      }
-    }
+      if (!std::isfinite(p.velocities[j]))
+        return at("velocity of joint " + std::to_string(j + 1) + " is not finite");
+    // guard: trajectory-limits
+    if (JointLimitCheck c = checkJointLimits(k.limits(), p.positions); !c.ok())
+      return at(describe(c, k.limits()));
   }
   for (size_t j = 0; j < n; ++j) {
     const double off = std::fabs(t.points.front().positions[j] - measured_.positions[j]);
@@ -108,14 +207,73 @@ std::string JointControlActivity::check(const manipulation_msgs::JointTrajectory
       std::ostringstream os;
       os << "trajectory starts " << off << " rad from the arm's joint " << j + 1
          << " (StartTolerance " << startTolerance_() << ")";
-      return os.str();
+      return Status::Failure(os.str());
     }
   }
   // Last: what it accepts becomes the running trajectory's collision state.
   // guard: trajectory-collision
-  if (std::string c = collisionGuard_.accept(k, collision_.get(), t, &logger()); !c.empty())
-    return c;
-  return {};
+  if (Status c = collisionGuard_.accept(k, collision_.get(), t, &logger()); !c) return c;
+  return Status::Ok();
+}
+
+void JointControlActivity::acceptTrajectories() {
+  while (trajectoryIn_.read(incoming_) == ReadResult::NewData) {
+    Status ok = faulted_       ? Status::Failure("the driver holds after a fault (" + faultReason_ +
+                                                 "): send recover first")
+                : !measuredOk_ ? Status::Failure("the arm's joints are not known this period")
+                               : check(incoming_);
+    if (!ok) {
+      // Refused; a running motion goes on.
+      statusMsg_.state = State::Error;
+      statusMsg_.command_id = incoming_.command_id;
+      statusMsg_.reason = "trajectory rejected: " + ok.reason();
+      logger()->warn("command {}: {}", incoming_.command_id, statusMsg_.reason);
+      status_.write(statusMsg_);
+      continue;
+    }
+    start(incoming_);
+    if (faulted_) return;
+  }
+}
+
+void JointControlActivity::start(manipulation_msgs::JointTrajectory& accepted) {
+  ArmKinematicsInterface& k = kinematics_.get();
+  if (executing_)
+    logger()->info("command {} replaces command {}", accepted.command_id, running_.command_id);
+  std::swap(running_, accepted);
+  executing_ = true;
+  haveLastSetpoint_ = false;  // the new trajectory starts at the measured joints
+  trajectoryTime_ = 0;
+  lateThisMotion_ = 0;
+  segment_ = 0;
+  lastProgress_ = -1;
+  maxDeviation_ = plannedDeviation_ = 0;
+  statusMsg_.planned_duration_s = running_.duration();
+  for (auto [q, pose] : {std::pair{&running_.points.front().positions, &lineStart_},
+                         std::pair{&running_.points.back().positions, &lineEnd_}})
+    if (KinematicsResult r = k.computeDirectKinematics(*q, *pose); !r.ok())
+      return fault("forward kinematics of the trajectory's ends failed: " + r.message);
+  logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
+                 running_.duration());
+  // guard: trajectory-refused
+  if (ArmResult r = arm_->startTrajectory(running_); !r.ok())
+    fault("the arm refused the trajectory " + armSays(r));
+}
+
+// --- stream: sample, check, send, report --------------------------------------------------
+
+void JointControlActivity::stream() {
+  if (!measuredOk_) return;  // a failed read raised the fault already
+  if (running_.straight_line)
+    maxDeviation_ = std::max(maxDeviation_, distanceToSegment(tcp_, lineStart_, lineEnd_));
+  // Each setpoint is where the arm should be one period from now: a position-streaming arm
+  // gets there by the time the next setpoint comes.
+  const double t = trajectoryTime_;
+  const double duration = running_.duration();
+  const double dt = toSeconds(period());
+  sample(std::min(t + dt, duration));
+  if (!setpointIsSafe(t, dt) || !sendSetpoint()) return;
+  report(t, duration);
 }
 
 void JointControlActivity::sample(double t) {
@@ -145,118 +303,67 @@ void JointControlActivity::sample(double t) {
   }
 }
 
-Status JointControlActivity::task() {
-  using State = manipulation_msgs::ArmStatus::State;
-  ArmKinematicsInterface& k = kinematics_.get();
-  const JointLimits& lim = k.limits();
-  // guard: read-fails
-  if (ArmResult r = arm_->readJointState(measured_); !r.ok())
-    return abort(std::string("reading the arm failed (") + toString(r.code) + "): " + r.message);
-  // guard: joint-count
-  if (measured_.positions.size() != k.jointCount())
-    return abort("the arm reported " + std::to_string(measured_.positions.size()) +
-                 " joints, the kinematics has " + std::to_string(k.jointCount()));
-  jointState_.write(measured_);
-  k.computeDirectKinematics(measured_.positions, tcp_);
-  const Time now = clock().now();
-  // Late cycles never make setpoints jump: the time base advances by at most one period.
-  const double period_s = toSeconds(period());
-  const double sinceLast = haveLastCycle_ ? toSeconds(now - lastCycle_) : period_s;
-  lastCycle_ = now;
-  haveLastCycle_ = true;
-  if (sinceLast > 1.25 * period_s) {
-    lateCycles_.fetch_add(1);
-    if (executing_) ++lateThisMotion_;
-  }
-  if (executing_) trajectoryTime_ += std::min(sinceLast, period_s);
-
-  if (cycles() == 0) publishStatus(State::Idle);
-
-  while (trajectoryIn_.read(incoming_) == ReadResult::NewData) {
-    if (std::string bad = check(incoming_); !bad.empty()) {
-      // Refused; a running motion goes on.
-      statusMsg_.state = State::Error;
-      statusMsg_.command_id = incoming_.command_id;
-      statusMsg_.reason = "trajectory rejected: " + bad;
-      logger()->warn("command {}: {}", incoming_.command_id, statusMsg_.reason);
-      status_.write(statusMsg_);
-      continue;
-    }
-    if (executing_)
-      logger()->info("command {} replaces command {}", incoming_.command_id, running_.command_id);
-    std::swap(running_, incoming_);
-    executing_ = true;
-    haveLastSetpoint_ = false;  // the new trajectory starts at the measured joints
-    trajectoryTime_ = 0;
-    lateThisMotion_ = 0;
-    segment_ = 0;
-    lastProgress_ = -1;
-    maxDeviation_ = plannedDeviation_ = 0;
-    statusMsg_.planned_duration_s = running_.duration();
-    k.computeDirectKinematics(running_.points.front().positions, lineStart_);
-    k.computeDirectKinematics(running_.points.back().positions, lineEnd_);
-    logger()->info("command {}: {} points, {:.2f} s", running_.command_id, running_.points.size(),
-                   running_.duration());
-    if (arm_->takesWholeTrajectories())
-      // guard: trajectory-refused
-      if (ArmResult r = arm_->sendTrajectory(running_); !r.ok())
-        return abort(std::string("the arm refused the trajectory (") + toString(r.code) +
-                     "): " + r.message);
-  }
-  if (!executing_) return Status::Ok();
-
-  if (running_.straight_line)
-    maxDeviation_ = std::max(maxDeviation_, distanceToSegment(tcp_, lineStart_, lineEnd_));
-  // Each setpoint is where the arm should be one period from now: a position-streaming arm
-  // gets there by the time the next setpoint comes.
-  const double t = trajectoryTime_;
-  const double duration = running_.duration();
-  const double dt = period_s;
-  sample(std::min(t + dt, duration));
-
-  // The safety checks: nothing outside the limits, too fast, or far from where the arm is.
-  for (size_t j = 0; j < setpoint_.size(); ++j) {
+bool JointControlActivity::setpointIsSafe(double t, double dt) {
+  // Nothing outside the limits, too fast, far from where the arm is, or in collision. The
+  // checks allocate nothing; only a refusal builds its message.
+  const JointLimits& lim = kinematics_->limits();
+  auto refuse = [&](size_t j, const std::string& what) {
     std::ostringstream os;
-    os << "setpoint for joint " << j + 1 << " at t=" << t << " s: ";
-    // guard: setpoint-limits
-    if (setpoint_[j] < lim.lower[j] || setpoint_[j] > lim.upper[j])
-      return abort(os.str() + "outside the joint limits");
+    os << "setpoint for joint " << j + 1 << " at t=" << t << " s: " << what;
+    fault(os.str());
+    return false;
+  };
+  // guard: setpoint-limits
+  if (JointLimitCheck c = checkJointLimits(lim, setpoint_); !c.ok())
+    return refuse(c.joint, describe(c, lim));
+  for (size_t j = 0; j < setpoint_.size(); ++j) {
     // guard: setpoint-velocity
     if (std::fabs(setpointVelocity_[j]) > lim.maxVelocity[j] * 1.001)
-      return abort(os.str() + "velocity above the joint's limit");
+      return refuse(j, "velocity above the joint's limit");
+    const double step = std::fabs(setpoint_[j] - lastSetpoint_[j]);
     // guard: setpoint-step
-    if (haveLastSetpoint_ &&
-        std::fabs(setpoint_[j] - lastSetpoint_[j]) > lim.maxVelocity[j] * dt * 1.05 + 1e-9) {
-      os << "step of " << std::fabs(setpoint_[j] - lastSetpoint_[j]) << " rad in one period";
-      return abort(os.str() + " exceeds the speed limit");
-    }
+    if (haveLastSetpoint_ && step > lim.maxVelocity[j] * dt * 1.05 + 1e-9)
+      return refuse(
+          j, "step of " + std::to_string(step) + " rad in one period exceeds the speed limit");
+    const double off = std::fabs(setpoint_[j] - measured_.positions[j]);
     // guard: tracking-tolerance
-    if (std::fabs(setpoint_[j] - measured_.positions[j]) > trackingTolerance_()) {
-      os << std::fabs(setpoint_[j] - measured_.positions[j]) << " rad from the measured joint";
-      return abort(os.str() + " (TrackingTolerance)");
-    }
+    if (off > trackingTolerance_())
+      return refuse(j, std::to_string(off) + " rad from the measured joint (TrackingTolerance)");
   }
   // guard: setpoint-collision
-  if (std::string c = collisionGuard_.check(collision_.get(), setpoint_); !c.empty())
-    return abort(c);
-  // An arm that took the whole trajectory is only watched; the others get the setpoint.
-  if (!arm_->takesWholeTrajectories())
-    // guard: setpoint-refused
-    if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok())
-      return abort(std::string("the arm refused the setpoint (") + toString(r.code) +
-                   "): " + r.message);
+  if (Status c = collisionGuard_.check(collision_.get(), setpoint_); !c) {
+    fault(c.reason());
+    return false;
+  }
+  return true;
+}
+
+bool JointControlActivity::sendSetpoint() {
+  // guard: setpoint-refused
+  if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok()) {
+    fault("the arm refused the setpoint " + armSays(r));
+    return false;
+  }
   if (running_.straight_line) {  // the planned deviation, as sent
-    k.computeDirectKinematics(setpoint_, setpointTcp_);
+    if (KinematicsResult r = kinematics_->computeDirectKinematics(setpoint_, setpointTcp_);
+        !r.ok()) {
+      fault("forward kinematics of the setpoint failed: " + r.message);
+      return false;
+    }
     plannedDeviation_ =
         std::max(plannedDeviation_, distanceToSegment(setpointTcp_, lineStart_, lineEnd_));
   }
   lastSetpoint_ = setpoint_;
   haveLastSetpoint_ = true;
-  command_.stamp = toSeconds(now);
+  command_.stamp = toSeconds(lastCycle_);
   command_.positions = setpoint_;
   command_.velocities = setpointVelocity_;
   jointCommand_.write(command_);
+  return true;
+}
 
+void JointControlActivity::report(double t, double duration) {
+  const double dt = toSeconds(period());
   statusMsg_.waypoint = segment_ + 1;
   statusMsg_.waypoints = running_.points.size();
   statusMsg_.progress = duration > 0 ? std::min(1.0, t / duration) : 1.0;
@@ -271,7 +378,7 @@ Status JointControlActivity::task() {
           1000 * positionDistance(tcp_, lineEnd_));
       publishStatus(State::Moving);
     }
-    return Status::Ok();
+    return;
   }
   // The trajectory has ended: done once the arm has settled on the last point.
   double worst = 0, fastest = 0;
@@ -292,16 +399,45 @@ Status JointControlActivity::task() {
                                    : std::string());
     haveLastSetpoint_ = false;
     publishStatus(State::Idle);
-    return Status::Ok();
+    return;
   }
   // guard: settle-timeout
   if (t - duration > settleTimeout_()) {
     std::ostringstream os;
     os << "the arm did not settle within " << settleTimeout_() << " s after the trajectory (off by "
        << worst << " rad)";
-    return abort(os.str());
+    fault(os.str());
   }
-  return Status::Ok();
+}
+
+// --- faults and status ----------------------------------------------------------------------
+
+void JointControlActivity::fault(const std::string& reason) {
+  // Braking starts here, before the error is reported and the other activities are stopped.
+  // guard: stop-on-fault
+  if (arm_) arm_->stop();
+  if (executing_) motionsFailed_.fetch_add(1);
+  executing_ = false;
+  faulted_ = true;
+  faultReason_ = reason;
+  // With EndOnFault the activity's failure logs it; a driver that holds says so itself.
+  if (!endOnFault_())
+    logger()->error("fault, holding until recover: {} (the arm says it is {})", reason,
+                    arm_ ? toString(arm_->status()) : "absent");
+  publishStatus(State::Error, reason);
+}
+
+void JointControlActivity::publishStatus(State state, std::string_view reason) {
+  statusMsg_.state = state;
+  statusMsg_.command_id = running_.command_id;
+  statusMsg_.tcp = tcp_;
+  statusMsg_.joints = measured_.positions;
+  statusMsg_.max_path_deviation_m = maxDeviation_;
+  statusMsg_.planned_max_path_deviation_m = plannedDeviation_;
+  statusMsg_.distance_to_goal_m =
+      executing_ || state == State::Done ? positionDistance(tcp_, lineEnd_) : 0.0;
+  statusMsg_.reason.assign(reason.data(), reason.size());
+  status_.write(statusMsg_);
 }
 
 }  // namespace star::arm_driver

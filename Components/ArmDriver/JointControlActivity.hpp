@@ -1,12 +1,19 @@
 #pragma once
 // JointControlActivity (periodic): reads the arm every period and publishes joint_state;
 // streams the trajectory received on joint_trajectory to the arm, checking each setpoint
-// against the joint limits, the speed limits and the measured state first. On any failure it
-// stops the arm, reports on arm_status and goes to Error: nothing more is sent.
+// against the joint limits, the speed limits, the measured state and the collision scene first.
+// Each period runs the steps read, requests (stop, recover), accept, then for a running motion
+// sample, check, send and report, as ros2_control separates read, update and write. A failed
+// check is a fault: the arm is stopped, arm_status says Error and why, and nothing more is sent
+// until `recover` (or, with EndOnFault, the activity fails and the deployment ends). The steady
+// state allocates nothing (test/realtime).
+#include <string_view>
+
 #include "CollisionGuard.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
+#include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
@@ -20,6 +27,7 @@ class JointControlActivity final : public PeriodicActivity {
   uint64_t lateCycles() const { return lateCycles_.load(); }
   uint64_t motionsDone() const { return motionsDone_.load(); }
   uint64_t motionsFailed() const { return motionsFailed_.load(); }
+  uint64_t motionsStopped() const { return motionsStopped_.load(); }
 
  protected:
   Status setup() override;
@@ -27,11 +35,25 @@ class JointControlActivity final : public PeriodicActivity {
   Status quit() override;
 
  private:
-  // Validates a received trajectory; empty when it may run.
-  std::string check(const manipulation_msgs::JointTrajectory& t) const;
+  using State = manipulation_msgs::ArmStatus::State;
+  // The steps of one period. Each returns false when it raised a fault.
+  bool readArm();
+  void advanceTime();
+  void handleRequests();
+  void acceptTrajectories();
+  void stream();
+  bool setpointIsSafe(double t, double dt);
+  bool sendSetpoint();
+  void report(double t, double duration);
+
+  Status check(const manipulation_msgs::JointTrajectory& t) const;
+  void start(manipulation_msgs::JointTrajectory& accepted);
   void sample(double t);  // into setpoint_ / setpointVelocity_
-  Status abort(const std::string& reason);
-  void publishStatus(manipulation_msgs::ArmStatus::State state, const std::string& reason = {});
+  // Stops the arm, reports Error on arm_status and holds: nothing is sent until `recover`.
+  void fault(const std::string& reason);
+  void stopMotion(const std::string& source);
+  void recover(const std::string& source);
+  void publishStatus(State state, std::string_view reason = {});
 
   VProperty<double> startTolerance_{"StartTolerance", 0.02, "rad",
                                     "how far a new trajectory's first point may be from the "
@@ -55,12 +77,19 @@ class JointControlActivity final : public PeriodicActivity {
                                       "time between two progress reports",
                                       valid::inRange(0.001, 60.0)};
 
+  VProperty<bool> endOnFault_{"EndOnFault", true, "",
+                              "a fault ends the deployment (false: the driver holds, reports "
+                              "Error on arm_status and waits for `recover`, as a view needs)"};
+
   VFunctionality<ArmInterface> arm_{"ArmInterface", "arm_simulated"};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
-  mutable SetpointGuard collisionGuard_;  // check() accepts, task() checks each setpoint
+  mutable SetpointGuard collisionGuard_;  // check() accepts, stream() checks each setpoint
   VSubscriber<manipulation_msgs::JointTrajectory> trajectoryIn_{"joint_trajectory",
                                                                 Semantics::queue(4)};
+  // Queues: a stop or a recover is never lost to a second one in the same period.
+  VSubscriber<manipulation_msgs::StopCommand> stopIn_{"stop", Semantics::queue(8)};
+  VSubscriber<manipulation_msgs::RecoverCommand> recoverIn_{"recover", Semantics::queue(8)};
   VPublisher<manipulation_msgs::JointState> jointState_{"joint_state"};
   VPublisher<manipulation_msgs::JointState> jointCommand_{"joint_command"};
   VPublisher<manipulation_msgs::ArmStatus> status_{"arm_status"};
@@ -68,13 +97,18 @@ class JointControlActivity final : public PeriodicActivity {
   manipulation_msgs::JointState measured_, command_;
   manipulation_msgs::JointTrajectory incoming_, running_;
   manipulation_msgs::ArmStatus statusMsg_;
+  manipulation_msgs::StopCommand stopMsg_;
+  manipulation_msgs::RecoverCommand recoverMsg_;
   bool executing_ = false;
+  bool faulted_ = false;
+  std::string faultReason_;
+  bool measuredOk_ = false;  // this period's read succeeded
   // The running trajectory's time: it advances by the time since the previous cycle, but never
   // by more than one period, so that a late cycle never makes the setpoint jump ahead.
   double trajectoryTime_ = 0;
   Time lastCycle_{0};
   bool haveLastCycle_ = false;
-  std::atomic<uint64_t> lateCycles_{0}, motionsDone_{0}, motionsFailed_{0};
+  std::atomic<uint64_t> lateCycles_{0}, motionsDone_{0}, motionsFailed_{0}, motionsStopped_{0};
   uint64_t lateThisMotion_ = 0;
   double plannedDeviation_ = 0;  // of the sent setpoints from the line
   Transform3D setpointTcp_;

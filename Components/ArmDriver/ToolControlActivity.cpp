@@ -63,18 +63,18 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
       return os.str();
     }
     // guard: plan-collision
-    if (std::string c = collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c.empty())
-      return "the straight line to the target is refused: " + c;
+    if (Status c = collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
+      return "the straight line to the target is refused: " + c.reason();
     out.straight_line = true;
     logger()->info(
         "command {}: line of {:.1f} mm, {} points, {:.2f} s, {} restarts, time scale {:.2f}",
         cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
-    if (std::string why = planJointMotion(k, collision_.get(), q, cmd.target, limitMargin_(),
-                                          jointMotionStep_(), out, &logger());
-        !why.empty())
-      return why;
+    if (Status why = planJointMotion(k, collision_.get(), q, cmd.target, limitMargin_(),
+                                     jointMotionStep_(), out, &logger());
+        !why)
+      return why.reason();
     out.straight_line = false;
   }
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);

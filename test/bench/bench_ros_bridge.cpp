@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "star/ArmInterface.hpp"
+#include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
 

@@ -23,6 +23,7 @@
 
 #include "ChildProcess.hpp"  // test/common
 #include "star/ArmInterface.hpp"
+#include "star/ArmKinematicsInterface.hpp"
 #include "star/Deployment.hpp"
 
 namespace {
@@ -530,7 +531,7 @@ TEST(RosBridge, ASecondDriverIsRefusedNamingTheFirstAndAKilledDriversLeaseIsTake
     std::string now;
     ASSERT_TRUE(ros::param::get(lease, now));
     EXPECT_EQ(now, ros::this_node::getName());
-    EXPECT_TRUE(third.arm->stop().ok());  // disconnect releases it
+    third.arm->disconnect();  // disconnect releases it
     EXPECT_FALSE(ros::param::has(lease));
   }
 }

@@ -65,7 +65,7 @@ TEST(SafetyGuards, SetpointOutsideTheLimitsAfterTheLimitsNarrowed) {
   const star::Status swapped =
       rig.driver->swapFunctionality(kinematicsWithUrdf(urdfWithJoint1Upper(0.15)));
   ASSERT_TRUE(swapped.ok()) << swapped.reason();
-  expectStoppedAtTheFault(rig, rig.waitForStatus(id), "outside the joint limits");
+  expectStoppedAtTheFault(rig, rig.waitForStatus(id), "outside its limits");
   for (const JointState& c : rig.setpoints) EXPECT_LE(c.positions[0], 0.15);
 }
 
@@ -230,9 +230,9 @@ INSTANTIATE_TEST_SUITE_P(
                       [](JointTrajectory& t) { t.points.clear(); }},
         BadTrajectory{"OtherJointNames", "joint names are not the arm's",
                       [](JointTrajectory& t) { t.joint_names[5] = "wrist"; }},
-        BadTrajectory{"TooFewPositions", "wrong number of joint values",
+        BadTrajectory{"TooFewPositions", "5 joint values for a 6-joint arm",
                       [](JointTrajectory& t) { t.points[3].positions.pop_back(); }},
-        BadTrajectory{"TooManyVelocities", "wrong number of joint values",
+        BadTrajectory{"TooManyVelocities", "7 velocities for a 6-joint arm",
                       [](JointTrajectory& t) { t.points[3].velocities.push_back(0.0); }},
         BadTrajectory{"NanPosition", "not finite",
                       [](JointTrajectory& t) { t.points[3].positions[5] = kNan; }},

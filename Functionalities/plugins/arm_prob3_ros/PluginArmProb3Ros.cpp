@@ -113,6 +113,7 @@ class PluginArmProb3Ros final : public ArmInterface {
       }
     }
     connected_ = true;
+    sentSinceStop_ = true;
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("connected to {} (READY)", nh_->resolveName("core"));
     return ArmResult::success();
@@ -158,15 +159,18 @@ class PluginArmProb3Ros final : public ArmInterface {
                               const std::vector<double>& velocities) override {
     if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
     const size_t n = arm_.jointNames.size();
-    if (positions.size() != n || velocities.size() != n)
-      return fail(ArmResult::Code::InvalidSetpoint, "setpoint has the wrong size");
+    if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())
+      return fail(ArmResult::Code::InvalidSetpoint, "setpoint " + describe(c, arm_.limits));
+    if (velocities.size() != n)
+      return fail(ArmResult::Code::InvalidSetpoint,
+                  "setpoint has " + std::to_string(velocities.size()) + " velocities for a " +
+                      std::to_string(n) + "-joint arm");
+    // The robot runs the path startTrajectory sent: the driver watches it against this setpoint
+    // (its tracking check), nothing goes to the robot.
+    if (pathRunning_) return ArmResult::success();
     fp_core_msgs::MoveJoint mj;
     double speed = 1.0, acceleration = 0;  // deg/s, deg/s^2: one value for all joints
     for (size_t j = 0; j < n; ++j) {
-      if (!std::isfinite(positions[j]) || positions[j] < arm_.limits.lower[j] ||
-          positions[j] > arm_.limits.upper[j])
-        return fail(ArmResult::Code::InvalidSetpoint,
-                    "setpoint joint " + std::to_string(j + 1) + " is outside its limits");
       mj.request.actuator_ids.push_back(int64_t(j + 1));
       mj.request.position.push_back(toMyp(j, positions[j]) * kDeg);
       speed = std::max(speed, std::fabs(velocities[j]) * kDeg);
@@ -176,30 +180,48 @@ class PluginArmProb3Ros final : public ArmInterface {
     mj.request.acceleration = acceleration;
     mj.request.block = false;
     mj.request.relative = false;
+    sentSinceStop_ = true;  // a call that timed out may still have reached the robot
     if (ArmResult r = call("core/move_joint", mj); !r.ok()) return r;
     status_ = ArmStatusCode::Moving;
     return ArmResult::success();
   }
 
+  // Brakes; the session and the lease stay (disconnect lets them go).
+  // A stop after a stop with nothing sent in between is not repeated: the robot already brakes.
   ArmResult stop() override {
-    if (!connected_) return ArmResult::success();
-    fp_core_msgs::RequestData stop, disconnect;
+    pathRunning_ = false;
+    if (!connected_ || !sentSinceStop_) return ArmResult::success();
+    fp_core_msgs::RequestData stop;
     ArmResult r = call("core/stop", stop);
-    ArmResult d = call("core/disconnect", disconnect);
+    if (r.ok()) {
+      status_ = ArmStatusCode::Stopped;
+      sentSinceStop_ = false;
+    }
+    return r;
+  }
+
+  void disconnect() override {
+    if (connected_) {
+      stop();
+      fp_core_msgs::RequestData disconnect;
+      if (ArmResult d = call("core/disconnect", disconnect); !d.ok() && logger())
+        logger()->warn("disconnect: {}", d.message);
+    }
     connected_ = false;
+    pathRunning_ = false;
     releaseLease();
-    status_ = ArmStatusCode::Stopped;
-    return r.ok() ? d : r;
+    status_ = ArmStatusCode::Disconnected;
   }
 
   ArmStatusCode status() const override { return status_; }
 
-  bool takesWholeTrajectories() const override { return streamMode_() == "run_simple_path"; }
-
-  // The whole trajectory as one run_simple_path(block=false): poses in degrees, and for each
-  // the speed (deg/s, the fastest joint) that reaches it on time from the previous one.
-  ArmResult sendTrajectory(const manipulation_msgs::JointTrajectory& t) override {
+  // In StreamMode run_simple_path the whole trajectory goes as one run_simple_path(block=false):
+  // poses in degrees, and for each the speed (deg/s, the fastest joint) that reaches it on time
+  // from the previous one. In move_joint mode each setpoint goes on its own.
+  ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& t) override {
     if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
+    pathRunning_ = false;
+    if (streamMode_() != "run_simple_path") return ArmResult::success();
     const size_t n = arm_.jointNames.size();
     fp_core_msgs::SimplePath sp;
     double acceleration = 0;
@@ -224,14 +246,15 @@ class PluginArmProb3Ros final : public ArmInterface {
       sp.request.acceleration.push_back(float(acceleration));
     }
     sp.request.block = false;
+    sentSinceStop_ = true;
     if (ArmResult r = call("core/run_simple_path", sp); !r.ok()) return r;
     status_ = ArmStatusCode::Moving;
+    pathRunning_ = true;
     return ArmResult::success();
   }
 
   void dismiss() override {
-    if (connected_) stop();
-    releaseLease();
+    disconnect();
     if (spinner_) spinner_->stop();
     jointStates_.shutdown();
     masterWatch_.stop();
@@ -457,6 +480,9 @@ class PluginArmProb3Ros final : public ArmInterface {
   std::atomic<bool> connected_{false};
   bool leaseHeld_ = false;
   ArmStatusCode status_ = ArmStatusCode::Disconnected;
+  bool pathRunning_ = false;  // run_simple_path has the robot: setpoints are only watched
+  // Whether a motion went out since the last stop; true at connect (it may move already).
+  bool sentSinceStop_ = true;
 };
 
 }  // namespace star

@@ -38,6 +38,7 @@
 #include <stdexcept>
 
 #include "star/ArmInterface.hpp"
+#include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
 #include "star/ros/MasterUri.hpp"

@@ -36,14 +36,9 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
       return ArmResult::failure(ArmResult::Code::Refused,
                                 "InitialJointPositions has " + std::to_string(initial_().size()) +
                                     " values, the arm has " + std::to_string(n) + " joints");
-    for (size_t j = 0; j < n; ++j)
-      if (initial_()[j] < arm.limits.lower[j] || initial_()[j] > arm.limits.upper[j]) {
-        std::ostringstream os;
-        os << "InitialJointPositions: joint " << j + 1 << " = " << initial_()[j]
-           << " rad is outside its limits [" << arm.limits.lower[j] << ", " << arm.limits.upper[j]
-           << "]";
-        return ArmResult::failure(ArmResult::Code::Refused, os.str());
-      }
+    if (JointLimitCheck c = checkJointLimits(arm.limits, initial_()); !c.ok())
+      return ArmResult::failure(ArmResult::Code::Refused,
+                                "InitialJointPositions: " + describe(c, arm.limits));
     arm_ = arm;
     q_ = initial_();
     v_.assign(n, 0.0);
@@ -54,6 +49,23 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     connected_ = true;
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("simulated arm connected, {} joints", n);
+    return ArmResult::success();
+  }
+
+  void disconnect() override {
+    if (!connected_) return;
+    brake();  // not a stop call of the driver's: ArmProbe does not count it
+    connected_ = false;
+    status_ = ArmStatusCode::Disconnected;
+    if (logger()) logger()->info("simulated arm disconnected");
+  }
+
+  void dismiss() override { disconnect(); }
+
+  // The drives follow setpoints: a trajectory needs nothing before its first one.
+  ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& /*checked*/) override {
+    if (!connected_) return notConnected();
+    ++counts_.trajectories;
     return ArmResult::success();
   }
 
@@ -77,6 +89,7 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     c.reads = counts_.reads;
     c.setpoints = counts_.setpoints;
     c.refusedSetpoints = counts_.refused;
+    c.trajectories = counts_.trajectories;
     c.stops = counts_.stops;
     c.setpointsSinceStop = counts_.sinceStop;
     return c;
@@ -106,18 +119,18 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
       return ArmResult::failure(ArmResult::Code::Refused,
                                 "simulated arm refused the setpoint (fault injection after " +
                                     std::to_string(refuseAfter_()) + " setpoints)");
-    const size_t n = q_.size();
-    if (positions.size() != n || velocities.size() != n)
-      return ArmResult::failure(ArmResult::Code::InvalidSetpoint, "setpoint has the wrong size");
-    for (size_t j = 0; j < n; ++j) {
-      if (!std::isfinite(positions[j]) || !std::isfinite(velocities[j]))
-        return ArmResult::failure(ArmResult::Code::InvalidSetpoint, "setpoint is not finite");
-      if (positions[j] < arm_.limits.lower[j] || positions[j] > arm_.limits.upper[j]) {
-        std::ostringstream os;
-        os << "setpoint joint " << j + 1 << " = " << positions[j] << " rad is outside its limits";
-        return ArmResult::failure(ArmResult::Code::InvalidSetpoint, os.str());
-      }
-    }
+    if (velocities.size() != q_.size())
+      return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
+                                "setpoint has " + std::to_string(velocities.size()) +
+                                    " velocities for a " + std::to_string(q_.size()) +
+                                    "-joint arm");
+    if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())
+      return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
+                                "setpoint " + describe(c, arm_.limits));
+    for (double v : velocities)
+      if (!std::isfinite(v))
+        return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
+                                  "setpoint velocity is not finite");
     ++setpoints_;
     advanceTo(clock().now());
     command(positions, velocities);
@@ -130,15 +143,34 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     ++counts_.stops;
     counts_.sinceStop = 0;
     if (!connected_) return notConnected();
-    advanceTo(clock().now());
-    command(q_, std::vector<double>(q_.size(), 0.0));  // rest here, braking within the limits
-    status_ = ArmStatusCode::Stopped;
+    brake();
     return ArmResult::success();
   }
 
   ArmStatusCode status() const override { return status_; }
 
  private:
+  // As a drive's quick stop does: every joint decelerates at a constant rate to rest, all
+  // within the same time, which the joint with the longest stop sets (so none is above its
+  // acceleration limit). The reference from (q, v) to (q + v T / 2, 0) over T is then a linear
+  // velocity ramp from the arm's own state: it does not overshoot or come back.
+  void brake() {
+    advanceTo(clock().now());
+    double stopTime = 1e-3;
+    for (size_t j = 0; j < q_.size(); ++j)
+      stopTime = std::max(stopTime, std::fabs(v_[j]) / arm_.limits.maxAcceleration[j]);
+    for (size_t j = 0; j < q_.size(); ++j) {
+      target_[j] = std::clamp(q_[j] + 0.5 * v_[j] * stopTime, arm_.limits.lower[j],
+                              arm_.limits.upper[j]);
+      fromPos_[j] = q_[j];
+      fromVel_[j] = v_[j];
+      targetVelocity_[j] = 0.0;
+    }
+    from_ = last_;
+    due_ = last_ + fromSeconds(stopTime);
+    status_ = ArmStatusCode::Stopped;
+  }
+
   // Fault injection on a state just read, and its count.
   void injectReadFaults(manipulation_msgs::JointState& state) {
     ++counts_.reads;
@@ -253,7 +285,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
   // What the arm received (ArmProbe); atomics, as a test reads them from its own thread.
   struct Counts {
-    std::atomic<uint64_t> reads{0}, setpoints{0}, refused{0}, stops{0}, sinceStop{0};
+    std::atomic<uint64_t> reads{0}, setpoints{0}, refused{0}, stops{0}, sinceStop{0},
+        trajectories{0};
   } counts_;
   std::vector<double> frozenAt_;
 

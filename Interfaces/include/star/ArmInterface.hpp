@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "star/ArmKinematicsInterface.hpp"
 #include "star/Functionality.hpp"
+#include "star/JointLimits.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
@@ -29,25 +29,36 @@ struct ArmResult {
 };
 const char* toString(ArmResult::Code c);
 
+// The calls, in the order the driver makes them (ARCHITECTURE.md, "The driver contract"):
+// connect in its setup; every period readJointState, and for a running motion one checked
+// setpoint; startTrajectory once per accepted trajectory; stop to brake; disconnect on every way
+// out. Every arm gets the same calls: an arm that follows setpoints moves to each one, an arm
+// that runs whole paths (the robot's run_simple_path) runs the path startTrajectory gave it and
+// is watched against each setpoint, so the driver never asks which kind it has.
 class ArmInterface : public Functionality {
  public:
   static constexpr const char* kInterfaceName = "star::ArmInterface";
 
   virtual ArmResult connect(const ArmDescription& arm) = 0;
+  // Releases the arm (the robot's session, its lease), braking first if it still moves. Safe to
+  // call twice, and when connect failed or never ran. The plugin's dismiss() calls it too, so
+  // a component that never quits still lets go.
+  virtual void disconnect() = 0;
   // Measured joint positions and velocities, stamped with the clock's time.
   virtual ArmResult readJointState(manipulation_msgs::JointState& state) = 0;
-  // The arm moves towards `positions` (rad) with `velocities` (rad/s) as feed-forward; a later
-  // setpoint replaces it.
+  // A trajectory the driver has checked whole is about to run (its first point is within
+  // StartTolerance of the measured joints). A path-running arm starts it here.
+  virtual ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& checked) = 0;
+  // This period's checked setpoint: where the arm must be one period from now, with
+  // `velocities` (rad/s) as feed-forward. A setpoint-following arm moves to it; a path-running
+  // arm refuses a setpoint it would not reach (e.g. one outside the limits) and otherwise only
+  // watches. A later setpoint replaces it.
   virtual ArmResult sendJointSetpoint(const std::vector<double>& positions,
                                       const std::vector<double>& velocities) = 0;
-  // Brings the arm to rest where it is.
+  // Brings the arm to rest where it is, within its limits. Stays connected.
   virtual ArmResult stop() = 0;
-  // An arm that takes a whole trajectory at once (e.g. the robot's run_simple_path) says so; the
-  // driver then sends each trajectory once and only watches, checking the arm against it.
-  virtual bool takesWholeTrajectories() const { return false; }
-  virtual ArmResult sendTrajectory(const manipulation_msgs::JointTrajectory& /*trajectory*/) {
-    return ArmResult::failure(ArmResult::Code::Refused, "this arm takes setpoints, not paths");
-  }
+  // What the arm last said about itself: the driver names it in its fault reports and
+  // reconnects a Disconnected arm on `recover`.
   virtual ArmStatusCode status() const = 0;
 };
 

@@ -6,16 +6,11 @@
 #include <vector>
 
 #include "star/Functionality.hpp"
+#include "star/JointLimits.hpp"
 #include "star/Transform3D.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
 namespace star {
-
-struct JointLimits {
-  std::vector<double> lower, upper;     // rad
-  std::vector<double> maxVelocity;      // rad/s
-  std::vector<double> maxAcceleration;  // rad/s^2
-};
 
 enum class KinematicsStatus {
   Success,

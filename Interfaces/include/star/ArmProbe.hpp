@@ -11,7 +11,7 @@ struct ArmCallCounts {
   uint64_t reads = 0;               // readJointState calls answered with a state
   uint64_t setpoints = 0;           // sendJointSetpoint calls accepted
   uint64_t refusedSetpoints = 0;    // sendJointSetpoint calls refused
-  uint64_t trajectories = 0;        // sendTrajectory calls accepted
+  uint64_t trajectories = 0;        // startTrajectory calls accepted
   uint64_t stops = 0;               // stop calls
   uint64_t setpointsSinceStop = 0;  // setpoint and trajectory calls since the last stop call
 };
