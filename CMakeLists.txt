@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
-project(star LANGUAGES CXX VERSION 0.1.0)
+# The minor version is the plugin ABI version (star::kPluginAbiVersion; cmake/StarInstall.cmake
+# checks it): a change of a public interface bumps both.
+project(star LANGUAGES CXX VERSION 0.4.0)
 
 # One plain-CMake build for the framework, interfaces, plugins, components, tools and tests.
 set(CMAKE_CXX_STANDARD 17)
@@ -84,3 +86,6 @@ if(NOT STAR_FRAMEWORK_ONLY)
   add_subdirectory(Components)
 endif()
 add_subdirectory(test)
+if(NOT STAR_FRAMEWORK_ONLY)
+  include(cmake/StarInstall.cmake)  # install rules, the CMake package, the .deb
+endif()

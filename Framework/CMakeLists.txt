@@ -11,7 +11,7 @@ add_library(star_framework SHARED
   src/Property.cpp
   src/Runtime.cpp
   src/Topic.cpp)
-target_include_directories(star_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(star_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(star_framework
   PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})

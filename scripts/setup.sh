@@ -24,6 +24,7 @@ packages=(
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
   stress-ng   # CPU load for the realtime runs of scripts/load-test.sh (late driver cycles)
+  dpkg-dev file   # the .deb (cpack -G DEB): dpkg-shlibdeps finds its runtime dependencies, file its ELF files
   apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
 )
 if [ "${1:-}" = "--list-packages" ]; then

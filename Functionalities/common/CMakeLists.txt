@@ -1,6 +1,8 @@
-# Rules shared by the kinematics plugins (line sampling, continuity, limits, timing).
-add_library(star_kinematics_common STATIC src/LinePlanner.cpp src/UrdfChain.cpp)
-target_include_directories(star_kinematics_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+# Rules shared by the kinematics plugins (line sampling, continuity, limits, timing). Shared, and
+# installed as star::kinematics_common for plugins of other repositories.
+add_library(star_kinematics_common SHARED src/LinePlanner.cpp src/UrdfChain.cpp)
+target_include_directories(star_kinematics_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${KDL_PARSER_INCLUDE_DIR})
 target_link_libraries(star_kinematics_common PUBLIC star_interfaces PkgConfig::KDL
   PkgConfig::URDFDOM PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::TINYXML2)

@@ -29,6 +29,36 @@ std::string text(const json& j) { return j.dump(-1, ' ', false, json::error_hand
 
 json failure(const std::string& why) { return json{{"ok", false}, {"error", why}}; }
 
+// The properties for `plugin`, from `file` (the `option` that gave it) or, when none was given,
+// from the shipped plugins/PLUGIN.xml. A file names its plugin (plugin="..."): it decides the
+// plugin when the user named none (`pluginGiven` false), and one naming another plugin is
+// refused. No shipped file is said on `err`: the plugin then runs with its own defaults.
+Expected<std::vector<PropertyEntry>> pluginProperties(std::string& plugin, bool pluginGiven,
+                                                      std::string file, const char* option,
+                                                      std::ostream& err) {
+  const bool fileGiven = !file.empty();
+  if (!fileGiven) {
+    auto shipped = findConfigFile("plugins/" + plugin + ".xml");
+    if (!shipped) {
+      err << "star-kinematics: warning: plugin " << plugin
+          << " runs with its built-in defaults: " << shipped.reason() << " (give " << option
+          << " FILE)\n";
+      return std::vector<PropertyEntry>{};
+    }
+    file = shipped.value();
+  }
+  auto cfg = parseFunctionalityConfig(file);
+  if (!cfg) return cfg.status();
+  if (fileGiven && !pluginGiven && !cfg->plugin.empty()) plugin = cfg->plugin;
+  if (!cfg->plugin.empty() && cfg->plugin != plugin)
+    return Status::Failure(std::string(option) + " " + file + " holds the properties of plugin '" +
+                           cfg->plugin + "', not of '" + plugin + "'" +
+                           (fileGiven ? ": leave --plugin out to run " + cfg->plugin +
+                                            ", or give " + plugin + "'s own cfg"
+                                      : ""));
+  return std::move(cfg->properties);
+}
+
 bool failed(const json& j) { return j.contains("ok") && j["ok"] == false; }
 
 json poseJson(const Transform3D& t) {
@@ -274,8 +304,15 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
   app.require_subcommand(1);
   std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene;
-  app.add_option("--plugin", plugin, "plugin name, found on STAR_PLUGIN_PATH");
-  app.add_option("--cfg", cfgFile, "the plugin's properties (default: cfg/plugins/NAME.xml)");
+  app.add_option("--plugin", plugin,
+                 "plugin name, found on STAR_PLUGIN_PATH (default: the one --cfg names, else "
+                 "arm_prob3_kinematics)");
+  app.add_option("--cfg", cfgFile,
+                 "the plugin's properties; its plugin= attribute names the plugin (default: "
+                 "cfg/plugins/NAME.xml)");
+  std::string logLevel = "info";
+  app.add_option("--log-level", logLevel, "the plugins' log lines on stderr from this level on")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--collision-cfg", collisionCfg,
                  "the collision plugin's cfg (default: cfg/plugins/fcl_collision.xml)");
   app.add_option("--scene", scene, "scene file of obstacles (default: the collision cfg's Scene)");
@@ -307,22 +344,17 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
     return usage(std::string("usage: ") + e.what() + " (star-kinematics --help)");
   }
 
+  setLogLevel(logLevel);  // before the loggers are made
+
   // Load the plugin and give it its properties, as a deployment would.
+  auto properties = pluginProperties(plugin, app.count("--plugin") > 0, cfgFile, "--cfg", err);
+  if (!properties) return usage(properties.reason());
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
   auto made = loader.create<ArmKinematicsInterface>(plugin);
   if (!made) return usage(made.reason());
   ArmKinematicsInterface& k = *made.value();
-  if (cfgFile.empty()) {
-    auto shipped = findConfigFile("plugins/" + plugin + ".xml");
-    if (shipped) cfgFile = shipped.value();
-  }
-  if (!cfgFile.empty()) {
-    auto cfg = parseFunctionalityConfig(cfgFile);
-    if (!cfg) return usage(cfg.reason());
-    if (Status s = applyProperties(k.properties(), cfg->properties, "plugin " + plugin); !s)
-      return usage(s.reason());
-  }
-  setLogLevel("warn");
+  if (Status s = applyProperties(k.properties(), properties.value(), "plugin " + plugin); !s)
+    return usage(s.reason());
   RealtimeClock clock;
   if (Status s = k.start({&clock, makeLogger(plugin), plugin}); !s)
     return usage("plugin " + plugin + ": setup failed: " + s.reason());
@@ -351,24 +383,24 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   }
   // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
   // refuse answers that collide.
-  auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
+  std::string collisionPlugin = "fcl_collision";
+  auto collisionProperties =
+      pluginProperties(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
+  if (!collisionProperties) return usage(collisionProperties.reason());
+  auto madeCollision = loader.create<CollisionInterface>(collisionPlugin);
   if (!madeCollision) return usage(madeCollision.reason());
   CollisionInterface& c = *madeCollision.value();
-  if (collisionCfg.empty()) {
-    auto shipped = findConfigFile("plugins/fcl_collision.xml");
-    if (shipped) collisionCfg = shipped.value();
+  if (Status s =
+          applyProperties(c.properties(), collisionProperties.value(), "plugin " + collisionPlugin);
+      !s)
+    return usage(s.reason());
+  if (!scene.empty()) {
+    PropertyBase* sceneProperty = c.properties().find("Scene");
+    if (!sceneProperty) return usage("--scene: plugin " + collisionPlugin + " has no Scene");
+    if (Status s = sceneProperty->setFromText(scene); !s) return usage("--scene: " + s.reason());
   }
-  if (!collisionCfg.empty()) {
-    auto cfg = parseFunctionalityConfig(collisionCfg);
-    if (!cfg) return usage(cfg.reason());
-    if (Status s = applyProperties(c.properties(), cfg->properties, "plugin fcl_collision"); !s)
-      return usage(s.reason());
-  }
-  if (!scene.empty())
-    if (Status s = c.properties().find("Scene")->setFromText(scene); !s)
-      return usage("--scene: " + s.reason());
-  if (Status s = c.start({&clock, makeLogger("fcl_collision"), "fcl_collision"}); !s)
-    return usage("plugin fcl_collision: setup failed: " + s.reason());
+  if (Status s = c.start({&clock, makeLogger(collisionPlugin), collisionPlugin}); !s)
+    return usage("plugin " + collisionPlugin + ": setup failed: " + s.reason());
   Dismiss dismissCollision{c};
   if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
 

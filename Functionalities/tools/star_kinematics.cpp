@@ -3,6 +3,9 @@
 //   star-kinematics [--plugin NAME] [--cfg FILE] ik X Y Z ROLL PITCH YAW [--seed Q1..Q6] | ik -
 //   star-kinematics [--plugin NAME] [--cfg FILE] line --from Q1..Q6 --to X Y Z R P Y [--csv FILE]
 //   star-kinematics [--collision-cfg FILE] [--scene FILE] check Q1..Q6
+// A cfg file's plugin= attribute names the plugin (a --plugin naming another is refused);
+// without --cfg, cfg/plugins/NAME.xml on STAR_CFG_PATH (a warning when there is none).
+// --log-level (default info) for the plugins' log lines on stderr.
 // ik and line refuse answers that collide (the collision plugin fcl_collision, its shipped cfg);
 // ik --all lists every in-limit branch with its collision flag.
 // Exit codes: 0 success, 1 a computation failed, 2 usage or set-up error.

@@ -51,7 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   (void)keepLoaded;
 
   const std::string bytes(reinterpret_cast<const char*>(data), size);
-  std::vector<std::string> args{"star-kinematics"};
+  // The plugins' info lines would fill the fuzzer's log at every run: off, unless the input
+  // sets a level itself (given twice, the option is a usage error, also a valid answer).
+  std::vector<std::string> args{"star-kinematics", "--log-level=off"};
   size_t at = 0;
   while (at < bytes.size()) {
     const size_t end = bytes.find('\0', at);

@@ -1,0 +1,84 @@
+# What `cmake --install build --prefix P` puts into P, the CMake package `star` that
+# find_package(star) reads from there, and the Debian package of the same files (cpack -G DEB).
+#
+#   P/bin                  star-deploy, star-kinematics, myp-sim-node
+#   P/lib                  libstar_framework.so, libstar_interfaces.so, libstar_kinematics_common.so
+#   P/lib/star             the shipped components and plugins (STAR_PLUGIN_PATH)
+#   P/lib/cmake/star       starConfig.cmake, starConfigVersion.cmake, starTargets.cmake
+#   P/include/star         the public headers
+#   P/share/star/cfg, urdf the shipped cfg files and the robot's URDF (STAR_CFG_PATH)
+#   P/share/star/env-star.sh
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The package's minor version is the plugin ABI version: a plugin built against star 0.N loads in
+# every 0.N.x and in no other (starConfigVersion.cmake says the same to find_package).
+file(STRINGS ${PROJECT_SOURCE_DIR}/Framework/include/star/Plugin.hpp star_abi_line
+     REGEX "kPluginAbiVersion = [0-9]+;")
+string(REGEX REPLACE ".*= ([0-9]+);.*" "\\1" star_abi "${star_abi_line}")
+if(NOT PROJECT_VERSION_MINOR EQUAL star_abi)
+  message(FATAL_ERROR "star's package version ${PROJECT_VERSION} does not match the plugin ABI "
+          "version ${star_abi} (Framework/include/star/Plugin.hpp): a change of the public "
+          "interface bumps both; set project(star VERSION 0.${star_abi}.0) in CMakeLists.txt")
+endif()
+
+set(STAR_INSTALL_PLUGINDIR ${CMAKE_INSTALL_LIBDIR}/star)
+set(STAR_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/star)
+set(STAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/star)
+
+# The libraries a plugin or component links. Installed files find each other relative to their
+# own place ($ORIGIN), so a prefix can be moved or unpacked anywhere.
+set(star_libraries star_framework star_interfaces star_kinematics_common)
+set_target_properties(star_framework PROPERTIES EXPORT_NAME framework)
+set_target_properties(star_interfaces PROPERTIES EXPORT_NAME interfaces)
+set_target_properties(star_kinematics_common PROPERTIES EXPORT_NAME kinematics_common)
+set_target_properties(${star_libraries} PROPERTIES INSTALL_RPATH "$ORIGIN"
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${star_abi})
+install(TARGETS ${star_libraries} EXPORT starTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY Framework/include/star Interfaces/include/star
+                  Functionalities/common/include/star
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+set(star_modules example_ticker example_printer arm_driver tool_input arm_prob3_kinematics
+    arm_prob3_analytic_kinematics arm_simulated arm_prob3_ros fcl_collision star_transport_ros)
+set_target_properties(${star_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+install(TARGETS ${star_modules} LIBRARY DESTINATION ${STAR_INSTALL_PLUGINDIR})
+
+set(star_tools star-deploy star-kinematics myp-sim-node)
+set_target_properties(${star_tools} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS ${star_tools} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+install(DIRECTORY cfg urdf DESTINATION ${STAR_INSTALL_DATADIR})
+file(RELATIVE_PATH STAR_DATA_TO_PREFIX /prefix/${STAR_INSTALL_DATADIR} /prefix)
+configure_file(cmake/env-star.sh.in ${PROJECT_BINARY_DIR}/install/env-star.sh @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/install/env-star.sh DESTINATION ${STAR_INSTALL_DATADIR})
+
+install(EXPORT starTargets NAMESPACE star:: DESTINATION ${STAR_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/starConfig.cmake.in ${PROJECT_BINARY_DIR}/install/starConfig.cmake
+  INSTALL_DESTINATION ${STAR_INSTALL_CMAKEDIR}
+  PATH_VARS STAR_INSTALL_PLUGINDIR STAR_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/install/starConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/install/starConfig.cmake
+              ${PROJECT_BINARY_DIR}/install/starConfigVersion.cmake
+        DESTINATION ${STAR_INSTALL_CMAKEDIR})
+
+# The Debian package: `cpack -G DEB --config build/CPackConfig.cmake`. The libraries' runtime
+# dependencies come from dpkg-shlibdeps; what the headers and the CMake package need to build a
+# plugin is declared here, by hand (shlibdeps cannot see a header). tinyxml2 appears while
+# star/XmlFile.hpp includes it.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME star)
+set(CPACK_PACKAGE_VENDOR "STAR P-Rob 3 project")
+set(CPACK_PACKAGE_CONTACT "STAR P-Rob 3 project <star@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "STAR component framework with the P-Rob 3 components, plugins, tools and CMake package")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION devel)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "pkg-config, libspdlog-dev, nlohmann-json3-dev, libtinyxml2-dev, liborocos-kdl-dev, libeigen3-dev, liburdfdom-dev, liburdfdom-headers-dev")
+include(CPack)

@@ -1,0 +1,134 @@
+// my_kinematics: the P-Rob 3's kinematics with KDL's Levenberg-Marquardt solver
+// (ChainIkSolverPos_LMA), which has no joint limits of its own: an answer outside them is
+// refused. Straight lines follow the shared rules (star::kinematics::LinePlanner).
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+
+#include <algorithm>
+#include <memory>
+
+#include "star/ArmKinematicsInterface.hpp"
+#include "star/Plugin.hpp"
+#include "star/kinematics/LinePlanner.hpp"
+#include "star/kinematics/PluginProperties.hpp"
+
+namespace my {
+
+using star::KinematicsResult;
+using star::KinematicsStatus;
+
+class MyKinematics final : public star::ArmKinematicsInterface,
+                           public star::kinematics::ChainSolver {
+ public:
+  MyKinematics() {
+    chain_.addTo(properties());
+    line_.addTo(properties());
+    registerProperty(maxIterations_);
+    registerProperty(epsilon_);
+    registerProperty(goalEpsilon_);
+  }
+
+  const std::vector<std::string>& jointNames() const override { return names_; }
+  const star::JointLimits& limits() const override { return limits_; }
+
+  KinematicsResult computeDirectKinematics(const std::vector<double>& q,
+                                           star::Transform3D& pose) override {
+    if (std::string bad = star::kinematics::checkJoints(q, limits_, "joint state", INFINITY);
+        !bad.empty())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    std::copy(q.begin(), q.end(), q_.data.data());
+    fk(q_, frame_);
+    pose = star::kinematics::fromKdl(frame_);
+    return KinematicsResult::success();
+  }
+
+  KinematicsResult computeInverseKinematics(const star::Transform3D& pose,
+                                            std::vector<double>& q) override {
+    q.assign(names_.size(), 0.0);  // the arm upright
+    return computeInverseKinematics(pose, q, q);
+  }
+
+  KinematicsResult computeInverseKinematics(const star::Transform3D& pose, std::vector<double>& q,
+                                            const std::vector<double>& seed) override {
+    if (!pose.isFinite())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
+    if (std::string bad = star::kinematics::checkJoints(seed, limits_, "seed", INFINITY);
+        !bad.empty())
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    for (size_t j = 0; j < seed.size(); ++j)
+      seed_(j) = std::clamp(seed[j], limits_.lower[j], limits_.upper[j]);
+    KinematicsResult r = ik(star::kinematics::toKdl(pose), seed_, q_, false);
+    if (r.ok()) q.assign(q_.data.data(), q_.data.data() + q_.rows());
+    return r;
+  }
+
+  star::LinearTrajectoryResult computeLinearTrajectory(
+      const star::Transform3D& start, const star::Transform3D& end,
+      star::manipulation_msgs::JointTrajectory& trajectory,
+      const std::vector<double>& lastJointState) override {
+    return planner_->plan(start, end, trajectory, lastJointState);
+  }
+
+ protected:
+  // Reads the properties: the cfg and --set have been applied by now.
+  star::Status setup() override {
+    auto loaded = star::kinematics::loadChain(chain_, names_, limits_);
+    if (!loaded) return loaded.status();
+    kdlChain_ = loaded.value().chain;
+    const unsigned n = kdlChain_.getNrOfJoints();
+    q_.resize(n);
+    seed_.resize(n);
+    fk_ = std::make_unique<KDL::ChainFkSolverPos_recursive>(kdlChain_);
+    ik_ = std::make_unique<KDL::ChainIkSolverPos_LMA>(kdlChain_, epsilon_(), maxIterations_());
+    ikGoal_ =
+        std::make_unique<KDL::ChainIkSolverPos_LMA>(kdlChain_, goalEpsilon_(), maxIterations_());
+    planner_ = std::make_unique<star::kinematics::LinePlanner>(*this, limits_, names_);
+    planner_->setSettings(line_.settings());
+    logger()->info("Levenberg-Marquardt IK on {} joints from {}", n, chain_.urdf());
+    return star::Status::Ok();
+  }
+
+  void fk(const KDL::JntArray& q, KDL::Frame& pose) override { fk_->JntToCart(q, pose); }
+
+  KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+                      bool precise) override {
+    KDL::ChainIkSolverPos_LMA& solver = precise ? *ikGoal_ : *ik_;
+    const double eps = precise ? goalEpsilon_() : epsilon_();
+    // LMA also stops when its steps become too small; the answer counts if it is close enough.
+    if (solver.CartToJnt(seed, pose, q) < 0 &&
+        (solver.lastTransDiff > eps || solver.lastRotDiff > eps))
+      return KinematicsResult::failure(KinematicsStatus::DidNotConverge,
+                                       "LMA stopped " + std::to_string(solver.lastTransDiff) +
+                                           " m and " + std::to_string(solver.lastRotDiff) +
+                                           " rad from the pose");
+    for (unsigned j = 0; j < q.rows(); ++j)
+      if (q(j) < limits_.lower[j] || q(j) > limits_.upper[j])
+        return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
+                                         "LMA's answer puts " + names_[j] + " at " +
+                                             std::to_string(q(j)) + " rad, outside its limits");
+    return KinematicsResult::success();
+  }
+
+ private:
+  star::kinematics::ChainProperties chain_;
+  star::kinematics::LineProperties line_;
+  star::VProperty<int> maxIterations_{"MaxIterations", 500, "", "LMA iteration bound",
+                                      star::valid::inRange(1, 100000)};
+  star::VProperty<double> epsilon_{"Epsilon", 1e-5, "m, rad", "IK tolerance",
+                                   star::valid::inRange(1e-12, 0.01)};
+  star::VProperty<double> goalEpsilon_{"GoalEpsilon", 1e-8, "m, rad",
+                                       "tolerance for a line's last waypoint",
+                                       star::valid::inRange(1e-12, 0.01)};
+  std::vector<std::string> names_;
+  star::JointLimits limits_;
+  KDL::Chain kdlChain_;
+  KDL::JntArray q_, seed_;
+  KDL::Frame frame_;
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
+  std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik_, ikGoal_;
+  std::unique_ptr<star::kinematics::LinePlanner> planner_;
+};
+
+}  // namespace my
+
+STAR_EXPORT_PLUGIN(my::MyKinematics, star::ArmKinematicsInterface)
