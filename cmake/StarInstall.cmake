@@ -15,7 +15,8 @@ include(CMakePackageConfigHelpers)
 # every 0.N.x and in no other (starConfigVersion.cmake says the same to find_package).
 file(STRINGS ${PROJECT_SOURCE_DIR}/Framework/include/star/Plugin.hpp star_abi_line
      REGEX "kPluginAbiVersion = [0-9]+;")
-string(REGEX REPLACE ".*= ([0-9]+);.*" "\\1" star_abi "${star_abi_line}")
+string(REGEX MATCH "kPluginAbiVersion = ([0-9]+)" star_abi_line "${star_abi_line}")
+set(star_abi "${CMAKE_MATCH_1}")
 if(NOT PROJECT_VERSION_MINOR EQUAL star_abi)
   message(FATAL_ERROR "star's package version ${PROJECT_VERSION} does not match the plugin ABI "
           "version ${star_abi} (Framework/include/star/Plugin.hpp): a change of the public "
@@ -69,6 +70,8 @@ install(FILES ${PROJECT_BINARY_DIR}/install/starConfig.cmake
 # dependencies come from dpkg-shlibdeps; what the headers and the CMake package need to build a
 # plugin is declared here, by hand (shlibdeps cannot see a header). tinyxml2 appears while
 # star/XmlFile.hpp includes it.
+# cpack packs what was built (it builds nothing: the tests that run it run after the build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME star)
 set(CPACK_PACKAGE_VENDOR "STAR P-Rob 3 project")

@@ -23,20 +23,29 @@ dpkg-deb -I "$deb" >"$tmp/info"
 grep -qx " Package: star" "$tmp/info" || fail "no Package: star"
 grep -qx " Version: $version" "$tmp/info" || fail "not version $version"
 depends="$(sed -n 's/^ Depends: //p' "$tmp/info")"
-# From dpkg-shlibdeps: the package of every system library the programs and libraries load.
+names="$(sed 's/, /\n/g' <<<"$depends" | sed 's/ .*//')"  # one package name a line
+depends_on() { grep -qxF -- "$1" <<<"$names"; }
+# From dpkg-shlibdeps: the package of every system library the programs and libraries link.
 owner() {  # a library's path as ldd prints it (/lib may stand for /usr/lib)
   { dpkg -S "$1" 2>/dev/null || dpkg -S "/usr$1"; } | sed -n '1s/:.*//p'
 }
 for bin in "$build/bin/star-deploy" "$build/bin/myp-sim-node" "$build/lib/libstar_kinematics_common.so" \
   "$build/lib/libfcl_collision.so"; do
-  for lib in $(ldd "$bin" | sed -n 's/.* => \(\/[^ ]*\) .*/\1/p' | grep -vF "$build/"); do
+  for needed in $(readelf -d "$bin" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
+    case "$needed" in libstar_*) continue ;; esac
+    lib="$(ldd "$bin" | sed -n "s|^[[:space:]]*$needed => \(/[^ ]*\) .*|\1|p")"
     p="$(owner "$lib")"
-    grep -qE "(^|, )$p( |,|$)" <<<"$depends" || fail "Depends lacks $p ($lib, loaded by $bin): $depends"
+    # The package itself, or a name it provides (libspdlog1.10 is depended on as -fmt9).
+    found=
+    for n in "$p" $(dpkg-query -W -f='${Provides}' "$p" | sed -E 's/ \([^)]*\)//g; s/,/ /g'); do
+      depends_on "$n" && found=1
+    done
+    [ -n "$found" ] || fail "Depends lacks $p ($lib, loaded by $bin): $depends"
   done
 done
 # Declared by hand: what the headers and the CMake package need.
 for p in libspdlog-dev nlohmann-json3-dev liborocos-kdl-dev libeigen3-dev liburdfdom-dev pkg-config; do
-  grep -qE "(^|, )$p( |,|$)" <<<"$depends" || fail "Depends lacks $p: $depends"
+  depends_on "$p" || fail "Depends lacks $p: $depends"
 done
 
 # "MODE OWNER SIZE DATE TIME PATH[ -> TARGET]" per entry

@@ -38,7 +38,9 @@ fi
   { cat "$tmp/build.log"; fail "building the example"; }
 # Every STAR header the compiler read came from the prefix (an installed copy in /usr/include
 # or a path into the tree would show here).
-headers="$(find "$tmp/build" -name '*.o.d' -exec cat {} + | tr ' \\' '\n\n' | grep '/star/' | sort -u)"
+# (Paths in them are relative to the build folder where ccache's base folder made them so.)
+headers="$(find "$tmp/build" -name '*.o.d' -exec cat {} + | tr ' \\' '\n\n' | grep '/star/' |
+  (cd "$tmp/build" && xargs realpath -m) | sort -u)"
 [ -n "$headers" ] || fail "no STAR header in the example's dependency files"
 outside="$(grep -v "^$prefix/include/star/" <<<"$headers" | grep -v "^$project/" || true)"
 [ -z "$outside" ] || fail "headers read from outside the prefix: $outside"
