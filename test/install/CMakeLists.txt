@@ -7,7 +7,7 @@ add_test(NAME install.example_builds_and_runs_against_the_prefix
 add_test(NAME install.deb_package_checked_not_installed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_VERSION})
 add_test(NAME install.framework_md_shows_the_example_verbatim
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_examples.py ${CMAKE_SOURCE_DIR})
+  COMMAND ${STAR_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_examples.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(install.example_builds_and_runs_against_the_prefix
   install.deb_package_checked_not_installed install.framework_md_shows_the_example_verbatim
   PROPERTIES LABELS install TIMEOUT 600)

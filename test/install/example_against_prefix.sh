@@ -45,6 +45,41 @@ headers="$(find "$tmp/build" -name '*.o.d' -exec cat {} + | tr ' \\' '\n\n' | gr
 outside="$(grep -v "^$prefix/include/star/" <<<"$headers" | grep -v "^$project/" || true)"
 [ -z "$outside" ] || fail "headers read from outside the prefix: $outside"
 
+# A plugin that calls into libstar_interfaces without linking star::interfaces fails when it is
+# linked, not later in star-deploy's dlopen with "undefined symbol" (issue 16, item 2).
+mkdir -p "$tmp/unlinked"
+cat >"$tmp/unlinked/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.16)
+project(unlinked LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(star REQUIRED)
+add_library(unlinked MODULE unlinked.cpp)
+target_link_libraries(unlinked PRIVATE star::framework)
+CMAKE
+cat >"$tmp/unlinked/unlinked.cpp" <<'CPP'
+#include "star/Transform3D.hpp"
+star::Transform3D twice(const star::Transform3D& t) { return t * t; }
+CPP
+"${clean[@]}" cmake -S "$tmp/unlinked" -B "$tmp/unlinked/build" -DCMAKE_PREFIX_PATH="$prefix" \
+  "${launcher[@]}" >"$tmp/unlinked.log" 2>&1 || { cat "$tmp/unlinked.log"; fail "configuring the unlinked plugin"; }
+if "${clean[@]}" cmake --build "$tmp/unlinked/build" >>"$tmp/unlinked.log" 2>&1; then
+  fail "a plugin using star::Transform3D without star::interfaces linked"
+fi
+grep -q "undefined reference to .star::Transform3D::operator\*" "$tmp/unlinked.log" ||
+  { cat "$tmp/unlinked.log"; fail "the unlinked plugin failed, but not for star::Transform3D"; }
+
+# Both env-star.sh put their folders in front and keep the user's behind them.
+paths() {  # ENV_STAR_SH: STAR_PLUGIN_PATH|STAR_CFG_PATH|LD_LIBRARY_PATH after sourcing it
+  "${clean[@]}" STAR_PLUGIN_PATH=/own/lib STAR_CFG_PATH=/own/cfg LD_LIBRARY_PATH=/own/lib \
+    STAR_BUILD="$build" bash -c \
+    'source "$0" >/dev/null && echo "$STAR_PLUGIN_PATH|$STAR_CFG_PATH|$LD_LIBRARY_PATH"' "$1"
+}
+want="$prefix/lib/star:/own/lib|$prefix/share/star/cfg:$prefix/share/star/urdf:/own/cfg|$prefix/lib:/own/lib"
+[ "$(paths "$prefix/share/star/env-star.sh")" = "$want" ] ||
+  fail "installed env-star.sh: $(paths "$prefix/share/star/env-star.sh"), not $want"
+want="$build/lib:/own/lib|$src/cfg:$src/urdf:/own/cfg|$build/lib:/own/lib"
+[ "$(paths "$src/env-star.sh")" = "$want" ] || fail "env-star.sh: $(paths "$src/env-star.sh"), not $want"
+
 deploy() {  # star-deploy ARGS... with the installed env-star.sh on top of the project's folders
   "${clean[@]}" STAR_PLUGIN_PATH="$tmp/build/lib" bash -c \
     'source "$0/share/star/env-star.sh" >/dev/null && cd "$1" && shift && star-deploy "$@"' \
