@@ -93,7 +93,7 @@ code=0
 deploy >"$tmp/out" 2>"$tmp/err" || code=$?
 [ "$code" -eq 0 ] || { cat "$tmp/err" "$tmp/out"; fail "the deployment exited $code"; }
 [ "$(field "$tmp/out" result)" = done ] || fail "result $(tail -n 1 "$tmp/out")"
-grep -q "Levenberg-Marquardt IK on 6 joints" "$tmp/err" || { cat "$tmp/err"; fail "my_kinematics was not the driver's kinematics"; }
+grep -q "\[ArmDriver.Kinematics\] Levenberg-Marquardt IK on 6 joints" "$tmp/err" || { cat "$tmp/err"; fail "my_kinematics was not the driver's kinematics"; }
 seen="$(field "$tmp/out" joint_states_seen)"
 peak="$(field "$tmp/out" peak_joint_speed_rad_s)"
 python3 -c "import sys; sys.exit(not ($seen > 10 and 0 < $peak < 1.5))" ||
