@@ -245,7 +245,8 @@ TEST(CollisionDeploy, ShippedSimulatedDeploymentsStillReachTheirGoals) {
 }
 
 TEST(CollisionTool, CheckLineAndIkReportCollisions) {
-  const std::string tool = STAR_BIN_DIR "/star-kinematics ";
+  // Its answers only: run() mixes stderr in, where the plugins log from --log-level on.
+  const std::string tool = STAR_BIN_DIR "/star-kinematics --log-level warn ";
   ToolRun r = run(tool + "check 0 0.3 1.3 0 1.5415927 0");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
