@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, then runs every test: the full suite in build/, the framework tests under
+# Sets up, then runs every test: the full suite in build/ (with label install: build/ installed
+# into a temporary prefix, the out-of-tree example built against it and run, the .deb checked),
+# the framework tests under
 # ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/,
 # the mutation test of the driver's guards in build-mutation/, and each fuzz target under
 # libFuzzer for a minute in build-fuzz/.
