@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Sets up, then runs every test: the full suite in build/ (with label install: build/ installed
 # into a temporary prefix, the out-of-tree example built against it and run, the .deb checked),
-# the framework tests under
-# ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/,
-# the mutation test of the driver's guards in build-mutation/, and each fuzz target under
-# libFuzzer for a minute in build-fuzz/.
+# the framework tests under ThreadSanitizer in build-tsan/, the component tests under
+# AddressSanitizer in build-asan/, the mutation test of the driver's guards in build-mutation/,
+# and each fuzz target under libFuzzer for a minute in build-fuzz/.
 # Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
