@@ -1,109 +1,82 @@
+// Transform3D's math on Eigen: the header keeps plain arrays, so that no Eigen type crosses the
+// boundary; here they are mapped in place, without copies.
 #include "star/Transform3D.hpp"
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
 
 namespace star {
 
+namespace {
+
+using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+Eigen::Map<const RowMajor3> rotationOf(const Transform3D& t) {
+  return Eigen::Map<const RowMajor3>(t.rotation().data());
+}
+Eigen::Map<const Eigen::Vector3d> positionOf(const Transform3D& t) {
+  return Eigen::Map<const Eigen::Vector3d>(t.position().data());
+}
+
+Transform3D fromEigen(const Eigen::Vector3d& p, const Eigen::Matrix3d& r) {
+  Transform3D::Matrix m;
+  Eigen::Map<RowMajor3>(m.data()) = r;
+  return Transform3D({p.x(), p.y(), p.z()}, m);
+}
+
+}  // namespace
+
 Transform3D Transform3D::fromXYZRPY(double x, double y, double z, double roll, double pitch,
                                     double yaw) {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), sp = std::sin(pitch);
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  // Rz(yaw) * Ry(pitch) * Rx(roll)
-  return Transform3D({x, y, z}, {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-                                 sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,  //
-                                 -sp, cp * sr, cp * cr});
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return fromEigen({x, y, z}, r);
 }
 
 Transform3D::Vector Transform3D::rpy() const {
+  // Eigen's eulerAngles() keeps the first angle in [0, pi]; the project's convention keeps
+  // pitch in [-pi/2, pi/2] and puts a gimbal lock's whole turn into yaw, so it is read off the
+  // matrix here.
   const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
   constexpr double kGimbal = 1e-12;
   if (std::fabs(pitch) > M_PI / 2 - kGimbal) return {0.0, pitch, std::atan2(-r(0, 1), r(1, 1))};
   return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
 }
 
-PoseRPY Transform3D::toPose() const {
-  const Vector a = rpy();
-  return PoseRPY{position_[0], position_[1], position_[2], a[0], a[1], a[2]};
-}
-
 Transform3D Transform3D::operator*(const Transform3D& o) const {
-  Matrix m{};
-  Vector p{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      double s = 0;
-      for (int k = 0; k < 3; ++k) s += r(i, k) * o.r(k, j);
-      m[static_cast<size_t>(i * 3 + j)] = s;
-    }
-    double s = position_[static_cast<size_t>(i)];
-    for (int k = 0; k < 3; ++k) s += r(i, k) * o.position_[static_cast<size_t>(k)];
-    p[static_cast<size_t>(i)] = s;
-  }
-  return Transform3D(p, m);
+  const auto a = rotationOf(*this);
+  return fromEigen(positionOf(*this) + a * positionOf(o), a * rotationOf(o));
 }
 
 Transform3D Transform3D::inverse() const {
-  Matrix m{};
-  Vector p{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m[static_cast<size_t>(i * 3 + j)] = r(j, i);
-  for (int i = 0; i < 3; ++i) {
-    double s = 0;
-    for (int k = 0; k < 3; ++k) s -= r(k, i) * position_[static_cast<size_t>(k)];
-    p[static_cast<size_t>(i)] = s;
-  }
-  return Transform3D(p, m);
+  const auto a = rotationOf(*this);
+  return fromEigen(-(a.transpose() * positionOf(*this)), a.transpose());
 }
 
 bool Transform3D::isFinite() const {
-  return std::all_of(position_.begin(), position_.end(),
-                     [](double v) { return std::isfinite(v); }) &&
-         std::all_of(rotation_.begin(), rotation_.end(), [](double v) { return std::isfinite(v); });
+  return positionOf(*this).allFinite() && rotationOf(*this).allFinite();
 }
 
 double positionDistance(const Transform3D& a, const Transform3D& b) {
-  const auto& p = a.position();
-  const auto& q = b.position();
-  return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                   (p[2] - q[2]) * (p[2] - q[2]));
+  return (positionOf(a) - positionOf(b)).norm();
 }
 
 double distanceToSegment(const Transform3D& p, const Transform3D& a, const Transform3D& b) {
-  const auto &x = p.position(), &s = a.position(), &e = b.position();
-  double ab2 = 0, t = 0;
-  for (size_t i = 0; i < 3; ++i) {
-    ab2 += (e[i] - s[i]) * (e[i] - s[i]);
-    t += (x[i] - s[i]) * (e[i] - s[i]);
-  }
-  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
-  double d2 = 0;
-  for (size_t i = 0; i < 3; ++i)
-    d2 += (x[i] - (s[i] + t * (e[i] - s[i]))) * (x[i] - (s[i] + t * (e[i] - s[i])));
-  return std::sqrt(d2);
+  const Eigen::Vector3d s = positionOf(a), d = positionOf(b) - s, x = positionOf(p) - s;
+  const double length2 = d.squaredNorm();
+  const double t = length2 > 0 ? std::clamp(x.dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (x - t * d).norm();
 }
 
 double rotationDistance(const Transform3D& a, const Transform3D& b) {
-  // trace(Ra^T Rb) = 1 + 2 cos(angle)
-  double trace = 0;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 3; ++i) trace += a.r(i, k) * b.r(i, k);
-  const double c = std::clamp((trace - 1.0) / 2.0, -1.0, 1.0);
-  // acos loses precision near 0; use the skew part there.
-  if (c > 0.99) {
-    const double sx =
-        0.5 * ((a.r(0, 2) * b.r(0, 1) + a.r(1, 2) * b.r(1, 1) + a.r(2, 2) * b.r(2, 1)) -
-               (a.r(0, 1) * b.r(0, 2) + a.r(1, 1) * b.r(1, 2) + a.r(2, 1) * b.r(2, 2)));
-    const double sy =
-        0.5 * ((a.r(0, 0) * b.r(0, 2) + a.r(1, 0) * b.r(1, 2) + a.r(2, 0) * b.r(2, 2)) -
-               (a.r(0, 2) * b.r(0, 0) + a.r(1, 2) * b.r(1, 0) + a.r(2, 2) * b.r(2, 0)));
-    const double sz =
-        0.5 * ((a.r(0, 1) * b.r(0, 0) + a.r(1, 1) * b.r(1, 0) + a.r(2, 1) * b.r(2, 0)) -
-               (a.r(0, 0) * b.r(0, 1) + a.r(1, 0) * b.r(1, 1) + a.r(2, 0) * b.r(2, 1)));
-    return std::asin(std::min(1.0, std::sqrt(sx * sx + sy * sy + sz * sz)));
-  }
-  return std::acos(c);
+  // The angle of Ra^T Rb, through its quaternion (atan2 of the vector part's norm and the
+  // scalar): accurate across [0, pi], where acos of the trace would lose digits near 0.
+  const Eigen::Matrix3d relative = rotationOf(a).transpose() * rotationOf(b);
+  return Eigen::AngleAxisd(relative).angle();
 }
 
 }  // namespace star

@@ -1,5 +1,7 @@
-// Kinematics benchmarks: the KDL plugin's FK against raw KDL JntToCart on the same chain, IK
-// cold (zero seed) and warm (seed near the answer), and a 0.3 m line at 1 mm steps.
+// Kinematics benchmarks: the plugins' FK against raw KDL JntToCart on the same chain, IK cold
+// (zero seed), warm (seed near the answer) and all branches, and a 0.3 m line at 1 mm steps
+// beside the IK calls it needs. Ratios between rows of one run are what docs/performance.md
+// reports.
 // Run: build/bin/bench_kinematics (see docs/performance.md).
 #include <benchmark/benchmark.h>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -28,8 +30,8 @@ std::vector<prob3ref::Q> randomConfigurations(size_t n) {
   return out;
 }
 
-void BM_FkPlugin(benchmark::State& state) {
-  auto& k = plugin();
+void fkBench(benchmark::State& state, bool analytic) {
+  auto& k = plugin(analytic);
   const auto qs = randomConfigurations(1024);
   std::vector<std::vector<double>> vs;
   for (const auto& q : qs) vs.push_back(vec(q));
@@ -40,7 +42,10 @@ void BM_FkPlugin(benchmark::State& state) {
     benchmark::DoNotOptimize(pose);
   }
 }
+void BM_FkPlugin(benchmark::State& s) { fkBench(s, false); }
+void BM_FkAnalytic(benchmark::State& s) { fkBench(s, true); }
 BENCHMARK(BM_FkPlugin);
+BENCHMARK(BM_FkAnalytic);
 
 void BM_FkRawKdl(benchmark::State& state) {
   KDL::Tree tree;
@@ -82,9 +87,7 @@ void ikBench(benchmark::State& state, bool analytic, Ik mode) {
     seeds.push_back(s);
   }
   std::vector<double> out;
-  std::vector<std::vector<double>> all;
-  all.reserve(16);
-  for (auto& a : all) a.reserve(6);
+  star::JointSolutions all;  // the caller's buffer, reused
   size_t i = 0, ok = 0, calls = 0;
   for (auto _ : state) {
     const size_t n = i++ % poses.size();
@@ -107,26 +110,68 @@ BENCHMARK(BM_IkAnalyticWarm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IkAnalyticCold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_IkAnalyticAllBranches)->Unit(benchmark::kMicrosecond);
 
+// The line of every line row: from the ready pose to (0.245, 0.26, 0.214, pi, 0, pi).
+struct BenchLine {
+  std::vector<double> ready = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+  star::Transform3D start;
+  star::Transform3D goal = star::Transform3D::fromXYZRPY(0.245, 0.26, 0.214, M_PI, 0, M_PI);
+};
+
+BenchLine benchLine(star::ArmKinematicsInterface& k) {
+  BenchLine l;
+  k.computeDirectKinematics(l.ready, l.start);
+  return l;
+}
+
 void lineBench(benchmark::State& state, bool analytic) {
   auto& k = plugin(analytic);
-  const std::vector<double> ready = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
-  star::Transform3D start;
-  k.computeDirectKinematics(ready, start);
-  const auto goal = star::Transform3D::fromXYZRPY(0.245, 0.26, 0.214, M_PI, 0, M_PI);
+  const BenchLine l = benchLine(k);
   star::manipulation_msgs::JointTrajectory traj;
   size_t points = 0;
   for (auto _ : state) {
-    const auto r = k.computeLinearTrajectory(start, goal, traj, ready);
+    const auto r = k.computeLinearTrajectory(l.start, l.goal, traj, l.ready);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     points = traj.points.size();
   }
-  state.counters["line_m"] = star::positionDistance(start, goal);
+  state.counters["line_m"] = star::positionDistance(l.start, l.goal);
   state.counters["points"] = double(points);
 }
 void BM_Line03mKdl(benchmark::State& s) { lineBench(s, false); }
 void BM_Line03mAnalytic(benchmark::State& s) { lineBench(s, true); }
 BENCHMARK(BM_Line03mKdl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Line03mAnalytic)->Unit(benchmark::kMillisecond);
+
+// The IK calls the line needs, alone: the poses of its planned points, solved in turn. The
+// closed form: all branches at every point; KDL: NR_JL seeded with the previous point (warm).
+void lineIkCallsBench(benchmark::State& state, bool analytic) {
+  auto& k = plugin(analytic);
+  const BenchLine l = benchLine(k);
+  star::manipulation_msgs::JointTrajectory traj;
+  if (const auto r = k.computeLinearTrajectory(l.start, l.goal, traj, l.ready); !r.ok()) {
+    state.SkipWithError(r.message.c_str());
+    return;
+  }
+  std::vector<star::Transform3D> poses(traj.points.size());
+  for (size_t i = 0; i < poses.size(); ++i)
+    k.computeDirectKinematics(traj.points[i].positions, poses[i]);
+  star::JointSolutions all;
+  std::vector<double> q;
+  size_t failed = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const auto r = analytic ? k.computeInverseKinematicsAll(poses[i], all)
+                              : k.computeInverseKinematics(
+                                    poses[i], q, traj.points[i == 0 ? 0 : i - 1].positions);
+      failed += !r.ok();
+    }
+  }
+  state.counters["calls"] = double(poses.size());
+  state.counters["failed"] = double(failed);
+}
+void BM_Line03mIkCallsKdl(benchmark::State& s) { lineIkCallsBench(s, false); }
+void BM_Line03mIkCallsAnalytic(benchmark::State& s) { lineIkCallsBench(s, true); }
+BENCHMARK(BM_Line03mIkCallsKdl)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Line03mIkCallsAnalytic)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

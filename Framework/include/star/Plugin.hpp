@@ -13,7 +13,9 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
-inline constexpr uint32_t kPluginAbiVersion = 4;
+// 5: ArmKinematicsInterface: all-branch IK into a caller-owned JointSolutions buffer, the
+//    zero-seed IK overload in the base class.
+inline constexpr uint32_t kPluginAbiVersion = 5;
 
 extern "C" {
 struct StarPluginExport {

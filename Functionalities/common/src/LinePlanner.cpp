@@ -2,12 +2,13 @@
 
 #include <kdl/path_line.hpp>
 #include <kdl/rotational_interpolation_sa.hpp>
-#include <kdl/velocityprofile_trap.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
+
+#include "star/TrapezoidProfile.hpp"
 
 namespace star::kinematics {
 
@@ -49,28 +50,22 @@ std::string checkJoints(const std::vector<double>& q, const JointLimits& limits,
   return {};
 }
 
-struct LinePlanner::Attempt {
-  std::unique_ptr<KDL::Path_Line> path;
-  KDL::JntArray start;  // lastJointState
-  double length = 0;    // path parameter range
-  size_t segments = 0;
-  std::vector<KDL::JntArray> points;
-  std::vector<double> s;
-  double maxPos = 0, maxRot = 0, maxStep = 0;
-  size_t failedWaypoint = 0;
-  double completedFraction = 0;
-};
-
 LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
     : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
 
-LinePlanner::Deviation LinePlanner::deviation(const KDL::JntArray& q, double s) {
-  KDL::Frame actual;
+Transform3D LinePlanner::pathPose(double s) const { return fromKdl(attempt_.path->Pos(s)); }
+
+LinePlanner::Deviation LinePlanner::deviation(const double* q, double s) {
+  Transform3D actual;
   solver_.fk(q, actual);
-  const Transform3D on = fromKdl(pathPose_->Pos(s));
-  const Transform3D at = fromKdl(actual);
-  return {positionDistance(on, at), rotationDistance(on, at)};
+  const Transform3D on = pathPose(s);
+  return {positionDistance(on, actual), rotationDistance(on, actual)};
+}
+
+void LinePlanner::append(const double* q, double s) {
+  attempt_.points.insert(attempt_.points.end(), q, q + n_);
+  attempt_.s.push_back(s);
 }
 
 LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transform3D& end,
@@ -88,14 +83,12 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   if (std::string bad = checkJoints(lastJointState, limits_, "lastJointState"); !bad.empty())
     return fail(KinematicsStatus::InvalidInput, bad);
 
-  Attempt a;
-  a.start.resize(static_cast<unsigned>(n_));
-  for (unsigned j = 0; j < n_; ++j) a.start(j) = lastJointState[j];
-  KDL::Frame here;
-  solver_.fk(a.start, here);
-  const Transform3D hereT = fromKdl(here);
-  const double startOff = positionDistance(hereT, start);
-  const double startRot = rotationDistance(hereT, start);
+  Attempt& a = attempt_;
+  a.start = lastJointState;
+  Transform3D here;
+  solver_.fk(a.start.data(), here);
+  const double startOff = positionDistance(here, start);
+  const double startRot = rotationDistance(here, start);
   if (startOff > settings_.pathTolerance || startRot > settings_.rotationTolerance) {
     std::ostringstream os;
     os << "start pose is " << startOff * 1000 << " mm and " << startRot
@@ -103,12 +96,11 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
     return fail(KinematicsStatus::InvalidInput, os.str());
   }
 
-  const KDL::Frame goal = toKdl(end);
-  const double linear = (goal.p - here.p).Norm();
-  const double angular = rotationDistance(hereT, end);
+  const double linear = positionDistance(here, end);
+  const double angular = rotationDistance(here, end);
   trajectory.joint_names = names_;
-  trajectory.points.clear();
   if (linear < 1e-9 && angular < 1e-9) {  // already there: the arm stays
+    trajectory.points.clear();
     trajectory.points.push_back({lastJointState, std::vector<double>(n_, 0.0), 0.0});
     result.report.waypoints = 1;
     result.report.completedFraction = 1;
@@ -116,9 +108,9 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   }
 
   // Path_Line owns the interpolator it is given (aggregate = true).
-  a.path = std::make_unique<KDL::Path_Line>(
-      here, goal, new KDL::RotationalInterpolation_SingleAxis(), settings_.eqRadius, true);
-  pathPose_ = a.path.get();
+  a.path = std::make_unique<KDL::Path_Line>(toKdl(here), toKdl(end),
+                                            new KDL::RotationalInterpolation_SingleAxis(),
+                                            settings_.eqRadius, true);
   a.length = a.path->PathLength();
   // A finite but absurd goal (1e297 m away, found by fuzzing) must not reach the size_t cast,
   // which is undefined for such a value; no arm's line needs a million waypoints.
@@ -133,14 +125,18 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   }
   a.segments = static_cast<size_t>(segments);
   result.report.waypoints = a.segments + 1;
+  a.points.reserve((a.segments + 1) * n_);
+  a.s.reserve(a.segments + 1);
+  seed_.resize(n_);
+  q_.resize(n_);
+  scratch_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1) * 3 * n_);
 
   KinematicsResult last;
   for (int restart = 0; restart <= settings_.maxRestarts; ++restart) {
-    last = solveAttempt(a, restart);
+    last = solveAttempt(restart);
     result.report.restarts = restart;
     if (last.ok()) break;
   }
-  pathPose_ = nullptr;
   result.report.failedWaypoint = last.ok() ? 0 : a.failedWaypoint;
   result.report.completedFraction = last.ok() ? 1.0 : a.completedFraction;
   result.report.maxPathDeviation_m = a.maxPos;
@@ -151,31 +147,32 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
     os << last.message << "; " << result.report.restarts << " restarts";
     return fail(last.status, os.str());
   }
-  KinematicsResult timed = timeTrajectory(a, trajectory, result.report);
+  KinematicsResult timed = timeTrajectory(trajectory, result.report);
   if (!timed.ok()) return fail(timed.status, timed.message);
   return result;
 }
 
-KinematicsResult LinePlanner::solveAttempt(Attempt& a, int restart) {
-  a.points.assign(1, a.start);
-  a.s.assign(1, 0.0);
+KinematicsResult LinePlanner::solveAttempt(int restart) {
+  Attempt& a = attempt_;
+  a.points.clear();
+  a.s.clear();
+  append(a.start.data(), 0.0);
   a.maxPos = a.maxRot = a.maxStep = 0;
   a.failedWaypoint = 0;
   a.completedFraction = 0;
 
   // Only the seed of waypoint 1 is perturbed: point 0 is where the arm is. Alternate signs
   // per joint, growing with each restart, kept inside the limits.
-  KDL::JntArray seed = a.start;
-  for (unsigned j = 0; j < n_; ++j) {
+  for (size_t j = 0; j < n_; ++j) {
     const double sign = (j % 2 == 0) ? 1.0 : -1.0;
-    seed(j) = std::clamp(seed(j) + sign * restart * settings_.restartPerturbation, limits_.lower[j],
-                         limits_.upper[j]);
+    seed_[j] = std::clamp(a.start[j] + sign * restart * settings_.restartPerturbation,
+                          limits_.lower[j], limits_.upper[j]);
   }
-  KDL::JntArray q(static_cast<unsigned>(n_));
   for (size_t i = 1; i <= a.segments; ++i) {
     const double si = a.length * static_cast<double>(i) / static_cast<double>(a.segments);
     const bool goal = i == a.segments;
-    KinematicsResult r = solver_.ik(a.path->Pos(si), i == 1 ? seed : a.points.back(), q, goal);
+    KinematicsResult r =
+        solver_.ik(pathPose(si), i == 1 ? seed_.data() : point(a.count() - 1), q_.data(), goal);
     if (!r.ok()) {
       a.failedWaypoint = i + 1;  // 1-based, the start being waypoint 1
       a.completedFraction = a.s.back() / a.length;
@@ -185,7 +182,7 @@ KinematicsResult LinePlanner::solveAttempt(Attempt& a, int restart) {
       return KinematicsResult::failure(r.status, os.str());
     }
     KinematicsResult gap;
-    if (!appendContinuous(a, a.points.back(), a.s.back(), q, si, deviation(q, si),
+    if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si, deviation(q_.data(), si),
                           settings_.maxSubdivisions, gap)) {
       a.failedWaypoint = i + 1;
       a.completedFraction = a.s.back() / a.length;
@@ -198,26 +195,29 @@ KinematicsResult LinePlanner::solveAttempt(Attempt& a, int restart) {
   return KinematicsResult::success();
 }
 
-bool LinePlanner::appendContinuous(Attempt& a, KDL::JntArray qa, double sa, const KDL::JntArray& qb,
-                                   double sb, Deviation devB, int depth,
-                                   KinematicsResult& failure) {
-  KDL::JntArray mid(static_cast<unsigned>(n_));
+bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* qb, double sb,
+                                   Deviation devB, int depth, KinematicsResult& failure) {
+  // qaIn may be a point of the attempt, which an append moves: this depth's own copy of it.
+  double* qa = scratch_.data() + static_cast<size_t>(depth) * 3 * n_;
+  double* mid = qa + n_;
+  double* qm = mid + n_;
+  std::copy(qaIn, qaIn + n_, qa);
   double step = 0;
-  for (unsigned j = 0; j < n_; ++j) {
-    mid(j) = 0.5 * (qa(j) + qb(j));
-    step = std::max(step, std::fabs(qb(j) - qa(j)));
+  for (size_t j = 0; j < n_; ++j) {
+    mid[j] = 0.5 * (qa[j] + qb[j]);
+    step = std::max(step, std::fabs(qb[j] - qa[j]));
   }
   const double sm = 0.5 * (sa + sb);
   const Deviation devMid = deviation(mid, sm);
   const double pos = devMid.pos, rot = devMid.rot;
   const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
                   devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
+  Attempt& a = attempt_;
   if (ok) {
     a.maxPos = std::max({a.maxPos, pos, devB.pos});
     a.maxRot = std::max({a.maxRot, rot, devB.rot});
     a.maxStep = std::max(a.maxStep, step);
-    a.points.push_back(qb);
-    a.s.push_back(sb);
+    append(qb, sb);
     return true;
   }
   if (depth <= 0) {
@@ -228,37 +228,35 @@ bool LinePlanner::appendContinuous(Attempt& a, KDL::JntArray qa, double sa, cons
     return false;
   }
   // Subdivide: solve the path's midpoint from qa and check both halves.
-  KDL::JntArray qm(static_cast<unsigned>(n_));
-  KinematicsResult r = solver_.ik(a.path->Pos(sm), qa, qm, false);
+  KinematicsResult r = solver_.ik(pathPose(sm), qa, qm, false);
   if (!r.ok()) {
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity,
                                         "subdividing the step failed: " + r.message);
     return false;
   }
-  // qb's deviation is known; only the new point's is computed.
-  return appendContinuous(a, qa, sa, qm, sm, deviation(qm, sm), depth - 1, failure) &&
-         appendContinuous(a, a.points.back(), sm, qb, sb, devB, depth - 1, failure);
+  // qb's deviation is known; only the new point's is computed. The deeper depths' scratch lies
+  // below this one's, so qm stays put while they work.
+  return appendContinuous(qa, sa, qm, sm, deviation(qm, sm), depth - 1, failure) &&
+         appendContinuous(point(a.count() - 1), sm, qb, sb, devB, depth - 1, failure);
 }
 
-KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::JointTrajectory& out,
+KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                              LinearTrajectoryReport& report) {
-  const size_t m = a.points.size();
-  std::vector<double> t(m, 0.0);
+  const Attempt& a = attempt_;
+  const size_t m = a.count();
+  std::vector<double>& t = times_;
+  t.assign(m, 0.0);
+  auto q = [&](size_t i, size_t j) { return a.points[i * n_ + j]; };
+  // The profile with (k v, k^2 a) is the same one stretched in time by 1/k.
+  auto profileAt = [&](double scale) {
+    return TrapezoidProfile(a.length, settings_.maxToolSpeed * scale,
+                            settings_.maxToolAcceleration * scale * scale);
+  };
   // Times at which a trapezoidal profile along the path reaches each waypoint's parameter.
-  auto timeAt = [&](double scale) {
-    KDL::VelocityProfile_Trap profile(settings_.maxToolSpeed * scale,
-                                      settings_.maxToolAcceleration * scale * scale);
-    profile.SetProfile(0.0, a.length);
-    const double total = profile.Duration();
-    for (size_t i = 0; i < m; ++i) {
-      double lo = 0, hi = total;
-      for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {  // Pos() is monotonic in time
-        const double mid = 0.5 * (lo + hi);
-        (profile.Pos(mid) < a.s[i] ? lo : hi) = mid;
-      }
-      t[i] = i + 1 == m ? total : 0.5 * (lo + hi);
-    }
+  auto timeAt = [&](const TrapezoidProfile& profile) {
+    for (size_t i = 1; i + 1 < m; ++i) t[i] = profile.timeAt(a.s[i]);
     t[0] = 0;
+    t[m - 1] = profile.duration();
   };
   // Worst ratio of finite-difference joint velocity and acceleration to the limits. The arm
   // starts and ends at rest, so the first and last segments count as accelerations from zero.
@@ -266,13 +264,12 @@ KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::Join
     double worst = 0;
     for (size_t i = 0; i + 1 < m; ++i) {
       const double dt = t[i + 1] - t[i];
-      for (unsigned j = 0; j < n_; ++j) {
-        const double v = (a.points[i + 1](j) - a.points[i](j)) / dt;
+      for (size_t j = 0; j < n_; ++j) {
+        const double v = (q(i + 1, j) - q(i, j)) / dt;
         const double vmax = settings_.limitMargin * limits_.maxVelocity[j];
         const double amax = settings_.limitMargin * limits_.maxAcceleration[j];
         const double rv = std::fabs(v) / vmax;
-        const double vPrev =
-            i == 0 ? 0.0 : (a.points[i](j) - a.points[i - 1](j)) / (t[i] - t[i - 1]);
+        const double vPrev = i == 0 ? 0.0 : (q(i, j) - q(i - 1, j)) / (t[i] - t[i - 1]);
         const double span = i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]);
         double ra = std::sqrt(std::fabs(v - vPrev) / span / amax);
         if (i + 2 == m)  // the last segment also stops
@@ -283,14 +280,14 @@ KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::Join
     }
     return worst;
   };
-  // The profile with (k v, k^2 a) is the same one stretched in time by 1/k, so the joint
-  // velocities scale by k and the accelerations by k^2: one correction is exact, a second
-  // only absorbs rounding.
+  // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
+  // exact, a second only absorbs rounding.
   double scale = 1.0;
   size_t where = 0, joint = 0;
   bool isAcc = false;
   for (int iteration = 0; iteration < 5; ++iteration) {
-    timeAt(scale);
+    const TrapezoidProfile profile = profileAt(scale);
+    timeAt(profile);
     const double worst = worstRatio(where, joint, isAcc);
     if (worst <= 1.0) {
       report.timeScale = scale;
@@ -302,20 +299,17 @@ KinematicsResult LinePlanner::timeTrajectory(Attempt& a, manipulation_msgs::Join
       // differences in time would be wrong where the points are unevenly spaced in time
       // (accelerating, braking), and a drive interpolating positions and velocities would be
       // asked for accelerations the plan does not have.
-      KDL::VelocityProfile_Trap profile(settings_.maxToolSpeed * scale,
-                                        settings_.maxToolAcceleration * scale * scale);
-      profile.SetProfile(0.0, a.length);
       for (size_t i = 0; i < m; ++i) {
         auto& p = out.points[i];
         p.positions.resize(n_);
         p.velocities.assign(n_, 0.0);
         p.time_from_start = t[i];
-        const double speed = i > 0 && i + 1 < m ? profile.Vel(t[i]) : 0.0;
-        for (unsigned j = 0; j < n_; ++j) {
-          p.positions[j] = a.points[i](j);
-          if (i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1])
-            p.velocities[j] =
-                (a.points[i + 1](j) - a.points[i - 1](j)) / (a.s[i + 1] - a.s[i - 1]) * speed;
+        const bool inner = i > 0 && i + 1 < m;
+        const double speed = inner ? profile.speed(t[i]) : 0.0;
+        for (size_t j = 0; j < n_; ++j) {
+          p.positions[j] = q(i, j);
+          if (inner && a.s[i + 1] > a.s[i - 1])
+            p.velocities[j] = (q(i + 1, j) - q(i - 1, j)) / (a.s[i + 1] - a.s[i - 1]) * speed;
         }
       }
       return KinematicsResult::success();

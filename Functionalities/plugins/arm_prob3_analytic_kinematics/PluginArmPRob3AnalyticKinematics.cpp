@@ -1,8 +1,6 @@
 // PluginArmPRob3AnalyticKinematics: closed-form kinematics of the P-Rob 3 (spherical wrist,
 // ortho-parallel base), its parameters derived from the same URDF as the KDL plugin. IK gives
 // every solution within the joint limits; lines follow the branch of lastJointState.
-#include <kdl/jntarray.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -44,16 +42,11 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     if (std::string bad = kinematics::checkJoints(q, limits_, "joint state", INFINITY);
         !bad.empty())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
-    pose = analytic::forward(params_, toJoints(q));
+    pose = analytic::forward(params_, toJoints(q.data()));
     return KinematicsResult::success();
   }
 
-  KinematicsResult computeInverseKinematics(const Transform3D& pose,
-                                            std::vector<double>& q) override {
-    const std::vector<double> zero(names_.size(), 0.0);
-    return computeInverseKinematics(pose, q, zero);
-  }
-
+  using ArmKinematicsInterface::computeInverseKinematics;
   KinematicsResult computeInverseKinematics(const Transform3D& pose, std::vector<double>& q,
                                             const std::vector<double>& seed) override {
     if (!pose.isFinite())
@@ -62,7 +55,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     // its size and finiteness are errors.
     if (std::string bad = kinematics::checkJoints(seed, limits_, "seed", INFINITY); !bad.empty())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
-    analytic::Joints s = toJoints(seed);
+    analytic::Joints s = toJoints(seed.data());
     for (size_t j = 0; j < 6; ++j) s[j] = std::clamp(s[j], limits_.lower[j], limits_.upper[j]);
     KinematicsResult r = solveWithinLimits(pose, s);
     if (!r.ok()) return r;
@@ -71,13 +64,15 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     return r;
   }
 
-  KinematicsResult computeInverseKinematicsAll(
-      const Transform3D& pose, std::vector<std::vector<double>>& solutions) override {
-    solutions.clear();
+  using ArmKinematicsInterface::computeInverseKinematicsAll;
+  KinematicsResult computeInverseKinematicsAll(const Transform3D& pose,
+                                               JointSolutions& solutions) override {
+    solutions.reset(6);
     if (!pose.isFinite())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
     KinematicsResult r = solveWithinLimits(pose, analytic::Joints{});
-    for (const auto& c : candidates_) solutions.emplace_back(c.q.begin(), c.q.end());
+    for (const analytic::Solution& c : candidates_)
+      std::copy(c.q.begin(), c.q.end(), solutions.append());
     return r;
   }
 
@@ -88,17 +83,14 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   }
 
   // ChainSolver, for the LinePlanner: stays on the seed's branch, never switches silently.
-  void fk(const KDL::JntArray& q, KDL::Frame& pose) override {
-    analytic::Joints j{};
-    for (unsigned i = 0; i < 6; ++i) j[i] = q(i);
-    pose = kinematics::toKdl(analytic::forward(params_, j));
+  void fk(const double* q, Transform3D& pose) override {
+    pose = analytic::forward(params_, toJoints(q));
   }
 
-  KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+  KinematicsResult ik(const Transform3D& pose, const double* seed, double* q,
                       bool /*precise: closed form is exact*/) override {
-    analytic::Joints s{};
-    for (unsigned i = 0; i < 6; ++i) s[i] = seed(i);
-    KinematicsResult r = solveWithinLimits(kinematics::fromKdl(pose), s);
+    const analytic::Joints s = toJoints(seed);
+    KinematicsResult r = solveWithinLimits(pose, s);
     const analytic::Branch branch = analytic::branchOf(params_, s);
     const analytic::Joints* best = r.ok() ? nearest(s, &branch) : nullptr;
     if (!best) {
@@ -107,7 +99,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
          << (r.ok() ? "leaves the joint limits here" : r.message);
       return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits, os.str());
     }
-    for (unsigned i = 0; i < 6; ++i) q(i) = (*best)[i];
+    std::copy(best->begin(), best->end(), q);
     return KinematicsResult::success();
   }
 
@@ -121,8 +113,17 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
           kinematics::urdfWhere(findConfigFile(chainProps_.urdf()).value()) +
           "the chain is not of the P-Rob 3's closed-form kind: " + params.reason());
     params_ = params.value();
-    candidates_.reserve(64);
-    raw_.reserve(8);
+    // A joint whose range reaches beyond [-pi, pi] has solutions 2 pi apart: room for each of
+    // the eight with every copy, so that no call allocates.
+    copiesPossible_ = false;
+    size_t most = 8;
+    for (size_t j = 0; j < 6; ++j) {
+      copiesPossible_ = copiesPossible_ || limits_.lower[j] <= -M_PI || limits_.upper[j] >= M_PI;
+      const double range = limits_.upper[j] - limits_.lower[j];
+      most *= std::min<size_t>(3, static_cast<size_t>(range / (2 * M_PI)) + 1);
+    }
+    candidates_.clear();
+    candidates_.reserve(most);
     planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
     planner_->setSettings(lineProps_.settings());
     if (logger())
@@ -132,21 +133,24 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   }
 
  private:
-  static analytic::Joints toJoints(const std::vector<double>& q) {
-    analytic::Joints j{};
-    std::copy_n(q.begin(), 6, j.begin());
+  static analytic::Joints toJoints(const double* q) {
+    analytic::Joints j;
+    std::copy_n(q, 6, j.begin());
     return j;
   }
 
   // All solutions within the limits, with their 2 pi copies where a joint's range allows,
-  // into candidates_ (no allocation after setup).
+  // into candidates_ (a fixed size: nothing allocated).
   KinematicsResult solveWithinLimits(const Transform3D& pose, const analytic::Joints& hint) {
     candidates_.clear();
     if (analytic::inverse(params_, pose, hint, raw_) == analytic::SolveStatus::OutOfReach)
       return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
                                        "out of reach: the wrist centre is beyond the arm's reach");
     for (const analytic::Solution& s : raw_) {
-      addCopies(s, 0, s.q);
+      if (copiesPossible_)
+        addCopies(s, 0, s.q);
+      else if (withinLimits(s.q))
+        addCandidate(s.q, s.branch);
     }
     if (candidates_.empty())
       return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
@@ -154,14 +158,24 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     return KinematicsResult::success();
   }
 
+  bool withinLimits(const analytic::Joints& q) const {
+    for (size_t j = 0; j < 6; ++j)
+      if (q[j] < limits_.lower[j] || q[j] > limits_.upper[j]) return false;
+    return true;
+  }
+
+  void addCandidate(const analytic::Joints& q, const analytic::Branch& branch) {
+    for (const analytic::Solution& c : candidates_) {  // the singular cases can repeat one
+      double d = 0;
+      for (size_t j = 0; j < 6; ++j) d = std::max(d, std::fabs(c.q[j] - q[j]));
+      if (d < 1e-12) return;
+    }
+    candidates_.push_back({q, branch});
+  }
+
   void addCopies(const analytic::Solution& s, size_t joint, analytic::Joints q) {
     if (joint == 6) {
-      for (const auto& c : candidates_) {  // the singular cases can repeat a solution
-        double d = 0;
-        for (size_t j = 0; j < 6; ++j) d = std::max(d, std::fabs(c.q[j] - q[j]));
-        if (d < 1e-12) return;
-      }
-      candidates_.push_back({q, s.branch});
+      addCandidate(q, s.branch);
       return;
     }
     for (int k = -1; k <= 1; ++k) {
@@ -173,13 +187,14 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   }
 
   // The candidate nearest `seed` (on `branch`, if given; a joint within 1e-9 of zero counts as
-  // either sign, since the branches meet there).
+  // either sign, since the branches meet there). A candidate's branch is the one it was built
+  // on, which is branchOf() of it up to the signs of zero that the tolerance covers.
   const analytic::Joints* nearest(const analytic::Joints& seed, const analytic::Branch* branch) {
     const analytic::Joints* best = nullptr;
     double bestDistance = INFINITY;
-    for (const auto& c : candidates_) {
+    for (const analytic::Solution& c : candidates_) {
       if (branch) {
-        const analytic::Branch b = analytic::branchOf(params_, c.q);
+        const analytic::Branch& b = c.branch;
         const bool elbowOk = b.elbowNegative == branch->elbowNegative || std::fabs(c.q[2]) < 1e-9 ||
                              std::fabs(seed[2]) < 1e-9;
         const bool wristOk = b.wristNegative == branch->wristNegative || std::fabs(c.q[4]) < 1e-9 ||
@@ -198,7 +213,9 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   analytic::Prob3Parameters params_;
   std::vector<std::string> names_;
   JointLimits limits_;
-  std::vector<analytic::Solution> raw_, candidates_;
+  bool copiesPossible_ = true;
+  analytic::Solutions raw_;
+  std::vector<analytic::Solution> candidates_;  // reserved for the most there can be
   std::unique_ptr<kinematics::LinePlanner> planner_;
 };
 

@@ -1,5 +1,6 @@
 #include "Prob3Geometry.hpp"
 
+#include <Eigen/Core>
 #include <kdl/frames.hpp>
 
 #include <algorithm>
@@ -12,27 +13,26 @@ namespace {
 
 constexpr double kGeometryTolerance = 1e-9;
 
-double wrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
+using Matrix3 = Eigen::Matrix3d;
 
-// Rz(a) * Ry(b), row-major.
-std::array<double, 9> rzRy(double a, double b) {
-  const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b);
-  return {ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0, cb};
+// Into [-pi, pi] for the angles built here, which are within 3 pi (sums and differences of two
+// atan2 results, or one plus pi): cheaper than std::remainder, to within a rounding of 2 pi.
+double wrapAngle(double a) {
+  if (a > M_PI) return a - 2 * M_PI;
+  if (a < -M_PI) return a + 2 * M_PI;
+  return a;
 }
 
-std::array<double, 9> mul(const std::array<double, 9>& a, const std::array<double, 9>& b) {
-  std::array<double, 9> m{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k)
-        m[size_t(i * 3 + j)] += a[size_t(i * 3 + k)] * b[size_t(k * 3 + j)];
+Matrix3 rotZ(double c, double s) {
+  Matrix3 m;
+  m << c, -s, 0, s, c, 0, 0, 0, 1;
   return m;
 }
 
-// Rz(a) Ry(b) Rz(c)
-std::array<double, 9> zyz(double a, double b, double c) {
-  const double cc = std::cos(c), sc = std::sin(c);
-  return mul(rzRy(a, b), {cc, -sc, 0, sc, cc, 0, 0, 0, 1});
+Matrix3 rotY(double c, double s) {
+  Matrix3 m;
+  m << c, 0, s, 0, 1, 0, -s, 0, c;
+  return m;
 }
 
 }  // namespace
@@ -97,13 +97,18 @@ Expected<Prob3Parameters> parametersFromChain(const KDL::Chain& chain) {
 }
 
 Transform3D forward(const Prob3Parameters& p, const Joints& q) {
+  const double q23 = q[1] + q[2];
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]), c23 = std::cos(q[1] + q[2]);
+  const double s23 = std::sin(q23), c23 = std::cos(q23);
+  const Matrix3 r = rotZ(c1, s1) * rotY(c23, s23) * rotZ(std::cos(q[3]), std::sin(q[3])) *
+                    rotY(std::cos(q[4]), std::sin(q[4])) * rotZ(std::cos(q[5]), std::sin(q[5]));
   const double reach = p.c2 * s2 + p.c3 * s23;  // in the arm's plane
-  const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
-  const std::array<double, 9> r = mul(rzRy(q[0], q[1] + q[2]), zyz(q[3], q[4], q[5]));
-  const Transform3D::Vector wrist = {c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23};
-  return Transform3D({wrist[0] + p.c4 * r[2], wrist[1] + p.c4 * r[5], wrist[2] + p.c4 * r[8]}, r);
+  const Eigen::Vector3d tool =
+      Eigen::Vector3d(c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23) + p.c4 * r.col(2);
+  Transform3D::Matrix m;
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m.data()) = r;
+  return Transform3D({tool.x(), tool.y(), tool.z()}, m);
 }
 
 Branch branchOf(const Prob3Parameters& p, const Joints& q) {
@@ -112,56 +117,89 @@ Branch branchOf(const Prob3Parameters& p, const Joints& q) {
 }
 
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    std::vector<Solution>& out) {
-  out.clear();
-  const auto& pos = pose.position();
-  const double wx = pos[0] - p.c4 * pose.r(0, 2), wy = pos[1] - p.c4 * pose.r(1, 2),
-               wz = pos[2] - p.c4 * pose.r(2, 2);
-  const double rxy = std::hypot(wx, wy), h = wz - p.c1;
+                    Solutions& out) {
+  out.count = 0;
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(
+      pose.rotation().data());
+  const Eigen::Vector3d wrist =
+      Eigen::Vector3d(pose.position()[0], pose.position()[1], pose.position()[2]) -
+      p.c4 * rotation.col(2);
+  const double rxy = std::sqrt(wrist.x() * wrist.x() + wrist.y() * wrist.y());
+  const double h = wrist.z() - p.c1;
+  // Both shoulders put the wrist centre at the same distance from joint 2 (reach +-rxy, height
+  // h), so they share the elbow angle.
+  double cos3 = (rxy * rxy + h * h - p.c2 * p.c2 - p.c3 * p.c3) / (2 * p.c2 * p.c3);
+  if (!(cos3 <= 1 + 1e-12 && cos3 >= -1 - 1e-12)) return SolveStatus::OutOfReach;
+  cos3 = std::clamp(cos3, -1.0, 1.0);
+  const double q3 = std::acos(cos3);
+  const double sin3 = std::sqrt((1 - cos3) * (1 + cos3));  // (1 - c)(1 + c): exact near c = 1
+
+  // Joint 1, the front shoulder, and its cosine and sine without trigonometry.
   const bool onAxis = rxy < 1e-12;
-  bool reachable = false;
+  const double q1 = onAxis ? std::remainder(hint[0], 2 * M_PI) : std::atan2(wrist.y(), wrist.x());
+  const double c1 = onAxis ? std::cos(q1) : wrist.x() / rxy;
+  const double s1 = onAxis ? std::sin(q1) : wrist.y() / rxy;
+  // The pose's rotation seen from the front shoulder's arm plane: Rz(q1)^T R. The back
+  // shoulder turns that plane by pi, which negates its first two rows.
+  const Matrix3 front = rotZ(c1, -s1) * rotation;
+
+  // q2 = shoulder * alpha - elbow * beta with alpha the direction of the wrist centre from
+  // joint 2 and beta the forearm's angle seen from there; q2 + q3 = shoulder * alpha +
+  // elbow * (q3 - beta). Their cosines and sines by the sum formulas.
+  const double rho = std::sqrt(rxy * rxy + h * h);
+  const double alpha = std::atan2(rxy, h);
+  const double ca = rho > 0 ? h / rho : 1.0, sa = rho > 0 ? rxy / rho : 0.0;
+  const double bx = p.c2 + p.c3 * cos3, by = p.c3 * sin3;
+  const double beta = std::atan2(by, bx);
+  const double lb = std::sqrt(bx * bx + by * by);
+  const double cb = lb > 0 ? bx / lb : 1.0, sb = lb > 0 ? by / lb : 0.0;
+  const double cd = cos3 * cb + sin3 * sb, sd = sin3 * cb - cos3 * sb;  // of q3 - beta
+
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
-    const double q1 =
-        onAxis ? hint[0] + (shoulder ? M_PI : 0.0) : std::atan2(wy, wx) + (shoulder ? M_PI : 0.0);
-    const double r = shoulder ? -rxy : rxy;
-    double cos3 = (r * r + h * h - p.c2 * p.c2 - p.c3 * p.c3) / (2 * p.c2 * p.c3);
-    if (cos3 > 1 + 1e-12 || cos3 < -1 - 1e-12) continue;
-    reachable = true;
-    cos3 = std::clamp(cos3, -1.0, 1.0);
+    const double sigma = shoulder ? -1.0 : 1.0;
+    const double q1s = shoulder ? wrapAngle(q1 + M_PI) : q1;
+    Matrix3 plane = front;
+    if (shoulder) plane.topRows<2>() *= -1.0;
     for (int elbow = 0; elbow < 2; ++elbow) {
-      const double q3 = std::acos(cos3) * (elbow ? -1 : 1);
-      const double q2 =
-          std::atan2(r, h) - std::atan2(p.c3 * std::sin(q3), p.c2 + p.c3 * std::cos(q3));
-      const std::array<double, 9> r03 = rzRy(wrapAngle(q1), q2 + q3);
-      std::array<double, 9> m{};  // R03^T R
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          for (int k = 0; k < 3; ++k) m[size_t(i * 3 + j)] += r03[size_t(k * 3 + i)] * pose.r(k, j);
-      const double s5 = std::hypot(m[2], m[5]);
-      for (int wrist = 0; wrist < 2; ++wrist) {
-        Solution s;
-        s.branch = Branch{shoulder == 1, elbow == 1, wrist == 1};
-        const double sign = wrist ? -1.0 : 1.0;
-        double q4 = 0, q5 = 0, q6 = 0;
-        if (s5 < 1e-10) {  // wrist straight: only q4 + q6 (or q4 - q6) is fixed
-          q5 = m[8] > 0 ? 0.0 : M_PI * sign;
-          q4 = hint[3];
-          const double sum = std::atan2(m[3], m[0]);  // Rz(q4) Ry(q5) Rz(q6) with q5 = 0
-          q6 = m[8] > 0 ? sum - q4 : q4 - sum;
+      const double eps = elbow ? -1.0 : 1.0;
+      const double q2 = wrapAngle(sigma * alpha - eps * beta);
+      const double c23 = ca * cd - sigma * eps * sa * sd;
+      const double s23 = sigma * sa * cd + eps * ca * sd;
+      // R03^T R = Ry(q2 + q3)^T (Rz(q1)^T R): the wrist's Rz(q4) Ry(q5) Rz(q6).
+      const Matrix3 m = rotY(c23, -s23) * plane;
+      const double s5 = std::sqrt(m(0, 2) * m(0, 2) + m(1, 2) * m(1, 2));
+      const bool straight = s5 < 1e-10;
+      // The wrist's two solutions are (q4, q5, q6) and (q4 + pi, -q5, q6 + pi).
+      double q4 = 0, q5 = 0, q6 = 0;
+      if (!straight) {
+        // q4 from the third column; q6 from q4 + q6, which the upper-left block holds as
+        // (1 + cos q5) (cos, sin)(q4 + q6) for either wrist sign: well conditioned even
+        // when q5 is tiny, where q6 from the third row alone would not be.
+        q5 = std::atan2(s5, m(2, 2));
+        q4 = std::atan2(m(1, 2), m(0, 2));
+        q6 = wrapAngle(std::atan2(m(1, 0) - m(0, 1), m(0, 0) + m(1, 1)) - q4);
+      }
+      for (int w = 0; w < 2; ++w) {
+        Solution& s = out.items[out.count++];
+        s.branch = Branch{shoulder == 1, elbow == 1, w == 1};
+        if (straight) {  // wrist straight: only q4 + q6 (or q4 - q6) is fixed; q4 from the hint
+          const double sum = std::atan2(m(1, 0), m(0, 0));  // Rz(q4) Ry(q5) Rz(q6), q5 = 0
+          const double q4hint = std::remainder(hint[3], 2 * M_PI);
+          s.q = {q1s,
+                 q2,
+                 eps * q3,
+                 q4hint,
+                 m(2, 2) > 0 ? 0.0 : (w ? -M_PI : M_PI),
+                 std::remainder(m(2, 2) > 0 ? sum - q4hint : q4hint - sum, 2 * M_PI)};
+        } else if (w == 0) {
+          s.q = {q1s, q2, eps * q3, q4, q5, q6};
         } else {
-          // q4 from the third column; q6 from q4 + q6, which the upper-left block holds as
-          // (1 + cos q5) (cos, sin)(q4 + q6) for either wrist sign: well conditioned even
-          // when q5 is tiny, where q6 from the third row alone would not be.
-          q5 = sign * std::atan2(s5, m[8]);
-          q4 = std::atan2(sign * m[5], sign * m[2]);
-          q6 = std::atan2(m[3] - m[1], m[0] + m[4]) - q4;
+          s.q = {q1s, q2, eps * q3, wrapAngle(q4 + M_PI), -q5, wrapAngle(q6 + M_PI)};
         }
-        s.q = {wrapAngle(q1), wrapAngle(q2), q3, wrapAngle(q4), q5, wrapAngle(q6)};
-        out.push_back(s);
       }
     }
   }
-  return reachable ? SolveStatus::Solved : SolveStatus::OutOfReach;
+  return SolveStatus::Solved;
 }
 
 }  // namespace star::analytic

@@ -6,7 +6,7 @@
 #include <kdl/chain.hpp>
 
 #include <array>
-#include <vector>
+#include <cstddef>
 
 #include "star/Status.hpp"
 #include "star/Transform3D.hpp"
@@ -41,12 +41,22 @@ struct Solution {
   Branch branch;
 };
 
+// The eight branches' solutions: a fixed size, nothing allocated.
+struct Solutions {
+  std::array<Solution, 8> items;
+  size_t count = 0;
+  const Solution* begin() const { return items.data(); }
+  const Solution* end() const { return items.data() + count; }
+};
+
 enum class SolveStatus { Solved, OutOfReach };
 
 // Every solution of the eight branches (limits not applied). In singular cases the free
 // joints take the values of `hint`: q1 when the wrist centre is on the joint-1 axis, q4 when
-// the wrist is straight (q5 = 0); results are never NaN.
+// the wrist is straight (q5 = 0); results are never NaN. The branches share their
+// trigonometry: one acos and two atan2 for the arm, three atan2 per arm solution for the wrist,
+// the other signs by symmetry.
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    std::vector<Solution>& out);
+                    Solutions& out);
 
 }  // namespace star::analytic

@@ -50,19 +50,37 @@ Status PluginArmPRob3Kinematics::setup() {
   return Status::Ok();
 }
 
-void PluginArmPRob3Kinematics::fk(const KDL::JntArray& q, KDL::Frame& pose) {
-  fk_->JntToCart(q, pose);
+void PluginArmPRob3Kinematics::fk(const double* q, Transform3D& pose) {
+  for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = q[j];
+  fk_->JntToCart(seed_, frame_);
+  pose = kinematics::fromKdl(frame_);
 }
 
-KinematicsResult PluginArmPRob3Kinematics::ik(const KDL::Frame& pose, const KDL::JntArray& seed,
-                                              KDL::JntArray& q, bool precise) {
+KinematicsResult PluginArmPRob3Kinematics::ik(const Transform3D& pose, const double* seed,
+                                              double* q, bool precise) {
+  for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = seed[j];
+  KinematicsResult r = solve(kinematics::toKdl(pose), precise);
+  if (r.ok())
+    for (unsigned j = 0; j < out_.rows(); ++j) q[j] = out_(j);
+  return r;
+}
+
+KinematicsResult PluginArmPRob3Kinematics::solve(const KDL::Frame& pose, bool precise) {
   KDL::ChainIkSolverPos_NR_JL& solver = precise ? *ikPrecise_ : *ik_;
-  const int rc = solver.CartToJnt(seed, pose, q);
+  const int rc = solver.CartToJnt(seed_, pose, out_);
   if (rc >= 0) return KinematicsResult::success();
   if (rc == KDL::SolverI::E_MAX_ITERATIONS_EXCEEDED) {
+    const bool zeroSeed = std::all_of(seed_.data.data(), seed_.data.data() + seed_.rows(),
+                                      [](double v) { return v == 0.0; });
     std::ostringstream os;
-    os << "NR_JL did not converge in " << maxIterations_()
-       << " iterations (the pose may be out of reach, or need joints beyond their limits)";
+    os << "NR_JL did not converge in " << maxIterations_() << " iterations";
+    // From the upright arm NR_JL often fails for poses well within reach: say that, rather
+    // than suggest the pose is out of reach.
+    if (zeroSeed)
+      os << " from the zero seed (arm upright), a weak start for poses far from it; the pose may "
+            "still be reachable: give a seed near the goal, or use the closed-form plugin";
+    else
+      os << " (the pose may be out of reach, or need joints beyond their limits)";
     return KinematicsResult::failure(KinematicsStatus::DidNotConverge, os.str());
   }
   return KinematicsResult::failure(KinematicsStatus::DidNotConverge,
@@ -82,24 +100,6 @@ KinematicsResult PluginArmPRob3Kinematics::computeDirectKinematics(
 }
 
 KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
-    const Transform3D& toolPose, std::vector<double>& jointState) {
-  // Seed: all zeros, the arm upright. Built without allocating: the output doubles as input.
-  jointState.assign(names_.size(), 0.0);
-  KinematicsResult r = computeInverseKinematics(toolPose, jointState, jointState);
-  if (r.status == KinematicsStatus::DidNotConverge) {
-    // From the upright arm NR_JL often fails for poses well within reach: say that, rather
-    // than suggest the pose is out of reach.
-    std::ostringstream os;
-    os << "NR_JL did not converge in " << maxIterations_()
-       << " iterations from the zero seed (arm upright), a weak start for poses far from it; "
-          "the pose may still be reachable: give a seed near the goal, or use the closed-form "
-          "plugin";
-    r.message = os.str();
-  }
-  return r;
-}
-
-KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
     const Transform3D& toolPose, std::vector<double>& jointState,
     const std::vector<double>& jointInit) {
   if (!ik_) return KinematicsResult::failure(KinematicsStatus::InvalidInput, "not set up");
@@ -112,7 +112,7 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
     return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
   for (unsigned j = 0; j < seed_.rows(); ++j)
     seed_(j) = std::clamp(jointInit[j], limits_.lower[j], limits_.upper[j]);
-  KinematicsResult r = ik(kinematics::toKdl(toolPose), seed_, out_, false);
+  KinematicsResult r = solve(kinematics::toKdl(toolPose), false);
   if (!r.ok()) return r;
   jointState.resize(names_.size());
   for (unsigned j = 0; j < out_.rows(); ++j) jointState[j] = out_(j);

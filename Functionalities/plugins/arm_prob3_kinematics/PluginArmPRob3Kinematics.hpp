@@ -25,8 +25,7 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& jointState,
                                            Transform3D& toolPose) override;
-  KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
-                                            std::vector<double>& jointState) override;
+  using ArmKinematicsInterface::computeInverseKinematics;
   KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
                                             std::vector<double>& jointState,
                                             const std::vector<double>& jointInit) override;
@@ -39,8 +38,8 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
   Status setup() override;
 
   // ChainSolver, for the LinePlanner.
-  void fk(const KDL::JntArray& q, KDL::Frame& pose) override;
-  KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+  void fk(const double* q, Transform3D& pose) override;
+  KinematicsResult ik(const Transform3D& pose, const double* seed, double* q,
                       bool precise) override;
 
  private:
@@ -60,6 +59,9 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
   std::vector<std::string> names_;
   JointLimits limits_;
   KDL::Chain chain_;
+  // NR_JL from seed_ into out_ (both checked and in range).
+  KinematicsResult solve(const KDL::Frame& pose, bool precise);
+
   KDL::JntArray qMin_, qMax_, seed_, out_;
   KDL::Frame frame_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;

@@ -2,6 +2,7 @@
 // Kinematics of a serial arm: forward and inverse kinematics and straight-line Cartesian
 // trajectories. Units: m, rad; poses in the base frame. No KDL or Eigen types here.
 // Implementations keep scratch buffers: one object serves one thread.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,45 @@ struct LinearTrajectoryResult : KinematicsResult {
   LinearTrajectoryReport report;
 };
 
+// The joint solutions of one pose, stored flat in a buffer the caller owns: reused from call to
+// call, it allocates only until it has held the most solutions asked for.
+class JointSolutions {
+ public:
+  // One solution: jointCount() values, valid until the buffer is next written.
+  struct View {
+    const double* values;
+    size_t count;
+    const double* begin() const { return values; }
+    const double* end() const { return values + count; }
+    double operator[](size_t j) const { return values[j]; }
+    std::vector<double> toVector() const { return {begin(), end()}; }
+  };
+
+  size_t size() const { return solutions_; }
+  bool empty() const { return solutions_ == 0; }
+  size_t jointCount() const { return joints_; }
+  View operator[](size_t i) const { return {values_.data() + i * joints_, joints_}; }
+
+  // For implementations: empties the buffer for solutions of `jointCount` values each, keeping
+  // its memory; append() gives the next solution's values to fill.
+  void reset(size_t jointCount) {
+    joints_ = jointCount;
+    solutions_ = 0;
+  }
+  double* append() {
+    const size_t end = (solutions_ + 1) * joints_;
+    if (values_.size() < end) values_.resize(end);
+    return values_.data() + (solutions_++) * joints_;
+  }
+  void reserve(size_t solutions) {
+    if (values_.size() < solutions * joints_) values_.resize(solutions * joints_);
+  }
+
+ private:
+  size_t joints_ = 0, solutions_ = 0;
+  std::vector<double> values_;
+};
+
 class ArmKinematicsInterface : public Functionality {
  public:
   static constexpr const char* kInterfaceName = "star::ArmKinematicsInterface";
@@ -66,22 +106,34 @@ class ArmKinematicsInterface : public Functionality {
 
   virtual KinematicsResult computeDirectKinematics(const std::vector<double>& jointState,
                                                    Transform3D& toolPose) = 0;
-  // Seeded with all zeros: the arm upright.
-  virtual KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
-                                                    std::vector<double>& jointState) = 0;
   // jointInit is a hint: outside the joint limits it is clamped into them (as TRAC-IK does);
-  // only a wrong size or a non-finite value is refused.
+  // only a wrong size or a non-finite value is refused. jointState may be jointInit itself.
   virtual KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
                                                     std::vector<double>& jointState,
                                                     const std::vector<double>& jointInit) = 0;
-  // Every solution within the joint limits, for plugins that can enumerate them; the default
-  // gives the single answer from the zero seed.
-  virtual KinematicsResult computeInverseKinematicsAll(
-      const Transform3D& toolPose, std::vector<std::vector<double>>& solutions) {
+  // Seeded with all zeros: the arm upright. Without allocating once jointState has its size.
+  KinematicsResult computeInverseKinematics(const Transform3D& toolPose,
+                                            std::vector<double>& jointState) {
+    jointState.assign(jointCount(), 0.0);
+    return computeInverseKinematics(toolPose, jointState, jointState);
+  }
+  // Every solution within the joint limits into `solutions` (emptied first), for plugins that
+  // can enumerate them; the default gives the single answer from the zero seed.
+  virtual KinematicsResult computeInverseKinematicsAll(const Transform3D& toolPose,
+                                                       JointSolutions& solutions) {
     std::vector<double> q;
     KinematicsResult r = computeInverseKinematics(toolPose, q);
+    solutions.reset(jointCount());
+    if (r.ok()) std::copy(q.begin(), q.end(), solutions.append());
+    return r;
+  }
+  // The same as vectors, for tools and tests (allocates on every call).
+  KinematicsResult computeInverseKinematicsAll(const Transform3D& toolPose,
+                                               std::vector<std::vector<double>>& solutions) {
+    JointSolutions all;
+    KinematicsResult r = computeInverseKinematicsAll(toolPose, all);
     solutions.clear();
-    if (r.ok()) solutions.push_back(q);
+    for (size_t i = 0; i < all.size(); ++i) solutions.push_back(all[i].toVector());
     return r;
   }
   // A straight line from start to end, every waypoint solved, timed within the limits. The

@@ -22,7 +22,6 @@ class Transform3D {
   static Transform3D fromPose(const PoseRPY& p) {
     return fromXYZRPY(p.x, p.y, p.z, p.roll, p.pitch, p.yaw);
   }
-  PoseRPY toPose() const;
   // roll, pitch, yaw; at pitch = +-pi/2 roll is 0 and yaw carries the whole rotation about z.
   Vector rpy() const;
 

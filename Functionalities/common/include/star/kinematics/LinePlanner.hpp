@@ -3,11 +3,12 @@
 // waypoint solved from the previous one, restarts with a perturbed first seed, continuity by
 // joint-space midpoints (with subdivision), joint limits, and timing by a trapezoidal profile
 // along the path, slowed until every joint is within its velocity and acceleration limits.
-// A plugin supplies FK and IK through ChainSolver.
+// A plugin supplies FK and IK through ChainSolver, in Transform3D and plain arrays: KDL's
+// Path_Line stays inside the planner, and a plugin that is not built on KDL converts nothing.
 #include <kdl/frames.hpp>
-#include <kdl/jntarray.hpp>
 #include <kdl/path.hpp>
 
+#include <memory>
 #include <vector>
 
 #include "star/ArmKinematicsInterface.hpp"
@@ -30,12 +31,14 @@ struct LinePlannerSettings {
   double limitMargin = 0.8;
 };
 
+// Joint arrays hold the arm's joint count of values (the limits' size); seed and q of ik() are
+// never the same array.
 class ChainSolver {
  public:
   virtual ~ChainSolver() = default;
-  virtual void fk(const KDL::JntArray& q, KDL::Frame& pose) = 0;
+  virtual void fk(const double* q, Transform3D& pose) = 0;
   // `precise` asks for the tight tolerance used at the goal.
-  virtual KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+  virtual KinematicsResult ik(const Transform3D& pose, const double* seed, double* q,
                               bool precise) = 0;
 };
 
@@ -60,18 +63,33 @@ class LinePlanner {
                               const std::vector<double>& lastJointState);
 
  private:
-  struct Attempt;
-  KinematicsResult solveAttempt(Attempt& a, int restart);
   struct Deviation {
     double pos = 0, rot = 0;  // m, rad from the path
   };
+  // One attempt at the line; its buffers are kept from plan to plan.
+  struct Attempt {
+    std::unique_ptr<KDL::Path> path;
+    std::vector<double> start;  // lastJointState
+    double length = 0;          // path parameter range
+    size_t segments = 0;
+    std::vector<double> points;  // flat, n per point
+    std::vector<double> s;       // path parameter of each point
+    double maxPos = 0, maxRot = 0, maxStep = 0;
+    size_t failedWaypoint = 0;
+    double completedFraction = 0;
+    size_t count() const { return s.size(); }
+  };
+  KinematicsResult solveAttempt(int restart);
   // Appends qb (whose deviation from the path is devB) after qa if the step between them is
   // continuous, halving it up to `depth` times.
-  bool appendContinuous(Attempt& a, KDL::JntArray qa, double sa, const KDL::JntArray& qb, double sb,
-                        Deviation devB, int depth, KinematicsResult& failure);
+  bool appendContinuous(const double* qa, double sa, const double* qb, double sb, Deviation devB,
+                        int depth, KinematicsResult& failure);
+  void append(const double* q, double s);
+  const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
   // Deviation of FK(q) from the path at s.
-  Deviation deviation(const KDL::JntArray& q, double s);
-  KinematicsResult timeTrajectory(Attempt& a, manipulation_msgs::JointTrajectory& out,
+  Deviation deviation(const double* q, double s);
+  Transform3D pathPose(double s) const;
+  KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
 
   ChainSolver& solver_;
@@ -79,7 +97,10 @@ class LinePlanner {
   std::vector<std::string> names_;
   LinePlannerSettings settings_;
   size_t n_;
-  const KDL::Path* pathPose_ = nullptr;  // the line being planned
+  Attempt attempt_;
+  // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
+  std::vector<double> scratch_;
+  std::vector<double> seed_, q_, times_;
 };
 
 }  // namespace star::kinematics
