@@ -73,10 +73,12 @@ double distanceToSegment(const Transform3D& p, const Transform3D& a, const Trans
 }
 
 double rotationDistance(const Transform3D& a, const Transform3D& b) {
-  // The angle of Ra^T Rb, through its quaternion (atan2 of the vector part's norm and the
-  // scalar): accurate across [0, pi], where acos of the trace would lose digits near 0.
-  const Eigen::Matrix3d relative = rotationOf(a).transpose() * rotationOf(b);
-  return Eigen::AngleAxisd(relative).angle();
+  // The angle of Ra^T Rb from its cosine (the trace) and its sine (the skew part) together:
+  // atan2 of the two is accurate across [0, pi], where acos of the trace alone would lose
+  // digits near 0 and asin of the skew part near pi.
+  const Eigen::Matrix3d r = rotationOf(a).transpose() * rotationOf(b);
+  const Eigen::Vector3d twiceSinAxis(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
+  return std::atan2(0.5 * twiceSinAxis.norm(), 0.5 * (r.trace() - 1));
 }
 
 }  // namespace star

@@ -56,11 +56,14 @@ LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
 
 Transform3D LinePlanner::pathPose(double s) const { return fromKdl(attempt_.path->Pos(s)); }
 
-LinePlanner::Deviation LinePlanner::deviation(const double* q, double s) {
+LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
   Transform3D actual;
   solver_.fk(q, actual);
-  const Transform3D on = pathPose(s);
   return {positionDistance(on, actual), rotationDistance(on, actual)};
+}
+
+LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q, const Transform3D& target) {
+  return solver_.exact() ? Deviation{} : deviation(q, target);
 }
 
 void LinePlanner::append(const double* q, double s) {
@@ -171,8 +174,9 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
   for (size_t i = 1; i <= a.segments; ++i) {
     const double si = a.length * static_cast<double>(i) / static_cast<double>(a.segments);
     const bool goal = i == a.segments;
+    const Transform3D target = pathPose(si);
     KinematicsResult r =
-        solver_.ik(pathPose(si), i == 1 ? seed_.data() : point(a.count() - 1), q_.data(), goal);
+        solver_.ik(target, i == 1 ? seed_.data() : point(a.count() - 1), q_.data(), goal);
     if (!r.ok()) {
       a.failedWaypoint = i + 1;  // 1-based, the start being waypoint 1
       a.completedFraction = a.s.back() / a.length;
@@ -182,8 +186,8 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
       return KinematicsResult::failure(r.status, os.str());
     }
     KinematicsResult gap;
-    if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si, deviation(q_.data(), si),
-                          settings_.maxSubdivisions, gap)) {
+    if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si,
+                          solvedDeviation(q_.data(), target), settings_.maxSubdivisions, gap)) {
       a.failedWaypoint = i + 1;
       a.completedFraction = a.s.back() / a.length;
       std::ostringstream os;
@@ -208,7 +212,8 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
     step = std::max(step, std::fabs(qb[j] - qa[j]));
   }
   const double sm = 0.5 * (sa + sb);
-  const Deviation devMid = deviation(mid, sm);
+  const Transform3D onPath = pathPose(sm);
+  const Deviation devMid = deviation(mid, onPath);
   const double pos = devMid.pos, rot = devMid.rot;
   const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
                   devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
@@ -228,7 +233,7 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
     return false;
   }
   // Subdivide: solve the path's midpoint from qa and check both halves.
-  KinematicsResult r = solver_.ik(pathPose(sm), qa, qm, false);
+  KinematicsResult r = solver_.ik(onPath, qa, qm, false);
   if (!r.ok()) {
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity,
                                         "subdividing the step failed: " + r.message);
@@ -236,7 +241,7 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
   }
   // qb's deviation is known; only the new point's is computed. The deeper depths' scratch lies
   // below this one's, so qm stays put while they work.
-  return appendContinuous(qa, sa, qm, sm, deviation(qm, sm), depth - 1, failure) &&
+  return appendContinuous(qa, sa, qm, sm, solvedDeviation(qm, onPath), depth - 1, failure) &&
          appendContinuous(point(a.count() - 1), sm, qb, sb, devB, depth - 1, failure);
 }
 
@@ -260,25 +265,38 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
   };
   // Worst ratio of finite-difference joint velocity and acceleration to the limits. The arm
   // starts and ends at rest, so the first and last segments count as accelerations from zero.
+  // An acceleration's ratio is the square root of acceleration over limit (its time scales
+  // with the square): tracked squared, one root at the end.
+  velocity_.assign(n_, 0.0);  // of the previous segment
+  perVelocity_.resize(n_);
+  perAcceleration_.resize(n_);
+  for (size_t j = 0; j < n_; ++j) {
+    perVelocity_[j] = 1 / (settings_.limitMargin * limits_.maxVelocity[j]);
+    perAcceleration_[j] = 1 / (settings_.limitMargin * limits_.maxAcceleration[j]);
+  }
   auto worstRatio = [&](size_t& where, size_t& joint, bool& isAcc) {
-    double worst = 0;
+    double worstV = 0, worstA2 = 0;
+    size_t whereV = 0, jointV = 0, whereA = 0, jointA = 0;
+    std::fill(velocity_.begin(), velocity_.end(), 0.0);
     for (size_t i = 0; i + 1 < m; ++i) {
       const double dt = t[i + 1] - t[i];
+      const double perDt = 1 / dt, perSpan = 1 / (i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]));
+      const bool stops = i + 2 == m;  // the last segment also stops
       for (size_t j = 0; j < n_; ++j) {
-        const double v = (q(i + 1, j) - q(i, j)) / dt;
-        const double vmax = settings_.limitMargin * limits_.maxVelocity[j];
-        const double amax = settings_.limitMargin * limits_.maxAcceleration[j];
-        const double rv = std::fabs(v) / vmax;
-        const double vPrev = i == 0 ? 0.0 : (q(i, j) - q(i - 1, j)) / (t[i] - t[i - 1]);
-        const double span = i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]);
-        double ra = std::sqrt(std::fabs(v - vPrev) / span / amax);
-        if (i + 2 == m)  // the last segment also stops
-          ra = std::max(ra, std::sqrt(std::fabs(v) / dt / amax));
-        if (rv > worst) worst = rv, where = i, joint = j, isAcc = false;
-        if (ra > worst) worst = ra, where = i, joint = j, isAcc = true;
+        const double v = (q(i + 1, j) - q(i, j)) * perDt;
+        const double rv = std::fabs(v) * perVelocity_[j];
+        double a2 = std::fabs(v - velocity_[j]) * perSpan * perAcceleration_[j];
+        if (stops) a2 = std::max(a2, std::fabs(v) * perDt * perAcceleration_[j]);
+        velocity_[j] = v;
+        if (rv > worstV) worstV = rv, whereV = i, jointV = j;
+        if (a2 > worstA2) worstA2 = a2, whereA = i, jointA = j;
       }
     }
-    return worst;
+    const double worstA = std::sqrt(worstA2);
+    isAcc = worstA > worstV;
+    where = isAcc ? whereA : whereV;
+    joint = isAcc ? jointA : jointV;
+    return std::max(worstV, worstA);
   };
   // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
   // exact, a second only absorbs rounding.

@@ -59,8 +59,8 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     for (size_t j = 0; j < 6; ++j) s[j] = std::clamp(s[j], limits_.lower[j], limits_.upper[j]);
     KinematicsResult r = solveWithinLimits(pose, s);
     if (!r.ok()) return r;
-    const analytic::Joints* best = nearest(s, nullptr);
-    q.assign(best->begin(), best->end());
+    const analytic::Solution* best = nearest(s, nullptr);
+    q.assign(best->q.begin(), best->q.end());
     return r;
   }
 
@@ -90,18 +90,26 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   KinematicsResult ik(const Transform3D& pose, const double* seed, double* q,
                       bool /*precise: closed form is exact*/) override {
     const analytic::Joints s = toJoints(seed);
-    KinematicsResult r = solveWithinLimits(pose, s);
-    const analytic::Branch branch = analytic::branchOf(params_, s);
-    const analytic::Joints* best = r.ok() ? nearest(s, &branch) : nullptr;
+    // A line seeds each waypoint with the previous answer, whose branch is known.
+    const analytic::Branch branch =
+        s == lastAnswer_.q ? lastAnswer_.branch : analytic::branchOf(params_, s);
+    const analytic::ArmFilter arm{branch.shoulderBack, branch.elbowNegative,
+                                  std::fabs(s[2]) < 1e-9};
+    KinematicsResult r = solveWithinLimits(pose, s, &arm);
+    const analytic::Solution* best = r.ok() ? nearest(s, &branch) : nullptr;
     if (!best) {
+      r = solveWithinLimits(pose, s, nullptr);  // why: beyond reach, or only this branch fails
       std::ostringstream os;
       os << "the branch of the start (" << describe(branch) << ") "
          << (r.ok() ? "leaves the joint limits here" : r.message);
       return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits, os.str());
     }
-    std::copy(best->begin(), best->end(), q);
+    lastAnswer_ = *best;
+    std::copy(best->q.begin(), best->q.end(), q);
     return KinematicsResult::success();
   }
+
+  bool exact() const override { return true; }
 
  protected:
   Status setup() override {
@@ -141,9 +149,10 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
 
   // All solutions within the limits, with their 2 pi copies where a joint's range allows,
   // into candidates_ (a fixed size: nothing allocated).
-  KinematicsResult solveWithinLimits(const Transform3D& pose, const analytic::Joints& hint) {
+  KinematicsResult solveWithinLimits(const Transform3D& pose, const analytic::Joints& hint,
+                                     const analytic::ArmFilter* only = nullptr) {
     candidates_.clear();
-    if (analytic::inverse(params_, pose, hint, raw_) == analytic::SolveStatus::OutOfReach)
+    if (analytic::inverse(params_, pose, hint, raw_, only) == analytic::SolveStatus::OutOfReach)
       return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
                                        "out of reach: the wrist centre is beyond the arm's reach");
     for (const analytic::Solution& s : raw_) {
@@ -166,9 +175,9 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
 
   void addCandidate(const analytic::Joints& q, const analytic::Branch& branch) {
     for (const analytic::Solution& c : candidates_) {  // the singular cases can repeat one
-      double d = 0;
-      for (size_t j = 0; j < 6; ++j) d = std::max(d, std::fabs(c.q[j] - q[j]));
-      if (d < 1e-12) return;
+      size_t same = 0;
+      while (same < 6 && std::fabs(c.q[same] - q[same]) < 1e-12) ++same;
+      if (same == 6) return;
     }
     candidates_.push_back({q, branch});
   }
@@ -189,8 +198,8 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   // The candidate nearest `seed` (on `branch`, if given; a joint within 1e-9 of zero counts as
   // either sign, since the branches meet there). A candidate's branch is the one it was built
   // on, which is branchOf() of it up to the signs of zero that the tolerance covers.
-  const analytic::Joints* nearest(const analytic::Joints& seed, const analytic::Branch* branch) {
-    const analytic::Joints* best = nullptr;
+  const analytic::Solution* nearest(const analytic::Joints& seed, const analytic::Branch* branch) {
+    const analytic::Solution* best = nullptr;
     double bestDistance = INFINITY;
     for (const analytic::Solution& c : candidates_) {
       if (branch) {
@@ -203,7 +212,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
       }
       double d = 0;
       for (size_t j = 0; j < 6; ++j) d += (c.q[j] - seed[j]) * (c.q[j] - seed[j]);
-      if (d < bestDistance) bestDistance = d, best = &c.q;
+      if (d < bestDistance) bestDistance = d, best = &c;
     }
     return best;
   }
@@ -216,6 +225,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   bool copiesPossible_ = true;
   analytic::Solutions raw_;
   std::vector<analytic::Solution> candidates_;  // reserved for the most there can be
+  analytic::Solution lastAnswer_;               // of ik(), with the branch it was built on
   std::unique_ptr<kinematics::LinePlanner> planner_;
 };
 

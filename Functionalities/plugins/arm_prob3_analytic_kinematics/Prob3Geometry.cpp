@@ -23,18 +23,6 @@ double wrapAngle(double a) {
   return a;
 }
 
-Matrix3 rotZ(double c, double s) {
-  Matrix3 m;
-  m << c, -s, 0, s, c, 0, 0, 0, 1;
-  return m;
-}
-
-Matrix3 rotY(double c, double s) {
-  Matrix3 m;
-  m << c, 0, s, 0, 1, 0, -s, 0, c;
-  return m;
-}
-
 }  // namespace
 
 Expected<Prob3Parameters> parametersFromChain(const KDL::Chain& chain) {
@@ -101,8 +89,17 @@ Transform3D forward(const Prob3Parameters& p, const Joints& q) {
   const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
   const double s23 = std::sin(q23), c23 = std::cos(q23);
-  const Matrix3 r = rotZ(c1, s1) * rotY(c23, s23) * rotZ(std::cos(q[3]), std::sin(q[3])) *
-                    rotY(std::cos(q[4]), std::sin(q[4])) * rotZ(std::cos(q[5]), std::sin(q[5]));
+  const double s4 = std::sin(q[3]), c4 = std::cos(q[3]);
+  const double s5 = std::sin(q[4]), c5 = std::cos(q[4]);
+  const double s6 = std::sin(q[5]), c6 = std::cos(q[5]);
+  // R = Rz(q1) Ry(q2 + q3) Rz(q4) Ry(q5) Rz(q6): the arm's and the wrist's factors written out
+  // (each a product of a z and a y turn), one product between them.
+  Matrix3 arm, wrist;
+  arm << c1 * c23, -s1, c1 * s23, s1 * c23, c1, s1 * s23, -s23, 0, c23;
+  wrist << c4 * c5 * c6 - s4 * s6, -c4 * c5 * s6 - s4 * c6, c4 * s5,  //
+      s4 * c5 * c6 + c4 * s6, -s4 * c5 * s6 + c4 * c6, s4 * s5,       //
+      -s5 * c6, s5 * s6, c5;
+  const Matrix3 r = arm * wrist;
   const double reach = p.c2 * s2 + p.c3 * s23;  // in the arm's plane
   const Eigen::Vector3d tool =
       Eigen::Vector3d(c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23) + p.c4 * r.col(2);
@@ -117,7 +114,7 @@ Branch branchOf(const Prob3Parameters& p, const Joints& q) {
 }
 
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    Solutions& out) {
+                    Solutions& out, const ArmFilter* only) {
   out.count = 0;
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(
       pose.rotation().data());
@@ -139,62 +136,101 @@ SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joi
   const double q1 = onAxis ? std::remainder(hint[0], 2 * M_PI) : std::atan2(wrist.y(), wrist.x());
   const double c1 = onAxis ? std::cos(q1) : wrist.x() / rxy;
   const double s1 = onAxis ? std::sin(q1) : wrist.y() / rxy;
-  // The pose's rotation seen from the front shoulder's arm plane: Rz(q1)^T R. The back
-  // shoulder turns that plane by pi, which negates its first two rows.
-  const Matrix3 front = rotZ(c1, -s1) * rotation;
+  // The pose's rotation seen from the front shoulder's arm plane: Rz(q1)^T R, row by row (Rz
+  // mixes only the first two rows). The back shoulder turns that plane by pi.
+  Matrix3 front;
+  front.row(0) = c1 * rotation.row(0) + s1 * rotation.row(1);
+  front.row(1) = c1 * rotation.row(1) - s1 * rotation.row(0);
+  front.row(2) = rotation.row(2);
 
   // q2 = shoulder * alpha - elbow * beta with alpha the direction of the wrist centre from
   // joint 2 and beta the forearm's angle seen from there; q2 + q3 = shoulder * alpha +
   // elbow * (q3 - beta). Their cosines and sines by the sum formulas.
   const double rho = std::sqrt(rxy * rxy + h * h);
-  const double alpha = std::atan2(rxy, h);
   const double ca = rho > 0 ? h / rho : 1.0, sa = rho > 0 ? rxy / rho : 0.0;
   const double bx = p.c2 + p.c3 * cos3, by = p.c3 * sin3;
-  const double beta = std::atan2(by, bx);
   const double lb = std::sqrt(bx * bx + by * by);
   const double cb = lb > 0 ? bx / lb : 1.0, sb = lb > 0 ? by / lb : 0.0;
   const double cd = cos3 * cb + sin3 * sb, sd = sin3 * cb - cos3 * sb;  // of q3 - beta
 
+  // Which (shoulder, elbow) pairs to give: all, or those `only` lets through. Where the elbow
+  // is straight both elbows are the same solution, and a filter passes both.
+  bool wanted[2][2] = {{true, true}, {true, true}};
+  if (only)
+    for (int shoulder = 0; shoulder < 2; ++shoulder)
+      for (int elbow = 0; elbow < 2; ++elbow)
+        wanted[shoulder][elbow] =
+            (shoulder == 1) == only->shoulderBack &&
+            ((elbow == 1) == only->elbowNegative || only->anyElbow || q3 < 1e-9);
+  // Several pairs share alpha and beta; a single one (a line's next point) needs only its q2.
+  const int pairs = wanted[0][0] + wanted[0][1] + wanted[1][0] + wanted[1][1];
+  const double alpha = pairs > 1 ? std::atan2(rxy, h) : 0.0;
+  const double beta = pairs > 1 ? std::atan2(by, bx) : 0.0;
+
+  // The wrist of the front shoulder, per elbow: R03^T R = Ry(q2 + q3)^T (Rz(q1)^T R), which is
+  // Rz(q4) Ry(q5) Rz(q6). The back shoulder needs no wrist of its own: its q2 + q3 is minus
+  // the front's with the other elbow, and Ry(-t) Rz(pi) = Rz(pi) Ry(t), so its wrist matrix
+  // with elbow e is Rz(pi) times the front's with elbow -e: the same q5 and q6, q4 + pi.
+  struct Wrist {
+    Matrix3 m;
+    bool straight = false;
+    double q4 = 0, q5 = 0, q6 = 0;
+  };
+  Wrist wrists[2];
+  for (int elbow = 0; elbow < 2; ++elbow) {
+    if (!wanted[0][elbow] && !wanted[1][1 - elbow]) continue;
+    const double eps = elbow ? -1.0 : 1.0;
+    Wrist& w = wrists[elbow];
+    // Ry(-(q2 + q3)) times front, row by row (Ry mixes only the first and the last row).
+    const double c23 = ca * cd - eps * sa * sd, s23 = sa * cd + eps * ca * sd;
+    w.m.row(0) = c23 * front.row(0) - s23 * front.row(2);
+    w.m.row(1) = front.row(1);
+    w.m.row(2) = s23 * front.row(0) + c23 * front.row(2);
+    const double s5 = std::sqrt(w.m(0, 2) * w.m(0, 2) + w.m(1, 2) * w.m(1, 2));
+    w.straight = s5 < 1e-10;
+    if (!w.straight) {
+      // q4 from the third column; q6 from q4 + q6, which the upper-left block holds as
+      // (1 + cos q5) (cos, sin)(q4 + q6) for either wrist sign: well conditioned even when q5
+      // is tiny, where q6 from the third row alone would not be.
+      w.q5 = std::atan2(s5, w.m(2, 2));
+      w.q4 = std::atan2(w.m(1, 2), w.m(0, 2));
+      w.q6 = wrapAngle(std::atan2(w.m(1, 0) - w.m(0, 1), w.m(0, 0) + w.m(1, 1)) - w.q4);
+    }
+  }
+
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
     const double sigma = shoulder ? -1.0 : 1.0;
     const double q1s = shoulder ? wrapAngle(q1 + M_PI) : q1;
-    Matrix3 plane = front;
-    if (shoulder) plane.topRows<2>() *= -1.0;
     for (int elbow = 0; elbow < 2; ++elbow) {
+      if (!wanted[shoulder][elbow]) continue;
       const double eps = elbow ? -1.0 : 1.0;
-      const double q2 = wrapAngle(sigma * alpha - eps * beta);
-      const double c23 = ca * cd - sigma * eps * sa * sd;
-      const double s23 = sigma * sa * cd + eps * ca * sd;
-      // R03^T R = Ry(q2 + q3)^T (Rz(q1)^T R): the wrist's Rz(q4) Ry(q5) Rz(q6).
-      const Matrix3 m = rotY(c23, -s23) * plane;
-      const double s5 = std::sqrt(m(0, 2) * m(0, 2) + m(1, 2) * m(1, 2));
-      const bool straight = s5 < 1e-10;
-      // The wrist's two solutions are (q4, q5, q6) and (q4 + pi, -q5, q6 + pi).
-      double q4 = 0, q5 = 0, q6 = 0;
-      if (!straight) {
-        // q4 from the third column; q6 from q4 + q6, which the upper-left block holds as
-        // (1 + cos q5) (cos, sin)(q4 + q6) for either wrist sign: well conditioned even
-        // when q5 is tiny, where q6 from the third row alone would not be.
-        q5 = std::atan2(s5, m(2, 2));
-        q4 = std::atan2(m(1, 2), m(0, 2));
-        q6 = wrapAngle(std::atan2(m(1, 0) - m(0, 1), m(0, 0) + m(1, 1)) - q4);
-      }
-      for (int w = 0; w < 2; ++w) {
+      const double q2 =
+          pairs > 1 ? wrapAngle(sigma * alpha - eps * beta)
+                    : std::atan2(sigma * sa * cb - eps * ca * sb, ca * cb + sigma * eps * sa * sb);
+      const Wrist& w = wrists[shoulder ? 1 - elbow : elbow];
+      // Rz(pi) on the back shoulder: q4 + pi, or, with the wrist straight, q4 + q6 + pi.
+      const double turn = shoulder ? M_PI : 0.0;
+      for (int flip = 0; flip < 2; ++flip) {
         Solution& s = out.items[out.count++];
-        s.branch = Branch{shoulder == 1, elbow == 1, w == 1};
-        if (straight) {  // wrist straight: only q4 + q6 (or q4 - q6) is fixed; q4 from the hint
-          const double sum = std::atan2(m(1, 0), m(0, 0));  // Rz(q4) Ry(q5) Rz(q6), q5 = 0
+        s.branch = Branch{shoulder == 1, elbow == 1, flip == 1};
+        if (w.straight) {  // only q4 + q6 (or q4 - q6) is fixed: q4 from the hint
           const double q4hint = std::remainder(hint[3], 2 * M_PI);
+          const double sum = std::atan2(w.m(1, 0), w.m(0, 0)) + turn;  // q5 = 0: Rz(q4 + q6)
+          const bool up = w.m(2, 2) > 0;
           s.q = {q1s,
                  q2,
                  eps * q3,
                  q4hint,
-                 m(2, 2) > 0 ? 0.0 : (w ? -M_PI : M_PI),
-                 std::remainder(m(2, 2) > 0 ? sum - q4hint : q4hint - sum, 2 * M_PI)};
-        } else if (w == 0) {
-          s.q = {q1s, q2, eps * q3, q4, q5, q6};
+                 up ? 0.0 : (flip ? -M_PI : M_PI),
+                 std::remainder(up ? sum - q4hint : q4hint - sum, 2 * M_PI)};
         } else {
-          s.q = {q1s, q2, eps * q3, wrapAngle(q4 + M_PI), -q5, wrapAngle(q6 + M_PI)};
+          // The wrist's two solutions: (q4, q5, q6) and (q4 + pi, -q5, q6 + pi).
+          s.q = {q1s,
+                 q2,
+                 eps * q3,
+                 wrapAngle(w.q4 + (flip ? M_PI - turn : turn)),
+                 flip ? -w.q5 : w.q5,
+                 flip ? wrapAngle(w.q6 + M_PI) : w.q6};
         }
       }
     }

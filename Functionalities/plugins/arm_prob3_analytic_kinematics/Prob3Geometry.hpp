@@ -51,12 +51,23 @@ struct Solutions {
 
 enum class SolveStatus { Solved, OutOfReach };
 
+// Solutions a seed may continue to without changing its arm's branch: the seed's shoulder, and
+// its elbow unless anyElbow (the seed's elbow is straight, where the two meet). The wrist is
+// not filtered: both wrist signs cost no more than one.
+struct ArmFilter {
+  bool shoulderBack = false;
+  bool elbowNegative = false;
+  bool anyElbow = false;
+};
+
 // Every solution of the eight branches (limits not applied). In singular cases the free
 // joints take the values of `hint`: q1 when the wrist centre is on the joint-1 axis, q4 when
 // the wrist is straight (q5 = 0); results are never NaN. The branches share their
-// trigonometry: one acos and two atan2 for the arm, three atan2 per arm solution for the wrist,
-// the other signs by symmetry.
+// trigonometry: one acos and three atan2 for the arm (q1, and the two angles q2 is made of),
+// three atan2 for each elbow's wrist; the back shoulder's wrists and the wrist flips follow by
+// symmetry. With `only`, just the solutions it lets through (fewer wrists to solve), in the
+// same order.
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    Solutions& out);
+                    Solutions& out, const ArmFilter* only = nullptr);
 
 }  // namespace star::analytic

@@ -40,6 +40,10 @@ class ChainSolver {
   // `precise` asks for the tight tolerance used at the goal.
   virtual KinematicsResult ik(const Transform3D& pose, const double* seed, double* q,
                               bool precise) = 0;
+  // True when ik()'s answers give back the pose asked for up to rounding (a closed form, whose
+  // tests prove it): the planner then takes a solved point as on the path and spends its FK on
+  // the joint-space midpoints between points, which is where a line can leave the path.
+  virtual bool exact() const { return false; }
 };
 
 KDL::Frame toKdl(const Transform3D& t);
@@ -86,8 +90,10 @@ class LinePlanner {
                         int depth, KinematicsResult& failure);
   void append(const double* q, double s);
   const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
-  // Deviation of FK(q) from the path at s.
-  Deviation deviation(const double* q, double s);
+  // Deviation of FK(q) from `on`, the path's pose where q should be.
+  Deviation deviation(const double* q, const Transform3D& on);
+  // The same for a point ik() solved for `target`: zero for an exact solver.
+  Deviation solvedDeviation(const double* q, const Transform3D& target);
   Transform3D pathPose(double s) const;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
@@ -100,7 +106,8 @@ class LinePlanner {
   Attempt attempt_;
   // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
   std::vector<double> scratch_;
-  std::vector<double> seed_, q_, times_;
+  std::vector<double> seed_, q_, times_, velocity_;
+  std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
 };
 
 }  // namespace star::kinematics
