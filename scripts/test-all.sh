@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Sets up, then runs every test: the full suite in build/, the framework tests under
-# ThreadSanitizer in build-tsan/, the component tests under AddressSanitizer in build-asan/,
-# the mutation test of the driver's guards in build-mutation/, and each fuzz target under
-# libFuzzer for a minute in build-fuzz/.
+# Sets up, then runs every test: the full suite in build/, the framework tests and the
+# framework's realtime (allocation) tests under ThreadSanitizer in build-tsan/, the component
+# tests under AddressSanitizer in build-asan/, the mutation test of the driver's guards in
+# build-mutation/, and each fuzz target under libFuzzer for a minute in build-fuzz/.
 # Starts what the tests need (a ROS master on a free loopback port) and stops it afterwards.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,9 +33,9 @@ run "mutation test of the driver's guards (build-mutation/)" bash "$root/scripts
 run "configure build-tsan" cmake -S "$root" -B "$root/build-tsan" -DSTAR_FRAMEWORK_ONLY=ON \
   -DSTAR_SANITIZE=thread -DCMAKE_BUILD_TYPE=RelWithDebInfo
 run "build build-tsan" cmake --build "$root/build-tsan" -j2
-run "framework tests under ThreadSanitizer (build-tsan/)" env TSAN_OPTIONS="halt_on_error=1" \
-  STAR_PLUGIN_PATH="$root/build-tsan/lib" \
-  ctest --test-dir "$root/build-tsan" -j2 -L framework --output-on-failure --timeout 600
+run "framework and framework realtime tests under ThreadSanitizer (build-tsan/)" \
+  env TSAN_OPTIONS="halt_on_error=1" STAR_PLUGIN_PATH="$root/build-tsan/lib" \
+  ctest --test-dir "$root/build-tsan" -j2 -L "framework|realtime" --output-on-failure --timeout 600
 
 run "configure build-asan" cmake -S "$root" -B "$root/build-asan" -DSTAR_SANITIZE=address \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo

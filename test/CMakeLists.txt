@@ -1,4 +1,5 @@
 add_subdirectory(framework)
+add_subdirectory(realtime)
 if(NOT STAR_FRAMEWORK_ONLY)
   add_subdirectory(kinematics)
   add_subdirectory(component)
