@@ -6,6 +6,8 @@
 
 #include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "Prob3Reference.hpp"
 #include "star/ArmKinematicsInterface.hpp"
@@ -47,6 +49,50 @@ inline LoadedKinematics loadKinematics(const std::string& plugin,
   out.status = out.k->start({&clock, nullptr, plugin});
   return out;
 }
+
+inline constexpr const char* kKdlPlugin = "arm_prob3_kinematics";
+inline constexpr const char* kAnalyticPlugin = "arm_prob3_analytic_kinematics";
+
+// The opening of the plugin tests: the KDL plugin loaded as a deployment would, in k; a test of
+// another plugin loads it beside with load().
+class KinematicsPluginTest : public ::testing::Test {
+ protected:
+  void SetUp() override { k = load(kKdlPlugin); }
+  // With its shipped cfg; a plugin that does not load fails the test before its body runs.
+  star::ArmKinematicsInterface* load(const char* plugin) {
+    loaded_.push_back(loadKinematics(plugin));
+    const LoadedKinematics& l = loaded_.back();
+    [&] { ASSERT_TRUE(l.status.ok()) << plugin << ": " << l.status.reason(); }();
+    return l.k.get();
+  }
+  star::ArmKinematicsInterface* k = nullptr;
+
+ private:
+  std::vector<LoadedKinematics> loaded_;
+};
+
+// For a test that holds for every kinematics plugin: TEST_P on this, the plugin's library name
+// as the parameter.
+class EachKinematicsPlugin : public ::testing::TestWithParam<const char*> {
+ protected:
+  void SetUp() override {
+    loaded_ = loadKinematics(GetParam());
+    ASSERT_TRUE(loaded_.status.ok()) << GetParam() << ": " << loaded_.status.reason();
+    k = loaded_.k.get();
+  }
+  star::ArmKinematicsInterface* k = nullptr;
+
+ private:
+  LoadedKinematics loaded_;
+};
+
+#define STAR_FOR_EACH_KINEMATICS_PLUGIN(Suite)                                                \
+  INSTANTIATE_TEST_SUITE_P(                                                                   \
+      Plugins, Suite, ::testing::Values(::startest::kKdlPlugin, ::startest::kAnalyticPlugin), \
+      [](const ::testing::TestParamInfo<const char*>& info) {                                 \
+        return std::string(info.param) == ::startest::kKdlPlugin ? std::string("Kdl")         \
+                                                                 : std::string("ClosedForm"); \
+      })
 
 inline star::Transform3D toTransform(const Eigen::Isometry3d& t) {
   const Eigen::Matrix3d& r = t.linear();

@@ -12,21 +12,16 @@ using star::KinematicsStatus;
 using star::Transform3D;
 using ::testing::HasSubstr;
 
-const char* kAnalytic = "arm_prob3_analytic_kinematics";
+const char* kAnalytic = kAnalyticPlugin;
 
-class AnalyticPlugin : public ::testing::Test {
+// k: the KDL plugin, a: the closed form.
+class AnalyticPlugin : public KinematicsPluginTest {
  protected:
   void SetUp() override {
-    analytic_ = loadKinematics(kAnalytic);
-    ASSERT_TRUE(analytic_.status.ok()) << analytic_.status.reason();
-    kdl_ = loadKinematics("arm_prob3_kinematics");
-    ASSERT_TRUE(kdl_.status.ok()) << kdl_.status.reason();
-    a = analytic_.k.get();
-    k = kdl_.k.get();
+    KinematicsPluginTest::SetUp();
+    a = load(kAnalytic);
   }
-  LoadedKinematics analytic_, kdl_;
   star::ArmKinematicsInterface* a = nullptr;
-  star::ArmKinematicsInterface* k = nullptr;
 };
 
 TEST_F(AnalyticPlugin, ForwardKinematicsAgreesWithKdlPlugin) {

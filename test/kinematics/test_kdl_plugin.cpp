@@ -12,25 +12,16 @@ using star::KinematicsStatus;
 using star::Transform3D;
 using ::testing::HasSubstr;
 
-const char* kPlugin = "arm_prob3_kinematics";
+const char* kPlugin = kKdlPlugin;
 
-class KdlPlugin : public ::testing::Test {
- protected:
-  void SetUp() override {
-    loaded_ = loadKinematics(kPlugin);
-    ASSERT_TRUE(loaded_.status.ok()) << loaded_.status.reason();
-    k = loaded_.k.get();
-  }
-  LoadedKinematics loaded_;
-  star::ArmKinematicsInterface* k = nullptr;
-};
+using KdlPlugin = KinematicsPluginTest;
 
 TEST(Prob3Urdf, CheckUrdfAcceptsIt) {
   const std::string cmd = "check_urdf " STAR_SOURCE_DIR "/urdf/prob3.urdf > /dev/null 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0);
 }
 
-TEST_F(KdlPlugin, ZeroPoseAndLimitsMatchProb3) {
+TEST_P(EachKinematicsPlugin, ZeroPoseAndLimitsMatchProb3) {
   Transform3D pose;
   ASSERT_TRUE(k->computeDirectKinematics(std::vector<double>(6, 0.0), pose).ok());
   EXPECT_NEAR(pose.position()[0], 0, 1e-12);
@@ -49,7 +40,7 @@ TEST_F(KdlPlugin, ZeroPoseAndLimitsMatchProb3) {
   }
 }
 
-TEST_F(KdlPlugin, ForwardKinematicsAgreesWithIndependentReference) {
+TEST_P(EachKinematicsPlugin, ForwardKinematicsAgreesWithIndependentReference) {
   std::mt19937 rng(1);
   for (int i = 0; i < 1000; ++i) {
     const Q q = prob3ref::randomWithinLimits(rng);
@@ -172,7 +163,7 @@ std::vector<Line> randomFeasibleLines(int count, unsigned seed) {
   return lines;
 }
 
-TEST_F(KdlPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
+TEST_P(EachKinematicsPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
   const auto lines = randomFeasibleLines(200, 4);
   int restarts = 0;
   double worstDeviation = 0;
@@ -198,7 +189,7 @@ struct LineCase {
   star::manipulation_msgs::JointTrajectory traj;
 };
 
-TEST_F(KdlPlugin, ZeroLengthLineIsOnePoint) {
+TEST_P(EachKinematicsPlugin, ZeroLengthLineIsOnePoint) {
   LineCase c;
   Transform3D here;
   ASSERT_TRUE(k->computeDirectKinematics(vec(c.q0), here).ok());
@@ -209,7 +200,7 @@ TEST_F(KdlPlugin, ZeroLengthLineIsOnePoint) {
   EXPECT_EQ(c.traj.joint_names, k->jointNames());
 }
 
-TEST_F(KdlPlugin, PureRotationAndHalfTurnWork) {
+TEST_P(EachKinematicsPlugin, PureRotationAndHalfTurnWork) {
   LineCase c;
   const Eigen::Isometry3d a = prob3ref::fk(c.q0);
   for (double angle : {0.4, M_PI}) {  // about the tool axis: q6 goes from -1.5 to -1.1 / 1.64
@@ -222,7 +213,7 @@ TEST_F(KdlPlugin, PureRotationAndHalfTurnWork) {
   }
 }
 
-TEST_F(KdlPlugin, BadInputsAreClearErrors) {
+TEST_P(EachKinematicsPlugin, BadInputsAreClearErrors) {
   LineCase c;
   Transform3D here;
   ASSERT_TRUE(k->computeDirectKinematics(vec(c.q0), here).ok());
@@ -384,33 +375,45 @@ namespace {
 
 // A seed is a hint (issue 11): outside the limits it is clamped into them, in both plugins;
 // a wrong size or a non-finite value stays an error. A line's start outside them is refused.
-TEST(KinematicsSeed, OutsideTheLimitsIsClampedInBothPlugins) {
-  for (const char* plugin : {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"}) {
-    auto loaded = loadKinematics(plugin, {});
-    ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
-    star::ArmKinematicsInterface& k = *loaded.k;
-    const std::vector<double> truth = {0, 0.3, 1.3, 0, 1.5415927, 2.9};
-    star::Transform3D pose;
-    ASSERT_TRUE(k.computeDirectKinematics(truth, pose).ok());
-    std::vector<double> seed = truth;
-    seed[5] = k.limits().upper[5] + 0.016;  // a measured state a hair beyond the limit
-    std::vector<double> q;
-    auto r = k.computeInverseKinematics(pose, q, seed);
-    ASSERT_TRUE(r.ok()) << plugin << ": " << r.message;
-    EXPECT_NEAR(q[5], 2.9, 1e-6) << plugin;
-    seed[5] = NAN;
-    EXPECT_EQ(k.computeInverseKinematics(pose, q, seed).status,
-              star::KinematicsStatus::InvalidInput);
-    EXPECT_EQ(k.computeInverseKinematics(pose, q, std::vector<double>(5, 0.0)).status,
-              star::KinematicsStatus::InvalidInput);
-    seed[5] = k.limits().upper[5] + 0.016;
-    star::Transform3D start;
-    ASSERT_TRUE(k.computeDirectKinematics(seed, start).ok());  // FK is defined everywhere
-    star::manipulation_msgs::JointTrajectory traj;
-    auto line = k.computeLinearTrajectory(start, pose, traj, seed);
-    EXPECT_EQ(line.status, star::KinematicsStatus::InvalidInput) << plugin;
-    EXPECT_THAT(line.message, HasSubstr("outside its limits")) << plugin;
-  }
+TEST_P(EachKinematicsPlugin, ASeedOutsideTheLimitsIsClamped) {
+  const std::vector<double> truth = {0, 0.3, 1.3, 0, 1.5415927, 2.9};
+  star::Transform3D pose;
+  ASSERT_TRUE(k->computeDirectKinematics(truth, pose).ok());
+  std::vector<double> seed = truth;
+  seed[5] = k->limits().upper[5] + 0.016;  // a measured state a hair beyond the limit
+  std::vector<double> q;
+  auto r = k->computeInverseKinematics(pose, q, seed);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(q[5], 2.9, 1e-6);
+  seed[5] = NAN;
+  EXPECT_EQ(k->computeInverseKinematics(pose, q, seed).status,
+            star::KinematicsStatus::InvalidInput);
+  EXPECT_EQ(k->computeInverseKinematics(pose, q, std::vector<double>(5, 0.0)).status,
+            star::KinematicsStatus::InvalidInput);
+  seed[5] = k->limits().upper[5] + 0.016;
+  star::Transform3D start;
+  ASSERT_TRUE(k->computeDirectKinematics(seed, start).ok());  // FK is defined everywhere
+  star::manipulation_msgs::JointTrajectory traj;
+  auto line = k->computeLinearTrajectory(start, pose, traj, seed);
+  EXPECT_EQ(line.status, star::KinematicsStatus::InvalidInput);
+  EXPECT_THAT(line.message, HasSubstr("outside its limits"));
 }
+
+// The zero-seed overload (the base class's): the arm upright as the seed, the output vector
+// doubling as the seed without harm.
+TEST_P(EachKinematicsPlugin, TheZeroSeedOverloadSeedsWithTheArmUpright) {
+  const std::vector<double> truth = {0.1, 0.2, 0.3, 0.1, 0.4, 0.1};  // near upright
+  star::Transform3D pose;
+  ASSERT_TRUE(k->computeDirectKinematics(truth, pose).ok());
+  std::vector<double> q = {9, 9, 9};  // any size and content before
+  const auto r = k->computeInverseKinematics(pose, q);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(q.size(), 6u);
+  const Eigen::Isometry3d got = prob3ref::fk(arr(q)), want = prob3ref::fk(arr(truth));
+  EXPECT_LT((got.translation() - want.translation()).norm(), 1e-5);  // KDL's Epsilon
+  for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(q[j], truth[j], 1e-3) << j;  // the upright branch
+}
+
+STAR_FOR_EACH_KINEMATICS_PLUGIN(EachKinematicsPlugin);
 
 }  // namespace
