@@ -23,3 +23,7 @@ target_link_libraries(bench_collision PRIVATE star_interfaces Eigen3::Eigen GTes
 target_compile_definitions(bench_collision PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_collision fcl_collision arm_prob3_kinematics arm_prob3_analytic_kinematics)
+
+# roscpp's allocations per message on each side of a topic (a measurement, docs/performance.md).
+add_executable(ros_allocations ros_allocations.cpp)
+target_link_libraries(ros_allocations PRIVATE star_realtime_harness PkgConfig::ROSCPP)
