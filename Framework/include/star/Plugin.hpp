@@ -13,6 +13,9 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
+// 5: ArmInterface: startTrajectory and disconnect for every arm, stop never disconnects;
+//    ArmKinematicsInterface: all-branch IK into a caller-owned JointSolutions buffer, the
+//    zero-seed IK overload in the base class.
 inline constexpr uint32_t kPluginAbiVersion = 5;
 
 extern "C" {

@@ -6,7 +6,7 @@
 #include <kdl/chain.hpp>
 
 #include <array>
-#include <vector>
+#include <cstddef>
 
 #include "star/Status.hpp"
 #include "star/Transform3D.hpp"
@@ -41,12 +41,33 @@ struct Solution {
   Branch branch;
 };
 
+// The eight branches' solutions: a fixed size, nothing allocated.
+struct Solutions {
+  std::array<Solution, 8> items;
+  size_t count = 0;
+  const Solution* begin() const { return items.data(); }
+  const Solution* end() const { return items.data() + count; }
+};
+
 enum class SolveStatus { Solved, OutOfReach };
+
+// Solutions a seed may continue to without changing its arm's branch: the seed's shoulder, and
+// its elbow unless anyElbow (the seed's elbow is straight, where the two meet). The wrist is
+// not filtered: both wrist signs cost no more than one.
+struct ArmFilter {
+  bool shoulderBack = false;
+  bool elbowNegative = false;
+  bool anyElbow = false;
+};
 
 // Every solution of the eight branches (limits not applied). In singular cases the free
 // joints take the values of `hint`: q1 when the wrist centre is on the joint-1 axis, q4 when
-// the wrist is straight (q5 = 0); results are never NaN.
+// the wrist is straight (q5 = 0); results are never NaN. The branches share their
+// trigonometry: one acos and three atan2 for the arm (q1, and the two angles q2 is made of),
+// three atan2 for each elbow's wrist; the back shoulder's wrists and the wrist flips follow by
+// symmetry. With `only`, just the solutions it lets through (fewer wrists to solve), in the
+// same order.
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    std::vector<Solution>& out);
+                    Solutions& out, const ArmFilter* only = nullptr);
 
 }  // namespace star::analytic
