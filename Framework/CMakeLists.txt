@@ -5,12 +5,17 @@ add_library(star_framework SHARED
   src/Clock.cpp
   src/Component.cpp
   src/Config.cpp
+  src/Configurator.cpp
   src/Deployment.cpp
   src/Logging.cpp
   src/PluginLoader.cpp
+  src/PluginSetup.cpp
   src/Property.cpp
   src/Runtime.cpp
-  src/Topic.cpp)
+  src/SearchPath.cpp
+  src/Topic.cpp
+  src/TopicTypeName.cpp
+  src/XmlFile.cpp)
 target_include_directories(star_framework PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(star_framework
   PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json

@@ -23,12 +23,14 @@ class PrintActivity final : public SporadicActivity {
       lastSequence_ = tick.sequence;
       logger()->info("received tick {} sent at t={:.3f} s", tick.sequence, tick.time_s);
       if (received_ == expect_.get()) {
-        requestDone(tick);
+        // Ends the run: star-deploy stops every component and prints the result line.
+        component().deploymentDone(true, "received " + std::to_string(received_) +
+                                             " ticks, the last was " +
+                                             std::to_string(tick.sequence));
         return;
       }
     }
   }
-  void requestDone(const Tick& last);
 
  public:
   // Read by the component after the thread has ended.
@@ -45,7 +47,6 @@ class PrintActivity final : public SporadicActivity {
 
 class Printer final : public StarComponent {
  public:
-  void done(bool ok, std::string reason) { deploymentDone(ok, std::move(reason)); }
   // The ticks received so far, also when the run was interrupted.
   void addResultFields(nlohmann::json& fields) override {
     fields["ticks_received"] = print_.received();
@@ -55,12 +56,6 @@ class Printer final : public StarComponent {
  private:
   PrintActivity print_{*this};
 };
-
-void PrintActivity::requestDone(const Tick& last) {
-  static_cast<Printer&>(component())
-      .done(true, "received " + std::to_string(received_) + " ticks, the last was " +
-                      std::to_string(last.sequence));
-}
 
 }  // namespace star::examples
 

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "star/Topic.hpp"
+#include "star/TopicTypeName.hpp"
 
 namespace star::examples {
 struct Tick {

@@ -131,11 +131,6 @@ Status VariantActivity::configure(Runtime& runtime) {
   return Status::Ok();
 }
 
-Status VariantActivity::start() {
-  Status s = prepareStart();
-  return s ? launch() : s;
-}
-
 Status VariantActivity::prepareStart() {
   const State st = state_.load();
   if (st != State::Configured && st != State::Stopped)
@@ -208,10 +203,7 @@ Status VariantActivity::recover() {
   return Status::Ok();
 }
 
-void VariantActivity::cleanup() {
-  for (FunctionalitySlot* f : functionalities_) f->reset();
-  state_.store(State::Created);
-}
+void VariantActivity::cleanup() { state_.store(State::Created); }
 
 PeriodicActivity::PeriodicActivity(StarComponent& owner, std::string name,
                                    double defaultPeriodSeconds)

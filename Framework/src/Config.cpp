@@ -2,11 +2,12 @@
 
 #include <sys/stat.h>
 #include <tinyxml2.h>
+#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <sstream>
 
+#include "SearchPath.hpp"
 #include "XmlFiles.hpp"
 #include "star/Property.hpp"
 
@@ -20,23 +21,13 @@ struct Parser {
   std::string file;
 
   Status fail(const XMLElement* e, const std::string& what) const {
-    return Status::Failure(file + ":" + std::to_string(e ? e->GetLineNum() : 0) + ": " + what);
+    return xmlFailure(file, e, what);
   }
   Source at(const XMLElement* e) const { return Source{file, e->GetLineNum()}; }
 
-  // Only the listed attributes are allowed; `required` ones must be present.
   Status checkAttributes(const XMLElement* e, std::initializer_list<const char*> allowed,
                          std::initializer_list<const char*> required) const {
-    for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-      bool known = false;
-      for (const char* k : allowed) known = known || std::string(k) == a->Name();
-      if (!known)
-        return fail(e, std::string("unknown attribute '") + a->Name() + "' on <" + e->Name() + ">");
-    }
-    for (const char* r : required)
-      if (!e->Attribute(r))
-        return fail(e, std::string("<") + e->Name() + "> needs attribute '" + r + "'");
-    return Status::Ok();
+    return checkXmlAttributes(file, e, allowed, required);
   }
 
   Status properties(const XMLElement* parent, std::vector<PropertyEntry>& out) const {
@@ -135,7 +126,7 @@ struct Parser {
     return Status::Ok();
   }
 
-  Expected<ComponentConfig> document(tinyxml2::XMLDocument& doc) const {
+  Expected<ComponentConfig> document(const tinyxml2::XMLDocument& doc) const {
     const XMLElement* root = doc.RootElement();
     if (!root) return Status::Failure(file + ":1: empty cfg file (no XML element)");
     if (std::string(root->Name()) != "component")
@@ -174,19 +165,11 @@ struct Parser {
   }
 };
 
-Expected<ComponentConfig> parseDocument(tinyxml2::XMLDocument& doc, tinyxml2::XMLError err,
-                                        const std::string& file) {
-  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, file);
-  return Parser{file}.document(doc);
-}
-
 }  // namespace
 
 Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) {
   tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (cannotRead(err)) return Status::Failure(path + ": cannot open cfg file");
-  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, path);
+  if (Status s = loadXmlFile(doc, path); !s) return s;
   Parser parser{path};
   const XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "functionality")
@@ -200,16 +183,16 @@ Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) 
 
 Expected<ComponentConfig> parseComponentConfig(const std::string& path) {
   tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (cannotRead(err)) return Status::Failure(path + ": cannot open cfg file");
-  return parseDocument(doc, err, path);
+  if (Status s = loadXmlFile(doc, path); !s) return s;
+  return Parser{path}.document(doc);
 }
 
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
                                                    const std::string& nameForErrors) {
   tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLError err = doc.Parse(xml.c_str(), xml.size());
-  return parseDocument(doc, err, nameForErrors);
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+    return detail::malformedXml(doc, nameForErrors);
+  return Parser{nameForErrors}.document(doc);
 }
 
 void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry) {
@@ -221,8 +204,8 @@ void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry) {
   list.push_back(std::move(entry));
 }
 
-Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
-                                                const std::string& file) {
+Expected<ComponentConfig> detail::parseComponentElement(const tinyxml2::XMLElement& element,
+                                                        const std::string& file) {
   return Parser{file}.component(element);
 }
 
@@ -335,28 +318,28 @@ Expected<std::string> findConfigFile(const std::string& name,
     return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
   };
   struct stat st {};
-  if (!name.empty() && (name[0] == '/' || isFile(name))) {
+  if (!name.empty() && name[0] == '/') {
     if (isFile(name)) return name;
     if (stat(name.c_str(), &st) == 0) return Status::Failure("'" + name + "' is not a file");
     return Status::Failure("file '" + name + "' does not exist");
   }
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("STAR_CFG_PATH")) {
-    std::stringstream ss(env);
-    std::string d;
-    while (std::getline(ss, d, ':'))
-      if (!d.empty()) dirs.push_back(d);
-  }
+  // The working directory first, as a shell would, then STAR_CFG_PATH, then the folders
+  // around the file that names this one.
+  if (isFile(name)) return name;
+  std::vector<char> cwd(4096, '\0');
+  std::string searched = getcwd(cwd.data(), cwd.size()) ? detail::joinPath(cwd.data(), name)
+                                                        : name + " (the working directory)";
+  const std::vector<std::string> cfgPath = detail::searchPathFromEnvironment("STAR_CFG_PATH");
+  std::vector<std::string> dirs = cfgPath;
   dirs.insert(dirs.end(), extraDirs.begin(), extraDirs.end());
-  std::string searched;
   for (const std::string& d : dirs) {
-    const std::string p = d + "/" + name;
-    searched += (searched.empty() ? "" : ", ") + p;
+    const std::string p = detail::joinPath(d, name);
+    searched += ", " + p;
     if (isFile(p)) return p;
   }
-  return Status::Failure(
-      "file '" + name + "' not found (searched " +
-      (searched.empty() ? "nothing: STAR_CFG_PATH is empty; source env-star.sh" : searched) + ")");
+  return Status::Failure("file '" + name + "' not found (searched " + searched +
+                         (cfgPath.empty() ? "; STAR_CFG_PATH is empty: source env-star.sh" : "") +
+                         ")");
 }
 
 }  // namespace star

@@ -1,7 +1,5 @@
 #include "star/Deployment.hpp"
 
-#include <tinyxml2.h>
-
 #include <nlohmann/json.hpp>
 
 #include "XmlFiles.hpp"
@@ -10,9 +8,7 @@ namespace star {
 
 Expected<DeploymentSpec> parseDeployment(const std::string& path) {
   tinyxml2::XMLDocument doc;
-  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  if (cannotRead(err)) return Status::Failure(path + ": cannot open deployment file");
-  if (err != tinyxml2::XML_SUCCESS) return malformedXml(doc, path);
+  if (Status s = loadXmlFile(doc, path, "deployment file"); !s) return s;
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "deployment")
     return Status::Failure(path + ": root element must be <deployment>");
@@ -23,20 +19,16 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
     const std::string at = path + ":" + std::to_string(c->GetLineNum()) + ": ";
     if (std::string(c->Name()) != "component")
       return Status::Failure(at + "unknown element <" + c->Name() + ">, expected <component>");
-    for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) {
-      const std::string n = a->Name();
-      if (n != "name" && n != "library" && n != "cfg")
-        return Status::Failure(at + "unknown attribute '" + n + "' on <component>");
-    }
-    for (const char* need : {"name", "library", "cfg"})
-      if (!c->Attribute(need))
-        return Status::Failure(at + "<component> needs attribute '" + need + "'");
+    if (Status s =
+            checkXmlAttributes(path, c, {"name", "library", "cfg"}, {"name", "library", "cfg"});
+        !s)
+      return s;
     DeploymentSpec::Entry e{c->Attribute("name"),
                             c->Attribute("library"),
                             c->Attribute("cfg"),
                             Source{path, c->GetLineNum()},
                             {}};
-    auto layer = parseComponentElement(*c, path);
+    auto layer = detail::parseComponentElement(*c, path);
     if (!layer) return layer.status();
     e.layer = std::move(layer.value());
     for (const auto& other : spec.components)
@@ -63,7 +55,12 @@ Deployment::Deployment(Runtime& runtime) : runtime_(runtime) {}
 
 Deployment::~Deployment() {
   stop();
-  for (auto& c : components_) c->cleanup();
+  // A component in Error returns to Configured first; one whose thread hung is left as it is
+  // (cleanup refuses it), since that thread may still use what cleanup would release.
+  for (auto& c : components_) {
+    if (c->state() == State::Error) c->recover();
+    c->cleanup();
+  }
 }
 
 Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>& overrides) {

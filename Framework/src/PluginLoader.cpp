@@ -5,11 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstring>
-#include <sstream>
 #include <vector>
 
+#include "SearchPath.hpp"
 #include "star/Plugin.hpp"
 
 namespace star {
@@ -125,14 +124,7 @@ PluginLoader::PluginLoader(std::vector<std::string> searchPath)
     : searchPath_(std::move(searchPath)) {}
 
 std::vector<std::string> PluginLoader::searchPathFromEnvironment() {
-  std::vector<std::string> dirs;
-  const char* env = std::getenv("STAR_PLUGIN_PATH");
-  if (!env) return dirs;
-  std::stringstream ss(env);
-  std::string dir;
-  while (std::getline(ss, dir, ':'))
-    if (!dir.empty()) dirs.push_back(dir);
-  return dirs;
+  return detail::searchPathFromEnvironment("STAR_PLUGIN_PATH");
 }
 
 Expected<std::shared_ptr<PluginLibrary>> PluginLoader::open(const std::string& name) {
@@ -149,7 +141,7 @@ Expected<std::shared_ptr<PluginLibrary>> PluginLoader::open(const std::string& n
   const std::string file = "lib" + name + ".so";
   std::string searched;
   for (const std::string& dir : searchPath_) {
-    const std::string path = dir + "/" + file;
+    const std::string path = detail::joinPath(dir, file);
     searched += (searched.empty() ? "" : ", ") + path;
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) continue;

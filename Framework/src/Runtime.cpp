@@ -18,11 +18,6 @@ Transport* Runtime::transport(const std::string& name, std::string* why) {
   return loaded.value().get();
 }
 
-void Runtime::addTransport(std::shared_ptr<Transport> t) {
-  std::lock_guard<std::mutex> lock(transportsMutex_);
-  transports_.push_back(std::move(t));
-}
-
 void Runtime::report(DeploymentOutcome o) {
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -25,10 +25,6 @@ Expected<Initial> parseInitial(const std::string& text) {
   return Status::Failure("initial must be 'none' or 'last', got '" + text + "'");
 }
 
-std::string Semantics::text() const {
-  return kind == Kind::Latest ? "latest" : "queue(" + std::to_string(depth) + ")";
-}
-
 Status InProcessTransport::connect(PortBase& port) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = std::find_if(topics_.begin(), topics_.end(),
@@ -41,7 +37,9 @@ Status InProcessTransport::connect(PortBase& port) {
   if (!entry.ports.empty() && entry.type != port.type()) {
     return Status::Failure("topic '" + port.topic() + "': port '" + port.path() + "' carries " +
                            port.typeName() + " but port '" + entry.ports.front()->path() +
-                           "' carries " + entry.typeName);
+                           "' carries " + entry.typeName +
+                           "; the ports of one topic carry one type (a message header names its "
+                           "type in errors by specialising star::TopicTypeName<T>)");
   }
   entry.type = port.type();
   entry.typeName = port.typeName();

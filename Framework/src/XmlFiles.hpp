@@ -1,3 +1,20 @@
 #pragma once
-// What the XML file readers (cfg, plugin cfg, deployment) share: see star/XmlFile.hpp.
+// What the framework's XML readers (cfg, plugin cfg, deployment) share beyond
+// star/XmlFile.hpp.
+#include <tinyxml2.h>
+
+#include <string>
+
+#include "star/Config.hpp"
 #include "star/XmlFile.hpp"
+
+namespace star::detail {
+
+// "FILE:LINE: malformed XML: what", for a document that did not parse.
+Status malformedXml(const tinyxml2::XMLDocument& doc, const std::string& file);
+
+// The children of a <component> element in another file (a deployment's layer over a cfg).
+Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
+                                                const std::string& file);
+
+}  // namespace star::detail

@@ -14,7 +14,7 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
-#include "star/Plugin.hpp"
+#include "star/PluginSetup.hpp"
 
 namespace star::tools {
 
@@ -309,23 +309,22 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
 
   // Load the plugin and give it its properties, as a deployment would.
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
-  auto made = loader.create<ArmKinematicsInterface>(plugin);
-  if (!made) return usage(made.reason());
-  ArmKinematicsInterface& k = *made.value();
   if (cfgFile.empty()) {
     auto shipped = findConfigFile("plugins/" + plugin + ".xml");
     if (shipped) cfgFile = shipped.value();
   }
+  std::vector<PropertyEntry> properties;
   if (!cfgFile.empty()) {
     auto cfg = parseFunctionalityConfig(cfgFile);
     if (!cfg) return usage(cfg.reason());
-    if (Status s = applyProperties(k.properties(), cfg->properties, "plugin " + plugin); !s)
-      return usage(s.reason());
+    properties = cfg->properties;
   }
   setLogLevel("warn");
   RealtimeClock clock;
-  if (Status s = k.start({&clock, makeLogger(plugin), plugin}); !s)
-    return usage("plugin " + plugin + ": setup failed: " + s.reason());
+  auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, properties,
+                                                  {&clock, makeLogger(plugin), plugin});
+  if (!made) return usage(made.reason());
+  ArmKinematicsInterface& k = *made.value();
   struct Dismiss {
     Functionality& f;
     ~Dismiss() { f.dismiss(); }
@@ -351,24 +350,22 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   }
   // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
   // refuse answers that collide.
-  auto madeCollision = loader.create<CollisionInterface>("fcl_collision");
-  if (!madeCollision) return usage(madeCollision.reason());
-  CollisionInterface& c = *madeCollision.value();
   if (collisionCfg.empty()) {
     auto shipped = findConfigFile("plugins/fcl_collision.xml");
     if (shipped) collisionCfg = shipped.value();
   }
+  std::vector<PropertyEntry> collisionProperties;
   if (!collisionCfg.empty()) {
     auto cfg = parseFunctionalityConfig(collisionCfg);
     if (!cfg) return usage(cfg.reason());
-    if (Status s = applyProperties(c.properties(), cfg->properties, "plugin fcl_collision"); !s)
-      return usage(s.reason());
+    collisionProperties = cfg->properties;
   }
-  if (!scene.empty())
-    if (Status s = c.properties().find("Scene")->setFromText(scene); !s)
-      return usage("--scene: " + s.reason());
-  if (Status s = c.start({&clock, makeLogger("fcl_collision"), "fcl_collision"}); !s)
-    return usage("plugin fcl_collision: setup failed: " + s.reason());
+  if (!scene.empty()) collisionProperties.push_back({"Scene", scene, Source{"--scene", 0}});
+  auto madeCollision =
+      startPlugin<CollisionInterface>(loader, "fcl_collision", collisionProperties,
+                                      {&clock, makeLogger("fcl_collision"), "fcl_collision"});
+  if (!madeCollision) return usage(madeCollision.reason());
+  CollisionInterface& c = *madeCollision.value();
   Dismiss dismissCollision{c};
   if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
 

@@ -6,30 +6,32 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
-#include "star/Plugin.hpp"
+#include "star/PluginSetup.hpp"
 
 namespace starfuzz {
 
 inline const char* const kKinematicsPlugins[2] = {"arm_prob3_kinematics",
                                                   "arm_prob3_analytic_kinematics"};
 
-// The plugin made and its properties applied, not started (so that a target may change them).
-inline std::shared_ptr<star::ArmKinematicsInterface> makeKinematics(const std::string& plugin) {
+// The plugin made as a deployment makes it (its shipped cfg), with `urdf` for its Urdf
+// property, and set up. The shipped URDF by its full path: a fuzzer does not run with
+// env-star.sh sourced.
+inline star::Expected<std::shared_ptr<star::ArmKinematicsInterface>> startKinematics(
+    const std::string& plugin, const std::string& urdf = STAR_SOURCE_DIR "/urdf/prob3.urdf") {
   static star::PluginLoader loader({STAR_FUZZ_PLUGIN_DIR});
-  auto made = loader.create<star::ArmKinematicsInterface>(plugin);
-  if (!made) return nullptr;
+  static star::RealtimeClock clock;
   auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  if (!cfg || !star::applyProperties(made.value()->properties(), cfg->properties, plugin))
-    return nullptr;
-  // The shipped URDF by its full path: a fuzzer does not run with env-star.sh sourced.
-  star::PropertyBase* urdf = made.value()->properties().find("Urdf");
-  if (!urdf || !urdf->setFromText(STAR_SOURCE_DIR "/urdf/prob3.urdf")) return nullptr;
-  return made.value();
+  if (!cfg) return cfg.status();
+  std::vector<star::PropertyEntry> properties = cfg->properties;
+  properties.push_back({"Urdf", urdf, star::Source{"fuzz target", 0}});
+  return star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, properties,
+                                                         {&clock, nullptr, plugin});
 }
 
-inline star::FunctionalityContext fuzzContext(const std::string& plugin) {
-  static star::RealtimeClock clock;
-  return {&clock, nullptr, plugin};
+// The plugin with the shipped URDF, or nullptr.
+inline std::shared_ptr<star::ArmKinematicsInterface> makeKinematics(const std::string& plugin) {
+  auto k = startKinematics(plugin);
+  return k ? k.value() : nullptr;
 }
 
 }  // namespace starfuzz

@@ -136,13 +136,11 @@ void tryPlugins(const std::string& text) {
     out << text;
   }
   for (const char* plugin : starfuzz::kKinematicsPlugins) {
-    auto k = starfuzz::makeKinematics(plugin);
-    if (!k) contractBroken(plugin, "the plugin cannot be made");
-    star::PropertyBase* urdf = k->properties().find("Urdf");
-    if (!urdf || !urdf->setFromText(urdfFile())) contractBroken(plugin, "no Urdf property");
-    const star::Status s = k->start(starfuzz::fuzzContext(plugin));
-    if (!s) {
-      if (s.reason().empty()) contractBroken(plugin, "refused a URDF without a reason");
+    auto made = starfuzz::startKinematics(plugin, urdfFile());
+    if (!made) {
+      const star::Status& s = made.status();
+      if (s.reason().find("gave no reason") != std::string::npos)
+        contractBroken(plugin, "refused a URDF without a reason");
       // docs/testing.md: a refusal names the file and the line ("FILE:LINE:", LINE > 0) of
       // what is wrong; a property that does not fit the chain is the cfg's, not the URDF's.
       const std::string at = urdfFile() + ":";
@@ -156,6 +154,7 @@ void tryPlugins(const std::string& text) {
       }
       continue;
     }
+    star::ArmKinematicsInterface* k = made.value().get();
     const std::vector<double> zero(k->jointCount(), 0.0);
     star::Transform3D t;
     const auto r = k->computeDirectKinematics(zero, t);

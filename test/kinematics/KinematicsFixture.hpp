@@ -10,7 +10,7 @@
 #include "Prob3Reference.hpp"
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
-#include "star/Plugin.hpp"
+#include "star/PluginSetup.hpp"
 
 namespace startest {
 
@@ -24,27 +24,15 @@ inline LoadedKinematics loadKinematics(const std::string& plugin,
   static star::RealtimeClock clock;  // outlives every plugin made here
   LoadedKinematics out;
   star::PluginLoader loader({STAR_BUILD_LIB_DIR});
-  auto made = loader.create<star::ArmKinematicsInterface>(plugin);
-  if (!made) {
-    out.status = made.status();
-    return out;
-  }
-  out.k = made.value();
+  std::vector<star::PropertyEntry> properties;
   auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  if (cfg) out.status = star::applyProperties(out.k->properties(), cfg->properties, plugin);
-  if (!out.status) return out;
-  for (const auto& [key, value] : overrides) {
-    star::PropertyBase* p = out.k->properties().find(key);
-    if (!p) {
-      out.status = star::Status::Failure("no property " + key);
-      return out;
-    }
-    if (star::Status s = p->setFromText(value); !s) {
-      out.status = s;
-      return out;
-    }
-  }
-  out.status = out.k->start({&clock, nullptr, plugin});
+  if (cfg) properties = cfg->properties;
+  for (const auto& [key, value] : overrides)
+    properties.push_back({key, value, star::Source{"test override", 0}});
+  auto made = star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, properties,
+                                                              {&clock, nullptr, plugin});
+  if (made) out.k = made.value();
+  out.status = made.status();
   return out;
 }
 

@@ -49,31 +49,12 @@ class VariantActivity {
   const std::vector<PortBase*>& ports() const { return ports_; }
   const std::vector<FunctionalitySlot*>& functionalities() const { return functionalities_; }
 
-  // Installs functionalities offered for a run-time swap (FunctionalitySlot::offer). The
-  // activity's own thread calls it before each task() or callback; others only while it does
-  // not run.
-  void installPendingFunctionalities();
-
   // Its thread exists and has not finished (it may be in Error and still running quit()).
   bool threadActive() const;
 
   // Marks the activity failed (as if the running hook had failed); the reason is reported.
   void fail(std::string reason);
   bool stopRequested() const { return stop_.load(); }
-
-  // Lifecycle, driven by the component.
-  Status configure(Runtime& runtime);
-  // start() = prepareStart() + launch(). A deployment prepares every activity (subscribers
-  // accept samples from then on) before it launches any thread, so that nothing a component
-  // publishes at start is lost.
-  Status start();
-  Status prepareStart();
-  Status launch();
-  void requestStop();
-  // Waits up to `bound` (real time) for the thread to end; a hang is reported, not waited out.
-  Status join(std::chrono::milliseconds bound);
-  Status recover();
-  void cleanup();
 
  protected:
   virtual Status init() { return Status::Ok(); }
@@ -107,13 +88,30 @@ class VariantActivity {
   // Runs a hook, turning a failure or an exception into Error. Returns false on failure.
   bool guard(const char* hook, const std::function<Status()>& f);
 
+  // Installs functionalities offered for a run-time swap (FunctionalitySlot::offer). The
+  // activity's own thread calls it before each task() or callback (the run loops of the
+  // activity kinds); the component only while it does not run.
+  void installPendingFunctionalities();
+
   // Subclasses wait through this slot and the clock; requestStop() wakes it.
   WaitSlot slot_;
 
   virtual void addSubscriber(SubscriberBase& s, Callback cb);
 
  private:
-  // Called in start(), before subscribers are activated and the thread is spawned.
+  // The lifecycle is the component's to drive (StarComponent keeps its guards).
+  friend class StarComponent;
+  Status configure(Runtime& runtime);
+  // A component prepares every activity (subscribers accept samples from then on) before it
+  // launches any thread, so that nothing a component publishes at start is lost.
+  Status prepareStart();
+  Status launch();
+  void requestStop();
+  // Waits up to `bound` (real time) for the thread to end; a hang is reported, not waited out.
+  Status join(std::chrono::milliseconds bound);
+  Status recover();
+  void cleanup();
+  // Called in prepareStart(), before subscribers are activated and the thread is spawned.
   virtual void prepareRun() {}
   void threadMain();
   void setError(const std::string& reason);

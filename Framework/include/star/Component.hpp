@@ -3,6 +3,7 @@
 // (plus --set overrides), started, stopped, and recovered from Error.
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -16,12 +17,16 @@
 
 namespace star {
 
+namespace detail {
+class Configurator;
+}
+
 class StarComponent {
  public:
   static constexpr const char* kInterfaceName = "star::StarComponent";
 
-  StarComponent() = default;
-  virtual ~StarComponent() = default;
+  StarComponent();
+  virtual ~StarComponent();
   StarComponent(const StarComponent&) = delete;
   StarComponent& operator=(const StarComponent&) = delete;
 
@@ -33,21 +38,28 @@ class StarComponent {
   const std::vector<VariantActivity*>& activities() const { return activities_; }
   VariantActivity* findActivity(const std::string& name) const;
 
+  // The lifecycle. Each step is allowed from the states named, and refused otherwise with the
+  // reason (nothing changes):
+  //   configure  Created             -> Configured
+  //   start      Configured, Stopped -> Running
+  //   stop       Running             -> Stopped (from Error: joins what still runs, stays Error)
+  //   recover    Error               -> Configured
+  //   cleanup    Configured, Stopped -> Created (from Created: nothing to do)
+  // An activity whose hook fails puts the component in Error.
+
   // Applies the cfg and the overrides, loads the functionalities, connects the ports and runs
   // every activity's init(). On failure nothing stays connected or loaded, the state stays
   // Created and the reason names the file, line and key.
   Status configure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
                    Runtime& runtime);
   Status start();
-  // The two halves of start(), for a deployment that starts several components at once.
-  Status prepareStart();
-  Status launch();
   // Stops every activity and waits up to `bound` for each; a hang is reported in the result.
   Status stop(std::chrono::milliseconds bound = std::chrono::milliseconds(3000));
   // From Error: stops what still runs and returns to Configured.
   Status recover();
-  // Releases functionalities and disconnects ports; back to Created.
-  void cleanup();
+  // Releases functionalities and disconnects ports; back to Created. Refused while a thread
+  // runs (Running: stop first; Error: recover first).
+  Status cleanup();
 
   // Run-time plugin swap: every activity's functionality `entry.name` gets a new object of
   // `entry.plugin` (empty: the current plugin) with `entry.properties`. All are made and set up
@@ -64,8 +76,12 @@ class StarComponent {
   Status reconfigure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
                      std::vector<std::string>& needRestart);
 
-  // Called by an activity whose hook failed.
-  void activityFailed(VariantActivity& activity, const std::string& reason);
+  // Ends the deployment: tells the runner that it has finished, successfully or not, and why
+  // (in words; the fields of the result line come from addResultFields). Any thread may call
+  // it, typically an activity through component(); the first outcome reported wins.
+  void deploymentDone(bool success, std::string reason);
+  // Ends the deployment because this component gave up waiting: the result is "timeout".
+  void deploymentTimeout(std::string reason);
 
   // What this component adds to the deployment's result line (a JSON object), however the run
   // ended: done, failed, interrupted or timed out. The runner calls it once, after every
@@ -74,7 +90,6 @@ class StarComponent {
   virtual void addResultFields(nlohmann::json& /*fields*/) {}
   // Some activity's thread has not finished.
   bool threadsActive() const;
-  void addActivity(VariantActivity& activity) { activities_.push_back(&activity); }
 
  protected:
   template <class T>
@@ -87,27 +102,28 @@ class StarComponent {
   // refuses it otherwise, and reconfigure reports it as needing a restart). A component says no
   // for a functionality it prepares in an activity's setup(), such as a connection.
   virtual bool swappableAtRunTime(const std::string& /*name*/) const { return true; }
-  // Tells the runner that this deployment has finished, successfully or not, and why (in words;
-  // the fields of the result line come from addResultFields).
-  void deploymentDone(bool success, std::string reason);
-  // Tells the runner that this component gave up waiting: the result is "timeout".
-  void deploymentTimeout(std::string reason);
   const Logger& logger() const { return logger_; }
 
  private:
-  Status applyConfig(const ComponentConfig& cfg, Runtime& runtime);
-  Status loadFunctionalities(const ComponentConfig& cfg, Runtime& runtime);
-  Status connectPorts(const ComponentConfig& cfg, Runtime& runtime);
-  Expected<ComponentConfig> withOverrides(const ComponentConfig& cfg,
-                                          const std::vector<Override>& overrides) const;
+  friend class VariantActivity;  // registers itself, reports its failure
+  friend class Deployment;       // starts several components at once
+
+  // The two halves of start(): a deployment prepares every component (subscribers accept
+  // samples from then on) before it launches any thread.
+  Status prepareStart();
+  Status launch();
+  void addActivity(VariantActivity& activity) { activities_.push_back(&activity); }
+  // Called by an activity whose hook failed.
+  void activityFailed(VariantActivity& activity, const std::string& reason);
+  // Undoes configure: activities back to Created, ports disconnected, functionalities dropped.
+  void release();
 
   std::string name_;
   Logger logger_ = makeLogger("component");
   Runtime* runtime_ = nullptr;
   PropertySet properties_;
   std::vector<VariantActivity*> activities_;
-  std::vector<PortBase*> connected_;
-  ComponentConfig effective_;  // what configure() applied (overrides included), for reconfigure
+  std::unique_ptr<detail::Configurator> configurator_;
   std::atomic<State> state_{State::Created};
   mutable std::mutex mutex_;
   std::string errorReason_;

@@ -22,10 +22,6 @@
 
 #include "star/Status.hpp"
 
-namespace tinyxml2 {
-class XMLElement;
-}
-
 namespace star {
 
 struct Source {
@@ -85,10 +81,6 @@ Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entri
 Expected<ComponentConfig> parseComponentConfig(const std::string& path);
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
                                                    const std::string& nameForErrors);
-
-// The children of a <component> element in another file (a deployment's layer over a cfg).
-Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
-                                                const std::string& file);
 
 // Sets `entry` in `list`: replaces the entry of the same name, or appends it.
 void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry);

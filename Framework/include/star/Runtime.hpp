@@ -44,7 +44,6 @@ class Runtime {
   // The transport of that name: inprocess, one added, or the plugin star_transport_<name>
   // (loaded on first use). nullptr and `why` when there is none.
   Transport* transport(const std::string& name, std::string* why = nullptr);
-  void addTransport(std::shared_ptr<Transport> t);
 
   // Called from any thread. The first outcome wins; later ones are logged only.
   void reportDone(const std::string& who, bool success, std::string result);

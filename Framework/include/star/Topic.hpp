@@ -14,6 +14,7 @@
 
 #include "star/Logging.hpp"
 #include "star/Status.hpp"
+#include "star/TopicTypeName.hpp"
 
 namespace star {
 
@@ -26,7 +27,6 @@ struct Semantics {
   static Semantics queue(size_t n) { return {Kind::Queue, n}; }
   // "latest" or "queue(N)" with 1 <= N <= 100000.
   static Expected<Semantics> parse(const std::string& text);
-  std::string text() const;
 };
 
 enum class ReadResult { NoData, OldData, NewData };
@@ -78,12 +78,6 @@ class PortBase {
   Direction direction_;
   std::type_index type_;
   std::string typeName_;
-};
-
-// Names a message type in errors; message headers may specialise it.
-template <class T>
-struct TopicTypeName {
-  static std::string get() { return typeid(T).name(); }
 };
 
 class SubscriberBase : public PortBase {

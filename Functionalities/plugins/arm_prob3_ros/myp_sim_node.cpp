@@ -39,7 +39,7 @@
 
 #include "star/ArmInterface.hpp"
 #include "star/Config.hpp"
-#include "star/Plugin.hpp"
+#include "star/PluginSetup.hpp"
 #include "star/ros/MasterUri.hpp"
 
 namespace {
@@ -50,19 +50,15 @@ constexpr double kDeg = 180.0 / M_PI;
 template <class T>
 std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& name,
                               star::Clock& clock) {
-  auto made = loader.create<T>(name);
-  if (!made) throw std::runtime_error(made.reason());
-  auto cfg = star::findConfigFile("plugins/" + name + ".xml");
-  if (cfg) {
+  std::vector<star::PropertyEntry> properties;
+  if (auto cfg = star::findConfigFile("plugins/" + name + ".xml")) {
     auto props = star::parseFunctionalityConfig(cfg.value());
     if (!props) throw std::runtime_error(props.reason());
-    if (auto s =
-            star::applyProperties(made.value()->properties(), props->properties, "plugin " + name);
-        !s)
-      throw std::runtime_error(s.reason());
+    properties = props->properties;
   }
-  if (auto s = made.value()->start({&clock, star::makeLogger("myp-sim-node." + name), name}); !s)
-    throw std::runtime_error(name + ": " + s.reason());
+  auto made = star::startPlugin<T>(loader, name, properties,
+                                   {&clock, star::makeLogger("myp-sim-node." + name), name});
+  if (!made) throw std::runtime_error(made.reason());
   return made.value();
 }
 

@@ -1,5 +1,7 @@
 #include "Scene.hpp"
 
+#include <tinyxml2.h>
+
 #include <cmath>
 #include <sstream>
 

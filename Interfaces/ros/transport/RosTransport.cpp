@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "star/Plugin.hpp"
+#include "star/Topic.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"

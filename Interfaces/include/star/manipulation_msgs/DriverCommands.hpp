@@ -6,7 +6,7 @@
 // gone, without restarting the process.
 #include <string>
 
-#include "star/Topic.hpp"
+#include "star/TopicTypeName.hpp"
 
 namespace star::manipulation_msgs {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "star/Topic.hpp"
+#include "star/TopicTypeName.hpp"
 
 namespace star::manipulation_msgs {
 

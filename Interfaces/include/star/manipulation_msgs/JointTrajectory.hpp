@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "star/Topic.hpp"
+#include "star/TopicTypeName.hpp"
 
 namespace star::manipulation_msgs {
 

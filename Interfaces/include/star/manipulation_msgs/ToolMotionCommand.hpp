@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "star/Topic.hpp"
+#include "star/TopicTypeName.hpp"
 #include "star/Transform3D.hpp"
 
 namespace star::manipulation_msgs {

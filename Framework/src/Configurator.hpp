@@ -1,0 +1,122 @@
+#pragma once
+// The configuration engine of a component, inside the framework: it turns a cfg (with the
+// --set overrides) into property values, port bindings, functionality objects and connected
+// ports, undoes that, and works out what a reload changes. StarComponent keeps the lifecycle
+// and calls it; the functions that compute without touching a component's state are free so
+// that they can be tested without threads.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "star/Activity.hpp"
+#include "star/Config.hpp"
+
+namespace star {
+
+class StarComponent;
+
+namespace detail {
+
+// Every property of `set` that must be given is. `where` is the element the property belongs
+// in (the component's, the activity's or the functionality's), so that the error points at
+// where to add it; nothing is placed when it is empty.
+Status checkRequired(const PropertySet& set, const std::string& owner, const Source& where);
+
+// The cfg is for the component deployed as `component`.
+Status checkCfgName(const ComponentConfig& cfg, const std::string& component);
+
+// The --set overrides of `component` laid over `cfg` as entries of their own (their source
+// is "--set TEXT"), so that they pass exactly the checks of a file's entries.
+// Component.Name.Property goes to activity Name if there is one, else to the component-level
+// entry of functionality Name (which reaches that slot in every activity); anything else is an
+// error naming what the component has.
+Expected<ComponentConfig> withOverrides(const ComponentConfig& cfg,
+                                        const std::vector<Override>& overrides,
+                                        const std::string& component,
+                                        const std::vector<VariantActivity*>& activities);
+
+// What the cfg says for one activity's slot: the plugin, where that was said, and the entries
+// whose properties apply, in order: the activity's own first, then component-level ones, which
+// hold the --set overrides and so must come last. The plugin is the last one named, else the
+// code's default.
+struct SlotConfig {
+  std::string plugin;
+  Source pluginSource;
+  std::vector<const FunctionalityEntry*> entries;
+};
+SlotConfig slotConfig(const ComponentConfig& cfg, const VariantActivity& activity,
+                      const FunctionalitySlot& slot);
+
+// The properties a list of entries ends up setting, by name (later entries win), sorted.
+std::vector<PropertyEntry> mergedProperties(const std::vector<const FunctionalityEntry*>& entries);
+
+// What a reload from `applied` (what configure applied) to `next` does. A functionality whose
+// plugin, merged properties or input files changed is swapped, unless `swappable` says no for
+// its name; everything else that changed is read at configure time only and named in
+// needRestart ("C.A: ports"). `complete`: nothing waits for a restart among the
+// functionalities, so the record may take the new ones (recordReload).
+struct ReloadPlan {
+  struct Swap {
+    std::string activity;
+    FunctionalityEntry entry;  // the plugin and the merged properties
+  };
+  std::vector<Swap> swaps;
+  std::vector<std::string> needRestart;
+  bool complete = true;
+};
+ReloadPlan planReload(const ComponentConfig& applied, const ComponentConfig& next,
+                      const std::string& component, const std::vector<VariantActivity*>& activities,
+                      const std::function<bool(const std::string&)>& swappable);
+
+// What runs after a complete reload: the new functionalities, the old rest (so that a later
+// reload still names what waits for a restart).
+void recordReload(ComponentConfig& applied, const ComponentConfig& next);
+
+// The engine's state for one component: what it applied and which ports it connected.
+class Configurator {
+ public:
+  explicit Configurator(StarComponent& component) : component_(component) {}
+  Configurator(const Configurator&) = delete;
+  Configurator& operator=(const Configurator&) = delete;
+
+  // Resets every property to its default, applies the cfg and the overrides, makes and sets up
+  // every functionality and connects every port. On failure nothing stays connected or made,
+  // and the reason names the file, the line and the key.
+  Status apply(const ComponentConfig& cfg, const std::vector<Override>& overrides,
+               Runtime& runtime);
+  // Disconnects the ports and drops the functionalities.
+  void release();
+  bool applied() const { return runtime_ != nullptr; }
+
+  // Makes and sets up a new object for every slot `entry.name` (of `activity` only, if not
+  // empty), all before any is offered, and offers them to their slots. A failure offers none.
+  struct Offered {
+    std::string plugin;
+    size_t slots = 0;
+  };
+  Expected<Offered> offerSwap(const FunctionalityEntry& entry, const std::string& activity);
+
+  // The reload: `swap` is called for each functionality to swap, in order (the first failure
+  // is returned); what needs a restart is added to `needRestart`.
+  Status reload(const ComponentConfig& cfg, const std::vector<Override>& overrides,
+                const std::function<bool(const std::string&)>& swappable,
+                const std::function<Status(const FunctionalityEntry&, const std::string&)>& swap,
+                std::vector<std::string>& needRestart);
+
+ private:
+  Status applyEntries(const ComponentConfig& cfg);
+  Status makeFunctionalities(const ComponentConfig& cfg);
+  Status connectPorts(const ComponentConfig& cfg);
+  Expected<std::shared_ptr<void>> make(FunctionalitySlot& slot, const std::string& plugin,
+                                       const Source& pluginSource,
+                                       const std::vector<const FunctionalityEntry*>& entries);
+
+  StarComponent& component_;
+  Runtime* runtime_ = nullptr;
+  std::vector<PortBase*> connected_;
+  ComponentConfig applied_;  // overrides included, for reload
+};
+
+}  // namespace detail
+}  // namespace star
