@@ -311,9 +311,9 @@ Expected<std::shared_ptr<void>> Configurator::make(
   std::vector<PropertyEntry> properties;
   for (const FunctionalityEntry* fe : entries)
     properties.insert(properties.end(), fe->properties.begin(), fe->properties.end());
-  if (Status s = setUpPlugin(*slot.as(raw.value()), properties,
-                             FunctionalityContext{&runtime_->clock(), makeLogger(where), where},
-                             "functionality " + where + " (plugin " + plugin + ")", pluginSource);
+  if (Status s = setUp(*slot.as(raw.value()), properties,
+                       FunctionalityContext{&runtime_->clock(), makeLogger(where), where},
+                       "functionality " + where + " (plugin " + plugin + ")", pluginSource);
       !s)
     return s;
   return raw.value();

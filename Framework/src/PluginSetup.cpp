@@ -4,12 +4,12 @@
 
 #include "Configurator.hpp"
 
-namespace star {
+namespace star::detail {
 
-Status setUpPlugin(Functionality& f, const std::vector<PropertyEntry>& properties,
-                   FunctionalityContext context, const std::string& owner, const Source& namedAt) {
+Status setUp(Functionality& f, const std::vector<PropertyEntry>& properties,
+             FunctionalityContext context, const std::string& owner, const Source& namedAt) {
   if (Status s = applyProperties(f.properties(), properties, owner); !s) return s;
-  if (Status s = detail::checkRequired(f.properties(), owner, namedAt); !s) return s;
+  if (Status s = checkRequired(f.properties(), owner, namedAt); !s) return s;
   Status s = Status::Ok();
   try {
     s = f.start(std::move(context));
@@ -22,4 +22,19 @@ Status setUpPlugin(Functionality& f, const std::vector<PropertyEntry>& propertie
                          (s.reason().empty() ? "(the plugin gave no reason)" : s.reason()));
 }
 
-}  // namespace star
+Status setUpPlugin(Functionality& f, const std::string& plugin, const PluginSettings& settings,
+                   FunctionalityContext context) {
+  std::string file = settings.cfgFile;
+  if (file.empty())
+    if (auto shipped = findConfigFile("plugins/" + plugin + ".xml")) file = shipped.value();
+  std::vector<PropertyEntry> properties;
+  if (!file.empty()) {
+    auto cfg = parseFunctionalityConfig(file);
+    if (!cfg) return cfg.status();
+    properties = cfg->properties;
+  }
+  properties.insert(properties.end(), settings.properties.begin(), settings.properties.end());
+  return setUp(f, properties, std::move(context), "plugin " + plugin, Source{file, 0});
+}
+
+}  // namespace star::detail

@@ -309,19 +309,9 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
 
   // Load the plugin and give it its properties, as a deployment would.
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
-  if (cfgFile.empty()) {
-    auto shipped = findConfigFile("plugins/" + plugin + ".xml");
-    if (shipped) cfgFile = shipped.value();
-  }
-  std::vector<PropertyEntry> properties;
-  if (!cfgFile.empty()) {
-    auto cfg = parseFunctionalityConfig(cfgFile);
-    if (!cfg) return usage(cfg.reason());
-    properties = cfg->properties;
-  }
   setLogLevel("warn");
   RealtimeClock clock;
-  auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, properties,
+  auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, {cfgFile, {}},
                                                   {&clock, makeLogger(plugin), plugin});
   if (!made) return usage(made.reason());
   ArmKinematicsInterface& k = *made.value();
@@ -350,20 +340,10 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   }
   // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
   // refuse answers that collide.
-  if (collisionCfg.empty()) {
-    auto shipped = findConfigFile("plugins/fcl_collision.xml");
-    if (shipped) collisionCfg = shipped.value();
-  }
-  std::vector<PropertyEntry> collisionProperties;
-  if (!collisionCfg.empty()) {
-    auto cfg = parseFunctionalityConfig(collisionCfg);
-    if (!cfg) return usage(cfg.reason());
-    collisionProperties = cfg->properties;
-  }
-  if (!scene.empty()) collisionProperties.push_back({"Scene", scene, Source{"--scene", 0}});
-  auto madeCollision =
-      startPlugin<CollisionInterface>(loader, "fcl_collision", collisionProperties,
-                                      {&clock, makeLogger("fcl_collision"), "fcl_collision"});
+  PluginSettings collision{collisionCfg, {}};
+  if (!scene.empty()) collision.properties.push_back({"Scene", scene, Source{"--scene", 0}});
+  auto madeCollision = startPlugin<CollisionInterface>(
+      loader, "fcl_collision", collision, {&clock, makeLogger("fcl_collision"), "fcl_collision"});
   if (!madeCollision) return usage(madeCollision.reason());
   CollisionInterface& c = *madeCollision.value();
   Dismiss dismissCollision{c};

@@ -92,6 +92,7 @@ struct DriverRig {
       for (star::PortBase* p : std::initializer_list<star::PortBase*>{
                &commandOut, &jointStateOut, &statusIn, &setpointsIn, &jointStateIn})
         runtime.inProcess().disconnect(*p);
+      if (driver->state() == star::State::Error) driver->recover();  // cleanup needs it stopped
       driver->cleanup();
     }
   }

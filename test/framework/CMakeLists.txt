@@ -11,12 +11,14 @@ endforeach()
 add_executable(framework_tests
   test_clock_timing.cpp
   test_config.cpp
+  test_configurator.cpp
   test_lifecycle.cpp
   test_plugins.cpp
   test_star_deploy.cpp
   test_topics.cpp)
+# Framework/src: the configurator's unit tests reach its internal header.
 target_include_directories(framework_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                           ${CMAKE_SOURCE_DIR}/test/common)
+                           ${CMAKE_SOURCE_DIR}/test/common ${CMAKE_SOURCE_DIR}/Framework/src)
 target_link_libraries(framework_tests PRIVATE star_framework GTest::gmock GTest::gtest_main)
 target_compile_definitions(framework_tests PRIVATE
   STAR_TEST_PLUGIN_DIR="${STAR_TEST_PLUGIN_DIR}"

@@ -20,13 +20,17 @@ inline star::PluginLoader testLoader() {
   return star::PluginLoader({STAR_TEST_PLUGIN_DIR, STAR_BUILD_LIB_DIR});
 }
 
+// Takes a component back to Created from any state: stopped, recovered from Error, cleaned up.
+inline void tearDown(star::StarComponent& c) {
+  c.stop();
+  if (c.state() == star::State::Error) c.recover();
+  c.cleanup();
+}
+
 // Stops a component when the test leaves, whatever happens.
 struct StopOnExit {
   star::StarComponent& c;
-  ~StopOnExit() {
-    c.stop();
-    c.cleanup();
-  }
+  ~StopOnExit() { tearDown(c); }
 };
 
 }  // namespace startest

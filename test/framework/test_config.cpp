@@ -1,4 +1,8 @@
 // cfg parsing and validation: every error names the file, the line and the key.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "ConfigComponent.hpp"
@@ -8,6 +12,7 @@ namespace {
 
 using star::Status;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using startest::ConfigComponent;
 
@@ -208,13 +213,18 @@ TEST(Overrides, InvalidValuesAndPathsAreRefused) {
   }
 }
 
-TEST(Topics, TypeMismatchIsAConfigureErrorNamingBothPorts) {
+// A message type without a star::TopicTypeName specialisation.
+struct Count {
+  int n = 0;
+};
+
+TEST(Topics, TypeMismatchIsAConfigureErrorNamingBothPortsAndTheirTypes) {
   class IntActivity final : public star::SporadicActivity {
    public:
     explicit IntActivity(star::StarComponent& c) : SporadicActivity(c, "Ints") {
       registerSubscriber(in);
     }
-    star::VSubscriber<int> in{"in"};
+    star::VSubscriber<Count> in{"in"};
   };
   class IntComponent final : public star::StarComponent {
    public:
@@ -240,15 +250,45 @@ TEST(Topics, TypeMismatchIsAConfigureErrorNamingBothPorts) {
   EXPECT_THAT(s.reason(), HasSubstr("Consumer.Ints.in"));
   EXPECT_THAT(s.reason(), HasSubstr("Comp.Work.out"));
   EXPECT_THAT(s.reason(), HasSubstr("'shared'"));
+  // The types as written in C++, not as mangled by the compiler, and how to name one.
+  EXPECT_THAT(s.reason(), HasSubstr("carries (anonymous namespace)::Count but"));
+  EXPECT_THAT(s.reason(), HasSubstr("carries double"));
+  EXPECT_THAT(s.reason(), HasSubstr("specialising star::TopicTypeName<T>"));
   producer.cleanup();
 }
 
 TEST(Config, FindConfigFileSearchesStarCfgPath) {
   auto found = star::findConfigFile("examples/Ticker.xml", {STAR_SOURCE_DIR "/cfg"});
   ASSERT_TRUE(found.ok()) << found.reason();
-  auto missing = star::findConfigFile("nothing-here.xml", {"/tmp/a", "/tmp/b"});
+  auto missing = star::findConfigFile("nothing-here.xml", {"/tmp/a", "/tmp/b/"});
   ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(missing.reason(), HasSubstr("/tmp/a/nothing-here.xml"));
   EXPECT_THAT(missing.reason(), HasSubstr("/tmp/b/nothing-here.xml"));
+  EXPECT_THAT(missing.reason(), Not(HasSubstr("//")));
+}
+
+// docs/configuration.md: the working directory first, then STAR_CFG_PATH, then the folders
+// around the including file; a miss names every folder searched, the working directory too.
+TEST(Config, FindConfigFileLooksInTheWorkingDirectoryFirstAndNamesItWhenMissing) {
+  const std::string name = "star_cfg_search_order.xml";
+  const std::string other = ::testing::TempDir() + "/star_cfg_search_order";
+  std::filesystem::create_directories(other);
+  std::ofstream(other + "/" + name) << "<component name=\"C\"/>";
+  auto elsewhere = star::findConfigFile(name, {other});
+  ASSERT_TRUE(elsewhere.ok()) << elsewhere.reason();
+  EXPECT_EQ(elsewhere.value(), other + "/" + name);
+  std::ofstream(name) << "<component name=\"C\"/>";
+  auto here = star::findConfigFile(name, {other});
+  std::remove(name.c_str());
+  ASSERT_TRUE(here.ok()) << here.reason();
+  EXPECT_EQ(here.value(), name);
+
+  char cwd[4096];
+  ASSERT_NE(getcwd(cwd, sizeof cwd), nullptr);
+  auto missing = star::findConfigFile("nothing-here.xml", {other});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(missing.reason(), HasSubstr("(searched " + std::string(cwd) + "/nothing-here.xml, "));
+  EXPECT_THAT(missing.reason(), HasSubstr(other + "/nothing-here.xml"));
 }
 
 // A deployment's layer over a cfg: what each kind of entry keeps and what it replaces.

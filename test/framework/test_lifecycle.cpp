@@ -53,8 +53,7 @@ struct Rig {
   TwoActivities c;
   ~Rig() {  // also when an assertion returned early: no thread outlives its activity
     c.a.releaseHang = true;
-    c.stop();
-    c.cleanup();
+    startest::tearDown(c);
   }
   Status configure() {
     return c.configure(startest::cfgFromText("<component name=\"Two\"/>"), {}, runtime);
@@ -91,6 +90,43 @@ TEST(Lifecycle, NormalTransitions) {
   ASSERT_TRUE(r.c.stop().ok());
   EXPECT_EQ(r.c.a.quits, 2);
   r.c.cleanup();
+  EXPECT_EQ(r.c.state(), State::Created);
+}
+
+// The guards, as RTT's TaskCore keeps them: cleanup only from a stopped component, each
+// refusal naming the state and what to do, and nothing changed by it.
+TEST(Lifecycle, CleanupOnlyFromAStoppedState) {
+  Rig r;
+  ASSERT_TRUE(r.configure().ok());
+  Status again = r.configure();
+  ASSERT_FALSE(again.ok());
+  EXPECT_THAT(again.reason(), HasSubstr("Two: cannot configure from state Configured"));
+  ASSERT_TRUE(r.c.start().ok());
+  Status s = r.c.cleanup();
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.reason(), HasSubstr("Two: cannot clean up from state Running"));
+  EXPECT_THAT(s.reason(), HasSubstr("stop it first"));
+  EXPECT_EQ(r.c.state(), State::Running);
+  const int before = r.c.a.tasks;
+  ASSERT_TRUE(r.waitFor([&] { return r.c.a.tasks > before + 2; }));  // still running
+  ASSERT_TRUE(r.c.stop().ok());
+  ASSERT_TRUE(r.c.cleanup().ok());
+  EXPECT_EQ(r.c.state(), State::Created);
+  EXPECT_TRUE(r.c.cleanup().ok());  // nothing left to undo
+
+  r.c.a.failTaskAt = r.c.a.tasks + 2;
+  ASSERT_TRUE(r.configure().ok());
+  ASSERT_TRUE(r.c.start().ok());
+  ASSERT_TRUE(r.waitFor([&] { return r.c.state() == State::Error; }));
+  ASSERT_TRUE(r.c.stop().ok());
+  s = r.c.cleanup();
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.reason(), HasSubstr("cannot clean up from state Error"));
+  EXPECT_THAT(s.reason(), HasSubstr("recover it first"));
+  EXPECT_EQ(r.c.state(), State::Error);
+  r.c.a.failTaskAt = -1;
+  ASSERT_TRUE(r.c.recover().ok());
+  ASSERT_TRUE(r.c.cleanup().ok());
   EXPECT_EQ(r.c.state(), State::Created);
 }
 

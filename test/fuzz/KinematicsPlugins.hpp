@@ -20,11 +20,9 @@ inline star::Expected<std::shared_ptr<star::ArmKinematicsInterface>> startKinema
     const std::string& plugin, const std::string& urdf = STAR_SOURCE_DIR "/urdf/prob3.urdf") {
   static star::PluginLoader loader({STAR_FUZZ_PLUGIN_DIR});
   static star::RealtimeClock clock;
-  auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  if (!cfg) return cfg.status();
-  std::vector<star::PropertyEntry> properties = cfg->properties;
-  properties.push_back({"Urdf", urdf, star::Source{"fuzz target", 0}});
-  return star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, properties,
+  const star::PluginSettings settings{STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml",
+                                      {{"Urdf", urdf, star::Source{"fuzz target", 0}}}};
+  return star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, settings,
                                                          {&clock, nullptr, plugin});
 }
 

@@ -24,12 +24,10 @@ inline LoadedKinematics loadKinematics(const std::string& plugin,
   static star::RealtimeClock clock;  // outlives every plugin made here
   LoadedKinematics out;
   star::PluginLoader loader({STAR_BUILD_LIB_DIR});
-  std::vector<star::PropertyEntry> properties;
-  auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  if (cfg) properties = cfg->properties;
+  star::PluginSettings settings{STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml", {}};
   for (const auto& [key, value] : overrides)
-    properties.push_back({key, value, star::Source{"test override", 0}});
-  auto made = star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, properties,
+    settings.properties.push_back({key, value, star::Source{"test override", 0}});
+  auto made = star::startPlugin<star::ArmKinematicsInterface>(loader, plugin, settings,
                                                               {&clock, nullptr, plugin});
   if (made) out.k = made.value();
   out.status = made.status();

@@ -13,7 +13,10 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
-inline constexpr uint32_t kPluginAbiVersion = 4;
+// 5: StarComponent's configuration engine moved inside the framework (its layout changed),
+//    the activity lifecycle private, deploymentDone public, cleanup() returns a Status,
+//    XmlFile.hpp's functions out of line, Semantics::text and Runtime::addTransport gone.
+inline constexpr uint32_t kPluginAbiVersion = 5;
 
 extern "C" {
 struct StarPluginExport {

@@ -50,13 +50,7 @@ constexpr double kDeg = 180.0 / M_PI;
 template <class T>
 std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& name,
                               star::Clock& clock) {
-  std::vector<star::PropertyEntry> properties;
-  if (auto cfg = star::findConfigFile("plugins/" + name + ".xml")) {
-    auto props = star::parseFunctionalityConfig(cfg.value());
-    if (!props) throw std::runtime_error(props.reason());
-    properties = props->properties;
-  }
-  auto made = star::startPlugin<T>(loader, name, properties,
+  auto made = star::startPlugin<T>(loader, name, {},
                                    {&clock, star::makeLogger("myp-sim-node." + name), name});
   if (!made) throw std::runtime_error(made.reason());
   return made.value();
