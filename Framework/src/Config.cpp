@@ -2,9 +2,9 @@
 
 #include <sys/stat.h>
 #include <tinyxml2.h>
-#include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 
 #include "SearchPath.hpp"
@@ -326,9 +326,10 @@ Expected<std::string> findConfigFile(const std::string& name,
   // The working directory first, as a shell would, then STAR_CFG_PATH, then the folders
   // around the file that names this one.
   if (isFile(name)) return name;
-  std::vector<char> cwd(4096, '\0');
-  std::string searched = getcwd(cwd.data(), cwd.size()) ? detail::joinPath(cwd.data(), name)
-                                                        : name + " (the working directory)";
+  std::error_code noCwd;
+  const std::filesystem::path cwd = std::filesystem::current_path(noCwd);
+  std::string searched =
+      noCwd ? name + " (in the working directory)" : detail::joinPath(cwd.string(), name);
   const std::vector<std::string> cfgPath = detail::searchPathFromEnvironment("STAR_CFG_PATH");
   std::vector<std::string> dirs = cfgPath;
   dirs.insert(dirs.end(), extraDirs.begin(), extraDirs.end());

@@ -14,6 +14,7 @@ add_executable(framework_tests
   test_configurator.cpp
   test_lifecycle.cpp
   test_plugins.cpp
+  test_public_headers.cpp
   test_star_deploy.cpp
   test_topics.cpp)
 # Framework/src: the configurator's unit tests reach its internal header.

@@ -106,8 +106,9 @@ Expected<Override> parseOverride(const std::string& text);
 // cfg/deployments names files in cfg/). For findConfigFile's extraDirs.
 std::vector<std::string> foldersAround(const std::string& file);
 
-// Finds a cfg-relative file: as given if absolute or present, else in each STAR_CFG_PATH
-// directory, then in `extraDirs`.
+// Finds a cfg-relative file: as given if absolute or present from the working directory, else
+// in each STAR_CFG_PATH directory, then in `extraDirs`. Not found: the error names every path
+// tried, the working directory's first.
 Expected<std::string> findConfigFile(const std::string& name,
                                      const std::vector<std::string>& extraDirs = {});
 
