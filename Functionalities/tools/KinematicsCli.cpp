@@ -14,7 +14,7 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
-#include "star/Plugin.hpp"
+#include "star/PluginSetup.hpp"
 
 namespace star::tools {
 
@@ -33,9 +33,11 @@ json failure(const std::string& why) { return json{{"ok", false}, {"error", why}
 // from the shipped plugins/PLUGIN.xml. A file names its plugin (plugin="..."): it decides the
 // plugin when the user named none (`pluginGiven` false), and one naming another plugin is
 // refused. No shipped file is said on `err`: the plugin then runs with its own defaults.
-Expected<std::vector<PropertyEntry>> pluginProperties(std::string& plugin, bool pluginGiven,
-                                                      std::string file, const char* option,
-                                                      std::ostream& err) {
+// The cfg file plugin `plugin` runs with: `file` if given (its plugin= attribute names the
+// plugin when --plugin does not, and must agree when it does), else the shipped
+// plugins/<plugin>.xml; empty, with a warning, when there is none (built-in defaults).
+Expected<std::string> pluginCfgFile(std::string& plugin, bool pluginGiven, std::string file,
+                                    const char* option, std::ostream& err) {
   const bool fileGiven = !file.empty();
   if (!fileGiven) {
     auto shipped = findConfigFile("plugins/" + plugin + ".xml");
@@ -43,7 +45,7 @@ Expected<std::vector<PropertyEntry>> pluginProperties(std::string& plugin, bool 
       err << "star-kinematics: warning: plugin " << plugin
           << " runs with its built-in defaults: " << shipped.reason() << " (give " << option
           << " FILE)\n";
-      return std::vector<PropertyEntry>{};
+      return std::string();
     }
     file = shipped.value();
   }
@@ -56,7 +58,7 @@ Expected<std::vector<PropertyEntry>> pluginProperties(std::string& plugin, bool 
                            (fileGiven ? ": leave --plugin out to run " + cfg->plugin +
                                             ", or give " + plugin + "'s own cfg"
                                       : ""));
-  return std::move(cfg->properties);
+  return file;
 }
 
 bool failed(const json& j) { return j.contains("ok") && j["ok"] == false; }
@@ -347,17 +349,14 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   setLogLevel(logLevel);  // before the loggers are made
 
   // Load the plugin and give it its properties, as a deployment would.
-  auto properties = pluginProperties(plugin, app.count("--plugin") > 0, cfgFile, "--cfg", err);
-  if (!properties) return usage(properties.reason());
+  auto pluginCfg = pluginCfgFile(plugin, app.count("--plugin") > 0, cfgFile, "--cfg", err);
+  if (!pluginCfg) return usage(pluginCfg.reason());
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
-  auto made = loader.create<ArmKinematicsInterface>(plugin);
+  RealtimeClock clock;
+  auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, {pluginCfg.value(), {}},
+                                                  {&clock, makeLogger(plugin), plugin});
   if (!made) return usage(made.reason());
   ArmKinematicsInterface& k = *made.value();
-  if (Status s = applyProperties(k.properties(), properties.value(), "plugin " + plugin); !s)
-    return usage(s.reason());
-  RealtimeClock clock;
-  if (Status s = k.start({&clock, makeLogger(plugin), plugin}); !s)
-    return usage("plugin " + plugin + ": setup failed: " + s.reason());
   struct Dismiss {
     Functionality& f;
     ~Dismiss() { f.dismiss(); }
@@ -384,23 +383,15 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
   // refuse answers that collide.
   std::string collisionPlugin = "fcl_collision";
-  auto collisionProperties =
-      pluginProperties(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
-  if (!collisionProperties) return usage(collisionProperties.reason());
-  auto madeCollision = loader.create<CollisionInterface>(collisionPlugin);
+  auto collisionFile =
+      pluginCfgFile(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
+  if (!collisionFile) return usage(collisionFile.reason());
+  PluginSettings collision{collisionFile.value(), {}};
+  if (!scene.empty()) collision.properties.push_back({"Scene", scene, Source{"--scene", 0}});
+  auto madeCollision = startPlugin<CollisionInterface>(
+      loader, collisionPlugin, collision, {&clock, makeLogger(collisionPlugin), collisionPlugin});
   if (!madeCollision) return usage(madeCollision.reason());
   CollisionInterface& c = *madeCollision.value();
-  if (Status s =
-          applyProperties(c.properties(), collisionProperties.value(), "plugin " + collisionPlugin);
-      !s)
-    return usage(s.reason());
-  if (!scene.empty()) {
-    PropertyBase* sceneProperty = c.properties().find("Scene");
-    if (!sceneProperty) return usage("--scene: plugin " + collisionPlugin + " has no Scene");
-    if (Status s = sceneProperty->setFromText(scene); !s) return usage("--scene: " + s.reason());
-  }
-  if (Status s = c.start({&clock, makeLogger(collisionPlugin), collisionPlugin}); !s)
-    return usage("plugin " + collisionPlugin + ": setup failed: " + s.reason());
   Dismiss dismissCollision{c};
   if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
 

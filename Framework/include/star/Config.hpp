@@ -22,10 +22,6 @@
 
 #include "star/Status.hpp"
 
-namespace tinyxml2 {
-class XMLElement;
-}
-
 namespace star {
 
 struct Source {
@@ -86,10 +82,6 @@ Expected<ComponentConfig> parseComponentConfig(const std::string& path);
 Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
                                                    const std::string& nameForErrors);
 
-// The children of a <component> element in another file (a deployment's layer over a cfg).
-Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
-                                                const std::string& file);
-
 // Sets `entry` in `list`: replaces the entry of the same name, or appends it.
 void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry);
 
@@ -114,8 +106,9 @@ Expected<Override> parseOverride(const std::string& text);
 // cfg/deployments names files in cfg/). For findConfigFile's extraDirs.
 std::vector<std::string> foldersAround(const std::string& file);
 
-// Finds a cfg-relative file: as given if absolute or present, else in each STAR_CFG_PATH
-// directory, then in `extraDirs`.
+// Finds a cfg-relative file: as given if absolute or present from the working directory, else
+// in each STAR_CFG_PATH directory, then in `extraDirs`. Not found: the error names every path
+// tried, the working directory's first.
 Expected<std::string> findConfigFile(const std::string& name,
                                      const std::vector<std::string>& extraDirs = {});
 

@@ -13,10 +13,13 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
-// 5: ArmInterface: startTrajectory and disconnect for every arm, stop never disconnects;
-//    ArmKinematicsInterface: all-branch IK into a caller-owned JointSolutions buffer, the
-//    zero-seed IK overload in the base class.
-inline constexpr uint32_t kPluginAbiVersion = 5;
+// 5: one uniform ArmInterface (startTrajectory, disconnect; no takesWholeTrajectories),
+//    JointLimits in Interfaces; ArmKinematicsInterface: all-branch IK into a caller-owned
+//    JointSolutions buffer, the zero-seed IK overload in the base class.
+// 6: StarComponent's configuration engine moved inside the framework (its layout changed),
+//    the activity lifecycle private, deploymentDone public, cleanup() returns a Status,
+//    XmlFile.hpp's functions out of line, Semantics::text and Runtime::addTransport gone.
+inline constexpr uint32_t kPluginAbiVersion = 6;
 
 extern "C" {
 struct StarPluginExport {
