@@ -21,6 +21,10 @@ packages=(
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev python3-rosmaster   # roscpp, a real master
   libsensor-msgs-dev libtrajectory-msgs-dev   # the ROS transport's standard types
   python3-rosbag   # rosbag record / read, run by a ROS test
+  rviz ros-robot-state-publisher   # the RViz view (scripts/rviz-view.sh) and its TF
+  libnav-msgs-dev libvisualization-msgs-dev   # the ROS transport's Path and MarkerArray
+  libtf2-ros-dev   # the rviz test reads robot_state_publisher's TF with a tf2 listener
+  xvfb xauth imagemagick   # the rviz test: RViz on a virtual display (xvfb-run), a screenshot
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
   stress-ng   # CPU load for the realtime runs of scripts/load-test.sh (late driver cycles)

@@ -58,7 +58,10 @@ target_include_directories(star_ros_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
 # The ROS transport: framework topics as ROS topics, loaded as plugin star_transport_ros.
 pkg_check_modules(SENSOR_MSGS REQUIRED IMPORTED_TARGET sensor_msgs)
 pkg_check_modules(TRAJECTORY_MSGS REQUIRED IMPORTED_TARGET trajectory_msgs)
+pkg_check_modules(NAV_MSGS REQUIRED IMPORTED_TARGET nav_msgs)  # a viewer's Path (RViz)
+pkg_check_modules(VISUALIZATION_MSGS REQUIRED IMPORTED_TARGET visualization_msgs)  # MarkerArray
 add_library(star_transport_ros MODULE transport/RosTransport.cpp)
 target_link_libraries(star_transport_ros PRIVATE star_interfaces star_ros_common
   star_manipulation_msgs
-  PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS)
+  PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS PkgConfig::NAV_MSGS
+  PkgConfig::VISUALIZATION_MSGS)

@@ -13,7 +13,8 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
-inline constexpr uint32_t kPluginAbiVersion = 4;
+// 5: CollisionInterface::obstacles() (a view draws the scene the check uses).
+inline constexpr uint32_t kPluginAbiVersion = 5;
 
 extern "C" {
 struct StarPluginExport {

@@ -163,6 +163,7 @@ class PluginFclCollision final : public CollisionInterface {
   const std::vector<std::string>& jointNames() const override { return jointNames_; }
   const JointLimits& limits() const override { return limits_; }
   const std::vector<std::string>& bodies() const override { return bodyNames_; }
+  const std::vector<SceneObstacle>& obstacles() const override { return obstacles_; }
   double padding() const override { return padding_(); }
   double resolution() const override { return step_; }
   std::vector<std::string> inputFiles() const override {
@@ -496,6 +497,7 @@ class PluginFclCollision final : public CollisionInterface {
   double step_ = 0.01;
   int lastClosest_ = -1;  // index in pairs_ of the last clearance's closest pair
   std::string scenePath_;
+  std::vector<SceneObstacle> obstacles_;
   fcl::detail::GJKSolver_indep<double> solver_;
 };
 
@@ -633,6 +635,7 @@ Status PluginFclCollision::loadShapes(const std::string& urdfPath,
 
 Status PluginFclCollision::loadScene() {
   scenePath_.clear();
+  obstacles_.clear();
   if (scene_().empty()) return Status::Ok();
   auto path = findConfigFile(scene_());
   if (!path) return Status::Failure("property Scene: " + path.reason());
@@ -663,6 +666,7 @@ Status PluginFclCollision::loadScene() {
     s.body = static_cast<int>(bodyNames_.size());
     bodyNames_.push_back("scene:" + o.name);
     shapes_.push_back(s);
+    obstacles_.push_back(o);
   }
   return Status::Ok();
 }

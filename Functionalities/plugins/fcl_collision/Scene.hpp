@@ -6,23 +6,17 @@
 //     <cylinder name="post" radius="0.05" length="0.6" xyz="0.5 0.3 0.3"/>
 //     <sphere name="lamp" radius="0.1" xyz="0 0.6 0.8"/>
 //   </scene>
-#include <array>
 #include <string>
 #include <vector>
 
+#include "star/SceneObstacle.hpp"
 #include "star/Status.hpp"
 
 namespace star::collision {
 
-struct Obstacle {
-  enum class Kind { Box, Cylinder, Sphere, HalfSpace };
-  Kind kind = Kind::Box;
-  std::string name;
+// The interface's obstacle and where the file gave it, for messages.
+struct Obstacle : SceneObstacle {
   int line = 0;
-  std::array<double, 3> size{0, 0, 0};  // box: x y z; cylinder: radius, length; sphere: radius
-  std::array<double, 3> xyz{0, 0, 0}, rpy{0, 0, 0};
-  std::array<double, 3> normal{0, 0, 1};  // half-space, unit length
-  double offset = 0;                      // half-space
 };
 
 // Errors name the file, the line and the element or attribute.

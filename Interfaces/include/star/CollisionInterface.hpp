@@ -12,6 +12,7 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Functionality.hpp"
+#include "star/SceneObstacle.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
 namespace star {
@@ -76,6 +77,8 @@ class CollisionInterface : public Functionality {
 
   // The bodies: robot links (their URDF names) and scene obstacles ("scene:NAME").
   virtual const std::vector<std::string>& bodies() const = 0;
+  // The scene's obstacles as its file gave them, in the order of their "scene:NAME" bodies.
+  virtual const std::vector<SceneObstacle>& obstacles() const = 0;
   virtual double padding() const = 0;     // m added to every robot shape
   virtual double resolution() const = 0;  // m: largest motion of any robot point between checks
 

@@ -2,13 +2,18 @@
 // "ros" is a ROS 1 topic of the same name. Standard types where they exist, so that rostopic,
 // rosbag and RViz work on the same topics: joint_state as sensor_msgs/JointState,
 // joint_trajectory as trajectory_msgs/JointTrajectory; ToolMotionCommand and ArmStatus as the
-// project's star_manipulation_msgs. ROS is the distributed engine; nothing here is home-made
-// beyond the conversions.
+// project's star_manipulation_msgs. A viewer's messages (star::view_msgs, published by TcpView)
+// go out as what RViz draws: nav_msgs/Path, geometry_msgs/PoseStamped,
+// visualization_msgs/MarkerArray, and the robot's URDF as the parameter robot_description.
+// ROS is the distributed engine; nothing here is home-made beyond the conversions.
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <star_manipulation_msgs/ArmStatus.h>
 #include <star_manipulation_msgs/ToolMotionCommand.h>
 #include <trajectory_msgs/JointTrajectory.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <chrono>
 #include <cmath>
@@ -16,7 +21,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "star/Plugin.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
@@ -24,6 +31,10 @@
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
 #include "star/ros/MasterUri.hpp"
+#include "star/view_msgs/Path.hpp"
+#include "star/view_msgs/PoseStamped.hpp"
+#include "star/view_msgs/RobotDescription.hpp"
+#include "star/view_msgs/Shapes.hpp"
 
 namespace star::ros_transport {
 
@@ -173,6 +184,89 @@ mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
   return s;
 }
 
+// --- a viewer's messages (TcpView), publish only ------------------------------------------
+// Stamped with ROS time at sending, like joint_state, so that RViz matches them with the TF of
+// the joint states sent at the same moment.
+geometry_msgs::PoseStamped toRos(const view_msgs::PoseStamped& p) {
+  geometry_msgs::PoseStamped m;
+  m.header.stamp = ros::Time::now();
+  m.header.frame_id = p.frame;
+  m.pose = toRos(p.pose);
+  return m;
+}
+
+nav_msgs::Path toRos(const view_msgs::Path& p) {
+  nav_msgs::Path m;
+  m.header.stamp = ros::Time::now();
+  m.header.frame_id = p.frame;
+  m.poses.resize(p.poses.size());
+  for (size_t i = 0; i < p.poses.size(); ++i) {
+    m.poses[i].header = m.header;
+    m.poses[i].pose = toRos(p.poses[i]);
+  }
+  return m;
+}
+
+// The array replaces what the topic drew before: DELETEALL first, then one marker per shape
+// (namespace: the topic, id: the index), so a scene that lost an obstacle loses its marker.
+visualization_msgs::MarkerArray toRos(const view_msgs::Shapes& s, const std::string& topic) {
+  visualization_msgs::MarkerArray m;
+  visualization_msgs::Marker clear;
+  clear.header.frame_id = s.frame;
+  clear.ns = topic;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  m.markers.push_back(clear);
+  for (size_t i = 0; i < s.shapes.size(); ++i) {
+    const view_msgs::Shape& shape = s.shapes[i];
+    visualization_msgs::Marker k;
+    k.header.stamp = ros::Time::now();
+    k.header.frame_id = s.frame;
+    k.ns = topic;
+    k.id = int32_t(i);
+    using K = view_msgs::Shape::Kind;
+    k.type = shape.kind == K::Box      ? visualization_msgs::Marker::CUBE
+             : shape.kind == K::Sphere ? visualization_msgs::Marker::SPHERE
+                                       : visualization_msgs::Marker::CYLINDER;
+    k.action = visualization_msgs::Marker::ADD;
+    k.pose = toRos(shape.pose);
+    k.scale.x = shape.size[0], k.scale.y = shape.size[1], k.scale.z = shape.size[2];
+    k.color.r = shape.rgba[0], k.color.g = shape.rgba[1], k.color.b = shape.rgba[2];
+    k.color.a = shape.rgba[3];
+    k.text = shape.name;
+    m.markers.push_back(std::move(k));
+  }
+  return m;
+}
+
+template <class T, class RosT>
+class RosViewSink final : public VPublisher<T>::Sink {
+ public:
+  RosViewSink(const ros::Publisher& pub, std::string topic) : pub_(pub), topic_(std::move(topic)) {}
+  void write(const T& sample) override {
+    if constexpr (std::is_same_v<T, view_msgs::Shapes>)
+      pub_.publish(toRos(sample, topic_));
+    else
+      pub_.publish(toRos(sample));
+  }
+  size_t subscribers() const override { return pub_.getNumSubscribers(); }
+
+ private:
+  ros::Publisher pub_;
+  std::string topic_;
+};
+
+// robot_description is a parameter, not a topic, in ROS 1: robot_state_publisher and RViz's
+// RobotModel read it from the parameter server. Set on each write; no node subscribes to it.
+class RosParameterSink final : public VPublisher<view_msgs::RobotDescription>::Sink {
+ public:
+  explicit RosParameterSink(std::string name) : name_(std::move(name)) {}
+  void write(const view_msgs::RobotDescription& d) override { ros::param::set(name_, d.urdf); }
+  size_t subscribers() const override { return 0; }
+
+ private:
+  std::string name_;
+};
+
 // --- the transport -------------------------------------------------------------------------
 template <class T, class RosT>
 class RosSink final : public VPublisher<T>::Sink {
@@ -202,6 +296,7 @@ class RosTransport final : public Transport {
       return bind<mm::ToolMotionCommand, star_manipulation_msgs::ToolMotionCommand>(port, false);
     if (port.type() == typeid(mm::ArmStatus))  // latched: a late subscriber learns the state
       return bind<mm::ArmStatus, star_manipulation_msgs::ArmStatus>(port, true);
+    if (std::optional<Status> s = connectView(port)) return *s;
     return Status::Failure("port '" + port.path() + "': the ros transport has no ROS type for " +
                            port.typeName());
   }
@@ -244,6 +339,39 @@ class RosTransport final : public Transport {
     nh_ = std::make_unique<ros::NodeHandle>();
     spinner_ = std::make_unique<ros::AsyncSpinner>(1);
     spinner_->start();
+    return Status::Ok();
+  }
+
+  // A viewer's ports: publishers only (RViz is the reader), latched so that an RViz started
+  // later draws the last plan, goal and scene at once. nullopt: not a viewer's type.
+  std::optional<Status> connectView(PortBase& port) {
+    if (port.type() == typeid(view_msgs::Path))
+      return advertiseView<view_msgs::Path, nav_msgs::Path>(port);
+    if (port.type() == typeid(view_msgs::PoseStamped))
+      return advertiseView<view_msgs::PoseStamped, geometry_msgs::PoseStamped>(port);
+    if (port.type() == typeid(view_msgs::Shapes))
+      return advertiseView<view_msgs::Shapes, visualization_msgs::MarkerArray>(port);
+    if (port.type() != typeid(view_msgs::RobotDescription)) return std::nullopt;
+    if (Status s = publishOnly(port); !s) return s;
+    auto& pub = static_cast<VPublisher<view_msgs::RobotDescription>&>(port);
+    pub.addSink(std::make_unique<RosParameterSink>(port.topic()));
+    clearers_[&port] = [&pub] { pub.clearSinks(); };
+    return Status::Ok();
+  }
+
+  static Status publishOnly(const PortBase& port) {
+    if (port.direction() == PortBase::Direction::Publisher) return Status::Ok();
+    return Status::Failure("port '" + port.path() + "': the ros transport sends " +
+                           port.typeName() + " to viewers such as RViz but receives none");
+  }
+
+  template <class T, class RosT>
+  Status advertiseView(PortBase& port) {
+    if (Status s = publishOnly(port); !s) return s;
+    auto& pub = static_cast<VPublisher<T>&>(port);
+    pub.addSink(std::make_unique<RosViewSink<T, RosT>>(
+        nh_->advertise<RosT>(port.topic(), 10, /*latch=*/true), port.topic()));
+    clearers_[&port] = [&pub] { pub.clearSinks(); };
     return Status::Ok();
   }
 

@@ -1,0 +1,2 @@
+add_library(tcp_view MODULE TcpView.cpp TcpViewActivity.cpp SceneShapes.cpp)
+target_link_libraries(tcp_view PRIVATE star_interfaces nlohmann_json::nlohmann_json)

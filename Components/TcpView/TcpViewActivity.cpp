@@ -1,0 +1,183 @@
+#include "TcpViewActivity.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace star::tcp_view {
+
+TcpViewActivity::TcpViewActivity(StarComponent& owner)
+    : SporadicActivity(owner, "TcpViewActivity") {
+  registerProperty(urdf_);
+  registerProperty(frame_);
+  registerProperty(traceStep_);
+  registerProperty(tracePoints_);
+  registerProperty(tracePeriod_);
+  registerProperty(halfSpaceSide_);
+  registerProperty(obstacleColour_);
+  registerProperty(halfSpaceColour_);
+  registerFunctionality(kinematics_);
+  registerFunctionality(collision_);
+  registerSubscriber(
+      jointState_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onJointState(); });
+  registerSubscriber(
+      trajectory_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onTrajectory(); });
+  registerSubscriber(
+      command_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onToolCommand(); });
+  registerPublisher(jointStates_);
+  registerPublisher(description_);
+  registerPublisher(plannedPath_);
+  registerPublisher(executedPath_);
+  registerPublisher(goal_);
+  registerPublisher(scene_);
+}
+
+std::function<std::string(const std::vector<double>&)> TcpViewActivity::unitColour() {
+  return [](const std::vector<double>& c) -> std::string {
+    if (c.size() != 4) return "expected 4 values (r g b a), got " + std::to_string(c.size());
+    for (double v : c)
+      if (!(v >= 0 && v <= 1)) return "each of r g b a must be in [0, 1]";
+    return "";
+  };
+}
+
+Status TcpViewActivity::init() {
+  // The model drawn must be the one the poses come from: the same joints, in the same order.
+  const std::string bad = chainMismatch(kinematics_.get(), collision_.get());
+  if (!bad.empty()) return Status::Failure("functionality Collision: " + bad);
+  auto path = findConfigFile(urdf_());
+  if (!path) return Status::Failure("property Urdf: " + path.reason());
+  std::ifstream in(path.value());
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || text.str().empty())
+    return Status::Failure("property Urdf: cannot read " + path.value() + " (or it is empty)");
+  urdfText_ = text.str();
+  const size_t n = kinematics_->jointCount();
+  q_.assign(n, 0.0);
+  trace_.poses.reserve(size_t(tracePoints_()));
+  planPath_.frame = trace_.frame = shapes_.frame = frame_();
+  return Status::Ok();
+}
+
+Status TcpViewActivity::setup() {
+  trace_.poses.clear();
+  traceChanged_ = false;
+  plansShown_ = 0;
+  description_.write(view_msgs::RobotDescription{urdfText_});
+  publishScene();
+  return Status::Ok();
+}
+
+void TcpViewActivity::publishScene() {
+  SceneColours colours;
+  for (size_t i = 0; i < 4; ++i) {
+    colours.obstacle[i] = float(obstacleColour_()[i]);
+    colours.halfSpace[i] = float(halfSpaceColour_()[i]);
+  }
+  sceneShapes(collision_->obstacles(), halfSpaceSide_(), colours, shapes_.shapes);
+  shapes_.stamp = now();
+  scene_.write(shapes_);
+  shownCollision_ = collision_.base();
+  logger()->info("scene: {} obstacle(s) on topic '{}'", shapes_.shapes.size(), scene_.topic());
+}
+
+std::string TcpViewActivity::toKinematicsOrder(const std::vector<std::string>& names,
+                                               const std::vector<double>& in,
+                                               std::vector<double>& out) const {
+  const std::vector<std::string>& want = kinematics_->jointNames();
+  if (names.empty()) {
+    if (in.size() != want.size())
+      return std::to_string(in.size()) + " positions without names, the arm has " +
+             std::to_string(want.size()) + " joints";
+    std::copy(in.begin(), in.end(), out.begin());
+    return "";
+  }
+  if (names.size() != in.size())
+    return std::to_string(names.size()) + " names for " + std::to_string(in.size()) + " positions";
+  for (size_t j = 0; j < want.size(); ++j) {
+    size_t k = 0;
+    while (k < names.size() && names[k] != want[j]) ++k;
+    if (k == names.size()) return "no position for joint '" + want[j] + "'";
+    out[j] = in[k];
+  }
+  return "";
+}
+
+void TcpViewActivity::onJointState() {
+  // A reload may have swapped the collision functionality for one with another scene.
+  if (collision_.base() != shownCollision_) publishScene();
+  if (jointState_.read(state_) != ReadResult::NewData) return;
+  jointStates_.write(state_);
+  std::string problem = toKinematicsOrder(state_.names, state_.positions, q_);
+  if (problem.empty())
+    if (KinematicsResult r = kinematics_->computeDirectKinematics(q_, tcp_); !r.ok())
+      problem = "FK: " + r.message;
+  if (!problem.empty()) {
+    if (problem != lastStateProblem_)
+      logger()->warn("joint_state not shown in the trace: {}", problem);
+    lastStateProblem_ = problem;
+    return;
+  }
+  lastStateProblem_.clear();
+  if (trace_.poses.empty() || positionDistance(trace_.poses.back(), tcp_) >= traceStep_()) {
+    if (trace_.poses.size() == size_t(tracePoints_())) trace_.poses.erase(trace_.poses.begin());
+    trace_.poses.push_back(tcp_);
+    traceChanged_ = true;
+  }
+  // joint_state keeps coming while the driver runs (every period, also at rest), so a change
+  // held back here goes out with a later state, within TracePeriod plus one period.
+  if (traceChanged_ && now() - lastTracePublish_ >= tracePeriod_()) publishTrace(now());
+}
+
+void TcpViewActivity::publishTrace(double t) {
+  trace_.stamp = t;
+  executedPath_.write(trace_);
+  lastTracePublish_ = t;
+  traceChanged_ = false;
+}
+
+void TcpViewActivity::onTrajectory() {
+  while (trajectory_.read(plan_) == ReadResult::NewData) {
+    std::vector<Transform3D> poses;
+    poses.reserve(plan_.points.size());
+    std::string problem = plan_.points.empty() ? "it has no point" : "";
+    for (size_t i = 0; i < plan_.points.size() && problem.empty(); ++i) {
+      problem = toKinematicsOrder(plan_.joint_names, plan_.points[i].positions, q_);
+      Transform3D pose;
+      if (problem.empty())
+        if (KinematicsResult r = kinematics_->computeDirectKinematics(q_, pose); !r.ok())
+          problem = "FK: " + r.message;
+      if (!problem.empty())
+        problem = "point " + std::to_string(i + 1) + " of " + std::to_string(plan_.points.size()) +
+                  ": " + problem;
+      poses.push_back(pose);
+    }
+    if (!problem.empty()) {
+      logger()->warn("joint_trajectory of command {} not shown: {}", plan_.command_id, problem);
+      continue;
+    }
+    showPlan(poses);
+  }
+}
+
+void TcpViewActivity::showPlan(const std::vector<Transform3D>& tcpPath) {
+  planPath_.poses = tcpPath;
+  planPath_.stamp = now();
+  plannedPath_.write(planPath_);
+  ++plansShown_;
+  // The trace shows the motion that executes this plan: it starts where the plan starts.
+  trace_.poses.assign(1, tcpPath.front());
+  publishTrace(planPath_.stamp);
+}
+
+void TcpViewActivity::onToolCommand() {
+  while (command_.read(commandIn_) == ReadResult::NewData) {
+    if (!commandIn_.target.isFinite()) {
+      logger()->warn("tool_command {} not shown: its target is not finite", commandIn_.id);
+      continue;
+    }
+    goal_.write(view_msgs::PoseStamped{now(), frame_(), commandIn_.target});
+  }
+}
+
+}  // namespace star::tcp_view
