@@ -32,7 +32,11 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # Programs that test code starts itself (execlp, popen, ChildProcess), which neither ctest's
 # list nor the scripts show. A test that starts a new program adds it here.
-PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill"]
+PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill",
+            # the rviz tests (test/rviz, scripts/rviz-view.sh): the X server xvfb-run starts,
+            # robot_state_publisher (not on PATH), ImageMagick's checks of the screenshot
+            "Xvfb", "xauth", "/usr/lib/robot_state_publisher/robot_state_publisher", "rviz",
+            "import", "convert", "compare", "identify"]
 
 # Shell words that are not programs when they stand first in a command.
 SHELL_WORDS = set("""
