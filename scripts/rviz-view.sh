@@ -123,12 +123,26 @@ echo "rviz-view: RViz is up (logs in $logdir)"
 
 if ((demo)); then
   echo "rviz-view: the demo's goals: $goals"
-  if ! "$STAR_ROOT/build/bin/star-deploy" "$root/cfg/deployments/prob3_ros_input.xml" \
-    --set "ToolInput.ToolEnd=$goals" --set ToolInput.SpeedScale=0.5 >"$logdir/demo.log" 2>&1; then
-    echo "rviz-view: the demo did not reach its goals: $(tail -1 "$logdir/demo.log")" >&2
+  # ToolInput sends its first goal as soon as the driver's latched status reaches it; over ROS
+  # the driver's subscription to ToolInput's new tool_command publisher may not be connected
+  # yet, and that goal is lost (ToolInput then times out with nothing moved). Such a run is
+  # tried again; any other failure ends here.
+  for attempt in 1 2 3; do
+    if "$STAR_ROOT/build/bin/star-deploy" "$root/cfg/deployments/prob3_ros_input.xml" \
+      --set "ToolInput.ToolEnd=$goals" --set ToolInput.SpeedScale=0.5 \
+      --set ToolInput.DriverTimeout=5 >"$logdir/demo.log" 2>&1; then
+      echo "rviz-view: demo done: $(tail -1 "$logdir/demo.log")"
+      break
+    fi
+    result="$(tail -1 "$logdir/demo.log")"
+    if ((attempt < 3)) && grep -q '"goals_reached":0' <<<"$result" &&
+      grep -q 'goal 1: the driver did not answer' <<<"$result"; then
+      echo "rviz-view: the first goal was lost before the driver's subscription connected; again"
+      continue
+    fi
+    echo "rviz-view: the demo did not reach its goals: $result" >&2
     exit 1
-  fi
-  echo "rviz-view: demo done: $(tail -1 "$logdir/demo.log")"
+  done
 fi
 
 if [ -n "$screenshot" ]; then

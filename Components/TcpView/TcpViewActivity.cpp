@@ -124,9 +124,17 @@ void TcpViewActivity::onJointState() {
     trace_.poses.push_back(tcp_);
     traceChanged_ = true;
   }
-  // joint_state keeps coming while the driver runs (every period, also at rest), so a change
-  // held back here goes out with a later state, within TracePeriod plus one period.
-  if (traceChanged_ && now() - lastTracePublish_ >= tracePeriod_()) publishTrace(now());
+  if (!traceChanged_) return;
+  const double t = now(), wait = lastTracePublish_ + tracePeriod_() - t;
+  if (wait <= 0) {
+    publishTrace(t);
+  } else if (!timerRunning()) {
+    // Held back: it goes out when TracePeriod has passed, also if no joint state follows.
+    startTimer(fromSeconds(wait), [](VariantActivity* va) {
+      auto* self = static_cast<TcpViewActivity*>(va);
+      if (self->traceChanged_) self->publishTrace(self->now());
+    });
+  }
 }
 
 void TcpViewActivity::publishTrace(double t) {

@@ -94,10 +94,10 @@ double distance(const geometry_msgs::Point& p, const star::Transform3D& t) {
 // Angle between a ROS quaternion's rotation and t's (rad).
 double angle(const geometry_msgs::Quaternion& q, const star::Transform3D& t) {
   const double w = q.w, x = q.x, y = q.y, z = q.z;
-  const star::Transform3D r(
-      {0, 0, 0}, {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-                  2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-                  2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)});
+  const star::Transform3D r({0, 0, 0},
+                            {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                             2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                             2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)});
   return star::rotationDistance(r, t);
 }
 
@@ -206,14 +206,14 @@ TEST_F(RvizView, TfOfRobotStatePublisherIsTheKinematicsFk) {
           return got.header.stamp >= sent;
         },
         20s);
-    ASSERT_TRUE(arrived) << "no TF base_link -> tcp_link after " << sent << "; "
-                         << rsp_->output() << view_->output();
+    ASSERT_TRUE(arrived) << "no TF base_link -> tcp_link after " << sent << "; " << rsp_->output()
+                         << view_->output();
     const auto& p = got.transform.translation;
     geometry_msgs::Point at;
     at.x = p.x, at.y = p.y, at.z = p.z;
-    EXPECT_LT(distance(at, want), 1e-3) << "TF " << p.x << " " << p.y << " " << p.z << ", FK "
-                                        << want.position()[0] << " " << want.position()[1]
-                                        << " " << want.position()[2];
+    EXPECT_LT(distance(at, want), 1e-3)
+        << "TF " << p.x << " " << p.y << " " << p.z << ", FK " << want.position()[0] << " "
+        << want.position()[1] << " " << want.position()[2];
     EXPECT_LT(angle(got.transform.rotation, want), 1e-3);
     // The executed trace ends where the tool is.
     EXPECT_TRUE(trace.waitFor(
@@ -255,8 +255,7 @@ TEST_F(RvizView, PlannedPathIsTheFkOfEveryTrajectoryPoint) {
   // A trajectory that names another joint is not drawn, and the view says why and goes on.
   t.joint_names[2] = "elbow";
   pub.publish(t);
-  EXPECT_TRUE(view_->waitForOutput("no position for joint 'prob3_joint3'", 10s))
-      << view_->output();
+  EXPECT_TRUE(view_->waitForOutput("no position for joint 'prob3_joint3'", 10s)) << view_->output();
   EXPECT_TRUE(view_->alive());
 }
 
@@ -273,9 +272,8 @@ TEST_F(RvizView, GoalIsTheCommandsTarget) {
   c.target.position.y = target.position()[1];
   c.target.position.z = target.position()[2];
   // The same quaternion path as the transport's: FK's rotation, sent through ROS and back.
-  tf2::Matrix3x3 r(target.r(0, 0), target.r(0, 1), target.r(0, 2), target.r(1, 0),
-                   target.r(1, 1), target.r(1, 2), target.r(2, 0), target.r(2, 1),
-                   target.r(2, 2));
+  tf2::Matrix3x3 r(target.r(0, 0), target.r(0, 1), target.r(0, 2), target.r(1, 0), target.r(1, 1),
+                   target.r(1, 2), target.r(2, 0), target.r(2, 1), target.r(2, 2));
   tf2::Quaternion q;
   r.getRotation(q);
   c.target.orientation.x = q.x(), c.target.orientation.y = q.y();
@@ -296,7 +294,7 @@ TEST_F(RvizView, SceneIsTheCollisionFunctionalitysObstacles) {
   const auto m = scene.last();
   EXPECT_EQ(m.markers[0].action, visualization_msgs::Marker::DELETEALL);
   const auto& table = m.markers[1];  // cfg/scenes/default.xml: the half-space z < 0
-  EXPECT_EQ(table.text, "table");
+  EXPECT_EQ(table.ns, "table");
   EXPECT_EQ(table.type, visualization_msgs::Marker::CUBE);
   EXPECT_EQ(table.header.frame_id, "base_link");
   EXPECT_NEAR(table.pose.position.z + table.scale.z / 2, 0.0, 1e-12);  // top face at z = 0

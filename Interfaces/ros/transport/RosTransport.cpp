@@ -185,11 +185,12 @@ mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
 }
 
 // --- a viewer's messages (TcpView), publish only ------------------------------------------
-// Stamped with ROS time at sending, like joint_state, so that RViz matches them with the TF of
-// the joint states sent at the same moment.
+// Stamp 0 ("the latest transform"): they are latched, and a latched message's send time is
+// older than anything in the TF buffer of an RViz started after it, which would drop it as too
+// old to transform.
 geometry_msgs::PoseStamped toRos(const view_msgs::PoseStamped& p) {
   geometry_msgs::PoseStamped m;
-  m.header.stamp = ros::Time::now();
+  m.header.stamp = ros::Time(0);
   m.header.frame_id = p.frame;
   m.pose = toRos(p.pose);
   return m;
@@ -197,7 +198,7 @@ geometry_msgs::PoseStamped toRos(const view_msgs::PoseStamped& p) {
 
 nav_msgs::Path toRos(const view_msgs::Path& p) {
   nav_msgs::Path m;
-  m.header.stamp = ros::Time::now();
+  m.header.stamp = ros::Time(0);
   m.header.frame_id = p.frame;
   m.poses.resize(p.poses.size());
   for (size_t i = 0; i < p.poses.size(); ++i) {
@@ -208,20 +209,22 @@ nav_msgs::Path toRos(const view_msgs::Path& p) {
 }
 
 // The array replaces what the topic drew before: DELETEALL first, then one marker per shape
-// (namespace: the topic, id: the index), so a scene that lost an obstacle loses its marker.
+// (namespace: the shape's name, which RViz lists; id: its index), so a scene that lost an
+// obstacle loses its marker. No `text`: RViz flags text on a solid marker as ignored.
 visualization_msgs::MarkerArray toRos(const view_msgs::Shapes& s, const std::string& topic) {
   visualization_msgs::MarkerArray m;
   visualization_msgs::Marker clear;
   clear.header.frame_id = s.frame;
   clear.ns = topic;
   clear.action = visualization_msgs::Marker::DELETEALL;
+  clear.pose.orientation.w = 1;  // RViz warns about a zero quaternion, even on DELETEALL
   m.markers.push_back(clear);
   for (size_t i = 0; i < s.shapes.size(); ++i) {
     const view_msgs::Shape& shape = s.shapes[i];
     visualization_msgs::Marker k;
-    k.header.stamp = ros::Time::now();
+    k.header.stamp = ros::Time(0);
     k.header.frame_id = s.frame;
-    k.ns = topic;
+    k.ns = shape.name;
     k.id = int32_t(i);
     using K = view_msgs::Shape::Kind;
     k.type = shape.kind == K::Box      ? visualization_msgs::Marker::CUBE
@@ -232,7 +235,6 @@ visualization_msgs::MarkerArray toRos(const view_msgs::Shapes& s, const std::str
     k.scale.x = shape.size[0], k.scale.y = shape.size[1], k.scale.z = shape.size[2];
     k.color.r = shape.rgba[0], k.color.g = shape.rgba[1], k.color.b = shape.rgba[2];
     k.color.a = shape.rgba[3];
-    k.text = shape.name;
     m.markers.push_back(std::move(k));
   }
   return m;
