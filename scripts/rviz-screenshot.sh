@@ -8,5 +8,6 @@ export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"
 shot="$(mktemp /tmp/rviz-screenshot.XXXXXX.png)"
 trap 'rm -f "$shot"' EXIT
 xvfb-run -a -s "-screen 0 1280x900x24" bash "$root/scripts/rviz-view.sh" --screenshot "$shot" "$@"
-cp "$shot" "$root/docs/rviz.png"
+# The RViz window only (the config puts it at 0,0, 1200 x 800), not the empty rest of the screen.
+convert "$shot" -crop 1200x800+0+0 +repage "$root/docs/rviz.png"
 echo "rviz-screenshot: docs/rviz.png ($(identify -format '%wx%h' "$root/docs/rviz.png"))"

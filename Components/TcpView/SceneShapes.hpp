@@ -10,8 +10,8 @@
 namespace star::tcp_view {
 
 struct SceneColours {
-  std::array<float, 4> obstacle{0.9F, 0.45F, 0.1F, 0.6F};
-  std::array<float, 4> halfSpace{0.55F, 0.55F, 0.55F, 0.5F};
+  std::array<float, 4> obstacle{};  // r g b a, from TcpView's properties
+  std::array<float, 4> halfSpace{};
 };
 
 inline constexpr double kHalfSpaceThickness = 0.005;  // m, below the surface

@@ -72,7 +72,7 @@ class TcpViewActivity final : public SporadicActivity {
                                                  "r g b a (0..1) of boxes, cylinders, spheres",
                                                  unitColour()};
   VProperty<std::vector<double>> halfSpaceColour_{"HalfSpaceColour",
-                                                  {0.55, 0.55, 0.55, 0.5},
+                                                  {0.55, 0.42, 0.3, 1.0},
                                                   "",
                                                   "r g b a (0..1) of half-spaces",
                                                   unitColour()};

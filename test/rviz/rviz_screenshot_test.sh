@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # RViz as a user starts it (ctest runs this under xvfb-run, label rviz): scripts/rviz-view.sh
 # with the shipped config, the demo's goals, then a screenshot; and the same with a copy of the
-# config whose RobotModel display is off. Checks: RViz's log has no error or warning, the
-# screenshot is not blank, and it differs from the one without the robot where the arm is.
+# config whose RobotModel display is off. Checks: RViz's log has no error or warning, no display
+# is flagged in the Displays panel, the screenshot is not blank, and it differs from the one
+# without the robot where the arm is.
 #   rviz_screenshot_test.sh OUT_DIR
 set -euo pipefail
 out="$1"
@@ -30,12 +31,21 @@ bash "$root/scripts/rviz-view.sh" --rviz-config "$out/no_robot.rviz" \
   --screenshot "$out/no_robot.png" --log-dir "$out/no_robot" ||
   fail "rviz-view.sh without the robot (logs in $out/no_robot)"
 
-# RViz reports a display it cannot create, a config it cannot read, a robot model it cannot
-# parse or a frame it cannot transform as ERROR or WARN lines of its ROS log.
-if grep -nE "\[ *(ERROR|WARN|FATAL) *\]|rror" "$out/arm/rviz.log"; then
+# RViz logs a display it cannot create, a config it cannot read or a robot model it cannot parse
+# as ERROR, WARN or FATAL lines. (rospack's "no such package media_export" is RViz looking for
+# an optional OGRE media path that Debian does not package: not a ROS log line, not a display.)
+if grep -nE "\[ *(ERROR|WARN|FATAL) *\]" "$out/arm/rviz.log"; then
   fail "RViz's log has errors or warnings (above; $out/arm/rviz.log)"
 fi
-echo "RViz's log: $(wc -l <"$out/arm/rviz.log") lines, no error or warning"
+echo "RViz's log: $(wc -l <"$out/arm/rviz.log") lines, no ERROR, WARN or FATAL"
+
+# What RViz shows but does not log: a display whose status is a warning or an error has its name
+# in orange or red in the Displays panel (the shipped config puts the window at 0,0 and the
+# names in this column); an OK display's name is blue or black.
+flagged="$(convert "$out/arm.png" -crop 126x170+44+85 +repage txt:- |
+  awk -F'[(),]' 'NR > 1 && $3 > 150 && $5 < 100 && $3 - $4 > 40 { n++ } END { print n + 0 }')"
+echo "Displays panel: $flagged orange or red pixels in the display names"
+[ "$flagged" -eq 0 ] || fail "a display of the shipped config reports a warning or an error"
 
 stddev="$(convert "$out/arm.png" -colorspace gray -format '%[fx:standard_deviation]' info:)"
 echo "screenshot: grey standard deviation $stddev"
