@@ -38,6 +38,7 @@ done
   { echo "rviz-view: --screenshot needs a display (DISPLAY is not set; try xvfb-run)" >&2; exit 2; }
 logdir="${logdir:-$(mktemp -d /tmp/rviz-view.XXXXXX)}"
 mkdir -p "$logdir"
+rm -f "$logdir/started.pids"
 # shellcheck source=/dev/null
 source "$root/env-star.sh" >/dev/null
 [ -x "$STAR_ROOT/build/bin/star-deploy" ] && [ -f "$STAR_ROOT/build/lib/libtcp_view.so" ] ||
@@ -58,7 +59,8 @@ wait_for() {  # seconds, what, then the command that must succeed
   return 1
 }
 
-pids=()  # what this script started, stopped in reverse order
+pids=()  # what this script started, stopped in reverse order (and listed in started.pids)
+started() { pids+=("$1"); echo "$1" >>"$logdir/started.pids"; }
 stop_all() {
   local rc=$?
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -INT "${pids[i]}" 2>/dev/null || true; done
@@ -84,7 +86,7 @@ else
   port="${port%%/*}"
   export ROS_HOME="${ROS_HOME:-$logdir}"
   rosmaster --core -p "$port" >"$logdir/rosmaster.log" 2>&1 &
-  pids+=($!)
+  started $!
   wait_for 10 "the ROS master at $ROS_MASTER_URI answering" answers "$ROS_MASTER_URI"
   echo "rviz-view: started a ROS master at $ROS_MASTER_URI"
 fi
@@ -99,16 +101,16 @@ alive() { kill -0 "$1" 2>/dev/null; }
 "$STAR_ROOT/build/bin/star-deploy" "$root/cfg/deployments/prob3_rviz.xml" "${deploy_args[@]}" \
   >"$logdir/view.log" 2>&1 &
 view=$!
-pids+=($view)
+started $view
 description_published() { alive "$view" && param_set "$ROS_MASTER_URI" /robot_description; }
 wait_for 30 "robot_description published by the view deployment" description_published ||
   { tail -5 "$logdir/view.log" >&2; exit 1; }
 
 /usr/lib/robot_state_publisher/robot_state_publisher >"$logdir/robot_state_publisher.log" 2>&1 &
-pids+=($!)
+started $!
 rviz -d "$rviz_config" >"$logdir/rviz.log" 2>&1 &
 rviz=$!
-pids+=($rviz)
+started $rviz
 # RViz is up when its displays subscribe: the master lists it on the planned path's topic.
 rviz_subscribed() {
   alive "$rviz" && python3 -c "

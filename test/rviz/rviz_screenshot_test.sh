@@ -31,6 +31,15 @@ bash "$root/scripts/rviz-view.sh" --rviz-config "$out/no_robot.rviz" \
   --screenshot "$out/no_robot.png" --log-dir "$out/no_robot" ||
   fail "rviz-view.sh without the robot (logs in $out/no_robot)"
 
+# Both runs stopped everything they started (rviz-view.sh lists it in started.pids).
+for run in arm no_robot; do
+  [ -s "$out/$run/started.pids" ] || fail "rviz-view.sh listed nothing it started ($run)"
+  while read -r pid; do
+    ! kill -0 "$pid" 2>/dev/null || fail "process $pid started by rviz-view.sh ($run) still runs"
+  done <"$out/$run/started.pids"
+done
+echo "rviz-view.sh stopped the $(cat "$out"/*/started.pids | wc -l) processes it started"
+
 # RViz logs a display it cannot create, a config it cannot read or a robot model it cannot parse
 # as ERROR, WARN or FATAL lines. (rospack's "no such package media_export" is RViz looking for
 # an optional OGRE media path that Debian does not package: not a ROS log line, not a display.)
