@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "ChildProcess.hpp"  // test/common
+#include "WaitUntil.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Deployment.hpp"
 
@@ -38,17 +39,7 @@ void ensureRosNode() {
             ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
 }
 
-// Waits for an event, not for time: `done` is polled until it holds or `bound` passes (the bound
-// only keeps a broken peer from hanging the test).
-template <typename Done>
-bool waitUntil(Done done, std::chrono::milliseconds bound) {
-  const auto until = std::chrono::steady_clock::now() + bound;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
+using startest::waitUntil;
 
 // The master says `node` subscribes to `topic` (getSystemState).
 bool subscribes(const std::string& node, const std::string& topic) {

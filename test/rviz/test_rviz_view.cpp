@@ -27,6 +27,7 @@
 #include <thread>
 
 #include "ChildProcess.hpp"  // test/common
+#include "WaitUntil.hpp"
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Clock.hpp"
 #include "star/Plugin.hpp"
@@ -36,15 +37,7 @@ namespace {
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 
-template <typename Done>
-bool waitUntil(Done done, std::chrono::milliseconds bound) {
-  const auto until = std::chrono::steady_clock::now() + bound;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
+using startest::waitUntil;
 
 std::string readFile(const std::string& path) {
   std::ifstream f(path);
