@@ -13,8 +13,9 @@ namespace star {
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
 // 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
 //    ArmStatus's planned deviation and duration, result fields of components.
-// 5: CollisionInterface::obstacles() (a view draws the scene the check uses).
-inline constexpr uint32_t kPluginAbiVersion = 5;
+// 5: one uniform ArmInterface (stop and recover, the driver contract).
+// 6: CollisionInterface::obstacles() (a view draws the scene the check uses).
+inline constexpr uint32_t kPluginAbiVersion = 6;
 
 extern "C" {
 struct StarPluginExport {
