@@ -19,7 +19,9 @@ namespace star {
 // 6: StarComponent's configuration engine moved inside the framework (its layout changed),
 //    the activity lifecycle private, deploymentDone public, cleanup() returns a Status,
 //    XmlFile.hpp's functions out of line, Semantics::text and Runtime::addTransport gone.
-inline constexpr uint32_t kPluginAbiVersion = 6;
+// 7: CollisionInterface::obstacles() (a view draws the scene the check uses); messages
+//    PlannedTrajectory, StopCommand, RecoverCommand, ToolMotionCommand's mode.
+inline constexpr uint32_t kPluginAbiVersion = 7;
 
 extern "C" {
 struct StarPluginExport {
