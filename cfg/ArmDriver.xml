@@ -35,10 +35,12 @@
       <property name="JointStateTimeout">0.5</property>
       <property name="JointMotionStep">0.01</property>
       <property name="LimitMargin">0.8</property>
+      <property name="StartTolerance">0.02</property>
     </properties>
     <publishers>
       <publisher name="joint_trajectory" topic="joint_trajectory"/>
       <publisher name="arm_status" topic="arm_status"/>
+      <publisher name="planned_trajectory" topic="planned_trajectory"/>
     </publishers>
     <subscribers>
       <subscriber name="tool_command" topic="tool_command" semantics="queue(8)"/>

@@ -22,6 +22,10 @@ packages=(
   libsensor-msgs-dev libtrajectory-msgs-dev   # the ROS transport's standard types
   python3-rosbag   # rosbag record / read, run by a ROS test
   python3-gencpp python3-genmsg ros-geometry-msgs ros-std-msgs   # ROS message generation
+  ros-trajectory-msgs   # planned_trajectory's .msg embeds trajectory_msgs/JointTrajectory
+  libcpp-httplib-dev   # the web view's HTTP server (Components/WebView)
+  nodejs npm   # the web view's page libraries (npm ci) and its browser tests
+  chromium   # the browser the web view's tests drive (headless, software WebGL)
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
   stress-ng   # CPU load for the realtime runs of scripts/load-test.sh (late driver cycles)
   apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
@@ -53,4 +57,15 @@ else
 fi
 
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# The web view's page libraries and the browser tests' driver, exactly as the committed lock
+# file pins them, into the build folder (never into the sources); again only when the lock
+# changed, so that a set-up without changes asks no registry.
+web="$root/build/web"
+lock="$root/Components/WebView/package-lock.json"
+if ! cmp -s "$lock" "$web/package-lock.json" || [ ! -d "$web/node_modules" ]; then
+  mkdir -p "$web"
+  cp "$root/Components/WebView/package.json" "$lock" "$web/"
+  echo "setup: npm ci in $web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+fi
 cmake --build "$root/build" -j2

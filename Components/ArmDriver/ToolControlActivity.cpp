@@ -14,6 +14,7 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerProperty(staleAfter_);
   registerProperty(jointMotionStep_);
   registerProperty(limitMargin_);
+  registerProperty(startTolerance_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
   registerSubscriber(command_, [](VariantActivity* va) {
@@ -22,6 +23,7 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerSubscriber(jointState_);
   registerPublisher(trajectory_);
   registerPublisher(status_);
+  registerPublisher(planned_);
 }
 
 Status ToolControlActivity::init() {
@@ -29,9 +31,7 @@ Status ToolControlActivity::init() {
   return bad.empty() ? Status::Ok() : Status::Failure("functionality Collision: " + bad);
 }
 
-std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
-                                      manipulation_msgs::JointTrajectory& out) {
-  ArmKinematicsInterface& k = kinematics_.get();
+std::string ToolControlActivity::readJoints() {
   if (jointState_.read(lastJointState_) != ReadResult::NoData) haveJointState_ = true;
   if (!haveJointState_) return "no joint state received yet";
   const double age = toSeconds(clock().now()) - lastJointState_.stamp;
@@ -42,11 +42,19 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
        << " s)";
     return os.str();
   }
-  const std::vector<double>& q = lastJointState_.positions;
+  const size_t n = kinematics_->jointCount();
   // guard: joint-state-size
-  if (q.size() != k.jointCount())
-    return "the joint state has " + std::to_string(q.size()) + " positions, the arm has " +
-           std::to_string(k.jointCount());
+  if (lastJointState_.positions.size() != n)
+    return "the joint state has " + std::to_string(lastJointState_.positions.size()) +
+           " positions, the arm has " + std::to_string(n);
+  return {};
+}
+
+std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
+                                      manipulation_msgs::JointTrajectory& out) {
+  ArmKinematicsInterface& k = kinematics_.get();
+  if (std::string why = readJoints(); !why.empty()) return why;
+  const std::vector<double>& q = lastJointState_.positions;
   // guard: target-finite
   if (!cmd.target.isFinite()) return "the target pose is not finite (NaN or inf)";
   // guard: speed-scale
@@ -82,24 +90,76 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
   return {};
 }
 
-void ToolControlActivity::onToolCommand() {
-  manipulation_msgs::ToolMotionCommand cmd;
-  if (command_.read(cmd) != ReadResult::NewData) return;
-  logger()->info("command {}: {} to ({:.4f}, {:.4f}, {:.4f})", cmd.id, toString(cmd.motion),
-                 cmd.target.position()[0], cmd.target.position()[1], cmd.target.position()[2]);
-  manipulation_msgs::JointTrajectory out;
-  const std::string why = plan(cmd, out);
-  if (why.empty()) {
-    trajectory_.write(out);
-    return;
+std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd) {
+  using Mode = manipulation_msgs::ToolMotionCommand::Mode;
+  manipulation_msgs::PlannedTrajectory p;
+  if (std::string why = plan(cmd, p.trajectory); !why.empty()) return why;
+  ArmKinematicsInterface& k = kinematics_.get();
+  p.id = cmd.id;
+  p.awaiting_execute = cmd.mode == Mode::PlanOnly;
+  p.start_joints = lastJointState_.positions;
+  p.tcp_path.resize(p.trajectory.points.size());
+  for (size_t i = 0; i < p.tcp_path.size(); ++i)
+    if (auto r = k.computeDirectKinematics(p.trajectory.points[i].positions, p.tcp_path[i]);
+        !r.ok())
+      return "FK of plan point " + std::to_string(i + 1) + ": " + r.message;
+  planned_.write(p);
+  if (p.awaiting_execute) {
+    logger()->info("command {}: planned, kept until an execute command names it", cmd.id);
+    kept_ = std::move(p);
+  } else {
+    trajectory_.write(p.trajectory);
   }
-  logger()->error("command {}: {}; nothing sent to the arm", cmd.id, why);
+  return {};
+}
+
+std::string ToolControlActivity::executeKeptPlan(uint64_t id) {
+  if (kept_.id == 0) return "no plan is kept (plan it with a plan-only command first)";
+  if (kept_.id != id)
+    return "no plan " + std::to_string(id) + " is kept (the kept plan is " +
+           std::to_string(kept_.id) + ")";
+  if (std::string why = readJoints(); !why.empty()) return why;
+  for (size_t j = 0; j < kept_.start_joints.size(); ++j) {
+    const double moved = std::fabs(lastJointState_.positions[j] - kept_.start_joints[j]);
+    // guard: execute-start-tolerance
+    if (moved > startTolerance_()) {
+      std::ostringstream os;
+      os << "the arm has moved since the plan: joint " << j + 1 << " by " << moved
+         << " rad (StartTolerance " << startTolerance_() << " rad); plan again";
+      return os.str();
+    }
+  }
+  logger()->info("command {}: executing the kept plan ({} points, {:.2f} s)", id,
+                 kept_.trajectory.points.size(), kept_.trajectory.duration());
+  trajectory_.write(kept_.trajectory);
+  kept_ = {};  // a plan runs once: the arm is no longer where it started
+  return {};
+}
+
+void ToolControlActivity::refuse(const manipulation_msgs::ToolMotionCommand& cmd,
+                                 const std::string& why) {
+  logger()->error("command {} ({}): {}; nothing sent to the arm", cmd.id, toString(cmd.mode), why);
   manipulation_msgs::ArmStatus status;
   status.state = manipulation_msgs::ArmStatus::State::Error;
   status.command_id = cmd.id;
   status.joints = lastJointState_.positions;
   status.reason = why;
   status_.write(status);
+}
+
+void ToolControlActivity::onToolCommand() {
+  using Mode = manipulation_msgs::ToolMotionCommand::Mode;
+  manipulation_msgs::ToolMotionCommand cmd;
+  if (command_.read(cmd) != ReadResult::NewData) return;
+  if (cmd.mode == Mode::Execute) {
+    if (std::string why = executeKeptPlan(cmd.id); !why.empty())
+      refuse(cmd, "execute refused: " + why);
+    return;
+  }
+  logger()->info("command {}: {} to ({:.4f}, {:.4f}, {:.4f}){}", cmd.id, toString(cmd.motion),
+                 cmd.target.position()[0], cmd.target.position()[1], cmd.target.position()[2],
+                 cmd.mode == Mode::PlanOnly ? ", plan only" : "");
+  if (std::string why = planAndPublish(cmd); !why.empty()) refuse(cmd, why);
 }
 
 }  // namespace star::arm_driver

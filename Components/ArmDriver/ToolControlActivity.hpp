@@ -1,14 +1,17 @@
 #pragma once
 // ToolControlActivity (sporadic): keeps the last joint_state; on each tool_command it computes
 // where the tool is (FK), then a straight line (LINEAR) or a joint-space move to the IK of the
-// target (JOINT), and publishes it on joint_trajectory, or says on arm_status why not and
-// sends nothing.
+// target (JOINT), publishes the plan on planned_trajectory and sends it on joint_trajectory, or
+// says on arm_status why not and sends nothing. A plan-only command's plan is kept instead of
+// sent, until an execute command names its id: then exactly that plan goes out, if the arm is
+// still within StartTolerance of where the plan starts.
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/manipulation_msgs/PlannedTrajectory.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
 
 namespace star::arm_driver {
@@ -22,9 +25,15 @@ class ToolControlActivity final : public SporadicActivity {
 
  private:
   void onToolCommand();
-  // Empty on success; else why no trajectory was made.
+  // Each: empty on success; else why nothing was sent (or kept).
+  // The newest joint state, fresh and of the arm's size, into lastJointState_.
+  std::string readJoints();
   std::string plan(const manipulation_msgs::ToolMotionCommand& cmd,
                    manipulation_msgs::JointTrajectory& out);
+  // Plans and publishes on planned_trajectory; a plan-only command's plan is kept.
+  std::string planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd);
+  std::string executeKeptPlan(uint64_t id);
+  void refuse(const manipulation_msgs::ToolMotionCommand& cmd, const std::string& why);
 
   VProperty<double> staleAfter_{"JointStateTimeout", 0.5, "s",
                                 "a joint state older than this is stale: no motion is planned",
@@ -37,15 +46,22 @@ class ToolControlActivity final : public SporadicActivity {
                                  "fraction of the joint limits a JOINT motion may use; the rest "
                                  "is headroom for tracking",
                                  valid::inRange(0.05, 1.0)};
+  VProperty<double> startTolerance_{"StartTolerance", 0.02, "rad",
+                                    "how far any joint may have moved since a kept plan was made "
+                                    "for an execute command to run it",
+                                    valid::inRange(1e-6, 1.0)};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
   VSubscriber<manipulation_msgs::ToolMotionCommand> command_{"tool_command", Semantics::queue(8)};
   VSubscriber<manipulation_msgs::JointState> jointState_{"joint_state", Semantics::latest()};
   VPublisher<manipulation_msgs::JointTrajectory> trajectory_{"joint_trajectory"};
   VPublisher<manipulation_msgs::ArmStatus> status_{"arm_status"};
+  VPublisher<manipulation_msgs::PlannedTrajectory> planned_{"planned_trajectory"};
 
   manipulation_msgs::JointState lastJointState_;
   bool haveJointState_ = false;
+  // The last plan-only command's plan (id 0: none), until an execute command runs it.
+  manipulation_msgs::PlannedTrajectory kept_;
 };
 
 }  // namespace star::arm_driver

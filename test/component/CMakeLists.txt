@@ -1,4 +1,4 @@
-add_executable(component_tests test_arm_driver.cpp test_deployment.cpp)
+add_executable(component_tests test_arm_driver.cpp test_deployment.cpp test_plan_execute.cpp)
 target_include_directories(component_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
 target_link_libraries(component_tests PRIVATE star_interfaces Eigen3::Eigen

@@ -309,6 +309,27 @@ TEST(SafetyGuards, CommandOnAStaleJointStateIsRefused) {
   expectRefused(s.rig, s.rig.send(kNear), "(JointStateTimeout");
 }
 
+// Plan, then execute: between the plan and the execute command the arm is found elsewhere (a
+// joint state 0.05 rad off on joint 1 takes the place of the driver's own): the kept plan no
+// longer starts where the arm is, and is not sent.
+TEST(SafetyGuards, ExecuteOfAPlanTheArmHasLeftIsRefused) {
+  Started s;
+  ToolMotionCommand plan;
+  plan.id = ++s.rig.nextId;
+  plan.target = kNear;
+  plan.mode = ToolMotionCommand::Mode::PlanOnly;
+  s.rig.commandOut.write(plan);
+  s.rig.step(1.0);
+  JointState moved = s.rig.jointState();
+  moved.positions[0] += 0.05;
+  s.rig.jointStateOut.write(moved);
+  ToolMotionCommand execute;
+  execute.id = plan.id;
+  execute.mode = ToolMotionCommand::Mode::Execute;
+  s.rig.commandOut.write(execute);
+  expectRefused(s.rig, plan.id, "the arm has moved since the plan: joint 1");
+}
+
 }  // namespace
 
 // --- collision ---------------------------------------------------------------------------------

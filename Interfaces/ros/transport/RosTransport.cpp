@@ -1,12 +1,15 @@
 // The ROS transport (plugin star_transport_ros): a framework port whose cfg names transport
 // "ros" is a ROS 1 topic of the same name. Standard types where they exist, so that rostopic,
 // rosbag and RViz work on the same topics: joint_state as sensor_msgs/JointState,
-// joint_trajectory as trajectory_msgs/JointTrajectory; ToolMotionCommand and ArmStatus as the
-// project's star_manipulation_msgs. ROS is the distributed engine; nothing here is home-made
-// beyond the conversions.
+// joint_trajectory as trajectory_msgs/JointTrajectory; ToolMotionCommand, ArmStatus,
+// PlannedTrajectory, StopCommand and RecoverCommand as the project's star_manipulation_msgs. ROS is
+// the distributed engine; nothing here is home-made beyond the conversions.
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <star_manipulation_msgs/ArmStatus.h>
+#include <star_manipulation_msgs/PlannedTrajectory.h>
+#include <star_manipulation_msgs/RecoverCommand.h>
+#include <star_manipulation_msgs/StopCommand.h>
 #include <star_manipulation_msgs/ToolMotionCommand.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -16,12 +19,15 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "star/Plugin.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
+#include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/manipulation_msgs/PlannedTrajectory.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
 #include "star/ros/MasterUri.hpp"
 
@@ -125,6 +131,7 @@ star_manipulation_msgs::ToolMotionCommand toRos(const mm::ToolMotionCommand& c) 
                  ? star_manipulation_msgs::ToolMotionCommand::JOINT
                  : star_manipulation_msgs::ToolMotionCommand::LINEAR;
   m.speed_scale = c.speed_scale;
+  m.mode = uint8_t(c.mode);
   return m;
 }
 mm::ToolMotionCommand fromRos(const star_manipulation_msgs::ToolMotionCommand& m) {
@@ -135,6 +142,10 @@ mm::ToolMotionCommand fromRos(const star_manipulation_msgs::ToolMotionCommand& m
                  ? mm::ToolMotionCommand::Motion::Joint
                  : mm::ToolMotionCommand::Motion::Linear;
   c.speed_scale = m.speed_scale;
+  // An unknown mode must never move the arm: it is taken as plan only.
+  c.mode = m.mode <= star_manipulation_msgs::ToolMotionCommand::EXECUTE
+               ? mm::ToolMotionCommand::Mode(m.mode)
+               : mm::ToolMotionCommand::Mode::PlanOnly;
   return c;
 }
 
@@ -173,6 +184,48 @@ mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
   return s;
 }
 
+// --- plan / execute / stop / recover (the driver contract) ---------------------------------
+star_manipulation_msgs::PlannedTrajectory toRos(const mm::PlannedTrajectory& p) {
+  star_manipulation_msgs::PlannedTrajectory m;
+  m.id = p.id;
+  m.awaiting_execute = p.awaiting_execute;
+  m.start_joints = p.start_joints;
+  m.trajectory = toRos(p.trajectory);
+  m.tcp_path.reserve(p.tcp_path.size());
+  for (const Transform3D& t : p.tcp_path) m.tcp_path.push_back(toRos(t));
+  return m;
+}
+mm::PlannedTrajectory fromRos(const star_manipulation_msgs::PlannedTrajectory& m) {
+  mm::PlannedTrajectory p;
+  p.id = m.id;
+  p.awaiting_execute = m.awaiting_execute;
+  p.start_joints = m.start_joints;
+  p.trajectory = fromRos(m.trajectory);
+  p.tcp_path.reserve(m.tcp_path.size());
+  for (const auto& pose : m.tcp_path) p.tcp_path.push_back(fromRos(pose));
+  return p;
+}
+
+// Stop and recover carry only who asked.
+template <class To, class From>
+To withSource(const From& from) {
+  To to;
+  to.source = from.source;
+  return to;
+}
+star_manipulation_msgs::StopCommand toRos(const mm::StopCommand& c) {
+  return withSource<star_manipulation_msgs::StopCommand>(c);
+}
+mm::StopCommand fromRos(const star_manipulation_msgs::StopCommand& m) {
+  return withSource<mm::StopCommand>(m);
+}
+star_manipulation_msgs::RecoverCommand toRos(const mm::RecoverCommand& c) {
+  return withSource<star_manipulation_msgs::RecoverCommand>(c);
+}
+mm::RecoverCommand fromRos(const star_manipulation_msgs::RecoverCommand& m) {
+  return withSource<mm::RecoverCommand>(m);
+}
+
 // --- the transport -------------------------------------------------------------------------
 template <class T, class RosT>
 class RosSink final : public VPublisher<T>::Sink {
@@ -202,6 +255,7 @@ class RosTransport final : public Transport {
       return bind<mm::ToolMotionCommand, star_manipulation_msgs::ToolMotionCommand>(port, false);
     if (port.type() == typeid(mm::ArmStatus))  // latched: a late subscriber learns the state
       return bind<mm::ArmStatus, star_manipulation_msgs::ArmStatus>(port, true);
+    if (std::optional<Status> s = bindDriverContract(port)) return *s;
     return Status::Failure("port '" + port.path() + "': the ros transport has no ROS type for " +
                            port.typeName());
   }
@@ -245,6 +299,19 @@ class RosTransport final : public Transport {
     spinner_ = std::make_unique<ros::AsyncSpinner>(1);
     spinner_->start();
     return Status::Ok();
+  }
+
+  // The plan / execute / stop / recover types; nullopt: not one of them.
+  std::optional<Status> bindDriverContract(PortBase& port) {
+    // Latched: a view that connects after the plan was made still sees it.
+    if (port.type() == typeid(mm::PlannedTrajectory))
+      return bind<mm::PlannedTrajectory, star_manipulation_msgs::PlannedTrajectory>(port, true);
+    // Not latched: a stop or recover is for now, never for a driver that starts later.
+    if (port.type() == typeid(mm::StopCommand))
+      return bind<mm::StopCommand, star_manipulation_msgs::StopCommand>(port, false);
+    if (port.type() == typeid(mm::RecoverCommand))
+      return bind<mm::RecoverCommand, star_manipulation_msgs::RecoverCommand>(port, false);
+    return std::nullopt;
   }
 
   template <class T, class RosT>
