@@ -1,2 +1,3 @@
 add_subdirectory(ArmDriver)
 add_subdirectory(ToolInput)
+add_subdirectory(WebView)

@@ -1,0 +1,92 @@
+#include "MessageJson.hpp"
+
+#include <cmath>
+
+namespace star::web_view {
+
+namespace mm = manipulation_msgs;
+using nlohmann::json;
+
+json toJson(const Transform3D& t) {
+  return {{"xyz", t.position()}, {"rpy", t.rpy()}, {"r", t.rotation()}};
+}
+
+json toJson(const mm::JointState& s) {
+  return {{"stamp", s.stamp}, {"names", s.names}, {"q", s.positions}, {"v", s.velocities}};
+}
+
+json toJson(const mm::ArmStatus& s) {
+  return {{"state", toString(s.state)},
+          {"command_id", s.command_id},
+          {"waypoint", s.waypoint},
+          {"waypoints", s.waypoints},
+          {"progress", s.progress},
+          {"tcp", toJson(s.tcp)},
+          {"distance_to_goal_m", s.distance_to_goal_m},
+          {"max_path_deviation_m", s.max_path_deviation_m},
+          {"duration_s", s.duration_s},
+          {"planned_duration_s", s.planned_duration_s},
+          {"joints", s.joints},
+          {"reason", s.reason}};
+}
+
+json toJson(const mm::JointTrajectory& t) {
+  json points = json::array();
+  for (const auto& p : t.points)
+    points.push_back({{"q", p.positions}, {"v", p.velocities}, {"t", p.time_from_start}});
+  return {{"command_id", t.command_id},
+          {"straight_line", t.straight_line},
+          {"joint_names", t.joint_names},
+          {"duration_s", t.duration()},
+          {"points", std::move(points)}};
+}
+
+json toJson(const mm::PlannedTrajectory& p) {
+  json tcp = json::array();
+  for (const Transform3D& t : p.tcp_path) tcp.push_back(t.position());
+  return {{"id", p.id},
+          {"awaiting_execute", p.awaiting_execute},
+          {"start_joints", p.start_joints},
+          {"trajectory", toJson(p.trajectory)},
+          {"tcp_path", std::move(tcp)},
+          {"goal", p.tcp_path.empty() ? json() : toJson(p.tcp_path.back())}};
+}
+
+json toJson(const mm::ToolMotionCommand& c) {
+  return {{"id", c.id},
+          {"mode", toString(c.mode)},
+          {"motion", toString(c.motion)},
+          {"speed_scale", c.speed_scale},
+          {"target", toJson(c.target)}};
+}
+
+Expected<mm::ToolMotionCommand> goalFromJson(const std::string& body) {
+  const json j = json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return Status::Failure("the goal is not a JSON object");
+  double v[6];
+  const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int i = 0; i < 6; ++i) {
+    const auto it = j.find(names[i]);
+    if (it == j.end() || !it->is_number())
+      return Status::Failure(std::string("goal field '") + names[i] + "' must be a number");
+    v[i] = it->get<double>();
+    if (!std::isfinite(v[i]))
+      return Status::Failure(std::string("goal field '") + names[i] + "' is not finite");
+  }
+  mm::ToolMotionCommand c;
+  c.target = Transform3D::fromXYZRPY(v[0], v[1], v[2], v[3], v[4], v[5]);
+  const json motion = j.value("motion", json("LINEAR"));
+  if (motion == "LINEAR")
+    c.motion = mm::ToolMotionCommand::Motion::Linear;
+  else if (motion == "JOINT")
+    c.motion = mm::ToolMotionCommand::Motion::Joint;
+  else
+    return Status::Failure("goal field 'motion' must be \"LINEAR\" or \"JOINT\"");
+  const json speed = j.value("speed_scale", json(1.0));
+  if (!speed.is_number() || !(speed.get<double>() > 0 && speed.get<double>() <= 1))
+    return Status::Failure("goal field 'speed_scale' must be a number in (0, 1]");
+  c.speed_scale = speed.get<double>();
+  return c;
+}
+
+}  // namespace star::web_view

@@ -1,0 +1,280 @@
+// WebView: the arm in the browser. An HTTP server on its own threads serves a page that draws
+// the arm from the URDF the kinematics uses, the scene the collision check uses, the plan, the
+// motion and the status, and lets a user Plan, Execute, Stop and Recover. It is a component like
+// any other: it subscribes to the driver's topics and publishes commands (tool_command, stop,
+// recover); it never calls the driver. docs/webview.md.
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "CommandDesk.hpp"
+#include "EventHub.hpp"
+#include "MessageJson.hpp"
+#include "Token.hpp"
+#include "WebServer.hpp"
+#include "star/Component.hpp"
+#include "star/Config.hpp"
+#include "star/manipulation_msgs/ArmStatus.hpp"
+#include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JointState.hpp"
+#include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/manipulation_msgs/PlannedTrajectory.hpp"
+#include "star/manipulation_msgs/ToolMotionCommand.hpp"
+
+namespace star::web_view {
+
+namespace mm = manipulation_msgs;
+
+struct WebViewProperties {
+  const VProperty<std::string>& address;
+  const VProperty<int>& port;
+  const VProperty<std::string>& token;
+  const VProperty<std::string>& tokenFile;
+  const VProperty<int>& maxPages;
+  const VProperty<double>& maxRate;
+  const VProperty<double>& answerTimeout;
+  const VProperty<std::string>& kinematicsCfg;
+  const VProperty<std::string>& collisionCfg;
+  const VProperty<std::string>& pageDir;
+  const VProperty<std::string>& libraryDir;
+};
+
+namespace {
+
+Expected<std::string> readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::Failure("cannot read '" + path + "'");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// A plugin cfg file's property (`fallback` when the file does not give it).
+std::string cfgProperty(const FunctionalityConfig& cfg, const std::string& name,
+                        const std::string& fallback) {
+  for (const auto& p : cfg.properties)
+    if (p.name == name) return p.value;
+  return fallback;
+}
+
+Expected<FunctionalityConfig> pluginCfg(const std::string& property, const std::string& name) {
+  auto path = findConfigFile(name);
+  if (!path) return Status::Failure("property " + property + ": " + path.reason());
+  auto cfg = parseFunctionalityConfig(path.value());
+  if (!cfg) return Status::Failure("property " + property + ": " + cfg.reason());
+  return cfg;
+}
+
+}  // namespace
+
+class WebViewActivity final : public SporadicActivity {
+ public:
+  WebViewActivity(StarComponent& owner, WebViewProperties p)
+      : SporadicActivity(owner, "WebViewActivity"), p_(p) {
+    registerSubscriber(jointState_, [](VariantActivity* va) {
+      static_cast<WebViewActivity*>(va)->onJointState();
+    });
+    registerSubscriber(status_,
+                       [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onStatus(); });
+    registerSubscriber(planned_,
+                       [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onPlanned(); });
+    registerSubscriber(sent_,
+                       [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onSent(); });
+    registerSubscriber(commands_,
+                       [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onCommand(); });
+    registerPublisher(commandOut_);
+    registerPublisher(stopOut_);
+    registerPublisher(recoverOut_);
+  }
+  const std::string& url() const { return url_; }
+
+ protected:
+  // Everything that can be wrong in the cfg is found here, before anything starts.
+  Status init() override {
+    if (!clock().isRealTime())
+      return Status::Failure(
+          "the web view runs on the real-time clock only: on --clock simulated the arm would "
+          "move faster than any page can follow (run without --clock simulated)");
+    auto token = resolveToken(p_.token(), p_.tokenFile());
+    if (!token) return token.status();
+    token_ = token.value();
+
+    auto kin = pluginCfg("KinematicsCfg", p_.kinematicsCfg());
+    if (!kin) return kin.status();
+    auto col = pluginCfg("CollisionCfg", p_.collisionCfg());
+    if (!col) return col.status();
+    const std::string urdfName = cfgProperty(kin.value(), "Urdf", "prob3.urdf");
+    auto urdfPath = findConfigFile(urdfName);
+    if (!urdfPath) return Status::Failure("the kinematics' Urdf: " + urdfPath.reason());
+    auto urdf = readFile(urdfPath.value());
+    if (!urdf) return urdf.status();
+    urdf_ = urdf.value();
+    const std::string sceneName = cfgProperty(col.value(), "Scene", "scenes/default.xml");
+    scene_ = "<scene/>";  // Scene empty: no obstacles, as for the collision check
+    if (!sceneName.empty()) {
+      auto scenePath = findConfigFile(sceneName);
+      if (!scenePath) return Status::Failure("the collision check's Scene: " + scenePath.reason());
+      auto scene = readFile(scenePath.value());
+      if (!scene) return scene.status();
+      scene_ = scene.value();
+    }
+    info_ =
+        nlohmann::json{
+            {"urdf", "/robot.urdf"},
+            {"urdf_file", urdfPath.value()},
+            {"base_link", cfgProperty(kin.value(), "BaseLink", "base_link")},
+            {"tip_link", cfgProperty(kin.value(), "TipLink", "tcp_link")},
+            {"scene", "/scene.xml"},
+            {"scene_file", sceneName},
+            {"padding_m", std::stod(cfgProperty(col.value(), "Padding", "0"))},
+            {"max_rate_hz", p_.maxRate()},
+            {"commands_need_token", {"plan", "execute", "recover"}},
+        }
+            .dump();
+    return Status::Ok();
+  }
+
+  Status setup() override {
+    desk_.reopen();
+    hub_.reopen();
+    WebServerConfig c;
+    c.address = p_.address();
+    c.port = p_.port();
+    c.token = token_;
+    c.maxStreams = p_.maxPages();
+    c.minInterval = std::chrono::milliseconds(int(std::ceil(1000.0 / p_.maxRate())));
+    c.answerTimeout = std::chrono::milliseconds(int(1000 * p_.answerTimeout()));
+    c.pageDir = p_.pageDir().empty() ? STAR_WEB_PAGE_DIR : p_.pageDir();
+    c.libraryDir = p_.libraryDir().empty() ? STAR_WEB_LIBRARY_DIR : p_.libraryDir();
+    c.urdf = urdf_;
+    c.scene = scene_;
+    c.info = info_;
+    server_ = std::make_unique<WebServer>(
+        hub_, desk_, CommandPorts{commandOut_, stopOut_, recoverOut_}, logger());
+    if (Status s = server_->start(c); !s) return s;
+    const bool everywhere = c.address == "0.0.0.0" || c.address == "::";
+    const std::string host = everywhere ? "localhost" : c.address;
+    url_ = "http://" + host + ":" + std::to_string(server_->port()) + "/?token=" + token_;
+    logger()->info("web view: open {}", url_);
+    if (everywhere)
+      logger()->warn(
+          "web view: listening on every interface ({}): whoever reaches port {} sees the arm and "
+          "can stop it; moving it needs the token (docs/webview.md)",
+          c.address, server_->port());
+    return Status::Ok();
+  }
+
+  Status quit() override {
+    // Wake every stream and waiting request first: the server waits for them.
+    hub_.close();
+    desk_.close();
+    if (server_) server_->stop();
+    server_.reset();
+    return Status::Ok();
+  }
+
+ private:
+  void onJointState() {
+    if (jointState_.read(js_) == ReadResult::NoData) return;
+    hub_.publishLatest("joint_state", toJson(js_).dump());
+  }
+  void onStatus() {
+    mm::ArmStatus s;
+    while (status_.read(s) == ReadResult::NewData) {
+      desk_.onStatus(s);
+      hub_.publishEvery("arm_status", toJson(s).dump());
+    }
+  }
+  void onPlanned() {
+    mm::PlannedTrajectory p;
+    while (planned_.read(p) == ReadResult::NewData) {
+      const std::string json = toJson(p).dump();
+      desk_.onPlanned(p.id, json);
+      hub_.publishEvery("planned_trajectory", json);
+    }
+  }
+  void onSent() {
+    mm::JointTrajectory t;
+    while (sent_.read(t) == ReadResult::NewData) {
+      desk_.onSent(t.command_id);
+      hub_.publishEvery("joint_trajectory", toJson(t).dump());
+    }
+  }
+  void onCommand() {
+    mm::ToolMotionCommand c;
+    while (commands_.read(c) == ReadResult::NewData)
+      hub_.publishEvery("tool_command", toJson(c).dump());
+  }
+
+  WebViewProperties p_;
+  VSubscriber<mm::JointState> jointState_{"joint_state", Semantics::latest()};
+  VSubscriber<mm::ArmStatus> status_{"arm_status", Semantics::queue(64)};
+  VSubscriber<mm::PlannedTrajectory> planned_{"planned_trajectory", Semantics::queue(8)};
+  VSubscriber<mm::JointTrajectory> sent_{"joint_trajectory", Semantics::queue(8)};
+  VSubscriber<mm::ToolMotionCommand> commands_{"tool_command", Semantics::queue(32)};
+  VPublisher<mm::ToolMotionCommand> commandOut_{"tool_command"};
+  VPublisher<mm::StopCommand> stopOut_{"stop"};
+  VPublisher<mm::RecoverCommand> recoverOut_{"recover"};
+
+  EventHub hub_{256};
+  CommandDesk desk_;
+  std::unique_ptr<WebServer> server_;
+  mm::JointState js_;
+  std::string token_, urdf_, scene_, info_, url_;
+};
+
+class WebView final : public StarComponent {
+ public:
+  WebView() {
+    registerProperty(address_);
+    registerProperty(port_);
+    registerProperty(token_);
+    registerProperty(tokenFile_);
+    registerProperty(maxPages_);
+    registerProperty(maxRate_);
+    registerProperty(answerTimeout_);
+    registerProperty(kinematicsCfg_);
+    registerProperty(collisionCfg_);
+    registerProperty(pageDir_);
+    registerProperty(libraryDir_);
+  }
+  void addResultFields(nlohmann::json& fields) override { fields["web_view_url"] = view_.url(); }
+
+ private:
+  VProperty<std::string> address_{"Address", "127.0.0.1", "",
+                                  "the address to listen on: loopback unless you mean to expose "
+                                  "the arm (0.0.0.0: every interface)"};
+  VProperty<int> port_{"Port", 8080, "", "the TCP port; 0 picks a free one",
+                       valid::inRange(0, 65535)};
+  VProperty<std::string> token_{"Token", "", "",
+                                "the token Plan, Execute and Recover need (at least 16 of "
+                                "[A-Za-z0-9_-]); empty: TokenFile, or a random one per run"};
+  VProperty<std::string> tokenFile_{"TokenFile", "", "",
+                                    "a file holding the token; created with a random one if it "
+                                    "does not exist"};
+  VProperty<int> maxPages_{"MaxPages", 8, "", "pages that may stream at once",
+                           valid::inRange(1, 64)};
+  VProperty<double> maxRate_{"MaxRate", 60, "Hz",
+                             "the most events of a stream a page gets a second",
+                             valid::inRange(1.0, 60.0)};
+  VProperty<double> answerTimeout_{"AnswerTimeout", 20, "s",
+                                   "how long Plan and Execute wait for the driver's answer",
+                                   valid::inRange(0.1, 600.0)};
+  VProperty<std::string> kinematicsCfg_{"KinematicsCfg", "plugins/arm_prob3_kinematics.xml", "",
+                                        "the driver's kinematics cfg: its Urdf, BaseLink and "
+                                        "TipLink are what the page draws"};
+  VProperty<std::string> collisionCfg_{"CollisionCfg", "plugins/fcl_collision.xml", "",
+                                       "the driver's collision cfg: its Scene and Padding are "
+                                       "what the page draws"};
+  VProperty<std::string> pageDir_{"PageDir", "", "",
+                                  "the page's sources (empty: Components/WebView/page)"};
+  VProperty<std::string> libraryDir_{"LibraryDir", "", "",
+                                     "the page's npm packages (empty: build/web/node_modules)"};
+  WebViewActivity view_{*this,
+                        {address_, port_, token_, tokenFile_, maxPages_, maxRate_, answerTimeout_,
+                         kinematicsCfg_, collisionCfg_, pageDir_, libraryDir_}};
+};
+
+}  // namespace star::web_view
+
+STAR_EXPORT_COMPONENT(star::web_view::WebView)

@@ -1,0 +1,143 @@
+// What every browser test of the web view shares: a real deployment (star-deploy in a child
+// process, on a free port, with a token) and Debian's chromium, headless, driven by
+// puppeteer-core, with software WebGL.
+import { spawn } from 'node:child_process';
+import { createRequire } from 'node:module';
+import { mkdirSync } from 'node:fs';
+import path from 'node:path';
+
+const env = name => {
+  const v = process.env[name];
+  if (!v) throw new Error(`environment variable ${name} is not set (ctest sets it; see test/web/CMakeLists.txt)`);
+  return v;
+};
+export const SOURCE_DIR = env('STAR_SOURCE_DIR');
+export const BUILD_DIR = env('STAR_BUILD_DIR');
+export const OUTPUT_DIR = path.join(BUILD_DIR, 'web', 'test-output');
+mkdirSync(OUTPUT_DIR, { recursive: true });
+// puppeteer-core lives where set-up's npm ci put it: in the build folder, not beside the tests.
+const require = createRequire(path.join(BUILD_DIR, 'web', 'node_modules', 'noop.js'));
+const puppeteer = require('puppeteer-core');
+
+export const TOKEN = 'webview-test-token-0123456789';
+const sleep = ms => new Promise(r => setTimeout(r, ms));
+
+// star-deploy DEPLOYMENT with --set ARGS; resolves once the URL is printed.
+export async function startDeployment({ deployment = 'prob3_sim_view.xml', sets = [], port = 0,
+                                        token = TOKEN } = {}) {
+  const args = [path.join(SOURCE_DIR, 'cfg', 'deployments', deployment),
+    '--set', `WebView.Port=${port}`, ...(token ? ['--set', `WebView.Token=${token}`] : [])];
+  for (const s of sets) args.push('--set', s);
+  const child = spawn(path.join(BUILD_DIR, 'bin', 'star-deploy'), args,
+    { stdio: ['ignore', 'pipe', 'pipe'] });
+  const d = { child, stdout: '', stderr: '', exited: null };
+  child.stdout.on('data', b => { d.stdout += b; });
+  child.stderr.on('data', b => { d.stderr += b; });
+  d.exit = new Promise(resolve => child.on('exit', (code, signal) => {
+    d.exited = { code, signal };
+    resolve(d.exited);
+  }));
+  for (let i = 0; i < 300 && !d.exited; ++i) {
+    const m = d.stderr.match(/web view: open (http:\/\/\S+)/);
+    if (m) {
+      d.url = m[1];
+      d.base = d.url.replace(/\/\?token=.*$/, '');
+      return d;
+    }
+    await sleep(50);
+  }
+  child.kill('SIGKILL');
+  throw new Error(`star-deploy printed no URL within 15 s (exit ${JSON.stringify(d.exited)}):\n${d.stderr}`);
+}
+
+// SIGINT, as Ctrl-C; resolves with the result line (the last line of stdout).
+export async function stopDeployment(d) {
+  if (!d.exited) d.child.kill('SIGINT');
+  const timer = setTimeout(() => d.child.kill('SIGKILL'), 10000);
+  await d.exit;
+  clearTimeout(timer);
+  const lines = d.stdout.trim().split('\n');
+  return JSON.parse(lines[lines.length - 1]);
+}
+
+export async function launchBrowser() {
+  return puppeteer.launch({
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader',
+      '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--window-size=1400,900'],
+    defaultViewport: { width: 1400, height: 900 },
+  });
+}
+
+// A page of the view, with every console error and failed or foreign request recorded.
+export async function openView(browser, url) {
+  const page = await browser.newPage();
+  const problems = [];
+  page.on('console', m => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', e => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', r => {
+    // A stream cut by a restart of the deployment is expected where a test restarts it.
+    if (!r.url().endsWith('/api/events')) problems.push(`request failed: ${r.url()}`);
+  });
+  const origin = new URL(url).origin;
+  page.on('request', r => {
+    if (!r.url().startsWith(origin) && !r.url().startsWith('data:') && !r.url().startsWith('blob:'))
+      problems.push(`request outside the web view: ${r.url()}`);
+  });
+  await page.goto(url, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.starView && window.starView.ready && window.starView.q,
+    { timeout: 20000 });
+  return { page, problems };
+}
+
+// Fills the goal form and clicks Plan; resolves with what the page then shows.
+export async function planFromPage(page, goal) {
+  for (const [k, v] of Object.entries(goal)) {
+    if (k === 'motion') await page.select('#goal-motion', v);
+    else await page.$eval(`#goal-${k === 'speed_scale' ? 'speed' : k}`, (el, x) => { el.value = String(x); }, v);
+  }
+  const before = await page.evaluate(() => window.starView.myPlanId);
+  await page.click('#plan');
+  await page.waitForFunction(
+    b => window.starView.myPlanId !== b || document.getElementById('message').textContent.startsWith('plan refused'),
+    { timeout: 30000 }, before);
+  return page.evaluate(() => ({
+    id: window.starView.myPlanId,
+    plan: window.starView.plan,
+    message: document.getElementById('message').textContent,
+  }));
+}
+
+export async function waitForStatus(page, predicate, timeout = 30000) {
+  await page.waitForFunction(predicate, { timeout, polling: 50 });
+  return page.evaluate(() => ({
+    text: document.getElementById('status').textContent,
+    state: document.getElementById('status').dataset.state,
+    status: window.starView.status,
+  }));
+}
+
+export const jointsShown = page => page.$$eval('#joints tbody tr td.value', cells => cells.map(c => Number(c.dataset.rad)));
+
+// Joint state as the server streams it, read by a plain HTTP client (no browser): the first
+// joint_state event of /api/events.
+export async function serverJoints(base) {
+  const ctrl = new AbortController();
+  const res = await fetch(`${base}/api/events`, { signal: ctrl.signal });
+  const reader = res.body.getReader();
+  let text = '';
+  for (;;) {
+    const { value, done } = await reader.read();
+    if (done) break;
+    text += new TextDecoder().decode(value);
+    const m = text.match(/event: joint_state\ndata: (.*)\n/);
+    if (m) {
+      ctrl.abort();
+      return JSON.parse(m[1]).q;
+    }
+  }
+  throw new Error('the stream ended without a joint_state');
+}
+
+export { sleep };
