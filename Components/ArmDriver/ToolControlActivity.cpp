@@ -1,6 +1,7 @@
 // `// guard: <name>` lines: see JointControlActivity.cpp.
 #include "ToolControlActivity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -85,6 +86,9 @@ std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand
       return why;
     out.straight_line = false;
   }
+  // A goal where the tool already is plans to points all at time 0, which the driver would
+  // refuse later for a reason that says nothing to the user.
+  if (out.duration() <= 0) return "the tool is already at the target: there is no motion to make";
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
   out.command_id = cmd.id;
   return {};
@@ -106,7 +110,8 @@ std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMot
   planned_.write(p);
   if (p.awaiting_execute) {
     logger()->info("command {}: planned, kept until an execute command names it", cmd.id);
-    kept_ = std::move(p);
+    if (kept_.size() == kKeptPlans) kept_.pop_front();
+    kept_.push_back(std::move(p));
   } else {
     trajectory_.write(p.trajectory);
   }
@@ -114,13 +119,18 @@ std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMot
 }
 
 std::string ToolControlActivity::executeKeptPlan(uint64_t id) {
-  if (kept_.id == 0) return "no plan is kept (plan it with a plan-only command first)";
-  if (kept_.id != id)
-    return "no plan " + std::to_string(id) + " is kept (the kept plan is " +
-           std::to_string(kept_.id) + ")";
+  if (kept_.empty()) return "no plan is kept (plan it with a plan-only command first)";
+  const auto plan =
+      std::find_if(kept_.begin(), kept_.end(),
+                   [id](const manipulation_msgs::PlannedTrajectory& p) { return p.id == id; });
+  if (plan == kept_.end()) {
+    std::string ids;
+    for (const auto& p : kept_) ids += (ids.empty() ? "" : ", ") + std::to_string(p.id);
+    return "no plan " + std::to_string(id) + " is kept (the kept plans are " + ids + ")";
+  }
   if (std::string why = readJoints(); !why.empty()) return why;
-  for (size_t j = 0; j < kept_.start_joints.size(); ++j) {
-    const double moved = std::fabs(lastJointState_.positions[j] - kept_.start_joints[j]);
+  for (size_t j = 0; j < plan->start_joints.size(); ++j) {
+    const double moved = std::fabs(lastJointState_.positions[j] - plan->start_joints[j]);
     // guard: execute-start-tolerance
     if (moved > startTolerance_()) {
       std::ostringstream os;
@@ -130,9 +140,9 @@ std::string ToolControlActivity::executeKeptPlan(uint64_t id) {
     }
   }
   logger()->info("command {}: executing the kept plan ({} points, {:.2f} s)", id,
-                 kept_.trajectory.points.size(), kept_.trajectory.duration());
-  trajectory_.write(kept_.trajectory);
-  kept_ = {};  // a plan runs once: the arm is no longer where it started
+                 plan->trajectory.points.size(), plan->trajectory.duration());
+  trajectory_.write(plan->trajectory);
+  kept_.erase(plan);  // a plan runs once: the arm is no longer where it started
   return {};
 }
 

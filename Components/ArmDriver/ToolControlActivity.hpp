@@ -4,7 +4,9 @@
 // target (JOINT), publishes the plan on planned_trajectory and sends it on joint_trajectory, or
 // says on arm_status why not and sends nothing. A plan-only command's plan is kept instead of
 // sent, until an execute command names its id: then exactly that plan goes out, if the arm is
-// still within StartTolerance of where the plan starts.
+// still within StartTolerance of where the plan starts. The last few plans are kept.
+#include <deque>
+
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Component.hpp"
@@ -60,8 +62,10 @@ class ToolControlActivity final : public SporadicActivity {
 
   manipulation_msgs::JointState lastJointState_;
   bool haveJointState_ = false;
-  // The last plan-only command's plan (id 0: none), until an execute command runs it.
-  manipulation_msgs::PlannedTrajectory kept_;
+  // The plans of the last kKeptPlans plan-only commands, oldest first, each until an execute
+  // command runs it: several views (or users) may plan at once without taking each other's.
+  static constexpr size_t kKeptPlans = 8;
+  std::deque<manipulation_msgs::PlannedTrajectory> kept_;
 };
 
 }  // namespace star::arm_driver

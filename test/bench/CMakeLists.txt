@@ -23,3 +23,12 @@ target_link_libraries(bench_collision PRIVATE star_interfaces Eigen3::Eigen GTes
 target_compile_definitions(bench_collision PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_collision fcl_collision arm_prob3_kinematics arm_prob3_analytic_kinematics)
+
+# The web view beside the driver: periodic lateness with and without streaming pages.
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(bench_webview bench_webview.cpp)
+target_link_libraries(bench_webview PRIVATE star_framework PkgConfig::CPP_HTTPLIB
+  benchmark::benchmark)
+target_compile_definitions(bench_webview PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_webview web_view arm_driver arm_prob3_kinematics arm_simulated fcl_collision)

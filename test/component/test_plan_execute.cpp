@@ -179,7 +179,7 @@ TEST(PlanExecute, AnExecuteNamingNoKeptPlanIsRefusedWithTheKeptOne) {
   auto other = rig.statusOf(78, ArmStatus::State::Error);
   ASSERT_TRUE(other.has_value());
   EXPECT_THAT(other->reason,
-              HasSubstr("no plan 78 is kept (the kept plan is " + std::to_string(a) + ")"));
+              HasSubstr("no plan 78 is kept (the kept plans are " + std::to_string(a) + ")"));
   // A plan runs once.
   rig.command(Mode::Execute, Transform3D(), a);
   ASSERT_TRUE(rig.statusOf(a, ArmStatus::State::Done).has_value());
@@ -195,22 +195,40 @@ TEST(PlanExecute, AnExecuteNamingNoKeptPlanIsRefusedWithTheKeptOne) {
   EXPECT_EQ(rig.sent.size(), 1u);
 }
 
-TEST(PlanExecute, ANewPlanReplacesTheKeptOne) {
+// Two views may plan at once: each one's plan stays executable until the arm moves. After the
+// arm has moved, the other plan is refused for it; the oldest plans make room for new ones.
+TEST(PlanExecute, SeveralPlansAreKeptAndEachRunsOnlyFromItsStart) {
   PlanRig rig;
   ASSERT_TRUE(rig.configure().ok());
   ASSERT_TRUE(rig.start().ok());
   const uint64_t a = rig.command(Mode::PlanOnly, kGoalA);
   const uint64_t b = rig.command(Mode::PlanOnly, kGoalB);
   rig.stepAndCollect(3.0);
+  ASSERT_NE(rig.planOf(a), nullptr);
   ASSERT_NE(rig.planOf(b), nullptr);
-  rig.command(Mode::Execute, Transform3D(), a);
-  auto refused = rig.statusOf(a, ArmStatus::State::Error);
-  ASSERT_TRUE(refused.has_value());
-  EXPECT_THAT(refused->reason, HasSubstr("the kept plan is " + std::to_string(b)));
   rig.command(Mode::Execute, Transform3D(), b);
   auto done = rig.statusOf(b, ArmStatus::State::Done);
   ASSERT_TRUE(done.has_value());
   EXPECT_LT(star::positionDistance(done->tcp, kGoalB), 0.001);
+  rig.command(Mode::Execute, Transform3D(), a);
+  auto refused = rig.statusOf(a, ArmStatus::State::Error);
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_THAT(refused->reason, HasSubstr("the arm has moved since the plan"));
+
+  // Nine plans from here: the first of them is no longer kept.
+  std::vector<uint64_t> ids;
+  for (int i = 0; i < 9; ++i) {
+    ids.push_back(rig.command(
+        Mode::PlanOnly, i % 2 ? kGoalA : Transform3D::fromXYZRPY(0.35, 0.15, 0.28, M_PI, 0, M_PI)));
+    rig.stepAndCollect(1.0);
+    ASSERT_NE(rig.planOf(ids.back()), nullptr) << i;
+  }
+  rig.command(Mode::Execute, Transform3D(), ids.front());
+  auto gone = rig.statusOf(ids.front(), ArmStatus::State::Error);
+  ASSERT_TRUE(gone.has_value());
+  EXPECT_THAT(gone->reason, HasSubstr("no plan " + std::to_string(ids.front()) + " is kept"));
+  rig.command(Mode::Execute, Transform3D(), ids.back());
+  EXPECT_TRUE(rig.statusOf(ids.back(), ArmStatus::State::Done).has_value());
 }
 
 TEST(PlanExecute, PlanAndExecutePublishesThePlanItRuns) {
@@ -244,6 +262,25 @@ TEST(PlanExecute, ARefusedPlanSaysWhyAndPublishesNoPlan) {
   rig.command(Mode::Execute, Transform3D(), id);
   auto again = rig.statusOf(id, ArmStatus::State::Error, 1.0);
   ASSERT_TRUE(again.has_value());
+}
+
+TEST(PlanExecute, AGoalWhereTheToolAlreadyIsIsRefusedAsNoMotion) {
+  PlanRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  const Transform3D here = toTransform(prob3ref::fk(arr(rig.jointState().positions)));
+  for (auto motion : {ToolMotionCommand::Motion::Linear, ToolMotionCommand::Motion::Joint}) {
+    ToolMotionCommand c;
+    c.id = ++rig.nextId;
+    c.target = here;
+    c.motion = motion;
+    c.mode = Mode::PlanOnly;
+    rig.commandOut.write(c);
+    auto refused = rig.statusOf(c.id, ArmStatus::State::Error, 2.0);
+    ASSERT_TRUE(refused.has_value()) << toString(motion);
+    EXPECT_THAT(refused->reason, HasSubstr("already at the target")) << toString(motion);
+    EXPECT_EQ(rig.planOf(c.id), nullptr);
+  }
 }
 
 }  // namespace

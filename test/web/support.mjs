@@ -65,8 +65,13 @@ export async function launchBrowser() {
     executablePath: '/usr/bin/chromium',
     headless: true,
     args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader',
-      '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--window-size=1400,900'],
+      '--ignore-gpu-blocklist', '--disable-dev-shm-usage', '--window-size=1400,900',
+      // Two pages at once, as two users: neither is throttled as a background tab.
+      '--disable-background-timer-throttling', '--disable-backgrounding-occluded-windows',
+      '--disable-renderer-backgrounding'],
     defaultViewport: { width: 1400, height: 900 },
+    // Two cores shared with the deployment (and, in a loaded CI, with more): generous bounds.
+    protocolTimeout: 120000,
   });
 }
 
@@ -87,7 +92,7 @@ export async function openView(browser, url) {
   });
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.starView && window.starView.ready && window.starView.q,
-    { timeout: 20000 });
+    { timeout: 60000, polling: 100 });
   return { page, problems };
 }
 
@@ -101,7 +106,7 @@ export async function planFromPage(page, goal) {
   await page.click('#plan');
   await page.waitForFunction(
     b => window.starView.myPlanId !== b || document.getElementById('message').textContent.startsWith('plan refused'),
-    { timeout: 30000 }, before);
+    { timeout: 60000, polling: 100 }, before);
   return page.evaluate(() => ({
     id: window.starView.myPlanId,
     plan: window.starView.plan,
@@ -109,8 +114,15 @@ export async function planFromPage(page, goal) {
   }));
 }
 
-export async function waitForStatus(page, predicate, timeout = 30000) {
-  await page.waitForFunction(predicate, { timeout, polling: 50 });
+// Waits until predicate(...args) holds in the page; then what the status shows.
+export async function waitForStatus(page, predicate, timeout = 30000, ...args) {
+  try {
+    await page.waitForFunction(predicate, { timeout, polling: 50 }, ...args);
+  } catch (e) {
+    const shown = await page.evaluate(() => [document.getElementById('status').textContent,
+      document.getElementById('message').textContent]);
+    throw new Error(`${e.message}; the page shows "${shown[0]}", message "${shown[1]}"`);
+  }
   return page.evaluate(() => ({
     text: document.getElementById('status').textContent,
     state: document.getElementById('status').dataset.state,

@@ -102,8 +102,10 @@ export class Scene3D {
 
   setJoints(q) {
     if (!this.robot) return;
-    q.forEach((v, i) => this.chain[i] && this.chain[i].setJointValue(v));
-    this.render();
+    // setJointValue says whether the joint changed: an arm at rest costs no frame.
+    let changed = false;
+    q.forEach((v, i) => { if (this.chain[i] && this.chain[i].setJointValue(v)) changed = true; });
+    if (changed) this.render();
   }
 
   // The tool's position from the loaded URDF's link frames for joints q (the model then shows

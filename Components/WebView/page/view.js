@@ -31,6 +31,8 @@ const view = {
   status: null,      // the last arm_status
   plan: null,        // the plan shown
   myPlanId: 0,       // the last plan this page asked for
+  myIds: new Set(),  // every command this page sent
+  plans: new Map(),  // recent plans by id, of every page and component
   motionId: 0,       // the motion whose trace is drawn
   connected: false,
   errors: [],
@@ -65,6 +67,12 @@ async function post(path, body) {
 
 // --- what the stream says -------------------------------------------------------------------
 function showStatus(s) {
+  const prev = view.status;
+  // The driver says Idle right after Done: the page goes on showing how the motion ended.
+  if (s.state === 'idle' && !s.reason && prev && prev.state === 'done' && prev.command_id === s.command_id) {
+    view.status = { ...s, state: 'done', distance_to_goal_m: prev.distance_to_goal_m };
+    return;
+  }
   view.status = s;
   let state = s.state, text;
   if (s.state === 'moving') {
@@ -73,6 +81,11 @@ function showStatus(s) {
     state = 'stopped';
     text = 'stopped';
   } else if (s.state === 'error') {
+    // Another page's (or component's) refused command is theirs to show: logged here.
+    if (s.command_id && !view.myIds.has(s.command_id) && s.command_id !== view.motionId) {
+      log(`command ${s.command_id} (not this page's) refused: ${s.reason}`);
+      return;
+    }
     text = `error: ${s.reason}`;
   } else if (s.state === 'done') {
     text = `done: ${(1000 * s.distance_to_goal_m).toFixed(2)} mm from the goal`;
@@ -149,12 +162,21 @@ function connect() {
   const on = (name, f) => events.addEventListener(name, e => f(JSON.parse(e.data)));
   on('joint_state', showJointState);
   on('arm_status', showStatus);
-  on('planned_trajectory', showPlan);
+  on('planned_trajectory', p => {
+    view.plans.set(p.id, p);
+    if (view.plans.size > 16) view.plans.delete(view.plans.keys().next().value);
+    // Another page's plan waits for its own Execute: this page keeps showing its own.
+    if (p.awaiting_execute && p.id !== view.myPlanId) return log(`plan ${p.id} made by another page`);
+    showPlan(p);
+  });
   on('joint_trajectory', t => {
     if (t.command_id !== view.motionId) {
       view.motionId = t.command_id;
       view.scene.clearTrace();
     }
+    // Whoever started it, the path that now runs is drawn.
+    const running = view.plans.get(t.command_id);
+    if (running && running !== view.plan) showPlan({ ...running, awaiting_execute: false });
     if (view.plan && view.plan.id === t.command_id) view.plan.awaiting_execute = false;
     log(`trajectory ${t.command_id} sent to the arm (${t.points.length} points)`);
     updateButtons();
@@ -192,6 +214,7 @@ async function plan() {
   view.scene.showGoal([goal.x, goal.y, goal.z], [goal.roll, goal.pitch, goal.yaw]);
   message('planning…', 'ok');
   const r = await post('/api/plan', goal);
+  if (r.body.id) view.myIds.add(r.body.id);
   if (!r.ok) {
     message(`plan refused: ${r.body.error}`);
     log(`plan refused: ${r.body.error}`);
