@@ -1,30 +1,15 @@
 // Plan, Execute, Stop and a refused goal, from the page as a user clicks them, against the
 // simulated arm on the real-time clock.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import * as web from './support.mjs';
 
-let deployment, browser, view;
-const GOAL = { x: 0.30, y: 0.20, z: 0.25, roll: 3.14159265, pitch: 0, yaw: 3.14159265, motion: 'LINEAR', speed_scale: 1 };
-const FAR = { x: 0.40, y: -0.15, z: 0.30, roll: 3.14159265, pitch: 0, yaw: 3.14159265, motion: 'LINEAR', speed_scale: 0.5 };
-
-const distance = (a, b) => Math.hypot(...a.map((x, i) => x - b[i]));
-const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
-
-before(async () => {
-  deployment = await web.startDeployment();
-  browser = await web.launchBrowser();
-  view = await web.openView(browser, deployment.url);
-});
-after(async () => {
-  if (browser) await browser.close();
-  if (deployment) await web.stopDeployment(deployment);
-});
+const ctx = web.deploymentWithView();
 
 test('Plan shows the path and the arm does not move; Execute runs it to the goal', async () => {
-  const { page, problems } = view;
-  const before = await web.serverJoints(deployment.base);
+  const { page, problems } = ctx.view;
+  const before = await web.serverJoints(ctx.deployment.base);
   const planned = await web.planFromPage(page, GOAL);
   assert.match(planned.message, /^plan \d+ shown: nothing has moved/);
   assert.ok(planned.plan.awaiting_execute);
@@ -33,7 +18,7 @@ test('Plan shows the path and the arm does not move; Execute runs it to the goal
   assert.equal(drawn, planned.plan.tcp_path.length);
   assert.ok(distance(planned.plan.tcp_path.at(-1), [GOAL.x, GOAL.y, GOAL.z]) < 0.001);
   await web.sleep(1500);
-  assert.ok(maxDiff(await web.serverJoints(deployment.base), before) < 1e-9, 'the arm moved on Plan');
+  assert.ok(maxDiff(await web.serverJoints(ctx.deployment.base), before) < 1e-9, 'the arm moved on Plan');
   assert.equal(await page.$eval('#status', el => el.dataset.state), 'idle');
 
   assert.equal(await page.$eval('#execute', el => el.disabled), false);
@@ -46,7 +31,7 @@ test('Plan shows the path and the arm does not move; Execute runs it to the goal
   // After the motion the page shows the arm's final joint state.
   await web.sleep(1000);
   const shown = await web.jointsShown(page);
-  const final = await web.serverJoints(deployment.base);
+  const final = await web.serverJoints(ctx.deployment.base);
   assert.ok(maxDiff(shown, final) < 1e-6, `page ${shown} vs joint_state ${final}`);
   const model = await page.evaluate(() => window.starView.scene.chain.map(j => j.angle));
   assert.ok(maxDiff(model, final) < 1e-6, `3D model ${model} vs joint_state ${final}`);
@@ -56,20 +41,20 @@ test('Plan shows the path and the arm does not move; Execute runs it to the goal
 });
 
 test('a refused goal shows its reason and nothing moves', async () => {
-  const { page } = view;
-  const before = await web.serverJoints(deployment.base);
+  const { page } = ctx.view;
+  const before = await web.serverJoints(ctx.deployment.base);
   const r = await web.planFromPage(page, { ...GOAL, x: 1.2, y: 0 });
   assert.match(r.message, /^plan refused: no straight line to the target/);
   await web.sleep(500);
-  assert.ok(maxDiff(await web.serverJoints(deployment.base), before) < 1e-9);
+  assert.ok(maxDiff(await web.serverJoints(ctx.deployment.base), before) < 1e-9);
   assert.equal(await page.$eval('#execute', el => el.disabled), true);
 });
 
 test('a second page cannot execute while the first one moves the arm', async () => {
-  const { page } = view;
+  const { page } = ctx.view;
   // Another user: a browser of its own (a second tab of one headless browser is not rendered).
   const otherBrowser = await web.launchBrowser();
-  const other = await web.openView(otherBrowser, deployment.url);
+  const other = await web.openView(otherBrowser, ctx.deployment.url);
   try {
     // Both plan from where the arm is; the first one's motion is slow enough to be under way
     // while the second one tries.
@@ -103,7 +88,7 @@ test('a second page cannot execute while the first one moves the arm', async () 
 
 // Needs the driver's stop (JointControlActivity: brake, drop the trajectory, Idle "stopped").
 test('Stop halts a motion midway; a new plan can then be executed', async () => {
-  const { page } = view;
+  const { page } = ctx.view;
   const moving = await web.planFromPage(page, { ...GOAL, speed_scale: 0.3 });
   assert.ok(moving.plan, moving.message);
   await page.click('#execute');
@@ -112,9 +97,9 @@ test('Stop halts a motion midway; a new plan can then be executed', async () => 
   const stopped = await web.waitForStatus(page, () => document.getElementById('status').dataset.state === 'stopped', 5000);
   assert.equal(stopped.text, 'stopped');
   await web.sleep(800);  // braking within the limits takes a moment
-  const a = await web.serverJoints(deployment.base);
+  const a = await web.serverJoints(ctx.deployment.base);
   await web.sleep(500);
-  const b = await web.serverJoints(deployment.base);
+  const b = await web.serverJoints(ctx.deployment.base);
   assert.ok(maxDiff(a, b) < 1e-4, 'the arm still moves after Stop');
   assert.ok(distance(stopped.status.tcp.xyz, [GOAL.x, GOAL.y, GOAL.z]) > 0.01, 'stopped at the goal: not midway');
 

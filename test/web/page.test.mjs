@@ -1,24 +1,14 @@
 // The page loads, draws the arm, and draws it where the kinematics says it is.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import * as web from './support.mjs';
 
-let deployment, browser, view;
-
-before(async () => {
-  deployment = await web.startDeployment();
-  browser = await web.launchBrowser();
-  view = await web.openView(browser, deployment.url);
-});
-after(async () => {
-  if (browser) await browser.close();
-  if (deployment) await web.stopDeployment(deployment);
-});
+const ctx = web.deploymentWithView();
 
 test('the page loads from the web view alone, with no console error, and draws the arm', async () => {
-  const { page, problems } = view;
+  const { page, problems } = ctx.view;
   await web.sleep(1000);  // a few frames of joint_state
   // Pixels of the 3D view that change when the arm is hidden: the arm is drawn, and big.
   const drawn = await page.evaluate(async () => {
@@ -56,7 +46,7 @@ test('the page loads from the web view alone, with no console error, and draws t
 });
 
 test('the page draws the scene of the collision check', async () => {
-  const names = await view.page.evaluate(() => window.starView.obstacles);
+  const names = await ctx.view.page.evaluate(() => window.starView.obstacles);
   assert.deepEqual(names, ['table']);  // cfg/scenes/default.xml
 });
 
@@ -73,7 +63,7 @@ test('the tcp of the page model equals the kinematics plugin FK within 1 mm', as
   for (const q of configurations) {
     const fk = JSON.parse(execFileSync(path.join(web.BUILD_DIR, 'bin', 'star-kinematics'),
       ['fk', ...q.map(String)], { encoding: 'utf8' }));
-    const tcp = await view.page.evaluate(q => {
+    const tcp = await ctx.view.page.evaluate(q => {
       const v = window.starView;
       const p = v.scene.tcpFor(q);
       v.scene.setJoints(v.q);

@@ -1,6 +1,7 @@
 // What every browser test of the web view shares: a real deployment (star-deploy in a child
 // process, on a free port, with a token) and Debian's chromium, headless, driven by
 // puppeteer-core, with software WebGL.
+import { before, after } from 'node:test';
 import { spawn } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { mkdirSync } from 'node:fs';
@@ -153,3 +154,19 @@ export async function serverJoints(base) {
 }
 
 export { sleep };
+
+// The usual fixture of a test file: one deployment, one browser, one page of the view, for all
+// the file's tests; `ctx` has them once `before` has run.
+export function deploymentWithView(options = {}) {
+  const ctx = {};
+  before(async () => {
+    ctx.deployment = await startDeployment(options);
+    ctx.browser = await launchBrowser();
+    ctx.view = await openView(ctx.browser, ctx.deployment.url);
+  });
+  after(async () => {
+    if (ctx.browser) await ctx.browser.close();
+    if (ctx.deployment) await stopDeployment(ctx.deployment);
+  });
+  return ctx;
+}
