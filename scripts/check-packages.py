@@ -32,7 +32,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # Programs that test code starts itself (execlp, popen, ChildProcess), which neither ctest's
 # list nor the scripts show. A test that starts a new program adds it here.
-PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill"]
+PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill", "chromium"]
 
 # Shell words that are not programs when they stand first in a command.
 SHELL_WORDS = set("""
