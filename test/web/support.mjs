@@ -23,14 +23,9 @@ const puppeteer = require('puppeteer-core');
 export const TOKEN = 'webview-test-token-0123456789';
 const sleep = ms => new Promise(r => setTimeout(r, ms));
 
-// star-deploy DEPLOYMENT with --set ARGS; resolves once the URL is printed.
-export async function startDeployment({ deployment = 'prob3_sim_view.xml', sets = [], port = 0,
-                                        token = TOKEN } = {}) {
-  const args = [path.join(SOURCE_DIR, 'cfg', 'deployments', deployment),
-    '--set', `WebView.Port=${port}`, ...(token ? ['--set', `WebView.Token=${token}`] : [])];
-  for (const s of sets) args.push('--set', s);
-  const child = spawn(path.join(BUILD_DIR, 'bin', 'star-deploy'), args,
-    { stdio: ['ignore', 'pipe', 'pipe'] });
+// A program in a child process; resolves once its output (stdout or stderr) matches `ready`.
+export async function startProcess(program, args, ready, what = program) {
+  const child = spawn(program, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   const d = { child, stdout: '', stderr: '', exited: null };
   child.stdout.on('data', b => { d.stdout += b; });
   child.stderr.on('data', b => { d.stderr += b; });
@@ -38,17 +33,32 @@ export async function startDeployment({ deployment = 'prob3_sim_view.xml', sets 
     d.exited = { code, signal };
     resolve(d.exited);
   }));
-  for (let i = 0; i < 300 && !d.exited; ++i) {
-    const m = d.stderr.match(/web view: open (http:\/\/\S+)/);
+  for (let i = 0; i < 600 && !d.exited; ++i) {
+    const m = (d.stderr + d.stdout).match(ready);
     if (m) {
-      d.url = m[1];
-      d.base = d.url.replace(/\/\?token=.*$/, '');
+      d.match = m;
       return d;
     }
     await sleep(50);
   }
   child.kill('SIGKILL');
-  throw new Error(`star-deploy printed no URL within 15 s (exit ${JSON.stringify(d.exited)}):\n${d.stderr}`);
+  throw new Error(`${what} did not get ready within 30 s (exit ${JSON.stringify(d.exited)}):\n${d.stderr}${d.stdout}`);
+}
+
+// star-deploy DEPLOYMENT with the view on `port` (0: a free one) and `token`, and --set SETS;
+// resolves once the URL is printed (or, with `ready`, once that shows).
+export async function startDeployment({ deployment = 'prob3_sim_view.xml', sets = [], port = 0,
+                                        token = TOKEN, ready = null } = {}) {
+  const args = [path.join(SOURCE_DIR, 'cfg', 'deployments', deployment)];
+  if (!ready) args.push('--set', `WebView.Port=${port}`, ...(token ? ['--set', `WebView.Token=${token}`] : []));
+  for (const s of sets) args.push('--set', s);
+  const d = await startProcess(path.join(BUILD_DIR, 'bin', 'star-deploy'), args,
+    ready || /web view: open (http:\/\/\S+)/, `star-deploy ${deployment}`);
+  if (!ready) {
+    d.url = d.match[1];
+    d.base = d.url.replace(/\/\?token=.*$/, '');
+  }
+  return d;
 }
 
 // SIGINT, as Ctrl-C; resolves with the result line (the last line of stdout).
@@ -133,24 +143,43 @@ export async function waitForStatus(page, predicate, timeout = 30000, ...args) {
 
 export const jointsShown = page => page.$$eval('#joints tbody tr td.value', cells => cells.map(c => Number(c.dataset.rad)));
 
-// Joint state as the server streams it, read by a plain HTTP client (no browser): the first
-// joint_state event of /api/events.
-export async function serverJoints(base) {
+// The first `name` event of the view's stream for which want(data) holds, read by a plain HTTP
+// client (no browser); null if none within timeoutMs.
+export async function firstEvent(base, name, want = () => true, timeoutMs = 10000) {
   const ctrl = new AbortController();
-  const res = await fetch(`${base}/api/events`, { signal: ctrl.signal });
-  const reader = res.body.getReader();
-  let text = '';
-  for (;;) {
-    const { value, done } = await reader.read();
-    if (done) break;
-    text += new TextDecoder().decode(value);
-    const m = text.match(/event: joint_state\ndata: (.*)\n/);
-    if (m) {
-      ctrl.abort();
-      return JSON.parse(m[1]).q;
+  const timer = setTimeout(() => ctrl.abort(), timeoutMs);
+  try {
+    const res = await fetch(`${base}/api/events`, { signal: ctrl.signal });
+    const reader = res.body.getReader();
+    const decoder = new TextDecoder();
+    let text = '';
+    for (;;) {
+      const { value, done } = await reader.read();
+      if (done) return null;
+      text += decoder.decode(value, { stream: true });
+      const end = text.lastIndexOf('\n\n');
+      if (end < 0) continue;
+      for (const m of text.slice(0, end).matchAll(/event: (\S+)\ndata: (.*)/g)) {
+        if (m[1] !== name) continue;
+        const data = JSON.parse(m[2]);
+        if (want(data)) return data;
+      }
+      text = text.slice(end + 2);
     }
+  } catch (e) {
+    if (e.name === 'AbortError') return null;
+    throw e;
+  } finally {
+    clearTimeout(timer);
+    ctrl.abort();
   }
-  throw new Error('the stream ended without a joint_state');
+}
+
+// The joints of the latest joint_state, as the server streams it.
+export async function serverJoints(base) {
+  const js = await firstEvent(base, 'joint_state');
+  if (!js) throw new Error('no joint_state on the stream');
+  return js.q;
 }
 
 export { sleep };
