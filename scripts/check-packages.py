@@ -36,7 +36,9 @@ PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill",
             # the rviz tests (test/rviz, scripts/rviz-view.sh): the X server xvfb-run starts,
             # robot_state_publisher (not on PATH), ImageMagick's checks of the screenshot
             "Xvfb", "xauth", "/usr/lib/robot_state_publisher/robot_state_publisher", "rviz",
-            "import", "convert", "compare", "identify"]
+            "import", "convert", "compare", "identify",
+            # the browser tests (test/web)
+            "chromium"]
 
 # Shell words that are not programs when they stand first in a command.
 SHELL_WORDS = set("""

@@ -27,3 +27,12 @@ add_dependencies(bench_collision fcl_collision arm_prob3_kinematics arm_prob3_an
 # roscpp's allocations per message on each side of a topic (a measurement, docs/performance.md).
 add_executable(ros_allocations ros_allocations.cpp)
 target_link_libraries(ros_allocations PRIVATE star_realtime_harness PkgConfig::ROSCPP)
+
+# The web view beside the driver: periodic lateness with and without streaming pages.
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(bench_webview bench_webview.cpp)
+target_link_libraries(bench_webview PRIVATE star_framework PkgConfig::CPP_HTTPLIB
+  benchmark::benchmark)
+target_compile_definitions(bench_webview PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_webview web_view arm_driver arm_prob3_kinematics arm_simulated fcl_collision)
