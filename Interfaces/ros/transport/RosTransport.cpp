@@ -430,6 +430,8 @@ class RosTransport final : public Transport {
         nh_->advertise<RosT>(port.topic(), 10, /*latch=*/true), port.topic()));
     clearers_[&port] = [&pub] { pub.clearSinks(); };
     return Status::Ok();
+  }
+
   // The plan / execute / stop / recover types; nullopt: not one of them.
   std::optional<Status> bindDriverContract(PortBase& port) {
     // Latched: a view that connects after the plan was made still sees it.
