@@ -410,7 +410,7 @@ TEST_P(EachKinematicsPlugin, TheZeroSeedOverloadSeedsWithTheArmUpright) {
   ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(q.size(), 6u);
   const Eigen::Isometry3d got = prob3ref::fk(arr(q)), want = prob3ref::fk(arr(truth));
-  EXPECT_LT((got.translation() - want.translation()).norm(), 1e-5);  // KDL's Epsilon
+  EXPECT_LT((got.translation() - want.translation()).norm(), 1e-5);       // KDL's Epsilon
   for (size_t j = 0; j < 6; ++j) EXPECT_NEAR(q[j], truth[j], 1e-3) << j;  // the upright branch
 }
 
