@@ -21,6 +21,14 @@ void refuse(httplib::Response& res, int status, const std::string& why) {
   reply(res, status, {{"error", why}});
 }
 
+void noAnswer(httplib::Response& res, uint64_t id, std::chrono::milliseconds waited) {
+  reply(res, 504,
+        {{"id", id},
+         {"error", "no answer from the driver within " + std::to_string(waited.count() / 1000.0) +
+                       " s: is it running? (over ROS a command sent before the driver's "
+                       "subscriber connected is lost: try again)"}});
+}
+
 // Who asked, for the driver's log: the page's own id (X-Star-Page) and where it is.
 std::string source(const httplib::Request& req) {
   std::string page = req.get_header_value("X-Star-Page");
@@ -147,7 +155,7 @@ void WebServer::plan(const httplib::Request& req, httplib::Response& res) {
     case CommandDesk::Answer::Kind::Closed:
       return refuse(res, 503, "the web view is stopping");
     default:
-      return reply(res, 504, {{"id", cmd.id}, {"error", "no answer from the driver"}});
+      return noAnswer(res, cmd.id, config_.answerTimeout);
   }
 }
 
@@ -171,7 +179,7 @@ void WebServer::execute(const httplib::Request& req, httplib::Response& res) {
     return reply(res, 422, {{"id", id}, {"error", a.detail}});
   if (a.kind == CommandDesk::Answer::Kind::Closed)
     return refuse(res, 503, "the web view is stopping");
-  reply(res, 504, {{"id", id}, {"error", "no answer from the driver"}});
+  noAnswer(res, id, config_.answerTimeout);
 }
 
 void WebServer::stream(const httplib::Request& req, httplib::Response& res) {

@@ -11,6 +11,11 @@
         <publisher name="joint_state" transport="ros"/>
         <publisher name="arm_status" transport="ros"/>
       </publishers>
+      <subscribers>
+        <!-- Any process may stop the arm or recover the driver (the web view does). -->
+        <subscriber name="stop" transport="ros"/>
+        <subscriber name="recover" transport="ros"/>
+      </subscribers>
       <functionalities>
         <functionality name="ArmInterface" plugin="arm_prob3_ros"/>
       </functionalities>

@@ -6,6 +6,10 @@ import path from 'node:path';
 import * as web from './support.mjs';
 
 const ctx = web.deploymentWithView();
+const GOAL = { x: 0.30, y: 0.20, z: 0.25, roll: 3.14159265, pitch: 0, yaw: 3.14159265, motion: 'LINEAR', speed_scale: 1 };
+const FAR = { x: 0.40, y: -0.15, z: 0.30, roll: 3.14159265, pitch: 0, yaw: 3.14159265, motion: 'LINEAR', speed_scale: 0.5 };
+const distance = (a, b) => Math.hypot(...a.map((x, i) => x - b[i]));
+const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
 
 test('Plan shows the path and the arm does not move; Execute runs it to the goal', async () => {
   const { page, problems } = ctx.view;

@@ -31,16 +31,24 @@ test('plan and execute from the view through ROS to a driver in another process'
   const driver = await web.startDeployment({ deployment: 'prob3_ros_driver.xml',
     sets: [`ArmDriver.ArmInterface.Namespace=${ns}`], ready: /started ArmDriver/ });
   running.push(driver);
-  const view = await web.startDeployment({ deployment: 'prob3_ros_view.xml' });
+  const view = await web.startDeployment({ deployment: 'prob3_ros_view.xml',
+    sets: ['WebView.AnswerTimeout=3'] });
   running.push(view);
   // The driver's state arrives over ROS.
   const idle = await statusEvent(view.base, s => s.joints.length === 6, 20000);
   assert.ok(idle, `no arm_status over ROS:\n${view.stderr}`);
 
   const goal = { x: 0.30, y: 0.20, z: 0.25, roll: 3.14159265, pitch: 0, yaw: 3.14159265 };
-  const planned = await post(view.base, '/api/plan', goal);
-  const plan = await planned.json();
-  assert.equal(planned.status, 200, JSON.stringify(plan));
+  // Over ROS a command sent before the driver's subscriber has connected to the view's new
+  // publisher is lost (commands are not latched): the view answers 504 after AnswerTimeout,
+  // and a user (here the test) plans again.
+  let planned, plan;
+  for (let i = 0; i < 5; ++i) {
+    planned = await post(view.base, '/api/plan', goal);
+    plan = await planned.json();
+    if (planned.status !== 504) break;
+  }
+  assert.equal(planned.status, 200, `${JSON.stringify(plan)}\n--- driver:\n${driver.stderr}\n--- view:\n${view.stderr}`);
   assert.ok(plan.awaiting_execute);
   const end = plan.tcp_path.at(-1);
   assert.ok(Math.hypot(end[0] - goal.x, end[1] - goal.y, end[2] - goal.z) < 0.001, String(end));
