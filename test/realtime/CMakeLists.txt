@@ -12,3 +12,23 @@ include(GoogleTest)
 gtest_discover_tests(framework_realtime_tests
   PROPERTIES LABELS realtime
   DISCOVERY_TIMEOUT 60)
+  PROPERTIES LABELS realtime
+  DISCOVERY_TIMEOUT 60)
+
+# The driver streaming to the simulated arm (not in the TSan build: it has no driver).
+if(TARGET arm_driver)
+  add_executable(driver_realtime_tests test_driver_realtime.cpp)
+  target_include_directories(driver_realtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/safety
+    ${CMAKE_SOURCE_DIR}/test/component)
+  target_link_libraries(driver_realtime_tests PRIVATE star_realtime_harness star_interfaces
+    GTest::gmock GTest::gtest_main)
+  target_compile_definitions(driver_realtime_tests PRIVATE
+    STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+    STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(driver_realtime_tests arm_driver arm_prob3_kinematics arm_simulated
+    fcl_collision)
+  gtest_discover_tests(driver_realtime_tests
+    PROPERTIES LABELS realtime
+               ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+    DISCOVERY_TIMEOUT 60)
+endif()

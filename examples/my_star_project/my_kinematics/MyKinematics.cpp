@@ -36,18 +36,12 @@ class MyKinematics final : public star::ArmKinematicsInterface,
     if (std::string bad = star::kinematics::checkJoints(q, limits_, "joint state", INFINITY);
         !bad.empty())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
-    std::copy(q.begin(), q.end(), q_.data.data());
-    fk(q_, frame_);
-    pose = star::kinematics::fromKdl(frame_);
+    fk(q.data(), pose);
     return KinematicsResult::success();
   }
 
-  KinematicsResult computeInverseKinematics(const star::Transform3D& pose,
-                                            std::vector<double>& q) override {
-    q.assign(names_.size(), 0.0);  // the arm upright
-    return computeInverseKinematics(pose, q, q);
-  }
-
+  // The zero-seed overload (the arm upright) comes from the base class.
+  using star::ArmKinematicsInterface::computeInverseKinematics;
   KinematicsResult computeInverseKinematics(const star::Transform3D& pose, std::vector<double>& q,
                                             const std::vector<double>& seed) override {
     if (!pose.isFinite())
@@ -55,10 +49,12 @@ class MyKinematics final : public star::ArmKinematicsInterface,
     if (std::string bad = star::kinematics::checkJoints(seed, limits_, "seed", INFINITY);
         !bad.empty())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    std::vector<double> clamped(seed.size());
     for (size_t j = 0; j < seed.size(); ++j)
-      seed_(j) = std::clamp(seed[j], limits_.lower[j], limits_.upper[j]);
-    KinematicsResult r = ik(star::kinematics::toKdl(pose), seed_, q_, false);
-    if (r.ok()) q.assign(q_.data.data(), q_.data.data() + q_.rows());
+      clamped[j] = std::clamp(seed[j], limits_.lower[j], limits_.upper[j]);
+    std::vector<double> answer(seed.size());
+    KinematicsResult r = ik(pose, clamped.data(), answer.data(), false);
+    if (r.ok()) q = answer;
     return r;
   }
 
@@ -88,24 +84,31 @@ class MyKinematics final : public star::ArmKinematicsInterface,
     return star::Status::Ok();
   }
 
-  void fk(const KDL::JntArray& q, KDL::Frame& pose) override { fk_->JntToCart(q, pose); }
+  // The line planner's seam: plain arrays and Transform3D; KDL's types stay in here.
+  void fk(const double* q, star::Transform3D& pose) override {
+    std::copy(q, q + q_.rows(), q_.data.data());
+    fk_->JntToCart(q_, frame_);
+    pose = star::kinematics::fromKdl(frame_);
+  }
 
-  KinematicsResult ik(const KDL::Frame& pose, const KDL::JntArray& seed, KDL::JntArray& q,
+  KinematicsResult ik(const star::Transform3D& pose, const double* seed, double* q,
                       bool precise) override {
     KDL::ChainIkSolverPos_LMA& solver = precise ? *ikGoal_ : *ik_;
     const double eps = precise ? goalEpsilon_() : epsilon_();
+    std::copy(seed, seed + seed_.rows(), seed_.data.data());
     // LMA also stops when its steps become too small; the answer counts if it is close enough.
-    if (solver.CartToJnt(seed, pose, q) < 0 &&
+    if (solver.CartToJnt(seed_, star::kinematics::toKdl(pose), q_) < 0 &&
         (solver.lastTransDiff > eps || solver.lastRotDiff > eps))
       return KinematicsResult::failure(KinematicsStatus::DidNotConverge,
                                        "LMA stopped " + std::to_string(solver.lastTransDiff) +
                                            " m and " + std::to_string(solver.lastRotDiff) +
                                            " rad from the pose");
-    for (unsigned j = 0; j < q.rows(); ++j)
-      if (q(j) < limits_.lower[j] || q(j) > limits_.upper[j])
+    for (unsigned j = 0; j < q_.rows(); ++j)
+      if (q_(j) < limits_.lower[j] || q_(j) > limits_.upper[j])
         return KinematicsResult::failure(KinematicsStatus::NoSolutionWithinLimits,
                                          "LMA's answer puts " + names_[j] + " at " +
-                                             std::to_string(q(j)) + " rad, outside its limits");
+                                             std::to_string(q_(j)) + " rad, outside its limits");
+    std::copy(q_.data.data(), q_.data.data() + q_.rows(), q);
     return KinematicsResult::success();
   }
 

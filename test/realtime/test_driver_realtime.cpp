@@ -1,0 +1,49 @@
+// Issue 15, goal 3, the driver's part: JointControlActivity streaming a trajectory to the
+// simulated arm allocates nothing per period: read, joint_state, FK, the per-setpoint checks
+// (limits, speed, tracking, the collision guard), the send, joint_command, and a progress report
+// on arm_status and in the log every period (ProgressInterval at one period). Counted over the
+// whole process; the test's own thread, which drives the simulated clock and drains what the
+// driver published into vectors, is exempt.
+#include "AllocationCounter.hpp"
+#include "SafetyRig.hpp"
+
+namespace startest {
+namespace {
+
+using realtime::AllocationCounter;
+using realtime::AllocationReport;
+using realtime::Uncounted;
+
+TEST(DriverRealtime, StreamingATrajectoryAllocatesNothingPerPeriod) {
+  SafetyRig rig;
+  // A report every period: the report path is in every measured cycle, not one in 25.
+  const star::Status c = rig.configure({"ArmDriver.JointControlActivity.ProgressInterval=0.01"});
+  ASSERT_TRUE(c.ok()) << c.reason();
+  ASSERT_TRUE(rig.start().ok());
+  const std::vector<double> q0 = rig.jointState().positions;
+  ASSERT_EQ(q0.size(), 6u);
+  // Joint 1 turns by 1 rad in 40 s: 4000 periods of streaming, clear of the table and itself.
+  const uint64_t id = rig.publish(smoothMove(q0, 0, 1.0, 40.0));
+  Uncounted exempt;  // this thread
+  // Warm-up: every buffer a period touches has had its largest message (the test's queue(1024)
+  // of joint_command and queue(256) of arm_status have each slot written once).
+  rig.step(12.0);
+  ASSERT_TRUE(rig.statuses.empty() || rig.statuses.back().state == ArmStatus::State::Moving)
+      << rig.statuses.back().reason;
+  const size_t before = rig.counts().setpoints;
+  AllocationCounter counter;
+  counter.start();
+  rig.step(22.0);  // 2200 periods
+  const AllocationReport r = counter.stop();
+  const size_t streamed = rig.counts().setpoints - before;
+  EXPECT_GE(streamed, 2000u) << "the measured window must cover 2000 streaming periods";
+  EXPECT_EQ(r.allocations, 0u) << r.describe() << " over " << streamed
+                               << " periods (STAR_ABORT_ON_ALLOCATION=1 shows the first)";
+  // And the motion was real: it goes on to its goal.
+  auto done = rig.waitForStatus(id, 20);
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, ArmStatus::State::Done) << done->reason;
+}
+
+}  // namespace
+}  // namespace startest
