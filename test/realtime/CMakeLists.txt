@@ -12,8 +12,6 @@ include(GoogleTest)
 gtest_discover_tests(framework_realtime_tests
   PROPERTIES LABELS realtime
   DISCOVERY_TIMEOUT 60)
-  PROPERTIES LABELS realtime
-  DISCOVERY_TIMEOUT 60)
 
 # The driver streaming to the simulated arm (not in the TSan build: it has no driver).
 if(TARGET arm_driver)
