@@ -62,8 +62,9 @@ TEST(StarKinematicsCfg, AMissingShippedCfgIsSaidAndTheDefaultsRun) {
   ASSERT_EQ(r.code, 0) << r.all();
   EXPECT_THAT(r.err, HasSubstr("star-kinematics: warning: plugin arm_prob3_kinematics runs with "
                                "its built-in defaults: file 'plugins/arm_prob3_kinematics.xml' "
-                               "not found (searched " STAR_SOURCE_DIR
-                               "/urdf/plugins/arm_prob3_kinematics.xml"));
+                               "not found (searched "));
+  // Every folder it looked in, the working directory's first.
+  EXPECT_THAT(r.err, HasSubstr(STAR_SOURCE_DIR "/urdf/plugins/arm_prob3_kinematics.xml"));
   EXPECT_THAT(r.err, HasSubstr("(give --cfg FILE)"));
   ProgramRun shipped = kinematics(kFk);
   EXPECT_THAT(shipped.err, Not(HasSubstr("warning")));
