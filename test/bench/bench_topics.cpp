@@ -116,35 +116,94 @@ BENCHMARK(BM_StarTopicLatencySpin)->Iterations(1)->Unit(benchmark::kMillisecond)
 
 // The floor of any blocking hand-off on this machine: a bare mutex + condition variable, the
 // receiving thread asleep between samples, as STAR's default is. No framework in it.
-void BM_BareCondvarHandOffLatency(benchmark::State& state) {
-  for (auto _ : state) {
-    std::mutex m;
-    std::condition_variable cv;
-    std::vector<int64_t> pending;  // a queue, so that a late receiver loses nothing
-    pending.reserve(kLatencyMessages);
-    std::vector<double> us;
-    us.reserve(kLatencyMessages);
-    std::thread receiver([&] {
+class BareHandOff {
+ public:
+  explicit BareHandOff(size_t messages) : messages_(messages) {
+    pending_.reserve(messages);
+    latencyUs_.reserve(messages);
+    receiver_ = std::thread([this] {
       size_t taken = 0;
-      std::unique_lock<std::mutex> lock(m);
-      while (us.size() < size_t(kLatencyMessages)) {
-        cv.wait(lock, [&] { return pending.size() > taken; });
-        while (taken < pending.size()) us.push_back(double(monotonicNs() - pending[taken++]) / 1e3);
+      std::unique_lock<std::mutex> lock(m_);
+      while (latencyUs_.size() < messages_) {
+        cv_.wait(lock, [&] { return pending_.size() > taken; });
+        while (taken < pending_.size())
+          latencyUs_.push_back(double(monotonicNs() - pending_[taken++]) / 1e3);
       }
     });
+  }
+  ~BareHandOff() {
+    if (receiver_.joinable()) receiver_.join();
+  }
+  void send() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      pending_.push_back(monotonicNs());
+    }
+    cv_.notify_one();
+  }
+  // After all `messages` were sent: waits for the receiver to take them, gives their latencies.
+  const std::vector<double>& finish() {
+    receiver_.join();
+    return latencyUs_;
+  }
+
+ private:
+  const size_t messages_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<int64_t> pending_;  // a queue, so that a late receiver loses nothing
+  std::vector<double> latencyUs_;
+  std::thread receiver_;
+};
+
+void BM_BareCondvarHandOffLatency(benchmark::State& state) {
+  for (auto _ : state) {
+    BareHandOff bare(kLatencyMessages);
     for (int i = 0; i < kLatencyMessages; ++i) {
-      {
-        std::lock_guard<std::mutex> lock(m);
-        pending.push_back(monotonicNs());
-      }
-      cv.notify_one();
+      bare.send();
       std::this_thread::sleep_for(kLatencyGap);
     }
-    receiver.join();
-    report(state, us);
+    report(state, bare.finish());
   }
 }
 BENCHMARK(BM_BareCondvarHandOffLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// STAR's default against the bare hand-off in one run: alternating blocks of 100 messages (20
+// each, 2000 per side), as the periodic benchmark alternates with ros::Rate, so that the host's
+// bursts of noise fall on both alike. Both receivers are up for the whole run and sleep while
+// the other side's block runs. The ratios of STAR's median and p99 to the bare ones are STAR's
+// own share of a hand-off to a sleeping thread.
+constexpr int kInterleavedBlocks = 20;
+constexpr int kInterleavedBlockMessages = kLatencyMessages / kInterleavedBlocks;
+
+void BM_TopicLatencyStarVsBareCondvar(benchmark::State& state) {
+  for (auto _ : state) {
+    StarRig rig;
+    BareHandOff bare(kLatencyMessages);
+    for (int b = 0; b < kInterleavedBlocks; ++b) {
+      for (int i = 0; i < kInterleavedBlockMessages; ++i) {
+        rig.out.write(monotonicNs());
+        std::this_thread::sleep_for(kLatencyGap);
+      }
+      for (int i = 0; i < kInterleavedBlockMessages; ++i) {
+        bare.send();
+        std::this_thread::sleep_for(kLatencyGap);
+      }
+    }
+    while (rig.c.r.count < kLatencyMessages) std::this_thread::sleep_for(1ms);
+    std::vector<double> starUs = rig.c.r.latencyUs, bareUs = bare.finish();
+    std::sort(starUs.begin(), starUs.end());
+    std::sort(bareUs.begin(), bareUs.end());
+    auto at = [](const std::vector<double>& us, size_t percent) {
+      return us[us.size() * percent / 100];
+    };
+    report(state, starUs, "star_");
+    report(state, bareUs, "bare_");
+    state.counters["median_ratio"] = at(starUs, 50) / at(bareUs, 50);
+    state.counters["p99_ratio"] = at(starUs, 99) / at(bareUs, 99);
+  }
+}
+BENCHMARK(BM_TopicLatencyStarVsBareCondvar)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_StarTopicThroughput(benchmark::State& state) {
   for (auto _ : state) {

@@ -56,6 +56,19 @@ LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
 
 Transform3D LinePlanner::pathPose(double s) const { return fromKdl(attempt_.path->Pos(s)); }
 
+Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const {
+  const auto& pa = a.position();
+  const auto& pb = b.position();
+  const auto& ra = a.rotation();
+  const auto& turn = halfTurns_[static_cast<size_t>(settings_.maxSubdivisions - depth)];
+  Transform3D::Matrix r;
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t j = 0; j < 3; ++j)
+      r[3 * i + j] =
+          ra[3 * i] * turn[j] + ra[3 * i + 1] * turn[3 + j] + ra[3 * i + 2] * turn[6 + j];
+  return Transform3D({0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])}, r);
+}
+
 LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
   Transform3D actual;
   solver_.fk(q, actual);
@@ -133,6 +146,15 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   seed_.resize(n_);
   q_.resize(n_);
   scratch_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1) * 3 * n_);
+  // The path's turn over half a step at each subdivision depth, in the moving frame: the
+  // single-axis interpolation is R(s) = R(0) Rot(axis, c s), and turns about one axis add up,
+  // so R(s + h) = R(s) R(0)^T R(h) for every s.
+  a.startPose = pathPose(0);
+  halfTurns_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1));
+  for (size_t level = 0; level < halfTurns_.size(); ++level) {
+    const double half = a.length / static_cast<double>(a.segments) / std::ldexp(2.0, int(level));
+    halfTurns_[level] = (a.startPose.inverse() * pathPose(half)).rotation();
+  }
 
   KinematicsResult last;
   for (int restart = 0; restart <= settings_.maxRestarts; ++restart) {
@@ -171,6 +193,7 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
     seed_[j] = std::clamp(a.start[j] + sign * restart * settings_.restartPerturbation,
                           limits_.lower[j], limits_.upper[j]);
   }
+  Transform3D from = a.startPose;  // the path's pose at the last point appended
   for (size_t i = 1; i <= a.segments; ++i) {
     const double si = a.length * static_cast<double>(i) / static_cast<double>(a.segments);
     const bool goal = i == a.segments;
@@ -186,7 +209,7 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
       return KinematicsResult::failure(r.status, os.str());
     }
     KinematicsResult gap;
-    if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si,
+    if (!appendContinuous(point(a.count() - 1), from, a.s.back(), q_.data(), target, si,
                           solvedDeviation(q_.data(), target), settings_.maxSubdivisions, gap)) {
       a.failedWaypoint = i + 1;
       a.completedFraction = a.s.back() / a.length;
@@ -195,11 +218,13 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
          << ": " << gap.message;
       return KinematicsResult::failure(gap.status, os.str());
     }
+    from = target;
   }
   return KinematicsResult::success();
 }
 
-bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* qb, double sb,
+bool LinePlanner::appendContinuous(const double* qaIn, const Transform3D& pa, double sa,
+                                   const double* qb, const Transform3D& pb, double sb,
                                    Deviation devB, int depth, KinematicsResult& failure) {
   // qaIn may be a point of the attempt, which an append moves: this depth's own copy of it.
   double* qa = scratch_.data() + static_cast<size_t>(depth) * 3 * n_;
@@ -212,8 +237,7 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
     step = std::max(step, std::fabs(qb[j] - qa[j]));
   }
   const double sm = 0.5 * (sa + sb);
-  const Transform3D onPath = pathPose(sm);
-  const Deviation devMid = deviation(mid, onPath);
+  const Deviation devMid = deviation(mid, pathHalfway(pa, pb, depth));
   const double pos = devMid.pos, rot = devMid.rot;
   const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
                   devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
@@ -232,7 +256,9 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity, os.str());
     return false;
   }
-  // Subdivide: solve the path's midpoint from qa and check both halves.
+  // Subdivide: solve the path's midpoint from qa and check both halves. A point the trajectory
+  // keeps is solved for the path's own pose there.
+  const Transform3D onPath = pathPose(sm);
   KinematicsResult r = solver_.ik(onPath, qa, qm, false);
   if (!r.ok()) {
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity,
@@ -241,8 +267,9 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
   }
   // qb's deviation is known; only the new point's is computed. The deeper depths' scratch lies
   // below this one's, so qm stays put while they work.
-  return appendContinuous(qa, sa, qm, sm, solvedDeviation(qm, onPath), depth - 1, failure) &&
-         appendContinuous(point(a.count() - 1), sm, qb, sb, devB, depth - 1, failure);
+  return appendContinuous(qa, pa, sa, qm, onPath, sm, solvedDeviation(qm, onPath), depth - 1,
+                          failure) &&
+         appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
 KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory& out,

@@ -73,6 +73,7 @@ class LinePlanner {
   // One attempt at the line; its buffers are kept from plan to plan.
   struct Attempt {
     std::unique_ptr<KDL::Path> path;
+    Transform3D startPose;      // the path's at 0
     std::vector<double> start;  // lastJointState
     double length = 0;          // path parameter range
     size_t segments = 0;
@@ -85,9 +86,10 @@ class LinePlanner {
   };
   KinematicsResult solveAttempt(int restart);
   // Appends qb (whose deviation from the path is devB) after qa if the step between them is
-  // continuous, halving it up to `depth` times.
-  bool appendContinuous(const double* qa, double sa, const double* qb, double sb, Deviation devB,
-                        int depth, KinematicsResult& failure);
+  // continuous, halving it up to `depth` times; pa and pb are the path's poses at sa and sb.
+  bool appendContinuous(const double* qa, const Transform3D& pa, double sa, const double* qb,
+                        const Transform3D& pb, double sb, Deviation devB, int depth,
+                        KinematicsResult& failure);
   void append(const double* q, double s);
   const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
   // Deviation of FK(q) from `on`, the path's pose where q should be.
@@ -95,6 +97,9 @@ class LinePlanner {
   // The same for a point ik() solved for `target`: zero for an exact solver.
   Deviation solvedDeviation(const double* q, const Transform3D& target);
   Transform3D pathPose(double s) const;
+  // The path's pose halfway between its poses a and b, a step of the given subdivision depth
+  // apart, in closed form (the same pose as pathPose() there, up to rounding).
+  Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
 
@@ -106,6 +111,7 @@ class LinePlanner {
   Attempt attempt_;
   // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
   std::vector<double> scratch_;
+  std::vector<Transform3D::Matrix> halfTurns_;  // per subdivision level, see plan()
   std::vector<double> seed_, q_, times_, velocity_;
   std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
 };
