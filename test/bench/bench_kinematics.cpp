@@ -7,6 +7,8 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <algorithm>
+#include <ctime>
 #include <random>
 
 #include "KinematicsFixture.hpp"
@@ -128,13 +130,16 @@ void lineBench(benchmark::State& state, bool analytic) {
   const BenchLine l = benchLine(k);
   star::manipulation_msgs::JointTrajectory traj;
   size_t points = 0;
+  double timeScale = 0;
   for (auto _ : state) {
     const auto r = k.computeLinearTrajectory(l.start, l.goal, traj, l.ready);
     if (!r.ok()) state.SkipWithError(r.message.c_str());
     points = traj.points.size();
+    timeScale = r.report.timeScale;
   }
   state.counters["line_m"] = star::positionDistance(l.start, l.goal);
   state.counters["points"] = double(points);
+  state.counters["time_scale"] = timeScale;  // below 1: a joint limit slowed the line
 }
 void BM_Line03mKdl(benchmark::State& s) { lineBench(s, false); }
 void BM_Line03mAnalytic(benchmark::State& s) { lineBench(s, true); }
@@ -143,35 +148,89 @@ BENCHMARK(BM_Line03mAnalytic)->Unit(benchmark::kMillisecond);
 
 // The IK calls the line needs, alone: the poses of its planned points, solved in turn. The
 // closed form: all branches at every point; KDL: NR_JL seeded with the previous point (warm).
-void lineIkCallsBench(benchmark::State& state, bool analytic) {
-  auto& k = plugin(analytic);
-  const BenchLine l = benchLine(k);
-  star::manipulation_msgs::JointTrajectory traj;
-  if (const auto r = k.computeLinearTrajectory(l.start, l.goal, traj, l.ready); !r.ok()) {
-    state.SkipWithError(r.message.c_str());
-    return;
+class LineIkCalls {
+ public:
+  LineIkCalls(star::ArmKinematicsInterface& k, const BenchLine& l, bool analytic)
+      : k_(k), analytic_(analytic) {
+    planned = k.computeLinearTrajectory(l.start, l.goal, traj_, l.ready);
+    poses_.resize(traj_.points.size());
+    for (size_t i = 0; i < poses_.size(); ++i)
+      k.computeDirectKinematics(traj_.points[i].positions, poses_[i]);
   }
-  std::vector<star::Transform3D> poses(traj.points.size());
-  for (size_t i = 0; i < poses.size(); ++i)
-    k.computeDirectKinematics(traj.points[i].positions, poses[i]);
-  star::JointSolutions all;
-  std::vector<double> q;
-  size_t failed = 0;
-  for (auto _ : state) {
-    for (size_t i = 0; i < poses.size(); ++i) {
-      const auto r = analytic ? k.computeInverseKinematicsAll(poses[i], all)
-                              : k.computeInverseKinematics(
-                                    poses[i], q, traj.points[i == 0 ? 0 : i - 1].positions);
+  void run() {
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      const auto r = analytic_ ? k_.computeInverseKinematicsAll(poses_[i], all_)
+                               : k_.computeInverseKinematics(
+                                     poses_[i], q_, traj_.points[i == 0 ? 0 : i - 1].positions);
       failed += !r.ok();
     }
   }
-  state.counters["calls"] = double(poses.size());
-  state.counters["failed"] = double(failed);
+  size_t calls() const { return poses_.size(); }
+  star::LinearTrajectoryResult planned;
+  size_t failed = 0;
+
+ private:
+  star::ArmKinematicsInterface& k_;
+  bool analytic_;
+  star::manipulation_msgs::JointTrajectory traj_;
+  std::vector<star::Transform3D> poses_;
+  star::JointSolutions all_;
+  std::vector<double> q_;
+};
+
+void lineIkCallsBench(benchmark::State& state, bool analytic) {
+  auto& k = plugin(analytic);
+  LineIkCalls calls(k, benchLine(k), analytic);
+  if (!calls.planned.ok()) {
+    state.SkipWithError(calls.planned.message.c_str());
+    return;
+  }
+  for (auto _ : state) calls.run();
+  state.counters["calls"] = double(calls.calls());
+  state.counters["failed"] = double(calls.failed);
 }
 void BM_Line03mIkCallsKdl(benchmark::State& s) { lineIkCallsBench(s, false); }
 void BM_Line03mIkCallsAnalytic(benchmark::State& s) { lineIkCallsBench(s, true); }
 BENCHMARK(BM_Line03mIkCallsKdl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Line03mIkCallsAnalytic)->Unit(benchmark::kMillisecond);
+
+// The line and its IK calls in alternation, each timed on its own (thread CPU time, so that a
+// preemption by another process is not counted): the load of a shared machine falls on both
+// alike, and the ratio of their medians is the line's goal (at most 1.5).
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e6 + double(ts.tv_nsec) * 1e-3;
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+void lineOverIkCallsBench(benchmark::State& state, bool analytic) {
+  auto& k = plugin(analytic);
+  const BenchLine l = benchLine(k);
+  LineIkCalls calls(k, l, analytic);
+  star::manipulation_msgs::JointTrajectory traj;
+  std::vector<double> lineUs, callsUs;
+  for (auto _ : state) {
+    const double t0 = threadCpuUs();
+    const auto r = k.computeLinearTrajectory(l.start, l.goal, traj, l.ready);
+    const double t1 = threadCpuUs();
+    calls.run();
+    const double t2 = threadCpuUs();
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
+    lineUs.push_back(t1 - t0);
+    callsUs.push_back(t2 - t1);
+  }
+  state.counters["line_us"] = median(lineUs);
+  state.counters["ik_calls_us"] = median(callsUs);
+  state.counters["line_over_ik_calls"] = median(lineUs) / median(callsUs);
+  state.counters["failed"] = double(calls.failed);
+}
+void BM_Line03mOverIkCallsKdl(benchmark::State& s) { lineOverIkCallsBench(s, false); }
+void BM_Line03mOverIkCallsAnalytic(benchmark::State& s) { lineOverIkCallsBench(s, true); }
+BENCHMARK(BM_Line03mOverIkCallsKdl)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Line03mOverIkCallsAnalytic)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

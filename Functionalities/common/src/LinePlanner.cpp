@@ -19,11 +19,17 @@ KDL::Frame toKdl(const Transform3D& t) {
                     KDL::Vector(p[0], p[1], p[2]));
 }
 
-Transform3D fromKdl(const KDL::Frame& f) {
+namespace {
+// fromKdl()'s body, where the planner converts per point: an exported function of a shared
+// library is not inlined (it could be interposed), this one is.
+inline Transform3D transformOf(const KDL::Frame& f) {
   const KDL::Rotation& m = f.M;
   return Transform3D({f.p.x(), f.p.y(), f.p.z()}, {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1),
                                                    m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
 }
+}  // namespace
+
+Transform3D fromKdl(const KDL::Frame& f) { return transformOf(f); }
 
 std::string checkJoints(const std::vector<double>& q, const JointLimits& limits, const char* what,
                         double slack) {
@@ -54,9 +60,14 @@ LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
     : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
 
-Transform3D LinePlanner::pathPose(double s) const { return fromKdl(attempt_.path->Pos(s)); }
+// The private helpers below run per point or per midpoint: `inline` lets the compiler inline
+// them, which it does not do for a shared library's other functions (they could be interposed).
+inline Transform3D LinePlanner::pathPose(double s) const {
+  return transformOf(attempt_.path->Pos(s));
+}
 
-Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const {
+inline Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
+                                            int depth) const {
   const auto& pa = a.position();
   const auto& pb = b.position();
   const auto& ra = a.rotation();
@@ -69,17 +80,55 @@ Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
   return Transform3D({0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])}, r);
 }
 
-LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
-  Transform3D actual;
-  solver_.fk(q, actual);
-  return {positionDistance(on, actual), rotationDistance(on, actual)};
+inline double LinePlanner::Deviation::metres() const { return std::sqrt(pos2); }
+inline double LinePlanner::Deviation::radians() const { return std::atan2(sin, cos); }
+
+inline LinePlanner::Deviation LinePlanner::offset(const Transform3D& on,
+                                                  const Transform3D& actual) {
+  const auto& pa = on.position();
+  const auto& pb = actual.position();
+  Deviation d;
+  for (size_t i = 0; i < 3; ++i) d.pos2 += (pb[i] - pa[i]) * (pb[i] - pa[i]);
+  // The angle of Ra^T Rb from its trace and its skew part, as rotationDistance() takes it.
+  const auto& ra = on.rotation();
+  const auto& rb = actual.rotation();
+  auto r = [&](size_t i, size_t j) {
+    return ra[i] * rb[j] + ra[3 + i] * rb[3 + j] + ra[6 + i] * rb[6 + j];
+  };
+  const double x = r(2, 1) - r(1, 2), y = r(0, 2) - r(2, 0), z = r(1, 0) - r(0, 1);
+  d.sin = 0.5 * std::sqrt(x * x + y * y + z * z);
+  d.cos = 0.5 * (r(0, 0) + r(1, 1) + r(2, 2) - 1);
+  return d;
 }
 
-LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q, const Transform3D& target) {
+inline bool LinePlanner::turnsFurther(const Deviation& a, const Deviation& b) {
+  // sin(angle a - angle b) > 0, both angles in [0, pi].
+  return a.sin * b.cos - a.cos * b.sin > 0;
+}
+
+inline bool LinePlanner::withinTolerance(const Deviation& d) const {
+  const double tol = settings_.pathTolerance;
+  return d.pos2 <= tol * tol &&
+         (settings_.rotationTolerance >= M_PI || !turnsFurther(d, rotationTolerance_));
+}
+
+inline void LinePlanner::noteWorst(const Deviation& d) {
+  if (d.pos2 > attempt_.worstPos.pos2) attempt_.worstPos = d;
+  if (turnsFurther(d, attempt_.worstRot)) attempt_.worstRot = d;
+}
+
+inline LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
+  Transform3D actual;
+  solver_.fk(q, actual);
+  return offset(on, actual);
+}
+
+inline LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q,
+                                                           const Transform3D& target) {
   return solver_.exact() ? Deviation{} : deviation(q, target);
 }
 
-void LinePlanner::append(const double* q, double s) {
+inline void LinePlanner::append(const double* q, double s) {
   attempt_.points.insert(attempt_.points.end(), q, q + n_);
   attempt_.s.push_back(s);
 }
@@ -150,6 +199,8 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   // single-axis interpolation is R(s) = R(0) Rot(axis, c s), and turns about one axis add up,
   // so R(s + h) = R(s) R(0)^T R(h) for every s.
   a.startPose = pathPose(0);
+  rotationTolerance_ = {0, std::sin(settings_.rotationTolerance),
+                        std::cos(settings_.rotationTolerance)};
   halfTurns_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1));
   for (size_t level = 0; level < halfTurns_.size(); ++level) {
     const double half = a.length / static_cast<double>(a.segments) / std::ldexp(2.0, int(level));
@@ -164,8 +215,8 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   }
   result.report.failedWaypoint = last.ok() ? 0 : a.failedWaypoint;
   result.report.completedFraction = last.ok() ? 1.0 : a.completedFraction;
-  result.report.maxPathDeviation_m = a.maxPos;
-  result.report.maxRotationDeviation_rad = a.maxRot;
+  result.report.maxPathDeviation_m = a.worstPos.metres();
+  result.report.maxRotationDeviation_rad = a.worstRot.radians();
   result.report.maxJointStep_rad = a.maxStep;
   if (!last.ok()) {
     std::ostringstream os;
@@ -182,7 +233,8 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
   a.points.clear();
   a.s.clear();
   append(a.start.data(), 0.0);
-  a.maxPos = a.maxRot = a.maxStep = 0;
+  a.worstPos = a.worstRot = Deviation{};
+  a.maxStep = 0;
   a.failedWaypoint = 0;
   a.completedFraction = 0;
 
@@ -226,38 +278,35 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
 bool LinePlanner::appendContinuous(const double* qaIn, const Transform3D& pa, double sa,
                                    const double* qb, const Transform3D& pb, double sb,
                                    Deviation devB, int depth, KinematicsResult& failure) {
-  // qaIn may be a point of the attempt, which an append moves: this depth's own copy of it.
   double* qa = scratch_.data() + static_cast<size_t>(depth) * 3 * n_;
   double* mid = qa + n_;
   double* qm = mid + n_;
-  std::copy(qaIn, qaIn + n_, qa);
   double step = 0;
   for (size_t j = 0; j < n_; ++j) {
-    mid[j] = 0.5 * (qa[j] + qb[j]);
-    step = std::max(step, std::fabs(qb[j] - qa[j]));
+    mid[j] = 0.5 * (qaIn[j] + qb[j]);
+    step = std::max(step, std::fabs(qb[j] - qaIn[j]));
   }
   const double sm = 0.5 * (sa + sb);
   const Deviation devMid = deviation(mid, pathHalfway(pa, pb, depth));
-  const double pos = devMid.pos, rot = devMid.rot;
-  const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
-                  devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
   Attempt& a = attempt_;
-  if (ok) {
-    a.maxPos = std::max({a.maxPos, pos, devB.pos});
-    a.maxRot = std::max({a.maxRot, rot, devB.rot});
+  if (withinTolerance(devMid) && withinTolerance(devB)) {
+    noteWorst(devMid);
+    noteWorst(devB);
     a.maxStep = std::max(a.maxStep, step);
     append(qb, sb);
     return true;
   }
   if (depth <= 0) {
     std::ostringstream os;
-    os << "the joint-space midpoint is " << pos * 1000 << " mm and " << rot
+    os << "the joint-space midpoint is " << devMid.metres() * 1000 << " mm and " << devMid.radians()
        << " rad off the line (joint step up to " << step << " rad)";
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity, os.str());
     return false;
   }
   // Subdivide: solve the path's midpoint from qa and check both halves. A point the trajectory
-  // keeps is solved for the path's own pose there.
+  // keeps is solved for the path's own pose there. qaIn may be a point of the attempt, which
+  // an append moves: this depth's own copy of it.
+  std::copy(qaIn, qaIn + n_, qa);
   const Transform3D onPath = pathPose(sm);
   KinematicsResult r = solver_.ik(onPath, qa, qm, false);
   if (!r.ok()) {
@@ -346,16 +395,13 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
       // asked for accelerations the plan does not have.
       for (size_t i = 0; i < m; ++i) {
         auto& p = out.points[i];
-        p.positions.resize(n_);
-        p.velocities.assign(n_, 0.0);
+        p.positions.assign(point(i), point(i) + n_);
+        p.velocities.resize(n_);
         p.time_from_start = t[i];
-        const bool inner = i > 0 && i + 1 < m;
-        const double speed = inner ? profile.speed(t[i]) : 0.0;
-        for (size_t j = 0; j < n_; ++j) {
-          p.positions[j] = q(i, j);
-          if (inner && a.s[i + 1] > a.s[i - 1])
-            p.velocities[j] = (q(i + 1, j) - q(i - 1, j)) / (a.s[i + 1] - a.s[i - 1]) * speed;
-        }
+        const bool inner = i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1];
+        const double perS = inner ? profile.speed(t[i]) / (a.s[i + 1] - a.s[i - 1]) : 0.0;
+        for (size_t j = 0; j < n_; ++j)
+          p.velocities[j] = inner ? (q(i + 1, j) - q(i - 1, j)) * perS : 0.0;
       }
       return KinematicsResult::success();
     }

@@ -67,9 +67,21 @@ class LinePlanner {
                               const std::vector<double>& lastJointState);
 
  private:
+  // How far a pose is from the path's pose where it should be, in a form compared without a
+  // root or an arctangent (one per midpoint adds up over a line): the squared distance, and the
+  // angle between the orientations as r (sin, cos) of it, r about 1. The report takes metres()
+  // and radians() of the worst ones only.
   struct Deviation {
-    double pos = 0, rot = 0;  // m, rad from the path
+    double pos2 = 0;          // m^2
+    double sin = 0, cos = 1;  // sin >= 0: the angle is in [0, pi]
+    double metres() const;
+    double radians() const;
   };
+  static Deviation offset(const Transform3D& on, const Transform3D& actual);
+  // Whether a's angle is larger than b's.
+  static bool turnsFurther(const Deviation& a, const Deviation& b);
+  bool withinTolerance(const Deviation& d) const;
+  void noteWorst(const Deviation& d);  // into the attempt's worst deviations
   // One attempt at the line; its buffers are kept from plan to plan.
   struct Attempt {
     std::unique_ptr<KDL::Path> path;
@@ -77,9 +89,10 @@ class LinePlanner {
     std::vector<double> start;  // lastJointState
     double length = 0;          // path parameter range
     size_t segments = 0;
-    std::vector<double> points;  // flat, n per point
-    std::vector<double> s;       // path parameter of each point
-    double maxPos = 0, maxRot = 0, maxStep = 0;
+    std::vector<double> points;    // flat, n per point
+    std::vector<double> s;         // path parameter of each point
+    Deviation worstPos, worstRot;  // of the points and midpoints appended
+    double maxStep = 0;
     size_t failedWaypoint = 0;
     double completedFraction = 0;
     size_t count() const { return s.size(); }
@@ -112,6 +125,7 @@ class LinePlanner {
   // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
   std::vector<double> scratch_;
   std::vector<Transform3D::Matrix> halfTurns_;  // per subdivision level, see plan()
+  Deviation rotationTolerance_;                 // settings_.rotationTolerance as a Deviation
   std::vector<double> seed_, q_, times_, velocity_;
   std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
 };
