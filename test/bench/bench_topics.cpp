@@ -168,27 +168,22 @@ void BM_BareCondvarHandOffLatency(benchmark::State& state) {
 }
 BENCHMARK(BM_BareCondvarHandOffLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// STAR's default against the bare hand-off in one run: alternating blocks of 100 messages (20
-// each, 2000 per side), as the periodic benchmark alternates with ros::Rate, so that the host's
-// bursts of noise fall on both alike. Both receivers are up for the whole run and sleep while
-// the other side's block runs. The ratios of STAR's median and p99 to the bare ones are STAR's
-// own share of a hand-off to a sleeping thread.
-constexpr int kInterleavedBlocks = 20;
-constexpr int kInterleavedBlockMessages = kLatencyMessages / kInterleavedBlocks;
-
+// STAR's default against the bare hand-off in one run, their messages alternating half a
+// millisecond apart (each receiver still gets one per millisecond), so that the host's bursts
+// of noise fall on both alike. (Blocks of 100 messages each put the first message of every
+// block, after 100 ms of sleep, at the p99; alternating by the message has no such edge.) The
+// ratios of STAR's median and p99 to the bare ones are STAR's own share of a hand-off to a
+// sleeping thread.
 void BM_TopicLatencyStarVsBareCondvar(benchmark::State& state) {
   for (auto _ : state) {
     StarRig rig;
     BareHandOff bare(kLatencyMessages);
-    for (int b = 0; b < kInterleavedBlocks; ++b) {
-      for (int i = 0; i < kInterleavedBlockMessages; ++i) {
-        rig.out.write(monotonicNs());
-        std::this_thread::sleep_for(kLatencyGap);
-      }
-      for (int i = 0; i < kInterleavedBlockMessages; ++i) {
-        bare.send();
-        std::this_thread::sleep_for(kLatencyGap);
-      }
+    const auto halfGap = std::chrono::microseconds(kLatencyGap) / 2;
+    for (int i = 0; i < kLatencyMessages; ++i) {
+      rig.out.write(monotonicNs());
+      std::this_thread::sleep_for(halfGap);
+      bare.send();
+      std::this_thread::sleep_for(halfGap);
     }
     while (rig.c.r.count < kLatencyMessages) std::this_thread::sleep_for(1ms);
     std::vector<double> starUs = rig.c.r.latencyUs, bareUs = bare.finish();
