@@ -129,7 +129,8 @@ inline LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q,
 }
 
 inline void LinePlanner::append(const double* q, double s) {
-  attempt_.points.insert(attempt_.points.end(), q, q + n_);
+  // Value by value: a range insert of six doubles is a call to memmove.
+  for (size_t j = 0; j < n_; ++j) attempt_.points.push_back(q[j]);
   attempt_.s.push_back(s);
 }
 
@@ -350,9 +351,15 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
     perVelocity_[j] = 1 / (settings_.limitMargin * limits_.maxVelocity[j]);
     perAcceleration_[j] = 1 / (settings_.limitMargin * limits_.maxAcceleration[j]);
   }
-  auto worstRatio = [&](size_t& where, size_t& joint, bool& isAcc) {
+  // With `at`, also where the worst is, for the message: the passes that decide the scale keep
+  // their loop free of that bookkeeping.
+  struct Worst {
+    size_t where = 0, joint = 0;
+    bool isAcc = false;
+  };
+  auto worstRatio = [&](Worst* at) {
     double worstV = 0, worstA2 = 0;
-    size_t whereV = 0, jointV = 0, whereA = 0, jointA = 0;
+    Worst atV, atA{0, 0, true};
     std::fill(velocity_.begin(), velocity_.end(), 0.0);
     for (size_t i = 0; i + 1 < m; ++i) {
       const double dt = t[i + 1] - t[i];
@@ -364,25 +371,25 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
         double a2 = std::fabs(v - velocity_[j]) * perSpan * perAcceleration_[j];
         if (stops) a2 = std::max(a2, std::fabs(v) * perDt * perAcceleration_[j]);
         velocity_[j] = v;
-        if (rv > worstV) worstV = rv, whereV = i, jointV = j;
-        if (a2 > worstA2) worstA2 = a2, whereA = i, jointA = j;
+        if (at) {
+          if (rv > worstV) atV = {i, j, false};
+          if (a2 > worstA2) atA = {i, j, true};
+        }
+        worstV = std::max(worstV, rv);
+        worstA2 = std::max(worstA2, a2);
       }
     }
     const double worstA = std::sqrt(worstA2);
-    isAcc = worstA > worstV;
-    where = isAcc ? whereA : whereV;
-    joint = isAcc ? jointA : jointV;
+    if (at) *at = worstA > worstV ? atA : atV;
     return std::max(worstV, worstA);
   };
   // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
   // exact, a second only absorbs rounding.
   double scale = 1.0;
-  size_t where = 0, joint = 0;
-  bool isAcc = false;
   for (int iteration = 0; iteration < 5; ++iteration) {
     const TrapezoidProfile profile = profileAt(scale);
     timeAt(profile);
-    const double worst = worstRatio(where, joint, isAcc);
+    const double worst = worstRatio(nullptr);
     if (worst <= 1.0) {
       report.timeScale = scale;
       report.duration_s = t.back();
@@ -395,22 +402,26 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
       // asked for accelerations the plan does not have.
       for (size_t i = 0; i < m; ++i) {
         auto& p = out.points[i];
-        p.positions.assign(point(i), point(i) + n_);
+        p.positions.resize(n_);
         p.velocities.resize(n_);
         p.time_from_start = t[i];
         const bool inner = i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1];
         const double perS = inner ? profile.speed(t[i]) / (a.s[i + 1] - a.s[i - 1]) : 0.0;
-        for (size_t j = 0; j < n_; ++j)
+        for (size_t j = 0; j < n_; ++j) {
+          p.positions[j] = q(i, j);
           p.velocities[j] = inner ? (q(i + 1, j) - q(i - 1, j)) * perS : 0.0;
+        }
       }
       return KinematicsResult::success();
     }
     scale = scale / worst * 0.999;
     if (scale < 1e-4) break;
   }
+  Worst at;
+  worstRatio(&at);  // of the last pass's times
   std::ostringstream os;
-  os << "no timing keeps joint " << joint + 1 << " within its "
-     << (isAcc ? "acceleration" : "velocity") << " limit near waypoint " << where + 1
+  os << "no timing keeps joint " << at.joint + 1 << " within its "
+     << (at.isAcc ? "acceleration" : "velocity") << " limit near waypoint " << at.where + 1
      << " (the line passes too close to a singularity)";
   return KinematicsResult::failure(KinematicsStatus::LimitsExceeded, os.str());
 }
