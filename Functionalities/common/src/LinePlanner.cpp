@@ -66,18 +66,31 @@ inline Transform3D LinePlanner::pathPose(double s) const {
   return transformOf(attempt_.path->Pos(s));
 }
 
-inline Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
-                                            int depth) const {
-  const auto& pa = a.position();
-  const auto& pb = b.position();
+namespace {
+// The pose a with its rotation turned on by `turn` (in a's frame), at `position`.
+inline Transform3D turnedOn(const Transform3D& a, const Transform3D::Matrix& turn,
+                            const Transform3D::Vector& position) {
   const auto& ra = a.rotation();
-  const auto& turn = halfTurns_[static_cast<size_t>(settings_.maxSubdivisions - depth)];
   Transform3D::Matrix r;
   for (size_t i = 0; i < 3; ++i)
     for (size_t j = 0; j < 3; ++j)
       r[3 * i + j] =
           ra[3 * i] * turn[j] + ra[3 * i + 1] * turn[3 + j] + ra[3 * i + 2] * turn[6 + j];
-  return Transform3D({0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])}, r);
+  return Transform3D(position, r);
+}
+}  // namespace
+
+inline Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
+                                            int depth) const {
+  const auto& pa = a.position();
+  const auto& pb = b.position();
+  return turnedOn(a, turns_[static_cast<size_t>(settings_.maxSubdivisions - depth + 1)],
+                  {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
+}
+
+inline Transform3D LinePlanner::pathAfter(const Transform3D& a) const {
+  const auto& p = a.position();
+  return turnedOn(a, turns_[0], {p[0] + stepShift_[0], p[1] + stepShift_[1], p[2] + stepShift_[2]});
 }
 
 inline double LinePlanner::Deviation::metres() const { return std::sqrt(pos2); }
@@ -125,7 +138,7 @@ inline LinePlanner::Deviation LinePlanner::deviation(const double* q, const Tran
 
 inline LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q,
                                                            const Transform3D& target) {
-  return solver_.exact() ? Deviation{} : deviation(q, target);
+  return exact_ ? Deviation{} : deviation(q, target);
 }
 
 inline void LinePlanner::append(const double* q, double s) {
@@ -196,17 +209,19 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   seed_.resize(n_);
   q_.resize(n_);
   scratch_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1) * 3 * n_);
-  // The path's turn over half a step at each subdivision depth, in the moving frame: the
+  // The path's turn over a step and over each halving of it, in the moving frame: the
   // single-axis interpolation is R(s) = R(0) Rot(axis, c s), and turns about one axis add up,
-  // so R(s + h) = R(s) R(0)^T R(h) for every s.
+  // so R(s + h) = R(s) R(0)^T R(h) for every s; the position moves by the same shift per step.
   a.startPose = pathPose(0);
+  const double step = a.length / static_cast<double>(a.segments);
+  turns_.resize(static_cast<size_t>(settings_.maxSubdivisions + 2));
+  for (size_t level = 0; level < turns_.size(); ++level)
+    turns_[level] = (a.startPose.inverse() * pathPose(std::ldexp(step, -int(level)))).rotation();
+  const Transform3D first = pathPose(step);
+  for (size_t i = 0; i < 3; ++i) stepShift_[i] = first.position()[i] - a.startPose.position()[i];
+  exact_ = solver_.exact();
   rotationTolerance_ = {0, std::sin(settings_.rotationTolerance),
                         std::cos(settings_.rotationTolerance)};
-  halfTurns_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1));
-  for (size_t level = 0; level < halfTurns_.size(); ++level) {
-    const double half = a.length / static_cast<double>(a.segments) / std::ldexp(2.0, int(level));
-    halfTurns_[level] = (a.startPose.inverse() * pathPose(half)).rotation();
-  }
 
   KinematicsResult last;
   for (int restart = 0; restart <= settings_.maxRestarts; ++restart) {
@@ -250,7 +265,9 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
   for (size_t i = 1; i <= a.segments; ++i) {
     const double si = a.length * static_cast<double>(i) / static_cast<double>(a.segments);
     const bool goal = i == a.segments;
-    const Transform3D target = pathPose(si);
+    // Path_Line itself at every kPathAnchor-th point and at the goal, the points between by
+    // one step on from the previous (the same pose up to rounding, without a sine and cosine).
+    const Transform3D target = goal || i % kPathAnchor == 0 ? pathPose(si) : pathAfter(from);
     KinematicsResult r =
         solver_.ik(target, i == 1 ? seed_.data() : point(a.count() - 1), q_.data(), goal);
     if (!r.ok()) {

@@ -113,6 +113,10 @@ class LinePlanner {
   // The path's pose halfway between its poses a and b, a step of the given subdivision depth
   // apart, in closed form (the same pose as pathPose() there, up to rounding).
   Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
+  // The path's pose one step (of the line's waypoints) after a, in closed form.
+  Transform3D pathAfter(const Transform3D& a) const;
+  // Every so many points the pose comes from Path_Line itself, so that rounding cannot add up.
+  static constexpr size_t kPathAnchor = 16;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
 
@@ -124,8 +128,12 @@ class LinePlanner {
   Attempt attempt_;
   // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
   std::vector<double> scratch_;
-  std::vector<Transform3D::Matrix> halfTurns_;  // per subdivision level, see plan()
-  Deviation rotationTolerance_;                 // settings_.rotationTolerance as a Deviation
+  // The path's turn over a step (level 0) and over its halvings (level l: 2^-l of a step),
+  // and its shift over a step; see plan().
+  std::vector<Transform3D::Matrix> turns_;
+  Transform3D::Vector stepShift_{};
+  bool exact_ = false;           // solver_.exact(), asked once per plan
+  Deviation rotationTolerance_;  // settings_.rotationTolerance as a Deviation
   std::vector<double> seed_, q_, times_, velocity_;
   std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
 };
