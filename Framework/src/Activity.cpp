@@ -262,13 +262,13 @@ SporadicActivity::SporadicActivity(StarComponent& owner, std::string name)
 void SporadicActivity::addSubscriber(SubscriberBase& s, Callback cb) {
   VariantActivity::addSubscriber(s, {});
   if (cb) {
-    s.setListener(this);
+    s.setListener(this, triggers_.size());
     triggers_.push_back(Trigger{&s, std::move(cb)});
   }
 }
 
 void SporadicActivity::prepareRun() {
-  std::lock_guard<std::mutex> lock(eventsMutex_);
+  std::lock_guard<std::mutex> lock(slot_.mutex);
   size_t capacity = 0;
   for (Trigger& t : triggers_) {
     capacity += t.sub->semantics().kind == Semantics::Kind::Latest ? 1 : t.sub->semantics().depth;
@@ -280,23 +280,21 @@ void SporadicActivity::prepareRun() {
   cancelTimer();  // a timer of an earlier run does not carry over
 }
 
-void SporadicActivity::onSample(SubscriberBase& sub) {
+void SporadicActivity::onSample(SubscriberBase& sub, size_t trigger) {
   {
-    std::lock_guard<std::mutex> lock(eventsMutex_);
-    size_t index = 0;
-    while (index < triggers_.size() && triggers_[index].sub != &sub) ++index;
-    if (index == triggers_.size() || events_.empty()) return;
-    Trigger& t = triggers_[index];
-    if (t.sub->semantics().kind == Semantics::Kind::Latest) {
+    std::lock_guard<std::mutex> lock(slot_.mutex);
+    if (events_.empty()) return;  // not prepared to run
+    if (sub.semantics().kind == Semantics::Kind::Latest) {
+      Trigger& t = triggers_[trigger];
       if (t.pending) return;
       t.pending = true;
     }
     const size_t count = queued_.load(std::memory_order_relaxed);
     if (count == events_.size()) return;  // cannot happen: sized for every queue slot
-    events_[(head_ + count) % events_.size()] = index;
+    events_[(head_ + count) % events_.size()] = trigger;
     queued_.store(count + 1, std::memory_order_release);
   }
-  clock().wake(slot_);
+  clock().wakeChanged(slot_);
 }
 
 namespace {
@@ -359,7 +357,7 @@ void SporadicActivity::run() {
     }
     size_t index = 0;
     {
-      std::lock_guard<std::mutex> lock(eventsMutex_);
+      std::lock_guard<std::mutex> lock(slot_.mutex);
       const size_t count = queued_.load(std::memory_order_relaxed);
       if (count == 0) continue;
       index = events_[head_];

@@ -25,6 +25,8 @@ void RealtimeClock::wake(WaitSlot& slot) {
   slot.cv.notify_one();  // one thread waits on a slot: its activity's
 }
 
+void RealtimeClock::wakeChanged(WaitSlot& slot) { slot.cv.notify_one(); }
+
 Time SimulatedClock::now() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return now_;

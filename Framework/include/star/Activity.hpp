@@ -168,7 +168,7 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   // Times the thread found the next sample while polling (SpinWindow), without sleeping.
   uint64_t spinHits() const { return spinHits_.load(); }
 
-  void onSample(SubscriberBase& sub) override;
+  void onSample(SubscriberBase& sub, size_t trigger) override;
 
  protected:
   // A timeout without a thread of its own: `cb` runs in this activity's thread once `after`
@@ -199,12 +199,14 @@ class SporadicActivity : public VariantActivity, public SampleListener {
     bool pending = false;  // latest: one event stands for all values since the last callback
   };
   std::vector<Trigger> triggers_;
-  // Arrival-ordered events (indices into triggers_), a ring sized for every queue slot.
+  // Arrival-ordered events (indices into triggers_), a ring sized for every queue slot, guarded
+  // by slot_.mutex: the lock a sleeping thread is woken through is the ring's, so that a sample
+  // takes one lock to be queued and the thread one to be woken (each a cache line that has gone
+  // cold while the thread slept).
   std::vector<size_t> events_;
   size_t head_ = 0;
-  std::mutex eventsMutex_;
-  // Events in the ring. Changed only under eventsMutex_; atomic so that the wait predicate and
-  // the poll loop may read it without the lock.
+  // Events in the ring. Changed only under slot_.mutex; atomic so that the wait predicate (on a
+  // simulated clock under the clock's lock) and the poll loop may read it without the lock.
   std::atomic<size_t> queued_{0};
   std::atomic<uint64_t> callbacks_{0}, spinHits_{0};
   // Read and written by the activity's thread only.

@@ -46,6 +46,9 @@ class Clock {
   // (simulated); a producer changes the state ready() reads and then calls wake(slot).
   virtual bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) = 0;
   virtual void wake(WaitSlot& slot) = 0;
+  // wake() for a producer that changed that state with slot.mutex held (and released it): the
+  // realtime clock then only notifies, the lock having ordered the change already.
+  virtual void wakeChanged(WaitSlot& slot) { wake(slot); }
 };
 
 // steady_clock: monotonic, unaffected by wall-clock jumps.
@@ -56,6 +59,7 @@ class RealtimeClock final : public Clock {
   bool isRealTime() const override { return true; }
   bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
   void wake(WaitSlot& slot) override;
+  void wakeChanged(WaitSlot& slot) override;
 };
 
 // Discrete-event clock: time stands still while any attached thread is busy, and jumps to the

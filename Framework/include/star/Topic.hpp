@@ -100,7 +100,11 @@ class SubscriberBase : public PortBase {
   uint64_t dropped() const { return dropped_.load(); }
   uint64_t received() const { return received_.load(); }
 
-  void setListener(SampleListener* l) { listener_ = l; }
+  // `cookie` is the listener's own number for this port (handed back with each sample).
+  void setListener(SampleListener* l, size_t cookie = 0) {
+    listener_ = l;
+    listenerCookie_ = cookie;
+  }
   SampleListener* listener() const { return listener_; }
   void setLogger(Logger logger) { logger_ = std::move(logger); }
 
@@ -112,14 +116,16 @@ class SubscriberBase : public PortBase {
   std::atomic<uint64_t> received_{0};
   uint64_t burstDrops_ = 0;  // guarded by the subclass's mutex
   SampleListener* listener_ = nullptr;
+  size_t listenerCookie_ = 0;
   Logger logger_;
 };
 
-// Implemented by SporadicActivity: told (outside any subscriber lock) that a sample was accepted.
+// Implemented by SporadicActivity: told (outside any subscriber lock) that a sample was accepted,
+// with the cookie it gave the port, so that it need not look the port up.
 class SampleListener {
  public:
   virtual ~SampleListener() = default;
-  virtual void onSample(SubscriberBase& sub) = 0;
+  virtual void onSample(SubscriberBase& sub, size_t cookie) = 0;
 };
 
 template <class T>
@@ -229,7 +235,7 @@ class VSubscriber final : public SubscriberBase {
     if (endedBurst && logger_)
       logger_->warn("port '{}' (topic '{}'): dropped {} samples in the last burst", name(), topic(),
                     endedBurst);
-    if (listener_) listener_->onSample(*this);
+    if (listener_) listener_->onSample(*this, listenerCookie_);
   }
 
   mutable std::mutex mutex_;
