@@ -116,23 +116,26 @@ class VariantActivity {
   void threadMain();
   void setError(const std::string& reason);
 
+  // What the thread reads around every task() or callback, side by side: after a sleep they
+  // are one cold cache line, not four.
+  Clock* clock_ = nullptr;
+  std::vector<FunctionalitySlot*> functionalities_;
+  std::atomic<bool> stop_{false};
+  // Lets guard() skip reasonMutex_ in the common case (no fail() during the hook).
+  std::atomic<bool> failurePending_{false};
+
   StarComponent& owner_;
   std::string name_;
   Logger logger_;
-  Clock* clock_ = nullptr;
   Runtime* runtime_ = nullptr;
   PropertySet properties_;
   std::vector<PortBase*> ports_;
-  std::vector<FunctionalitySlot*> functionalities_;
 
   std::atomic<State> state_{State::Created};
   mutable std::mutex reasonMutex_;
   std::string errorReason_;
   std::string pendingFailure_;  // set by fail() during a hook
-  // Lets guard() skip reasonMutex_ in the common case (no fail() during the hook).
-  std::atomic<bool> failurePending_{false};
 
-  std::atomic<bool> stop_{false};
   std::thread thread_;
   mutable std::mutex doneMutex_;
   std::condition_variable doneCv_;
