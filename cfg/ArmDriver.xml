@@ -34,7 +34,6 @@
     <properties>
       <property name="JointStateTimeout">0.5</property>
       <property name="JointMotionStep">0.01</property>
-      <property name="LimitMargin">0.8</property>
       <property name="StartTolerance">0.02</property>
     </properties>
     <publishers>

@@ -68,8 +68,8 @@ install(FILES ${PROJECT_BINARY_DIR}/install/starConfig.cmake
 
 # The Debian package: `cpack -G DEB --config build/CPackConfig.cmake`. The libraries' runtime
 # dependencies come from dpkg-shlibdeps; what the headers and the CMake package need to build a
-# plugin is declared here, by hand (shlibdeps cannot see a header). tinyxml2 appears while
-# star/XmlFile.hpp includes it.
+# plugin is declared here, by hand (shlibdeps cannot see a header); tinyxml2 is not among them
+# (no installed header names it), tl::expected is (Status.hpp's Expected<T> is built on it).
 # cpack packs what was built (it builds nothing: the tests that run it run after the build).
 set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 set(CPACK_GENERATOR DEB)
@@ -83,5 +83,5 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION devel)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "pkg-config, libspdlog-dev, nlohmann-json3-dev, libtinyxml2-dev, liborocos-kdl-dev, libeigen3-dev, liburdfdom-dev, liburdfdom-headers-dev")
+    "pkg-config, libspdlog-dev, nlohmann-json3-dev, libexpected-dev, liborocos-kdl-dev, libeigen3-dev, liburdfdom-dev, liburdfdom-headers-dev")
 include(CPack)

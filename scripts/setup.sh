@@ -15,6 +15,7 @@ packages=(
   ccache   # the build folders and clones on one machine share compiled objects
   libgtest-dev libgmock-dev libbenchmark-dev   # tests and benchmarks
   libtinyxml2-dev libspdlog-dev libcli11-dev nlohmann-json3-dev   # cfg, logging, CLIs, JSON
+  libexpected-dev   # tl::expected: Expected<T>, a value or the Status why not (checked access)
   liborocos-kdl-dev libkdl-parser-dev liburdfdom-dev liburdfdom-headers-dev liburdfdom-tools
   libeigen3-dev
   libfcl-dev   # collision checking (fcl_collision plugin): FCL, the library MoveIt uses

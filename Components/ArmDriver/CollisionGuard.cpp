@@ -11,8 +11,7 @@ namespace star::arm_driver {
 Status collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
                         const manipulation_msgs::JointTrajectory& t, std::pair<int, int>* leaving,
                         const Logger* log) {
-  if (std::string bad = chainMismatch(k, c); !bad.empty())
-    return Status::Failure("collision check: " + bad);
+  if (Status bad = chainMismatch(k, c); !bad) return bad.prefixed("collision check");
   const TrajectoryCollisionResult r = c.checkTrajectory(t);
   if (!r.clear())
     return Status::Failure(std::string(toString(KinematicsStatus::Collision)) + ": " +
@@ -44,7 +43,7 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
     }
   if (candidates.empty())
     return Status::Failure(std::string("no joint solution for the target: ") +
-                           toString(first.status) + ": " + first.message);
+                           toString(first.code) + ": " + first.message);
   auto distance = [&](const std::vector<double>& s) {
     double d = 0;
     for (size_t j = 0; j < s.size(); ++j) d += (s[j] - q[j]) * (s[j] - q[j]);
@@ -62,7 +61,7 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
       out = std::move(t);
       return why;
     }
-    if (nearestRefusal.empty()) nearestRefusal = why.reason();
+    if (nearestRefusal.empty()) nearestRefusal = why.message();
   }
   std::ostringstream os;
   os << "every one of the " << candidates.size()

@@ -226,7 +226,7 @@ void JointControlActivity::acceptTrajectories() {
       // Refused; a running motion goes on.
       statusMsg_.state = State::Error;
       statusMsg_.command_id = incoming_.command_id;
-      statusMsg_.reason = "trajectory rejected: " + ok.reason();
+      statusMsg_.reason = "trajectory rejected: " + ok.message();
       logger()->warn("command {}: {}", incoming_.command_id, statusMsg_.reason);
       status_.write(statusMsg_);
       continue;
@@ -332,7 +332,7 @@ bool JointControlActivity::setpointIsSafe(double t, double dt) {
   }
   // guard: setpoint-collision
   if (Status c = collisionGuard_.check(collision_.get(), setpoint_); !c) {
-    fault(c.reason());
+    fault(c.message());
     return false;
   }
   return true;

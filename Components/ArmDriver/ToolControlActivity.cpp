@@ -14,7 +14,6 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
     : SporadicActivity(owner, "ToolControlActivity") {
   registerProperty(staleAfter_);
   registerProperty(jointMotionStep_);
-  registerProperty(limitMargin_);
   registerProperty(startTolerance_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
@@ -28,76 +27,79 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
 }
 
 Status ToolControlActivity::init() {
-  const std::string bad = chainMismatch(kinematics_.get(), collision_.get());
-  return bad.empty() ? Status::Ok() : Status::Failure("functionality Collision: " + bad);
+  return chainMismatch(kinematics_.get(), collision_.get()).prefixed("functionality Collision");
 }
 
-std::string ToolControlActivity::readJoints() {
+Status ToolControlActivity::readJoints() {
   if (jointState_.read(lastJointState_) != ReadResult::NoData) haveJointState_ = true;
-  if (!haveJointState_) return "no joint state received yet";
+  if (!haveJointState_) return Status::Failure("no joint state received yet");
   const double age = toSeconds(clock().now()) - lastJointState_.stamp;
   // guard: joint-state-stale
   if (age > staleAfter_()) {
     std::ostringstream os;
     os << "the last joint state is " << age << " s old (JointStateTimeout " << staleAfter_()
        << " s)";
-    return os.str();
+    return Status::Failure(os.str());
   }
   const size_t n = kinematics_->jointCount();
   // guard: joint-state-size
   if (lastJointState_.positions.size() != n)
-    return "the joint state has " + std::to_string(lastJointState_.positions.size()) +
-           " positions, the arm has " + std::to_string(n);
-  return {};
+    return Status::Failure("the joint state has " +
+                           std::to_string(lastJointState_.positions.size()) +
+                           " positions, the arm has " + std::to_string(n));
+  return Status::Ok();
 }
 
-std::string ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
-                                      manipulation_msgs::JointTrajectory& out) {
+Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
+                                 manipulation_msgs::JointTrajectory& out) {
   ArmKinematicsInterface& k = kinematics_.get();
-  if (std::string why = readJoints(); !why.empty()) return why;
+  if (Status why = readJoints(); !why) return why;
   const std::vector<double>& q = lastJointState_.positions;
   // guard: target-finite
-  if (!cmd.target.isFinite()) return "the target pose is not finite (NaN or inf)";
+  if (!cmd.target.isFinite()) return Status::Failure("the target pose is not finite (NaN or inf)");
   // guard: speed-scale
-  if (!(cmd.speed_scale > 0 && cmd.speed_scale <= 1)) return "speed_scale must be in (0, 1]";
+  if (!(cmd.speed_scale > 0 && cmd.speed_scale <= 1))
+    return Status::Failure("speed_scale must be in (0, 1]");
 
   Transform3D here;
-  if (auto r = k.computeDirectKinematics(q, here); !r.ok()) return "FK: " + r.message;
+  if (auto r = k.computeDirectKinematics(q, here); !r.ok())
+    return Status::Failure("FK: " + r.message);
   if (cmd.motion == manipulation_msgs::ToolMotionCommand::Motion::Linear) {
     const LinearTrajectoryResult r = k.computeLinearTrajectory(here, cmd.target, out, q);
     if (!r.ok()) {
       std::ostringstream os;
-      os << "no straight line to the target: " << toString(r.status) << ": " << r.message << " ("
+      os << "no straight line to the target: " << toString(r.code) << ": " << r.message << " ("
          << 100 * r.report.completedFraction << "% of the line was feasible)";
-      return os.str();
+      return Status::Failure(os.str());
     }
     // guard: plan-collision
     if (Status c = collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
-      return "the straight line to the target is refused: " + c.reason();
+      return Status::Failure("the straight line to the target is refused: " + c.message());
     out.straight_line = true;
     logger()->info(
         "command {}: line of {:.1f} mm, {} points, {:.2f} s, {} restarts, time scale {:.2f}",
         cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
-    if (Status why = planJointMotion(k, collision_.get(), q, cmd.target, limitMargin_(),
+    if (Status why = planJointMotion(k, collision_.get(), q, cmd.target, k.limitMargin(),
                                      jointMotionStep_(), out, &logger());
         !why)
-      return why.reason();
+      return why;
     out.straight_line = false;
   }
   // A goal where the tool already is plans to points all at time 0, which the driver would
   // refuse later for a reason that says nothing to the user.
-  if (out.duration() <= 0) return "the tool is already at the target: there is no motion to make";
+  if (out.duration() <= 0)
+    return Status::Failure("the tool is already at the target: there is no motion to make");
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
   out.command_id = cmd.id;
-  return {};
+  return Status::Ok();
 }
 
-std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd) {
+Status ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd) {
   using Mode = manipulation_msgs::ToolMotionCommand::Mode;
   manipulation_msgs::PlannedTrajectory p;
-  if (std::string why = plan(cmd, p.trajectory); !why.empty()) return why;
+  if (Status why = plan(cmd, p.trajectory); !why) return why;
   ArmKinematicsInterface& k = kinematics_.get();
   p.id = cmd.id;
   p.awaiting_execute = cmd.mode == Mode::PlanOnly;
@@ -106,7 +108,7 @@ std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMot
   for (size_t i = 0; i < p.tcp_path.size(); ++i)
     if (auto r = k.computeDirectKinematics(p.trajectory.points[i].positions, p.tcp_path[i]);
         !r.ok())
-      return "FK of plan point " + std::to_string(i + 1) + ": " + r.message;
+      return Status::Failure("FK of plan point " + std::to_string(i + 1) + ": " + r.message);
   planned_.write(p);
   if (p.awaiting_execute) {
     logger()->info("command {}: planned, kept until an execute command names it", cmd.id);
@@ -115,20 +117,22 @@ std::string ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMot
   } else {
     trajectory_.write(p.trajectory);
   }
-  return {};
+  return Status::Ok();
 }
 
-std::string ToolControlActivity::executeKeptPlan(uint64_t id) {
-  if (kept_.empty()) return "no plan is kept (plan it with a plan-only command first)";
+Status ToolControlActivity::executeKeptPlan(uint64_t id) {
+  if (kept_.empty())
+    return Status::Failure("no plan is kept (plan it with a plan-only command first)");
   const auto plan =
       std::find_if(kept_.begin(), kept_.end(),
                    [id](const manipulation_msgs::PlannedTrajectory& p) { return p.id == id; });
   if (plan == kept_.end()) {
     std::string ids;
     for (const auto& p : kept_) ids += (ids.empty() ? "" : ", ") + std::to_string(p.id);
-    return "no plan " + std::to_string(id) + " is kept (the kept plans are " + ids + ")";
+    return Status::Failure("no plan " + std::to_string(id) + " is kept (the kept plans are " + ids +
+                           ")");
   }
-  if (std::string why = readJoints(); !why.empty()) return why;
+  if (Status why = readJoints(); !why) return why;
   for (size_t j = 0; j < plan->start_joints.size(); ++j) {
     const double moved = std::fabs(lastJointState_.positions[j] - plan->start_joints[j]);
     // guard: execute-start-tolerance
@@ -136,14 +140,14 @@ std::string ToolControlActivity::executeKeptPlan(uint64_t id) {
       std::ostringstream os;
       os << "the arm has moved since the plan: joint " << j + 1 << " by " << moved
          << " rad (StartTolerance " << startTolerance_() << " rad); plan again";
-      return os.str();
+      return Status::Failure(os.str());
     }
   }
   logger()->info("command {}: executing the kept plan ({} points, {:.2f} s)", id,
                  plan->trajectory.points.size(), plan->trajectory.duration());
   trajectory_.write(plan->trajectory);
   kept_.erase(plan);  // a plan runs once: the arm is no longer where it started
-  return {};
+  return Status::Ok();
 }
 
 void ToolControlActivity::refuse(const manipulation_msgs::ToolMotionCommand& cmd,
@@ -162,14 +166,14 @@ void ToolControlActivity::onToolCommand() {
   manipulation_msgs::ToolMotionCommand cmd;
   if (command_.read(cmd) != ReadResult::NewData) return;
   if (cmd.mode == Mode::Execute) {
-    if (std::string why = executeKeptPlan(cmd.id); !why.empty())
-      refuse(cmd, "execute refused: " + why);
+    if (Status why = executeKeptPlan(cmd.id); !why)
+      refuse(cmd, "execute refused: " + why.message());
     return;
   }
   logger()->info("command {}: {} to ({:.4f}, {:.4f}, {:.4f}){}", cmd.id, toString(cmd.motion),
                  cmd.target.position()[0], cmd.target.position()[1], cmd.target.position()[2],
                  cmd.mode == Mode::PlanOnly ? ", plan only" : "");
-  if (std::string why = planAndPublish(cmd); !why.empty()) refuse(cmd, why);
+  if (Status why = planAndPublish(cmd); !why) refuse(cmd, why.message());
 }
 
 }  // namespace star::arm_driver

@@ -29,12 +29,12 @@ class ToolControlActivity final : public SporadicActivity {
   void onToolCommand();
   // Each: empty on success; else why nothing was sent (or kept).
   // The newest joint state, fresh and of the arm's size, into lastJointState_.
-  std::string readJoints();
-  std::string plan(const manipulation_msgs::ToolMotionCommand& cmd,
-                   manipulation_msgs::JointTrajectory& out);
+  Status readJoints();
+  Status plan(const manipulation_msgs::ToolMotionCommand& cmd,
+              manipulation_msgs::JointTrajectory& out);
   // Plans and publishes on planned_trajectory; a plan-only command's plan is kept.
-  std::string planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd);
-  std::string executeKeptPlan(uint64_t id);
+  Status planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd);
+  Status executeKeptPlan(uint64_t id);
   void refuse(const manipulation_msgs::ToolMotionCommand& cmd, const std::string& why);
 
   VProperty<double> staleAfter_{"JointStateTimeout", 0.5, "s",
@@ -44,10 +44,6 @@ class ToolControlActivity final : public SporadicActivity {
                                      "time between the points of a JOINT motion",
                                      valid::inRange(0.001, 1.0)};
 
-  VProperty<double> limitMargin_{"LimitMargin", 0.8, "",
-                                 "fraction of the joint limits a JOINT motion may use; the rest "
-                                 "is headroom for tracking",
-                                 valid::inRange(0.05, 1.0)};
   VProperty<double> startTolerance_{"StartTolerance", 0.02, "rad",
                                     "how far any joint may have moved since a kept plan was made "
                                     "for an execute command to run it",

@@ -31,21 +31,22 @@ TcpViewActivity::TcpViewActivity(StarComponent& owner)
   registerPublisher(scene_);
 }
 
-std::function<std::string(const std::vector<double>&)> TcpViewActivity::unitColour() {
-  return [](const std::vector<double>& c) -> std::string {
-    if (c.size() != 4) return "expected 4 values (r g b a), got " + std::to_string(c.size());
+Validator<std::vector<double>> TcpViewActivity::unitColour() {
+  return [](const std::vector<double>& c) -> Status {
+    if (c.size() != 4)
+      return Status::Failure("expected 4 values (r g b a), got " + std::to_string(c.size()));
     for (double v : c)
-      if (!(v >= 0 && v <= 1)) return "each of r g b a must be in [0, 1]";
-    return "";
+      if (!(v >= 0 && v <= 1)) return Status::Failure("each of r g b a must be in [0, 1]");
+    return Status::Ok();
   };
 }
 
 Status TcpViewActivity::init() {
   // The model drawn must be the one the poses come from: the same joints, in the same order.
-  const std::string bad = chainMismatch(kinematics_.get(), collision_.get());
-  if (!bad.empty()) return Status::Failure("functionality Collision: " + bad);
+  if (Status bad = chainMismatch(kinematics_.get(), collision_.get()); !bad)
+    return bad.prefixed("functionality Collision");
   auto path = findConfigFile(urdf_());
-  if (!path) return Status::Failure("property Urdf: " + path.reason());
+  if (!path) return Status::Failure("property Urdf: " + path.message());
   std::ifstream in(path.value());
   std::ostringstream text;
   text << in.rdbuf();
@@ -81,26 +82,27 @@ void TcpViewActivity::publishScene() {
   logger()->info("scene: {} obstacle(s) on topic '{}'", shapes_.shapes.size(), scene_.topic());
 }
 
-std::string TcpViewActivity::toKinematicsOrder(const std::vector<std::string>& names,
-                                               const std::vector<double>& in,
-                                               std::vector<double>& out) const {
+Status TcpViewActivity::toKinematicsOrder(const std::vector<std::string>& names,
+                                          const std::vector<double>& in,
+                                          std::vector<double>& out) const {
   const std::vector<std::string>& want = kinematics_->jointNames();
   if (names.empty()) {
     if (in.size() != want.size())
-      return std::to_string(in.size()) + " positions without names, the arm has " +
-             std::to_string(want.size()) + " joints";
+      return Status::Failure(std::to_string(in.size()) + " positions without names, the arm has " +
+                             std::to_string(want.size()) + " joints");
     std::copy(in.begin(), in.end(), out.begin());
-    return "";
+    return Status::Ok();
   }
   if (names.size() != in.size())
-    return std::to_string(names.size()) + " names for " + std::to_string(in.size()) + " positions";
+    return Status::Failure(std::to_string(names.size()) + " names for " +
+                           std::to_string(in.size()) + " positions");
   for (size_t j = 0; j < want.size(); ++j) {
     size_t k = 0;
     while (k < names.size() && names[k] != want[j]) ++k;
-    if (k == names.size()) return "no position for joint '" + want[j] + "'";
+    if (k == names.size()) return Status::Failure("no position for joint '" + want[j] + "'");
     out[j] = in[k];
   }
-  return "";
+  return Status::Ok();
 }
 
 void TcpViewActivity::onJointState() {
@@ -108,11 +110,12 @@ void TcpViewActivity::onJointState() {
   if (collision_.base() != shownCollision_) publishScene();
   if (jointState_.read(state_) != ReadResult::NewData) return;
   jointStates_.write(state_);
-  std::string problem = toKinematicsOrder(state_.names, state_.positions, q_);
-  if (problem.empty())
+  Status shown = toKinematicsOrder(state_.names, state_.positions, q_);
+  if (shown)
     if (KinematicsResult r = kinematics_->computeDirectKinematics(q_, tcp_); !r.ok())
-      problem = "FK: " + r.message;
-  if (!problem.empty()) {
+      shown = Status::Failure("FK: " + r.message);
+  if (!shown) {
+    const std::string& problem = shown.message();
     if (problem != lastStateProblem_)
       logger()->warn("joint_state not shown in the trace: {}", problem);
     lastStateProblem_ = problem;
@@ -148,20 +151,21 @@ void TcpViewActivity::onTrajectory() {
   while (trajectory_.read(plan_) == ReadResult::NewData) {
     std::vector<Transform3D> poses;
     poses.reserve(plan_.points.size());
-    std::string problem = plan_.points.empty() ? "it has no point" : "";
-    for (size_t i = 0; i < plan_.points.size() && problem.empty(); ++i) {
-      problem = toKinematicsOrder(plan_.joint_names, plan_.points[i].positions, q_);
+    Status shown = plan_.points.empty() ? Status::Failure("it has no point") : Status::Ok();
+    for (size_t i = 0; i < plan_.points.size() && shown; ++i) {
+      shown = toKinematicsOrder(plan_.joint_names, plan_.points[i].positions, q_);
       Transform3D pose;
-      if (problem.empty())
+      if (shown)
         if (KinematicsResult r = kinematics_->computeDirectKinematics(q_, pose); !r.ok())
-          problem = "FK: " + r.message;
-      if (!problem.empty())
-        problem = "point " + std::to_string(i + 1) + " of " + std::to_string(plan_.points.size()) +
-                  ": " + problem;
+          shown = Status::Failure("FK: " + r.message);
+      if (!shown)
+        shown = shown.prefixed("point " + std::to_string(i + 1) + " of " +
+                               std::to_string(plan_.points.size()));
       poses.push_back(pose);
     }
-    if (!problem.empty()) {
-      logger()->warn("joint_trajectory of command {} not shown: {}", plan_.command_id, problem);
+    if (!shown) {
+      logger()->warn("joint_trajectory of command {} not shown: {}", plan_.command_id,
+                     shown.message());
       continue;
     }
     showPlan(poses);

@@ -43,10 +43,9 @@ class TcpViewActivity final : public SporadicActivity {
   void showPlan(const std::vector<Transform3D>& tcpPath);
   void publishScene();
   void publishTrace(double now);
-  // `positions` in the kinematics' joint order, from `names` (empty: already in that order);
-  // empty on success, else what is wrong.
-  std::string toKinematicsOrder(const std::vector<std::string>& names,
-                                const std::vector<double>& in, std::vector<double>& out) const;
+  // `positions` in the kinematics' joint order, from `names` (empty: already in that order).
+  Status toKinematicsOrder(const std::vector<std::string>& names, const std::vector<double>& in,
+                           std::vector<double>& out) const;
   double now() const { return toSeconds(clock().now()); }
 
   VProperty<std::string> urdf_{"Urdf", "prob3.urdf", "",
@@ -71,12 +70,9 @@ class TcpViewActivity final : public SporadicActivity {
                                                  "",
                                                  "r g b a (0..1) of boxes, cylinders, spheres",
                                                  unitColour()};
-  VProperty<std::vector<double>> halfSpaceColour_{"HalfSpaceColour",
-                                                  {0.55, 0.42, 0.3, 1.0},
-                                                  "",
-                                                  "r g b a (0..1) of half-spaces",
-                                                  unitColour()};
-  static std::function<std::string(const std::vector<double>&)> unitColour();
+  VProperty<std::vector<double>> halfSpaceColour_{
+      "HalfSpaceColour", {0.55, 0.42, 0.3, 1.0}, "", "r g b a (0..1) of half-spaces", unitColour()};
+  static Validator<std::vector<double>> unitColour();
 
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};

@@ -11,12 +11,12 @@
 
 namespace star::web_view {
 
-std::string tokenProblem(const std::string& token) {
-  if (token.size() < 16) return "a token needs at least 16 characters";
+Status checkToken(const std::string& token) {
+  if (token.size() < 16) return Status::Failure("a token needs at least 16 characters");
   for (char c : token)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
-      return "a token may hold only letters, digits, '-' and '_'";
-  return {};
+      return Status::Failure("a token may hold only letters, digits, '-' and '_'");
+  return Status::Ok();
 }
 
 std::string randomToken() {
@@ -34,8 +34,7 @@ Expected<std::string> resolveToken(const std::string& fixed, const std::string& 
   if (!fixed.empty() && !file.empty())
     return Status::Failure("properties Token and TokenFile: give one of them, not both");
   if (!fixed.empty()) {
-    if (std::string bad = tokenProblem(fixed); !bad.empty())
-      return Status::Failure("property Token: " + bad);
+    if (Status bad = checkToken(fixed); !bad) return bad.prefixed("property Token");
     return fixed;
   }
   if (file.empty()) return randomToken();
@@ -44,8 +43,7 @@ Expected<std::string> resolveToken(const std::string& fixed, const std::string& 
     std::string t;
     std::getline(in, t);
     while (!t.empty() && (t.back() == '\r' || t.back() == ' ')) t.pop_back();
-    if (std::string bad = tokenProblem(t); !bad.empty())
-      return Status::Failure("property TokenFile: '" + file + "': " + bad);
+    if (Status bad = checkToken(t); !bad) return bad.prefixed("property TokenFile: '" + file + "'");
     return t;
   }
   // Created, never replaced: O_EXCL fails if another process made it meanwhile.

@@ -9,7 +9,7 @@
 namespace star::web_view {
 
 // At least 16 characters of [A-Za-z0-9_-]: a URL carries it unescaped.
-std::string tokenProblem(const std::string& token);
+Status checkToken(const std::string& token);
 // 32 hex digits from the system's random device.
 std::string randomToken();
 // `fixed` non-empty: that; else `file` non-empty: read it, or create it with a random token;

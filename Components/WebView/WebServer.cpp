@@ -138,7 +138,7 @@ void WebServer::routes() {
 void WebServer::plan(const httplib::Request& req, httplib::Response& res) {
   if (!authorised(req, res)) return;
   Expected<mm::ToolMotionCommand> goal = goalFromJson(req.body);
-  if (!goal) return refuse(res, 400, goal.reason());
+  if (!goal) return refuse(res, 400, goal.message());
   mm::ToolMotionCommand cmd = goal.value();
   cmd.id = desk_.newId();
   cmd.mode = mm::ToolMotionCommand::Mode::PlanOnly;

@@ -59,9 +59,9 @@ std::string cfgProperty(const FunctionalityConfig& cfg, const std::string& name,
 
 Expected<FunctionalityConfig> pluginCfg(const std::string& property, const std::string& name) {
   auto path = findConfigFile(name);
-  if (!path) return Status::Failure("property " + property + ": " + path.reason());
+  if (!path) return Status::Failure("property " + property + ": " + path.message());
   auto cfg = parseFunctionalityConfig(path.value());
-  if (!cfg) return Status::Failure("property " + property + ": " + cfg.reason());
+  if (!cfg) return Status::Failure("property " + property + ": " + cfg.message());
   return cfg;
 }
 
@@ -105,7 +105,7 @@ class WebViewActivity final : public SporadicActivity {
     if (!col) return col.status();
     const std::string urdfName = cfgProperty(kin.value(), "Urdf", "prob3.urdf");
     auto urdfPath = findConfigFile(urdfName);
-    if (!urdfPath) return Status::Failure("the kinematics' Urdf: " + urdfPath.reason());
+    if (!urdfPath) return Status::Failure("the kinematics' Urdf: " + urdfPath.message());
     auto urdf = readFile(urdfPath.value());
     if (!urdf) return urdf.status();
     urdf_ = urdf.value();
@@ -113,7 +113,7 @@ class WebViewActivity final : public SporadicActivity {
     scene_ = "<scene/>";  // Scene empty: no obstacles, as for the collision check
     if (!sceneName.empty()) {
       auto scenePath = findConfigFile(sceneName);
-      if (!scenePath) return Status::Failure("the collision check's Scene: " + scenePath.reason());
+      if (!scenePath) return Status::Failure("the collision check's Scene: " + scenePath.message());
       auto scene = readFile(scenePath.value());
       if (!scene) return scene.status();
       scene_ = scene.value();

@@ -108,7 +108,7 @@ bool VariantActivity::guard(const char* hook, const std::function<Status()>& f) 
     failurePending_.store(false);
   }
   if (s && pending.empty()) return true;
-  setError(std::string(hook) + " failed: " + (s ? pending : s.reason()));
+  setError(std::string(hook) + " failed: " + (s ? pending : s.message()));
   return false;
 }
 

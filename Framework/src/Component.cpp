@@ -150,7 +150,7 @@ Status StarComponent::stop(std::chrono::milliseconds bound) {
   for (VariantActivity* a : activities_) a->requestStop();
   std::string hung;
   for (VariantActivity* a : activities_)
-    if (Status s = a->join(bound); !s) hung += (hung.empty() ? "" : "; ") + s.reason();
+    if (Status s = a->join(bound); !s) hung += (hung.empty() ? "" : "; ") + s.message();
   State expected = State::Running;
   state_.compare_exchange_strong(expected, State::Stopped);
   if (!hung.empty()) {

@@ -89,9 +89,9 @@ struct Parser {
       if (const char* included = f->Attribute("cfg")) {
         // The plugin's own file first; properties given here override it.
         auto path = findConfigFile(included, foldersAround(file));
-        if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.reason());
+        if (!path) return fail(f, "functionality '" + e.name + "': cfg: " + path.message());
         auto sub = parseFunctionalityConfig(path.value());
-        if (!sub) return fail(f, "functionality '" + e.name + "': cfg: " + sub.reason());
+        if (!sub) return fail(f, "functionality '" + e.name + "': cfg: " + sub.message());
         if (e.plugin.empty()) e.plugin = sub->plugin;
         e.properties = sub->properties;
       }
@@ -300,7 +300,7 @@ Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entri
     if (Status s = p->setFromText(e.value); !s)
       return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
                              p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
-                             "): " + s.reason());
+                             "): " + s.message());
   }
   return Status::Ok();
 }

@@ -93,14 +93,14 @@ Status bindPorts(VariantActivity& a, const std::vector<PortEntry>& entries, bool
       auto sem = Semantics::parse(pe.semantics);
       if (!sem)
         return Status::Failure(pe.source.text() + ": subscriber '" + pe.name +
-                               "': " + sem.reason());
+                               "': " + sem.message());
       static_cast<SubscriberBase*>(port)->setSemantics(sem.value());
     }
     if (!pe.initial.empty()) {
       auto initial = parseInitial(pe.initial);
       if (!initial)
         return Status::Failure(pe.source.text() + ": subscriber '" + pe.name +
-                               "': " + initial.reason());
+                               "': " + initial.message());
       static_cast<SubscriberBase*>(port)->setInitial(initial.value());
     }
   }
@@ -307,7 +307,7 @@ Expected<std::shared_ptr<void>> Configurator::make(
   const std::string where = component_.name() + "." + slot.name();
   auto raw = runtime_->plugins().createRaw(plugin, slot.interfaceName());
   if (!raw)
-    return Status::Failure(pluginSource.text() + ": functionality " + where + ": " + raw.reason());
+    return Status::Failure(pluginSource.text() + ": functionality " + where + ": " + raw.message());
   std::vector<PropertyEntry> properties;
   for (const FunctionalityEntry* fe : entries)
     properties.insert(properties.end(), fe->properties.begin(), fe->properties.end());

@@ -44,7 +44,8 @@ Expected<ComponentConfig> componentConfig(const DeploymentSpec& spec,
                                           const DeploymentSpec::Entry& entry) {
   auto path = findConfigFile(entry.cfg, foldersAround(spec.file));
   if (!path)
-    return Status::Failure(entry.source.text() + ": cfg of '" + entry.name + "': " + path.reason());
+    return Status::Failure(entry.source.text() + ": cfg of '" + entry.name +
+                           "': " + path.message());
   auto cfg = parseComponentConfig(path.value());
   if (!cfg) return cfg.status();
   mergeConfig(cfg.value(), entry.layer);
@@ -82,12 +83,12 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
     };
     auto component = runtime_.plugins().create<StarComponent>(e.library);
     if (!component)
-      return fail(e.source.text() + ": component '" + e.name + "': " + component.reason());
+      return fail(e.source.text() + ": component '" + e.name + "': " + component.message());
     auto cfg = componentConfig(spec, e);
-    if (!cfg) return fail(cfg.reason());
+    if (!cfg) return fail(cfg.message());
     component.value()->setName(e.name);
     if (Status s = component.value()->configure(cfg.value(), overrides, runtime_); !s)
-      return fail(s.reason());
+      return fail(s.message());
     logger_->info("configured {} ({}) from {}{}", e.name, e.library, cfg.value().source.file,
                   e.layer.empty() ? "" : " with the changes at " + e.source.text());
     components_.push_back(component.value());
@@ -144,7 +145,7 @@ Status Deployment::stop(std::chrono::milliseconds bound) {
   for (auto it = components_.rbegin(); it != components_.rend(); ++it) {
     const State before = (*it)->state();
     if (before != State::Running && before != State::Error) continue;
-    if (Status s = (*it)->stop(bound); !s) problems += (problems.empty() ? "" : "; ") + s.reason();
+    if (Status s = (*it)->stop(bound); !s) problems += (problems.empty() ? "" : "; ") + s.message();
     logger_->info("stopped {}", (*it)->name());
   }
   return problems.empty() ? Status::Ok() : Status::Failure(problems);
@@ -190,7 +191,7 @@ std::string Deployment::resultLine(const DeploymentOutcome& outcome, const Statu
   line["result"] = stopped ? resultName(outcome) : "timeout";
   std::string reason = describe(outcome);
   if (!stopped)
-    reason = "stopping timed out: " + stopped.reason() + " (the run had ended: " + reason + ")";
+    reason = "stopping timed out: " + stopped.message() + " (the run had ended: " + reason + ")";
   if (!hung.empty()) reason += " (no result fields from " + hung + ": a thread still runs)";
   line["reason"] = reason;
   for (auto it = fields.begin(); it != fields.end(); ++it)

@@ -65,57 +65,65 @@ bool readAt(int fd, void* out, size_t size, off_t offset) {
 // dlopen maps a library's segments as the program headers say, without comparing them with the
 // file's size: a truncated file is mapped beyond its end, and the first access there raises
 // SIGBUS inside dlopen, which kills the process. So the header and every segment are checked
-// against the file first. Empty when the file looks loadable; otherwise why not.
-std::string elfProblem(const std::string& path) {
+// against the file first. Ok when the file looks loadable; otherwise why not.
+Status checkElfFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return std::string("cannot open it: ") + std::strerror(errno);
+  if (fd < 0) return Status::Failure(std::string("cannot open it: ") + std::strerror(errno));
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat st {};
-  if (fstat(fd, &st) != 0) return std::string("cannot stat it: ") + std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return "it is not a regular file";
+  if (fstat(fd, &st) != 0)
+    return Status::Failure(std::string("cannot stat it: ") + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) return Status::Failure("it is not a regular file");
   const auto fileSize = static_cast<uint64_t>(st.st_size);
   Ehdr h{};
   if (fileSize < sizeof h || !readAt(fd, &h, sizeof h, 0))
-    return "it is " + std::to_string(fileSize) + " bytes, shorter than an ELF header";
-  if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return "it is not an ELF file";
+    return Status::Failure("it is " + std::to_string(fileSize) +
+                           " bytes, shorter than an ELF header");
+  if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return Status::Failure("it is not an ELF file");
   if (h.e_ident[EI_CLASS] != kElfClass)
-    return std::string("it is a ") + (h.e_ident[EI_CLASS] == ELFCLASS32 ? "32" : "64") +
-           "-bit ELF file, or its header is corrupted";
-  if (h.e_ident[EI_DATA] != kElfData) return "its byte order is not this machine's";
+    return Status::Failure(std::string("it is a ") +
+                           (h.e_ident[EI_CLASS] == ELFCLASS32 ? "32" : "64") +
+                           "-bit ELF file, or its header is corrupted");
+  if (h.e_ident[EI_DATA] != kElfData)
+    return Status::Failure("its byte order is not this machine's");
   if (h.e_type != ET_DYN)
-    return "it is not a shared library (ELF type " + std::to_string(h.e_type) + ")";
+    return Status::Failure("it is not a shared library (ELF type " + std::to_string(h.e_type) +
+                           ")");
   if (kElfMachine >= 0 && h.e_machine != kElfMachine)
-    return "it is built for another processor (ELF machine " + std::to_string(h.e_machine) + ")";
+    return Status::Failure("it is built for another processor (ELF machine " +
+                           std::to_string(h.e_machine) + ")");
   if (h.e_phentsize != sizeof(Phdr) || h.e_phnum == 0 || h.e_phnum == PN_XNUM)
-    return "its program header table is corrupted";
+    return Status::Failure("its program header table is corrupted");
   const uint64_t tableEnd = uint64_t(h.e_phoff) + uint64_t(h.e_phnum) * sizeof(Phdr);
   if (h.e_phoff == 0 || tableEnd > fileSize)
-    return "its program header table lies beyond the end of the file (" + std::to_string(fileSize) +
-           " bytes): truncated?";
+    return Status::Failure("its program header table lies beyond the end of the file (" +
+                           std::to_string(fileSize) + " bytes): truncated?");
   // Not needed by dlopen, but at the file's end: where a cut-short copy shows first.
   if (h.e_shoff != 0 && uint64_t(h.e_shoff) + uint64_t(h.e_shnum) * h.e_shentsize > fileSize)
-    return "its section header table lies beyond the end of the file (" + std::to_string(fileSize) +
-           " bytes): the file is truncated";
+    return Status::Failure("its section header table lies beyond the end of the file (" +
+                           std::to_string(fileSize) + " bytes): the file is truncated");
   std::vector<Phdr> segments(h.e_phnum);
   if (!readAt(fd, segments.data(), segments.size() * sizeof(Phdr), off_t(h.e_phoff)))
-    return "its program header table cannot be read";
+    return Status::Failure("its program header table cannot be read");
   bool loadable = false;
   for (const Phdr& p : segments) {
     if (p.p_type == PT_LOAD) {
       loadable = true;
-      if (p.p_filesz > p.p_memsz) return "a loadable segment is larger in the file than in memory";
+      if (p.p_filesz > p.p_memsz)
+        return Status::Failure("a loadable segment is larger in the file than in memory");
     }
     if (p.p_filesz == 0) continue;
     const uint64_t end = uint64_t(p.p_offset) + uint64_t(p.p_filesz);
     if (end < p.p_offset || end > fileSize)
-      return "a segment ends at byte " + std::to_string(end) + ", beyond the end of the file (" +
-             std::to_string(fileSize) + " bytes): the file is truncated or corrupted";
+      return Status::Failure("a segment ends at byte " + std::to_string(end) +
+                             ", beyond the end of the file (" + std::to_string(fileSize) +
+                             " bytes): the file is truncated or corrupted");
   }
-  if (!loadable) return "it has no loadable segment";
-  return {};
+  if (!loadable) return Status::Failure("it has no loadable segment");
+  return Status::Ok();
 }
 
 }  // namespace
@@ -145,9 +153,8 @@ Expected<std::shared_ptr<PluginLibrary>> PluginLoader::open(const std::string& n
     searched += (searched.empty() ? "" : ", ") + path;
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) continue;
-    if (const std::string problem = elfProblem(path); !problem.empty())
-      return Status::Failure("plugin '" + name + "': refused " + path +
-                             " before loading it: " + problem);
+    if (const Status problem = checkElfFile(path); !problem)
+      return problem.prefixed("plugin '" + name + "': refused " + path + " before loading it");
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* err = dlerror();

@@ -19,7 +19,7 @@ Status setUp(Functionality& f, const std::vector<PropertyEntry>& properties,
   if (s) return s;
   // A plugin that fails without a reason is a plugin bug; the message must still say something.
   return Status::Failure(owner + ": setup failed: " +
-                         (s.reason().empty() ? "(the plugin gave no reason)" : s.reason()));
+                         (s.message().empty() ? "(the plugin gave no reason)" : s.message()));
 }
 
 Status setUpPlugin(Functionality& f, const std::string& plugin, const PluginSettings& settings,

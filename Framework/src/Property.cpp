@@ -162,56 +162,59 @@ std::string PropertyCodec<std::vector<PoseRPY>>::format(const std::vector<PoseRP
 }
 
 namespace valid {
-std::function<std::string(const double&)> inRange(double lo, double hi) {
-  return [lo, hi](const double& v) -> std::string {
+Validator<double> inRange(double lo, double hi) {
+  return [lo, hi](const double& v) -> Status {
     if (v < lo || v > hi)
-      return formatDouble(v) + " is out of range [" + formatDouble(lo) + ", " + formatDouble(hi) +
-             "]";
-    return {};
+      return Status::Failure(formatDouble(v) + " is out of range [" + formatDouble(lo) + ", " +
+                             formatDouble(hi) + "]");
+    return Status::Ok();
   };
 }
-std::function<std::string(const double&)> positive() {
-  return [](const double& v) -> std::string {
-    return v > 0 ? std::string() : formatDouble(v) + " is out of range: must be > 0";
+Validator<double> positive() {
+  return [](const double& v) -> Status {
+    if (v > 0) return Status::Ok();
+    return Status::Failure(formatDouble(v) + " is out of range: must be > 0");
   };
 }
-std::function<std::string(const int&)> inRange(int lo, int hi) {
-  return [lo, hi](const int& v) -> std::string {
+Validator<int> inRange(int lo, int hi) {
+  return [lo, hi](const int& v) -> Status {
     if (v < lo || v > hi)
-      return std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
-             std::to_string(hi) + "]";
-    return {};
+      return Status::Failure(std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "]");
+    return Status::Ok();
   };
 }
-std::function<std::string(const std::string&)> oneOf(std::vector<std::string> choices) {
-  return [choices](const std::string& v) -> std::string {
+Validator<std::string> oneOf(std::vector<std::string> choices) {
+  return [choices](const std::string& v) -> Status {
     std::string list;
     for (const auto& c : choices) {
-      if (c == v) return {};
+      if (c == v) return Status::Ok();
       list += (list.empty() ? "" : ", ") + c;
     }
-    return "'" + v + "' is not one of: " + list;
+    return Status::Failure("'" + v + "' is not one of: " + list);
   };
 }
-std::function<std::string(const std::vector<double>&)> sizeIs(size_t n) {
-  return [n](const std::vector<double>& v) -> std::string {
+Validator<std::vector<double>> sizeIs(size_t n) {
+  return [n](const std::vector<double>& v) -> Status {
     if (v.size() != n)
-      return "expected " + std::to_string(n) + " values, got " + std::to_string(v.size());
-    return {};
+      return Status::Failure("expected " + std::to_string(n) + " values, got " +
+                             std::to_string(v.size()));
+    return Status::Ok();
   };
 }
-std::function<std::string(const std::vector<double>&)> sizeIsAndPositive(size_t n) {
-  return [n](const std::vector<double>& v) -> std::string {
+Validator<std::vector<double>> sizeIsAndPositive(size_t n) {
+  return [n](const std::vector<double>& v) -> Status {
     if (v.size() != n)
-      return "expected " + std::to_string(n) + " values, got " + std::to_string(v.size());
+      return Status::Failure("expected " + std::to_string(n) + " values, got " +
+                             std::to_string(v.size()));
     for (size_t i = 0; i < v.size(); ++i)
-      if (!(v[i] > 0)) return "value " + std::to_string(i + 1) + " must be > 0";
-    return {};
+      if (!(v[i] > 0)) return Status::Failure("value " + std::to_string(i + 1) + " must be > 0");
+    return Status::Ok();
   };
 }
-std::function<std::string(const std::vector<PoseRPY>&)> notEmpty() {
-  return [](const std::vector<PoseRPY>& v) -> std::string {
-    return v.empty() ? "expected at least one pose" : std::string();
+Validator<std::vector<PoseRPY>> notEmpty() {
+  return [](const std::vector<PoseRPY>& v) -> Status {
+    return v.empty() ? Status::Failure("expected at least one pose") : Status::Ok();
   };
 }
 }  // namespace valid

@@ -11,7 +11,7 @@ Transport* Runtime::transport(const std::string& name, std::string* why) {
     if (name == t->name()) return t.get();
   auto loaded = loader_.create<Transport>("star_transport_" + name);
   if (!loaded) {
-    if (why) *why = loaded.reason();
+    if (why) *why = loaded.message();
     return nullptr;
   }
   transports_.push_back(loaded.value());

@@ -91,14 +91,14 @@ int main(int argc, char** argv) {
   for (const std::string& s : sets) {
     auto o = star::parseOverride(s);
     if (!o) {
-      std::cerr << "star-deploy: " << o.reason() << "\n";
+      std::cerr << "star-deploy: " << o.message() << "\n";
       return 2;
     }
     overrides.push_back(o.value());
   }
   auto spec = star::parseDeployment(deploymentFile);
   if (!spec) {
-    std::cerr << "star-deploy: " << spec.reason() << "\n";
+    std::cerr << "star-deploy: " << spec.message() << "\n";
     return 2;
   }
 
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   star::Deployment deployment(runtime);
   log->info("deployment '{}' ({}), {} clock", spec->name, deploymentFile, clock.name());
   if (star::Status s = deployment.load(spec.value(), overrides); !s) {
-    std::cerr << "star-deploy: " << s.reason() << "\n";
+    std::cerr << "star-deploy: " << s.message() << "\n";
     std::cerr << "star-deploy: nothing was started\n";
     return 2;
   }
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     log->info("SIGHUP: reading {} and its cfg files again", deploymentFile);
     std::vector<std::string> needRestart;
     if (star::Status s = deployment.reload(needRestart); !s)
-      log->error("reload refused, the deployment runs on unchanged: {}", s.reason());
+      log->error("reload refused, the deployment runs on unchanged: {}", s.message());
     else
       log->info("reload done");
     for (const std::string& what : needRestart)
@@ -129,17 +129,17 @@ int main(int argc, char** argv) {
     std::cout << deployment.resultLine(outcome, stopped) << std::endl;
   };
   if (star::Status s = deployment.start(); !s) {
-    std::cerr << "star-deploy: start failed: " << s.reason() << "\n";
+    std::cerr << "star-deploy: start failed: " << s.message() << "\n";
     // Some components may have run: they were stopped, and report what they did.
     printResult({star::DeploymentOutcome::Kind::Failed, false, "star-deploy",
-                 "start failed: " + s.reason()},
+                 "start failed: " + s.message()},
                 star::Status::Ok());
     return 1;
   }
   const star::DeploymentOutcome outcome = runtime.waitForOutcome();
   const star::Status stopped = deployment.stop(bound);
   if (!stopped) {
-    log->error("stop did not complete: {}", stopped.reason());
+    log->error("stop did not complete: {}", stopped.message());
     printResult(outcome, stopped);
     std::fflush(nullptr);
     // A hung thread still references the components: leave without destroying them.

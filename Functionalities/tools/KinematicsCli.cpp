@@ -43,7 +43,7 @@ Expected<std::string> pluginCfgFile(std::string& plugin, bool pluginGiven, std::
     auto shipped = findConfigFile("plugins/" + plugin + ".xml");
     if (!shipped) {
       err << "star-kinematics: warning: plugin " << plugin
-          << " runs with its built-in defaults: " << shipped.reason() << " (give " << option
+          << " runs with its built-in defaults: " << shipped.message() << " (give " << option
           << " FILE)\n";
       return std::string();
     }
@@ -145,7 +145,7 @@ class Cli {
     if (all) {
       std::vector<std::vector<double>> solutions;
       const KinematicsResult r = k_.computeInverseKinematicsAll(pose, solutions);
-      if (!r.ok()) return failure(std::string(toString(r.status)) + ": " + r.message);
+      if (!r.ok()) return failure(std::string(toString(r.code)) + ": " + r.message);
       json list = json::array();
       for (const auto& q : solutions) {
         json one = collisionJson(*c_, c_->checkConfiguration(q, CollisionQuery::Clearance));
@@ -158,8 +158,8 @@ class Cli {
     const KinematicsResult r = seedGiven ? k_.computeInverseKinematics(pose, q, seed)
                                          : k_.computeInverseKinematics(pose, q);
     if (!r.ok()) {
-      std::string why = std::string(toString(r.status)) + ": " + r.message;
-      if (!seedGiven && r.status == KinematicsStatus::DidNotConverge)
+      std::string why = std::string(toString(r.code)) + ": " + r.message;
+      if (!seedGiven && r.code == KinematicsStatus::DidNotConverge)
         why +=
             " (here: --seed Q1..Q6, or 12 numbers per batch line; the closed-form plugin is "
             "--plugin arm_prob3_analytic_kinematics)";
@@ -176,7 +176,7 @@ class Cli {
 
   int check(const std::vector<double>& q) {
     const CollisionResult r = c_->checkConfiguration(q, CollisionQuery::Clearance);
-    if (r.status == CollisionStatus::InvalidInput) return usage(c_->describe(r));
+    if (r.code == CollisionStatus::InvalidInput) return usage(c_->describe(r));
     out_ << text(collisionJson(*c_, r)) << std::endl;
     return 0;
   }
@@ -230,7 +230,7 @@ class Cli {
     manipulation_msgs::JointTrajectory traj;
     const LinearTrajectoryResult r = k_.computeLinearTrajectory(start, goal, traj, from);
     if (!r.ok()) {
-      json out = failure(std::string(toString(r.status)) + ": " + r.message);
+      json out = failure(std::string(toString(r.code)) + ": " + r.message);
       out["completed_fraction"] = r.report.completedFraction;
       out_ << text(out) << std::endl;
       return 1;
@@ -350,12 +350,12 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
 
   // Load the plugin and give it its properties, as a deployment would.
   auto pluginCfg = pluginCfgFile(plugin, app.count("--plugin") > 0, cfgFile, "--cfg", err);
-  if (!pluginCfg) return usage(pluginCfg.reason());
+  if (!pluginCfg) return usage(pluginCfg.message());
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
   RealtimeClock clock;
   auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, {pluginCfg.value(), {}},
                                                   {&clock, makeLogger(plugin), plugin});
-  if (!made) return usage(made.reason());
+  if (!made) return usage(made.message());
   ArmKinematicsInterface& k = *made.value();
   struct Dismiss {
     Functionality& f;
@@ -383,17 +383,16 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
   // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
   // refuse answers that collide.
   std::string collisionPlugin = "fcl_collision";
-  auto collisionFile =
-      pluginCfgFile(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
-  if (!collisionFile) return usage(collisionFile.reason());
+  auto collisionFile = pluginCfgFile(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
+  if (!collisionFile) return usage(collisionFile.message());
   PluginSettings collision{collisionFile.value(), {}};
   if (!scene.empty()) collision.properties.push_back({"Scene", scene, Source{"--scene", 0}});
   auto madeCollision = startPlugin<CollisionInterface>(
       loader, collisionPlugin, collision, {&clock, makeLogger(collisionPlugin), collisionPlugin});
-  if (!madeCollision) return usage(madeCollision.reason());
+  if (!madeCollision) return usage(madeCollision.message());
   CollisionInterface& c = *madeCollision.value();
   Dismiss dismissCollision{c};
-  if (std::string bad = chainMismatch(k, c); !bad.empty()) return usage(bad);
+  if (Status bad = chainMismatch(k, c); !bad) return usage(bad.message());
 
   Cli cli(k, &c, out, err);
   if (ikCmd->parsed()) {

@@ -69,4 +69,4 @@ add_library(star_transport_ros MODULE transport/RosTransport.cpp)
 target_link_libraries(star_transport_ros PRIVATE star_interfaces star_ros_common
   star_manipulation_msgs
   PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS PkgConfig::NAV_MSGS
-  PkgConfig::VISUALIZATION_MSGS)
+  PkgConfig::VISUALIZATION_MSGS Eigen3::Eigen)  # Eigen: pose and quaternion conversions

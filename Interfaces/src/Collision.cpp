@@ -30,7 +30,7 @@ std::string CollisionInterface::describe(const TrajectoryCollisionResult& r) con
     os << (r.startInCollision ? "the motion moves them apart" : "clear");
     return os.str();
   }
-  if (r.result.status == CollisionStatus::InvalidInput) {
+  if (r.result.code == CollisionStatus::InvalidInput) {
     os << describe(r.result);
     if (r.waypoint > 0) os << " at waypoint " << r.waypoint << " of " << r.waypoints;
     return os.str();
@@ -45,8 +45,8 @@ std::string CollisionInterface::describe(const TrajectoryCollisionResult& r) con
   return os.str();
 }
 
-std::string chainMismatch(const ArmKinematicsInterface& kinematics,
-                          const CollisionInterface& collision) {
+Status chainMismatch(const ArmKinematicsInterface& kinematics,
+                     const CollisionInterface& collision) {
   const auto& kn = kinematics.jointNames();
   const auto& cn = collision.jointNames();
   auto list = [](const std::vector<std::string>& v) {
@@ -55,9 +55,9 @@ std::string chainMismatch(const ArmKinematicsInterface& kinematics,
     return s;
   };
   if (kn != cn)
-    return "the collision functionality's chain has joints [" + list(cn) +
-           "], the kinematics' has [" + list(kn) + "]: give both the same Urdf, BaseLink and " +
-           "TipLink";
+    return Status::Failure("the collision functionality's chain has joints [" + list(cn) +
+                           "], the kinematics' has [" + list(kn) +
+                           "]: give both the same Urdf, BaseLink and " + "TipLink");
   const JointLimits& kl = kinematics.limits();
   const JointLimits& cl = collision.limits();
   for (size_t j = 0; j < kn.size(); ++j) {
@@ -68,10 +68,10 @@ std::string chainMismatch(const ArmKinematicsInterface& kinematics,
       std::ostringstream os;
       os << "joint " << kn[j] << ": the collision functionality's limits differ from the "
          << "kinematics' (give both the same Urdf)";
-      return os.str();
+      return Status::Failure(os.str());
     }
   }
-  return {};
+  return Status::Ok();
 }
 
 }  // namespace star

@@ -49,4 +49,11 @@ std::string describe(const JointLimitCheck& c, const JointLimits& limits) {
   return os.str();
 }
 
+Status checkJointLimits(const JointLimits& limits, const std::vector<double>& positions,
+                        const char* what, double slack) {
+  const JointLimitCheck c = checkJointLimits(limits, positions, slack);
+  if (c.ok()) return Status::Ok();
+  return Status::Failure(std::string(what) + ": " + describe(c, limits));
+}
+
 }  // namespace star

@@ -20,7 +20,7 @@ star::ArmKinematicsInterface& kinematics(bool analytic = false) {
   static LoadedKinematics kdl = loadKinematics("arm_prob3_kinematics");
   static LoadedKinematics closedForm = loadKinematics("arm_prob3_analytic_kinematics");
   LoadedKinematics& loaded = analytic ? closedForm : kdl;
-  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.reason());
+  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
   return *loaded.k;
 }
 
@@ -35,13 +35,13 @@ star::CollisionInterface& collision() {
                             "</scene>";
     star::PluginLoader loader({STAR_BUILD_LIB_DIR});
     auto made = loader.create<star::CollisionInterface>("fcl_collision");
-    if (!made) throw std::runtime_error(made.reason());
+    if (!made) throw std::runtime_error(made.message());
     auto cfg = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/fcl_collision.xml");
-    if (!cfg) throw std::runtime_error(cfg.reason());
+    if (!cfg) throw std::runtime_error(cfg.message());
     star::applyProperties(made.value()->properties(), cfg->properties, "fcl_collision");
     made.value()->properties().find("Scene")->setFromText(scene);
     if (star::Status s = made.value()->start({&clock, nullptr, "fcl_collision"}); !s)
-      throw std::runtime_error(s.reason());
+      throw std::runtime_error(s.message());
     return made.value();
   }();
   return *c;

@@ -19,7 +19,7 @@ star::ArmKinematicsInterface& plugin(bool analytic = false) {
   static LoadedKinematics kdl = loadKinematics("arm_prob3_kinematics");
   static LoadedKinematics closedForm = loadKinematics("arm_prob3_analytic_kinematics");
   LoadedKinematics& loaded = analytic ? closedForm : kdl;
-  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.reason());
+  if (!loaded.status.ok()) throw std::runtime_error(loaded.status.message());
   return *loaded.k;
 }
 

@@ -58,7 +58,7 @@ struct Rig {
     kinematics->start({&clock, nullptr, "k"});
     arm = a.value();
     arm->properties().find("Namespace")->setFromText(ns);
-    if (auto s = arm->start({&clock, nullptr, "arm"}); !s) error = s.reason();
+    if (auto s = arm->start({&clock, nullptr, "arm"}); !s) error = s.message();
     if (error.empty())
       if (auto r = arm->connect({kinematics->jointNames(), kinematics->limits()}); !r.ok())
         error = r.message;

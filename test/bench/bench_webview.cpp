@@ -107,7 +107,7 @@ void BM_DriverLatenessWithTwoStreamingPages(benchmark::State& state) {
     star::RealtimeClock clock;
     star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
     auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/prob3_sim_view.xml");
-    if (!spec) return state.SkipWithError(spec.reason().c_str());
+    if (!spec) return state.SkipWithError(spec.message().c_str());
     const int port = freeLoopbackPort();
     std::vector<star::Override> sets;
     for (const std::string& s : {"WebView.Port=" + std::to_string(port),
@@ -115,8 +115,8 @@ void BM_DriverLatenessWithTwoStreamingPages(benchmark::State& state) {
       sets.push_back(star::parseOverride(s).value());
     star::Deployment deployment(runtime);
     if (star::Status s = deployment.load(spec.value(), sets); !s)
-      return state.SkipWithError(s.reason().c_str());
-    if (star::Status s = deployment.start(); !s) return state.SkipWithError(s.reason().c_str());
+      return state.SkipWithError(s.message().c_str());
+    if (star::Status s = deployment.start(); !s) return state.SkipWithError(s.message().c_str());
     std::this_thread::sleep_for(1s);
     std::vector<double> quiet, streaming;
     uint64_t bytes = 0;

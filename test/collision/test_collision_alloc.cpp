@@ -49,7 +49,7 @@ TEST(CollisionAllocation, CheckingASetpointAllocatesNothing) {
       "<cylinder name=\"b\" radius=\"0.05\" length=\"0.5\" xyz=\"0.3 -0.3 0.25\"/>"
       "<sphere name=\"c\" radius=\"0.1\" xyz=\"0 0.5 0.6\"/></scene>");
   auto loaded = startest::loadCollision({{"Scene", scene}});
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   std::mt19937 rng(5);
   std::vector<std::vector<double>> qs;

@@ -178,7 +178,7 @@ TEST(CollisionDriver, AReloadPicksUpAChangedSceneFile) {
   std::vector<star::Override> overrides{star::parseOverride(sets[0]).value()};
   std::vector<std::string> needRestart;
   const star::Status s = rig.driver->reconfigure(cfg.value(), overrides, needRestart);
-  ASSERT_TRUE(s.ok()) << s.reason();
+  ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_TRUE(needRestart.empty());
   rig.step(0.05);  // each activity installs its new object between two task() calls
   auto r = rig.waitFor(rig.send(kShippedGoal));
@@ -198,8 +198,8 @@ TEST(CollisionDriver, AMismatchedCollisionChainStopsTheDriverAtConfigure) {
   DriverRig rig;
   const star::Status s = rig.configure({"ArmDriver.Collision.BaseLink=prob3_link1"});
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("functionality Collision"));
-  EXPECT_THAT(s.reason(), HasSubstr("prob3_joint1"));
+  EXPECT_THAT(s.message(), HasSubstr("functionality Collision"));
+  EXPECT_THAT(s.message(), HasSubstr("prob3_joint1"));
 }
 
 struct ToolRun {

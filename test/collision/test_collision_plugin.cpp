@@ -37,7 +37,7 @@ std::string sceneWith(const std::string& obstacles) {
 
 TEST(CollisionPlugin, AgreesWithTheSampledReferenceOnRandomConfigurations) {
   auto loaded = loadCollision();
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   std::mt19937 rng(2026);
   const double spacing = 0.004, tolerance = 0.006;  // sampled distances: truth + spacing
@@ -46,7 +46,7 @@ TEST(CollisionPlugin, AgreesWithTheSampledReferenceOnRandomConfigurations) {
     const Q q = prob3ref::randomWithinLimits(rng, 0.01);
     const collref::Verdict v = collref::judge(q, 0.01, spacing);
     const CollisionResult r = c.checkConfiguration(vec(q), CollisionQuery::Clearance);
-    ASSERT_NE(r.status, star::CollisionStatus::InvalidInput);
+    ASSERT_NE(r.code, star::CollisionStatus::InvalidInput);
     if (v.certainCollision) {
       ++colliding;
       EXPECT_TRUE(r.colliding()) << "configuration " << i << ": the reference finds " << v.pair;
@@ -65,7 +65,7 @@ TEST(CollisionPlugin, AgreesWithTheSampledReferenceOnRandomConfigurations) {
 
 TEST(CollisionPlugin, ShippedPosesAndTheDefaultGoalAreClear) {
   auto loaded = loadCollision();
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   for (const Q& q : {Q{0, 0, 0, 0, 0, 0}, kReady}) {
     const CollisionResult r = c.checkConfiguration(vec(q), CollisionQuery::Clearance);
@@ -76,7 +76,7 @@ TEST(CollisionPlugin, ShippedPosesAndTheDefaultGoalAreClear) {
   // The shipped goal (ToolInput.xml), planned by both kinematics plugins from the ready pose.
   for (const char* plugin : {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"}) {
     auto k = loadKinematics(plugin);
-    ASSERT_TRUE(k.status.ok()) << k.status.reason();
+    ASSERT_TRUE(k.status.ok()) << k.status.message();
     star::Transform3D start;
     ASSERT_TRUE(k.k->computeDirectKinematics(vec(kReady), start).ok());
     star::manipulation_msgs::JointTrajectory t;
@@ -91,7 +91,7 @@ TEST(CollisionPlugin, ShippedPosesAndTheDefaultGoalAreClear) {
 
 TEST(CollisionPlugin, AToolBelowTheTableCollidesWithTheTable) {
   auto loaded = loadCollision();
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   const Eigen::Isometry3d under =
       toIsometry(star::Transform3D::fromXYZRPY(0.5, 0, -0.15, M_PI, 0, M_PI));
@@ -115,7 +115,7 @@ TEST(CollisionPlugin, AToolBelowTheTableCollidesWithTheTable) {
 
 TEST(CollisionPlugin, AFoldedArmCollidesWithItself) {
   auto loaded = loadCollision({{"Scene", ""}});  // no table: only the robot itself
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   const CollisionResult r = c.checkConfiguration(vec(kFolded));
   ASSERT_TRUE(r.colliding());
@@ -132,7 +132,7 @@ TEST(CollisionPlugin, ClearanceToAHalfSpaceIsExact) {
       writeFile("ceiling.xml",
                 sceneWith("  <halfspace name=\"ceiling\" normal=\"0 0 -1\" offset=\"-1.395\"/>\n"));
   auto loaded = loadCollision({{"Scene", scene}});
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   const CollisionResult r = c.checkConfiguration({0, 0, 0, 0, 0, 0}, CollisionQuery::Clearance);
   ASSERT_TRUE(r.clear());
@@ -158,7 +158,7 @@ TEST(CollisionPlugin, AMotionThroughAThinWallIsCaughtBetweenClearEnds) {
   wall << "  <box name=\"wall\" size=\"0.3 0.004 0.6\" xyz=\"" << 0.45 * std::cos(a) << " "
        << 0.45 * std::sin(a) << " 0.3\" rpy=\"0 0 " << a << "\"/>\n";
   auto loaded = loadCollision({{"Scene", writeFile("wall.xml", sceneWith(wall.str()))}});
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   Q end = kReady;
   end[0] = 1.0;
@@ -189,7 +189,7 @@ TEST(CollisionPlugin, AStartInCollisionAllowsOnlyTheWayOut) {
   auto loaded = loadCollision(
       {{"Scene", writeFile("box.xml", sceneWith("  <box name=\"crate\" size=\"0.1 0.1 0.1\" "
                                                 "xyz=\"0.395 0 0.2\"/>\n"))}});
-  ASSERT_TRUE(loaded.status.ok()) << loaded.status.reason();
+  ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   const CollisionResult start = c.checkConfiguration(vec(kReady));
   ASSERT_TRUE(start.colliding());
@@ -224,16 +224,16 @@ TEST(CollisionPlugin, ExcludedPairsAreSkippedAndMustNameBodies) {
   ASSERT_TRUE(r.colliding());
   const std::string pair = all.c->bodyName(r.first) + " " + all.c->bodyName(r.second);
   auto excluded = loadCollision({{"Scene", ""}, {"ExcludedPairs", pair}});
-  ASSERT_TRUE(excluded.status.ok()) << excluded.status.reason();
+  ASSERT_TRUE(excluded.status.ok()) << excluded.status.message();
   const CollisionResult e = excluded.c->checkConfiguration(vec(kFolded));
   EXPECT_FALSE(e.samePair(r.first, r.second)) << pairOf(*excluded.c, e);
   auto bad = loadCollision({{"ExcludedPairs", "prob3_link2 gripper"}});
   ASSERT_FALSE(bad.status.ok());
-  EXPECT_THAT(bad.status.reason(), HasSubstr("ExcludedPairs"));
-  EXPECT_THAT(bad.status.reason(), HasSubstr("'gripper' is not a body"));
+  EXPECT_THAT(bad.status.message(), HasSubstr("ExcludedPairs"));
+  EXPECT_THAT(bad.status.message(), HasSubstr("'gripper' is not a body"));
   auto odd = loadCollision({{"ExcludedPairs", "prob3_link2"}});
   ASSERT_FALSE(odd.status.ok());
-  EXPECT_THAT(odd.status.reason(), HasSubstr("not a pair"));
+  EXPECT_THAT(odd.status.message(), HasSubstr("not a pair"));
 }
 
 TEST(CollisionPlugin, BadSceneFilesNameTheFileTheLineAndTheKey) {
@@ -261,14 +261,14 @@ TEST(CollisionPlugin, BadSceneFilesNameTheFileTheLineAndTheKey) {
     const std::string file = writeFile("bad_scene_" + std::to_string(i) + ".xml", cases[i].body);
     auto loaded = loadCollision({{"Scene", file}});
     ASSERT_FALSE(loaded.status.ok()) << cases[i].body;
-    EXPECT_THAT(loaded.status.reason(), HasSubstr(file + ":" + std::to_string(cases[i].line)))
+    EXPECT_THAT(loaded.status.message(), HasSubstr(file + ":" + std::to_string(cases[i].line)))
         << cases[i].body;
-    EXPECT_THAT(loaded.status.reason(), HasSubstr(cases[i].expected)) << cases[i].body;
-    EXPECT_THAT(loaded.status.reason(), HasSubstr("property Scene"));
+    EXPECT_THAT(loaded.status.message(), HasSubstr(cases[i].expected)) << cases[i].body;
+    EXPECT_THAT(loaded.status.message(), HasSubstr("property Scene"));
   }
   auto missing = loadCollision({{"Scene", "/nonexistent/scene.xml"}});
   ASSERT_FALSE(missing.status.ok());
-  EXPECT_THAT(missing.status.reason(), HasSubstr("/nonexistent/scene.xml"));
+  EXPECT_THAT(missing.status.message(), HasSubstr("/nonexistent/scene.xml"));
 }
 
 std::string shippedUrdf() {
@@ -285,8 +285,8 @@ TEST(CollisionPlugin, AUrdfWithoutCollisionShapesIsAClearError) {
   const std::string file = writeFile("bare.urdf", bare);
   auto loaded = loadCollision({{"Urdf", file}});
   ASSERT_FALSE(loaded.status.ok());
-  EXPECT_THAT(loaded.status.reason(), HasSubstr(file));
-  EXPECT_THAT(loaded.status.reason(), HasSubstr("has a <collision> element"));
+  EXPECT_THAT(loaded.status.message(), HasSubstr(file));
+  EXPECT_THAT(loaded.status.message(), HasSubstr("has a <collision> element"));
   // A mesh is named, with the link (visual shapes may be meshes; only collision shapes count).
   std::string mesh =
       std::regex_replace(shippedUrdf(), std::regex("<visual>[\\s\\S]*?</visual>"), "");
@@ -296,8 +296,8 @@ TEST(CollisionPlugin, AUrdfWithoutCollisionShapesIsAClearError) {
                "<mesh filename=\"grip.stl\"/>");
   auto meshed = loadCollision({{"Urdf", writeFile("mesh.urdf", mesh)}});
   ASSERT_FALSE(meshed.status.ok());
-  EXPECT_THAT(meshed.status.reason(), HasSubstr("link 'prob3_flange'"));
-  EXPECT_THAT(meshed.status.reason(), HasSubstr("is a mesh"));
+  EXPECT_THAT(meshed.status.message(), HasSubstr("link 'prob3_flange'"));
+  EXPECT_THAT(meshed.status.message(), HasSubstr("is a mesh"));
 }
 
 TEST(CollisionPlugin, ItsChainMustBeTheKinematics) {
@@ -305,21 +305,21 @@ TEST(CollisionPlugin, ItsChainMustBeTheKinematics) {
   ASSERT_TRUE(k.status.ok());
   auto same = loadCollision();
   ASSERT_TRUE(same.status.ok());
-  EXPECT_EQ(star::chainMismatch(*k.k, *same.c), "");
+  EXPECT_TRUE(star::chainMismatch(*k.k, *same.c).ok());
   auto shorter = loadCollision({{"BaseLink", "prob3_link1"}});
-  ASSERT_TRUE(shorter.status.ok()) << shorter.status.reason();
-  EXPECT_THAT(star::chainMismatch(*k.k, *shorter.c), HasSubstr("prob3_joint1"));
+  ASSERT_TRUE(shorter.status.ok()) << shorter.status.message();
+  EXPECT_THAT(star::chainMismatch(*k.k, *shorter.c).message(), HasSubstr("prob3_joint1"));
 }
 
 TEST(CollisionPlugin, InvalidInputIsNamedNotChecked) {
   auto loaded = loadCollision();
   ASSERT_TRUE(loaded.status.ok());
   star::CollisionInterface& c = *loaded.c;
-  EXPECT_EQ(c.checkConfiguration({0, 0, 0}).status, star::CollisionStatus::InvalidInput);
-  EXPECT_EQ(c.checkConfiguration({NAN, 0, 0, 0, 0, 0}).status, star::CollisionStatus::InvalidInput);
-  EXPECT_EQ(c.checkConfiguration({0, 0, 3.5, 0, 0, 0}).status, star::CollisionStatus::InvalidInput);
+  EXPECT_EQ(c.checkConfiguration({0, 0, 0}).code, star::CollisionStatus::InvalidInput);
+  EXPECT_EQ(c.checkConfiguration({NAN, 0, 0, 0, 0, 0}).code, star::CollisionStatus::InvalidInput);
+  EXPECT_EQ(c.checkConfiguration({0, 0, 3.5, 0, 0, 0}).code, star::CollisionStatus::InvalidInput);
   EXPECT_THAT(c.describe(c.checkConfiguration({0, 0, 3.5, 0, 0, 0})), HasSubstr("joint limits"));
-  EXPECT_EQ(c.checkTrajectory({}).result.status, star::CollisionStatus::InvalidInput);
+  EXPECT_EQ(c.checkTrajectory({}).result.code, star::CollisionStatus::InvalidInput);
 }
 
 }  // namespace

@@ -147,7 +147,7 @@ TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
   for (int p = 0; p < 2; ++p) {
     DriverRig rig;
     const star::Status configured = rig.configureFromDeployment(cfgs[p]);
-    ASSERT_TRUE(configured.ok()) << cfgs[p] << ": " << configured.reason();
+    ASSERT_TRUE(configured.ok()) << cfgs[p] << ": " << configured.message();
     const std::string expected = p == 0 ? "arm_prob3_kinematics" : "arm_prob3_analytic_kinematics";
     int kinematicsSlots = 0;
     for (star::VariantActivity* a : rig.driver->activities()) {
@@ -189,7 +189,7 @@ TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
   star::FunctionalityEntry kinematics{"Kinematics", "arm_prob3_analytic_kinematics", here, {}};
   kinematics.properties.push_back({"Urdf", STAR_SOURCE_DIR "/urdf/prob3.urdf", here});
   const star::Status swapped = rig.driver->swapFunctionality(kinematics);
-  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  ASSERT_TRUE(swapped.ok()) << swapped.message();
   oneLine("after the swap");
   for (star::VariantActivity* a : rig.driver->activities()) {
     for (star::FunctionalitySlot* f : a->functionalities()) {
@@ -201,7 +201,7 @@ TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
   const star::Status arm = rig.driver->swapFunctionality(
       star::FunctionalityEntry{"ArmInterface", "arm_simulated", here, {}});
   ASSERT_FALSE(arm.ok());
-  EXPECT_THAT(arm.reason(), ::testing::HasSubstr("not swapped at run time"));
+  EXPECT_THAT(arm.message(), ::testing::HasSubstr("not swapped at run time"));
   oneLine("after the refused arm swap");
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
@@ -326,7 +326,7 @@ TEST(ArmDriver, ArmThatStopsAnsweringStopsTheDriverWithNothingFurtherSent) {
 TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   DriverRig rig;
   star::Status s = rig.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 0 0"});
-  ASSERT_TRUE(s.ok()) << s.reason();  // the size is only known when the arm connects
+  ASSERT_TRUE(s.ok()) << s.message();  // the size is only known when the arm connects
   ASSERT_TRUE(rig.driver->start().ok());
   rig.step(0.05);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
@@ -336,7 +336,7 @@ TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   star::Status m =
       missing.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 nan 0 0 0 0"});
   ASSERT_FALSE(m.ok());
-  EXPECT_THAT(m.reason(), HasSubstr("InitialJointPositions"));
+  EXPECT_THAT(m.message(), HasSubstr("InitialJointPositions"));
 }
 
 }  // namespace

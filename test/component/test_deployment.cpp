@@ -26,7 +26,7 @@ DeploymentRun runDeployment(const std::vector<std::string>& sets,
   star::SimulatedClock clock;
   star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
   auto spec = star::parseDeployment(STAR_SOURCE_DIR "/cfg/deployments/" + file);
-  EXPECT_TRUE(spec.ok()) << spec.reason();
+  EXPECT_TRUE(spec.ok()) << spec.message();
   std::vector<star::Override> overrides;
   for (const auto& s : sets) {
     auto o = star::parseOverride(s);
@@ -72,7 +72,7 @@ std::string toolEndOf(const std::vector<std::string>& goals) {
 
 TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
   DeploymentRun r = runDeployment({});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success);
   EXPECT_EQ(r.result["result"], "done") << r.result.dump();
@@ -88,7 +88,7 @@ TEST(Prob3SimDeployment, DefaultGoalIsReachedAlongTheLine) {
 
 TEST(Prob3SimDeployment, SequenceOfGoals) {
   DeploymentRun r = runDeployment({toolEndOf(kSequence)});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   ASSERT_EQ(r.result["goals"].size(), 3u);
@@ -105,7 +105,7 @@ TEST(Prob3SimDeployment, AnalyticDeploymentReachesTheSameSequenceWithTheSameJoin
   const std::vector<std::string> goals(kSequence.begin(), kSequence.begin() + 2);
   DeploymentRun kdl = runDeployment({toolEndOf(goals)});
   DeploymentRun r = runDeployment({toolEndOf(goals)}, "prob3_sim_analytic.xml");
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   ASSERT_EQ(r.result["goals"].size(), 2u);
@@ -142,8 +142,8 @@ TEST(Prob3SimDeployment, BadToolEndStopsBeforeStartNamingTheProperty) {
                           "ToolInput.ToolEnd=0.3 0.2 0.25 0 0 0;;0.3 0.2 0.25 0 0 0"}) {
     DeploymentRun r = runDeployment({bad});
     ASSERT_FALSE(r.loaded.ok()) << bad;
-    EXPECT_THAT(r.loaded.reason(), HasSubstr("ToolEnd")) << bad;
-    EXPECT_THAT(r.loaded.reason(), HasSubstr("--set")) << bad;
+    EXPECT_THAT(r.loaded.message(), HasSubstr("ToolEnd")) << bad;
+    EXPECT_THAT(r.loaded.message(), HasSubstr("--set")) << bad;
   }
 }
 

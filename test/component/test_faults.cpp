@@ -47,13 +47,13 @@ InProcessRun runInProcess(const std::string& deploymentFile, const std::vector<s
   star::SimulatedClock clock;
   star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR}));
   auto spec = star::parseDeployment(deploymentFile);
-  EXPECT_TRUE(spec.ok()) << spec.reason();
+  EXPECT_TRUE(spec.ok()) << spec.message();
   if (!spec) return run;
   std::vector<star::Override> overrides;
   for (const auto& s : sets) overrides.push_back(star::parseOverride(s).value());
   star::Deployment d(runtime);
   const star::Status loaded = d.load(spec.value(), overrides);
-  EXPECT_TRUE(loaded.ok()) << loaded.reason();
+  EXPECT_TRUE(loaded.ok()) << loaded.message();
   if (!loaded) return run;
   if (beforeStart) beforeStart(runtime);
   {
@@ -65,7 +65,7 @@ InProcessRun runInProcess(const std::string& deploymentFile, const std::vector<s
   run.outcome = runtime.waitForOutcome();
   run.endedAt_s = star::toSeconds(clock.now());
   const star::Status stopped = d.stop();
-  EXPECT_TRUE(stopped.ok()) << stopped.reason();
+  EXPECT_TRUE(stopped.ok()) << stopped.message();
   run.result = nlohmann::json::parse(d.resultLine(run.outcome, stopped));
   return run;
 }

@@ -16,6 +16,7 @@ add_executable(framework_tests
   test_plugins.cpp
   test_public_headers.cpp
   test_star_deploy.cpp
+  test_status.cpp
   test_topics.cpp)
 # Framework/src: the configurator's unit tests reach its internal header.
 target_include_directories(framework_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

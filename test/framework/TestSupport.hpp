@@ -12,7 +12,7 @@ namespace startest {
 inline star::ComponentConfig cfgFromText(const std::string& xml,
                                          const std::string& file = "test.xml") {
   auto cfg = star::parseComponentConfigText(xml, file);
-  EXPECT_TRUE(cfg.ok()) << cfg.reason();
+  EXPECT_TRUE(cfg.ok()) << cfg.message();
   return cfg.ok() ? cfg.value() : star::ComponentConfig{};
 }
 

@@ -80,7 +80,7 @@ TEST_P(ConfigErrors, NameFileLineAndKey) {
   ConfigComponent c;
   Status s = configureText(c, GetParam().xml);
   ASSERT_FALSE(s.ok());
-  for (const std::string& e : GetParam().expected) EXPECT_THAT(s.reason(), HasSubstr(e));
+  for (const std::string& e : GetParam().expected) EXPECT_THAT(s.message(), HasSubstr(e));
   EXPECT_EQ(c.state(), star::State::Created);
 }
 
@@ -169,7 +169,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Config, MissingFileIsAnError) {
   auto cfg = star::parseComponentConfig("/nonexistent/Comp.xml");
   ASSERT_FALSE(cfg.ok());
-  EXPECT_THAT(cfg.reason(), HasSubstr("/nonexistent/Comp.xml"));
+  EXPECT_THAT(cfg.message(), HasSubstr("/nonexistent/Comp.xml"));
 }
 
 TEST(Config, FileErrorsCarryTheRealPathAndLine) {
@@ -177,7 +177,7 @@ TEST(Config, FileErrorsCarryTheRealPathAndLine) {
   std::ofstream(path) << "<component name=\"Comp\">\n\n\n  <propertiez/>\n</component>\n";
   auto cfg = star::parseComponentConfig(path);
   ASSERT_FALSE(cfg.ok());
-  EXPECT_THAT(cfg.reason(), HasSubstr(path + ":4"));
+  EXPECT_THAT(cfg.message(), HasSubstr(path + ":4"));
 }
 
 TEST(Overrides, ApplyWithTheSameValidation) {
@@ -209,7 +209,7 @@ TEST(Overrides, InvalidValuesAndPathsAreRefused) {
     ConfigComponent c;
     Status s = configureText(c, wrap(""), {k.set});
     ASSERT_FALSE(s.ok()) << k.set;
-    EXPECT_THAT(s.reason(), HasSubstr(k.expected)) << k.set;
+    EXPECT_THAT(s.message(), HasSubstr(k.expected)) << k.set;
   }
 }
 
@@ -247,24 +247,24 @@ TEST(Topics, TypeMismatchIsAConfigureErrorNamingBothPortsAndTheirTypes) {
                             "</component>"),
       {}, runtime);
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("Consumer.Ints.in"));
-  EXPECT_THAT(s.reason(), HasSubstr("Comp.Work.out"));
-  EXPECT_THAT(s.reason(), HasSubstr("'shared'"));
+  EXPECT_THAT(s.message(), HasSubstr("Consumer.Ints.in"));
+  EXPECT_THAT(s.message(), HasSubstr("Comp.Work.out"));
+  EXPECT_THAT(s.message(), HasSubstr("'shared'"));
   // The types as written in C++, not as mangled by the compiler, and how to name one.
-  EXPECT_THAT(s.reason(), HasSubstr("carries (anonymous namespace)::Count but"));
-  EXPECT_THAT(s.reason(), HasSubstr("carries double"));
-  EXPECT_THAT(s.reason(), HasSubstr("specialising star::TopicTypeName<T>"));
+  EXPECT_THAT(s.message(), HasSubstr("carries (anonymous namespace)::Count but"));
+  EXPECT_THAT(s.message(), HasSubstr("carries double"));
+  EXPECT_THAT(s.message(), HasSubstr("specialising star::TopicTypeName<T>"));
   producer.cleanup();
 }
 
 TEST(Config, FindConfigFileSearchesStarCfgPath) {
   auto found = star::findConfigFile("examples/Ticker.xml", {STAR_SOURCE_DIR "/cfg"});
-  ASSERT_TRUE(found.ok()) << found.reason();
+  ASSERT_TRUE(found.ok()) << found.message();
   auto missing = star::findConfigFile("nothing-here.xml", {"/tmp/a", "/tmp/b/"});
   ASSERT_FALSE(missing.ok());
-  EXPECT_THAT(missing.reason(), HasSubstr("/tmp/a/nothing-here.xml"));
-  EXPECT_THAT(missing.reason(), HasSubstr("/tmp/b/nothing-here.xml"));
-  EXPECT_THAT(missing.reason(), Not(HasSubstr("//")));
+  EXPECT_THAT(missing.message(), HasSubstr("/tmp/a/nothing-here.xml"));
+  EXPECT_THAT(missing.message(), HasSubstr("/tmp/b/nothing-here.xml"));
+  EXPECT_THAT(missing.message(), Not(HasSubstr("//")));
 }
 
 // docs/configuration.md: the working directory first, then STAR_CFG_PATH, then the folders
@@ -275,20 +275,21 @@ TEST(Config, FindConfigFileLooksInTheWorkingDirectoryFirstAndNamesItWhenMissing)
   std::filesystem::create_directories(other);
   std::ofstream(other + "/" + name) << "<component name=\"C\"/>";
   auto elsewhere = star::findConfigFile(name, {other});
-  ASSERT_TRUE(elsewhere.ok()) << elsewhere.reason();
+  ASSERT_TRUE(elsewhere.ok()) << elsewhere.message();
   EXPECT_EQ(elsewhere.value(), other + "/" + name);
   std::ofstream(name) << "<component name=\"C\"/>";
   auto here = star::findConfigFile(name, {other});
   std::remove(name.c_str());
-  ASSERT_TRUE(here.ok()) << here.reason();
+  ASSERT_TRUE(here.ok()) << here.message();
   EXPECT_EQ(here.value(), name);
 
   char cwd[4096];
   ASSERT_NE(getcwd(cwd, sizeof cwd), nullptr);
   auto missing = star::findConfigFile("nothing-here.xml", {other});
   ASSERT_FALSE(missing.ok());
-  EXPECT_THAT(missing.reason(), HasSubstr("(searched " + std::string(cwd) + "/nothing-here.xml, "));
-  EXPECT_THAT(missing.reason(), HasSubstr(other + "/nothing-here.xml"));
+  EXPECT_THAT(missing.message(),
+              HasSubstr("(searched " + std::string(cwd) + "/nothing-here.xml, "));
+  EXPECT_THAT(missing.message(), HasSubstr(other + "/nothing-here.xml"));
 }
 
 // A deployment's layer over a cfg: what each kind of entry keeps and what it replaces.

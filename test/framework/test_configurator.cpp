@@ -55,7 +55,7 @@ std::vector<star::Override> sets(std::initializer_list<const char*> texts) {
   std::vector<star::Override> out;
   for (const char* t : texts) {
     auto o = star::parseOverride(t);
-    EXPECT_TRUE(o.ok()) << o.reason();
+    EXPECT_TRUE(o.ok()) << o.message();
     if (o) out.push_back(o.value());
   }
   return out;
@@ -71,7 +71,7 @@ TEST(ConfiguratorMerge, AComponentPropertyOverrideReplacesTheFileEntry) {
   TwoWorks c;
   auto merged = withOverrides(cfg("<properties><property name=\"P\">1</property></properties>"),
                               sets({"C.P=2", "Other.P=3"}), c.name(), c.activities());
-  ASSERT_TRUE(merged.ok()) << merged.reason();
+  ASSERT_TRUE(merged.ok()) << merged.message();
   ASSERT_EQ(merged->properties.size(), 1u);
   EXPECT_EQ(merged->properties[0].value, "2");
   EXPECT_EQ(merged->properties[0].source.text(), "--set C.P=2");
@@ -81,7 +81,7 @@ TEST(ConfiguratorMerge, AnActivityOverrideAddsAnEntryForThatActivity) {
   TwoWorks c;
   auto merged =
       withOverrides(cfg(greeting("A", "hi")), sets({"C.B.Period=0.5"}), c.name(), c.activities());
-  ASSERT_TRUE(merged.ok()) << merged.reason();
+  ASSERT_TRUE(merged.ok()) << merged.message();
   ASSERT_EQ(merged->activities.size(), 2u);
   const star::ActivityEntry& b = merged->activities[1];
   EXPECT_EQ(b.name, "B");
@@ -96,7 +96,7 @@ TEST(ConfiguratorMerge, AFunctionalityOverrideReachesTheSlotInEveryActivityAndCo
   auto merged =
       withOverrides(cfg(greeting("A", "from the file", "startest_other_plugin")),
                     sets({"C.Greeter.Greeting=from the command line"}), c.name(), c.activities());
-  ASSERT_TRUE(merged.ok()) << merged.reason();
+  ASSERT_TRUE(merged.ok()) << merged.message();
   ASSERT_EQ(merged->functionalities.size(), 1u);
   EXPECT_EQ(merged->functionalities[0].name, "Greeter");
   EXPECT_TRUE(merged->functionalities[0].plugin.empty());
@@ -120,9 +120,9 @@ TEST(ConfiguratorMerge, AnUnknownOwnerNamesWhatTheComponentHas) {
   TwoWorks c;
   auto merged = withOverrides(cfg(""), sets({"C.Nope.X=1"}), c.name(), c.activities());
   ASSERT_FALSE(merged.ok());
-  EXPECT_THAT(merged.reason(), HasSubstr("--set C.Nope.X=1"));
-  EXPECT_THAT(merged.reason(), HasSubstr("no activity or functionality 'Nope'"));
-  EXPECT_THAT(merged.reason(), HasSubstr("(it has: A, Greeter, B, Greeter)"));
+  EXPECT_THAT(merged.message(), HasSubstr("--set C.Nope.X=1"));
+  EXPECT_THAT(merged.message(), HasSubstr("no activity or functionality 'Nope'"));
+  EXPECT_THAT(merged.message(), HasSubstr("(it has: A, Greeter, B, Greeter)"));
 }
 
 TEST(ConfiguratorReload, AnUnchangedCfgChangesNothing) {

@@ -100,12 +100,12 @@ TEST(Lifecycle, CleanupOnlyFromAStoppedState) {
   ASSERT_TRUE(r.configure().ok());
   Status again = r.configure();
   ASSERT_FALSE(again.ok());
-  EXPECT_THAT(again.reason(), HasSubstr("Two: cannot configure from state Configured"));
+  EXPECT_THAT(again.message(), HasSubstr("Two: cannot configure from state Configured"));
   ASSERT_TRUE(r.c.start().ok());
   Status s = r.c.cleanup();
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("Two: cannot clean up from state Running"));
-  EXPECT_THAT(s.reason(), HasSubstr("stop it first"));
+  EXPECT_THAT(s.message(), HasSubstr("Two: cannot clean up from state Running"));
+  EXPECT_THAT(s.message(), HasSubstr("stop it first"));
   EXPECT_EQ(r.c.state(), State::Running);
   const int before = r.c.a.tasks;
   ASSERT_TRUE(r.waitFor([&] { return r.c.a.tasks > before + 2; }));  // still running
@@ -121,8 +121,8 @@ TEST(Lifecycle, CleanupOnlyFromAStoppedState) {
   ASSERT_TRUE(r.c.stop().ok());
   s = r.c.cleanup();
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("cannot clean up from state Error"));
-  EXPECT_THAT(s.reason(), HasSubstr("recover it first"));
+  EXPECT_THAT(s.message(), HasSubstr("cannot clean up from state Error"));
+  EXPECT_THAT(s.message(), HasSubstr("recover it first"));
   EXPECT_EQ(r.c.state(), State::Error);
   r.c.a.failTaskAt = -1;
   ASSERT_TRUE(r.c.recover().ok());
@@ -135,8 +135,8 @@ TEST(Lifecycle, FailingInitLeavesComponentCreated) {
   r.c.b.failInit = true;
   Status s = r.configure();
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("Two.B"));
-  EXPECT_THAT(s.reason(), HasSubstr("init refused on purpose"));
+  EXPECT_THAT(s.message(), HasSubstr("Two.B"));
+  EXPECT_THAT(s.message(), HasSubstr("init refused on purpose"));
   EXPECT_EQ(r.c.state(), State::Created);
 }
 
@@ -207,8 +207,8 @@ TEST(Lifecycle, StopOfAHangingTaskIsBoundedAndReported) {
   Status s = r.c.stop(100ms);
   const auto took = std::chrono::steady_clock::now() - t0;
   ASSERT_FALSE(s.ok());
-  EXPECT_THAT(s.reason(), HasSubstr("Two.A"));
-  EXPECT_THAT(s.reason(), HasSubstr("did not finish within 100 ms"));
+  EXPECT_THAT(s.message(), HasSubstr("Two.A"));
+  EXPECT_THAT(s.message(), HasSubstr("did not finish within 100 ms"));
   EXPECT_LT(took, 1500ms);
   // Let the hook finish, so that the thread can be joined and nothing leaks.
   r.c.a.releaseHang = true;

@@ -38,7 +38,7 @@ TEST(PluginLoader, CreatesAnObjectAndKeepsItsLibraryLoadedWhileItLives) {
   {
     star::PluginLoader loader = startest::testLoader();
     auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
-    ASSERT_TRUE(g.ok()) << g.reason();
+    ASSERT_TRUE(g.ok()) << g.message();
     greeter = g.value();
   }  // the loader is gone; the object keeps the library
   EXPECT_TRUE(libraryIsLoaded("libstartest_greeter_plugin.so"));
@@ -51,24 +51,24 @@ TEST(PluginLoader, MissingLibrarySaysWhereItLooked) {
   star::PluginLoader loader({"/nonexistent/a", "/nonexistent/b"});
   auto g = loader.create<startest::Greeter>("no_such_plugin");
   ASSERT_FALSE(g.ok());
-  EXPECT_THAT(g.reason(), HasSubstr("libno_such_plugin.so not found"));
-  EXPECT_THAT(g.reason(), HasSubstr("/nonexistent/a/libno_such_plugin.so"));
-  EXPECT_THAT(g.reason(), HasSubstr("/nonexistent/b/libno_such_plugin.so"));
+  EXPECT_THAT(g.message(), HasSubstr("libno_such_plugin.so not found"));
+  EXPECT_THAT(g.message(), HasSubstr("/nonexistent/a/libno_such_plugin.so"));
+  EXPECT_THAT(g.message(), HasSubstr("/nonexistent/b/libno_such_plugin.so"));
 }
 
 TEST(PluginLoader, EmptySearchPathIsExplained) {
   star::PluginLoader loader({});
   auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
   ASSERT_FALSE(g.ok());
-  EXPECT_THAT(g.reason(), HasSubstr("STAR_PLUGIN_PATH is empty"));
+  EXPECT_THAT(g.message(), HasSubstr("STAR_PLUGIN_PATH is empty"));
 }
 
 TEST(PluginLoader, MissingSymbolIsRefused) {
   star::PluginLoader loader = startest::testLoader();
   auto g = loader.create<startest::Greeter>("startest_no_export_plugin");
   ASSERT_FALSE(g.ok());
-  EXPECT_THAT(g.reason(), HasSubstr("no symbol 'star_plugin_export'"));
-  EXPECT_THAT(g.reason(), HasSubstr(std::string(STAR_TEST_PLUGIN_DIR)));
+  EXPECT_THAT(g.message(), HasSubstr("no symbol 'star_plugin_export'"));
+  EXPECT_THAT(g.message(), HasSubstr(std::string(STAR_TEST_PLUGIN_DIR)));
   EXPECT_FALSE(libraryIsLoaded("libstartest_no_export_plugin.so"));
 }
 
@@ -76,16 +76,16 @@ TEST(PluginLoader, AbiMismatchIsRefused) {
   star::PluginLoader loader = startest::testLoader();
   auto g = loader.create<startest::Greeter>("startest_bad_abi_plugin");
   ASSERT_FALSE(g.ok());
-  EXPECT_THAT(g.reason(), HasSubstr("ABI 999"));
-  EXPECT_THAT(g.reason(), HasSubstr("ABI " + std::to_string(star::kPluginAbiVersion)));
+  EXPECT_THAT(g.message(), HasSubstr("ABI 999"));
+  EXPECT_THAT(g.message(), HasSubstr("ABI " + std::to_string(star::kPluginAbiVersion)));
 }
 
 TEST(PluginLoader, WrongInterfaceIsRefused) {
   star::PluginLoader loader = startest::testLoader();
   auto g = loader.create<startest::Greeter>("startest_other_interface_plugin");
   ASSERT_FALSE(g.ok());
-  EXPECT_THAT(g.reason(), HasSubstr("implements 'startest::Other'"));
-  EXPECT_THAT(g.reason(), HasSubstr("'startest::Greeter' is needed"));
+  EXPECT_THAT(g.message(), HasSubstr("implements 'startest::Other'"));
+  EXPECT_THAT(g.message(), HasSubstr("'startest::Greeter' is needed"));
 }
 
 TEST(PluginLoader, PathsInNamesAreRefused) {
@@ -164,14 +164,14 @@ TEST(PluginLoader, TruncatedAndCorruptedLibrariesAreRefusedBeforeDlopen) {
     star::PluginLoader loader({dir});
     auto g = loader.create<startest::Greeter>("startest_greeter_plugin");
     if (c.expected.empty()) {
-      ASSERT_TRUE(g.ok()) << c.what << ": " << g.reason();
+      ASSERT_TRUE(g.ok()) << c.what << ": " << g.message();
       EXPECT_EQ(g.value()->greet("arm"), "hello, arm");
       continue;
     }
     ASSERT_FALSE(g.ok()) << c.what << " was loaded";
-    EXPECT_THAT(g.reason(), HasSubstr(file)) << c.what;
-    EXPECT_THAT(g.reason(), HasSubstr("before loading it")) << c.what;
-    EXPECT_THAT(g.reason(), HasSubstr(c.expected)) << c.what;
+    EXPECT_THAT(g.message(), HasSubstr(file)) << c.what;
+    EXPECT_THAT(g.message(), HasSubstr("before loading it")) << c.what;
+    EXPECT_THAT(g.message(), HasSubstr(c.expected)) << c.what;
   }
 }
 
@@ -233,7 +233,7 @@ TEST(Functionality, PluginErrorsNameTheSlotAndThePlugin) {
     ASSERT_TRUE(cfg.ok());
     star::Status s = c.configure(cfg.value(), {}, runtime);
     ASSERT_FALSE(s.ok()) << k.body;
-    for (const auto& e : k.expected) EXPECT_THAT(s.reason(), HasSubstr(e)) << k.body;
+    for (const auto& e : k.expected) EXPECT_THAT(s.message(), HasSubstr(e)) << k.body;
     EXPECT_FALSE(c.a.greeter);  // nothing stays loaded after a failed configure
   }
 }
@@ -290,7 +290,7 @@ TEST(Functionality, RunTimeSwapLandsBetweenTwoTasks) {
     me.sleepFor(std::chrono::milliseconds(55));
     const star::Status s =
         c.swapFunctionality(greeterEntry("startest_greeter_plugin", {{"Greeting", "ciao"}}));
-    ASSERT_TRUE(s.ok()) << s.reason();
+    ASSERT_TRUE(s.ok()) << s.message();
     me.sleepFor(std::chrono::milliseconds(50));
   }
   ASSERT_TRUE(c.stop().ok());
@@ -328,7 +328,7 @@ TEST(Functionality, RepeatedRunTimeSwapsUnderARunningRealtimeTask) {
     const std::string greeting = "g" + std::to_string(k);
     const star::Status s =
         c.swapFunctionality(greeterEntry("startest_greeter_plugin", {{"Greeting", greeting}}));
-    ASSERT_TRUE(s.ok()) << s.reason();
+    ASSERT_TRUE(s.ok()) << s.message();
     // Wait for a task to use it (the bound only keeps a broken swap from hanging the test).
     const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (c.a.lastSaid() != greeting + ", a" && std::chrono::steady_clock::now() < giveUp)
@@ -371,7 +371,7 @@ TEST(Functionality, AFailedRunTimeSwapChangesNothing) {
         Case{noSlot, "has no functionality 'Kinematics'"}}) {
     const star::Status s = c.swapFunctionality(k.entry);
     ASSERT_FALSE(s.ok()) << k.expected;
-    EXPECT_THAT(s.reason(), HasSubstr(k.expected));
+    EXPECT_THAT(s.message(), HasSubstr(k.expected));
     EXPECT_EQ(c.a.greeter->greet("x"), "hello, x");  // the old one is still there, working
   }
   // Not running: a good swap takes effect at once.

@@ -15,7 +15,6 @@
 #include "star/Status.hpp"
 #include "star/Topic.hpp"
 #include "star/TopicTypeName.hpp"
-#include "star/XmlFile.hpp"
 
 #ifdef TINYXML2_INCLUDED
 #error "a public framework header includes tinyxml2"

@@ -34,15 +34,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<star::Override> overrides;
   if (auto o = star::parseOverride(set))
     overrides.push_back(o.value());
-  else if (o.reason().empty())
+  else if (o.message().empty())
     starfuzz::contractBroken("fuzz_cfg", "an override error without a message");
-  if (auto s = star::Semantics::parse(set); !s && s.reason().empty())
+  if (auto s = star::Semantics::parse(set); !s && s.message().empty())
     starfuzz::contractBroken("fuzz_cfg", "a semantics error without a message");
 
   auto cfg = star::parseComponentConfigText(xml, "fuzz.xml");
   if (!cfg) {
-    if (!saysWhere(cfg.reason())) {
-      std::fprintf(stderr, "%s\n", cfg.reason().c_str());
+    if (!saysWhere(cfg.message())) {
+      std::fprintf(stderr, "%s\n", cfg.message().c_str());
       starfuzz::contractBroken("fuzz_cfg", "a cfg error that does not say where");
     }
     return 0;
@@ -56,9 +56,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (c.state() != star::State::Configured)
       starfuzz::contractBroken("fuzz_cfg",
                                "configure() succeeded but the component is not Configured");
-  } else if (!saysWhere(s.reason())) {
+  } else if (!saysWhere(s.message())) {
     // docs/testing.md: every refusal names the file and line, or the --set it came from.
-    std::fprintf(stderr, "%s\n", s.reason().c_str());
+    std::fprintf(stderr, "%s\n", s.message().c_str());
     starfuzz::contractBroken("fuzz_cfg",
                              "a configure error that names neither file:line nor --set");
   }

@@ -139,17 +139,17 @@ void tryPlugins(const std::string& text) {
     auto made = starfuzz::startKinematics(plugin, urdfFile());
     if (!made) {
       const star::Status& s = made.status();
-      if (s.reason().find("gave no reason") != std::string::npos)
+      if (s.message().find("gave no reason") != std::string::npos)
         contractBroken(plugin, "refused a URDF without a reason");
       // docs/testing.md: a refusal names the file and the line ("FILE:LINE:", LINE > 0) of
       // what is wrong; a property that does not fit the chain is the cfg's, not the URDF's.
       const std::string at = urdfFile() + ":";
-      const size_t where = s.reason().find(at);
-      const bool line = where != std::string::npos && where + at.size() < s.reason().size() &&
-                        s.reason()[where + at.size()] >= '1' &&
-                        s.reason()[where + at.size()] <= '9';
-      if (!line && s.reason().find("JointAccelerationLimits") == std::string::npos) {
-        std::fprintf(stderr, "%s\n", s.reason().c_str());
+      const size_t where = s.message().find(at);
+      const bool line = where != std::string::npos && where + at.size() < s.message().size() &&
+                        s.message()[where + at.size()] >= '1' &&
+                        s.message()[where + at.size()] <= '9';
+      if (!line && s.message().find("JointAccelerationLimits") == std::string::npos) {
+        std::fprintf(stderr, "%s\n", s.message().c_str());
         contractBroken(plugin, "refused a URDF without naming the file and line");
       }
       continue;

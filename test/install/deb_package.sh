@@ -44,9 +44,10 @@ for bin in "$build/bin/star-deploy" "$build/bin/myp-sim-node" "$build/lib/libsta
   done
 done
 # Declared by hand: what the headers and the CMake package need.
-for p in libspdlog-dev nlohmann-json3-dev liborocos-kdl-dev libeigen3-dev liburdfdom-dev pkg-config; do
+for p in libspdlog-dev nlohmann-json3-dev libexpected-dev liborocos-kdl-dev libeigen3-dev liburdfdom-dev pkg-config; do
   depends_on "$p" || fail "Depends lacks $p: $depends"
 done
+depends_on libtinyxml2-dev && fail "Depends names libtinyxml2-dev, which no installed header needs: $depends"
 
 # "MODE OWNER SIZE DATE TIME PATH[ -> TARGET]" per entry
 dpkg-deb -c "$deb" | sed -E 's/^([^ ]+ +){5}//; s/ -> .*//' >"$tmp/files"

@@ -18,6 +18,9 @@ fail() {
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
 # Installed files find each other relative to their place: none names the tree.
 grep -rlF -e "$src" -e "$build" "$prefix/lib/cmake" "$prefix/share" && fail "the files above name the tree"
+# tinyxml2 is the framework's own business: no installed header names it (a user needs no
+# libtinyxml2-dev to build against the framework).
+grep -rlw tinyxml2 "$prefix/include" && fail "the installed headers above name tinyxml2"
 for f in "$prefix"/bin/* "$prefix"/lib/*.so "$prefix"/lib/star/*.so; do
   readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -qF -e "$src" -e "$build" && fail "$f: RUNPATH names the tree"
 done

@@ -48,7 +48,7 @@ class KinematicsPluginTest : public ::testing::Test {
   star::ArmKinematicsInterface* load(const char* plugin) {
     loaded_.push_back(loadKinematics(plugin));
     const LoadedKinematics& l = loaded_.back();
-    [&] { ASSERT_TRUE(l.status.ok()) << plugin << ": " << l.status.reason(); }();
+    [&] { ASSERT_TRUE(l.status.ok()) << plugin << ": " << l.status.message(); }();
     return l.k.get();
   }
   star::ArmKinematicsInterface* k = nullptr;
@@ -63,7 +63,7 @@ class EachKinematicsPlugin : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
     loaded_ = loadKinematics(GetParam());
-    ASSERT_TRUE(loaded_.status.ok()) << GetParam() << ": " << loaded_.status.reason();
+    ASSERT_TRUE(loaded_.status.ok()) << GetParam() << ": " << loaded_.status.message();
     k = loaded_.k.get();
   }
   star::ArmKinematicsInterface* k = nullptr;

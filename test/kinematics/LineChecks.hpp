@@ -5,7 +5,11 @@
 
 namespace startest {
 
+// The names both plugin tests use (they bring them in with `using namespace startest`).
 using prob3ref::Q;
+using star::KinematicsStatus;
+using star::Transform3D;
+using ::testing::HasSubstr;
 
 // The LimitMargin a plugin plans to: the fraction of the velocity and acceleration limits it
 // promises never to exceed, so that a setpoint sampled from the plan keeps a reserve.

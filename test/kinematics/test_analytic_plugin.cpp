@@ -7,10 +7,6 @@
 namespace {
 
 using namespace startest;
-using prob3ref::Q;
-using star::KinematicsStatus;
-using star::Transform3D;
-using ::testing::HasSubstr;
 
 const char* kAnalytic = kAnalyticPlugin;
 
@@ -159,10 +155,10 @@ TEST_F(AnalyticPlugin, SingleAnswerIsTheSolutionNearestASeedBetweenBranches) {
 TEST_F(AnalyticPlugin, OutOfReachIsAClearFailure) {
   std::vector<double> q;
   const auto r = a->computeInverseKinematics(Transform3D::fromXYZRPY(1.5, 0, 0.5, 0, M_PI, 0), q);
-  EXPECT_EQ(r.status, KinematicsStatus::NoSolutionWithinLimits);
+  EXPECT_EQ(r.code, KinematicsStatus::NoSolutionWithinLimits);
   EXPECT_THAT(r.message, HasSubstr("out of reach"));
   const auto nan = a->computeInverseKinematics(Transform3D::fromXYZRPY(NAN, 0, 0.5, 0, 0, 0), q);
-  EXPECT_EQ(nan.status, KinematicsStatus::InvalidInput);
+  EXPECT_EQ(nan.code, KinematicsStatus::InvalidInput);
 }
 
 TEST_F(AnalyticPlugin, LineFollowsTheStartBranchAndSaysWhereItLeavesTheWorkspace) {
@@ -173,7 +169,7 @@ TEST_F(AnalyticPlugin, LineFollowsTheStartBranchAndSaysWhereItLeavesTheWorkspace
   const auto r = a->computeLinearTrajectory(
       start, Transform3D::fromXYZRPY(1.0, 0.0, 0.3, M_PI, 0, M_PI), traj, vec(ready));
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status, KinematicsStatus::NoSolutionWithinLimits);
+  EXPECT_EQ(r.code, KinematicsStatus::NoSolutionWithinLimits);
   EXPECT_THAT(r.message, HasSubstr("branch of the start (shoulder front, elbow +, wrist +)"));
   EXPECT_THAT(r.message, HasSubstr("waypoint"));
   EXPECT_GT(r.report.completedFraction, 0.1);
@@ -223,9 +219,9 @@ TEST(AnalyticPluginSetup, RefusesAChainWithAWristOffset) {
   std::ofstream(path) << urdf;
   auto loaded = loadKinematics(kAnalytic, {{"Urdf", path}});
   ASSERT_FALSE(loaded.status.ok());
-  EXPECT_THAT(loaded.status.reason(), HasSubstr("not of the P-Rob 3's closed-form kind"));
-  EXPECT_THAT(loaded.status.reason(), HasSubstr("prob3_joint5"));
-  EXPECT_THAT(loaded.status.reason(), HasSubstr("off the base z axis"));
+  EXPECT_THAT(loaded.status.message(), HasSubstr("not of the P-Rob 3's closed-form kind"));
+  EXPECT_THAT(loaded.status.message(), HasSubstr("prob3_joint5"));
+  EXPECT_THAT(loaded.status.message(), HasSubstr("off the base z axis"));
   // The KDL plugin takes the same chain: it has no such assumption.
   EXPECT_TRUE(loadKinematics("arm_prob3_kinematics", {{"Urdf", path}}).status.ok());
 }

@@ -7,10 +7,6 @@
 namespace {
 
 using namespace startest;
-using prob3ref::Q;
-using star::KinematicsStatus;
-using star::Transform3D;
-using ::testing::HasSubstr;
 
 const char* kPlugin = kKdlPlugin;
 
@@ -233,24 +229,24 @@ TEST_P(EachKinematicsPlugin, BadInputsAreClearErrors) {
   for (const Case& x :
        {Case{line(here, nanPose, vec(c.q0)), "goal pose is not finite"},
         Case{line(infPose, here, vec(c.q0)), "start pose is not finite"},
-        Case{line(here, here, {0, 0, 0}), "has 3 joint values, the arm has 6"},
-        Case{line(here, here, nanQ), "joint 4 is nan"},
+        Case{line(here, here, {0, 0, 0}), "lastJointState: 3 joint values for a 6-joint arm"},
+        Case{line(here, here, nanQ), "lastJointState: joint 4 is not finite (nan)"},
         Case{line(here, here, outside), "joint 2 = 2.5 rad is outside"},
         Case{line(Transform3D(), here, vec(c.q0)), "start pose is"},
         // finite but absurd: once a one-point "success" (found by fuzzing)
         Case{line(here, Transform3D::fromXYZRPY(0.4, 0.1, -3.17e297, 0, 0, 0), vec(c.q0)),
              "no arm reaches that far"}}) {
-    EXPECT_EQ(x.r.status, KinematicsStatus::InvalidInput) << x.expected;
+    EXPECT_EQ(x.r.code, KinematicsStatus::InvalidInput) << x.expected;
     EXPECT_THAT(x.r.message, HasSubstr(x.expected));
     EXPECT_TRUE(c.traj.points.empty());
   }
   std::vector<double> q;
   auto fk = k->computeDirectKinematics({1, 2}, here);
-  EXPECT_EQ(fk.status, KinematicsStatus::InvalidInput);
+  EXPECT_EQ(fk.code, KinematicsStatus::InvalidInput);
   auto ik = k->computeInverseKinematics(nanPose, q);
-  EXPECT_EQ(ik.status, KinematicsStatus::InvalidInput);
+  EXPECT_EQ(ik.code, KinematicsStatus::InvalidInput);
   ik = k->computeInverseKinematics(here, q, {0, 0});
-  EXPECT_EQ(ik.status, KinematicsStatus::InvalidInput);
+  EXPECT_EQ(ik.code, KinematicsStatus::InvalidInput);
   EXPECT_THAT(ik.message, HasSubstr("seed"));
 }
 
@@ -261,9 +257,9 @@ TEST_F(KdlPlugin, UnreachableGoalFailsWithinTheIterationBoundAndSaysWhere) {
   const Transform3D far = Transform3D::fromXYZRPY(1.5, 0.0, 0.5, 0, M_PI, 0);  // beyond reach
   const auto r = k->computeLinearTrajectory(here, far, c.traj, vec(c.q0));
   ASSERT_FALSE(r.ok());
-  EXPECT_TRUE(r.status == KinematicsStatus::DidNotConverge ||
-              r.status == KinematicsStatus::Discontinuity)
-      << star::toString(r.status);
+  EXPECT_TRUE(r.code == KinematicsStatus::DidNotConverge ||
+              r.code == KinematicsStatus::Discontinuity)
+      << star::toString(r.code);
   EXPECT_THAT(r.message, HasSubstr("waypoint"));
   EXPECT_THAT(r.message, HasSubstr("restarts"));
   EXPECT_GT(r.report.completedFraction, 0.0);
@@ -272,7 +268,7 @@ TEST_F(KdlPlugin, UnreachableGoalFailsWithinTheIterationBoundAndSaysWhere) {
   EXPECT_TRUE(c.traj.points.empty());  // nothing to send
   std::vector<double> q;
   const auto ik = k->computeInverseKinematics(far, q);
-  EXPECT_EQ(ik.status, KinematicsStatus::DidNotConverge);
+  EXPECT_EQ(ik.code, KinematicsStatus::DidNotConverge);
   EXPECT_THAT(ik.message, HasSubstr("1000 iterations"));
 }
 
@@ -298,8 +294,8 @@ TEST(KdlPluginRestarts, ALineFromASingularStartNeedsARestartAndStaysOnTheLine) {
   };
   auto noRestarts = loadKinematics(kPlugin, {{"MaxRestarts", "0"}});
   auto withRestarts = loadKinematics(kPlugin);  // the shipped cfg: MaxRestarts 10
-  ASSERT_TRUE(noRestarts.status.ok()) << noRestarts.status.reason();
-  ASSERT_TRUE(withRestarts.status.ok()) << withRestarts.status.reason();
+  ASSERT_TRUE(noRestarts.status.ok()) << noRestarts.status.message();
+  ASSERT_TRUE(withRestarts.status.ok()) << withRestarts.status.message();
   for (const SingularStart& c : cases) {
     const Eigen::Isometry3d a = prob3ref::fk(c.q0);
     Eigen::Isometry3d goal = a;
@@ -308,7 +304,7 @@ TEST(KdlPluginRestarts, ALineFromASingularStartNeedsARestartAndStaysOnTheLine) {
     const auto first =
         noRestarts.k->computeLinearTrajectory(toTransform(a), toTransform(goal), traj, vec(c.q0));
     ASSERT_FALSE(first.ok()) << c.what << ": the start no longer needs a restart";
-    EXPECT_EQ(first.status, KinematicsStatus::DidNotConverge) << c.what << ": " << first.message;
+    EXPECT_EQ(first.code, KinematicsStatus::DidNotConverge) << c.what << ": " << first.message;
     EXPECT_THAT(first.message, HasSubstr("waypoint 2 of"));
     EXPECT_THAT(first.message, HasSubstr("0 restarts"));
     EXPECT_TRUE(traj.points.empty());
@@ -327,16 +323,16 @@ TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
   std::ofstream(bad) << "<robot name=\"x\"><link name=\"a\"/><joint name=\"j\"";
   auto broken = loadKinematics(kPlugin, {{"Urdf", bad}});
   ASSERT_FALSE(broken.status.ok());
-  EXPECT_THAT(broken.status.reason(), HasSubstr(bad));
+  EXPECT_THAT(broken.status.message(), HasSubstr(bad));
   auto missing = loadKinematics(kPlugin, {{"Urdf", "no_such.urdf"}});
   ASSERT_FALSE(missing.status.ok());
-  EXPECT_THAT(missing.status.reason(), HasSubstr("no_such.urdf"));
+  EXPECT_THAT(missing.status.message(), HasSubstr("no_such.urdf"));
   auto chain = loadKinematics(kPlugin, {{"TipLink", "hand"}});
   ASSERT_FALSE(chain.status.ok());
-  EXPECT_THAT(chain.status.reason(), HasSubstr("there is no link 'hand' (property TipLink"));
+  EXPECT_THAT(chain.status.message(), HasSubstr("there is no link 'hand' (property TipLink"));
   auto acc = loadKinematics(kPlugin, {{"JointAccelerationLimits", "1 2 3"}});
   ASSERT_FALSE(acc.status.ok());
-  EXPECT_THAT(acc.status.reason(), HasSubstr("JointAccelerationLimits has 3 values"));
+  EXPECT_THAT(acc.status.message(), HasSubstr("JointAccelerationLimits has 3 values"));
 }
 
 // prob3.urdf with one thing made unusable. A missing or zero axis passes urdfdom and kdl_parser
@@ -363,8 +359,8 @@ TEST(KinematicsPluginSetup, UrdfsThatWouldGiveNaNAreRefusedNamingTheJoint) {
     for (const char* plugin : {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"}) {
       auto k = loadKinematics(plugin, {{"Urdf", file}});
       ASSERT_FALSE(k.status.ok()) << plugin << " accepted " << c.to;
-      EXPECT_THAT(k.status.reason(), HasSubstr(c.expected)) << plugin;
-      EXPECT_THAT(k.status.reason(), HasSubstr(file)) << plugin;
+      EXPECT_THAT(k.status.message(), HasSubstr(c.expected)) << plugin;
+      EXPECT_THAT(k.status.message(), HasSubstr(file)) << plugin;
     }
   }
 }
@@ -386,16 +382,15 @@ TEST_P(EachKinematicsPlugin, ASeedOutsideTheLimitsIsClamped) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_NEAR(q[5], 2.9, 1e-6);
   seed[5] = NAN;
-  EXPECT_EQ(k->computeInverseKinematics(pose, q, seed).status,
-            star::KinematicsStatus::InvalidInput);
-  EXPECT_EQ(k->computeInverseKinematics(pose, q, std::vector<double>(5, 0.0)).status,
+  EXPECT_EQ(k->computeInverseKinematics(pose, q, seed).code, star::KinematicsStatus::InvalidInput);
+  EXPECT_EQ(k->computeInverseKinematics(pose, q, std::vector<double>(5, 0.0)).code,
             star::KinematicsStatus::InvalidInput);
   seed[5] = k->limits().upper[5] + 0.016;
   star::Transform3D start;
   ASSERT_TRUE(k->computeDirectKinematics(seed, start).ok());  // FK is defined everywhere
   star::manipulation_msgs::JointTrajectory traj;
   auto line = k->computeLinearTrajectory(start, pose, traj, seed);
-  EXPECT_EQ(line.status, star::KinematicsStatus::InvalidInput);
+  EXPECT_EQ(line.code, star::KinematicsStatus::InvalidInput);
   EXPECT_THAT(line.message, HasSubstr("outside its limits"));
 }
 

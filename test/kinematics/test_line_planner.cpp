@@ -134,7 +134,7 @@ TEST(LinePlanner, AFailingWaypointIsNamedAndNothingIsPlanned) {
   s.maxRestarts = 2;
   const Planned p = plan(g, gantryLimits(100, 100), {0, 0, 0}, kGoal, s);
   ASSERT_FALSE(p.result.ok());
-  EXPECT_EQ(p.result.status, KinematicsStatus::NoSolutionWithinLimits);
+  EXPECT_EQ(p.result.code, KinematicsStatus::NoSolutionWithinLimits);
   EXPECT_THAT(p.result.message, HasSubstr("beyond x"));
   EXPECT_THAT(p.result.message, HasSubstr("2 restarts"));
   // x passes 0.15 at half the line: waypoint 160 of 318 is the first beyond it.
@@ -151,7 +151,7 @@ TEST(LinePlanner, ASolverThatSwitchesBranchesIsADiscontinuity) {
   const Transform3D goal({0.09, 0, 0}, Transform3D().rotation());
   const Planned p = plan(g, gantryLimits(100, 100), {0.1, 0, 0}, goal);  // x = 0.01
   ASSERT_FALSE(p.result.ok());
-  EXPECT_EQ(p.result.status, KinematicsStatus::Discontinuity);
+  EXPECT_EQ(p.result.code, KinematicsStatus::Discontinuity);
   EXPECT_THAT(p.result.message, HasSubstr("discontinuity between waypoints"));
   EXPECT_THAT(p.result.message, HasSubstr("off the line"));
   EXPECT_TRUE(p.trajectory.points.empty());
@@ -168,7 +168,7 @@ TEST(LinePlanner, TheStartMustBeWhereTheArmIs) {
   star::manipulation_msgs::JointTrajectory t;
   const auto r =
       planner.plan(Transform3D({0.1, 0, 0}, Transform3D().rotation()), kGoal, t, {0, 0, 0});
-  EXPECT_EQ(r.status, KinematicsStatus::InvalidInput);
+  EXPECT_EQ(r.code, KinematicsStatus::InvalidInput);
   EXPECT_THAT(r.message, HasSubstr("the line must start where the arm is"));
   EXPECT_EQ(g.calls, 0);
 }

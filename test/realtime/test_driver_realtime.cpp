@@ -18,7 +18,7 @@ TEST(DriverRealtime, StreamingATrajectoryAllocatesNothingPerPeriod) {
   SafetyRig rig;
   // A report every period: the report path is in every measured cycle, not one in 25.
   const star::Status c = rig.configure({"ArmDriver.JointControlActivity.ProgressInterval=0.01"});
-  ASSERT_TRUE(c.ok()) << c.reason();
+  ASSERT_TRUE(c.ok()) << c.message();
   ASSERT_TRUE(rig.start().ok());
   const std::vector<double> q0 = rig.jointState().positions;
   ASSERT_EQ(q0.size(), 6u);

@@ -45,7 +45,7 @@ Sample sampleNumber(int64_t i) {
 
 star::ComponentConfig cfgFromText(const std::string& xml) {
   auto cfg = star::parseComponentConfigText(xml, "realtime_test.xml");
-  EXPECT_TRUE(cfg.ok()) << cfg.reason();
+  EXPECT_TRUE(cfg.ok()) << cfg.message();
   return cfg.ok() ? cfg.value() : star::ComponentConfig{};
 }
 

@@ -132,7 +132,7 @@ struct Bridge {
 TEST(RosBridge, ConnectsAndReadsTheReadyPose) {
   SimNodeProcess node({});
   Bridge b({{"Namespace", node.ns()}});
-  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  ASSERT_TRUE(b.status.ok()) << b.status.message();
   EXPECT_EQ(b.arm->status(), star::ArmStatusCode::Disconnected);
   const star::ArmResult r = b.connect();
   ASSERT_TRUE(r.ok()) << r.message;
@@ -151,7 +151,7 @@ TEST(RosBridge, WithoutFreshJointStatesItReadsTheActuators) {
   // right values can only come from read_actuator_position.
   SimNodeProcess node({"_rate:=0.2", "_joint_state_units:=deg"});
   Bridge b({{"Namespace", node.ns()}, {"StateTimeout", "0.05"}});
-  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  ASSERT_TRUE(b.status.ok()) << b.status.message();
   ASSERT_TRUE(b.connect().ok());
   std::this_thread::sleep_for(200ms);
   star::manipulation_msgs::JointState s;
@@ -165,7 +165,7 @@ TEST(RosBridge, WithoutFreshJointStatesItReadsTheActuators) {
 TEST(RosBridge, NoNodeOrRefusedCallsAreClearErrors) {
   {
     Bridge b({{"Namespace", "/nobody_here"}, {"CallTimeout", "0.3"}});
-    ASSERT_TRUE(b.status.ok()) << b.status.reason();
+    ASSERT_TRUE(b.status.ok()) << b.status.message();
     const star::ArmResult r = b.connect();
     EXPECT_FALSE(r.ok());
     EXPECT_THAT(r.message, HasSubstr("/nobody_here/core/connect is not offered"));
@@ -187,7 +187,7 @@ TEST(RosBridge, NoNodeOrRefusedCallsAreClearErrors) {
 TEST(RosBridge, DegreesAndSignsOnTheWire) {
   SimNodeProcess node({"_joint_signs:=[-1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"});
   Bridge b({{"Namespace", node.ns()}, {"JointSigns", "-1 1 1 1 1 1"}});
-  ASSERT_TRUE(b.status.ok()) << b.status.reason();
+  ASSERT_TRUE(b.status.ok()) << b.status.message();
   ASSERT_TRUE(b.connect().ok());
   std::vector<fp_core_msgs::JointAngles> seen;
   std::mutex m;
@@ -249,7 +249,7 @@ RunResult runDeployment(const std::string& ns, const std::vector<std::string>& s
 TEST(RosBridge, LineMotionThroughTheSimulatedNodeReachesTheGoal) {
   SimNodeProcess node({});
   RunResult r = runDeployment(node.ns(), {});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   const auto& j = r.result;
@@ -276,7 +276,7 @@ long moveJointCalls(const std::string& nodeNs) {
 TEST(RosBridge, RefusedMoveStopsTheDriver) {
   SimNodeProcess node({"_fail_after:=40"});
   RunResult r = runDeployment(node.ns(), {});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   // The driver's error reaches the runner directly, or through ToolInput's result: either way
   // the run fails, says why, and the result line has ToolInput's fields.
   EXPECT_FALSE(r.outcome.success);
@@ -348,7 +348,7 @@ void expectResultLine(const DeployProcess& p, const std::string& result, const s
 TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
   SimNodeProcess node({});
   RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.StreamMode=run_simple_path"});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   ASSERT_EQ(r.outcome.kind, star::DeploymentOutcome::Kind::Done) << r.outcome.message;
   EXPECT_TRUE(r.outcome.success) << r.outcome.message;
   const auto& j = r.result;
@@ -389,7 +389,7 @@ TEST(RosBridge, LostMasterIsReportedByTheBridge) {
 TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {
   SimNodeProcess node({"_die_after:=40"});
   RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.CallTimeout=0.5"});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   // The driver's error reaches the runner directly, or through ToolInput's result: either way
   // the run fails and says why.
   EXPECT_FALSE(r.outcome.success);
@@ -516,7 +516,7 @@ TEST(RosBridge, ASecondDriverIsRefusedNamingTheFirstAndAKilledDriversLeaseIsTake
   EXPECT_EQ(first.wait(10s), 128 + SIGKILL);
   {
     Bridge third({{"Namespace", node.ns()}});
-    ASSERT_TRUE(third.status.ok()) << third.status.reason();
+    ASSERT_TRUE(third.status.ok()) << third.status.message();
     const star::ArmResult r = third.connect();
     ASSERT_TRUE(r.ok()) << r.message;
     std::string now;
@@ -532,7 +532,7 @@ TEST(RosBridge, ASecondDriverIsRefusedNamingTheFirstAndAKilledDriversLeaseIsTake
 TEST(RosBridge, DegreesOnJointStatesAreNamedAsAUnitMismatchAndNothingMoves) {
   SimNodeProcess node({"_joint_state_units:=deg"});
   RunResult r = runDeployment(node.ns(), {"ArmDriver.ArmInterface.StateTimeout=1.0"});
-  ASSERT_TRUE(r.loaded.ok()) << r.loaded.reason();
+  ASSERT_TRUE(r.loaded.ok()) << r.loaded.message();
   EXPECT_FALSE(r.outcome.success);
   EXPECT_EQ(r.result["result"], "failed") << r.result.dump();
   const std::string reason = r.result["reason"];

@@ -124,7 +124,7 @@ class RvizView : public ::testing::Test {
 
   void SetUp() override {
     auto k = loader_.create<star::ArmKinematicsInterface>("arm_prob3_kinematics");
-    ASSERT_TRUE(k) << k.reason();
+    ASSERT_TRUE(k) << k.message();
     kinematics_ = k.value();
     kinematics_->properties().find("Urdf")->setFromText(STAR_SOURCE_DIR "/urdf/prob3.urdf");
     ASSERT_TRUE(kinematics_->start({&clock_, nullptr, "k"}));

@@ -122,7 +122,7 @@ inline star::FunctionalityEntry kinematicsWithUrdf(const std::string& urdf) {
   star::FunctionalityEntry e{"Kinematics", "arm_prob3_kinematics", {"safety test", 0}, {}};
   auto cfg =
       star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/arm_prob3_kinematics.xml");
-  EXPECT_TRUE(cfg.ok()) << cfg.reason();
+  EXPECT_TRUE(cfg.ok()) << cfg.message();
   if (cfg)
     for (star::PropertyEntry p : cfg->properties) {
       if (p.name == "Urdf") p.value = urdf;

@@ -42,7 +42,7 @@ struct Started {
   SafetyRig rig;
   explicit Started(const std::vector<std::string>& sets = {}) {
     const star::Status c = rig.configure(sets);
-    EXPECT_TRUE(c.ok()) << c.reason();
+    EXPECT_TRUE(c.ok()) << c.message();
     if (c) {
       EXPECT_TRUE(rig.start().ok());
     }
@@ -64,7 +64,7 @@ TEST(SafetyGuards, SetpointOutsideTheLimitsAfterTheLimitsNarrowed) {
   ASSERT_LT(rig.setpoints.back().positions[0], 0.1);
   const star::Status swapped =
       rig.driver->swapFunctionality(kinematicsWithUrdf(urdfWithJoint1Upper(0.15)));
-  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  ASSERT_TRUE(swapped.ok()) << swapped.message();
   expectStoppedAtTheFault(rig, rig.waitForStatus(id), "outside its limits");
   for (const JointState& c : rig.setpoints) EXPECT_LE(c.positions[0], 0.15);
 }
@@ -376,10 +376,10 @@ TEST(SafetyGuards, SetpointIntoAnObstacleThatAppearedMidMotion) {
   ASSERT_FALSE(rig.setpoints.empty()) << "the motion did not start";
   std::ofstream(file) << kCrateScene;
   auto cfg = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/ArmDriver.xml");
-  ASSERT_TRUE(cfg.ok()) << cfg.reason();
+  ASSERT_TRUE(cfg.ok()) << cfg.message();
   std::vector<star::Override> overrides{star::parseOverride(sets[0]).value()};
   std::vector<std::string> needRestart;
   const star::Status swapped = rig.driver->reconfigure(cfg.value(), overrides, needRestart);
-  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  ASSERT_TRUE(swapped.ok()) << swapped.message();
   expectStoppedAtTheFault(rig, rig.waitForStatus(id), "scene:crate");
 }

@@ -54,7 +54,7 @@ TEST(StopCommand, MidMotionBrakesWithinTheLimitsAndTheDriverStaysReadyForTheNext
   CommandRig rig;
   {
     const star::Status c = rig.configure();
-    ASSERT_TRUE(c.ok()) << c.reason();
+    ASSERT_TRUE(c.ok()) << c.message();
   }
   ASSERT_TRUE(rig.start().ok());
   const uint64_t id = rig.send(kGoal);
@@ -92,7 +92,7 @@ TEST(StopCommand, WhileIdleIsHarmless) {
   CommandRig rig;
   {
     const star::Status c = rig.configure();
-    ASSERT_TRUE(c.ok()) << c.reason();
+    ASSERT_TRUE(c.ok()) << c.message();
   }
   ASSERT_TRUE(rig.start().ok());
   rig.stop();
@@ -169,7 +169,7 @@ TEST(RecoverCommand, WithoutAFaultChangesNothing) {
   CommandRig rig;
   {
     const star::Status c = rig.configure();
-    ASSERT_TRUE(c.ok()) << c.reason();
+    ASSERT_TRUE(c.ok()) << c.message();
   }
   ASSERT_TRUE(rig.start().ok());
   rig.recover();

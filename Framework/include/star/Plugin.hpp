@@ -21,7 +21,12 @@ namespace star {
 //    XmlFile.hpp's functions out of line, Semantics::text and Runtime::addTransport gone.
 // 7: CollisionInterface::obstacles() (a view draws the scene the check uses); messages
 //    PlannedTrajectory, StopCommand, RecoverCommand, ToolMotionCommand's mode.
-inline constexpr uint32_t kPluginAbiVersion = 7;
+// 8: one error convention (Status.hpp): Status::message() (was reason()), Expected<T> on
+//    tl::expected, KinematicsResult and ArmResult as Result<Code> with `code` (KinematicsResult's
+//    was `status`, as was CollisionResult's), property validators return a Status,
+//    ArmKinematicsInterface::limitMargin(), star::checkJointLimits(..., what) (the planner's
+//    checkJoints gone), XmlFile.hpp no longer installed, chainMismatch returns a Status.
+inline constexpr uint32_t kPluginAbiVersion = 8;
 
 extern "C" {
 struct StarPluginExport {

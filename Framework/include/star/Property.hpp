@@ -68,11 +68,14 @@ class PropertyBase {
   Need need_;
 };
 
+// Ok when a value is acceptable, else what is wrong with it.
+template <class T>
+using Validator = std::function<Status(const T&)>;
+
 template <class T>
 class VProperty final : public PropertyBase {
  public:
-  // Returns an empty string when the value is acceptable, else what is wrong with it.
-  using Validator = std::function<std::string(const T&)>;
+  using Validator = star::Validator<T>;
 
   VProperty(std::string name, T defaultValue, std::string unit, std::string doc,
             Validator validator = {}, Need need = Need::Optional)
@@ -86,8 +89,7 @@ class VProperty final : public PropertyBase {
 
   Status set(const T& value) {
     if (validator_) {
-      const std::string problem = validator_(value);
-      if (!problem.empty()) return Status::Failure(problem);
+      if (Status problem = validator_(value); !problem) return problem;
     }
     value_ = value;
     set_ = true;
@@ -116,13 +118,13 @@ class VProperty final : public PropertyBase {
 
 // Ready-made validators.
 namespace valid {
-std::function<std::string(const double&)> inRange(double lo, double hi);
-std::function<std::string(const double&)> positive();
-std::function<std::string(const int&)> inRange(int lo, int hi);
-std::function<std::string(const std::string&)> oneOf(std::vector<std::string> choices);
-std::function<std::string(const std::vector<double>&)> sizeIs(size_t n);
-std::function<std::string(const std::vector<double>&)> sizeIsAndPositive(size_t n);
-std::function<std::string(const std::vector<PoseRPY>&)> notEmpty();
+Validator<double> inRange(double lo, double hi);
+Validator<double> positive();
+Validator<int> inRange(int lo, int hi);
+Validator<std::string> oneOf(std::vector<std::string> choices);
+Validator<std::vector<double>> sizeIs(size_t n);
+Validator<std::vector<double>> sizeIsAndPositive(size_t n);
+Validator<std::vector<PoseRPY>> notEmpty();
 }  // namespace valid
 
 // The properties of one owner (component, activity, functionality), in declaration order.

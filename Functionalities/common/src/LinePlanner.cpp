@@ -25,31 +25,6 @@ Transform3D fromKdl(const KDL::Frame& f) {
                                                    m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
 }
 
-std::string checkJoints(const std::vector<double>& q, const JointLimits& limits, const char* what,
-                        double slack) {
-  // The message is only built on failure: this runs on every FK and IK call.
-  const size_t n = limits.lower.size();
-  if (q.size() != n) {
-    std::ostringstream os;
-    os << what << " has " << q.size() << " joint values, the arm has " << n;
-    return os.str();
-  }
-  for (size_t j = 0; j < n; ++j) {
-    if (!std::isfinite(q[j])) {
-      std::ostringstream os;
-      os << what << ": joint " << j + 1 << " is " << q[j] << " (not a finite number)";
-      return os.str();
-    }
-    if (q[j] < limits.lower[j] - slack || q[j] > limits.upper[j] + slack) {
-      std::ostringstream os;
-      os << what << ": joint " << j + 1 << " = " << q[j] << " rad is outside its limits ["
-         << limits.lower[j] << ", " << limits.upper[j] << "]";
-      return os.str();
-    }
-  }
-  return {};
-}
-
 LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
     : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
@@ -76,15 +51,15 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
                                          const std::vector<double>& lastJointState) {
   LinearTrajectoryResult result;
   auto fail = [&](KinematicsStatus st, std::string why) {
-    result.status = st;
+    result.code = st;
     result.message = std::move(why);
     trajectory.points.clear();
     return result;
   };
   if (!start.isFinite()) return fail(KinematicsStatus::InvalidInput, "start pose is not finite");
   if (!end.isFinite()) return fail(KinematicsStatus::InvalidInput, "goal pose is not finite");
-  if (std::string bad = checkJoints(lastJointState, limits_, "lastJointState"); !bad.empty())
-    return fail(KinematicsStatus::InvalidInput, bad);
+  if (Status bad = checkJointLimits(limits_, lastJointState, "lastJointState", 1e-9); !bad)
+    return fail(KinematicsStatus::InvalidInput, bad.message());
 
   Attempt& a = attempt_;
   a.start = lastJointState;
@@ -148,10 +123,10 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   if (!last.ok()) {
     std::ostringstream os;
     os << last.message << "; " << result.report.restarts << " restarts";
-    return fail(last.status, os.str());
+    return fail(last.code, os.str());
   }
   KinematicsResult timed = timeTrajectory(trajectory, result.report);
-  if (!timed.ok()) return fail(timed.status, timed.message);
+  if (!timed.ok()) return fail(timed.code, timed.message);
   return result;
 }
 
@@ -183,7 +158,7 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
       std::ostringstream os;
       os << "waypoint " << i + 1 << " of " << a.segments + 1 << " (at " << 100.0 * si / a.length
          << "% of the line): " << r.message;
-      return KinematicsResult::failure(r.status, os.str());
+      return KinematicsResult::failure(r.code, os.str());
     }
     KinematicsResult gap;
     if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si,
@@ -193,7 +168,7 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
       std::ostringstream os;
       os << "discontinuity between waypoints " << i << " and " << i + 1 << " of " << a.segments + 1
          << ": " << gap.message;
-      return KinematicsResult::failure(gap.status, os.str());
+      return KinematicsResult::failure(gap.code, os.str());
     }
   }
   return KinematicsResult::success();

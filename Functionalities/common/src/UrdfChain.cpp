@@ -238,7 +238,7 @@ namespace star::kinematics {
 Expected<UrdfChain> loadChain(const ChainProperties& chain, std::vector<std::string>& names,
                               JointLimits& limits) {
   auto path = findConfigFile(chain.urdf());
-  if (!path) return Status::Failure("property Urdf: " + path.reason());
+  if (!path) return Status::Failure("property Urdf: " + path.message());
   auto loaded = loadChainFromUrdf(path.value(), chain.baseLink(), chain.tipLink());
   if (!loaded) return loaded.status();
   const UrdfChain& c = loaded.value();

@@ -36,12 +36,12 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
 
   const std::vector<std::string>& jointNames() const override { return names_; }
   const JointLimits& limits() const override { return limits_; }
+  double limitMargin() const override { return lineProps_.limitMargin(); }
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& q,
                                            Transform3D& pose) override {
-    if (std::string bad = kinematics::checkJoints(q, limits_, "joint state", INFINITY);
-        !bad.empty())
-      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    if (star::Status bad = star::checkJointLimits(limits_, q, "joint state", INFINITY); !bad)
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     pose = analytic::forward(params_, toJoints(q.data()));
     return KinematicsResult::success();
   }
@@ -53,8 +53,8 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
     // A seed is a hint: outside the limits it is clamped into them (as TRAC-IK does); only
     // its size and finiteness are errors.
-    if (std::string bad = kinematics::checkJoints(seed, limits_, "seed", INFINITY); !bad.empty())
-      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    if (star::Status bad = star::checkJointLimits(limits_, seed, "seed", INFINITY); !bad)
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     analytic::Joints s = toJoints(seed.data());
     for (size_t j = 0; j < 6; ++j) s[j] = std::clamp(s[j], limits_.lower[j], limits_.upper[j]);
     KinematicsResult r = solveWithinLimits(pose, s);
@@ -119,7 +119,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     if (!params)
       return Status::Failure(
           kinematics::urdfWhere(findConfigFile(chainProps_.urdf()).value()) +
-          "the chain is not of the P-Rob 3's closed-form kind: " + params.reason());
+          "the chain is not of the P-Rob 3's closed-form kind: " + params.message());
     params_ = params.value();
     // A joint whose range reaches beyond [-pi, pi] has solutions 2 pi apart: room for each of
     // the eight with every copy, so that no call allocates.

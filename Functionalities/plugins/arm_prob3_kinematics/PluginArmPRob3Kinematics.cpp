@@ -90,9 +90,8 @@ KinematicsResult PluginArmPRob3Kinematics::solve(const KDL::Frame& pose, bool pr
 KinematicsResult PluginArmPRob3Kinematics::computeDirectKinematics(
     const std::vector<double>& jointState, Transform3D& toolPose) {
   if (!fk_) return KinematicsResult::failure(KinematicsStatus::InvalidInput, "not set up");
-  if (std::string bad = kinematics::checkJoints(jointState, limits_, "joint state", INFINITY);
-      !bad.empty())
-    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+  if (star::Status bad = star::checkJointLimits(limits_, jointState, "joint state", INFINITY); !bad)
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
   for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = jointState[j];
   fk_->JntToCart(seed_, frame_);
   toolPose = kinematics::fromKdl(frame_);
@@ -108,8 +107,8 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
   // A seed is a hint, not where the arm is: one outside the limits (a measured state a hair
   // beyond them, say) is clamped into them, as TRAC-IK does. Only its size and finiteness
   // are errors.
-  if (std::string bad = kinematics::checkJoints(jointInit, limits_, "seed", INFINITY); !bad.empty())
-    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+  if (star::Status bad = star::checkJointLimits(limits_, jointInit, "seed", INFINITY); !bad)
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
   for (unsigned j = 0; j < seed_.rows(); ++j)
     seed_(j) = std::clamp(jointInit[j], limits_.lower[j], limits_.upper[j]);
   KinematicsResult r = solve(kinematics::toKdl(toolPose), false);
@@ -124,7 +123,7 @@ LinearTrajectoryResult PluginArmPRob3Kinematics::computeLinearTrajectory(
     manipulation_msgs::JointTrajectory& trajectory, const std::vector<double>& lastJointState) {
   if (!planner_) {
     LinearTrajectoryResult r;
-    r.status = KinematicsStatus::InvalidInput;
+    r.code = KinematicsStatus::InvalidInput;
     r.message = "not set up";
     return r;
   }

@@ -22,6 +22,7 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
 
   const std::vector<std::string>& jointNames() const override { return names_; }
   const JointLimits& limits() const override { return limits_; }
+  double limitMargin() const override { return lineProps_.limitMargin(); }
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& jointState,
                                            Transform3D& toolPose) override;

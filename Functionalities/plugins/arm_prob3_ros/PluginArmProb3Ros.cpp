@@ -273,10 +273,9 @@ class PluginArmProb3Ros final : public ArmInterface {
     const char* env = std::getenv("ROS_MASTER_URI");
     const std::string master = !masterUri_().empty() ? masterUri_() : (env ? env : "");
     if (master.empty()) return Status::Failure("no ROS master: set MasterUri or ROS_MASTER_URI");
-    if (const std::string bad = ros_master::uriProblem(master); !bad.empty())
-      return Status::Failure((!masterUri_().empty() ? "property MasterUri: "
-                                                    : "environment variable ROS_MASTER_URI: ") +
-                             bad);
+    if (const Status bad = ros_master::checkMasterUri(master); !bad)
+      return bad.prefixed(!masterUri_().empty() ? "property MasterUri"
+                                                : "environment variable ROS_MASTER_URI");
     return ros_bridge::startRos("star_arm_bridge", master);
   }
 
@@ -349,7 +348,7 @@ class PluginArmProb3Ros final : public ArmInterface {
                     return client->execute("getPid", params, *result) && !client->isFault();
                   });
     if (!s) {
-      why = "it is registered at " + std::string(payload) + " but does not answer (" + s.reason() +
+      why = "it is registered at " + std::string(payload) + " but does not answer (" + s.message() +
             ")";
       return false;
     }
@@ -423,7 +422,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     if (!s) {
       clients_.erase(name);
       return fail(answered->load() ? ArmResult::Code::CommunicationError : ArmResult::Code::Timeout,
-                  s.reason());
+                  s.message());
     }
     srv = *box;
     if (!srv.response.success)

@@ -53,7 +53,7 @@ std::shared_ptr<T> loadPlugin(star::PluginLoader& loader, const std::string& nam
                               star::Clock& clock) {
   auto made = star::startPlugin<T>(loader, name, {},
                                    {&clock, star::makeLogger("myp-sim-node." + name), name});
-  if (!made) throw std::runtime_error(made.reason());
+  if (!made) throw std::runtime_error(made.message());
   return made.value();
 }
 
@@ -425,8 +425,8 @@ int main(int argc, char** argv) {
     }
     master = env;
   }
-  if (const std::string bad = star::ros_master::uriProblem(master); !bad.empty()) {
-    std::fprintf(stderr, "myp-sim-node: %s: %s\n", from.c_str(), bad.c_str());
+  if (const star::Status bad = star::ros_master::checkMasterUri(master); !bad) {
+    std::fprintf(stderr, "myp-sim-node: %s: %s\n", from.c_str(), bad.message().c_str());
     return 2;
   }
   ros::init(argc, argv, "myp_sim_node");

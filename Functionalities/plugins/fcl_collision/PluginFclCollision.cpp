@@ -194,7 +194,7 @@ class PluginFclCollision final : public CollisionInterface {
     TrajectoryCollisionResult out;
     out.waypoints = t.points.size();
     if (t.points.empty()) {
-      out.result.status = CollisionStatus::InvalidInput;
+      out.result.code = CollisionStatus::InvalidInput;
       out.result.invalid = "the trajectory has no point";
       return out;
     }
@@ -239,7 +239,7 @@ class PluginFclCollision final : public CollisionInterface {
 
   std::string describe(const CollisionResult& r) const override {
     std::ostringstream os;
-    switch (r.status) {
+    switch (r.code) {
       case CollisionStatus::InvalidInput:
         return std::string("invalid input: ") + r.invalid;
       case CollisionStatus::Collision:
@@ -263,18 +263,18 @@ class PluginFclCollision final : public CollisionInterface {
   CollisionResult validate(const std::vector<double>& q) const {
     CollisionResult r;
     if (q.size() != jointNames_.size()) {
-      r.status = CollisionStatus::InvalidInput;
+      r.code = CollisionStatus::InvalidInput;
       r.invalid = "the configuration has the wrong number of joints";
       return r;
     }
     for (size_t j = 0; j < q.size(); ++j) {
       if (!std::isfinite(q[j])) {
-        r.status = CollisionStatus::InvalidInput;
+        r.code = CollisionStatus::InvalidInput;
         r.invalid = "the configuration is not finite";
         return r;
       }
       if (q[j] < limits_.lower[j] - 1e-9 || q[j] > limits_.upper[j] + 1e-9) {
-        r.status = CollisionStatus::InvalidInput;
+        r.code = CollisionStatus::InvalidInput;
         r.invalid = "the configuration is outside the joint limits";
         return r;
       }
@@ -365,7 +365,7 @@ class PluginFclCollision final : public CollisionInterface {
         r.first = a.body;
         r.second = b.body;
         if (best <= 0) {
-          r.status = CollisionStatus::Collision;
+          r.code = CollisionStatus::Collision;
           r.clearance = best;
           return r;
         }
@@ -392,7 +392,7 @@ class PluginFclCollision final : public CollisionInterface {
       }
       const double d = distance(p.a, p.b);
       if (d <= 0) {
-        r.status = CollisionStatus::Collision;
+        r.code = CollisionStatus::Collision;
         r.first = a.body;
         r.second = b.body;
         r.clearance = wantClearance ? d : INFINITY;
@@ -426,7 +426,7 @@ class PluginFclCollision final : public CollisionInterface {
     for (size_t j = 0; j < qa.size(); ++j) travel += reach_[j] * std::fabs(qb[j] - qa[j]);
     const double steps = std::max(1.0, std::ceil(travel / step_ - 1e-12));
     if (!(steps < 1e7)) {
-      r.status = CollisionStatus::InvalidInput;
+      r.code = CollisionStatus::InvalidInput;
       r.invalid = "the motion is too long to check";
       return r;
     }
@@ -442,7 +442,7 @@ class PluginFclCollision final : public CollisionInterface {
       if (c.clear() && allowA != CollisionResult::kNone) {
         const double d = pairDepth(allowA, allowB);
         if (d > depth + 1e-6) {  // deeper again, or touching again after it was apart
-          c.status = CollisionStatus::Collision;
+          c.code = CollisionStatus::Collision;
           c.first = allowA;
           c.second = allowB;
           c.clearance = query == CollisionQuery::Clearance ? 0.0 : INFINITY;
@@ -503,7 +503,7 @@ class PluginFclCollision final : public CollisionInterface {
 
 Status PluginFclCollision::setup() {
   auto path = findConfigFile(urdf_());
-  if (!path) return Status::Failure("property Urdf: " + path.reason());
+  if (!path) return Status::Failure("property Urdf: " + path.message());
   auto loaded = kinematics::loadChainFromUrdf(path.value(), baseLink_(), tipLink_());
   if (!loaded) return loaded.status();
   const kinematics::UrdfChain& c = loaded.value();
@@ -638,10 +638,10 @@ Status PluginFclCollision::loadScene() {
   obstacles_.clear();
   if (scene_().empty()) return Status::Ok();
   auto path = findConfigFile(scene_());
-  if (!path) return Status::Failure("property Scene: " + path.reason());
+  if (!path) return Status::Failure("property Scene: " + path.message());
   scenePath_ = path.value();
   auto scene = collision::loadScene(scenePath_);
-  if (!scene) return Status::Failure("property Scene: " + scene.reason());
+  if (!scene) return Status::Failure("property Scene: " + scene.message());
   for (const collision::Obstacle& o : scene.value()) {
     Shape s;
     using K = collision::Obstacle::Kind;

@@ -6,6 +6,7 @@
 
 #include "star/Functionality.hpp"
 #include "star/JointLimits.hpp"
+#include "star/Status.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
@@ -19,14 +20,9 @@ struct ArmDescription {
 enum class ArmStatusCode { Disconnected, Ready, Moving, Stopped, Fault };
 const char* toString(ArmStatusCode s);
 
-struct ArmResult {
-  enum class Code { Ok, NotConnected, Refused, InvalidSetpoint, Timeout, CommunicationError };
-  Code code = Code::Ok;
-  std::string message;
-  bool ok() const { return code == Code::Ok; }
-  static ArmResult success() { return {}; }
-  static ArmResult failure(Code c, std::string why) { return {c, std::move(why)}; }
-};
+enum class ArmError { Ok, NotConnected, Refused, InvalidSetpoint, Timeout, CommunicationError };
+// What an arm answers; the driver reconnects or faults by its code (Status.hpp: the convention).
+using ArmResult = Result<ArmError>;
 const char* toString(ArmResult::Code c);
 
 // The calls, in the order the driver makes them (ARCHITECTURE.md, "The driver contract"):

@@ -8,6 +8,7 @@
 
 #include "star/Functionality.hpp"
 #include "star/JointLimits.hpp"
+#include "star/Status.hpp"
 #include "star/Transform3D.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
@@ -24,16 +25,8 @@ enum class KinematicsStatus {
 };
 const char* toString(KinematicsStatus s);
 
-struct KinematicsResult {
-  KinematicsStatus status = KinematicsStatus::Success;
-  std::string message;  // what and where, for the user
-  bool ok() const { return status == KinematicsStatus::Success; }
-
-  static KinematicsResult success() { return {}; }
-  static KinematicsResult failure(KinematicsStatus s, std::string why) {
-    return {s, std::move(why)};
-  }
-};
+// A failure the planner and the driver tell apart by its code (Status.hpp: the convention).
+using KinematicsResult = Result<KinematicsStatus>;
 
 // What a straight-line computation did, also when it failed.
 struct LinearTrajectoryReport {
@@ -98,6 +91,10 @@ class ArmKinematicsInterface : public Functionality {
   virtual const std::vector<std::string>& jointNames() const = 0;
   virtual const JointLimits& limits() const = 0;
   size_t jointCount() const { return jointNames().size(); }
+  // The fraction of the velocity and acceleration limits a planned motion may use, the rest
+  // being headroom for tracking: the plugin's lines and the driver's joint motions alike, so
+  // that one property sets it.
+  virtual double limitMargin() const = 0;
 
   virtual KinematicsResult computeDirectKinematics(const std::vector<double>& jointState,
                                                    Transform3D& toolPose) = 0;

@@ -28,7 +28,7 @@ const char* toString(CollisionStatus s);
 // plain value that costs no allocation; describe() turns it into words.
 struct CollisionResult {
   static constexpr int kNone = -1;
-  CollisionStatus status = CollisionStatus::Clear;
+  CollisionStatus code = CollisionStatus::Clear;
   int first = kNone, second = kNone;  // the colliding pair (Collision), or the closest pair
                                       // (Clear, when the clearance was asked for)
   // Smallest distance between two checked padded shapes (m); +inf when not asked for, <= 0
@@ -39,8 +39,8 @@ struct CollisionResult {
   double fraction = 0;
   const char* invalid = "";  // what is wrong, for InvalidInput (a static string)
 
-  bool clear() const { return status == CollisionStatus::Clear; }
-  bool colliding() const { return status == CollisionStatus::Collision; }
+  bool clear() const { return code == CollisionStatus::Clear; }
+  bool colliding() const { return code == CollisionStatus::Collision; }
   bool samePair(int a, int b) const {
     return (first == a && second == b) || (first == b && second == a);
   }
@@ -107,9 +107,8 @@ class CollisionInterface : public Functionality {
   const std::string& bodyName(int index) const;
 };
 
-// Empty when the collision functionality models the same chain as the kinematics (joint
-// names in order, position limits); else what differs.
-std::string chainMismatch(const ArmKinematicsInterface& kinematics,
-                          const CollisionInterface& collision);
+// Ok when the collision functionality models the same chain as the kinematics (joint names in
+// order, position limits); else what differs.
+Status chainMismatch(const ArmKinematicsInterface& kinematics, const CollisionInterface& collision);
 
 }  // namespace star

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "star/Status.hpp"
+
 namespace star {
 
 struct JointLimits {
@@ -31,5 +33,10 @@ JointLimitCheck checkJointLimits(const JointLimits& limits, const std::vector<do
 // "joint 3 = 3.1 rad is outside its limits [-2.959, 2.959]", "joint 2 is not finite (nan)",
 // "5 joint values for a 6-joint arm"; empty for Ok.
 std::string describe(const JointLimitCheck& check, const JointLimits& limits);
+
+// The check and its description in one, for callers off the periodic path (FK and IK calls, a
+// trajectory's start): "seed: joint 2 is not finite (nan)".
+Status checkJointLimits(const JointLimits& limits, const std::vector<double>& positions,
+                        const char* what, double slack = 0);
 
 }  // namespace star

@@ -19,6 +19,8 @@
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <Eigen/Geometry>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -53,38 +55,29 @@ geometry_msgs::Pose toRos(const Transform3D& t) {
   p.position.x = t.position()[0];
   p.position.y = t.position()[1];
   p.position.z = t.position()[2];
-  // Rotation matrix to unit quaternion (the largest-diagonal branch keeps it well conditioned).
-  const double tr = t.r(0, 0) + t.r(1, 1) + t.r(2, 2);
-  double w, x, y, z;
-  if (tr > 0) {
-    const double s = 2 * std::sqrt(1 + tr);
-    w = s / 4, x = (t.r(2, 1) - t.r(1, 2)) / s, y = (t.r(0, 2) - t.r(2, 0)) / s,
-    z = (t.r(1, 0) - t.r(0, 1)) / s;
-  } else if (t.r(0, 0) > t.r(1, 1) && t.r(0, 0) > t.r(2, 2)) {
-    const double s = 2 * std::sqrt(1 + t.r(0, 0) - t.r(1, 1) - t.r(2, 2));
-    w = (t.r(2, 1) - t.r(1, 2)) / s, x = s / 4, y = (t.r(0, 1) + t.r(1, 0)) / s,
-    z = (t.r(0, 2) + t.r(2, 0)) / s;
-  } else if (t.r(1, 1) > t.r(2, 2)) {
-    const double s = 2 * std::sqrt(1 + t.r(1, 1) - t.r(0, 0) - t.r(2, 2));
-    w = (t.r(0, 2) - t.r(2, 0)) / s, x = (t.r(0, 1) + t.r(1, 0)) / s, y = s / 4,
-    z = (t.r(1, 2) + t.r(2, 1)) / s;
-  } else {
-    const double s = 2 * std::sqrt(1 + t.r(2, 2) - t.r(0, 0) - t.r(1, 1));
-    w = (t.r(1, 0) - t.r(0, 1)) / s, x = (t.r(0, 2) + t.r(2, 0)) / s,
-    y = (t.r(1, 2) + t.r(2, 1)) / s, z = s / 4;
-  }
-  p.orientation.w = w, p.orientation.x = x, p.orientation.y = y, p.orientation.z = z;
+  Eigen::Matrix3d m;
+  m << t.r(0, 0), t.r(0, 1), t.r(0, 2), t.r(1, 0), t.r(1, 1), t.r(1, 2), t.r(2, 0), t.r(2, 1),
+      t.r(2, 2);
+  const Eigen::Quaterniond q(m);
+  p.orientation.w = q.w(), p.orientation.x = q.x(), p.orientation.y = q.y(),
+  p.orientation.z = q.z();
   return p;
 }
 
 Transform3D fromRos(const geometry_msgs::Pose& p) {
-  const auto& q = p.orientation;
-  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-  const double w = q.w / n, x = q.x / n, y = q.y / n, z = q.z / n;  // NaN stays NaN: refused later
-  return Transform3D({p.position.x, p.position.y, p.position.z},
-                     {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-                      2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-                      2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)});
+  const auto& o = p.orientation;
+  Eigen::Quaterniond q(o.w, o.x, o.y, o.z);
+  // A zero or non-finite quaternion is no rotation: it becomes NaN, which the receiver refuses
+  // (Eigen's normalized() leaves a zero quaternion as it is, and its matrix is the identity).
+  const double n = q.norm();
+  if (n > 0 && std::isfinite(n))
+    q.coeffs() /= n;
+  else
+    q.coeffs().setConstant(std::nan(""));
+  const Eigen::Matrix3d m = q.toRotationMatrix();
+  return Transform3D(
+      {p.position.x, p.position.y, p.position.z},
+      {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
 }
 
 // Stamps of received samples are the local steady clock at arrival (the RealtimeClock's time
@@ -382,8 +375,8 @@ class RosTransport final : public Transport {
         return Status::Failure(
             "the ros transport needs the environment variable ROS_MASTER_URI (e.g. "
             "http://localhost:11311; source scripts/ros-master.sh for a local master)");
-      if (const std::string bad = ros_master::uriProblem(env); !bad.empty())
-        return Status::Failure("the ros transport: environment variable ROS_MASTER_URI: " + bad);
+      if (const Status bad = ros_master::checkMasterUri(env); !bad)
+        return bad.prefixed("the ros transport: environment variable ROS_MASTER_URI");
       int argc = 0;
       ros::init(argc, nullptr, "star",
                 ros::init_options::NoSigintHandler | ros::init_options::AnonymousName |

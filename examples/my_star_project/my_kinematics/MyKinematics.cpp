@@ -30,12 +30,12 @@ class MyKinematics final : public star::ArmKinematicsInterface,
 
   const std::vector<std::string>& jointNames() const override { return names_; }
   const star::JointLimits& limits() const override { return limits_; }
+  double limitMargin() const override { return line_.limitMargin(); }
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& q,
                                            star::Transform3D& pose) override {
-    if (std::string bad = star::kinematics::checkJoints(q, limits_, "joint state", INFINITY);
-        !bad.empty())
-      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    if (star::Status bad = star::checkJointLimits(limits_, q, "joint state", INFINITY); !bad)
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     fk(q.data(), pose);
     return KinematicsResult::success();
   }
@@ -46,9 +46,8 @@ class MyKinematics final : public star::ArmKinematicsInterface,
                                             const std::vector<double>& seed) override {
     if (!pose.isFinite())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
-    if (std::string bad = star::kinematics::checkJoints(seed, limits_, "seed", INFINITY);
-        !bad.empty())
-      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad);
+    if (star::Status bad = star::checkJointLimits(limits_, seed, "seed", INFINITY); !bad)
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     std::vector<double> clamped(seed.size());
     for (size_t j = 0; j < seed.size(); ++j)
       clamped[j] = std::clamp(seed[j], limits_.lower[j], limits_.upper[j]);

@@ -49,10 +49,6 @@ class ChainSolver {
 KDL::Frame toKdl(const Transform3D& t);
 Transform3D fromKdl(const KDL::Frame& f);
 
-// Empty when q has the right size, is finite and within limits (tolerance `slack`).
-std::string checkJoints(const std::vector<double>& q, const JointLimits& limits, const char* what,
-                        double slack = 1e-9);
-
 // A longer line is refused as invalid input (1e6: 1 km at 1 mm, far beyond any reach).
 inline constexpr double kMaxLineWaypoints = 1e6;
 

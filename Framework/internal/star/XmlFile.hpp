@@ -1,10 +1,8 @@
 #pragma once
 // Reading an XML file the way the framework's readers do: errors name the file and line
-// ("file:line: what"), unknown attributes are refused. For plugins with a cfg file of their
-// own (e.g. a collision scene). The framework reads XML with tinyxml2; these functions take
-// its types, so a caller includes <tinyxml2.h> and links tinyxml2 itself (the same library the
-// framework was built with). This header only names the types, so that code which does not
-// read XML needs no tinyxml2.
+// ("file:line: what"), unknown attributes are refused. For the plugins of this tree with a cfg
+// file of their own (the collision scene), through the target star_framework_xml. The functions
+// take tinyxml2's types, so this header is not installed: a public header names no tinyxml2.
 #include <initializer_list>
 #include <string>
 
