@@ -55,15 +55,14 @@ double shippedProperty(const std::string& cfgFile, const std::string& activity,
 // Every setpoint the driver sent since `from`: within the limits, continuous and, for a line,
 // within 1 mm of it. The bounds are what the plan promises, not the driver's own guards (which
 // allow 1.001x the limits): the planner times every segment within LimitMargin of the limits
-// (the plugin's for lines, ToolControlActivity's for joint motions), its point velocities are
+// (the kinematics plugin's, for lines and joint motions alike), its point velocities are
 // averages of neighbouring segments', and the driver interpolates linearly between points, so
 // a setpoint's velocity and its step over one period stay within LimitMargin x the limit, up to
 // rounding. A driver or planner that overshoots the plan fails here before a guard trips.
 void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isometry3d& a,
                            const Eigen::Isometry3d& b, bool line, const std::string& label) {
-  const double margin =
-      line ? shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin")
-           : shippedProperty("ArmDriver.xml", "ToolControlActivity", "LimitMargin");
+  // One margin for both: the kinematics plugin's, which the driver's joint motions use too.
+  const double margin = shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin");
   ASSERT_LT(margin, 1.0) << "the test needs a plan below the limits to tell plan from guard";
   const Eigen::Vector3d pa = a.translation(), pb = b.translation();
   const double len2 = (pb - pa).squaredNorm();
