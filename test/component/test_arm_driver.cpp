@@ -55,15 +55,14 @@ double shippedProperty(const std::string& cfgFile, const std::string& activity,
 // Every setpoint the driver sent since `from`: within the limits, continuous and, for a line,
 // within 1 mm of it. The bounds are what the plan promises, not the driver's own guards (which
 // allow 1.001x the limits): the planner times every segment within LimitMargin of the limits
-// (the plugin's for lines, ToolControlActivity's for joint motions), its point velocities are
+// (the kinematics plugin's, for lines and joint motions alike), its point velocities are
 // averages of neighbouring segments', and the driver interpolates linearly between points, so
 // a setpoint's velocity and its step over one period stay within LimitMargin x the limit, up to
 // rounding. A driver or planner that overshoots the plan fails here before a guard trips.
 void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isometry3d& a,
                            const Eigen::Isometry3d& b, bool line, const std::string& label) {
-  const double margin =
-      line ? shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin")
-           : shippedProperty("ArmDriver.xml", "ToolControlActivity", "LimitMargin");
+  // One margin for both: the kinematics plugin's, which the driver's joint motions use too.
+  const double margin = shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin");
   ASSERT_LT(margin, 1.0) << "the test needs a plan below the limits to tell plan from guard";
   const Eigen::Vector3d pa = a.translation(), pb = b.translation();
   const double len2 = (pb - pa).squaredNorm();
@@ -147,7 +146,7 @@ TEST(ArmDriver, BothKinematicsPluginsReachTheSameGoalsAlongTheLine) {
   for (int p = 0; p < 2; ++p) {
     DriverRig rig;
     const star::Status configured = rig.configureFromDeployment(cfgs[p]);
-    ASSERT_TRUE(configured.ok()) << cfgs[p] << ": " << configured.reason();
+    ASSERT_TRUE(configured.ok()) << cfgs[p] << ": " << configured.message();
     const std::string expected = p == 0 ? "arm_prob3_kinematics" : "arm_prob3_analytic_kinematics";
     int kinematicsSlots = 0;
     for (star::VariantActivity* a : rig.driver->activities()) {
@@ -189,7 +188,7 @@ TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
   star::FunctionalityEntry kinematics{"Kinematics", "arm_prob3_analytic_kinematics", here, {}};
   kinematics.properties.push_back({"Urdf", STAR_SOURCE_DIR "/urdf/prob3.urdf", here});
   const star::Status swapped = rig.driver->swapFunctionality(kinematics);
-  ASSERT_TRUE(swapped.ok()) << swapped.reason();
+  ASSERT_TRUE(swapped.ok()) << swapped.message();
   oneLine("after the swap");
   for (star::VariantActivity* a : rig.driver->activities()) {
     for (star::FunctionalitySlot* f : a->functionalities()) {
@@ -201,7 +200,7 @@ TEST(ArmDriver, KinematicsSwapsAtRunTimeTheArmDoesNot) {
   const star::Status arm = rig.driver->swapFunctionality(
       star::FunctionalityEntry{"ArmInterface", "arm_simulated", here, {}});
   ASSERT_FALSE(arm.ok());
-  EXPECT_THAT(arm.reason(), ::testing::HasSubstr("not swapped at run time"));
+  EXPECT_THAT(arm.message(), ::testing::HasSubstr("not swapped at run time"));
   oneLine("after the refused arm swap");
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
@@ -326,7 +325,7 @@ TEST(ArmDriver, ArmThatStopsAnsweringStopsTheDriverWithNothingFurtherSent) {
 TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   DriverRig rig;
   star::Status s = rig.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 0 0"});
-  ASSERT_TRUE(s.ok()) << s.reason();  // the size is only known when the arm connects
+  ASSERT_TRUE(s.ok()) << s.message();  // the size is only known when the arm connects
   ASSERT_TRUE(rig.driver->start().ok());
   rig.step(0.05);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
@@ -336,7 +335,7 @@ TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   star::Status m =
       missing.configure({"ArmDriver.ArmInterface.InitialJointPositions=0 nan 0 0 0 0"});
   ASSERT_FALSE(m.ok());
-  EXPECT_THAT(m.reason(), HasSubstr("InitialJointPositions"));
+  EXPECT_THAT(m.message(), HasSubstr("InitialJointPositions"));
 }
 
 }  // namespace
