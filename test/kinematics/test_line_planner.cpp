@@ -8,6 +8,9 @@
 #include <functional>
 #include <optional>
 
+#include <kdl/path_line.hpp>
+#include <kdl/rotational_interpolation_sa.hpp>
+
 #include "star/TrapezoidProfile.hpp"
 #include "star/kinematics/LinePlanner.hpp"
 
@@ -126,6 +129,64 @@ TEST_P(LinePlannerOnAGantry, SlowsTheLineUntilEveryJointIsWithinWhatItMayUse) {
 
 INSTANTIATE_TEST_SUITE_P(Solvers, LinePlannerOnAGantry, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "Exact" : "Checked"; });
+
+// A free body: q = the tool's position and its rotation vector (axis times angle), exact both
+// ways, so that a line that turns can be checked against Path_Line point by point.
+class FreeBody : public star::kinematics::ChainSolver {
+ public:
+  void fk(const double* q, Transform3D& pose) override {
+    const KDL::Vector turn(q[3], q[4], q[5]);
+    const double angle = turn.Norm();
+    const KDL::Rotation r = angle > 0 ? KDL::Rotation::Rot(turn, angle) : KDL::Rotation();
+    pose = star::kinematics::fromKdl(KDL::Frame(r, KDL::Vector(q[0], q[1], q[2])));
+  }
+  KinematicsResult ik(const Transform3D& pose, const double*, double* q, bool) override {
+    const KDL::Frame f = star::kinematics::toKdl(pose);
+    const KDL::Vector turn = f.M.GetRot();
+    for (int i = 0; i < 3; ++i) q[i] = f.p(i), q[3 + i] = turn(i);
+    return KinematicsResult::success();
+  }
+  bool exact() const override { return exactAnswers; }
+  bool exactAnswers = false;
+};
+
+// The points between the planner's Path_Line anchors are stepped on in closed form and each
+// midpoint's pose is taken in closed form: both must be Path_Line's own poses up to rounding.
+TEST_P(LinePlannerOnAGantry, EveryPointOfATurningLineIsPathLinesPose) {
+  FreeBody body;
+  body.exactAnswers = GetParam();
+  star::JointLimits limits;
+  limits.lower.assign(6, -10);
+  limits.upper.assign(6, 10);
+  limits.maxVelocity.assign(6, 100);
+  limits.maxAcceleration.assign(6, 100);
+  const std::vector<double> from = {0.1, -0.2, 0.3, 0.2, -0.1, 0.3};
+  Transform3D start;
+  body.fk(from.data(), start);
+  const Transform3D goal = Transform3D::fromXYZRPY(0.4, 0.1, 0.2, 0.9, -0.4, 1.2);
+  const star::kinematics::LinePlannerSettings s;
+  star::kinematics::LinePlanner planner(body, limits, {"x", "y", "z", "rx", "ry", "rz"});
+  star::manipulation_msgs::JointTrajectory trajectory;
+  const auto result = planner.plan(start, goal, trajectory, from);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const size_t segments = trajectory.points.size() - 1;
+  ASSERT_GT(segments, 100u);  // many points between two anchors
+  KDL::Path_Line path(star::kinematics::toKdl(start), star::kinematics::toKdl(goal),
+                      new KDL::RotationalInterpolation_SingleAxis(), s.eqRadius, true);
+  for (size_t i = 0; i <= segments; ++i) {
+    Transform3D planned;
+    body.fk(trajectory.points[i].positions.data(), planned);
+    const Transform3D onPath =
+        star::kinematics::fromKdl(path.Pos(path.PathLength() * double(i) / double(segments)));
+    ASSERT_LT(star::positionDistance(planned, onPath), 1e-12) << i;
+    ASSERT_LT(star::rotationDistance(planned, onPath), 1e-12) << i;
+  }
+  // A joint-space midpoint of two rotation vectors leaves the single-axis turn by second order
+  // in the step (about 4e-8 rad here); a midpoint pose off the path would be off by about half
+  // a step (1e-3 rad).
+  EXPECT_LT(result.report.maxRotationDeviation_rad, 1e-6);
+  EXPECT_LT(result.report.maxPathDeviation_m, 1e-12);
+}
 
 TEST(LinePlanner, AFailingWaypointIsNamedAndNothingIsPlanned) {
   Gantry g;
