@@ -62,6 +62,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)  # the framework's result line, star-kinematics' output
+find_package(tl-expected REQUIRED)  # star::Expected<T> (Status.hpp) is tl::expected
 
 if(NOT STAR_FRAMEWORK_ONLY)
   # KDL, urdfdom and roscpp through pkg-config; kdl_parser linked directly, because its

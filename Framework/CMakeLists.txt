@@ -19,7 +19,7 @@ add_library(star_framework SHARED
 target_include_directories(star_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 target_link_libraries(star_framework
-  PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json
+  PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json tl::expected
   PRIVATE PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})
 
 # The framework's XML reading (star/XmlFile.hpp) for the plugins of this tree that read an XML
