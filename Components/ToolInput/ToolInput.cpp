@@ -84,14 +84,31 @@ class ToolInputCommandActivity final : public SporadicActivity {
   }
 
  private:
-  enum class Phase { WaitingForDriver, WaitingForAnswer, Moving };
+  enum class Phase { WaitingForDriver, WaitingForSubscriber, WaitingForAnswer, Moving };
 
   // The driver's first status says it is ready; until then, at most DriverTimeout.
   void waitForDriver() {
+    connectDeadline_ = toSeconds(clock().now()) + p_.driverTimeout();
     startTimer(fromSeconds(p_.driverTimeout()), [](VariantActivity* va) {
       static_cast<ToolInputCommandActivity*>(va)->onTimeout();
     });
     phase_ = Phase::WaitingForDriver;
+  }
+  // Over another transport than inprocess, the driver's subscription to tool_command connects
+  // some time after its publishers (its first status may come first): a goal published before
+  // that reaches nobody. So the first goal waits for a subscriber, polling, until DriverTimeout
+  // from the start. (Another node subscribed to tool_command, e.g. a view, counts as well.)
+  void sendFirstGoalOnceSubscribed() {
+    if (command_.subscriberCount() > 0) {
+      send();
+    } else if (toSeconds(clock().now()) >= connectDeadline_) {
+      onTimeout();
+    } else {
+      startTimer(fromSeconds(0.01), [](VariantActivity* va) {
+        static_cast<ToolInputCommandActivity*>(va)->sendFirstGoalOnceSubscribed();
+      });
+      phase_ = Phase::WaitingForSubscriber;
+    }
   }
   // After a goal is sent, its first answer (progress or the end) within DriverTimeout; after
   // each progress status, the end within the rest of the planned duration plus the margin.
@@ -121,6 +138,10 @@ class ToolInputCommandActivity final : public SporadicActivity {
         os << "no status from the driver on topic '" << status_.topic() << "' (transport "
            << status_.transport() << ") within " << p_.driverTimeout() << " s (DriverTimeout); "
            << listeners();
+        break;
+      case Phase::WaitingForSubscriber:
+        os << "the driver's status came on topic '" << status_.topic() << "', but " << listeners()
+           << " (within " << p_.driverTimeout() << " s, DriverTimeout)";
         break;
       case Phase::WaitingForAnswer:
         os << "goal " << next_ << ": the driver did not answer within " << p_.driverTimeout()
@@ -175,7 +196,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
       if (!heardFromDriver_ && s.state != ArmStatus::State::Moving && next_ == 0) {
         heardFromDriver_ = true;
         cancelTimer();
-        send();
+        sendFirstGoalOnceSubscribed();
         continue;
       }
       if (waiting_ == 0 || s.command_id != waiting_) continue;
@@ -245,6 +266,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   bool heardFromDriver_ = false, finished_ = false;
   size_t next_ = 0;
   uint64_t lastId_ = 0, waiting_ = 0;
+  double connectDeadline_ = 0;  // s on the clock: the first goal's subscriber by then
   double lastWait_ = 0;
   nlohmann::json results_ = nlohmann::json::array();
   double maxDeviation_ = 0, maxPlannedDeviation_ = 0, duration_ = 0;

@@ -558,6 +558,37 @@ TEST(RosTransport, InputWithoutADriverTimesOutNamingTheTopic) {
   EXPECT_EQ(input.result()["goals_reached"], 0);
 }
 
+// The driver's status reaches ToolInput, but its subscription to tool_command does not (here it
+// listens on another topic; in a real start it connects some time after its first status):
+// ToolInput does not send its first goal into nothing, it waits for a subscriber and then gives
+// up after DriverTimeout, saying so.
+TEST(RosTransport, InputWaitsForASubscriberBeforeItsFirstGoal) {
+  SimNodeProcess node({});
+  std::ifstream in(STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_driver.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string port = R"(<subscriber name="tool_command" transport="ros"/>)";
+  const size_t at = xml.find(port);
+  ASSERT_NE(at, std::string::npos) << "prob3_ros_driver.xml has no tool_command subscriber";
+  xml.replace(at, port.size(),
+              R"(<subscriber name="tool_command" topic="elsewhere" transport="ros"/>)");
+  const std::string file =
+      ::testing::TempDir() + "/deaf_driver_" + std::to_string(getpid()) + ".xml";
+  std::ofstream(file) << xml;
+  DeployProcess driver({file, "--set", "ArmDriver.ArmInterface.Namespace=" + node.ns()},
+                       "deaf_driver");
+  ASSERT_TRUE(driver.waitForLog("(READY)", 20s)) << driver.output();
+  DeployProcess input({STAR_SOURCE_DIR "/cfg/deployments/prob3_ros_input.xml", "--set",
+                       "ToolInput.DriverTimeout=3"},
+                      "unheard_input");
+  EXPECT_EQ(input.wait(30s), 1) << input.output();
+  expectResultLine(input, "timeout", "the driver's status came on topic 'arm_status', but");
+  EXPECT_THAT(input.result()["reason"].get<std::string>(),
+              HasSubstr("nothing subscribes to topic 'tool_command' (transport ros)"));
+  EXPECT_EQ(input.result()["goals_reached"], 0);
+  EXPECT_THAT(driver.output(), ::testing::Not(HasSubstr("command 1")));
+  std::remove(file.c_str());
+}
+
 // The CPU time (user + system) a process has used so far, in seconds.
 double cpuSeconds(pid_t pid) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
