@@ -19,30 +19,106 @@ KDL::Frame toKdl(const Transform3D& t) {
                     KDL::Vector(p[0], p[1], p[2]));
 }
 
-Transform3D fromKdl(const KDL::Frame& f) {
+namespace {
+// fromKdl()'s body, where the planner converts per point: an exported function of a shared
+// library is not inlined (it could be interposed), this one is.
+inline Transform3D transformOf(const KDL::Frame& f) {
   const KDL::Rotation& m = f.M;
   return Transform3D({f.p.x(), f.p.y(), f.p.z()}, {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1),
                                                    m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
 }
+}  // namespace
+
+Transform3D fromKdl(const KDL::Frame& f) { return transformOf(f); }
 
 LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
     : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
 
-Transform3D LinePlanner::pathPose(double s) const { return fromKdl(attempt_.path->Pos(s)); }
+// The private helpers below run per point or per midpoint: `inline` lets the compiler inline
+// them, which it does not do for a shared library's other functions (they could be interposed).
+inline Transform3D LinePlanner::pathPose(double s) const {
+  return transformOf(attempt_.path->Pos(s));
+}
 
-LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
+namespace {
+// The pose a with its rotation turned on by `turn` (in a's frame), at `position`.
+inline Transform3D turnedOn(const Transform3D& a, const Transform3D::Matrix& turn,
+                            const Transform3D::Vector& position) {
+  const auto& ra = a.rotation();
+  Transform3D::Matrix r;
+  for (size_t i = 0; i < 3; ++i)
+    for (size_t j = 0; j < 3; ++j)
+      r[3 * i + j] =
+          ra[3 * i] * turn[j] + ra[3 * i + 1] * turn[3 + j] + ra[3 * i + 2] * turn[6 + j];
+  return Transform3D(position, r);
+}
+}  // namespace
+
+inline Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
+                                            int depth) const {
+  const auto& pa = a.position();
+  const auto& pb = b.position();
+  return turnedOn(a, turns_[static_cast<size_t>(settings_.maxSubdivisions - depth + 1)],
+                  {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
+}
+
+inline Transform3D LinePlanner::pathAfter(const Transform3D& a) const {
+  const auto& p = a.position();
+  return turnedOn(a, turns_[0], {p[0] + stepShift_[0], p[1] + stepShift_[1], p[2] + stepShift_[2]});
+}
+
+inline double LinePlanner::Deviation::metres() const { return std::sqrt(pos2); }
+inline double LinePlanner::Deviation::radians() const { return std::atan2(sin, cos); }
+
+inline LinePlanner::Deviation LinePlanner::offset(const Transform3D& on,
+                                                  const Transform3D& actual) {
+  const auto& pa = on.position();
+  const auto& pb = actual.position();
+  Deviation d;
+  for (size_t i = 0; i < 3; ++i) d.pos2 += (pb[i] - pa[i]) * (pb[i] - pa[i]);
+  // The angle of Ra^T Rb from its trace and its skew part, as rotationDistance() takes it.
+  const auto& ra = on.rotation();
+  const auto& rb = actual.rotation();
+  auto r = [&](size_t i, size_t j) {
+    return ra[i] * rb[j] + ra[3 + i] * rb[3 + j] + ra[6 + i] * rb[6 + j];
+  };
+  const double x = r(2, 1) - r(1, 2), y = r(0, 2) - r(2, 0), z = r(1, 0) - r(0, 1);
+  d.sin = 0.5 * std::sqrt(x * x + y * y + z * z);
+  d.cos = 0.5 * (r(0, 0) + r(1, 1) + r(2, 2) - 1);
+  return d;
+}
+
+inline bool LinePlanner::turnsFurther(const Deviation& a, const Deviation& b) {
+  // sin(angle a - angle b) > 0, both angles in [0, pi].
+  return a.sin * b.cos - a.cos * b.sin > 0;
+}
+
+inline bool LinePlanner::withinTolerance(const Deviation& d) const {
+  const double tol = settings_.pathTolerance;
+  return d.pos2 <= tol * tol &&
+         (settings_.rotationTolerance >= M_PI || !turnsFurther(d, rotationTolerance_));
+}
+
+inline void LinePlanner::noteWorst(const Deviation& d) {
+  if (d.pos2 > attempt_.worstPos.pos2) attempt_.worstPos = d;
+  if (turnsFurther(d, attempt_.worstRot)) attempt_.worstRot = d;
+}
+
+inline LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
   Transform3D actual;
   solver_.fk(q, actual);
-  return {positionDistance(on, actual), rotationDistance(on, actual)};
+  return offset(on, actual);
 }
 
-LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q, const Transform3D& target) {
-  return solver_.exact() ? Deviation{} : deviation(q, target);
+inline LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q,
+                                                           const Transform3D& target) {
+  return exact_ ? Deviation{} : deviation(q, target);
 }
 
-void LinePlanner::append(const double* q, double s) {
-  attempt_.points.insert(attempt_.points.end(), q, q + n_);
+inline void LinePlanner::append(const double* q, double s) {
+  // Value by value: a range insert of six doubles is a call to memmove.
+  for (size_t j = 0; j < n_; ++j) attempt_.points.push_back(q[j]);
   attempt_.s.push_back(s);
 }
 
@@ -108,6 +184,19 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   seed_.resize(n_);
   q_.resize(n_);
   scratch_.resize(static_cast<size_t>(settings_.maxSubdivisions + 1) * 3 * n_);
+  // The path's turn over a step and over each halving of it, in the moving frame: the
+  // single-axis interpolation is R(s) = R(0) Rot(axis, c s), and turns about one axis add up,
+  // so R(s + h) = R(s) R(0)^T R(h) for every s; the position moves by the same shift per step.
+  a.startPose = pathPose(0);
+  const double step = a.length / static_cast<double>(a.segments);
+  turns_.resize(static_cast<size_t>(settings_.maxSubdivisions + 2));
+  for (size_t level = 0; level < turns_.size(); ++level)
+    turns_[level] = (a.startPose.inverse() * pathPose(std::ldexp(step, -int(level)))).rotation();
+  const Transform3D first = pathPose(step);
+  for (size_t i = 0; i < 3; ++i) stepShift_[i] = first.position()[i] - a.startPose.position()[i];
+  exact_ = solver_.exact();
+  rotationTolerance_ = {0, std::sin(settings_.rotationTolerance),
+                        std::cos(settings_.rotationTolerance)};
 
   KinematicsResult last;
   for (int restart = 0; restart <= settings_.maxRestarts; ++restart) {
@@ -117,8 +206,8 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   }
   result.report.failedWaypoint = last.ok() ? 0 : a.failedWaypoint;
   result.report.completedFraction = last.ok() ? 1.0 : a.completedFraction;
-  result.report.maxPathDeviation_m = a.maxPos;
-  result.report.maxRotationDeviation_rad = a.maxRot;
+  result.report.maxPathDeviation_m = a.worstPos.metres();
+  result.report.maxRotationDeviation_rad = a.worstRot.radians();
   result.report.maxJointStep_rad = a.maxStep;
   if (!last.ok()) {
     std::ostringstream os;
@@ -135,7 +224,8 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
   a.points.clear();
   a.s.clear();
   append(a.start.data(), 0.0);
-  a.maxPos = a.maxRot = a.maxStep = 0;
+  a.worstPos = a.worstRot = Deviation{};
+  a.maxStep = 0;
   a.failedWaypoint = 0;
   a.completedFraction = 0;
 
@@ -146,10 +236,13 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
     seed_[j] = std::clamp(a.start[j] + sign * restart * settings_.restartPerturbation,
                           limits_.lower[j], limits_.upper[j]);
   }
+  Transform3D from = a.startPose;  // the path's pose at the last point appended
   for (size_t i = 1; i <= a.segments; ++i) {
     const double si = a.length * static_cast<double>(i) / static_cast<double>(a.segments);
     const bool goal = i == a.segments;
-    const Transform3D target = pathPose(si);
+    // Path_Line itself at every kPathAnchor-th point and at the goal, the points between by
+    // one step on from the previous (the same pose up to rounding, without a sine and cosine).
+    const Transform3D target = goal || i % kPathAnchor == 0 ? pathPose(si) : pathAfter(from);
     KinematicsResult r =
         solver_.ik(target, i == 1 ? seed_.data() : point(a.count() - 1), q_.data(), goal);
     if (!r.ok()) {
@@ -161,7 +254,7 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
       return KinematicsResult::failure(r.code, os.str());
     }
     KinematicsResult gap;
-    if (!appendContinuous(point(a.count() - 1), a.s.back(), q_.data(), si,
+    if (!appendContinuous(point(a.count() - 1), from, a.s.back(), q_.data(), target, si,
                           solvedDeviation(q_.data(), target), settings_.maxSubdivisions, gap)) {
       a.failedWaypoint = i + 1;
       a.completedFraction = a.s.back() / a.length;
@@ -170,44 +263,44 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
          << ": " << gap.message;
       return KinematicsResult::failure(gap.code, os.str());
     }
+    from = target;
   }
   return KinematicsResult::success();
 }
 
-bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* qb, double sb,
+bool LinePlanner::appendContinuous(const double* qaIn, const Transform3D& pa, double sa,
+                                   const double* qb, const Transform3D& pb, double sb,
                                    Deviation devB, int depth, KinematicsResult& failure) {
-  // qaIn may be a point of the attempt, which an append moves: this depth's own copy of it.
   double* qa = scratch_.data() + static_cast<size_t>(depth) * 3 * n_;
   double* mid = qa + n_;
   double* qm = mid + n_;
-  std::copy(qaIn, qaIn + n_, qa);
   double step = 0;
   for (size_t j = 0; j < n_; ++j) {
-    mid[j] = 0.5 * (qa[j] + qb[j]);
-    step = std::max(step, std::fabs(qb[j] - qa[j]));
+    mid[j] = 0.5 * (qaIn[j] + qb[j]);
+    step = std::max(step, std::fabs(qb[j] - qaIn[j]));
   }
   const double sm = 0.5 * (sa + sb);
-  const Transform3D onPath = pathPose(sm);
-  const Deviation devMid = deviation(mid, onPath);
-  const double pos = devMid.pos, rot = devMid.rot;
-  const bool ok = pos <= settings_.pathTolerance && rot <= settings_.rotationTolerance &&
-                  devB.pos <= settings_.pathTolerance && devB.rot <= settings_.rotationTolerance;
+  const Deviation devMid = deviation(mid, pathHalfway(pa, pb, depth));
   Attempt& a = attempt_;
-  if (ok) {
-    a.maxPos = std::max({a.maxPos, pos, devB.pos});
-    a.maxRot = std::max({a.maxRot, rot, devB.rot});
+  if (withinTolerance(devMid) && withinTolerance(devB)) {
+    noteWorst(devMid);
+    noteWorst(devB);
     a.maxStep = std::max(a.maxStep, step);
     append(qb, sb);
     return true;
   }
   if (depth <= 0) {
     std::ostringstream os;
-    os << "the joint-space midpoint is " << pos * 1000 << " mm and " << rot
+    os << "the joint-space midpoint is " << devMid.metres() * 1000 << " mm and " << devMid.radians()
        << " rad off the line (joint step up to " << step << " rad)";
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity, os.str());
     return false;
   }
-  // Subdivide: solve the path's midpoint from qa and check both halves.
+  // Subdivide: solve the path's midpoint from qa and check both halves. A point the trajectory
+  // keeps is solved for the path's own pose there. qaIn may be a point of the attempt, which
+  // an append moves: this depth's own copy of it.
+  std::copy(qaIn, qaIn + n_, qa);
+  const Transform3D onPath = pathPose(sm);
   KinematicsResult r = solver_.ik(onPath, qa, qm, false);
   if (!r.ok()) {
     failure = KinematicsResult::failure(KinematicsStatus::Discontinuity,
@@ -216,8 +309,9 @@ bool LinePlanner::appendContinuous(const double* qaIn, double sa, const double* 
   }
   // qb's deviation is known; only the new point's is computed. The deeper depths' scratch lies
   // below this one's, so qm stays put while they work.
-  return appendContinuous(qa, sa, qm, sm, solvedDeviation(qm, onPath), depth - 1, failure) &&
-         appendContinuous(point(a.count() - 1), sm, qb, sb, devB, depth - 1, failure);
+  return appendContinuous(qa, pa, sa, qm, onPath, sm, solvedDeviation(qm, onPath), depth - 1,
+                          failure) &&
+         appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
 KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory& out,
@@ -249,9 +343,15 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
     perVelocity_[j] = 1 / (settings_.limitMargin * limits_.maxVelocity[j]);
     perAcceleration_[j] = 1 / (settings_.limitMargin * limits_.maxAcceleration[j]);
   }
-  auto worstRatio = [&](size_t& where, size_t& joint, bool& isAcc) {
+  // With `at`, also where the worst is, for the message: the passes that decide the scale keep
+  // their loop free of that bookkeeping.
+  struct Worst {
+    size_t where = 0, joint = 0;
+    bool isAcc = false;
+  };
+  auto worstRatio = [&](Worst* at) {
     double worstV = 0, worstA2 = 0;
-    size_t whereV = 0, jointV = 0, whereA = 0, jointA = 0;
+    Worst atV, atA{0, 0, true};
     std::fill(velocity_.begin(), velocity_.end(), 0.0);
     for (size_t i = 0; i + 1 < m; ++i) {
       const double dt = t[i + 1] - t[i];
@@ -263,25 +363,25 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
         double a2 = std::fabs(v - velocity_[j]) * perSpan * perAcceleration_[j];
         if (stops) a2 = std::max(a2, std::fabs(v) * perDt * perAcceleration_[j]);
         velocity_[j] = v;
-        if (rv > worstV) worstV = rv, whereV = i, jointV = j;
-        if (a2 > worstA2) worstA2 = a2, whereA = i, jointA = j;
+        if (at) {
+          if (rv > worstV) atV = {i, j, false};
+          if (a2 > worstA2) atA = {i, j, true};
+        }
+        worstV = std::max(worstV, rv);
+        worstA2 = std::max(worstA2, a2);
       }
     }
     const double worstA = std::sqrt(worstA2);
-    isAcc = worstA > worstV;
-    where = isAcc ? whereA : whereV;
-    joint = isAcc ? jointA : jointV;
+    if (at) *at = worstA > worstV ? atA : atV;
     return std::max(worstV, worstA);
   };
   // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
   // exact, a second only absorbs rounding.
   double scale = 1.0;
-  size_t where = 0, joint = 0;
-  bool isAcc = false;
   for (int iteration = 0; iteration < 5; ++iteration) {
     const TrapezoidProfile profile = profileAt(scale);
     timeAt(profile);
-    const double worst = worstRatio(where, joint, isAcc);
+    const double worst = worstRatio(nullptr);
     if (worst <= 1.0) {
       report.timeScale = scale;
       report.duration_s = t.back();
@@ -295,14 +395,13 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
       for (size_t i = 0; i < m; ++i) {
         auto& p = out.points[i];
         p.positions.resize(n_);
-        p.velocities.assign(n_, 0.0);
+        p.velocities.resize(n_);
         p.time_from_start = t[i];
-        const bool inner = i > 0 && i + 1 < m;
-        const double speed = inner ? profile.speed(t[i]) : 0.0;
+        const bool inner = i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1];
+        const double perS = inner ? profile.speed(t[i]) / (a.s[i + 1] - a.s[i - 1]) : 0.0;
         for (size_t j = 0; j < n_; ++j) {
           p.positions[j] = q(i, j);
-          if (inner && a.s[i + 1] > a.s[i - 1])
-            p.velocities[j] = (q(i + 1, j) - q(i - 1, j)) / (a.s[i + 1] - a.s[i - 1]) * speed;
+          p.velocities[j] = inner ? (q(i + 1, j) - q(i - 1, j)) * perS : 0.0;
         }
       }
       return KinematicsResult::success();
@@ -310,9 +409,11 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
     scale = scale / worst * 0.999;
     if (scale < 1e-4) break;
   }
+  Worst at;
+  worstRatio(&at);  // of the last pass's times
   std::ostringstream os;
-  os << "no timing keeps joint " << joint + 1 << " within its "
-     << (isAcc ? "acceleration" : "velocity") << " limit near waypoint " << where + 1
+  os << "no timing keeps joint " << at.joint + 1 << " within its "
+     << (at.isAcc ? "acceleration" : "velocity") << " limit near waypoint " << at.where + 1
      << " (the line passes too close to a singularity)";
   return KinematicsResult::failure(KinematicsStatus::LimitsExceeded, os.str());
 }

@@ -63,27 +63,42 @@ class LinePlanner {
                               const std::vector<double>& lastJointState);
 
  private:
+  // How far a pose is from the path's pose where it should be, in a form compared without a
+  // root or an arctangent (one per midpoint adds up over a line): the squared distance, and the
+  // angle between the orientations as r (sin, cos) of it, r about 1. The report takes metres()
+  // and radians() of the worst ones only.
   struct Deviation {
-    double pos = 0, rot = 0;  // m, rad from the path
+    double pos2 = 0;          // m^2
+    double sin = 0, cos = 1;  // sin >= 0: the angle is in [0, pi]
+    double metres() const;
+    double radians() const;
   };
+  static Deviation offset(const Transform3D& on, const Transform3D& actual);
+  // Whether a's angle is larger than b's.
+  static bool turnsFurther(const Deviation& a, const Deviation& b);
+  bool withinTolerance(const Deviation& d) const;
+  void noteWorst(const Deviation& d);  // into the attempt's worst deviations
   // One attempt at the line; its buffers are kept from plan to plan.
   struct Attempt {
     std::unique_ptr<KDL::Path> path;
+    Transform3D startPose;      // the path's at 0
     std::vector<double> start;  // lastJointState
     double length = 0;          // path parameter range
     size_t segments = 0;
-    std::vector<double> points;  // flat, n per point
-    std::vector<double> s;       // path parameter of each point
-    double maxPos = 0, maxRot = 0, maxStep = 0;
+    std::vector<double> points;    // flat, n per point
+    std::vector<double> s;         // path parameter of each point
+    Deviation worstPos, worstRot;  // of the points and midpoints appended
+    double maxStep = 0;
     size_t failedWaypoint = 0;
     double completedFraction = 0;
     size_t count() const { return s.size(); }
   };
   KinematicsResult solveAttempt(int restart);
   // Appends qb (whose deviation from the path is devB) after qa if the step between them is
-  // continuous, halving it up to `depth` times.
-  bool appendContinuous(const double* qa, double sa, const double* qb, double sb, Deviation devB,
-                        int depth, KinematicsResult& failure);
+  // continuous, halving it up to `depth` times; pa and pb are the path's poses at sa and sb.
+  bool appendContinuous(const double* qa, const Transform3D& pa, double sa, const double* qb,
+                        const Transform3D& pb, double sb, Deviation devB, int depth,
+                        KinematicsResult& failure);
   void append(const double* q, double s);
   const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
   // Deviation of FK(q) from `on`, the path's pose where q should be.
@@ -91,6 +106,13 @@ class LinePlanner {
   // The same for a point ik() solved for `target`: zero for an exact solver.
   Deviation solvedDeviation(const double* q, const Transform3D& target);
   Transform3D pathPose(double s) const;
+  // The path's pose halfway between its poses a and b, a step of the given subdivision depth
+  // apart, in closed form (the same pose as pathPose() there, up to rounding).
+  Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
+  // The path's pose one step (of the line's waypoints) after a, in closed form.
+  Transform3D pathAfter(const Transform3D& a) const;
+  // Every so many points the pose comes from Path_Line itself, so that rounding cannot add up.
+  static constexpr size_t kPathAnchor = 16;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
 
@@ -102,6 +124,12 @@ class LinePlanner {
   Attempt attempt_;
   // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
   std::vector<double> scratch_;
+  // The path's turn over a step (level 0) and over its halvings (level l: 2^-l of a step),
+  // and its shift over a step; see plan().
+  std::vector<Transform3D::Matrix> turns_;
+  Transform3D::Vector stepShift_{};
+  bool exact_ = false;           // solver_.exact(), asked once per plan
+  Deviation rotationTolerance_;  // settings_.rotationTolerance as a Deviation
   std::vector<double> seed_, q_, times_, velocity_;
   std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
 };
