@@ -18,7 +18,7 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
     const double d = std::fabs(q1[j] - q0[j]);
     if (d < 1e-12) continue;
     vs = std::min(vs, limitMargin * limits.maxVelocity[j] / d);
-    as = std::min(as, limitMargin * limitMargin * limits.maxAcceleration[j] / d);
+    as = std::min(as, limitMargin * limits.maxAcceleration[j] / d);
   }
   manipulation_msgs::JointTrajectory t;
   if (!std::isfinite(vs)) {  // already there

@@ -27,7 +27,7 @@ class ToolControlActivity final : public SporadicActivity {
 
  private:
   void onToolCommand();
-  // Each: empty on success; else why nothing was sent (or kept).
+  // Each: ok, or why nothing was sent (or kept).
   // The newest joint state, fresh and of the arm's size, into lastJointState_.
   Status readJoints();
   Status plan(const manipulation_msgs::ToolMotionCommand& cmd,

@@ -101,14 +101,16 @@ class ToolInputCommandActivity final : public SporadicActivity {
   void sendFirstGoalOnceSubscribed() {
     if (command_.subscriberCount() > 0) {
       send();
-    } else if (toSeconds(clock().now()) >= connectDeadline_) {
-      onTimeout();
-    } else {
-      startTimer(fromSeconds(0.01), [](VariantActivity* va) {
-        static_cast<ToolInputCommandActivity*>(va)->sendFirstGoalOnceSubscribed();
-      });
-      phase_ = Phase::WaitingForSubscriber;
+      return;
     }
+    phase_ = Phase::WaitingForSubscriber;  // the timeout's message says what it waited for
+    if (toSeconds(clock().now()) >= connectDeadline_) {
+      onTimeout();
+      return;
+    }
+    startTimer(fromSeconds(0.01), [](VariantActivity* va) {
+      static_cast<ToolInputCommandActivity*>(va)->sendFirstGoalOnceSubscribed();
+    });
   }
   // After a goal is sent, its first answer (progress or the end) within DriverTimeout; after
   // each progress status, the end within the rest of the planned duration plus the margin.

@@ -104,7 +104,7 @@ TEST(JointMotion, StaysWithinTheLimitsItMayUseAndEndsAtRestOnTheGoal) {
   EXPECT_EQ(t.points.back().positions, q1);
   for (double v : t.points.front().velocities) EXPECT_EQ(v, 0.0);
   for (double v : t.points.back().velocities) EXPECT_EQ(v, 0.0);
-  double fastest = 0;  // of the joints, relative to what they may use
+  double fastest = 0, hardest = 0;  // of the joints: speed, acceleration relative to their margin
   for (size_t i = 0; i < t.points.size(); ++i) {
     const auto& p = t.points[i];
     if (i + 1 < t.points.size()) {
@@ -118,12 +118,15 @@ TEST(JointMotion, StaysWithinTheLimitsItMayUseAndEndsAtRestOnTheGoal) {
       const auto& before = t.points[i - 1];
       const double dtStep = p.time_from_start - before.time_from_start;
       const double acc = std::fabs(p.velocities[j] - before.velocities[j]) / dtStep;
-      EXPECT_LE(acc, margin * margin * limits.maxAcceleration[j] * (1 + 1e-9))
+      EXPECT_LE(acc, margin * limits.maxAcceleration[j] * (1 + 1e-9))
           << "point " << i << " joint " << j;
+      hardest = std::max(hardest, acc / (margin * limits.maxAcceleration[j]));
     }
   }
-  // The tightest joint uses all it may: the move is as fast as the limits allow.
+  // The tightest joint uses all it may: the move is as fast as the limits allow. The same
+  // fraction of both limits (LimitMargin, as a line uses it), not its square for accelerations.
   EXPECT_NEAR(fastest, 1.0, 1e-9);
+  EXPECT_GT(hardest, 0.99);
 }
 
 TEST(JointMotion, AlreadyThereIsOnePointAtRest) {

@@ -4,7 +4,7 @@
 //   Status          ok, or the message why not (configuration, lifecycle, I/O).
 //   Expected<T>     a T, or the Status why there is none (tl::expected: value() is checked).
 //   Result<Code>    a code (its first enumerator is success) and a message: KinematicsResult,
-//                   ArmResult; the caller retries, reconnects or refuses by the code.
+//                   ArmResult, where the kind of failure is part of the answer.
 // A check that must not allocate (it runs in a periodic task) returns a plain value with a code
 // and no text, and a describe() turns it into words only when it failed (JointLimitCheck,
 // CollisionResult).
@@ -40,8 +40,8 @@ class Status {
 
 // tl::expected<T, Status> that a failed Status converts into, so that a function returning
 // Expected<T> writes `return Status::Failure("...")` as every other function does. value() on
-// a failure throws tl::bad_expected_access: reading a value that is not there is a programming
-// error, never undefined behaviour.
+// a failure throws tl::bad_expected_access (reading a value that is not there is a programming
+// error, caught); * and -> are unchecked, for use after ok().
 template <class T>
 class Expected : public tl::expected<T, Status> {
   using Base = tl::expected<T, Status>;

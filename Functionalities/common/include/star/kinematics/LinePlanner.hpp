@@ -70,14 +70,14 @@ class LinePlanner {
   struct Deviation {
     double pos2 = 0;          // m^2
     double sin = 0, cos = 1;  // sin >= 0: the angle is in [0, pi]
-    double metres() const;
-    double radians() const;
+    inline double metres() const;
+    inline double radians() const;
   };
-  static Deviation offset(const Transform3D& on, const Transform3D& actual);
+  static inline Deviation offset(const Transform3D& on, const Transform3D& actual);
   // Whether a's angle is larger than b's.
-  static bool turnsFurther(const Deviation& a, const Deviation& b);
-  bool withinTolerance(const Deviation& d) const;
-  void noteWorst(const Deviation& d);  // into the attempt's worst deviations
+  static inline bool turnsFurther(const Deviation& a, const Deviation& b);
+  inline bool withinTolerance(const Deviation& d) const;
+  inline void noteWorst(const Deviation& d);  // into the attempt's worst deviations
   // One attempt at the line; its buffers are kept from plan to plan.
   struct Attempt {
     std::unique_ptr<KDL::Path> path;
@@ -99,18 +99,18 @@ class LinePlanner {
   bool appendContinuous(const double* qa, const Transform3D& pa, double sa, const double* qb,
                         const Transform3D& pb, double sb, Deviation devB, int depth,
                         KinematicsResult& failure);
-  void append(const double* q, double s);
+  inline void append(const double* q, double s);
   const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
   // Deviation of FK(q) from `on`, the path's pose where q should be.
-  Deviation deviation(const double* q, const Transform3D& on);
+  inline Deviation deviation(const double* q, const Transform3D& on);
   // The same for a point ik() solved for `target`: zero for an exact solver.
-  Deviation solvedDeviation(const double* q, const Transform3D& target);
-  Transform3D pathPose(double s) const;
+  inline Deviation solvedDeviation(const double* q, const Transform3D& target);
+  inline Transform3D pathPose(double s) const;
   // The path's pose halfway between its poses a and b, a step of the given subdivision depth
   // apart, in closed form (the same pose as pathPose() there, up to rounding).
-  Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
+  inline Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
   // The path's pose one step (of the line's waypoints) after a, in closed form.
-  Transform3D pathAfter(const Transform3D& a) const;
+  inline Transform3D pathAfter(const Transform3D& a) const;
   // Every so many points the pose comes from Path_Line itself, so that rounding cannot add up.
   static constexpr size_t kPathAnchor = 16;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,

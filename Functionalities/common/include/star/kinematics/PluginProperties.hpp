@@ -57,8 +57,9 @@ struct LineProperties {
                                         "tool acceleration along the line",
                                         valid::inRange(1e-4, 50.0)};
   VProperty<double> limitMargin{"LimitMargin", 0.8, "",
-                                "fraction of the joint velocity and acceleration limits a line "
-                                "may use; the rest is headroom for tracking",
+                                "fraction of the joint velocity and acceleration limits a planned "
+                                "motion (a line, the driver's joint motion) may use; the rest is "
+                                "headroom for tracking",
                                 valid::inRange(0.05, 1.0)};
 
   void addTo(PropertySet& set) {
