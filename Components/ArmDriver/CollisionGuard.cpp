@@ -25,8 +25,8 @@ Status collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
 }
 
 Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                       const std::vector<double>& q, const Transform3D& target, double limitMargin,
-                       double step, manipulation_msgs::JointTrajectory& out, const Logger* log) {
+                       const std::vector<double>& q, const Transform3D& target, double step,
+                       manipulation_msgs::JointTrajectory& out, const Logger* log) {
   std::vector<std::vector<double>> candidates;
   std::vector<double> seeded;
   const KinematicsResult first = k.computeInverseKinematics(target, seeded, q);
@@ -54,7 +54,7 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
   std::string nearestRefusal;
   for (const auto& goal : candidates) {
     manipulation_msgs::JointTrajectory t =
-        jointSpaceTrajectory(q, goal, k.limits(), limitMargin, step);
+        jointSpaceTrajectory(q, goal, k.limits(), k.limitMargin(), step);
     t.joint_names = k.jointNames();
     Status why = collisionRefusal(k, c, t, nullptr, log);
     if (why) {

@@ -21,11 +21,10 @@ Status collisionRefusal(const ArmKinematicsInterface& k, CollisionInterface& c,
 
 // A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
 // from q, then every branch the plugin enumerates), the first whose joint-space motion is
-// clear. Ok with `out` filled; else why not.
+// clear, timed within k's limitMargin() of its limits. Ok with `out` filled; else why not.
 Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                       const std::vector<double>& q, const Transform3D& target, double limitMargin,
-                       double step, manipulation_msgs::JointTrajectory& out,
-                       const Logger* log = nullptr);
+                       const std::vector<double>& q, const Transform3D& target, double step,
+                       manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
 
 // The driver's last guard, for JointControlActivity: remembers what the running trajectory
 // may leave, and checks setpoints without allocating (unless it refuses).

@@ -81,8 +81,8 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
         cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
-    if (Status why = planJointMotion(k, collision_.get(), q, cmd.target, k.limitMargin(),
-                                     jointMotionStep_(), out, &logger());
+    if (Status why =
+            planJointMotion(k, collision_.get(), q, cmd.target, jointMotionStep_(), out, &logger());
         !why)
       return why;
     out.straight_line = false;
