@@ -43,9 +43,9 @@ VariantActivity::~VariantActivity() {
 
 std::string VariantActivity::path() const { return owner_.name() + "." + name_; }
 
-std::string VariantActivity::errorReason() const {
-  std::lock_guard<std::mutex> lock(reasonMutex_);
-  return errorReason_;
+Status VariantActivity::error() const {
+  std::lock_guard<std::mutex> lock(errorMutex_);
+  return error_.empty() ? Status::Ok() : Status::Failure(error_);
 }
 
 PortBase* VariantActivity::findPort(const std::string& name, PortBase::Direction dir) const {
@@ -76,15 +76,15 @@ void VariantActivity::installPendingFunctionalities() {
 }
 
 void VariantActivity::fail(std::string reason) {
-  std::lock_guard<std::mutex> lock(reasonMutex_);
+  std::lock_guard<std::mutex> lock(errorMutex_);
   if (pendingFailure_.empty()) pendingFailure_ = std::move(reason);
   failurePending_.store(true);
 }
 
 void VariantActivity::setError(const std::string& reason) {
   {
-    std::lock_guard<std::mutex> lock(reasonMutex_);
-    errorReason_ = reason;
+    std::lock_guard<std::mutex> lock(errorMutex_);
+    error_ = reason;
   }
   state_.store(State::Error);
   logger_->error("{}", reason);
@@ -103,7 +103,7 @@ bool VariantActivity::guard(const char* hook, const std::function<Status()>& f) 
   if (s && !failurePending_.load()) return true;
   std::string pending;
   {
-    std::lock_guard<std::mutex> lock(reasonMutex_);
+    std::lock_guard<std::mutex> lock(errorMutex_);
     pending.swap(pendingFailure_);
     failurePending_.store(false);
   }
@@ -194,8 +194,8 @@ Status VariantActivity::recover() {
   requestStop();
   if (Status s = join(std::chrono::milliseconds(2000)); !s) return s;
   {
-    std::lock_guard<std::mutex> lock(reasonMutex_);
-    errorReason_.clear();
+    std::lock_guard<std::mutex> lock(errorMutex_);
+    error_.clear();
     pendingFailure_.clear();
     failurePending_.store(false);
   }

@@ -63,9 +63,9 @@ StarComponent::StarComponent() : configurator_(std::make_unique<detail::Configur
 
 StarComponent::~StarComponent() = default;
 
-std::string StarComponent::errorReason() const {
+Status StarComponent::error() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return errorReason_;
+  return error_.empty() ? Status::Ok() : Status::Failure(error_);
 }
 
 VariantActivity* StarComponent::findActivity(const std::string& name) const {
@@ -167,7 +167,7 @@ Status StarComponent::recover() {
     if (Status s = a->recover(); !s) return s;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    errorReason_.clear();
+    error_.clear();
   }
   state_.store(State::Configured);
   return Status::Ok();
@@ -194,7 +194,7 @@ void StarComponent::release() {
 void StarComponent::activityFailed(VariantActivity& activity, const std::string& reason) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (errorReason_.empty()) errorReason_ = activity.path() + ": " + reason;
+    if (error_.empty()) error_ = activity.path() + ": " + reason;
   }
   state_.store(State::Error);
   for (VariantActivity* a : activities_)

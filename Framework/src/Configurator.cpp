@@ -338,11 +338,12 @@ Status Configurator::connectPorts(const ComponentConfig& cfg) {
   for (VariantActivity* a : component_.activities()) {
     for (PortBase* p : a->ports()) {
       p->setPath(a->path() + "." + p->name());
-      std::string why;
-      Transport* t = runtime.transport(p->transport(), &why);
-      if (!t)
+      const Expected<Transport*> found = runtime.transport(p->transport());
+      if (!found)
         return Status::Failure(whereBound(cfg, *a, *p) + ": port '" + p->path() +
-                               "': unknown transport '" + p->transport() + "' (" + why + ")");
+                               "': unknown transport '" + p->transport() + "' (" +
+                               found.error().message() + ")");
+      Transport* t = *found;
       // Samples from another process come in real time, while a simulated clock jumps ahead
       // whenever every thread of this process waits: it would race through its periods (a
       // core kept busy) and every timeout would fire at once.
@@ -368,7 +369,8 @@ Status Configurator::connectPorts(const ComponentConfig& cfg) {
 void Configurator::release() {
   if (runtime_)
     for (PortBase* p : connected_) {
-      Transport* t = runtime_->transport(p->transport());
+      // Found when it was connected; a transport, once loaded, stays.
+      Transport* t = runtime_->transport(p->transport()).value_or(nullptr);
       if (t) t->disconnect(*p);
       if (t != &runtime_->inProcess() && p->direction() == PortBase::Direction::Publisher)
         runtime_->inProcess().disconnect(*p);

@@ -4,16 +4,13 @@ namespace star {
 
 Runtime::Runtime(Clock& clock, PluginLoader loader) : clock_(clock), loader_(std::move(loader)) {}
 
-Transport* Runtime::transport(const std::string& name, std::string* why) {
+Expected<Transport*> Runtime::transport(const std::string& name) {
   if (name.empty() || name == inProcess_.name()) return &inProcess_;
   std::lock_guard<std::mutex> lock(transportsMutex_);
   for (auto& t : transports_)
     if (name == t->name()) return t.get();
   auto loaded = loader_.create<Transport>("star_transport_" + name);
-  if (!loaded) {
-    if (why) *why = loaded.message();
-    return nullptr;
-  }
+  if (!loaded) return loaded.status();
   transports_.push_back(loaded.value());
   return loaded.value().get();
 }

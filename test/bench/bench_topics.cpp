@@ -4,13 +4,16 @@
 // Needs ROS_MASTER_URI pointing at a running rosmaster (scripts/bench.sh starts one).
 // Run: scripts/bench.sh (see docs/performance.md).
 #include <benchmark/benchmark.h>
+#include <linux/futex.h>
 #include <ros/ros.h>
 #include <std_msgs/UInt64.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -156,6 +159,50 @@ class BareHandOff {
   std::thread receiver_;
 };
 
+// The same hand-off on a bare futex (what STAR's realtime clock waits on): the receiver
+// sleeps on a counter the sender bumps, and the sender calls the kernel only while the receiver
+// sleeps. STAR's ratio to it is STAR's own share of the path, with the primitive factored out.
+class BareFutexHandOff {
+ public:
+  explicit BareFutexHandOff(size_t messages) : stamps_(messages) {
+    latencyUs_.reserve(messages);
+    receiver_ = std::thread([this] {
+      uint32_t taken = 0;
+      while (latencyUs_.size() < stamps_.size()) {
+        sleepers_.store(1);
+        if (sent_.load() == taken)
+          syscall(SYS_futex, reinterpret_cast<uint32_t*>(&sent_), FUTEX_WAIT_PRIVATE, taken,
+                  nullptr, nullptr, 0);
+        sleepers_.store(0);
+        for (const uint32_t sent = sent_.load(); taken < sent; ++taken)
+          latencyUs_.push_back(double(monotonicNs() - stamps_[taken]) / 1e3);
+      }
+    });
+  }
+  ~BareFutexHandOff() {
+    if (receiver_.joinable()) receiver_.join();
+  }
+  void send() {
+    stamps_[next_] = monotonicNs();
+    sent_.store(uint32_t(++next_));  // publishes the stamp
+    if (sleepers_.load())
+      syscall(SYS_futex, reinterpret_cast<uint32_t*>(&sent_), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr,
+              nullptr, 0);
+  }
+  const std::vector<double>& finish() {
+    receiver_.join();
+    return latencyUs_;
+  }
+
+ private:
+  std::vector<int64_t> stamps_;  // written by the sender before sent_ counts them
+  size_t next_ = 0;
+  std::atomic<uint32_t> sent_{0};
+  std::atomic<uint32_t> sleepers_{0};
+  std::vector<double> latencyUs_;
+  std::thread receiver_;
+};
+
 void BM_BareCondvarHandOffLatency(benchmark::State& state) {
   for (auto _ : state) {
     BareHandOff bare(kLatencyMessages);
@@ -168,34 +215,39 @@ void BM_BareCondvarHandOffLatency(benchmark::State& state) {
 }
 BENCHMARK(BM_BareCondvarHandOffLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// STAR's default against the bare hand-off in one run, their messages alternating half a
-// millisecond apart (each receiver still gets one per millisecond), so that the host's bursts
-// of noise fall on both alike. (Blocks of 100 messages each put the first message of every
-// block, after 100 ms of sleep, at the p99; alternating by the message has no such edge.) The
-// ratios of STAR's median and p99 to the bare ones are STAR's own share of a hand-off to a
-// sleeping thread.
+// STAR's default against both bare hand-offs in one run, their messages taking turns a third
+// of a millisecond apart (each receiver still gets one per millisecond), so that the host's
+// bursts of noise fall on all three alike. (Blocks of 100 messages each put the first message
+// of every block, after 100 ms of sleep, at the p99; taking turns by the message has no such
+// edge.) The ratio to the condition variable is issue 15's goal; the ratio to the futex is
+// STAR's own share, the wake-up primitive being the same.
 void BM_TopicLatencyStarVsBareCondvar(benchmark::State& state) {
   for (auto _ : state) {
     StarRig rig;
-    BareHandOff bare(kLatencyMessages);
-    const auto halfGap = std::chrono::microseconds(kLatencyGap) / 2;
+    BareHandOff condvar(kLatencyMessages);
+    BareFutexHandOff futex(kLatencyMessages);
+    const auto third = std::chrono::microseconds(kLatencyGap) / 3;
     for (int i = 0; i < kLatencyMessages; ++i) {
       rig.out.write(monotonicNs());
-      std::this_thread::sleep_for(halfGap);
-      bare.send();
-      std::this_thread::sleep_for(halfGap);
+      std::this_thread::sleep_for(third);
+      condvar.send();
+      std::this_thread::sleep_for(third);
+      futex.send();
+      std::this_thread::sleep_for(third);
     }
     while (rig.c.r.count < kLatencyMessages) std::this_thread::sleep_for(1ms);
-    std::vector<double> starUs = rig.c.r.latencyUs, bareUs = bare.finish();
-    std::sort(starUs.begin(), starUs.end());
-    std::sort(bareUs.begin(), bareUs.end());
+    std::vector<double> starUs = rig.c.r.latencyUs, condvarUs = condvar.finish(),
+                        futexUs = futex.finish();
+    for (auto* us : {&starUs, &condvarUs, &futexUs}) std::sort(us->begin(), us->end());
     auto at = [](const std::vector<double>& us, size_t percent) {
       return us[us.size() * percent / 100];
     };
     report(state, starUs, "star_");
-    report(state, bareUs, "bare_");
-    state.counters["median_ratio"] = at(starUs, 50) / at(bareUs, 50);
-    state.counters["p99_ratio"] = at(starUs, 99) / at(bareUs, 99);
+    report(state, condvarUs, "condvar_");
+    report(state, futexUs, "futex_");
+    state.counters["median_ratio"] = at(starUs, 50) / at(condvarUs, 50);
+    state.counters["p99_ratio"] = at(starUs, 99) / at(condvarUs, 99);
+    state.counters["futex_median_ratio"] = at(starUs, 50) / at(futexUs, 50);
   }
 }
 BENCHMARK(BM_TopicLatencyStarVsBareCondvar)->Iterations(1)->Unit(benchmark::kMillisecond);

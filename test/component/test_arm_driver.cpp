@@ -303,7 +303,7 @@ TEST(ArmDriver, ArmRefusingSetpointsStopsTheDriverWithNothingFurtherSent) {
   rig.step(1.0);
   EXPECT_EQ(rig.setpoints.size(), 40u);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
-  EXPECT_THAT(rig.driver->errorReason(), HasSubstr("refused"));
+  EXPECT_THAT(rig.driver->error().message(), HasSubstr("refused"));
 }
 
 TEST(ArmDriver, ArmThatStopsAnsweringStopsTheDriverWithNothingFurtherSent) {
@@ -329,7 +329,7 @@ TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   ASSERT_TRUE(rig.driver->start().ok());
   rig.step(0.05);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
-  EXPECT_THAT(rig.driver->errorReason(), HasSubstr("InitialJointPositions has 3 values"));
+  EXPECT_THAT(rig.driver->error().message(), HasSubstr("InitialJointPositions has 3 values"));
   EXPECT_TRUE(rig.setpoints.empty());
   DriverRig missing;
   star::Status m =

@@ -149,8 +149,8 @@ TEST(Lifecycle, FailingTaskPutsComponentInErrorAndStopsTheOthers) {
   // The other activity was asked to stop and ran its quit().
   ASSERT_TRUE(r.waitFor([&] { return r.c.b.quits == 1; }));
   EXPECT_EQ(r.c.a.state(), State::Error);
-  EXPECT_THAT(r.c.a.errorReason(), HasSubstr("task failed on purpose"));
-  EXPECT_THAT(r.c.errorReason(), HasSubstr("Two.A"));
+  EXPECT_THAT(r.c.a.error().message(), HasSubstr("task failed on purpose"));
+  EXPECT_THAT(r.c.error().message(), HasSubstr("Two.A"));
   EXPECT_EQ(r.c.a.tasks, 5);
   ASSERT_TRUE(r.c.stop().ok());
   EXPECT_EQ(r.c.state(), State::Error);  // stop does not hide an error
@@ -164,7 +164,7 @@ TEST(Lifecycle, FailingTaskPutsComponentInErrorAndStopsTheOthers) {
   ASSERT_TRUE(r.c.recover().ok());
   EXPECT_EQ(r.c.state(), State::Configured);
   EXPECT_EQ(r.c.a.state(), State::Configured);
-  EXPECT_TRUE(r.c.a.errorReason().empty());
+  EXPECT_TRUE(r.c.a.error().ok());
   ASSERT_TRUE(r.c.start().ok());
   const int before = r.c.a.tasks;
   ASSERT_TRUE(r.waitFor([&] { return r.c.a.tasks > before + 3; }));
@@ -179,7 +179,7 @@ TEST(Lifecycle, ThrowingHookIsAnErrorWithTheMessage) {
   ASSERT_TRUE(r.configure().ok());
   ASSERT_TRUE(r.c.start().ok());
   ASSERT_TRUE(r.waitFor([&] { return r.c.b.state() == State::Error; }));
-  EXPECT_THAT(r.c.b.errorReason(), HasSubstr("boom from task"));
+  EXPECT_THAT(r.c.b.error().message(), HasSubstr("boom from task"));
   ASSERT_TRUE(r.c.stop().ok());
   EXPECT_EQ(r.c.a.quits, 1);
   r.c.cleanup();
@@ -191,7 +191,7 @@ TEST(Lifecycle, FailingSetupIsAnError) {
   ASSERT_TRUE(r.configure().ok());
   ASSERT_TRUE(r.c.start().ok());
   ASSERT_TRUE(r.waitFor([&] { return r.c.state() == State::Error; }));
-  EXPECT_THAT(r.c.a.errorReason(), HasSubstr("setup failed: setup refused on purpose"));
+  EXPECT_THAT(r.c.a.error().message(), HasSubstr("setup failed: setup refused on purpose"));
   ASSERT_TRUE(r.c.stop().ok());
   EXPECT_EQ(r.c.a.tasks, 0);
   r.c.cleanup();

@@ -24,7 +24,7 @@ void expectStoppedAtTheFault(SafetyRig& rig, const std::optional<ArmStatus>& sta
   EXPECT_EQ(status->state, State::Error) << status->reason;
   EXPECT_THAT(status->reason, HasSubstr(guard));
   EXPECT_EQ(rig.driver->state(), star::State::Error);
-  EXPECT_THAT(rig.driver->errorReason(), HasSubstr(guard));
+  EXPECT_THAT(rig.driver->error().message(), HasSubstr(guard));
   const ArmCallCounts at = rig.counts();
   EXPECT_EQ(at.stops, 2u) << "stop at the fault, and again at quit";
   EXPECT_EQ(at.setpointsSinceStop, 0u);

@@ -41,7 +41,8 @@ class VariantActivity {
   const std::string& name() const { return name_; }
   std::string path() const;  // Component.Activity
   State state() const { return state_.load(); }
-  std::string errorReason() const;
+  // Ok, or what put the activity in Error (kept until recover() or the next configure).
+  Status error() const;
 
   PropertySet& properties() { return properties_; }
   PortBase* findPort(const std::string& name, PortBase::Direction dir) const;
@@ -126,10 +127,10 @@ class VariantActivity {
   std::vector<FunctionalitySlot*> functionalities_;
 
   std::atomic<State> state_{State::Created};
-  mutable std::mutex reasonMutex_;
-  std::string errorReason_;
+  mutable std::mutex errorMutex_;
+  std::string error_;
   std::string pendingFailure_;  // set by fail() during a hook
-  // Lets guard() skip reasonMutex_ in the common case (no fail() during the hook).
+  // Lets guard() skip errorMutex_ in the common case (no fail() during the hook).
   std::atomic<bool> failurePending_{false};
 
   std::atomic<bool> stop_{false};

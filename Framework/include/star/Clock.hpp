@@ -2,6 +2,7 @@
 // Clocks for activities. Every wait of an activity goes through its clock, so that the
 // simulated clock knows when all activities are idle and may jump to the next deadline:
 // runs go as fast as the machine allows and are repeatable to the nanosecond.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -21,11 +22,14 @@ inline Duration fromSeconds(double s) {
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
 }
 
-// Per-waiter synchronisation. The realtime clock uses it directly; the simulated clock uses
-// its own lock and ignores it.
+// Per-waiter synchronisation. The realtime clock's waiter sleeps on `wakes` itself (a Linux
+// futex): a wake-up is an increment and, only while someone sleeps, one system call, and the
+// woken thread leaves the kernel holding nothing. A condition variable would first retake its
+// mutex and then pay another system call to release it, on the latency path of every sample
+// (docs/performance.md measures both). The simulated clock uses its own lock and ignores it.
 struct WaitSlot {
-  std::mutex mutex;
-  std::condition_variable cv;
+  std::atomic<uint32_t> wakes{0};     // bumped by every wake(); the futex word
+  std::atomic<uint32_t> sleepers{0};  // threads inside waitUntil on this slot
 };
 
 class Clock {
@@ -42,8 +46,9 @@ class Clock {
   virtual void detach() {}
 
   // Blocks until ready() is true (returns true) or now() >= deadline (returns false).
-  // ready() is evaluated with slot.mutex held (realtime) or the clock's lock held
-  // (simulated); a producer changes the state ready() reads and then calls wake(slot).
+  // A producer changes the state ready() reads (an atomic, or under its own lock) and then
+  // calls wake(slot); ready() runs with no lock of the realtime clock held, and with the
+  // simulated clock's lock held.
   virtual bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) = 0;
   virtual void wake(WaitSlot& slot) = 0;
 };

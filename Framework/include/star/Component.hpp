@@ -33,7 +33,8 @@ class StarComponent {
   const std::string& name() const { return name_; }
   void setName(std::string name) { name_ = std::move(name); }
   State state() const { return state_.load(); }
-  std::string errorReason() const;
+  // Ok, or the first activity failure that put the component in Error.
+  Status error() const;
   PropertySet& properties() { return properties_; }
   const std::vector<VariantActivity*>& activities() const { return activities_; }
   VariantActivity* findActivity(const std::string& name) const;
@@ -126,7 +127,7 @@ class StarComponent {
   std::unique_ptr<detail::Configurator> configurator_;
   std::atomic<State> state_{State::Created};
   mutable std::mutex mutex_;
-  std::string errorReason_;
+  std::string error_;
 };
 
 }  // namespace star

@@ -26,7 +26,10 @@ namespace star {
 //    was `status`, as was CollisionResult's), property validators return a Status,
 //    ArmKinematicsInterface::limitMargin(), star::checkJointLimits(..., what) (the planner's
 //    checkJoints gone), XmlFile.hpp no longer installed, chainMismatch returns a Status.
-inline constexpr uint32_t kPluginAbiVersion = 8;
+// 9: the realtime clock's WaitSlot is a futex word (its layout changed, and with it
+//    VariantActivity's), VariantActivity::error() and StarComponent::error() return a Status
+//    (were errorReason()), Runtime::transport() returns an Expected (was an out-string).
+inline constexpr uint32_t kPluginAbiVersion = 9;
 
 extern "C" {
 struct StarPluginExport {

@@ -42,8 +42,8 @@ class Runtime {
   PluginLoader& plugins() { return loader_; }
   InProcessTransport& inProcess() { return inProcess_; }
   // The transport of that name: inprocess, one added, or the plugin star_transport_<name>
-  // (loaded on first use). nullptr and `why` when there is none.
-  Transport* transport(const std::string& name, std::string* why = nullptr);
+  // (loaded on first use), or why there is none.
+  Expected<Transport*> transport(const std::string& name);
 
   // Called from any thread. The first outcome wins; later ones are logged only.
   void reportDone(const std::string& who, bool success, std::string result);
