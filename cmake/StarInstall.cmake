@@ -38,6 +38,10 @@ set_target_properties(${star_libraries} PROPERTIES INSTALL_RPATH "$ORIGIN"
 install(TARGETS ${star_libraries} EXPORT starTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Installing never deletes, so an install over an older one would keep the headers this one no
+# longer has, and a plugin that still includes one compiles and fails only when it is linked.
+# include/star is the framework's alone: it is emptied first.
+install(CODE "file(REMOVE_RECURSE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_INCLUDEDIR}/star\")")
 install(DIRECTORY Framework/include/star Interfaces/include/star
                   Functionalities/common/include/star
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

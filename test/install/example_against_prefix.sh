@@ -15,7 +15,12 @@ fail() {
   exit 1
 }
 
+# Over an older install: a header the framework no longer has must not survive.
+mkdir -p "$prefix/include/star"
+echo '#error "a header of an older install"' >"$prefix/include/star/Removed.hpp"
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log"
+[ ! -e "$prefix/include/star/Removed.hpp" ] && [ -f "$prefix/include/star/Status.hpp" ] ||
+  fail "an install over an older one kept its header include/star/Removed.hpp"
 # Installed files find each other relative to their place: none names the tree.
 grep -rlF -e "$src" -e "$build" "$prefix/lib/cmake" "$prefix/share" && fail "the files above name the tree"
 # tinyxml2 is the framework's own business: no installed header names it (a user needs no
