@@ -2,9 +2,7 @@
 
 #include <exception>
 
-#ifdef __linux__
-#include <sys/prctl.h>
-#endif
+#include <sys/prctl.h>  // Linux only, as the realtime clock (Clock.cpp)
 
 #include "star/Component.hpp"
 #include "star/Runtime.hpp"
@@ -219,11 +217,9 @@ PeriodicActivity::PeriodicActivity(StarComponent& owner, std::string name,
 }
 
 void PeriodicActivity::run() {
-#ifdef __linux__
   // Linux lets a timed wait of a normal thread end up to 50 us late (the timer slack) to batch
   // wake-ups; a periodic activity wants its deadline, so this thread asks for none.
   if (clock().isRealTime()) prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-#endif
   const Duration period = fromSeconds(period_.get());
   const bool skip = overrunPolicy_.get() == "skip";
   const std::function<bool()> stopping = [this] { return stopRequested(); };

@@ -8,7 +8,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 
 namespace star {
@@ -21,10 +25,13 @@ namespace {
 static_assert(sizeof(std::atomic<uint32_t>) == sizeof(uint32_t) &&
                   std::atomic<uint32_t>::is_always_lock_free,
               "the futex word is the atomic's own storage");
+// On 32-bit Linux SYS_futex reads a timespec of 32-bit fields, whatever this build's time_t is.
+static_assert(sizeof(time_t) == 8 && sizeof(long) == 8, "the futex timeout is a 64-bit timespec");
 uint32_t* futexWord(std::atomic<uint32_t>& a) { return reinterpret_cast<uint32_t*>(&a); }
 
 // Sleeps while `word` still holds `seen`, at most until `deadline` (steady_clock, which is
-// CLOCK_MONOTONIC, the bitset wait's clock). Returns early on a wake, a signal or a change.
+// CLOCK_MONOTONIC, the bitset wait's clock; the caller has checked that it is ahead). Returns
+// early on a wake, a signal or a change of the word.
 void futexSleep(std::atomic<uint32_t>& word, uint32_t seen, Time deadline) {
   timespec until{};
   const timespec* timeout = nullptr;
@@ -33,32 +40,35 @@ void futexSleep(std::atomic<uint32_t>& word, uint32_t seen, Time deadline) {
     until.tv_nsec = long(deadline.count() % 1000000000);
     timeout = &until;
   }
-  syscall(SYS_futex, futexWord(word), FUTEX_WAIT_BITSET_PRIVATE, seen, timeout, nullptr,
-          FUTEX_BITSET_MATCH_ANY);
+  if (syscall(SYS_futex, futexWord(word), FUTEX_WAIT_BITSET_PRIVATE, seen, timeout, nullptr,
+              FUTEX_BITSET_MATCH_ANY) == 0 ||
+      errno == EINTR || errno == EAGAIN || errno == ETIMEDOUT)
+    return;
+  // Anything else means arguments this function got wrong: an assertion, not a run-time error
+  // (left alone, every wait would turn into a loop that keeps a core busy).
+  std::fprintf(stderr, "star: RealtimeClock: futex wait failed: %s\n", std::strerror(errno));
+  std::abort();
 }
 }  // namespace
 
 bool RealtimeClock::waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) {
-  // Announced before the first sleep: a wake() either finds the sleeper and calls the kernel,
-  // or its increment came first (seq_cst on both sides) and the kernel, which compares the word
-  // with `seen` before it sleeps, returns at once. A wake before `seen` was read changed the
-  // state first, so ready() sees it.
-  slot.sleepers.fetch_add(1);
-  bool result = false;
   for (;;) {
     const uint32_t seen = slot.wakes.load();
-    if (ready()) {
-      result = true;
-      break;
-    }
-    if (deadline != kForever && now() >= deadline) break;
+    if (ready()) return true;
+    if (deadline != kForever && now() >= deadline) return false;
+    // Counted as a sleeper before the kernel compares the word: a wake() either sees the
+    // sleeper and calls the kernel, or its increment came first (seq_cst on both sides) and the
+    // kernel's compare with `seen` fails, so the sleep does not begin. A wake before `seen` was
+    // read changed the state first, and ready() has seen it.
+    slot.sleepers.fetch_add(1);
     futexSleep(slot.wakes, seen, deadline);
+    slot.sleepers.fetch_sub(1);
   }
-  slot.sleepers.fetch_sub(1);
-  return result;
 }
 
 void RealtimeClock::wake(WaitSlot& slot) {
+  // The increment before the look at `sleepers`: the other order would let a waiter count
+  // itself and sleep in between, the word unchanged, and nobody would wake it.
   slot.wakes.fetch_add(1);
   if (slot.sleepers.load() > 0)
     syscall(SYS_futex, futexWord(slot.wakes), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);

@@ -17,7 +17,8 @@ add_executable(framework_tests
   test_public_headers.cpp
   test_star_deploy.cpp
   test_status.cpp
-  test_topics.cpp)
+  test_topics.cpp
+  test_wait_slot.cpp)
 # Framework/src: the configurator's unit tests reach its internal header.
 target_include_directories(framework_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/test/common ${CMAKE_SOURCE_DIR}/Framework/src)

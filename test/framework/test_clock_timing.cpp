@@ -1,7 +1,4 @@
-// Periodic timing on the simulated clock: exact task counts, overruns, both overrun policies;
-// the realtime clock's wait slot: deadlines, and no wake-up lost between two threads.
-#include <atomic>
-#include <thread>
+// Periodic timing on the simulated clock: exact task counts, overruns, both overrun policies.
 #include <vector>
 
 #include "TestSupport.hpp"
@@ -144,70 +141,6 @@ TEST(SimulatedClock, IdleParticipantsLetTimeJumpToEarliestDeadline) {
   EXPECT_EQ(clock.now(), star::Time(5s));
   p.sleepFor(250ms);
   EXPECT_EQ(clock.now(), star::Time(5250ms));
-}
-
-TEST(RealtimeClock, AWaitNothingWakesEndsAtItsDeadline) {
-  star::RealtimeClock clock;
-  star::WaitSlot slot;
-  const std::function<bool()> never = [] { return false; };
-  const star::Time deadline = clock.now() + star::Duration(20ms);
-  EXPECT_FALSE(clock.waitUntil(slot, deadline, never));
-  EXPECT_GE(clock.now(), deadline);
-  // A deadline already past: one look at ready(), no sleep.
-  EXPECT_FALSE(clock.waitUntil(slot, clock.now() - star::Duration(1s), never));
-  const std::function<bool()> always = [] { return true; };
-  EXPECT_TRUE(clock.waitUntil(slot, clock.now() - star::Duration(1s), always));
-  EXPECT_EQ(slot.sleepers.load(), 0u);
-}
-
-TEST(RealtimeClock, AWakeFromAnotherThreadEndsAWaitWithoutDeadline) {
-  star::RealtimeClock clock;
-  star::WaitSlot slot;
-  std::atomic<bool> go{false};
-  const std::function<bool()> ready = [&] { return go.load(); };
-  std::thread producer([&] {
-    std::this_thread::sleep_for(20ms);  // most likely asleep in the kernel by now
-    go.store(true);
-    clock.wake(slot);
-  });
-  EXPECT_TRUE(clock.waitUntil(slot, star::kForever, ready));
-  producer.join();
-}
-
-// Two threads hand a token back and forth, each waking the other: a wake-up lost in the window
-// between a waiter's last look at ready() and its sleep would leave that waiter asleep until
-// its deadline, and the round fails.
-TEST(RealtimeClock, NoWakeUpIsLostInManyHandOffs) {
-  star::RealtimeClock clock;
-  star::WaitSlot pingSlot, pongSlot;
-  std::atomic<int> ping{0}, pong{0};
-  constexpr int kRounds = 20000;
-  std::atomic<int> pongTimeouts{0};
-  std::thread ponger([&] {
-    for (int i = 1; i <= kRounds; ++i) {
-      const std::function<bool()> pinged = [&] { return ping.load() >= i; };
-      if (!clock.waitUntil(pingSlot, clock.now() + star::Duration(10s), pinged)) {
-        pongTimeouts.fetch_add(1);
-        return;
-      }
-      pong.store(i);
-      clock.wake(pongSlot);
-    }
-  });
-  int pingTimeouts = 0;
-  for (int i = 1; i <= kRounds; ++i) {
-    ping.store(i);
-    clock.wake(pingSlot);
-    const std::function<bool()> ponged = [&] { return pong.load() >= i; };
-    if (!clock.waitUntil(pongSlot, clock.now() + star::Duration(10s), ponged)) {
-      ++pingTimeouts;
-      break;
-    }
-  }
-  ponger.join();
-  EXPECT_EQ(pingTimeouts, 0);
-  EXPECT_EQ(pongTimeouts.load(), 0);
-  EXPECT_EQ(pong.load(), kRounds);
 }
 
 }  // namespace

@@ -159,6 +159,35 @@ TEST(Sporadic, InitialLastStartsWithTheNewestSampleFromBeforeTheStart) {
   EXPECT_EQ(r.c.rec.a.received(), 3u);  // 2, 3 and 5: a held sample counts once it is taken
 }
 
+// Samples accepted while running but not yet taken when the activity stops stay in the
+// subscriber's queue, while the activity's event ring starts empty again: after the restart no
+// event stands for them, and a full queue drops every new sample, so no callback ever runs.
+TEST(Sporadic, ARestartAfterAStopWithAFullQueueStillRunsCallbacks) {
+  Rig r;
+  r.configure("queue(8)");
+  Gate gate;
+  r.c.rec.gate = &gate;
+  ASSERT_TRUE(r.c.start().ok());
+  r.pubA.write(0);
+  // The callback for 0 holds at the gate (after its read); these fill the queue.
+  std::this_thread::sleep_for(20ms);
+  for (int i = 1; i <= 8; ++i) r.pubA.write(i);
+  std::thread opener([&] {
+    std::this_thread::sleep_for(50ms);  // stop is requested by then
+    gate.release();
+  });
+  ASSERT_TRUE(r.c.stop().ok());
+  opener.join();
+  ASSERT_TRUE(r.c.rec.waitForEvents(1));
+  ASSERT_TRUE(r.c.start().ok());
+  r.pubA.write(100);
+  EXPECT_TRUE(r.c.rec.waitForEvents(2))
+      << "received " << r.c.rec.a.received() << ", dropped " << r.c.rec.a.dropped();
+  std::lock_guard<std::mutex> l(r.c.rec.m);
+  ASSERT_GE(r.c.rec.events.size(), 2u);
+  EXPECT_EQ(r.c.rec.events[1], std::make_pair('a', 100)) << "a stale sample came first";
+}
+
 TEST(Semantics, QueueDropsExactlyWhatDoesNotFitAndNeverBlocksThePublisher) {
   Rig r;
   Gate gate;

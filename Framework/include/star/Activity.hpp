@@ -41,7 +41,7 @@ class VariantActivity {
   const std::string& name() const { return name_; }
   std::string path() const;  // Component.Activity
   State state() const { return state_.load(); }
-  // Ok, or what put the activity in Error (kept until recover() or the next configure).
+  // Ok, or what put the activity in Error (kept until recover()).
   Status error() const;
 
   PropertySet& properties() { return properties_; }

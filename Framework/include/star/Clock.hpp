@@ -23,13 +23,13 @@ inline Duration fromSeconds(double s) {
 }
 
 // Per-waiter synchronisation. The realtime clock's waiter sleeps on `wakes` itself (a Linux
-// futex): a wake-up is an increment and, only while someone sleeps, one system call, and the
-// woken thread leaves the kernel holding nothing. A condition variable would first retake its
-// mutex and then pay another system call to release it, on the latency path of every sample
-// (docs/performance.md measures both). The simulated clock uses its own lock and ignores it.
+// futex): a wake-up is an increment and, only while a thread is asleep on the slot, one system
+// call, and the woken thread leaves the kernel holding nothing. A condition variable would first
+// retake its mutex and then pay another system call to release it, on the latency path of every
+// sample (docs/performance.md measures both). The simulated clock uses its own lock and ignores it.
 struct WaitSlot {
   std::atomic<uint32_t> wakes{0};     // bumped by every wake(); the futex word
-  std::atomic<uint32_t> sleepers{0};  // threads inside waitUntil on this slot
+  std::atomic<uint32_t> sleepers{0};  // threads asleep (or about to be) on this slot
 };
 
 class Clock {

@@ -90,8 +90,8 @@ class SubscriberBase : public PortBase {
   // Only before the port is connected (configure time).
   virtual void setSemantics(Semantics s) = 0;
 
-  // Samples that arrive while inactive are not replayed at start, except the newest one when
-  // initial() is Last.
+  // Samples that arrive while inactive, and those of the last run that were not read, are not
+  // replayed at start, except the newest one when initial() is Last.
   virtual void setActive(bool active) = 0;
   bool active() const { return active_.load(); }
   Initial initial() const { return initial_; }
@@ -186,6 +186,13 @@ class VSubscriber final : public SubscriberBase {
     bool released = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      // Samples of the last run that nobody read are not replayed in the next: their activity's
+      // events are gone, so a full queue would stay full and a callback would read samples
+      // behind the one it was called for. A latest port keeps its value, as OldData.
+      if (active && !active_.load()) {
+        head_ = count_ = 0;
+        fresh_ = false;
+      }
       if (active && hasHeld_) {
         uint64_t endedBurst = 0;
         released = store(held_, endedBurst);
