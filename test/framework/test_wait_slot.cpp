@@ -37,40 +37,34 @@ TEST(WaitSlot, AWaitNothingWakesEndsAtItsDeadline) {
   EXPECT_EQ(slot.sleepers.load(), 0u);
 }
 
-// Two threads hand a token back and forth, each waking the other: a wake-up lost in the window
-// between a waiter's last look at ready() and its sleep would leave that waiter asleep until
-// its deadline, and the round fails.
-TEST(WaitSlot, NoWakeUpIsLostInManyHandOffs) {
-  star::RealtimeClock clock;
-  star::WaitSlot pingSlot, pongSlot;
+// Two threads hand a token back and forth `rounds` times, each waking the other: a wake-up lost
+// in the window between a waiter's last look at ready() and its sleep would leave that waiter
+// asleep until its 10 s deadline. Returns the rounds completed.
+int handOffs(star::RealtimeClock& clock, star::WaitSlot& pingSlot, star::WaitSlot& pongSlot,
+             int rounds) {
   std::atomic<int> ping{0}, pong{0};
-  constexpr int kRounds = 20000;
-  std::atomic<int> pongTimeouts{0};
   std::thread ponger([&] {
-    for (int i = 1; i <= kRounds; ++i) {
+    for (int i = 1; i <= rounds; ++i) {
       const std::function<bool()> pinged = [&] { return ping.load() >= i; };
-      if (!clock.waitUntil(pingSlot, clock.now() + star::Duration(10s), pinged)) {
-        pongTimeouts.fetch_add(1);
-        return;
-      }
+      if (!clock.waitUntil(pingSlot, clock.now() + star::Duration(10s), pinged)) return;
       pong.store(i);
       clock.wake(pongSlot);
     }
   });
-  int pingTimeouts = 0;
-  for (int i = 1; i <= kRounds; ++i) {
+  for (int i = 1; i <= rounds; ++i) {
     ping.store(i);
     clock.wake(pingSlot);
     const std::function<bool()> ponged = [&] { return pong.load() >= i; };
-    if (!clock.waitUntil(pongSlot, clock.now() + star::Duration(10s), ponged)) {
-      ++pingTimeouts;
-      break;
-    }
+    if (!clock.waitUntil(pongSlot, clock.now() + star::Duration(10s), ponged)) break;
   }
   ponger.join();
-  EXPECT_EQ(pingTimeouts, 0);
-  EXPECT_EQ(pongTimeouts.load(), 0);
-  EXPECT_EQ(pong.load(), kRounds);
+  return pong.load();
+}
+
+TEST(WaitSlot, NoWakeUpIsLostInManyHandOffs) {
+  star::RealtimeClock clock;
+  star::WaitSlot pingSlot, pongSlot;
+  EXPECT_EQ(handOffs(clock, pingSlot, pongSlot, 20000), 20000);
 }
 
 TEST(WaitSlot, AWakeBeforeTheFirstWaitIsNotLost) {
@@ -122,32 +116,7 @@ TEST(WaitSlot, TheWakeCounterWrapsWithoutLoss) {
   star::WaitSlot pingSlot, pongSlot;
   pingSlot.wakes.store(0xFFFFFFFFu - 500u);
   pongSlot.wakes.store(0xFFFFFFFFu - 700u);
-  std::atomic<int> ping{0}, pong{0};
-  constexpr int kRounds = 2000;
-  std::atomic<int> timeouts{0};
-  std::thread ponger([&] {
-    for (int i = 1; i <= kRounds; ++i) {
-      const std::function<bool()> pinged = [&] { return ping.load() >= i; };
-      if (!clock.waitUntil(pingSlot, clock.now() + star::Duration(5s), pinged)) {
-        timeouts.fetch_add(1);
-        return;
-      }
-      pong.store(i);
-      clock.wake(pongSlot);
-    }
-  });
-  for (int i = 1; i <= kRounds; ++i) {
-    ping.store(i);
-    clock.wake(pingSlot);
-    const std::function<bool()> ponged = [&] { return pong.load() >= i; };
-    if (!clock.waitUntil(pongSlot, clock.now() + star::Duration(5s), ponged)) {
-      timeouts.fetch_add(1);
-      break;
-    }
-  }
-  ponger.join();
-  EXPECT_EQ(timeouts.load(), 0);
-  EXPECT_EQ(pong.load(), kRounds);
+  EXPECT_EQ(handOffs(clock, pingSlot, pongSlot, 2000), 2000);
   EXPECT_LT(pingSlot.wakes.load(), 0x10000u) << "the counter did not wrap";
 }
 
