@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "TestSupport.hpp"
+#include "WaitUntil.hpp"
 
 namespace {
 
@@ -248,9 +249,7 @@ TEST(WaitSlot, StopRacingAWakeStormEndsTheThreadEveryTime) {
   ASSERT_TRUE(c.start().ok());
   const int before = c.counter.got.load();
   pubs[0]->write(1);
-  const auto until = std::chrono::steady_clock::now() + 5s;
-  while (c.counter.got.load() == before && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(1ms);
+  startest::waitUntil([&] { return c.counter.got.load() != before; }, 5s);
   EXPECT_EQ(c.counter.got.load(), before + 1);
   ASSERT_TRUE(c.stop(1000ms).ok());
   for (auto& p : pubs) runtime.inProcess().disconnect(*p);
@@ -283,7 +282,9 @@ TEST(WaitSlot, StopWakesAPeriodicActivityInItsLongSleep) {
   ASSERT_TRUE(c.configure(startest::cfgFromText("<component name=\"S\"/>"), {}, runtime).ok());
   for (int round = 0; round < 50; ++round) {
     ASSERT_TRUE(c.start().ok());
-    // Its first task runs at the start; then it sleeps for the period.
+    // Its first task runs at the start; then it sleeps for the period. (Polled finer than
+    // startest::waitUntil does, so that the stop below lands at different moments of the
+    // thread's way into its sleep.)
     const auto until = std::chrono::steady_clock::now() + 5s;
     while (c.sleeper.tasks.load() <= round && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(100us);
@@ -328,9 +329,7 @@ TEST(WaitSlot, ATimerDeadlineInThePastFiresAtOnce) {
   PastTimerComponent c;
   ASSERT_TRUE(c.configure(startest::cfgFromText("<component name=\"T\"/>"), {}, runtime).ok());
   ASSERT_TRUE(c.start().ok());
-  const auto until = std::chrono::steady_clock::now() + 2s;
-  while (c.timer.fired.load() < 4 && std::chrono::steady_clock::now() < until)
-    std::this_thread::sleep_for(1ms);
+  startest::waitUntil([&] { return c.timer.fired.load() >= 4; }, 2s);
   EXPECT_EQ(c.timer.fired.load(), 4);
   ASSERT_TRUE(c.stop(1000ms).ok());
   c.cleanup();
