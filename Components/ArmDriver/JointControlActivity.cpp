@@ -119,8 +119,27 @@ void JointControlActivity::advanceTime() {
 // --- requests: stop and recover ------------------------------------------------------------
 
 void JointControlActivity::handleRequests() {
-  while (stopIn_.read(stopMsg_) == ReadResult::NewData) stopMotion(stopMsg_.source);
+  stoppedThisCycle_ = false;
+  while (stopIn_.read(stopMsg_) == ReadResult::NewData) {
+    // A stop counts from when it was issued, so that it also cancels a command issued before it
+    // that is still on its way (planned, or crossing a transport). Never from later than now:
+    // a sender whose clock runs ahead must not cancel the commands that come after its stop.
+    const double now = toSeconds(lastCycle_);
+    const double issued = stopMsg_.issued_at > 0 ? std::min(stopMsg_.issued_at, now) : now;
+    stopFence_ = std::max(stopFence_, issued);
+    stoppedThisCycle_ = true;
+    stopSource_ = stopMsg_.source;
+    stopMotion(stopMsg_.source);
+  }
   while (recoverIn_.read(recoverMsg_) == ReadResult::NewData) recover(recoverMsg_.source);
+}
+
+bool JointControlActivity::cancelledByStop(const manipulation_msgs::JointTrajectory& t) const {
+  // Whatever arrives in the cycle of a stop is cancelled whatever its stamp (the two raced, and
+  // the stop wins), and so is a command issued at or before the latest stop. An unstamped one
+  // counts as issued now.
+  const double issued = t.issued_at > 0 ? t.issued_at : toSeconds(lastCycle_);
+  return stoppedThisCycle_ || issued <= stopFence_;
 }
 
 void JointControlActivity::stopMotion(const std::string& source) {
@@ -218,6 +237,18 @@ Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) 
 
 void JointControlActivity::acceptTrajectories() {
   while (trajectoryIn_.read(incoming_) == ReadResult::NewData) {
+    // guard: stop-cancels
+    if (cancelledByStop(incoming_)) {
+      // Not an error: the user asked for it. Idle, as after a stop of a running motion.
+      logger()->info("command {}: cancelled by the stop from {} (issued before it or in its cycle)",
+                     incoming_.command_id, stopSource_.empty() ? "(unnamed)" : stopSource_);
+      motionsStopped_.fetch_add(1);
+      statusMsg_.state = State::Idle;
+      statusMsg_.command_id = incoming_.command_id;
+      statusMsg_.reason = "stopped: the command was cancelled by a stop before it moved";
+      status_.write(statusMsg_);
+      continue;
+    }
     Status ok = faulted_       ? Status::Failure("the driver holds after a fault (" + faultReason_ +
                                                  "): send recover first")
                 : !measuredOk_ ? Status::Failure("the arm's joints are not known this period")

@@ -7,6 +7,7 @@
 // check is a fault: the arm is stopped, arm_status says Error and why, and nothing more is sent
 // until `recover` (or, with EndOnFault, the activity fails and the deployment ends). The steady
 // state allocates nothing (test/realtime).
+#include <limits>
 #include <string_view>
 
 #include "CollisionGuard.hpp"
@@ -46,6 +47,7 @@ class JointControlActivity final : public PeriodicActivity {
   bool sendSetpoint();
   void report(double t, double duration);
 
+  bool cancelledByStop(const manipulation_msgs::JointTrajectory& t) const;
   Status check(const manipulation_msgs::JointTrajectory& t) const;
   void start(manipulation_msgs::JointTrajectory& accepted);
   void sample(double t);  // into setpoint_ / setpointVelocity_
@@ -99,6 +101,10 @@ class JointControlActivity final : public PeriodicActivity {
   manipulation_msgs::ArmStatus statusMsg_;
   manipulation_msgs::StopCommand stopMsg_;
   manipulation_msgs::RecoverCommand recoverMsg_;
+  // The latest stop: when it was issued (s on the clock), whether it came this cycle, and who.
+  double stopFence_ = -std::numeric_limits<double>::infinity();
+  bool stoppedThisCycle_ = false;
+  std::string stopSource_;
   bool executing_ = false;
   bool faulted_ = false;
   std::string faultReason_;

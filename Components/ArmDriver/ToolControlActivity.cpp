@@ -57,9 +57,17 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   const std::vector<double>& q = lastJointState_.positions;
   // guard: target-finite
   if (!cmd.target.isFinite()) return Status::Failure("the target pose is not finite (NaN or inf)");
+  // guard: motion-known
+  if (!manipulation_msgs::isKnown(cmd.motion))
+    return Status::Failure("motion " + std::to_string(int(cmd.motion)) +
+                           " is neither LINEAR (0) nor JOINT (1)");
   // guard: speed-scale
-  if (!(cmd.speed_scale > 0 && cmd.speed_scale <= 1))
-    return Status::Failure("speed_scale must be in (0, 1]");
+  if (!(cmd.speed_scale >= manipulation_msgs::kMinSpeedScale && cmd.speed_scale <= 1)) {
+    std::ostringstream os;
+    os << "speed_scale " << cmd.speed_scale << " is outside [" << manipulation_msgs::kMinSpeedScale
+       << ", 1]";
+    return Status::Failure(os.str());
+  }
 
   Transform3D here;
   if (auto r = k.computeDirectKinematics(q, here); !r.ok())
@@ -92,7 +100,11 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   if (out.duration() <= 0)
     return Status::Failure("the tool is already at the target: there is no motion to make");
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
+  // guard: plan-duration-finite
+  if (!std::isfinite(out.duration()))
+    return Status::Failure("the motion's duration is not finite");
   out.command_id = cmd.id;
+  out.issued_at = cmd.issued_at;
   return Status::Ok();
 }
 
@@ -120,7 +132,7 @@ Status ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMotionCo
   return Status::Ok();
 }
 
-Status ToolControlActivity::executeKeptPlan(uint64_t id) {
+Status ToolControlActivity::executeKeptPlan(uint64_t id, double issuedAt) {
   if (kept_.empty())
     return Status::Failure("no plan is kept (plan it with a plan-only command first)");
   const auto plan =
@@ -145,6 +157,9 @@ Status ToolControlActivity::executeKeptPlan(uint64_t id) {
   }
   logger()->info("command {}: executing the kept plan ({} points, {:.2f} s)", id,
                  plan->trajectory.points.size(), plan->trajectory.duration());
+  // It runs for this execute command: a stop issued after the plan but before the execute
+  // must not cancel it.
+  plan->trajectory.issued_at = issuedAt;
   trajectory_.write(plan->trajectory);
   kept_.erase(plan);  // a plan runs once: the arm is no longer where it started
   return Status::Ok();
@@ -165,8 +180,14 @@ void ToolControlActivity::onToolCommand() {
   using Mode = manipulation_msgs::ToolMotionCommand::Mode;
   manipulation_msgs::ToolMotionCommand cmd;
   if (command_.read(cmd) != ReadResult::NewData) return;
+  // An unstamped command counts as issued now: a stop from now on cancels it.
+  if (!(cmd.issued_at > 0)) cmd.issued_at = toSeconds(clock().now());
+  // guard: mode-known
+  if (!manipulation_msgs::isKnown(cmd.mode))
+    return refuse(cmd, "mode " + std::to_string(int(cmd.mode)) +
+                           " is none of PLAN_AND_EXECUTE (0), PLAN_ONLY (1), EXECUTE (2)");
   if (cmd.mode == Mode::Execute) {
-    if (Status why = executeKeptPlan(cmd.id); !why)
+    if (Status why = executeKeptPlan(cmd.id, cmd.issued_at); !why)
       refuse(cmd, "execute refused: " + why.message());
     return;
   }

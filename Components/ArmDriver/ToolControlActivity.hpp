@@ -34,7 +34,7 @@ class ToolControlActivity final : public SporadicActivity {
               manipulation_msgs::JointTrajectory& out);
   // Plans and publishes on planned_trajectory; a plan-only command's plan is kept.
   Status planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd);
-  Status executeKeptPlan(uint64_t id);
+  Status executeKeptPlan(uint64_t id, double issuedAt);
   void refuse(const manipulation_msgs::ToolMotionCommand& cmd, const std::string& why);
 
   VProperty<double> staleAfter_{"JointStateTimeout", 0.5, "s",

@@ -180,6 +180,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
     cmd.motion = p_.motion() == "JOINT" ? ToolMotionCommand::Motion::Joint
                                         : ToolMotionCommand::Motion::Linear;
     cmd.speed_scale = p_.speed();
+    cmd.issued_at = toSeconds(clock().now());
     logger()->info("goal {} of {}: {} to x={} y={} z={} roll={} pitch={} yaw={}", next_ + 1,
                    p_.toolEnd().size(), p_.motion(), p.x, p.y, p.z, p.roll, p.pitch, p.yaw);
     ++next_;
@@ -205,7 +206,9 @@ class ToolInputCommandActivity final : public SporadicActivity {
       // Deviations so far (a goal that never ends still reports how it went).
       maxPlannedDeviation_ = std::max(maxPlannedDeviation_, s.planned_max_path_deviation_m);
       maxDeviation_ = std::max(maxDeviation_, s.max_path_deviation_m);
-      if (s.state == ArmStatus::State::Done || s.state == ArmStatus::State::Error) {
+      // Idle for the goal itself: a stop ended it (or cancelled it before it moved).
+      if (s.state == ArmStatus::State::Done || s.state == ArmStatus::State::Error ||
+          s.state == ArmStatus::State::Idle) {
         finishGoal(s);
       } else if (s.state == ArmStatus::State::Moving) {
         // Progress: the end is due after the rest of the planned duration (and the settling).
@@ -303,8 +306,8 @@ class ToolInput final : public StarComponent {
   VProperty<std::string> motion_{"MotionType", "LINEAR", "",
                                  "LINEAR (straight line) or JOINT (joint-space move)",
                                  valid::oneOf({"LINEAR", "JOINT"})};
-  VProperty<double> speed_{"SpeedScale", 1.0, "", "fraction of the speed limits, in (0, 1]",
-                           valid::inRange(0.01, 1.0)};
+  VProperty<double> speed_{"SpeedScale", 1.0, "", "fraction of the speed limits, in [0.01, 1]",
+                           valid::inRange(manipulation_msgs::kMinSpeedScale, 1.0)};
   VProperty<double> positionTolerance_{"GoalPositionTolerance", 0.001, "m",
                                        "a goal is reached within this distance",
                                        valid::inRange(1e-7, 0.1)};

@@ -83,8 +83,10 @@ Expected<mm::ToolMotionCommand> goalFromJson(const std::string& body) {
   else
     return Status::Failure("goal field 'motion' must be \"LINEAR\" or \"JOINT\"");
   const json speed = j.value("speed_scale", json(1.0));
-  if (!speed.is_number() || !(speed.get<double>() > 0 && speed.get<double>() <= 1))
-    return Status::Failure("goal field 'speed_scale' must be a number in (0, 1]");
+  if (!speed.is_number() ||
+      !(speed.get<double>() >= mm::kMinSpeedScale && speed.get<double>() <= 1))
+    return Status::Failure("goal field 'speed_scale' must be a number in [" +
+                           json(mm::kMinSpeedScale).dump() + ", 1]");
   c.speed_scale = speed.get<double>();
   return c;
 }

@@ -123,7 +123,7 @@ void WebServer::routes() {
                 [this](const httplib::Request& req, httplib::Response& res) { execute(req, res); });
   // Never behind the token: whoever sees the arm may stop it.
   server_->Post("/api/stop", [this](const httplib::Request& req, httplib::Response& res) {
-    ports_.stop.write(mm::StopCommand{source(req)});
+    ports_.stop.write(mm::StopCommand{source(req), toSeconds(ports_.clock.now())});
     logger_->warn("stop from {}", source(req));
     reply(res, 200, {{"sent", "stop"}});
   });
@@ -142,6 +142,7 @@ void WebServer::plan(const httplib::Request& req, httplib::Response& res) {
   mm::ToolMotionCommand cmd = goal.value();
   cmd.id = desk_.newId();
   cmd.mode = mm::ToolMotionCommand::Mode::PlanOnly;
+  cmd.issued_at = toSeconds(ports_.clock.now());
   desk_.expect(cmd.id);
   ports_.command.write(cmd);
   const CommandDesk::Answer a = desk_.wait(cmd.id, config_.answerTimeout);
@@ -170,6 +171,7 @@ void WebServer::execute(const httplib::Request& req, httplib::Response& res) {
   mm::ToolMotionCommand cmd;
   cmd.id = id;
   cmd.mode = mm::ToolMotionCommand::Mode::Execute;
+  cmd.issued_at = toSeconds(ports_.clock.now());
   desk_.expect(id);
   ports_.command.write(cmd);
   const CommandDesk::Answer a = desk_.wait(id, config_.answerTimeout);

@@ -9,6 +9,7 @@
 
 #include "CommandDesk.hpp"
 #include "EventHub.hpp"
+#include "star/Clock.hpp"
 #include "star/Logging.hpp"
 #include "star/Status.hpp"
 #include "star/Topic.hpp"
@@ -37,6 +38,7 @@ struct WebServerConfig {
 
 // Where the commands go: the web view's publishers (writing is thread safe).
 struct CommandPorts {
+  const Clock& clock;  // stamps each command and stop with when it was issued
   VPublisher<manipulation_msgs::ToolMotionCommand>& command;
   VPublisher<manipulation_msgs::StopCommand>& stop;
   VPublisher<manipulation_msgs::RecoverCommand>& recover;

@@ -150,7 +150,7 @@ class WebViewActivity final : public SporadicActivity {
     c.scene = scene_;
     c.info = info_;
     server_ = std::make_unique<WebServer>(
-        hub_, desk_, CommandPorts{commandOut_, stopOut_, recoverOut_}, logger());
+        hub_, desk_, CommandPorts{clock(), commandOut_, stopOut_, recoverOut_}, logger());
     if (Status s = server_->start(c); !s) return s;
     const bool everywhere = c.address == "0.0.0.0" || c.address == "::";
     const std::string host = everywhere ? "localhost" : c.address;

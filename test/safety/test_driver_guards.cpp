@@ -3,6 +3,7 @@
 // and nothing reached the arm after it. scripts/mutation-test.sh disables each guard (marked
 // `// guard: <name>` in the driver) in turn and requires these tests to fail.
 #include <fstream>
+#include <limits>
 
 #include "SafetyRig.hpp"
 
@@ -280,14 +281,57 @@ TEST(SafetyGuards, CommandWithANonFiniteTargetIsRefused) {
 }
 
 TEST(SafetyGuards, CommandWithASpeedScaleOutOfRangeIsRefused) {
-  for (double scale : {0.0, -0.5, 1.5, kNan}) {
+  // Just outside the bounds [kMinSpeedScale, 1] as well as far outside them.
+  const double justBelow = std::nextafter(star::manipulation_msgs::kMinSpeedScale, 0.0);
+  for (double scale : {justBelow, std::nextafter(1.0, 2.0), 0.0, 5e-324, 1e-9, -0.5, 1.5, kNan,
+                       std::numeric_limits<double>::infinity()}) {
+    SCOPED_TRACE("speed_scale " + std::to_string(scale));
     Started s;
     ToolMotionCommand c;
     c.id = ++s.rig.nextId;
     c.target = kNear;
     c.speed_scale = scale;
     s.rig.commandOut.write(c);
-    expectRefused(s.rig, c.id, "speed_scale must be in (0, 1]");
+    expectRefused(s.rig, c.id, "is outside [0.01, 1]");
+  }
+}
+
+TEST(SafetyGuards, CommandWithASpeedScaleAtEitherBoundIsPlannedAndMoves) {
+  for (double scale : {star::manipulation_msgs::kMinSpeedScale, 1.0}) {
+    SCOPED_TRACE("speed_scale " + std::to_string(scale));
+    Started s;
+    ToolMotionCommand c;
+    c.id = ++s.rig.nextId;
+    c.target = kNear;
+    c.speed_scale = scale;
+    s.rig.commandOut.write(c);
+    s.rig.step(0.5);
+    ASSERT_EQ(s.rig.planned.size(), 1u);
+    EXPECT_TRUE(std::isfinite(s.rig.planned[0].duration()));
+    EXPECT_GT(s.rig.counts().setpoints, 0u);
+  }
+}
+
+// A motion or mode that is none of the enumerators (as a transport may carry) is refused with
+// its number, never taken for another one.
+TEST(SafetyGuards, CommandWithAnUnknownMotionOrModeIsRefused) {
+  {
+    Started s;
+    ToolMotionCommand c;
+    c.id = ++s.rig.nextId;
+    c.target = kNear;
+    c.motion = ToolMotionCommand::Motion(7);
+    s.rig.commandOut.write(c);
+    expectRefused(s.rig, c.id, "motion 7 is neither LINEAR (0) nor JOINT (1)");
+  }
+  {
+    Started s;
+    ToolMotionCommand c;
+    c.id = ++s.rig.nextId;
+    c.target = kNear;
+    c.mode = ToolMotionCommand::Mode(9);
+    s.rig.commandOut.write(c);
+    expectRefused(s.rig, c.id, "mode 9 is none of PLAN_AND_EXECUTE (0)");
   }
 }
 

@@ -34,6 +34,34 @@ struct CommandRig : SafetyRig {
       runtime.inProcess().disconnect(*p);
   }
   void stop() { stopOut.write(StopCommand{"test"}); }
+  void stopIssuedAt(double issued) { stopOut.write(StopCommand{"test", issued}); }
+  double now() const { return star::toSeconds(clock.now()); }
+  // A JOINT-like trajectory of joint 1 by 0.3 rad in 1 s from where the arm is, stamped.
+  uint64_t publishIssuedAt(double issued) {
+    JointTrajectory t = smoothMove(jointState().positions, 0, 0.3, 1.0);
+    t.issued_at = issued;
+    return publish(t);
+  }
+  // The states the driver reported for command `id`, in order.
+  std::vector<ArmStatus> statusesOf(uint64_t id) const {
+    std::vector<ArmStatus> out;
+    for (const ArmStatus& st : statuses)
+      if (st.command_id == id) out.push_back(st);
+    return out;
+  }
+  // Command `id` never moved: no Moving or Done for it, and its one answer is the cancellation.
+  void expectCancelled(uint64_t id, const ArmCallCounts& before) {
+    const std::vector<ArmStatus> of = statusesOf(id);
+    ASSERT_FALSE(of.empty()) << "no answer for command " << id;
+    for (const ArmStatus& st : of) {
+      EXPECT_NE(st.state, State::Moving) << "command " << id << " moved";
+      EXPECT_NE(st.state, State::Done) << "command " << id << " ran";
+    }
+    EXPECT_EQ(of.back().state, State::Idle);
+    EXPECT_THAT(of.back().reason, HasSubstr("cancelled by a stop"));
+    EXPECT_EQ(counts().trajectories, before.trajectories) << "the arm was given the trajectory";
+    EXPECT_EQ(counts().setpoints, before.setpoints) << "setpoints reached the arm";
+  }
   void recover() { recoverOut.write(RecoverCommand{"test"}); }
   // The last status the driver published, after the command with id `id` if given.
   std::optional<ArmStatus> last() const {
@@ -101,6 +129,81 @@ TEST(StopCommand, WhileIdleIsHarmless) {
   EXPECT_EQ(rig.last()->state, State::Idle);
   EXPECT_EQ(rig.driver->state(), star::State::Running);
   auto done = rig.waitFor(rig.send(kGoal));
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+}
+
+// A Stop wins against a motion command sent just before it, whichever reaches the driver first,
+// and against a trajectory that reaches it in the stop's own cycle (the simulated clock makes
+// "the same cycle" exact: both are written at one instant, between two periods).
+TEST(StopCommand, InTheSameCycleAsAGoalCancelsItInEitherOrder) {
+  for (const bool stopFirst : {false, true}) {
+    SCOPED_TRACE(stopFirst ? "stop written before the goal" : "goal written before the stop");
+    CommandRig rig;
+    ASSERT_TRUE(rig.configure().ok());
+    ASSERT_TRUE(rig.start().ok());
+    const std::vector<double> q0 = rig.jointState().positions;
+    const ArmCallCounts before = rig.counts();
+    if (stopFirst) rig.stop();
+    const uint64_t id = rig.send(kGoal);
+    if (!stopFirst) rig.stop();
+    rig.step(1.0);
+    rig.expectCancelled(id, before);
+    const std::vector<double> q = rig.jointState().positions;
+    for (size_t j = 0; j < q.size(); ++j) EXPECT_NEAR(q[j], q0[j], 1e-9) << "joint " << j + 1;
+    EXPECT_EQ(rig.driver->state(), star::State::Running);
+    // Nothing is held against the next goal.
+    auto next = rig.waitFor(rig.send(kOtherGoal));
+    ASSERT_TRUE(next.has_value());
+    EXPECT_EQ(next->state, State::Done) << next->reason;
+  }
+}
+
+TEST(StopCommand, ATrajectoryArrivingInTheStopsCycleIsCancelledEvenIfIssuedAfterIt) {
+  CommandRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  const ArmCallCounts before = rig.counts();
+  const double t = rig.now();
+  rig.stopIssuedAt(t);
+  const uint64_t id = rig.publishIssuedAt(t + 0.001);  // later than the stop, same cycle
+  rig.step(0.5);
+  rig.expectCancelled(id, before);
+}
+
+// The stop's stamp is the fence: a command issued at or before it is cancelled when it arrives
+// later (an Execute still being planned, or crossing a transport); one issued just after runs.
+TEST(StopCommand, CancelsWhatWasIssuedUpToItsStampAndNothingIssuedAfter) {
+  CommandRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  rig.step(1.0);  // stamps before the stop are then still positive (0 would be "unknown")
+  const double stoppedAt = rig.now();
+  rig.stopIssuedAt(stoppedAt);
+  rig.step(0.02);  // the driver has taken the stop; the commands come in later cycles
+  for (const double issued : {stoppedAt - 0.5, stoppedAt - 1e-6, stoppedAt}) {
+    SCOPED_TRACE("issued " + std::to_string(stoppedAt - issued) + " s before the stop");
+    const ArmCallCounts before = rig.counts();
+    const uint64_t id = rig.publishIssuedAt(issued);
+    rig.step(0.1);
+    rig.expectCancelled(id, before);
+  }
+  const ArmCallCounts before = rig.counts();
+  const uint64_t after = rig.publishIssuedAt(stoppedAt + 1e-6);  // just after: accepted
+  auto done = rig.waitForStatus(after);
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+  EXPECT_GT(rig.counts().setpoints, before.setpoints);
+}
+
+TEST(StopCommand, FromAClockAheadCancelsNothingIssuedAfterItReachedTheDriver) {
+  CommandRig rig;
+  ASSERT_TRUE(rig.configure().ok());
+  ASSERT_TRUE(rig.start().ok());
+  rig.stopIssuedAt(rig.now() + 100);  // a sender whose clock is 100 s ahead
+  rig.step(0.02);
+  const uint64_t id = rig.publishIssuedAt(rig.now());
+  auto done = rig.waitForStatus(id);
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(done->state, State::Done) << done->reason;
 }

@@ -86,6 +86,21 @@ double arrival() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// When a command was issued travels as wall-clock time, as ROS stamps do, so that the order of a
+// stop and a command holds between machines whose clocks are synchronised (NTP): the local steady
+// clock's stamp is moved to the wall clock on the way out and back on the way in. 0 stays 0
+// ("unknown": the driver takes the time it reads the message).
+ros::Time issuedToRos(double steady) {
+  if (!(steady > 0)) return ros::Time(0);
+  const double wall = steady - arrival() + ros::WallTime::now().toSec();
+  return wall > 0 ? ros::Time(wall) : ros::Time(0);
+}
+double issuedFromRos(const ros::Time& t) {
+  if (t.isZero()) return 0;
+  const double steady = t.toSec() - ros::WallTime::now().toSec() + arrival();
+  return steady > 0 ? steady : 0;
+}
+
 sensor_msgs::JointState toRos(const mm::JointState& s) {
   sensor_msgs::JointState m;
   m.header.stamp = ros::Time::now();
@@ -102,7 +117,8 @@ mm::JointState fromRos(const sensor_msgs::JointState& m) {
 // since roscpp overwrites header.seq.
 trajectory_msgs::JointTrajectory toRos(const mm::JointTrajectory& t) {
   trajectory_msgs::JointTrajectory m;
-  m.header.stamp = ros::Time::now();
+  // The stamp is when the command it executes was issued (the driver's stop fence reads it).
+  m.header.stamp = t.issued_at > 0 ? issuedToRos(t.issued_at) : ros::Time::now();
   m.header.frame_id =
       "star:" + std::to_string(t.command_id) + (t.straight_line ? ":line" : ":joint");
   m.joint_names = t.joint_names;
@@ -122,6 +138,7 @@ mm::JointTrajectory fromRos(const trajectory_msgs::JointTrajectory& m) {
     t.command_id = std::strtoull(f.c_str() + 5, nullptr, 10);
     t.straight_line = f.size() >= 5 && f.compare(f.size() - 5, 5, ":line") == 0;
   }
+  t.issued_at = issuedFromRos(m.header.stamp);
   t.joint_names = m.joint_names;
   for (const auto& q : m.points)
     t.points.push_back({q.positions, q.velocities, q.time_from_start.toSec()});
@@ -137,20 +154,19 @@ star_manipulation_msgs::ToolMotionCommand toRos(const mm::ToolMotionCommand& c) 
                  : star_manipulation_msgs::ToolMotionCommand::LINEAR;
   m.speed_scale = c.speed_scale;
   m.mode = uint8_t(c.mode);
+  m.issued_at = issuedToRos(c.issued_at);
   return m;
 }
 mm::ToolMotionCommand fromRos(const star_manipulation_msgs::ToolMotionCommand& m) {
   mm::ToolMotionCommand c;
   c.id = m.id;
   c.target = fromRos(m.target);
-  c.motion = m.motion == star_manipulation_msgs::ToolMotionCommand::JOINT
-                 ? mm::ToolMotionCommand::Motion::Joint
-                 : mm::ToolMotionCommand::Motion::Linear;
+  // Carried as they came: a motion or mode outside the enumerators is refused by the driver
+  // (with its number), never taken for another.
+  c.motion = mm::ToolMotionCommand::Motion(m.motion);
   c.speed_scale = m.speed_scale;
-  // An unknown mode must never move the arm: it is taken as plan only.
-  c.mode = m.mode <= star_manipulation_msgs::ToolMotionCommand::EXECUTE
-               ? mm::ToolMotionCommand::Mode(m.mode)
-               : mm::ToolMotionCommand::Mode::PlanOnly;
+  c.mode = mm::ToolMotionCommand::Mode(m.mode);
+  c.issued_at = issuedFromRos(m.issued_at);
   return c;
 }
 
@@ -296,18 +312,21 @@ mm::PlannedTrajectory fromRos(const star_manipulation_msgs::PlannedTrajectory& m
   return p;
 }
 
-// Stop and recover carry only who asked.
+// Stop carries who asked and when; recover only who asked.
+star_manipulation_msgs::StopCommand toRos(const mm::StopCommand& c) {
+  star_manipulation_msgs::StopCommand m;
+  m.source = c.source;
+  m.issued_at = issuedToRos(c.issued_at);
+  return m;
+}
+mm::StopCommand fromRos(const star_manipulation_msgs::StopCommand& m) {
+  return mm::StopCommand{m.source, issuedFromRos(m.issued_at)};
+}
 template <class To, class From>
 To withSource(const From& from) {
   To to;
   to.source = from.source;
   return to;
-}
-star_manipulation_msgs::StopCommand toRos(const mm::StopCommand& c) {
-  return withSource<star_manipulation_msgs::StopCommand>(c);
-}
-mm::StopCommand fromRos(const star_manipulation_msgs::StopCommand& m) {
-  return withSource<mm::StopCommand>(m);
 }
 star_manipulation_msgs::RecoverCommand toRos(const mm::RecoverCommand& c) {
   return withSource<star_manipulation_msgs::RecoverCommand>(c);

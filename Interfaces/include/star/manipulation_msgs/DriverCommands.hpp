@@ -2,6 +2,10 @@
 // Commands to the arm driver that are not motions (ARCHITECTURE.md, "The driver contract").
 // StopCommand on `stop`: brake within the joint limits at once, drop the trajectory, report Idle
 // with reason "stopped"; the driver stays Running and connected. Any component may publish it.
+// A stop also cancels every motion command issued at or before it that has not reached the
+// driver yet (one still being planned, or on its way over a transport), and every trajectory
+// that reaches the driver in the same cycle as the stop: a Stop sent right after an Execute
+// wins, whichever of the two arrives first (docs/architecture.md, "Stop wins").
 // RecoverCommand on `recover`: after a fault (arm_status Error), back to Idle once the cause is
 // gone, without restarting the process.
 #include <string>
@@ -11,7 +15,8 @@
 namespace star::manipulation_msgs {
 
 struct StopCommand {
-  std::string source;  // who asked (a component, a page): shown in the driver's log
+  std::string source;    // who asked (a component, a page): shown in the driver's log
+  double issued_at = 0;  // s on the sender's clock when it was sent; 0: when the driver reads it
 };
 
 struct RecoverCommand {
