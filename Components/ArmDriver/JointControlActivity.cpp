@@ -122,11 +122,13 @@ void JointControlActivity::handleRequests() {
   stoppedThisCycle_ = false;
   while (stopIn_.read(stopMsg_) == ReadResult::NewData) {
     // A stop counts from when it was issued, so that it also cancels a command issued before it
-    // that is still on its way (planned, or crossing a transport). Never from later than now:
-    // a sender whose clock runs ahead must not cancel the commands that come after its stop.
+    // that is still on its way (planned, or crossing a transport), and one period beyond: two
+    // requests sent within a period of each other on two connections may arrive in either
+    // order, and the stop must win. Never from later than now: a sender whose clock runs ahead
+    // must not cancel the commands that come after its stop.
     const double now = toSeconds(lastCycle_);
     const double issued = stopMsg_.issued_at > 0 ? std::min(stopMsg_.issued_at, now) : now;
-    stopFence_ = std::max(stopFence_, issued);
+    stopFence_ = std::max(stopFence_, issued + toSeconds(period()));
     stoppedThisCycle_ = true;
     stopSource_ = stopMsg_.source;
     stopMotion(stopMsg_.source);
@@ -136,8 +138,8 @@ void JointControlActivity::handleRequests() {
 
 bool JointControlActivity::cancelledByStop(const manipulation_msgs::JointTrajectory& t) const {
   // Whatever arrives in the cycle of a stop is cancelled whatever its stamp (the two raced, and
-  // the stop wins), and so is a command issued at or before the latest stop. An unstamped one
-  // counts as issued now.
+  // the stop wins), and so is a command issued up to one period after the latest stop (the
+  // fence). An unstamped one counts as issued now.
   const double issued = t.issued_at > 0 ? t.issued_at : toSeconds(lastCycle_);
   return stoppedThisCycle_ || issued <= stopFence_;
 }

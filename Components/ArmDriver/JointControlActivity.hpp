@@ -101,7 +101,8 @@ class JointControlActivity final : public PeriodicActivity {
   manipulation_msgs::ArmStatus statusMsg_;
   manipulation_msgs::StopCommand stopMsg_;
   manipulation_msgs::RecoverCommand recoverMsg_;
-  // The latest stop: when it was issued (s on the clock), whether it came this cycle, and who.
+  // The latest stop: commands issued up to stopFence_ (s on the clock: its issue time plus a
+  // period) are cancelled; whether one came this cycle, and who sent it.
   double stopFence_ = -std::numeric_limits<double>::infinity();
   bool stoppedThisCycle_ = false;
   std::string stopSource_;

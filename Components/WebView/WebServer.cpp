@@ -1,10 +1,16 @@
 #include "WebServer.hpp"
 
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
 
 #include "MessageJson.hpp"
 #include "Token.hpp"
+#include "UntrustedText.hpp"
 
 namespace star::web_view {
 
@@ -29,17 +35,57 @@ void noAnswer(httplib::Response& res, uint64_t id, std::chrono::milliseconds wai
                        "subscriber connected is lost: try again)"}});
 }
 
-// Who asked, for the driver's log: the page's own id (X-Star-Page) and where it is.
+// Where a request came from, and when the gate read it: the gate says so (every request here
+// comes through it). A command counts as issued when the gate read it, so that its order with a
+// Stop (which the gate answers itself) is the order in which they came.
+std::string peer(const httplib::Request& req) { return req.get_header_value("X-Star-Peer"); }
+double arrived(const httplib::Request& req, const Clock& clock) {
+  const std::string t = req.get_header_value("X-Star-Arrived");
+  char* end = nullptr;
+  const double s = std::strtod(t.c_str(), &end);
+  return !t.empty() && end && *end == '\0' && std::isfinite(s) && s > 0 ? s
+                                                                        : toSeconds(clock.now());
+}
+
+// Who asked, for the driver's log: the page's own id (X-Star-Page, printable) and where it is.
 std::string source(const httplib::Request& req) {
-  std::string page = req.get_header_value("X-Star-Page");
-  if (page.size() > 40) page.resize(40);
-  return "web view page " + (page.empty() ? std::string("?") : page) + " at " + req.remote_addr;
+  const std::string page = printable(req.get_header_value("X-Star-Page"), 40);
+  return "web view page " + (page.empty() ? std::string("?") : page) + " at " + peer(req);
+}
+
+// httplib listens with a backlog of 5: a burst of requests that the gate passes on at once
+// overflows it, and the kernel drops their connections' SYNs, to be sent again a second later
+// (300 requests took 8 s). listen() on a listening socket sets a new backlog; httplib does not
+// expose its socket, so it is found by its port.
+void deepenBacklog(int port) {
+  for (int fd = 0; fd < 1024; ++fd) {
+    sockaddr_in a{};
+    socklen_t len = sizeof a;
+    int listening = 0;
+    socklen_t optLen = sizeof listening;
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0 && a.sin_family == AF_INET &&
+        ntohs(a.sin_port) == port &&
+        ::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &optLen) == 0 && listening) {
+      ::listen(fd, 512);
+      return;
+    }
+  }
 }
 
 }  // namespace
 
 WebServer::WebServer(EventHub& hub, CommandDesk& desk, CommandPorts ports, Logger logger)
-    : hub_(hub), desk_(desk), ports_(ports), logger_(std::move(logger)) {}
+    : hub_(hub),
+      desk_(desk),
+      ports_(ports),
+      logger_(logger),
+      refusals_(logger, 5),
+      gate_(
+          ports.clock,
+          [this](const std::string& source, double arrived) {
+            ports_.stop.write(mm::StopCommand{source, arrived});
+          },
+          logger) {}
 
 WebServer::~WebServer() { stop(); }
 
@@ -76,20 +122,40 @@ Status WebServer::start(const WebServerConfig& config) {
   }
   server_->set_file_extension_and_mimetype_mapping("js", "text/javascript");
   server_->set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-  if (config_.port == 0) {
-    port_ = server_->bind_to_any_port(config_.address);
-  } else {
-    port_ = server_->bind_to_port(config_.address, config_.port) ? config_.port : -1;
+  // Only the gate talks to this server: on loopback, at a port of the kernel's choosing, and
+  // with the gate's secret in every request (another local program that finds the port is
+  // refused, and cannot pose as the gate to skip its checks).
+  gateSecret_ = randomToken();
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (tokenMatches(gateSecret_, req.get_header_value("X-Star-Gate")))
+      return httplib::Server::HandlerResponse::Unhandled;
+    refuse(res, 403, "connect to the web view's own port, not to its internal server");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  const int internalPort = server_->bind_to_any_port("127.0.0.1");
+  if (internalPort <= 0)
+    return Status::Failure("the web view's internal server cannot listen on 127.0.0.1");
+  deepenBacklog(internalPort);
+  try {
+    listener_ = std::thread([this] { server_->listen_after_bind(); });
+  } catch (const std::system_error& e) {
+    return Status::Failure(std::string("the web view's server: no thread: ") + e.what());
   }
-  if (port_ <= 0)
-    return Status::Failure("cannot listen on " + config_.address + ":" +
-                           std::to_string(config_.port) +
-                           " (in use, or not an address of this machine)");
-  listener_ = std::thread([this] { server_->listen_after_bind(); });
-  return Status::Ok();
+  logger_->info("web view: internal server on 127.0.0.1:{} (it serves the gate only)",
+                internalPort);
+  GateConfig g;
+  g.address = config_.address;
+  g.port = config_.port;
+  g.upstreamPort = internalPort;
+  g.upstreamSecret = gateSecret_;
+  g.hostNames = config_.hostNames;
+  g.token = config_.token;
+  g.maxStreams = config_.maxStreams;
+  return gate_.start(g);
 }
 
 void WebServer::stop() {
+  gate_.stop();  // first: no new request reaches the server
   if (!server_) return;
   server_->stop();
   if (listener_.joinable()) listener_.join();
@@ -101,7 +167,8 @@ bool WebServer::authorised(const httplib::Request& req, httplib::Response& res) 
   refuse(res, 403,
          "this command needs the web view's token (header X-Star-Token): open the URL with "
          "?token=... that star-deploy printed");
-  logger_->warn("{} {} from {}: refused, no or wrong token", req.method, req.path, req.remote_addr);
+  refusals_.warn(req.method + " " + printable(req.path) + " from " + peer(req) +
+                 ": refused, no or wrong token");
   return false;
 }
 
@@ -121,12 +188,8 @@ void WebServer::routes() {
                 [this](const httplib::Request& req, httplib::Response& res) { plan(req, res); });
   server_->Post("/api/execute",
                 [this](const httplib::Request& req, httplib::Response& res) { execute(req, res); });
-  // Never behind the token: whoever sees the arm may stop it.
-  server_->Post("/api/stop", [this](const httplib::Request& req, httplib::Response& res) {
-    ports_.stop.write(mm::StopCommand{source(req), toSeconds(ports_.clock.now())});
-    logger_->warn("stop from {}", source(req));
-    reply(res, 200, {{"sent", "stop"}});
-  });
+  // POST /api/stop never gets here: the gate answers it (never behind the token: whoever sees
+  // the arm may stop it).
   server_->Post("/api/recover", [this](const httplib::Request& req, httplib::Response& res) {
     if (!authorised(req, res)) return;
     ports_.recover.write(mm::RecoverCommand{source(req)});
@@ -142,7 +205,7 @@ void WebServer::plan(const httplib::Request& req, httplib::Response& res) {
   mm::ToolMotionCommand cmd = goal.value();
   cmd.id = desk_.newId();
   cmd.mode = mm::ToolMotionCommand::Mode::PlanOnly;
-  cmd.issued_at = toSeconds(ports_.clock.now());
+  cmd.issued_at = arrived(req, ports_.clock);
   desk_.expect(cmd.id);
   ports_.command.write(cmd);
   const CommandDesk::Answer a = desk_.wait(cmd.id, config_.answerTimeout);
@@ -171,7 +234,7 @@ void WebServer::execute(const httplib::Request& req, httplib::Response& res) {
   mm::ToolMotionCommand cmd;
   cmd.id = id;
   cmd.mode = mm::ToolMotionCommand::Mode::Execute;
-  cmd.issued_at = toSeconds(ports_.clock.now());
+  cmd.issued_at = arrived(req, ports_.clock);
   desk_.expect(id);
   ports_.command.write(cmd);
   const CommandDesk::Answer a = desk_.wait(id, config_.answerTimeout);
@@ -191,10 +254,10 @@ void WebServer::stream(const httplib::Request& req, httplib::Response& res) {
                   "already " + std::to_string(config_.maxStreams) +
                       " pages stream from this web view (property MaxPages)");
   }
-  logger_->info("page at {} connected", req.remote_addr);
+  logger_->info("page at {} connected", peer(req));
   auto cursor = std::make_shared<EventHub::Cursor>();
   auto lastSend = std::make_shared<EventHub::Clock::time_point>();
-  const std::string who = req.remote_addr;
+  const std::string who = peer(req);
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider(
       "text/event-stream",

@@ -1,14 +1,18 @@
 #pragma once
-// The web view's HTTP server (cpp-httplib, its own threads): the page and its libraries, the
-// robot and the scene, the event stream, and the commands. Plan, Execute and Recover need the
-// token (header X-Star-Token; 403 without it); Stop never does.
+// The web view's HTTP server: the gate (Gate.hpp) on the user's address and port, which answers
+// Stop itself, and behind it cpp-httplib on an internal loopback port, serving only the gate:
+// the page and its libraries, the robot and the scene, the event stream, and the commands.
+// Plan, Execute and Recover need the token (header X-Star-Token; 403 without it); Stop never does.
 #include <chrono>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "CommandDesk.hpp"
 #include "EventHub.hpp"
+#include "Gate.hpp"
+#include "UntrustedText.hpp"
 #include "star/Clock.hpp"
 #include "star/Logging.hpp"
 #include "star/Status.hpp"
@@ -31,9 +35,10 @@ struct WebServerConfig {
   int maxStreams = 8;                         // pages streaming at once; more get 503
   std::chrono::milliseconds minInterval{17};  // between two sends to one page
   std::chrono::milliseconds answerTimeout{20000};
-  std::string pageDir, libraryDir;  // the page's sources; the npm packages (node_modules)
-  std::string urdf, scene;          // their contents
-  std::string info;                 // JSON for /api/info
+  std::string pageDir, libraryDir;     // the page's sources; the npm packages (node_modules)
+  std::string urdf, scene;             // their contents
+  std::string info;                    // JSON for /api/info
+  std::vector<std::string> hostNames;  // names besides loopback's that the Host header may carry
 };
 
 // Where the commands go: the web view's publishers (writing is thread safe).
@@ -55,7 +60,7 @@ class WebServer {
   Status start(const WebServerConfig& config);
   // Ends every stream and request, then the threads (the hub and the desk must be closed first).
   void stop();
-  int port() const { return port_; }
+  int port() const { return gate_.port(); }
 
  private:
   void routes();
@@ -69,10 +74,12 @@ class WebServer {
   CommandPorts ports_;
   Logger logger_;
   WebServerConfig config_;
+  mutable RateLimitedLog refusals_;  // authorised() is const; the log's count is not
+  Gate gate_;
+  std::string gateSecret_;  // X-Star-Gate: what the internal server takes as "from the gate"
   std::unique_ptr<httplib::Server> server_;
   std::thread listener_;
   std::atomic<int> streams_{0};
-  int port_ = 0;
 };
 
 }  // namespace star::web_view

@@ -37,6 +37,7 @@ struct WebViewProperties {
   const VProperty<std::string>& collisionCfg;
   const VProperty<std::string>& pageDir;
   const VProperty<std::string>& libraryDir;
+  const VProperty<std::string>& allowedHosts;
 };
 
 namespace {
@@ -149,6 +150,8 @@ class WebViewActivity final : public SporadicActivity {
     c.urdf = urdf_;
     c.scene = scene_;
     c.info = info_;
+    std::istringstream names(p_.allowedHosts());
+    for (std::string n; names >> n;) c.hostNames.push_back(n);
     server_ = std::make_unique<WebServer>(
         hub_, desk_, CommandPorts{clock(), commandOut_, stopOut_, recoverOut_}, logger());
     if (Status s = server_->start(c); !s) return s;
@@ -237,6 +240,7 @@ class WebView final : public StarComponent {
     registerProperty(collisionCfg_);
     registerProperty(pageDir_);
     registerProperty(libraryDir_);
+    registerProperty(allowedHosts_);
   }
   void addResultFields(nlohmann::json& fields) override { fields["web_view_url"] = view_.url(); }
 
@@ -270,9 +274,14 @@ class WebView final : public StarComponent {
                                   "the page's sources (empty: Components/WebView/page)"};
   VProperty<std::string> libraryDir_{"LibraryDir", "", "",
                                      "the page's npm packages (empty: build/web/node_modules)"};
+  VProperty<std::string> allowedHosts_{
+      "AllowedHosts", "", "",
+      "names (space separated) besides 127.0.0.1, localhost and [::1] by which browsers may reach "
+      "the view, e.g. this machine's name when Address is 0.0.0.0; a request whose Host header "
+      "names none of them is refused"};
   WebViewActivity view_{*this,
                         {address_, port_, token_, tokenFile_, maxPages_, maxRate_, answerTimeout_,
-                         kinematicsCfg_, collisionCfg_, pageDir_, libraryDir_}};
+                         kinematicsCfg_, collisionCfg_, pageDir_, libraryDir_, allowedHosts_}};
 };
 
 }  // namespace star::web_view

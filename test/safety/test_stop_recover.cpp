@@ -171,9 +171,10 @@ TEST(StopCommand, ATrajectoryArrivingInTheStopsCycleIsCancelledEvenIfIssuedAfter
   rig.expectCancelled(id, before);
 }
 
-// The stop's stamp is the fence: a command issued at or before it is cancelled when it arrives
-// later (an Execute still being planned, or crossing a transport); one issued just after runs.
-TEST(StopCommand, CancelsWhatWasIssuedUpToItsStampAndNothingIssuedAfter) {
+// The fence is the stop's stamp plus one period (two requests that close may arrive in either
+// order): a command issued up to it is cancelled when it arrives later (an Execute still being
+// planned, or crossing a transport); one issued just after the fence runs.
+TEST(StopCommand, CancelsWhatWasIssuedUpToOnePeriodAfterItAndNothingLater) {
   CommandRig rig;
   ASSERT_TRUE(rig.configure().ok());
   ASSERT_TRUE(rig.start().ok());
@@ -181,15 +182,16 @@ TEST(StopCommand, CancelsWhatWasIssuedUpToItsStampAndNothingIssuedAfter) {
   const double stoppedAt = rig.now();
   rig.stopIssuedAt(stoppedAt);
   rig.step(0.02);  // the driver has taken the stop; the commands come in later cycles
-  for (const double issued : {stoppedAt - 0.5, stoppedAt - 1e-6, stoppedAt}) {
-    SCOPED_TRACE("issued " + std::to_string(stoppedAt - issued) + " s before the stop");
+  const double fence = stoppedAt + 0.01;  // JointControlActivity's period
+  for (const double issued : {stoppedAt - 0.5, stoppedAt, stoppedAt + 0.005, fence}) {
+    SCOPED_TRACE("issued " + std::to_string(issued - stoppedAt) + " s after the stop");
     const ArmCallCounts before = rig.counts();
     const uint64_t id = rig.publishIssuedAt(issued);
     rig.step(0.1);
     rig.expectCancelled(id, before);
   }
   const ArmCallCounts before = rig.counts();
-  const uint64_t after = rig.publishIssuedAt(stoppedAt + 1e-6);  // just after: accepted
+  const uint64_t after = rig.publishIssuedAt(fence + 1e-6);  // just after the fence: accepted
   auto done = rig.waitForStatus(after);
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(done->state, State::Done) << done->reason;
@@ -201,7 +203,7 @@ TEST(StopCommand, FromAClockAheadCancelsNothingIssuedAfterItReachedTheDriver) {
   ASSERT_TRUE(rig.configure().ok());
   ASSERT_TRUE(rig.start().ok());
   rig.stopIssuedAt(rig.now() + 100);  // a sender whose clock is 100 s ahead
-  rig.step(0.02);
+  rig.step(0.05);  // past the fence the driver sets: its own time of reading, plus a period
   const uint64_t id = rig.publishIssuedAt(rig.now());
   auto done = rig.waitForStatus(id);
   ASSERT_TRUE(done.has_value());

@@ -3,7 +3,7 @@
 # libraries come from scripts/setup.sh's npm ci in build/web. One browser at a time: on two
 # cores a second one would make the timings of the first meaningless.
 find_program(STAR_NODE node PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(suite page motion security reconnect ros)
+foreach(suite page motion security reconnect ros stop)
   add_test(NAME web.${suite}
     COMMAND ${STAR_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.test.mjs)
   set_tests_properties(web.${suite} PROPERTIES
@@ -12,3 +12,5 @@ foreach(suite page motion security reconnect ros)
 endforeach()
 # The view over ROS also needs the master that test-all starts.
 set_tests_properties(web.ros PROPERTIES LABELS "web;ros")
+# Stop under races and load is a safety property as much as a page's.
+set_tests_properties(web.stop PROPERTIES LABELS "web;safety")

@@ -76,12 +76,22 @@ test('bad goals are refused with the field named', async () => {
   for (const [body, why] of [
     [{ ...GOAL, x: 'a' }, /'x' must be a number/],
     [{ ...GOAL, motion: 'CIRCLE' }, /'motion' must be/],
-    [{ ...GOAL, speed_scale: 2 }, /'speed_scale' must be a number in \(0, 1\]/],
+    [{ ...GOAL, speed_scale: 2 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
+    // Just outside the bounds, and the tiny scales that once gave a plan of no finite duration.
+    [{ ...GOAL, speed_scale: 0.009999999 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
+    [{ ...GOAL, speed_scale: 1.000000001 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
+    [{ ...GOAL, speed_scale: 5e-324 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
+    [{ ...GOAL, speed_scale: 1e-9 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
   ]) {
     const r = await send(deployment.base, '/api/plan', body, web.TOKEN);
     assert.equal(r.status, 400);
     assert.match((await r.json()).error, why);
   }
+  // Just inside: the slowest scale plans, with a finite duration.
+  const slowest = await send(deployment.base, '/api/plan', { ...GOAL, speed_scale: 0.01 }, web.TOKEN);
+  assert.equal(slowest.status, 200, await slowest.clone().text());
+  const plan = await slowest.json();
+  assert.ok(Number.isFinite(plan.trajectory.points.at(-1).t), JSON.stringify(plan).slice(0, 200));
   const garbage = await fetch(`${deployment.base}/api/plan`, {
     method: 'POST', headers: { 'X-Star-Token': web.TOKEN }, body: '{"x": [}' });
   assert.equal(garbage.status, 400);

@@ -145,7 +145,9 @@ function updateButtons() {
 }
 
 function connect() {
-  const events = new EventSource('/api/events');
+  // With the token the stream may use the streams kept for token holders: pages opened by
+  // others without it cannot lock this one out.
+  const events = new EventSource(view.token ? `/api/events?token=${encodeURIComponent(view.token)}` : '/api/events');
   events.onopen = () => {
     view.connected = true;
     $('connection').textContent = 'connected';
