@@ -100,8 +100,6 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   if (out.duration() <= 0)
     return Status::Failure("the tool is already at the target: there is no motion to make");
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
-  // guard: plan-duration-finite
-  if (!std::isfinite(out.duration())) return Status::Failure("the motion's duration is not finite");
   out.command_id = cmd.id;
   out.issued_at = cmd.issued_at;
   return Status::Ok();
