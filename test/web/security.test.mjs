@@ -120,3 +120,45 @@ test('a deployment without a fixed token makes a random one and prints it with t
     await web.stopDeployment(other);
   }
 });
+
+test('a token file that another user owns, that others may read, or that is no regular file is refused, as ssh refuses such keys', async () => {
+  const { mkdtempSync, writeFileSync, chmodSync, chownSync, symlinkSync } = await import('node:fs');
+  const { execFileSync, spawnSync } = await import('node:child_process');
+  const os = await import('node:os');
+  const path = await import('node:path');
+  const dir = mkdtempSync(path.join(os.tmpdir(), 'star-token-'));
+  const token = 'a-token-of-the-attackers-0123';
+  const file = name => path.join(dir, name);
+  writeFileSync(file('others'), `${token}\n`, { mode: 0o600 });
+  chownSync(file('others'), 65534, 65534);  // nobody's: the tests run as root
+  writeFileSync(file('readable'), `${token}\n`, { mode: 0o600 });
+  chmodSync(file('readable'), 0o644);
+  writeFileSync(file('group'), `${token}\n`, { mode: 0o600 });
+  chmodSync(file('group'), 0o620);
+  execFileSync('mkfifo', [file('fifo')]);
+  symlinkSync(file('readable'), file('link'));
+  for (const [name, why] of [
+    ['others', /is owned by uid 65534, not by this user \(uid 0\)/],
+    ['readable', /has mode 0644: others may read or change it/],
+    ['group', /has mode 0620/],
+    ['fifo', /is not a regular file/],
+    ['link', /cannot open .*link'/],
+  ]) {
+    const run = spawnSync(path.join(web.BUILD_DIR, 'bin', 'star-deploy'),
+      [path.join(web.SOURCE_DIR, 'cfg', 'deployments', 'prob3_sim_view.xml'),
+        '--set', 'WebView.Port=0', '--set', `WebView.TokenFile=${file(name)}`],
+      { encoding: 'utf8', timeout: 30000 });
+    assert.match(run.stderr, why, `${name}: ${run.stderr}`);
+    assert.doesNotMatch(run.stderr, /web view: open/, `${name}: the view started`);
+    assert.equal(run.status, 2, `${name}: a configuration error, before anything starts`);
+  }
+  // Just inside: the user's own file, mode 0600, is used.
+  writeFileSync(file('mine'), `${token}\n`, { mode: 0o600 });
+  const ok = await web.startDeployment({ token: null, sets: [`WebView.TokenFile=${file('mine')}`, 'WebView.Port=0'],
+    ready: /web view: open (http:\/\/\S+)/ });
+  try {
+    assert.equal(new URL(ok.match[1]).searchParams.get('token'), token);
+  } finally {
+    await web.stopDeployment(ok);
+  }
+});
