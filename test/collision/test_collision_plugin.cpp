@@ -256,6 +256,20 @@ TEST(CollisionPlugin, BadSceneFilesNameTheFileTheLineAndTheKey) {
       {"<scene>\n<box name=\"a\" size=\"1 1 1\" xyz=\"nan 0 0\"/>\n</scene>", "attribute 'xyz'", 2},
       {"<scene>\n<box name=\"a\"\n</scene>", "malformed XML", 2},
       {"<obstacles/>", "root element must be <scene>", 1},
+      // Nested or misplaced elements, and sizes and places beyond the cell (their squares
+      // overflow near 1e154): just past the bound of 1000 m as well as far past it.
+      {"<scene>\n<box name=\"a\" size=\"1 1 1\">\n<box name=\"b\" size=\"1 1 "
+       "1\"/>\n</box>\n</scene>",
+       "<box> inside <box name=\"a\">", 3},
+      {"<scene>\n<box name=\"a\" size=\"1e154 1e154 1e154\"/>\n</scene>", "is beyond 1000 m", 2},
+      {"<scene>\n<box name=\"a\" size=\"1 1000.001 1\"/>\n</scene>", "'size': 1000", 2},
+      {"<scene>\n<sphere name=\"a\" radius=\"1e200\"/>\n</scene>", "is beyond 1000 m", 2},
+      {"<scene>\n<cylinder name=\"a\" radius=\"0.1\" length=\"1e9\"/>\n</scene>",
+       "is beyond 1000 m", 2},
+      {"<scene>\n<box name=\"a\" size=\"1 1 1\" xyz=\"0 -1000.001 0\"/>\n</scene>",
+       "attribute 'xyz'", 2},
+      {"<scene>\n<halfspace name=\"a\" normal=\"0 0 1\" offset=\"-1e6\"/>\n</scene>",
+       "attribute 'offset'", 2},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const std::string file = writeFile("bad_scene_" + std::to_string(i) + ".xml", cases[i].body);
@@ -269,6 +283,15 @@ TEST(CollisionPlugin, BadSceneFilesNameTheFileTheLineAndTheKey) {
   auto missing = loadCollision({{"Scene", "/nonexistent/scene.xml"}});
   ASSERT_FALSE(missing.status.ok());
   EXPECT_THAT(missing.status.message(), HasSubstr("/nonexistent/scene.xml"));
+}
+
+TEST(CollisionPlugin, SceneSizesAndPlacesAtTheCellsBoundAreTaken) {
+  const std::string file =
+      writeFile("edge_scene.xml",
+                sceneWith("  <box name=\"far\" size=\"1000 1000 1\" xyz=\"0 0 -1000\"/>\n"
+                          "  <sphere name=\"wide\" radius=\"1000\" xyz=\"0 1000 -1000\"/>\n"));
+  auto loaded = loadCollision({{"Scene", file}});
+  EXPECT_TRUE(loaded.status.ok()) << loaded.status.message();
 }
 
 std::string shippedUrdf() {
@@ -298,6 +321,37 @@ TEST(CollisionPlugin, AUrdfWithoutCollisionShapesIsAClearError) {
   ASSERT_FALSE(meshed.status.ok());
   EXPECT_THAT(meshed.status.message(), HasSubstr("link 'prob3_flange'"));
   EXPECT_THAT(meshed.status.message(), HasSubstr("is a mesh"));
+}
+
+// urdfdom leaves out a <collision> it cannot read, with only a line on stderr: the model would
+// miss that part of the arm, and a pose touching it would be called clear. Refused instead,
+// naming the link and the lines of its <collision> elements.
+TEST(CollisionPlugin, ACollisionElementUrdfdomCannotReadIsRefusedNamingItsLink) {
+  const std::string good = "<box size=\"0.21 0.22 0.10\"/>";  // base_link's second shape
+  for (const std::string& bad :
+       {std::string("<box size=\"nan 0.22 0.10\"/>"), std::string("<box size=\"inf 0.22 0.10\"/>"),
+        std::string("<sphere radius=\"nan\"/>"), std::string("")}) {
+    SCOPED_TRACE(bad.empty() ? "an empty <geometry>" : bad);
+    std::string urdf = shippedUrdf();
+    const size_t at = urdf.find(good);
+    ASSERT_NE(at, std::string::npos);
+    urdf.replace(at, good.size(), bad);
+    const std::string file = writeFile("dropped.urdf", urdf);
+    auto loaded = loadCollision({{"Urdf", file}});
+    ASSERT_FALSE(loaded.status.ok()) << "built with " << (loaded.c ? "a shape fewer" : "?");
+    EXPECT_THAT(loaded.status.message(), HasSubstr(file));
+    EXPECT_THAT(loaded.status.message(), HasSubstr("link 'base_link' has 3 <collision> elements"));
+    EXPECT_THAT(loaded.status.message(), HasSubstr("lines 21, 30, 39"));
+  }
+  // And an origin that is not finite.
+  std::string urdf = shippedUrdf();
+  const std::string origin = "<origin xyz=\"0 0 0.151\" rpy=\"0 0 0\"/>";
+  const size_t at = urdf.find(origin);
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, origin.size(), "<origin xyz=\"0 nan 0.151\" rpy=\"0 0 0\"/>");
+  auto loaded = loadCollision({{"Urdf", writeFile("nan_origin.urdf", urdf)}});
+  ASSERT_FALSE(loaded.status.ok());
+  EXPECT_THAT(loaded.status.message(), HasSubstr("link 'base_link'"));
 }
 
 TEST(CollisionPlugin, ItsChainMustBeTheKinematics) {

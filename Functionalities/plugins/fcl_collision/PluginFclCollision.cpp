@@ -8,10 +8,12 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <variant>
 
@@ -19,6 +21,7 @@
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
+#include "star/XmlFile.hpp"
 #include "star/kinematics/UrdfChain.hpp"
 
 namespace star {
@@ -558,14 +561,53 @@ Status PluginFclCollision::setup() {
   return Status::Ok();
 }
 
+// The lines of the <collision> elements of each <link> in the file, read as XML (not through
+// urdfdom, which leaves out those it cannot read).
+static Expected<std::map<std::string, std::vector<int>>> collisionLines(
+    const std::string& urdfPath) {
+  tinyxml2::XMLDocument doc;
+  if (Status s = loadXmlFile(doc, urdfPath); !s) return s.prefixed("URDF");
+  std::map<std::string, std::vector<int>> out;
+  const tinyxml2::XMLElement* robot = doc.RootElement();
+  for (const tinyxml2::XMLElement* link = robot ? robot->FirstChildElement("link") : nullptr; link;
+       link = link->NextSiblingElement("link")) {
+    const char* name = link->Attribute("name");
+    if (!name) continue;
+    std::vector<int>& lines = out[name];
+    for (const tinyxml2::XMLElement* c = link->FirstChildElement("collision"); c;
+         c = c->NextSiblingElement("collision"))
+      lines.push_back(c->GetLineNum());
+  }
+  return out;
+}
+
 Status PluginFclCollision::loadShapes(const std::string& urdfPath,
                                       const std::vector<std::string>& links) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
   if (!model) return Status::Failure("URDF " + urdfPath + ": urdfdom could not parse it");
+  const Expected<std::map<std::string, std::vector<int>>> written = collisionLines(urdfPath);
+  if (!written) return written.status();
   const double pad = padding_();
   for (size_t l = 0; l < links.size(); ++l) {
     urdf::LinkConstSharedPtr link = model->getLink(links[l]);
     if (!link) continue;
+    // urdfdom drops a <collision> it cannot read (a NaN size, an empty <geometry>) with a line
+    // on stderr and builds the link without it: a pose touching that part would be called
+    // clear. Every <collision> of the file is in the model, or the model is refused.
+    const auto lines = written->find(links[l]);
+    const size_t inFile = lines == written->end() ? 0 : lines->second.size();
+    if (link->collision_array.size() != inFile) {
+      std::string at;
+      if (lines != written->end())
+        for (int line : lines->second) at += (at.empty() ? "" : ", ") + std::to_string(line);
+      return Status::Failure(
+          "URDF " + urdfPath + ": link '" + links[l] + "' has " + std::to_string(inFile) +
+          " <collision> elements (lines " + at + ") but urdfdom read " +
+          std::to_string(link->collision_array.size()) +
+          ": at least one of them is not valid (a size, radius or origin that is not a "
+          "finite number, or an empty <geometry>); the collision model would "
+          "miss it");
+    }
     int body = -1;
     int k = 0;
     for (const urdf::CollisionSharedPtr& col : link->collision_array) {

@@ -14,6 +14,8 @@ namespace {
 
 using tinyxml2::XMLElement;
 
+constexpr double kMaxExtent = 1000;  // m
+
 struct Reader {
   std::string file;
 
@@ -52,6 +54,20 @@ struct Reader {
     for (size_t i = 0; i < count; ++i)
       if (!(v[i] > 0))
         return xmlFailure(file, e, where(e) + ": attribute '" + key + "': values must be > 0");
+    return Status::Ok();
+  }
+
+  // A scene is a robot's cell: a size or a position past kMaxExtent is a typo, and squares of
+  // values near 1e154 overflow the distance computations (a box of 1e154 m around the arm was
+  // once taken for a start collision the motion moves apart from).
+  Status withinCell(const XMLElement* e, const char* key, const double* v, size_t count) const {
+    for (size_t i = 0; i < count; ++i)
+      if (!(std::fabs(v[i]) <= kMaxExtent)) {
+        std::ostringstream os;
+        os << where(e) << ": attribute '" << key << "': " << v[i] << " m is beyond " << kMaxExtent
+           << " m (a scene describes the robot's cell)";
+        return xmlFailure(file, e, os.str());
+      }
     return Status::Ok();
   }
 
@@ -94,12 +110,22 @@ struct Reader {
           "unknown element <" + tag + "> in <scene> (expected box, cylinder, sphere, halfspace)");
     }
     if (!s) return s;
+    if (const XMLElement* inner = e->FirstChildElement())
+      return xmlFailure(file, inner,
+                        "<" + std::string(inner->Name()) + "> inside " + where(e) +
+                            ": obstacles are elements of <scene> itself, and hold none");
     o.name = e->Attribute("name");
     if (o.name.empty()) return xmlFailure(file, e, where(e) + ": attribute 'name' is empty");
     if (o.kind != Obstacle::Kind::HalfSpace) {
       if (Status p = numbers(e, "xyz", 3, o.xyz.data(), false); !p) return p;
       if (o.kind != Obstacle::Kind::Sphere)
         if (Status p = numbers(e, "rpy", 3, o.rpy.data(), false); !p) return p;
+      if (Status p = withinCell(e, "size", o.size.data(), o.kind == Obstacle::Kind::Box ? 3 : 2);
+          !p)
+        return p;
+      if (Status p = withinCell(e, "xyz", o.xyz.data(), 3); !p) return p;
+    } else if (Status p = withinCell(e, "offset", &o.offset, 1); !p) {
+      return p;
     }
     return Status::Ok();
   }
