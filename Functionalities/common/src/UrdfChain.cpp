@@ -178,6 +178,12 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
                              (t < 7 ? kinds[t] : "of an unknown type") +
                              "; the kinematics plugins take revolute and fixed joints only");
     }
+    // A mimic joint follows another one; planned as a free joint, it would be sent where the
+    // robot cannot put it.
+    if (uj && uj->mimic)
+      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
+                             "' mimics joint '" + uj->mimic->joint_name +
+                             "'; the kinematics plugins take independent joints only");
     if (!fixed) {
       if (!uj || !uj->limits)
         return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
