@@ -79,12 +79,28 @@ class ToolInputCommandActivity final : public SporadicActivity {
       return Status::Failure("nothing subscribes to topic '" + command_.topic() +
                              "' (port tool_command, transport inprocess): no component of this "
                              "deployment takes the goals");
+    warnOfDegrees();
     waitForDriver();
     return Status::Ok();
   }
 
  private:
   enum class Phase { WaitingForDriver, WaitingForSubscriber, WaitingForAnswer, Moving };
+
+  // ToolEnd's angles are radians; 180 reads as 180 rad, which wraps to a real orientation and
+  // would be driven to without a word. An angle beyond 2 pi is said to be one (as star-kinematics
+  // fk says of joints).
+  void warnOfDegrees() {
+    for (size_t i = 0; i < p_.toolEnd().size(); ++i) {
+      const PoseRPY& g = p_.toolEnd()[i];
+      if (std::fabs(g.roll) > 2 * M_PI || std::fabs(g.pitch) > 2 * M_PI ||
+          std::fabs(g.yaw) > 2 * M_PI)
+        logger()->warn(
+            "ToolEnd goal {}: roll {} pitch {} yaw {} rad: angles beyond 2 pi, degrees given "
+            "where radians are expected?",
+            i + 1, g.roll, g.pitch, g.yaw);
+    }
+  }
 
   // The driver's first status says it is ready; until then, at most DriverTimeout.
   void waitForDriver() {

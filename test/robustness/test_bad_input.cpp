@@ -503,4 +503,21 @@ TEST(IkZeroSeed, SaysTheSeedIsWeakAndWhatToDo) {
   EXPECT_THAT(error, Not(HasSubstr("out of reach")));
 }
 
+// ToolEnd takes radians: a goal written in degrees ("180 0 180") is warned about, naming the goal,
+// as star-kinematics fk warns of joints beyond 2 pi; one in radians is not.
+TEST(ToolEndInDegrees, IsWarnedAboutNamingTheGoal) {
+  ProgramRun degrees = deploy(
+      {STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml", "--clock", "simulated", "--set",
+       "ToolInput.ToolEnd=0.30 0.20 0.25 3.14159265 0 3.14159265; 0.30 0.20 0.25 180 0 180"});
+  EXPECT_THAT(degrees.all(),
+              HasSubstr("ToolEnd goal 2: roll 180 pitch 0 yaw 180 rad: angles beyond 2 pi, "
+                        "degrees given where radians are expected?"));
+  EXPECT_THAT(degrees.all(), Not(HasSubstr("ToolEnd goal 1:")));
+  // Just inside 2 pi: no warning.
+  ProgramRun radians =
+      deploy({STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml", "--clock", "simulated", "--set",
+              "ToolInput.ToolEnd=0.30 0.20 0.25 6.28 0 3.14159265"});
+  EXPECT_THAT(radians.all(), Not(HasSubstr("degrees given")));
+}
+
 }  // namespace
