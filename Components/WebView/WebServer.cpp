@@ -106,9 +106,12 @@ Status WebServer::start(const WebServerConfig& config) {
       {"X-Frame-Options", "DENY"},  // no page of another site can frame Execute
       {"X-Content-Type-Options", "nosniff"},
       {"Cache-Control", "no-store"},
-      // Nothing from anywhere but this server (the import map is the one inline script).
+      // Nothing from anywhere but this server, and no inline script but the page's import map
+      // (Chromium reads none from a file): the sha256 of its text in page/index.html, which
+      // web.page checks against the file.
       {"Content-Security-Policy",
-       "default-src 'self'; script-src 'self' 'unsafe-inline'; style-src 'self' 'unsafe-inline'; "
+       "default-src 'self'; "
+       "script-src 'self' 'sha256-2LGvtskrILtACfxnjqyZPCGND+VdbK27rpSm6lVG1FM='; "
        "img-src 'self' data: blob:; connect-src 'self'; frame-ancestors 'none'"},
   });
   routes();

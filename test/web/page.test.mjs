@@ -2,6 +2,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import * as web from './support.mjs';
 
@@ -72,4 +74,35 @@ test('the tcp of the page model equals the kinematics plugin FK within 1 mm', as
     const d = Math.hypot(...tcp.map((x, i) => x - fk.position[i]));
     assert.ok(d < 0.001, `q = ${q}: the page's tcp ${tcp} is ${(1000 * d).toFixed(3)} mm from FK ${fk.position}`);
   }
+});
+
+// No inline script runs but the import map, which its hash allows: an injected <script> would
+// not. The hash is the one of the file's import map (an edit of it needs WebServer.cpp's too).
+test('the Content-Security-Policy allows no inline script but the import map', async () => {
+  const res = await fetch(`${ctx.deployment.base}/`);
+  const csp = res.headers.get('content-security-policy');
+  const directives = Object.fromEntries(csp.split(';').map(d => d.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+  assert.deepEqual(directives['default-src'], ["'self'"]);
+  assert.ok(!csp.includes("'unsafe-inline'"), csp);
+  assert.ok(!csp.includes("'unsafe-eval'"), csp);
+  const html = readFileSync(path.join(web.SOURCE_DIR, 'Components', 'WebView', 'page', 'index.html'), 'utf8');
+  const maps = [...html.matchAll(/<script type="importmap">([\s\S]*?)<\/script>/g)];
+  assert.equal(maps.length, 1);
+  const hash = `'sha256-${createHash('sha256').update(maps[0][1]).digest('base64')}'`;
+  assert.deepEqual(directives['script-src'], ["'self'", hash],
+    `script-src must be 'self' ${hash} (the import map of index.html): put that hash in WebServer.cpp`);
+  assert.equal((await (await fetch(`${ctx.deployment.base}/view.js`)).headers.get('content-security-policy')), csp);
+  // The page (loaded in the first test) runs, and an inline script added to it does not.
+  const { page, problems } = ctx.view;
+  const ran = await page.evaluate(async () => {
+    const s = document.createElement('script');
+    s.textContent = 'window.injected = true;';
+    const refused = new Promise(r => document.addEventListener('securitypolicyviolation',
+      e => r(e.violatedDirective), { once: true }));
+    document.head.appendChild(s);
+    return { injected: window.injected === true, refused: await refused };
+  });
+  assert.deepEqual(ran, { injected: false, refused: 'script-src-elem' });
+  const others = problems.filter(p => !p.includes('window.injected') && !/Content Security Policy/.test(p));
+  assert.deepEqual(others, []);
 });

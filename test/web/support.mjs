@@ -199,3 +199,17 @@ export function deploymentWithView(options = {}) {
   });
   return ctx;
 }
+
+// openView with the page's viewport set before it loads (a phone's: `{ width: 390, height:
+// 844, isMobile: true, hasTouch: true }`), as a phone's browser would open it.
+export async function openViewAt(browser, url, viewport) {
+  const page = await browser.newPage();
+  await page.setViewport(viewport);
+  const problems = [];
+  page.on('console', m => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', e => problems.push(`page error: ${e.message}`));
+  await page.goto(url, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.starView && window.starView.ready && window.starView.q,
+    { timeout: 60000, polling: 100 });
+  return { page, problems };
+}

@@ -21,7 +21,13 @@ export class JointPlots {
     this.positions = make(positionsEl, 'rad');
     this.velocities = make(velocitiesEl, 'rad/s');
     this.dirty = false;
-    setInterval(() => this.redraw(), 200);
+    this.timer = setInterval(() => this.redraw(), 200);
+  }
+
+  destroy() {
+    clearInterval(this.timer);
+    this.positions.destroy();
+    this.velocities.destroy();
   }
 
   add(stamp, q, v) {

@@ -3,6 +3,9 @@
 // Z is up, as in the robot's base frame, which is the world frame here.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { Line2 } from 'three/examples/jsm/lines/Line2.js';
+import { LineGeometry } from 'three/examples/jsm/lines/LineGeometry.js';
+import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
 import URDFLoader from 'urdf-loader';
 
 // RPY about the fixed x, y, z axes, x first: R = Rz(yaw) Ry(pitch) Rx(roll), three's 'ZYX'.
@@ -40,8 +43,11 @@ export class Scene3D {
     this.scene.add(grid);
     this.scene.add(new THREE.AxesHelper(0.15));
 
-    this.planLine = this.makeLine(0x1b9e3e, 3);
-    this.traceLine = this.makeLine(0xe07b00, 2);
+    // WebGL draws GL lines 1 px wide whatever linewidth says: Line2 has a width in pixels. Both
+    // are drawn over the arm (no depth test), or the tool hides the path it is about to take.
+    this.planLine = this.makeLine(0x1b9e3e, 7, 1);
+    this.traceLine = this.makeLine(0xe07b00, 2.5, 2);
+    this.planPoints = 0;
     this.trace = [];
     this.goal = new THREE.AxesHelper(0.08);
     this.goal.visible = false;
@@ -53,12 +59,22 @@ export class Scene3D {
     this.resize();
   }
 
-  makeLine(color, width) {
-    const line = new THREE.Line(new THREE.BufferGeometry(),
-      new THREE.LineBasicMaterial({ color, linewidth: width }));
+  makeLine(color, width, order) {
+    const line = new Line2(new LineGeometry(),
+      new LineMaterial({ color, linewidth: width, depthTest: false, depthWrite: false }));
+    line.renderOrder = order;
     line.frustumCulled = false;
+    line.visible = false;
     this.scene.add(line);
     return line;
+  }
+
+  setLine(line, points) {
+    line.geometry.dispose();
+    line.geometry = new LineGeometry();
+    // A Line2 needs two points at least.
+    line.visible = points.length >= 2;
+    if (line.visible) line.geometry.setPositions(points.flatMap(p => [p.x, p.y, p.z]));
   }
 
   resize() {
@@ -84,10 +100,15 @@ export class Scene3D {
   loadRobot(urdfText, info) {
     const loader = new URDFLoader();
     loader.parseCollision = false;
-    this.robot = loader.parse(urdfText);
+    const robot = loader.parse(urdfText);
+    if (!robot.links[info.tip_link]) throw new Error(`the URDF has no link '${info.tip_link}'`);
+    if (this.robot) this.scene.remove(this.robot);
+    this.robot = robot;
+    // Hidden until the first joint_state: the arm is never drawn in a pose it is not in.
+    this.robot.visible = false;
+    this.posed = false;
     this.tipLink = info.tip_link;
     this.baseLink = info.base_link;
-    if (!this.robot.links[this.tipLink]) throw new Error(`the URDF has no link '${this.tipLink}'`);
     // The chain's joints from base to tip, in order: the order of the driver's joint vectors.
     this.chain = [];
     for (let o = this.robot.links[this.tipLink]; o && o !== this.robot; o = o.parent) {
@@ -105,7 +126,27 @@ export class Scene3D {
     // setJointValue says whether the joint changed: an arm at rest costs no frame.
     let changed = false;
     q.forEach((v, i) => { if (this.chain[i] && this.chain[i].setJointValue(v)) changed = true; });
+    if (!this.posed) {
+      this.posed = true;
+      this.robot.visible = true;
+      changed = true;
+    }
     if (changed) this.render();
+  }
+
+  // The tool's pose [x, y, z, roll, pitch, yaw] in the base frame from the loaded URDF's link
+  // frames for joints q; the model goes on showing the joints it showed.
+  poseFor(q) {
+    const shown = this.chain.map(j => j.angle);
+    this.setJoints(q);
+    this.robot.updateMatrixWorld(true);
+    const base = this.robot.links[this.baseLink] || this.robot;
+    const m = new THREE.Matrix4().copy(base.matrixWorld).invert()
+      .multiply(this.robot.links[this.tipLink].matrixWorld);
+    const p = new THREE.Vector3().setFromMatrixPosition(m);
+    const e = new THREE.Euler().setFromRotationMatrix(m, 'ZYX');
+    this.setJoints(shown);
+    return [p.x, p.y, p.z, e.x, e.y, e.z];
   }
 
   // The tool's position from the loaded URDF's link frames for joints q (the model then shows
@@ -118,10 +159,10 @@ export class Scene3D {
   }
 
   showPlan(tcpPath, goal) {
-    this.planLine.geometry.dispose();
-    this.planLine.geometry = new THREE.BufferGeometry().setFromPoints(
-      tcpPath.map(p => new THREE.Vector3(p[0], p[1], p[2])));
+    this.setLine(this.planLine, tcpPath.map(p => new THREE.Vector3(p[0], p[1], p[2])));
+    this.planPoints = tcpPath.length;
     if (goal) this.showGoal(goal.xyz, goal.rpy);
+    else if (tcpPath.length === 0) this.goal.visible = false;
     this.render();
   }
 
@@ -134,8 +175,7 @@ export class Scene3D {
 
   clearTrace() {
     this.trace = [];
-    this.traceLine.geometry.dispose();
-    this.traceLine.geometry = new THREE.BufferGeometry();
+    this.setLine(this.traceLine, this.trace);
     this.render();
   }
 
@@ -143,8 +183,7 @@ export class Scene3D {
     const last = this.trace[this.trace.length - 1];
     if (last && last.distanceToSquared(new THREE.Vector3(...p)) < 1e-8) return;
     this.trace.push(new THREE.Vector3(p[0], p[1], p[2]));
-    this.traceLine.geometry.dispose();
-    this.traceLine.geometry = new THREE.BufferGeometry().setFromPoints(this.trace);
+    this.setLine(this.traceLine, this.trace);
     this.render();
   }
 
@@ -155,6 +194,10 @@ export class Scene3D {
     const material = new THREE.MeshStandardMaterial({
       color: 0xb04a4a, transparent: true, opacity: 0.45, side: THREE.DoubleSide,
     });
+    for (const old of [...this.obstacles.children]) {
+      this.obstacles.remove(old);
+      old.geometry.dispose();
+    }
     const names = [];
     for (const el of doc.documentElement ? doc.documentElement.children : []) {
       const xyz = numbers(el.getAttribute('xyz'), 3, [0, 0, 0]);
