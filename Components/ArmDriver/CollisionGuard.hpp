@@ -26,6 +26,12 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
                        const std::vector<double>& q, const Transform3D& target, double step,
                        manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
 
+// Ok unless the tool point of `target` lies inside an obstacle of c's scene (the table's
+// half-space, a box, a cylinder, a sphere): then "the goal ... is under the table 'table'" or
+// "... inside the box 'crate'", before any IK is tried (which would only say it found no
+// solution).
+Status goalInsideObstacle(const CollisionInterface& c, const Transform3D& target);
+
 // The driver's last guard, for JointControlActivity: remembers what the running trajectory
 // may leave, and checks setpoints without allocating (unless it refuses).
 class SetpointGuard {

@@ -15,6 +15,8 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerProperty(staleAfter_);
   registerProperty(jointMotionStep_);
   registerProperty(startTolerance_);
+  registerProperty(atTargetPosition_);
+  registerProperty(atTargetOrientation_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
   registerSubscriber(command_, [](VariantActivity* va) {
@@ -50,8 +52,38 @@ Status ToolControlActivity::readJoints() {
   return Status::Ok();
 }
 
+bool ToolControlActivity::atTarget(const Transform3D& target) const {
+  // A joint slower than this counts as still (the driver's default SettleVelocity): a tool
+  // passing through the target on another motion is not there.
+  constexpr double kStill = 1e-3;  // rad/s
+  for (double v : lastJointState_.velocities)
+    if (!(std::fabs(v) <= kStill)) return false;
+  return positionDistance(here_, target) <= atTargetPosition_() &&
+         rotationDistance(here_, target) <= atTargetOrientation_();
+}
+
+Status ToolControlActivity::answerAtTarget(const manipulation_msgs::ToolMotionCommand& cmd) {
+  std::ostringstream os;
+  os << "the tool is already at the target (" << 1000 * positionDistance(here_, cmd.target)
+     << " mm, " << rotationDistance(here_, cmd.target) << " rad away; AtTargetPositionTolerance "
+     << atTargetPosition_() << " m, AtTargetOrientationTolerance " << atTargetOrientation_()
+     << " rad)";
+  if (cmd.mode == manipulation_msgs::ToolMotionCommand::Mode::PlanOnly)
+    return Status::Failure(os.str() + ": there is no motion to plan");
+  logger()->info("command {}: {}: done, nothing moved", cmd.id, os.str());
+  manipulation_msgs::ArmStatus status;
+  status.state = manipulation_msgs::ArmStatus::State::Done;
+  status.command_id = cmd.id;
+  status.tcp = here_;
+  status.joints = lastJointState_.positions;
+  status.progress = 1;
+  status.distance_to_goal_m = positionDistance(here_, cmd.target);
+  status_.write(status);
+  return Status::Ok();
+}
+
 Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
-                                 manipulation_msgs::JointTrajectory& out) {
+                                 manipulation_msgs::JointTrajectory& out, bool& atTarget) {
   ArmKinematicsInterface& k = kinematics_.get();
   if (Status why = readJoints(); !why) return why;
   const std::vector<double>& q = lastJointState_.positions;
@@ -69,9 +101,14 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
     return Status::Failure(os.str());
   }
 
-  Transform3D here;
+  Transform3D& here = here_;
   if (auto r = k.computeDirectKinematics(q, here); !r.ok())
     return Status::Failure("FK: " + r.message);
+  // Not a guard (the IK and the collision check refuse such a goal too), but their words
+  // would be "did not converge" instead of where the goal is.
+  if (Status inside = goalInsideObstacle(collision_.get(), cmd.target); !inside) return inside;
+  atTarget = this->atTarget(cmd.target);
+  if (atTarget) return Status::Ok();
   if (cmd.motion == manipulation_msgs::ToolMotionCommand::Motion::Linear) {
     const LinearTrajectoryResult r = k.computeLinearTrajectory(here, cmd.target, out, q);
     if (!r.ok()) {
@@ -95,10 +132,12 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
       return why;
     out.straight_line = false;
   }
-  // A goal where the tool already is plans to points all at time 0, which the driver would
-  // refuse later for a reason that says nothing to the user.
+  // A goal within rounding of the tool plans to points all at time 0, which the driver would
+  // refuse later for a reason that says nothing to the user. At rest it was answered above.
   if (out.duration() <= 0)
-    return Status::Failure("the tool is already at the target: there is no motion to make");
+    return Status::Failure(
+        "the plan to the target has no motion (the tool is within rounding of it, but the arm is "
+        "not at rest or the AtTarget tolerances are finer than that): nothing to send");
   if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
   out.command_id = cmd.id;
   out.issued_at = cmd.issued_at;
@@ -108,7 +147,9 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
 Status ToolControlActivity::planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd) {
   using Mode = manipulation_msgs::ToolMotionCommand::Mode;
   manipulation_msgs::PlannedTrajectory p;
-  if (Status why = plan(cmd, p.trajectory); !why) return why;
+  bool there = false;
+  if (Status why = plan(cmd, p.trajectory, there); !why) return why;
+  if (there) return answerAtTarget(cmd);
   ArmKinematicsInterface& k = kinematics_.get();
   p.id = cmd.id;
   p.awaiting_execute = cmd.mode == Mode::PlanOnly;

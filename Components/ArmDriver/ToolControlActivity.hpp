@@ -4,7 +4,10 @@
 // target (JOINT), publishes the plan on planned_trajectory and sends it on joint_trajectory, or
 // says on arm_status why not and sends nothing. A plan-only command's plan is kept instead of
 // sent, until an execute command names its id: then exactly that plan goes out, if the arm is
-// still within StartTolerance of where the plan starts. The last few plans are kept.
+// still within StartTolerance of where the plan starts. The last few plans are kept. A goal the
+// resting tool is already at (within AtTargetPositionTolerance and AtTargetOrientationTolerance)
+// is answered Done at once: there is nothing to move, and the answer must not depend on
+// sub-micron residues of the last motion.
 #include <deque>
 
 #include "star/ArmKinematicsInterface.hpp"
@@ -30,8 +33,13 @@ class ToolControlActivity final : public SporadicActivity {
   // Each: ok, or why nothing was sent (or kept).
   // The newest joint state, fresh and of the arm's size, into lastJointState_.
   Status readJoints();
+  // `atTarget`: the tool is already there (at rest, within the AtTarget tolerances); `out` is
+  // then left empty and here_ is where the tool is.
   Status plan(const manipulation_msgs::ToolMotionCommand& cmd,
-              manipulation_msgs::JointTrajectory& out);
+              manipulation_msgs::JointTrajectory& out, bool& atTarget);
+  bool atTarget(const Transform3D& target) const;
+  // Done for `cmd` at once, with the tool's pose: the motion to make is none.
+  Status answerAtTarget(const manipulation_msgs::ToolMotionCommand& cmd);
   // Plans and publishes on planned_trajectory; a plan-only command's plan is kept.
   Status planAndPublish(const manipulation_msgs::ToolMotionCommand& cmd);
   Status executeKeptPlan(uint64_t id, double issuedAt);
@@ -48,6 +56,14 @@ class ToolControlActivity final : public SporadicActivity {
                                     "how far any joint may have moved since a kept plan was made "
                                     "for an execute command to run it",
                                     valid::inRange(1e-6, 1.0)};
+  VProperty<double> atTargetPosition_{
+      "AtTargetPositionTolerance", 1e-4, "m",
+      "a goal the resting tool is this close to (and within AtTargetOrientationTolerance) is "
+      "answered done at once, nothing moved",
+      valid::inRange(1e-9, 0.01)};
+  VProperty<double> atTargetOrientation_{"AtTargetOrientationTolerance", 1e-3, "rad",
+                                         "...and this close to in orientation",
+                                         valid::inRange(1e-9, 0.1)};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
   VSubscriber<manipulation_msgs::ToolMotionCommand> command_{"tool_command", Semantics::queue(8)};
@@ -57,6 +73,7 @@ class ToolControlActivity final : public SporadicActivity {
   VPublisher<manipulation_msgs::PlannedTrajectory> planned_{"planned_trajectory"};
 
   manipulation_msgs::JointState lastJointState_;
+  Transform3D here_;  // FK of lastJointState_, from the last plan
   bool haveJointState_ = false;
   // The plans of the last kKeptPlans plan-only commands, oldest first, each until an execute
   // command runs it: several views (or users) may plan at once without taking each other's.

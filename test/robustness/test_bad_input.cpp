@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ChildProcess.hpp"
+#include "Programs.hpp"
 #include "RealBinaries.hpp"
 
 namespace {
@@ -22,66 +23,18 @@ using startest::writeFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using json = nlohmann::json;
-
-const char* const kPlugins[] = {"arm_prob3_kinematics", "arm_prob3_analytic_kinematics"};
-const std::string kReady = "0 0.3 1.3 0 1.5415927 0";
-const std::string kGoal = "0.30 0.20 0.25 3.14159265 0 3.14159265";
-
-std::vector<std::string> words(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream is(text);
-  for (std::string w; is >> w;) out.push_back(w);
-  return out;
-}
-
-ProgramRun kinematics(std::vector<std::string> args, const std::string& stdinText = "") {
-  args.insert(args.begin(), STAR_KINEMATICS_BIN);
-  return runProgram(args, {}, stdinText);
-}
-
-ProgramRun deploy(std::vector<std::string> args,
-                  std::map<std::string, std::optional<std::string>> env = {}) {
-  args.insert(args.begin(), STAR_DEPLOY_BIN);
-  return runProgram(args, std::move(env));
-}
-
-// Every line of stdout is one JSON object (and so valid UTF-8).
-std::vector<json> answers(const ProgramRun& r) {
-  std::vector<json> out;
-  for (const std::string& l : lines(r.out)) {
-    try {
-      out.push_back(json::parse(l));
-    } catch (const json::exception& e) {
-      ADD_FAILURE() << "not a JSON line (" << e.what() << "): " << l;
-    }
-  }
-  return out;
-}
-
-// The one answer of a command that must fail: exactly one JSON line, "ok": false.
-std::string soleError(const ProgramRun& r) {
-  const std::vector<json> a = answers(r);
-  EXPECT_EQ(a.size(), 1u) << r.all();
-  if (a.size() != 1 || !a[0].contains("error")) return "";
-  EXPECT_FALSE(a[0]["ok"].get<bool>());
-  return a[0]["error"].get<std::string>();
-}
-
-// A star-deploy run that must have been refused before anything moved.
-void expectNothingMoved(const ProgramRun& r) {
-  EXPECT_THAT(r.all(), Not(HasSubstr("waypoint"))) << r.all();
-  EXPECT_THAT(r.all(), Not(HasSubstr("\"goal_reached\":true"))) << r.all();
-  EXPECT_THAT(r.all(), Not(HasSubstr("started ToolInput"))) << r.all();
-}
-
-std::string prob3Urdf() { return readFile(STAR_SOURCE_DIR "/urdf/prob3.urdf"); }
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using startest::answers;
+using startest::deploy;
+using startest::expectNothingMoved;
+using startest::kGoal;
+using startest::kinematics;
+using startest::kPlugins;
+using startest::kReady;
+using startest::pluginCfg;
+using startest::prob3Urdf;
+using startest::replaced;
+using startest::soleError;
+using startest::words;
 
 // prob3.urdf with a fixed joint from tcp_link back to prob3_link2: urdfdom accepts it, and
 // kdl_parser recursed without end on it (a segfault).
@@ -91,19 +44,6 @@ std::string loopUrdf() {
                             "  <joint name=\"loop_joint\" type=\"fixed\">\n"
                             "    <parent link=\"tcp_link\"/>\n"
                             "    <child link=\"prob3_link2\"/>\n  </joint>\n</robot>"));
-}
-
-// A plugin cfg for star-kinematics: the shipped one with some properties replaced.
-std::string pluginCfg(const std::string& plugin, const std::map<std::string, std::string>& set) {
-  std::string text = readFile(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
-  for (const auto& [name, value] : set) {
-    const std::string open = "<property name=\"" + name + "\">";
-    const size_t at = text.find(open);
-    EXPECT_NE(at, std::string::npos) << name;
-    const size_t end = text.find("</property>", at);
-    text.replace(at + open.size(), end - at - open.size(), value);
-  }
-  return writeFile(scratch(plugin + ".xml"), text);
 }
 
 // ---- 1 and 15: broken URDFs and chains are cfg errors, in both plugins and in star-deploy.
