@@ -36,7 +36,8 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
 
 Status JointControlActivity::setup() {
   const ArmKinematicsInterface& k = kinematics_.get();
-  const ArmResult r = arm_->connect(ArmDescription{k.jointNames(), k.limits()});
+  const ArmResult r =
+      arm_->connect(ArmDescription{k.jointNames(), k.limits(), toSeconds(period())});
   if (!r.ok()) {
     arm_->disconnect();  // a half-made connection (a lease taken) is let go
     return Status::Failure("arm connect: " + r.message);
@@ -170,7 +171,9 @@ void JointControlActivity::recover(const std::string& source) {
   const ArmKinematicsInterface& k = kinematics_.get();
   // A dropped or failed session (a robot node that went away) is made again first.
   if (arm_->status() == ArmStatusCode::Disconnected || arm_->status() == ArmStatusCode::Fault)
-    if (ArmResult r = arm_->connect(ArmDescription{k.jointNames(), k.limits()}); !r.ok()) {
+    if (ArmResult r =
+            arm_->connect(ArmDescription{k.jointNames(), k.limits(), toSeconds(period())});
+        !r.ok()) {
       publishStatus(State::Error, "recover failed: arm connect " + armSays(r));
       return;
     }

@@ -3,12 +3,17 @@
 // robot, on a signal mid-motion and on a fault, and nothing is sent after the stop. What the
 // robot received is read from myp-sim-node's log: a line per stop and disconnect call, with
 // the move_joint calls before it, and the totals when it ends.
+#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <memory>
 #include <regex>
 #include <thread>
 
@@ -27,7 +32,7 @@ std::string uniqueTag() {
 // What myp-sim-node counted until it ended.
 struct RobotCalls {
   int moves = -1, stops = -1, disconnects = -1;
-  int movesBeforeFirstStop = -1;
+  int movesBeforeLastStop = -1;
 };
 
 // myp-sim-node in its own namespace.
@@ -40,6 +45,7 @@ class SimNode {
       ADD_FAILURE() << "myp-sim-node did not start: " << process_.output();
   }
   std::string ns() const { return "/" + tag_; }
+  pid_t pid() const { return process_.pid(); }
 
   // Ends the node (SIGINT) and reads what it counted.
   RobotCalls finish() {
@@ -57,9 +63,10 @@ class SimNode {
     } else {
       ADD_FAILURE() << "no totals in myp-sim-node's log:\n" << log;
     }
-    if (std::regex_search(log, m,
-                          std::regex(R"(core/stop call 1 \(after (\d+) move_joint calls\))")))
-      c.movesBeforeFirstStop = std::stoi(m[1]);
+    const std::regex stopLine(R"(core/stop call \d+ \(after (\d+) move_joint calls\))");
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), stopLine);
+         it != std::sregex_iterator(); ++it)
+      c.movesBeforeLastStop = std::stoi((*it)[1]);
     return c;
   }
   std::string output() const { return process_.output(); }
@@ -97,22 +104,21 @@ class Deploy : public startest::ChildProcess {
   }
 };
 
-// The robot was stopped and disconnected once, and no move_joint came after the stop.
-void expectStoppedAndDisconnected(const RobotCalls& c, bool moved) {
-  EXPECT_EQ(c.stops, 1);
-  EXPECT_EQ(c.disconnects, 1);
-  EXPECT_EQ(c.movesBeforeFirstStop, c.moves) << "move_joint calls after the stop";
+// The robot was stopped (besides the stop at connect, which makes the stop's own connection)
+// and disconnected once, and no move_joint came after the last stop.
+void expectStoppedAndDisconnected(const RobotCalls& c, bool moved, bool disconnected = true) {
+  EXPECT_GE(c.stops, 2) << "the stop at connect and at least one after the motion";
+  if (disconnected) {
+    EXPECT_EQ(c.disconnects, 1);
+  }
+  EXPECT_EQ(c.movesBeforeLastStop, c.moves) << "move_joint calls after the last stop";
   if (moved) {
     EXPECT_GT(c.moves, 10);
   }
 }
 
-// A signal while the arm moves (slowly: SpeedScale 0.2): star-deploy ends with 130, and stop and
-// disconnect reached the robot, nothing after them.
-void interruptMidMotion(int signal) {
-  SimNode node({});
-  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
-  // Well into the motion: the third progress line (one every 0.25 s).
+// Well into the motion: the third progress line (one every 0.25 s).
+bool wellIntoTheMotion(const startest::ChildProcess& run) {
   const auto until = std::chrono::steady_clock::now() + 30s;
   auto progressLines = [&] {
     const std::string out = run.output();
@@ -124,7 +130,15 @@ void interruptMidMotion(int signal) {
   };
   while (progressLines() < 3 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(20ms);
-  ASSERT_GE(progressLines(), 3) << run.output();
+  return progressLines() >= 3;
+}
+
+// A signal while the arm moves (slowly: SpeedScale 0.2): star-deploy ends with 130, and stop and
+// disconnect reached the robot, nothing after them.
+void interruptMidMotion(int signal) {
+  SimNode node({});
+  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
+  ASSERT_TRUE(wellIntoTheMotion(run)) << run.output();
   kill(run.pid(), signal);
   EXPECT_EQ(run.wait(20s), 130) << run.output();
   EXPECT_THAT(run.output(), ::testing::Not(HasSubstr("done in")));  // it was still moving
@@ -170,6 +184,126 @@ TEST(SafetyRos, FrozenPathTripsTrackingToleranceAndStopsTheRobot) {
   const RobotCalls c = node.finish();
   expectStoppedAndDisconnected(c, false);
   EXPECT_EQ(c.moves, 0);
+}
+
+// A master of the test's own on a free loopback port, for the cases that kill or restart it
+// (the suite's shared master must live on). ROS_MASTER_URI points at it while it exists.
+class PrivateMaster {
+ public:
+  PrivateMaster() : port_(freePort()), uri_("http://127.0.0.1:" + std::to_string(port_)) {
+    const char* old = std::getenv("ROS_MASTER_URI");
+    saved_ = old ? old : "";
+    setenv("ROS_MASTER_URI", uri_.c_str(), 1);
+    start();
+  }
+  ~PrivateMaster() {
+    master_.reset();
+    if (saved_.empty())
+      unsetenv("ROS_MASTER_URI");
+    else
+      setenv("ROS_MASTER_URI", saved_.c_str(), 1);
+  }
+  void start() {
+    master_ = std::make_unique<startest::ChildProcess>(
+        std::vector<std::string>{"/usr/bin/rosmaster", "--core", "-p", std::to_string(port_)},
+        ::testing::TempDir() + "/rosmaster_" + std::to_string(port_) + ".log");
+    // It answers once its XML-RPC port takes connections.
+    for (int i = 0; i < 200 && !listening(); ++i) std::this_thread::sleep_for(50ms);
+  }
+  void kill() {
+    if (master_) ::kill(master_->pid(), SIGKILL);
+    master_.reset();
+  }
+
+ private:
+  static int freePort() {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    close(fd);
+    return ntohs(a.sin_port);
+  }
+  bool listening() const {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(uint16_t(port_));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    close(fd);
+    return ok;
+  }
+  int port_;
+  std::string uri_, saved_;
+  std::unique_ptr<startest::ChildProcess> master_;
+};
+
+// The node freezes for 2 s mid-motion (SIGSTOP, as a robot computer that stalls): the driver's
+// setpoints go unanswered, it faults, and its stop, on its own connection and thread, is tried
+// again until the node is back and acknowledges it; then disconnect. Nothing moves after it.
+TEST(SafetyRos, ANodeThatFreezesMidMotionIsStoppedOnceItAnswersAgain) {
+  SimNode node({});
+  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
+  ASSERT_TRUE(wellIntoTheMotion(run)) << run.output();
+  kill(node.pid(), SIGSTOP);
+  std::this_thread::sleep_for(2s);
+  kill(node.pid(), SIGCONT);
+  EXPECT_EQ(run.wait(30s), 1) << run.output();
+  EXPECT_THAT(run.output(), ::testing::Not(HasSubstr("not attempted")));
+  EXPECT_THAT(run.output(), HasSubstr("core/stop acknowledged at attempt"));
+  expectStoppedAndDisconnected(node.finish(), true);
+}
+
+// A node that answers every call 0.3 s late (below CallTimeout): the control loop does not wait
+// for it; the first setpoint unanswered for SetpointDeadlinePeriods periods is a named fault,
+// and the robot is stopped.
+TEST(SafetyRos, ASlowNodeIsANamedFaultAndTheRobotIsStopped) {
+  SimNode node({"_delay:=0.3"});
+  Deploy run(node, {});
+  EXPECT_EQ(run.wait(60s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("too slow to follow the setpoints"));
+  EXPECT_THAT(run.output(), ::testing::Not(HasSubstr("done in")));
+  expectStoppedAndDisconnected(node.finish(), false);
+}
+
+// The master restarts mid-motion while the node lives (a new master knows none of the node's
+// services, so nothing can be looked up any more); then the user stops the run (SIGINT). The
+// stop goes over the connection the driver made at connect, which needs no master, and
+// reaches the node.
+TEST(SafetyRos, AMasterRestartMidMotionStillLetsTheStopReachTheNode) {
+  PrivateMaster master;
+  SimNode node({});
+  Deploy run(node, {"ToolInput.SpeedScale=0.2", "ArmDriver.ArmInterface.StopRetryTime=1"});
+  ASSERT_TRUE(wellIntoTheMotion(run)) << run.output();
+  master.kill();
+  master.start();
+  std::this_thread::sleep_for(1s);  // past a master check of the driver's
+  kill(run.pid(), SIGINT);
+  // 130, or 1 when a master check of the driver fell into the gap and faulted first: either
+  // way the stop went after the restart.
+  const int code = run.wait(30s);
+  EXPECT_TRUE(code == 130 || code == 1) << code << "\n" << run.output();
+  // Disconnect needs a lookup the new master cannot answer: only the stop is required here.
+  expectStoppedAndDisconnected(node.finish(), true, /*disconnected=*/false);
+}
+
+// StreamMode run_simple_path: the robot runs the whole path by itself, so a driver that loses
+// its master must still tell it to stop, or it runs on.
+TEST(SafetyRos, RunSimplePathIsStoppedWhenTheMasterDies) {
+  PrivateMaster master;
+  SimNode node({});
+  Deploy run(node, {"ArmDriver.ArmInterface.StreamMode=run_simple_path", "ToolInput.SpeedScale=0.2",
+                    "ArmDriver.ArmInterface.StopRetryTime=1"});
+  ASSERT_TRUE(wellIntoTheMotion(run)) << run.output();
+  master.kill();
+  EXPECT_EQ(run.wait(30s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("is gone"));
+  const RobotCalls c = node.finish();
+  EXPECT_GE(c.stops, 2) << "the stop at connect and the one when the master went";
 }
 
 }  // namespace

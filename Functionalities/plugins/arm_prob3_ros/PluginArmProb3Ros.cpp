@@ -2,6 +2,13 @@
 // shared/robots/myp_ros.md. Degrees and actuator ids 1..6 on the wire; each joint's sign and
 // offset between myP and the URDF are properties. Any failed call (success false, no answer
 // within the timeout, the service or the master gone) is an error the driver sees.
+//
+// Stop has a way of its own to the robot: its own service connection, made at connect (so that
+// it needs no master later: a master that died or restarted does not keep a stop from the node),
+// on its own thread (a call that never returned blocks only itself), retried until the node
+// acknowledges it or is known gone. Setpoints (move_joint) go on a thread of their own too and
+// the control loop never waits for them: one unanswered for SetpointDeadlinePeriods driver
+// periods is a fault, and the driver stops the arm.
 #include <fp_core_msgs/Calibrate.h>
 #include <fp_core_msgs/GetListFloat.h>
 #include <fp_core_msgs/GetStatus.h>
@@ -21,6 +28,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "RosSession.hpp"
 #include "star/ArmInterface.hpp"
@@ -45,7 +53,8 @@ class PluginArmProb3Ros final : public ArmInterface {
   PluginArmProb3Ros() {
     for (PropertyBase* p : std::initializer_list<PropertyBase*>{
              &masterUri_, &namespace_, &robotKind_, &robotName_, &calibrate_, &signs_, &offsets_,
-             &stateUnits_, &streamMode_, &callTimeout_, &stateTimeout_, &masterCheck_})
+             &stateUnits_, &streamMode_, &callTimeout_, &stateTimeout_, &masterCheck_,
+             &stopRetryTime_, &setpointDeadline_})
       properties().add(*p);
   }
 
@@ -112,8 +121,16 @@ class PluginArmProb3Ros final : public ArmInterface {
         }
       }
     }
-    connected_ = true;
+    // The robot may still run a path of an earlier session: it is stopped before anything
+    // moves, and that call makes the stop's own connection, which later stops need.
+    stopLine_ = std::make_unique<StopLine>();
     sentSinceStop_ = true;
+    connected_ = true;
+    if (ArmResult r = stop(); !r.ok()) {
+      connected_ = false;
+      return fail(r.code, "the first stop at connect: " + r.message);
+    }
+    setpoints_.reset();
     status_ = ArmStatusCode::Ready;
     if (logger()) logger()->info("connected to {} (READY)", nh_->resolveName("core"));
     return ArmResult::success();
@@ -181,7 +198,10 @@ class PluginArmProb3Ros final : public ArmInterface {
     mj.request.block = false;
     mj.request.relative = false;
     sentSinceStop_ = true;  // a call that timed out may still have reached the robot
-    if (ArmResult r = call("core/move_joint", mj); !r.ok()) return r;
+    if (Status s = postSetpoint(std::move(mj)); !s)
+      return fail(s.message().find("no answer for") != std::string::npos ? ArmResult::Code::Timeout
+                                                                         : ArmResult::Code::Refused,
+                  s.message());
     status_ = ArmStatusCode::Moving;
     return ArmResult::success();
   }
@@ -190,9 +210,14 @@ class PluginArmProb3Ros final : public ArmInterface {
   // A stop after a stop with nothing sent in between is not repeated: the robot already brakes.
   ArmResult stop() override {
     pathRunning_ = false;
-    if (!connected_ || !sentSinceStop_) return ArmResult::success();
-    fp_core_msgs::RequestData stop;
-    ArmResult r = call("core/stop", stop);
+    if (!connected_ || !sentSinceStop_ || !stopLine_) return ArmResult::success();
+    // A setpoint still on its way may reach the robot after the stop: none is started from now
+    // on, and if one was in flight the robot is told to stop again once it has come back.
+    const auto callTimeout = std::chrono::milliseconds(int64_t(callTimeout_() * 1000));
+    const bool setpointInFlight = setpoints_.cancelAndWait(std::chrono::milliseconds(0));
+    ArmResult r = stopLine_->call("core/stop", *this);
+    if (r.ok() && setpointInFlight && setpoints_.cancelAndWait(callTimeout))
+      r = stopLine_->call("core/stop", *this);
     if (r.ok()) {
       status_ = ArmStatusCode::Stopped;
       sentSinceStop_ = false;
@@ -203,8 +228,9 @@ class PluginArmProb3Ros final : public ArmInterface {
   void disconnect() override {
     if (connected_) {
       stop();
-      fp_core_msgs::RequestData disconnect;
-      if (ArmResult d = call("core/disconnect", disconnect); !d.ok() && logger())
+      if (ArmResult d = stopLine_ ? stopLine_->call("core/disconnect", *this)
+                                  : ArmResult::failure(ArmResult::Code::NotConnected, "no line");
+          !d.ok() && logger())
         logger()->warn("disconnect: {}", d.message);
     }
     connected_ = false;
@@ -255,6 +281,7 @@ class PluginArmProb3Ros final : public ArmInterface {
 
   void dismiss() override {
     disconnect();
+    stopLine_.reset();
     if (spinner_) spinner_->stop();
     jointStates_.shutdown();
     masterWatch_.stop();
@@ -280,6 +307,88 @@ class PluginArmProb3Ros final : public ArmInterface {
   }
 
  private:
+  // Stop's and disconnect's own way to the robot (the file's head comment says why): a client
+  // per service, persistent (its connection, once made, needs no master), and a caller thread.
+  // A call that never came back leaves its caller and its client to the stuck thread: the next
+  // attempt makes new ones. Each call is tried again until the node acknowledges it, refuses
+  // it (it answered: no retry helps), or StopRetryTime has passed.
+  struct StopLine {
+    std::unique_ptr<ros_bridge::TimedCaller> caller = std::make_unique<ros_bridge::TimedCaller>();
+    std::map<std::string, ros::ServiceClient> clients;
+
+    ArmResult call(const std::string& service, PluginArmProb3Ros& arm) {
+      const auto until = std::chrono::steady_clock::now() +
+                         std::chrono::milliseconds(int64_t(arm.stopRetryTime_() * 1000));
+      for (int attempt = 1;; ++attempt) {
+        const ArmResult r = once(service, arm);
+        if (r.ok() || r.code == ArmResult::Code::Refused) {
+          if (r.ok() && attempt > 1 && arm.logger())
+            arm.logger()->warn("{} acknowledged at attempt {}", service, attempt);
+          return r;
+        }
+        if (std::chrono::steady_clock::now() >= until)
+          return ArmResult::failure(r.code, service + " not acknowledged within StopRetryTime (" +
+                                                std::to_string(arm.stopRetryTime_()) + " s, " +
+                                                std::to_string(attempt) +
+                                                " attempts): " + r.message);
+        if (arm.logger() && (attempt == 1 || attempt % 20 == 0))  // not 20 lines a second
+          arm.logger()->warn("{} attempt {} failed ({}); trying again until StopRetryTime", service,
+                             attempt, r.message);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
+
+    ArmResult once(const std::string& service, PluginArmProb3Ros& arm) {
+      if (caller->broken()) {  // its thread is stuck in an earlier call: a fresh one
+        caller = std::make_unique<ros_bridge::TimedCaller>();
+        clients.clear();
+      }
+      const std::string name = arm.nh_->resolveName(service);
+      auto it = clients.find(name);
+      if (it == clients.end() || !it->second.isValid())
+        it = clients
+                 .insert_or_assign(name,
+                                   arm.nh_->serviceClient<fp_core_msgs::RequestData>(service, true))
+                 .first;
+      auto box = std::make_shared<fp_core_msgs::RequestData>();
+      ros::ServiceClient client = it->second;
+      const Status s =
+          caller->run(name, std::chrono::milliseconds(int64_t(arm.callTimeout_() * 1000)),
+                      [box, client]() mutable { return client.call(*box); });
+      if (!s) {
+        clients.erase(name);  // a broken connection is made again on the next attempt
+        return ArmResult::failure(
+            caller->broken() ? ArmResult::Code::Timeout : ArmResult::Code::CommunicationError,
+            s.message());
+      }
+      if (!box->response.success)
+        return ArmResult::failure(ArmResult::Code::Refused,
+                                  name + " answered success=false: " + box->response.message);
+      return ArmResult::success();
+    }
+  };
+
+  // move_joint on the setpoint thread: the control loop hands it over and goes on.
+  Status postSetpoint(fp_core_msgs::MoveJoint mj) {
+    const std::string name = nh_->resolveName("core/move_joint");
+    auto it = clients_.find(name);
+    if (it == clients_.end() || !it->second.isValid())
+      it = clients_.insert_or_assign(name, nh_->serviceClient<fp_core_msgs::MoveJoint>(name, true))
+               .first;
+    ros::ServiceClient client = it->second;
+    auto box = std::make_shared<fp_core_msgs::MoveJoint>(std::move(mj));
+    const auto deadline =
+        std::chrono::milliseconds(int64_t(1000 * arm_.setpointPeriod_s * setpointDeadline_()) + 1);
+    return setpoints_.post(
+        name,
+        [box, client]() mutable -> std::string {
+          if (!client.call(*box)) return "the call failed (service gone?)";
+          if (!box->response.success) return "answered success=false: " + box->response.message;
+          return {};
+        },
+        deadline);
+  }
+
   // The lease: a parameter <Namespace>/star_driver_lease on the master holding the driving
   // node's name. A lease whose node no longer answers (killed, even with SIGKILL, which leaves
   // its registrations on the master) is taken over.
@@ -462,6 +571,14 @@ class PluginArmProb3Ros final : public ArmInterface {
   VProperty<double> stateTimeout_{"StateTimeout", 0.2, "s",
                                   "joint_states older than this: read_actuator_position instead",
                                   valid::inRange(0.001, 10.0)};
+  VProperty<double> stopRetryTime_{"StopRetryTime", 5.0, "s",
+                                   "how long a stop (and a disconnect) is tried again until the "
+                                   "robot's node acknowledges it",
+                                   valid::inRange(0.0, 600.0)};
+  VProperty<int> setpointDeadline_{"SetpointDeadlinePeriods", 5, "",
+                                   "a move_joint unanswered for this many driver periods is a "
+                                   "fault: the node is too slow to follow the setpoints",
+                                   valid::inRange(1, 1000)};
 
   ArmDescription arm_;
   std::unique_ptr<ros::NodeHandle> nh_;
@@ -471,6 +588,8 @@ class PluginArmProb3Ros final : public ArmInterface {
   std::atomic<bool> masterAlive_{true};
   ros_bridge::TimedCaller caller_;
   std::map<std::string, ros::ServiceClient> clients_;
+  std::unique_ptr<StopLine> stopLine_;
+  ros_bridge::LatestCaller setpoints_;
   std::mutex stateMutex_;
   std::condition_variable stateCv_;
   std::vector<double> statePositions_, stateVelocities_;

@@ -15,6 +15,7 @@ namespace star {
 struct ArmDescription {
   std::vector<std::string> jointNames;
   JointLimits limits;
+  double setpointPeriod_s = 0.01;  // how often the driver sends a setpoint (its period)
 };
 
 enum class ArmStatusCode { Disconnected, Ready, Moving, Stopped, Fault };
