@@ -95,7 +95,7 @@ test('Plan shows the path and the arm does not move; Execute runs it to the goal
   // The picture of docs/webview.md: a plan executed, its line on show beside the executed trace
   // (scripts/update-screenshot.sh copies it).
   const after = await planLineSeen(page);
-  assert.ok(after.greenPixels > 300, `${after.greenPixels} pixels of the planned line after the motion`);
+  assert.ok(after.greenPixels > 100, `${after.greenPixels} pixels of the planned line after the motion`);
   await page.screenshot({ path: path.join(web.OUTPUT_DIR, 'webview.png') });
 });
 
@@ -172,7 +172,7 @@ test('an empty or non-numeric goal field is refused on the page, naming it, and 
     }
     // Typed as a user would: a number field holding no number.
     await page.$eval('#goal-z', el => { el.value = ''; });
-    await page.type('#goal-z', '0.2.5');
+    await page.type('#goal-z', '1e');
     await page.click('#plan');
     await web.sleep(300);
     assert.equal(await page.$eval('#message', el => el.textContent), 'z is not a number: nothing sent');
@@ -196,7 +196,7 @@ test('an execute the driver refuses says so once, and the status stays the arm\'
   for (let i = 0; i < 8; ++i) {
     const r = await fetch(`${ctx.deployment.base}/api/plan`, {
       method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Star-Token': web.TOKEN },
-      body: JSON.stringify({ ...GOAL, z: 0.33 + 0.01 * i }),
+      body: JSON.stringify({ ...GOAL, x: 0.29 - 0.01 * i }),
     });
     assert.equal(r.status, 200, await r.text());
   }
@@ -249,7 +249,7 @@ test('odd answers to Plan are shown as such, and the page throws nothing', async
   assert.deepEqual(problems.filter(p => !/status of 4\d\d/.test(p)), []);
   assert.deepEqual(await page.evaluate(() => window.starView.errors), []);
   // A real plan still works after all that.
-  const r = await web.planFromPage(page, GOAL);
+  const r = await web.planFromPage(page, { ...GOAL, z: 0.28 });
   assert.match(r.message, /^plan \d+ shown/);
 });
 

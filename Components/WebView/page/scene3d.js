@@ -45,7 +45,7 @@ export class Scene3D {
 
     // WebGL draws GL lines 1 px wide whatever linewidth says: Line2 has a width in pixels. Both
     // are drawn over the arm (no depth test), or the tool hides the path it is about to take.
-    this.planLine = this.makeLine(0x1b9e3e, 7, 1);
+    this.planLine = this.makeLine(0x1b9e3e, 9, 1);
     this.traceLine = this.makeLine(0xe07b00, 2.5, 2);
     this.planPoints = 0;
     this.trace = [];
