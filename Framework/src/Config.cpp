@@ -320,7 +320,9 @@ Expected<std::string> findConfigFile(const std::string& name,
   struct stat st {};
   if (!name.empty() && name[0] == '/') {
     if (isFile(name)) return name;
-    if (stat(name.c_str(), &st) == 0) return Status::Failure("'" + name + "' is not a file");
+    if (stat(name.c_str(), &st) == 0)
+      return Status::Failure("'" + name + "' is not a file (" + fileTypeName(st.st_mode) +
+                             ", not a regular file)");
     return Status::Failure("file '" + name + "' does not exist");
   }
   // The working directory first, as a shell would, then STAR_CFG_PATH, then the folders

@@ -1,25 +1,23 @@
 #include "Configurator.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <sstream>
 
 #include "star/Component.hpp"
 #include "star/PluginSetup.hpp"
 #include "star/Runtime.hpp"
+#include "star/XmlFile.hpp"
 
 namespace star::detail {
 
 namespace {
 
 // What a file holds now (its whole text: input files are small cfg files), or a mark that it
-// cannot be read.
+// cannot be read. Read as every file is (readRegularFile): a file swapped for a FIFO must not
+// block a SIGHUP reload.
 std::string fingerprint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "\x01unreadable";
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  auto text = readRegularFile(path, "input file");
+  return text ? text.value() : "\x01unreadable: " + text.message();
 }
 
 FunctionalitySlot::Inputs inputsOf(const Functionality& f) {

@@ -1,3 +1,10 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "XmlFiles.hpp"
 
 namespace star {
@@ -16,14 +23,57 @@ Status malformedXml(const tinyxml2::XMLDocument& doc, const std::string& file) {
 
 }  // namespace detail
 
+const char* fileTypeName(unsigned mode) {
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a plain file";
+}
+
+namespace {
+
+struct OpenFile {
+  int fd;
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  ~OpenFile() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
+
+Expected<std::string> readRegularFile(const std::string& path, const std::string& kind) {
+  // O_NONBLOCK: open() of a FIFO without a writer returns at once instead of waiting.
+  const OpenFile file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
+  const int fd = file.fd;
+  if (fd < 0) return Status::Failure(path + ": cannot open " + kind + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    return Status::Failure(path + ": cannot open " + kind + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return Status::Failure(path + ": not a regular file (" + fileTypeName(st.st_mode) + ")" +
+                           (kind.empty() ? "" : ", so not a " + kind));
+  std::string text;
+  char buffer[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return Status::Failure(path + ": cannot read " + kind + ": " + std::strerror(errno));
+    }
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  return text;
+}
+
 Status loadXmlFile(tinyxml2::XMLDocument& doc, const std::string& path, const std::string& kind) {
-  const tinyxml2::XMLError err = doc.LoadFile(path.c_str());
-  // Not an XML error: the file could not be read at all.
-  if (err == tinyxml2::XML_ERROR_FILE_NOT_FOUND ||
-      err == tinyxml2::XML_ERROR_FILE_COULD_NOT_BE_OPENED ||
-      err == tinyxml2::XML_ERROR_FILE_READ_ERROR)
-    return Status::Failure(path + ": cannot open " + kind);
-  if (err != tinyxml2::XML_SUCCESS) return detail::malformedXml(doc, path);
+  auto text = readRegularFile(path, kind);
+  if (!text) return text.status();
+  if (doc.Parse(text->data(), text->size()) != tinyxml2::XML_SUCCESS)
+    return detail::malformedXml(doc, path);
   return Status::Ok();
 }
 

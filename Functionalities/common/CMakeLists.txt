@@ -5,4 +5,6 @@ target_include_directories(star_kinematics_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${KDL_PARSER_INCLUDE_DIR})
 target_link_libraries(star_kinematics_common PUBLIC star_interfaces PkgConfig::KDL
-  PkgConfig::URDFDOM PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::TINYXML2)
+  PkgConfig::URDFDOM PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::TINYXML2
+  $<BUILD_INTERFACE:star_framework_xml>)
+# star_framework_xml: a URDF is read as every file STAR opens by name (readRegularFile: no FIFO).

@@ -17,6 +17,8 @@ using ::testing::HasSubstr;
 
 const std::vector<double> kReady = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
 const Transform3D kUnderTheTable = Transform3D::fromXYZRPY(0.5, 0, -0.15, M_PI, 0, M_PI);
+// The tool point 5 mm above the table: the goal itself is clear of it, the padded gripper is not.
+const Transform3D kOnTheTable = Transform3D::fromXYZRPY(0.5, 0, 0.005, M_PI, 0, M_PI);
 const Transform3D kShippedGoal = Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI);
 
 std::string scene(const std::string& obstacles) {
@@ -39,7 +41,13 @@ TEST(CollisionDriver, GoalsUnderTheTableAreRefusedAndTheArmDoesNotMove) {
     ASSERT_TRUE(rig.configure().ok());
     ASSERT_TRUE(rig.start().ok());
     const std::vector<double> before = rig.jointState().positions;
-    auto r = rig.waitFor(rig.send(kUnderTheTable, motion));
+    // The goal's tool point inside the table: said before any IK.
+    auto under = rig.waitFor(rig.send(kUnderTheTable, motion));
+    ASSERT_TRUE(under.has_value());
+    EXPECT_EQ(under->state, ArmStatus::State::Error);
+    EXPECT_THAT(under->reason, HasSubstr("(0.5, 0, -0.15) m is under the table 'table'"));
+    // Above it, the collision check of the motion refuses it.
+    auto r = rig.waitFor(rig.send(kOnTheTable, motion));
     ASSERT_TRUE(r.has_value());
     EXPECT_EQ(r->state, ArmStatus::State::Error);
     EXPECT_THAT(r->reason, HasSubstr("collision"));
@@ -111,7 +119,8 @@ TEST(CollisionDriver, FromAStartInCollisionOnlyTheWayOutRuns) {
   ASSERT_TRUE(rig.configure({"ArmDriver.Collision.Scene=" + crate}).ok());
   ASSERT_TRUE(rig.start().ok());
   const std::vector<double> before = rig.jointState().positions;
-  auto deeper = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.19, M_PI, 0, M_PI)));
+  // Down through the crate (the tool point below it, the gripper deeper in it).
+  auto deeper = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.14, M_PI, 0, M_PI)));
   ASSERT_TRUE(deeper.has_value());
   EXPECT_EQ(deeper->state, ArmStatus::State::Error);
   EXPECT_THAT(deeper->reason, HasSubstr("the start is in collision"));
@@ -122,11 +131,12 @@ TEST(CollisionDriver, FromAStartInCollisionOnlyTheWayOutRuns) {
   ASSERT_TRUE(out.has_value());
   EXPECT_EQ(out->state, ArmStatus::State::Done) << out->reason;
   EXPECT_FALSE(rig.setpoints.empty());
-  // Out of it, going back in is refused like any collision.
+  // Out of it, going back in is refused.
   auto back = rig.waitFor(rig.send(Transform3D::fromXYZRPY(0.395, 0, 0.214, M_PI, 0, M_PI)));
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->state, ArmStatus::State::Error);
-  EXPECT_THAT(back->reason, HasSubstr("scene:crate"));
+  // The goal's tool point is in the crate: said before any IK.
+  EXPECT_THAT(back->reason, HasSubstr("inside the box 'crate'"));
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
 
@@ -229,7 +239,7 @@ TEST(CollisionDeploy, TheMainJobRefusesAGoalUnderTheTableWithTheArmStill) {
   EXPECT_NE(r.code, 0) << r.out;
   const auto j = lastJsonLine(r.out);
   EXPECT_EQ(j["goal_reached"], false) << r.out;
-  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("scene:table"));
+  EXPECT_THAT(j["error"].get<std::string>(), HasSubstr("under the table 'table'"));
   const auto joints = j["final_joints"].get<std::vector<double>>();
   ASSERT_EQ(joints.size(), 6u);
   for (size_t i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(joints[i], kReady[i]);

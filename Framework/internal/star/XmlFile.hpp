@@ -15,7 +15,18 @@ class XMLElement;
 
 namespace star {
 
-// Loads `path` into `doc`: "PATH: cannot open KIND" (missing, unreadable, a folder) or
+// The whole text of the file `path`, for every file STAR opens by name (cfg, deployment, URDF,
+// scene): opened without blocking and read only if it is a regular file. A FIFO would block in
+// open() forever, deaf to SIGINT and SIGTERM (and a SIGHUP reload with it); a folder or a device
+// is no file either. "PATH: cannot open KIND: why" or "PATH: not a regular file (a FIFO), so
+// not a KIND" (without the last part when `kind` is empty).
+Expected<std::string> readRegularFile(const std::string& path,
+                                      const std::string& kind = "cfg file");
+
+// "a FIFO", "a folder", "a device", "a socket": what a stat() mode that is not a regular file is.
+const char* fileTypeName(unsigned mode);
+
+// Loads `path` into `doc` (read by readRegularFile): "PATH: cannot open KIND ..." or
 // "PATH:LINE: malformed XML: what". `kind` says what the file is for ("cfg file").
 Status loadXmlFile(tinyxml2::XMLDocument& doc, const std::string& path,
                    const std::string& kind = "cfg file");

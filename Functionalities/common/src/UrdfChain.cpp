@@ -5,6 +5,9 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include "star/XmlFile.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -22,17 +25,46 @@ bool finite(const KDL::Frame& f) {
   return true;
 }
 
+// The text of a URDF file, read as every file STAR opens by name (a FIFO is refused, not waited
+// on). A DOCTYPE (and with it any entity) is refused by name: urdfdom's parser takes neither,
+// and the file was called one without a <robot> element.
+Expected<std::string> urdfText(const std::string& path) {
+  auto text = readRegularFile(path, "URDF");
+  if (!text) return Status::Failure("URDF " + text.message());
+  const std::string& t = text.value();
+  auto lineOf = [&t](size_t at) {
+    return std::to_string(1 + std::count(t.begin(), t.begin() + static_cast<long>(at), '\n'));
+  };
+  // Declarations outside comments and CDATA: entities can only be declared in a DOCTYPE.
+  for (size_t at = t.find("<!"); at != std::string::npos; at = t.find("<!", at + 2)) {
+    const char* close = t.compare(at, 4, "<!--") == 0        ? "-->"
+                        : t.compare(at, 9, "<![CDATA[") == 0 ? "]]>"
+                                                             : nullptr;
+    if (close) {
+      at = t.find(close, at);
+      if (at == std::string::npos) break;  // unterminated: the XML parser says where
+      continue;
+    }
+    if (t.compare(at, 9, "<!DOCTYPE") == 0 || t.compare(at, 8, "<!ENTITY") == 0)
+      return Status::Failure("URDF " + path + ":" + lineOf(at) + ": " +
+                             t.substr(at + 2, t[at + 2] == 'D' ? 7 : 6) +
+                             " is not accepted in a URDF: no DOCTYPE, no entities (write the "
+                             "values out)");
+  }
+  return text;
+}
+
 // Where each <joint> and <link> of a URDF file stands, so that every refusal can say
 // "URDF FILE:LINE:" as the cfg errors do (urdfdom keeps no line numbers). Read with tinyxml2;
-// a file it cannot parse has its error line instead.
+// a text it cannot parse has its error line instead.
 struct UrdfLines {
   std::string file;
   int robot = 1, xmlError = 0;
   std::map<std::string, int> joints, links;
 
-  explicit UrdfLines(const std::string& path) : file(path) {
+  UrdfLines(const std::string& path, const std::string& text) : file(path) {
     tinyxml2::XMLDocument doc;
-    if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+    if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
       xmlError = doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1;
       return;
     }
@@ -46,6 +78,9 @@ struct UrdfLines {
         if (tag == "link") links.emplace(name, e->GetLineNum());
       }
   }
+  // For a file that is not read again (urdfWhere): its lines, or none if it cannot be read.
+  explicit UrdfLines(const std::string& path)
+      : UrdfLines(path, readRegularFile(path, "URDF").value_or(std::string())) {}
   std::string at(int line) const { return "URDF " + file + ":" + std::to_string(line) + ": "; }
   std::string atRobot() const { return at(robot); }
   std::string atJoint(const std::string& name) const {
@@ -70,9 +105,62 @@ std::string urdfWhere(const std::string& urdfPath, const std::string& joint) {
   return joint.empty() ? lines.atRobot() : lines.atJoint(joint);
 }
 
+namespace {
+
+// Deeper joint graphs are refused before kdl_parser sees them: it recurses once per joint, and
+// 10,000 links deep overflowed the stack (SIGSEGV). An arm has tens of joints.
+constexpr size_t kMaxUrdfDepth = 1000;
+
+// One parent per link (the checks before made sure) and one root: a loop is a walk up the
+// parents that meets itself, a link too deep one that climbs more than kMaxUrdfDepth joints.
+// Each link is walked once (its depth is kept), so this is linear in the number of links.
+Status checkLoopsAndDepth(const std::map<std::string, const urdf::Joint*>& parentJoint,
+                          const UrdfLines& lines) {
+  constexpr size_t kOnPath = static_cast<size_t>(-1);
+  std::map<std::string, size_t> depth;  // joints from the root; kOnPath while being walked
+  std::vector<std::string> path;
+  for (const auto& entry : parentJoint) {
+    path.clear();
+    std::string link = entry.first;
+    size_t base = 0;  // the depth of the first link above the path that is known (root: 0)
+    for (;;) {
+      if (auto known = depth.find(link); known != depth.end()) {
+        if (known->second == kOnPath) {
+          const urdf::Joint* up = parentJoint.at(link);
+          return Status::Failure(lines.atJoint(up->name) + "the joints form a loop through link '" +
+                                 link + "' (joint '" + up->name + "' leads back to it)");
+        }
+        base = known->second;
+        break;
+      }
+      auto up = parentJoint.find(link);
+      if (up == parentJoint.end()) break;  // the root
+      depth[link] = kOnPath;
+      path.push_back(link);
+      link = up->second->parent_link_name;
+    }
+    for (size_t i = path.size(); i-- > 0;) {
+      const size_t d = base + (path.size() - i);
+      if (d > kMaxUrdfDepth) {
+        const urdf::Joint* j = parentJoint.at(path[i]);
+        return Status::Failure(lines.atJoint(j->name) + "link '" + path[i] + "' is " +
+                               std::to_string(d) + " joints below the root link: more than " +
+                               std::to_string(kMaxUrdfDepth) +
+                               " (the URDF depth limit; an arm has tens of joints)");
+      }
+      depth[path[i]] = d;
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPath) {
-  const UrdfLines lines(urdfPath);
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
+  auto text = urdfText(urdfPath);
+  if (!text) return text.status();
+  const UrdfLines lines(urdfPath, text.value());
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.value());
   if (!model)
     return Status::Failure(lines.at(lines.xmlError ? lines.xmlError : lines.robot) +
                            (lines.xmlError ? "malformed XML" : "urdfdom could not parse it") +
@@ -108,18 +196,7 @@ Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPat
                                : "more than one root link (" + names +
                                      "); every link but one needs a parent joint"));
   }
-  // With one parent per link, a loop is a walk up the parents that comes back to where it
-  // started instead of reaching the root.
-  for (const auto& [start, joint] : parentJoint) {
-    std::string link = start;
-    for (size_t steps = 0; parentJoint.count(link); ++steps) {
-      const urdf::Joint* up = parentJoint.at(link);
-      link = up->parent_link_name;
-      if (link == start || steps > parentJoint.size())
-        return Status::Failure(lines.atJoint(up->name) + "the joints form a loop through link '" +
-                               start + "' (joint '" + up->name + "' leads back to it)");
-    }
-  }
+  if (Status bad = checkLoopsAndDepth(parentJoint, lines); !bad) return bad;
   return model;
 }
 
@@ -128,7 +205,7 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
   auto loaded = loadUrdfModel(urdfPath);
   if (!loaded) return loaded.status();
   const urdf::ModelInterface* model = loaded.value().get();
-  const UrdfLines lines(urdfPath);
+  const UrdfLines lines(urdfPath);  // the file was read whole and checked above
   const std::string where = lines.atRobot();
   for (const auto& [property, link] :
        {std::pair<const char*, const std::string*>{"BaseLink", &baseLink}, {"TipLink", &tipLink}})

@@ -583,8 +583,10 @@ static Expected<std::map<std::string, std::vector<int>>> collisionLines(
 
 Status PluginFclCollision::loadShapes(const std::string& urdfPath,
                                       const std::vector<std::string>& links) {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(urdfPath);
-  if (!model) return Status::Failure("URDF " + urdfPath + ": urdfdom could not parse it");
+  // The URDF as the chain was read (no FIFO, no DOCTYPE, the joint graph checked).
+  auto loaded = kinematics::loadUrdfModel(urdfPath);
+  if (!loaded) return loaded.status();
+  const urdf::ModelInterfaceSharedPtr& model = loaded.value();
   const Expected<std::map<std::string, std::vector<int>>> written = collisionLines(urdfPath);
   if (!written) return written.status();
   const double pad = padding_();
