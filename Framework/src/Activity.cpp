@@ -1,6 +1,7 @@
 #include "star/Activity.hpp"
 
 #include <exception>
+#include <system_error>
 
 #include <sys/prctl.h>  // Linux only, as the realtime clock (Clock.cpp)
 
@@ -151,7 +152,19 @@ Status VariantActivity::launch() {
   state_.store(State::Running);
   // Attach before the thread exists, so that a simulated clock cannot run ahead of it.
   clock_->attach();
-  thread_ = std::thread([this] { threadMain(); });
+  try {
+    thread_ = std::thread([this] { threadMain(); });
+  } catch (const std::system_error& e) {
+    // Out of threads or memory (a ulimit): a failed start, so that the deployment stops what
+    // already runs (an arm already connected is stopped and let go) and says why.
+    clock_->detach();
+    state_.store(State::Stopped);
+    {
+      std::lock_guard<std::mutex> lock(doneMutex_);
+      done_ = true;
+    }
+    return Status::Failure(path() + ": cannot start its thread: " + e.what());
+  }
   return Status::Ok();
 }
 

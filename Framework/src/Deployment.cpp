@@ -76,6 +76,8 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
                              "' has no component '" + o.component + "'");
   }
   for (const auto& e : spec.components) {
+    // A stop asked for meanwhile (a signal) ends the configuration between two components.
+    if (const auto stop = runtime_.outcome(); stop) break;
     auto fail = [&](const std::string& why) {
       for (auto& c : components_) c->cleanup();
       components_.clear();

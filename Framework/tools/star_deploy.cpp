@@ -7,6 +7,7 @@
 // functionalities (plugin or properties) are swapped at run time, anything else is reported as
 // needing a restart.
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <functional>
@@ -108,12 +109,14 @@ int main(int argc, char** argv) {
   star::Runtime runtime(clock);
   star::Deployment deployment(runtime);
   log->info("deployment '{}' ({}), {} clock", spec->name, deploymentFile, clock.name());
-  if (star::Status s = deployment.load(spec.value(), overrides); !s) {
-    std::cerr << "star-deploy: " << s.message() << "\n";
-    std::cerr << "star-deploy: nothing was started\n";
-    return 2;
-  }
+  // Signals are watched from here on: one during the configuration (a big scene can take
+  // seconds) ends the run before anything connects or starts.
+  std::atomic<bool> started{false};
   SignalWatcher watcher(runtime, [&] {
+    if (!started.load()) {
+      log->warn("SIGHUP while configuring: ignored (a reload needs a running deployment)");
+      return;
+    }
     log->info("SIGHUP: reading {} and its cfg files again", deploymentFile);
     std::vector<std::string> needRestart;
     if (star::Status s = deployment.reload(needRestart); !s)
@@ -128,6 +131,20 @@ int main(int argc, char** argv) {
   auto printResult = [&](const star::DeploymentOutcome& outcome, const star::Status& stopped) {
     std::cout << deployment.resultLine(outcome, stopped) << std::endl;
   };
+  const star::Status loaded = deployment.load(spec.value(), overrides);
+  if (const auto interrupted = runtime.outcome()) {
+    log->info("stopped on {} while configuring: nothing was started", interrupted->message);
+    printResult({interrupted->kind, false, interrupted->who,
+                 interrupted->message + " while configuring: nothing was started"},
+                star::Status::Ok());
+    return 130;
+  }
+  if (!loaded) {
+    std::cerr << "star-deploy: " << loaded.message() << "\n";
+    std::cerr << "star-deploy: nothing was started\n";
+    return 2;
+  }
+  started.store(true);
   if (star::Status s = deployment.start(); !s) {
     std::cerr << "star-deploy: start failed: " << s.message() << "\n";
     // Some components may have run: they were stopped, and report what they did.

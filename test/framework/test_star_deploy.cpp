@@ -1,5 +1,6 @@
 // star-deploy as a user runs it: exit codes, output, --set, signals.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 
 #include "ChildProcess.hpp"
 #include "TestSupport.hpp"
+#include "star/Deployment.hpp"
 
 namespace {
 
@@ -295,6 +297,84 @@ TEST(StarDeploy, SigintAndSigtermStopCleanlyWithExit130AndAResultLine) {
     EXPECT_EQ(result["result"], "interrupted");
     EXPECT_EQ(result["reason"], sig == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM");
   }
+}
+
+// A signal while the deployment is still being configured (the first component's configuration
+// takes 2 s) ends the run there: the second component is never configured, nothing starts, and
+// the result line says so, with 130.
+TEST(StarDeploy, ASignalWhileConfiguringEndsTheRunBeforeAnythingStarts) {
+  const std::string slow =
+      writeTemp("SlowBehaviour.xml",
+                "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties><property "
+                "name=\"SlowInit\">2</property></properties></activity></component>");
+  const std::string file = writeTemp(
+      "slow_configure_deployment.xml",
+      "<deployment name=\"slow\"><component name=\"B\" library=\"startest_behaviour_component\" "
+      "cfg=\"SlowBehaviour.xml\"/><component name=\"C\" "
+      "library=\"startest_behaviour_component\" cfg=\"SlowBehaviour.xml\"/></deployment>");
+  const std::string out = ::testing::TempDir() + "/slow_configure.out";
+  startest::ChildProcess run(
+      {"/bin/sh", "-c", "exec env " + env() + STAR_DEPLOY_BIN + " " + file + " >" + out},
+      ::testing::TempDir() + "/slow_configure.log");
+  ASSERT_TRUE(run.waitForOutput("configuring slowly", std::chrono::seconds(10))) << run.output();
+  ASSERT_EQ(kill(run.pid(), SIGTERM), 0);
+  EXPECT_EQ(run.wait(std::chrono::seconds(10)), 130) << run.output();
+  EXPECT_THAT(run.output(), Not(HasSubstr("configured C")));
+  EXPECT_THAT(run.output(), Not(HasSubstr("started B")));
+  DeployRun r;
+  std::ifstream f(out);
+  r.stdoutText = std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto result = resultOf(r);
+  EXPECT_EQ(result["result"], "interrupted");
+  EXPECT_THAT(result["reason"].get<std::string>(),
+              HasSubstr("while configuring: nothing was started"));
+}
+
+// No thread to be had (an address-space limit, as `ulimit -v` sets) when the second component
+// starts, after the first one runs: a failed start naming the activity, and the first one is
+// stopped again (its quit() runs: for the driver, the arm's stop and disconnect), no abort.
+// In a child process: the limit must not reach the test runner.
+TEST(Deployment, NoThreadForAnActivityIsAFailedStartThatStopsWhatRuns) {
+  for (const char* name : {"B", "C"})
+    writeTemp(std::string("Plain") + name + ".xml",
+              std::string("<component name=\"") + name +
+                  "\"><activity name=\"BehaviourActivity\"/></component>");
+  auto spec = star::parseDeployment(writeTemp(
+      "no_thread_deployment.xml",
+      "<deployment name=\"t\"><component name=\"B\" library=\"startest_behaviour_component\" "
+      "cfg=\"PlainB.xml\"/><component name=\"C\" library=\"startest_behaviour_component\" "
+      "cfg=\"PlainC.xml\"/></deployment>"));
+  ASSERT_TRUE(spec.ok()) << spec.message();
+  const pid_t child = fork();
+  if (child == 0) {
+    star::SimulatedClock clock;
+    star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR, STAR_TEST_PLUGIN_DIR}));
+    star::Deployment deployment(runtime);
+    if (const star::Status l = deployment.load(spec.value(), {}); !l) {
+      std::fprintf(stderr, "%s\n", l.message().c_str());
+      _exit(10);
+    }
+    // Room for the first thread's stack (8 MiB) and not for the second's.
+    long pages = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+      std::fclose(f);
+    }
+    const rlim_t now = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE));
+    const rlimit limit{now + 12 * 1024 * 1024, now + 12 * 1024 * 1024};
+    if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(11);
+    const star::Status s = deployment.start();
+    if (s.ok()) _exit(12);
+    if (s.message().find("cannot start its thread") == std::string::npos) _exit(13);
+    if (deployment.components().at(0)->state() == star::State::Running) _exit(14);
+    std::fprintf(stderr, "%s\n", s.message().c_str());
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "10 load, 11 setrlimit, 12 started anyway, 13 another reason, 14 B still running";
 }
 
 }  // namespace

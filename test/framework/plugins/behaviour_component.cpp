@@ -17,11 +17,20 @@ class BehaviourActivity final : public star::PeriodicActivity {
     registerProperty(doneAfter_);
     registerProperty(doneSuccess_);
     registerProperty(hangInQuit_);
+    registerProperty(slowInit_);
     registerFunctionality(greeter_);
   }
   std::function<void(bool)> onDone;
 
  protected:
+  // A configuration that takes a while (as a big scene file does), for signals during it.
+  star::Status init() override {
+    if (slowInit_() > 0) {
+      logger()->info("configuring slowly ({} s)", slowInit_());
+      std::this_thread::sleep_for(std::chrono::duration<double>(slowInit_()));
+    }
+    return star::Status::Ok();
+  }
   star::Status task() override {
     ++cycles_;
     if (std::string g = greeter_->greet("B"); g != lastGreeting_) {
@@ -45,6 +54,7 @@ class BehaviourActivity final : public star::PeriodicActivity {
   star::VProperty<int> doneAfter_{"DoneAfter", -1, "cycles", "report done after this many"};
   star::VProperty<bool> doneSuccess_{"DoneSuccess", true, "", "success flag reported with done"};
   star::VProperty<double> hangInQuit_{"HangInQuit", 0.0, "s", "sleep this long in quit()"};
+  star::VProperty<double> slowInit_{"SlowInit", 0.0, "s", "sleep this long in init()"};
   star::VFunctionality<Greeter> greeter_{"Greeter", "startest_greeter_plugin"};
   std::string lastGreeting_;
   int cycles_ = 0;
