@@ -270,8 +270,9 @@ function connect() {
   on('lagged', l => log(`this page fell behind: ${l.missed} events skipped`));
 }
 
-// The stream is back, maybe from a deployment started again with other files and with command
-// ids counted from 1 again: what the page knew of commands is dropped, the model read again.
+// The stream is back, maybe from a deployment started again, with other files and a driver that
+// keeps none of the plans made before: what the page knew of commands is dropped, the model read
+// again.
 function reconnected() {
   view.myIds.clear();
   view.moved.clear();
@@ -283,7 +284,7 @@ function reconnected() {
     view.myPlanId = 0;
     view.scene.showPlan([], null);
     $('plan-info').textContent = '';
-    message('reconnected: plan again (a plan made before may not be the deployment\'s)', 'ok');
+    message('reconnected: plan again (a restarted driver keeps no plan made before)', 'ok');
   }
   loadModel().catch(e => {
     view.errors.push(String(e));
