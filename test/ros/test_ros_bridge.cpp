@@ -9,11 +9,13 @@
 #include <sensor_msgs/JointState.h>
 #include <signal.h>
 #include <std_msgs/UInt64.h>
+#include <sys/select.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -643,6 +645,47 @@ TEST(RosTransport, TheSimulatedClockIsRefusedOverRos) {
   EXPECT_EQ(driver.wait(30s), 2) << driver.output();
   EXPECT_THAT(driver.output(), HasSubstr("ArmInterface"));
   EXPECT_THAT(driver.output(), HasSubstr("clock cannot drive it"));
+}
+
+// What answers at the master's address is a plain web server, no ROS master: roscpp would retry
+// for ever; myp-sim-node says so within its 10 s and ends with 2.
+TEST(MypSimNode, APlainHttpServerAsItsMasterEndsItWithinItsBound) {
+  const int listener = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(listener, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  getsockname(listener, reinterpret_cast<sockaddr*>(&a), &len);
+  ASSERT_EQ(listen(listener, 16), 0);
+  std::atomic<bool> quit{false};
+  std::thread web([&] {  // answers every request with a page, as any web server would
+    while (!quit.load()) {
+      timeval tv{0, 100000};
+      fd_set set;
+      FD_ZERO(&set);
+      FD_SET(listener, &set);
+      if (select(listener + 1, &set, nullptr, nullptr, &tv) <= 0) continue;
+      const int c = accept(listener, nullptr, nullptr);
+      char buf[4096];
+      [[maybe_unused]] const ssize_t n = recv(c, buf, sizeof buf, 0);
+      const char page[] = "HTTP/1.0 200 OK\r\nContent-Type: text/html\r\n\r\n<html>hello</html>";
+      [[maybe_unused]] const ssize_t w = send(c, page, sizeof page - 1, MSG_NOSIGNAL);
+      close(c);
+    }
+  });
+  const std::string master = "http://127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  const auto t0 = std::chrono::steady_clock::now();
+  startest::ChildProcess node({STAR_BIN_DIR "/myp-sim-node", "__master:=" + master},
+                              ::testing::TempDir() + "/myp_plain_http.log");
+  const int code = node.wait(std::chrono::seconds(30));
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  quit.store(true);
+  web.join();
+  close(listener);
+  EXPECT_EQ(code, 2) << node.output();
+  EXPECT_THAT(node.output(), HasSubstr("no ROS master answers at " + master));
+  EXPECT_LT(took, 20.0);
 }
 
 }  // namespace

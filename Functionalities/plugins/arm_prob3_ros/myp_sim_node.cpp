@@ -30,12 +30,14 @@
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/UInt64.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "star/ArmInterface.hpp"
 #include "star/ArmKinematicsInterface.hpp"
@@ -430,6 +432,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   ros::init(argc, argv, "myp_sim_node");
+  // roscpp waits for its master without end, retrying (also when what answers at that address
+  // is no ROS master): a node that cannot start says so and ends instead.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!ros::master::check()) {
+    if (std::chrono::steady_clock::now() >= until) {
+      std::fprintf(stderr, "myp-sim-node: no ROS master answers at %s (%s; waited 10 s)\n",
+                   ros::master::getURI().c_str(), from.c_str());
+      return 2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
   try {
     SimNode node;
     node.run();
