@@ -65,7 +65,17 @@ test('on a phone, a tap on Stop sends the stop', async () => {
   }
 });
 
-test('on a desktop, Stop is on the screen and reachable', async () => {
+test('on a desktop, Stop is on the screen and reachable, also in a low window scrolled down', async () => {
   const b = await reach(ctx.view.page, '#stop');
   assert.ok(onScreen(b) && b.hit, JSON.stringify(b));
+  const low = await web.openViewAt(ctx.browser, ctx.deployment.url, { width: 1100, height: 500 });
+  try {
+    await low.page.$eval('#side', el => { el.scrollTop = el.scrollHeight; });
+    await web.sleep(200);
+    assert.ok(await low.page.$eval('#side', el => el.scrollTop > 300), 'the side panel did not scroll');
+    const l = await reach(low.page, '#stop');
+    assert.ok(onScreen(l) && l.hit, JSON.stringify(l));
+  } finally {
+    await low.page.close();
+  }
 });
