@@ -32,6 +32,28 @@ bool inputsChanged(const FunctionalitySlot& slot) {
   return false;
 }
 
+// For a component-level entry that names no property of the component: where a property of
+// that name is (an activity's, or the plugin's of a functionality that is made), as the path
+// --set takes: "; did you mean Comp.Activity.P?". Empty when there is none.
+std::string propertyElsewhere(const std::vector<PropertyEntry>& entries, const PropertySet& own,
+                              const std::string& component,
+                              const std::vector<VariantActivity*>& activities) {
+  for (const PropertyEntry& e : entries) {
+    if (own.find(e.name)) continue;
+    std::string paths;
+    for (VariantActivity* a : activities) {
+      if (a->properties().find(e.name))
+        paths += (paths.empty() ? "" : " or ") + component + "." + a->name() + "." + e.name;
+      for (const FunctionalitySlot* f : a->functionalities())
+        if (f->base() && f->base()->properties().find(e.name) &&
+            paths.find(component + "." + f->name() + "." + e.name) == std::string::npos)
+          paths += (paths.empty() ? "" : " or ") + component + "." + f->name() + "." + e.name;
+    }
+    return paths.empty() ? std::string() : "; did you mean " + paths + "?";
+  }
+  return std::string();
+}
+
 VariantActivity* findActivity(const std::vector<VariantActivity*>& activities,
                               const std::string& name) {
   for (VariantActivity* a : activities)
@@ -269,7 +291,8 @@ Status Configurator::applyEntries(const ComponentConfig& cfg) {
   const std::vector<VariantActivity*>& activities = component_.activities();
   PropertySet& properties = component_.properties();
   if (Status s = applyProperties(properties, cfg.properties, "component '" + name + "'"); !s)
-    return s;
+    return Status::Failure(s.message() +
+                           propertyElsewhere(cfg.properties, properties, name, activities));
   if (Status s = checkRequired(properties, "component '" + name + "'", cfg.source); !s) return s;
 
   for (const ActivityEntry& ae : cfg.activities) {

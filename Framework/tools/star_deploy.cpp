@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "star/Deployment.hpp"
+#include "star/Property.hpp"
 
 namespace {
 
@@ -77,8 +78,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "simulated"}));
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  // Read as a property would be (CLI::PositiveNumber let "nan" through, and a successful run
+  // then ended "timeout"); at most an hour, which the bound in milliseconds holds.
+  const CLI::Validator stopSeconds(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        if (star::Status s = star::PropertyCodec<double>::parse(text, v); !s) return s.message();
+        if (!(v >= 0.001 && v <= 3600)) return "must be within 0.001 .. 3600 s, got " + text;
+        return std::string();
+      },
+      "SECONDS (0.001 .. 3600)");
   app.add_option("--stop-timeout", stopBound, "seconds to wait for each thread when stopping")
-      ->check(CLI::PositiveNumber);
+      ->check(stopSeconds);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

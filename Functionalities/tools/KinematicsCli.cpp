@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -61,6 +63,13 @@ Expected<std::string> pluginCfgFile(std::string& plugin, bool pluginGiven, std::
   return file;
 }
 
+// A usage or set-up error: its answer on stdout, and the reason on stderr for a person.
+int usageError(const std::string& why, std::ostream& out, std::ostream& err) {
+  out << text(failure(why)) << std::endl;
+  err << "star-kinematics: " << why << "\n";
+  return 2;
+}
+
 bool failed(const json& j) { return j.contains("ok") && j["ok"] == false; }
 
 json poseJson(const Transform3D& t) {
@@ -70,6 +79,20 @@ json poseJson(const Transform3D& t) {
               {"rotation", {{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {r[6], r[7], r[8]}}}};
 }
 
+// A number smaller than the smallest normal double (1e-310, a subnormal) is a number all the
+// same, which the property parser calls out of range (strtod's ERANGE) and so "not finite".
+// Ok with it in `out`; a number that rounds to 0 (1e-400) is "too small".
+Status tinyNumber(const std::string& tok, double& out) {
+  errno = 0;
+  char* end = nullptr;
+  const double d = std::strtod(tok.c_str(), &end);
+  if (end != tok.c_str() + tok.size() || !std::isfinite(d) || std::fabs(d) >= DBL_MIN)
+    return Status::Failure("'" + tok + "' is not a finite number");
+  if (d == 0) return Status::Failure("'" + tok + "' is too small for a double (it rounds to 0)");
+  out = d;
+  return Status::Ok();
+}
+
 // Parses one whitespace-separated line of numbers; NaN and inf are refused.
 bool numbers(const std::string& line, std::vector<double>& out, std::string& why) {
   std::vector<double> v;
@@ -77,10 +100,11 @@ bool numbers(const std::string& line, std::vector<double>& out, std::string& why
   std::string tok;
   while (is >> tok) {
     double d = 0;
-    if (!PropertyCodec<double>::parse(tok, d).ok()) {
-      why = "'" + tok + "' is not a finite number";
-      return false;
-    }
+    if (!PropertyCodec<double>::parse(tok, d).ok())
+      if (Status tiny = tinyNumber(tok, d); !tiny) {
+        why = tiny.message();
+        return false;
+      }
     v.push_back(d);
   }
   out = std::move(v);
@@ -148,7 +172,8 @@ class Cli {
       if (!r.ok()) return failure(std::string(toString(r.code)) + ": " + r.message);
       json list = json::array();
       for (const auto& q : solutions) {
-        json one = collisionJson(*c_, c_->checkConfiguration(q, CollisionQuery::Clearance));
+        json one = c_ ? collisionJson(*c_, c_->checkConfiguration(q, CollisionQuery::Clearance))
+                      : json::object();
         one["joints"] = q;
         list.push_back(one);
       }
@@ -161,10 +186,11 @@ class Cli {
       std::string why = std::string(toString(r.code)) + ": " + r.message;
       if (!seedGiven && r.code == KinematicsStatus::DidNotConverge)
         why +=
-            " (here: --seed Q1..Q6, or 12 numbers per batch line; the closed-form plugin is "
-            "--plugin arm_prob3_analytic_kinematics)";
+            " (here: --seed and one value per joint, or the seed after the pose on a batch line; "
+            "the closed-form plugin is --plugin arm_prob3_analytic_kinematics)";
       return failure(why);
     }
+    if (!c_) return json{{"joints", q}};
     const CollisionResult cr = c_->checkConfiguration(q, CollisionQuery::Clearance);
     if (!cr.clear()) {
       json out = collisionFailure(*c_, cr);
@@ -181,10 +207,22 @@ class Cli {
     return 0;
   }
 
-  int batch(std::istream& in, bool isFk) {
+  // `seed`: --seed, for the ik lines that bring none of their own (empty: the zero seed).
+  int batch(std::istream& in, bool isFk, const std::vector<double>& seed = {}) {
     std::string line;
     bool allOk = true;
-    while (std::getline(in, line)) {
+    const size_t n = k_.jointCount();
+    for (;;) {
+      // errno tells a read error (stdin a folder, closed, failing) from the end of the input,
+      // which the stream reports alike. Not any errno: stdio's first read of a device sets
+      // ENOTTY while it succeeds.
+      errno = 0;
+      if (!std::getline(in, line)) {
+        if (in.bad() || errno == EISDIR || errno == EBADF || errno == EIO)
+          return usage(std::string("cannot read requests from stdin: ") +
+                       std::strerror(errno ? errno : EIO));
+        break;
+      }
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
       std::vector<double> v;
       std::string why;
@@ -196,14 +234,17 @@ class Cli {
                   ? fk(v)
                   : failure("fk needs " + std::to_string(k_.jointCount()) + " joint values, got " +
                             std::to_string(v.size()));
-      } else if (v.size() == 6 || v.size() == 12) {
+      } else if (v.size() == 6 || v.size() == 6 + n) {
+        const bool own = v.size() == 6 + n;
         out = ik(std::vector<double>(v.begin(), v.begin() + 6),
-                 std::vector<double>(v.begin() + 6, v.end()), v.size() == 12);
+                 own ? std::vector<double>(v.begin() + 6, v.end()) : seed, own || !seed.empty());
       } else {
-        out = failure("ik needs 6 numbers, or 12 with a seed, got " + std::to_string(v.size()));
+        out = failure("ik needs 6 numbers, or " + std::to_string(6 + n) + " with a seed, got " +
+                      std::to_string(v.size()));
       }
       allOk = allOk && !failed(out);
       out_ << text(out) << "\n";
+      if (!out_) return 1;  // the answers are lost: runKinematicsCli says so
     }
     out_.flush();
     return allOk ? 0 : 1;
@@ -235,7 +276,8 @@ class Cli {
       out_ << text(out) << std::endl;
       return 1;
     }
-    const TrajectoryCollisionResult cr = c_->checkTrajectory(traj, true);
+    TrajectoryCollisionResult cr;
+    if (c_) cr = c_->checkTrajectory(traj, true);
     if (!cr.clear()) {
       json out =
           failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_->describe(cr));
@@ -268,25 +310,23 @@ class Cli {
     json points = json::array();
     for (const auto& p : traj.points)
       points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
-    out_ << text(json{
-                {"ok", true},
+    json answer{{"ok", true},
                 {"points", points},
                 {"max_path_deviation_m", r.report.maxPathDeviation_m},
                 {"max_rotation_deviation_rad", r.report.maxRotationDeviation_rad},
                 {"max_joint_step_rad", r.report.maxJointStep_rad},
                 {"duration_s", r.report.duration_s},
                 {"restarts", r.report.restarts},
-                {"time_scale", r.report.timeScale},
-                {"min_clearance_m", cr.result.clearance},
-                {"closest_pair", {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)}}})
-         << std::endl;
+                {"time_scale", r.report.timeScale}};
+    if (c_) {
+      answer["min_clearance_m"] = cr.result.clearance;
+      answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
+    }
+    out_ << text(answer) << std::endl;
     return 0;
   }
 
-  int usage(const std::string& why) {
-    out_ << text(failure(why)) << std::endl;
-    return 2;
-  }
+  int usage(const std::string& why) { return usageError(why, out_, err_); }
 
  private:
   ArmKinematicsInterface& k_;
@@ -295,48 +335,139 @@ class Cli {
   std::ostream& err_;
 };
 
-}  // namespace
+// What the command line asks for.
+struct Request {
+  std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene, logLevel = "info";
+  std::string csv;
+  std::vector<std::string> fkArgs, ikArgs, checkArgs;
+  std::vector<double> seed, from, to;
+  bool all = false, noCollision = false;
+  CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr;
+};
 
-int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::ostream& out,
-                     std::ostream& err) {
-  auto usage = [&out](const std::string& why) {
-    out << text(failure(why)) << std::endl;
-    return 2;
-  };
-  CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
+void addOptions(CLI::App& app, Request& r) {
   app.require_subcommand(1);
-  std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene;
-  app.add_option("--plugin", plugin,
+  app.add_option("--plugin", r.plugin,
                  "plugin name, found on STAR_PLUGIN_PATH (default: the one --cfg names, else "
                  "arm_prob3_kinematics)");
-  app.add_option("--cfg", cfgFile,
+  app.add_option("--cfg", r.cfgFile,
                  "the plugin's properties; its plugin= attribute names the plugin (default: "
                  "cfg/plugins/NAME.xml)");
-  std::string logLevel = "info";
-  app.add_option("--log-level", logLevel, "the plugins' log lines on stderr from this level on")
+  app.add_option("--log-level", r.logLevel, "the plugins' log lines on stderr from this level on")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  app.add_option("--collision-cfg", collisionCfg,
-                 "the collision plugin's cfg (default: cfg/plugins/fcl_collision.xml)");
-  app.add_option("--scene", scene, "scene file of obstacles (default: the collision cfg's Scene)");
+  app.add_option("--collision-cfg", r.collisionCfg,
+                 "the collision plugin's cfg (default: cfg/plugins/fcl_collision.xml on the "
+                 "kinematics plugin's own Urdf, BaseLink and TipLink)");
+  app.add_option("--scene", r.scene,
+                 "scene file of obstacles (default: the collision cfg's Scene)");
+  app.add_flag("--no-collision", r.noCollision,
+               "check nothing for collisions (ik, line; a warning says so)");
+  r.fk = app.add_subcommand("fk", "tool pose of a joint configuration");
+  r.fk->add_option("joints", r.fkArgs, "one value per joint of the plugin (rad), or - for stdin")
+      ->required();
+  r.ik = app.add_subcommand("ik", "joint configuration for a tool pose");
+  r.ik->add_option("pose", r.ikArgs, "X Y Z ROLL PITCH YAW (m, rad), or - for stdin")->required();
+  r.ik->add_option("--seed", r.seed,
+                   "initial joints, one value per joint (default: zeros); clamped into the joint "
+                   "limits; with -, for the lines that bring no seed of their own");
+  r.ik->add_flag("--all", r.all, "every in-limit solution, each with a collision flag");
+  r.check = app.add_subcommand("check", "collision check of a joint configuration");
+  r.check->add_option("joints", r.checkArgs, "one value per joint (rad)")->required();
+  r.line = app.add_subcommand("line", "straight line from a joint state to a pose");
+  r.line->add_option("--from", r.from, "start joints, one value per joint (rad)")->required();
+  r.line->add_option("--to", r.to, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
+  r.line->add_option("--csv", r.csv, "write time, joints, velocities, tcp and deviation per point");
+}
 
-  std::vector<std::string> fkArgs, ikArgs;
-  std::vector<double> seed, from, to;
-  std::string csv;
-  CLI::App* fkCmd = app.add_subcommand("fk", "tool pose of a joint configuration");
-  fkCmd->add_option("joints", fkArgs, "Q1..Q6 in rad, or - to read lines from stdin")->required();
-  CLI::App* ikCmd = app.add_subcommand("ik", "joint configuration for a tool pose");
-  ikCmd->add_option("pose", ikArgs, "X Y Z ROLL PITCH YAW (m, rad), or - for stdin")->required();
-  ikCmd->add_option("--seed", seed,
-                    "initial joints Q1..Q6 (default: zeros); clamped into the joint limits");
-  bool allBranches = false;
-  ikCmd->add_flag("--all", allBranches, "every in-limit solution, each with a collision flag");
-  std::vector<std::string> checkArgs;
-  CLI::App* checkCmd = app.add_subcommand("check", "collision check of a joint configuration");
-  checkCmd->add_option("joints", checkArgs, "Q1..Q6 in rad")->required();
-  CLI::App* lineCmd = app.add_subcommand("line", "straight line from a joint state to a pose");
-  lineCmd->add_option("--from", from, "start joints Q1..Q6 (rad)")->required();
-  lineCmd->add_option("--to", to, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
-  lineCmd->add_option("--csv", csv, "write time, joints, velocities, tcp and deviation per point");
+// The numeric options as a property would take them (CLI11 reads "nan" as a number), and an
+// empty --csv (which would otherwise mean "no file").
+Status checkOptions(const Request& r, size_t joints) {
+  for (const auto& [name, values] :
+       {std::pair<const char*, const std::vector<double>*>{"--seed", &r.seed},
+        {"--from", &r.from},
+        {"--to", &r.to}})
+    for (double v : *values)
+      if (!std::isfinite(v)) return Status::Failure(std::string(name) + ": values must be finite");
+  if (!r.seed.empty() && r.seed.size() != joints)
+    return Status::Failure("--seed needs " + std::to_string(joints) + " joint values");
+  if (r.line->parsed() && r.line->count("--csv") > 0 && r.csv.empty())
+    return Status::Failure("--csv: the file name is empty");
+  return Status::Ok();
+}
+
+// The collision model of ik, line and check. --collision-cfg names it; without it, the shipped
+// fcl_collision cfg (scene, padding) on the kinematics plugin's own URDF and chain (its Urdf,
+// BaseLink and TipLink, when it has them), so that a plugin of another arm is checked against
+// its own model, not the P-Rob 3's.
+Expected<std::shared_ptr<CollisionInterface>> startCollision(const Request& r,
+                                                             ArmKinematicsInterface& k,
+                                                             PluginLoader& loader, Clock& clock,
+                                                             std::ostream& err) {
+  std::string plugin = "fcl_collision";
+  auto file = pluginCfgFile(plugin, false, r.collisionCfg, "--collision-cfg", err);
+  if (!file) return file.status();
+  PluginSettings settings{file.value(), {}};
+  const bool following = r.collisionCfg.empty();
+  if (following)
+    for (const char* name : {"Urdf", "BaseLink", "TipLink"})
+      if (const PropertyBase* p = k.properties().find(name))
+        settings.properties.push_back(
+            {name, p->valueText(), Source{"the kinematics plugin's " + std::string(name), 0}});
+  if (!r.scene.empty()) settings.properties.push_back({"Scene", r.scene, Source{"--scene", 0}});
+  const std::string instead =
+      " (give --collision-cfg FILE for the collision model of this arm, or --no-collision)";
+  auto made = startPlugin<CollisionInterface>(loader, plugin, settings,
+                                              {&clock, makeLogger(plugin), plugin});
+  if (!made) return Status::Failure(made.message() + (following ? instead : ""));
+  if (Status bad = chainMismatch(k, *made.value()); !bad) {
+    made.value()->dismiss();
+    return Status::Failure(bad.message() + instead);
+  }
+  return made;
+}
+
+int answer(const Request& r, ArmKinematicsInterface& k, CollisionInterface* c, std::istream& in,
+           std::ostream& out, std::ostream& err) {
+  Cli cli(k, c, out, err);
+  const size_t n = k.jointCount();
+  std::string why;
+  auto parseArgs = [&why](const std::vector<std::string>& args, std::vector<double>& v) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    return numbers(joined, v, why);
+  };
+  if (r.fk->parsed()) {
+    if (r.fkArgs.size() == 1 && r.fkArgs[0] == "-") return cli.batch(in, true);
+    std::vector<double> q;
+    if (!parseArgs(r.fkArgs, q)) return cli.usage(why);
+    if (q.size() != n) return cli.usage("fk needs " + std::to_string(n) + " joint values");
+    json a = cli.fk(q);
+    out << text(a) << std::endl;
+    return failed(a) ? 1 : 0;
+  }
+  if (r.ik->parsed()) {
+    if (r.ikArgs.size() == 1 && r.ikArgs[0] == "-") return cli.batch(in, false, r.seed);
+    std::vector<double> v;
+    if (!parseArgs(r.ikArgs, v)) return cli.usage(why);
+    if (v.size() != 6) return cli.usage("ik needs X Y Z ROLL PITCH YAW");
+    json a = cli.ik(v, r.seed, !r.seed.empty(), r.all);
+    out << text(a) << std::endl;
+    return failed(a) ? 1 : 0;
+  }
+  if (r.check->parsed()) {
+    std::vector<double> q;
+    if (!parseArgs(r.checkArgs, q)) return cli.usage(why);
+    if (q.size() != n) return cli.usage("check needs " + std::to_string(n) + " joint values");
+    return cli.check(q);
+  }
+  return cli.line(r.from, r.to, r.csv);
+}
+
+int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {
+  auto usage = [&out, &err](const std::string& why) { return usageError(why, out, err); };
+  CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
+  Request r;
+  addOptions(app, r);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -345,74 +476,50 @@ int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::o
     app.exit(e, err, err);  // the usage text for a person
     return usage(std::string("usage: ") + e.what() + " (star-kinematics --help)");
   }
-
-  setLogLevel(logLevel);  // before the loggers are made
+  setLogLevel(r.logLevel);  // before the loggers are made
 
   // Load the plugin and give it its properties, as a deployment would.
-  auto pluginCfg = pluginCfgFile(plugin, app.count("--plugin") > 0, cfgFile, "--cfg", err);
+  auto pluginCfg = pluginCfgFile(r.plugin, app.count("--plugin") > 0, r.cfgFile, "--cfg", err);
   if (!pluginCfg) return usage(pluginCfg.message());
   PluginLoader loader(PluginLoader::searchPathFromEnvironment());
   RealtimeClock clock;
-  auto made = startPlugin<ArmKinematicsInterface>(loader, plugin, {pluginCfg.value(), {}},
-                                                  {&clock, makeLogger(plugin), plugin});
+  auto made = startPlugin<ArmKinematicsInterface>(loader, r.plugin, {pluginCfg.value(), {}},
+                                                  {&clock, makeLogger(r.plugin), r.plugin});
   if (!made) return usage(made.message());
   ArmKinematicsInterface& k = *made.value();
   struct Dismiss {
-    Functionality& f;
-    ~Dismiss() { f.dismiss(); }
-  } dismiss{k};
+    Functionality* f;
+    ~Dismiss() {
+      if (f) f->dismiss();
+    }
+  } dismiss{&k};
+  if (Status bad = checkOptions(r, k.jointCount()); !bad) return usage(bad.message());
+  if (r.noCollision && r.check->parsed())
+    return usage("check is a collision check: leave out --no-collision");
+  if (r.noCollision && !r.fk->parsed())
+    err << "star-kinematics: warning: --no-collision: nothing is checked for collisions, an "
+           "answer may put the arm through itself or an obstacle\n";
+  if (r.fk->parsed() || r.noCollision) return answer(r, k, nullptr, in, out, err);  // fk: none
+  auto collision = startCollision(r, k, loader, clock, err);
+  if (!collision) return usage(collision.message());
+  Dismiss dismissCollision{collision.value().get()};
+  return answer(r, k, collision.value().get(), in, out, err);
+}
 
-  const size_t n = k.jointCount();
-  auto parseArgs = [](const std::vector<std::string>& args, std::vector<double>& v,
-                      std::string& why) {
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    return numbers(joined, v, why);
-  };
-  std::string why;
-  if (fkCmd->parsed()) {
-    Cli cli(k, nullptr, out, err);
-    if (fkArgs.size() == 1 && fkArgs[0] == "-") return cli.batch(in, true);
-    std::vector<double> q;
-    if (!parseArgs(fkArgs, q, why)) return usage(why);
-    if (q.size() != n) return usage("fk needs " + std::to_string(n) + " joint values");
-    json answer = cli.fk(q);
-    out << text(answer) << std::endl;
-    return failed(answer) ? 1 : 0;
-  }
-  // The collision functionality, as ArmDriver.xml configures it (fk needs none): ik and line
-  // refuse answers that collide.
-  std::string collisionPlugin = "fcl_collision";
-  auto collisionFile = pluginCfgFile(collisionPlugin, false, collisionCfg, "--collision-cfg", err);
-  if (!collisionFile) return usage(collisionFile.message());
-  PluginSettings collision{collisionFile.value(), {}};
-  if (!scene.empty()) collision.properties.push_back({"Scene", scene, Source{"--scene", 0}});
-  auto madeCollision = startPlugin<CollisionInterface>(
-      loader, collisionPlugin, collision, {&clock, makeLogger(collisionPlugin), collisionPlugin});
-  if (!madeCollision) return usage(madeCollision.message());
-  CollisionInterface& c = *madeCollision.value();
-  Dismiss dismissCollision{c};
-  if (Status bad = chainMismatch(k, c); !bad) return usage(bad.message());
+}  // namespace
 
-  Cli cli(k, &c, out, err);
-  if (ikCmd->parsed()) {
-    if (ikArgs.size() == 1 && ikArgs[0] == "-") return cli.batch(in, false);
-    std::vector<double> v;
-    if (!parseArgs(ikArgs, v, why)) return usage(why);
-    if (v.size() != 6) return usage("ik needs X Y Z ROLL PITCH YAW");
-    if (!seed.empty() && seed.size() != n)
-      return usage("--seed needs " + std::to_string(n) + " joint values");
-    json answer = cli.ik(v, seed, !seed.empty(), allBranches);
-    out << text(answer) << std::endl;
-    return failed(answer) ? 1 : 0;
-  }
-  if (checkCmd->parsed()) {
-    std::vector<double> q;
-    if (!parseArgs(checkArgs, q, why)) return usage(why);
-    if (q.size() != n) return usage("check needs " + std::to_string(n) + " joint values");
-    return cli.check(q);
-  }
-  return cli.line(from, to, csv);
+int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::ostream& out,
+                     std::ostream& err) {
+  const int code = run(argc, argv, in, out, err);
+  // Answers that did not reach stdout (closed, a full disk, a reader gone with SIGPIPE
+  // ignored) are no success, whatever they said.
+  const int e = errno;  // most likely the failed write's (best effort: nothing is kept)
+  out.flush();
+  if (out) return code;
+  const bool known = e == EPIPE || e == ENOSPC || e == EBADF || e == EIO;
+  err << "star-kinematics: the answers could not be written on stdout"
+      << (known ? std::string(": ") + std::strerror(e) : std::string()) << "\n";
+  return 3;
 }
 
 }  // namespace star::tools

@@ -6,7 +6,8 @@
 
 namespace star::tools {
 
-// Returns the exit code: 0 success, 1 a computation failed, 2 usage or set-up error. Every
+// Returns the exit code: 0 success, 1 a computation failed, 2 usage or set-up error, 3 the
+// answers could not be written on `out` (closed, full, a broken pipe). Every
 // request gets exactly one answer on `out`, also for input that is not valid UTF-8; only
 // --help prints text instead.
 int runKinematicsCli(int argc, const char* const* argv, std::istream& in, std::ostream& out,

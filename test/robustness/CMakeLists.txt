@@ -1,6 +1,7 @@
 # Bad input and faults through the real programs (issue 11), label robustness.
 add_executable(robustness_tests test_bad_input.cpp test_star_kinematics_cfg.cpp test_goals.cpp
-  test_files.cpp)
+  test_files.cpp test_cli_answers.cpp
+  test_plugin_author.cpp)
 target_include_directories(robustness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/common)
 target_link_libraries(robustness_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock

@@ -79,6 +79,7 @@ TEST(FifoInPlaceOfAFile, UrdfAndSceneAndComponentCfgAreRefusedAtOnce) {
 // The scene file swapped for a FIFO while the deployment runs: the SIGHUP reload is refused
 // without waiting on it, and the run goes on to its goal.
 TEST(FifoInPlaceOfAFile, SighupWithTheSceneSwappedForAFifoDoesNotBlock) {
+  unlink(scratch("scene.xml").c_str());  // a FIFO of an earlier run: writing it would block
   const std::string scene = writeFile(scratch("scene.xml"),
                                       "<scene>\n  <halfspace name=\"table\" normal=\"0 0 1\" "
                                       "offset=\"0\"/>\n</scene>\n");

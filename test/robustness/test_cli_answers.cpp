@@ -1,0 +1,121 @@
+// star-kinematics' answers and star-deploy's options (issue 24, point 11): answers that are lost
+// are no success, stdin that cannot be read and an empty --csv are errors, batch ik honours
+// --seed, tiny numbers are numbers, and every numeric option is read as its property would be.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "Programs.hpp"
+
+namespace {
+
+using startest::answers;
+using startest::deploy;
+using startest::kGoal;
+using startest::kinematics;
+using startest::kReady;
+using startest::ProgramRun;
+using startest::readFile;
+using startest::runProgram;
+using startest::scratch;
+using startest::soleError;
+using startest::words;
+using ::testing::HasSubstr;
+
+const std::string kFk = std::string(STAR_KINEMATICS_BIN) + " --log-level warn fk ";
+
+// A shell line, for what the test harness's redirections cannot do.
+ProgramRun shell(const std::string& line) { return runProgram({"/bin/sh", "-c", line}); }
+
+TEST(LostAnswers, StdoutClosedFullOrABrokenPipeIsAnError) {
+  for (const std::string redirect : {">&-", ">/dev/full"}) {
+    ProgramRun r = shell("exec " + kFk + "0 0 0 0 0 0 " + redirect);
+    EXPECT_EQ(r.code, 3) << redirect << "\n" << r.all();
+    EXPECT_THAT(r.err, HasSubstr("star-kinematics: the answers could not be written on stdout"));
+  }
+  // A reader that leaves after the first byte, SIGPIPE ignored: writes fail with EPIPE.
+  const std::string code = scratch("code");
+  ProgramRun r = shell("trap '' PIPE; yes '0 0 0 0 0 0' | head -n 100000 | { " + kFk +
+                       "-; echo $? > " + code + "; } | head -c 1 > /dev/null");
+  EXPECT_EQ(readFile(code), "3\n") << r.all();
+  EXPECT_THAT(r.err, HasSubstr("the answers could not be written on stdout"));
+  // Written whole, the same requests are a success.
+  ProgramRun ok = shell("yes '0 0 0 0 0 0' | head -n 1000 | " + kFk + "- > /dev/null");
+  EXPECT_EQ(ok.code, 0) << ok.all();
+}
+
+TEST(StdinNotReadable, AFolderIsAnErrorNotZeroAnswers) {
+  ProgramRun r = shell("exec " + kFk + "- < /");
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("cannot read requests from stdin: Is a directory"));
+  EXPECT_THAT(r.err, HasSubstr("cannot read requests from stdin"));
+  ProgramRun empty = shell("exec " + kFk + "- < /dev/null");  // no requests: no answers
+  EXPECT_EQ(empty.code, 0) << empty.all();
+  EXPECT_EQ(empty.out, "");
+}
+
+TEST(EmptyCsv, IsAUsageError) {
+  std::vector<std::string> args{"line", "--from"};
+  for (const auto& w : words(kReady)) args.push_back(w);
+  args.push_back("--to");
+  for (const auto& w : words(kGoal)) args.push_back(w);
+  args.insert(args.end(), {"--csv", ""});
+  ProgramRun r = kinematics(args);
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("--csv: the file name is empty"));
+  EXPECT_THAT(r.err, HasSubstr("--csv: the file name is empty"));
+}
+
+// From the zero seed NR_JL does not reach kGoal; from --seed (the ready pose) it does.
+TEST(BatchIk, HonoursSeed) {
+  ProgramRun zero = kinematics({"ik", "-"}, kGoal + "\n");
+  EXPECT_EQ(zero.code, 1) << zero.all();
+  std::vector<std::string> args{"ik", "-", "--seed"};
+  for (const auto& w : words(kReady)) args.push_back(w);
+  ProgramRun seeded = kinematics(args, kGoal + "\n" + kGoal + " " + kReady + "\n");
+  EXPECT_EQ(seeded.code, 0) << seeded.all();
+  const auto a = answers(seeded);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_TRUE(a[0].contains("joints")) << seeded.out;
+  EXPECT_EQ(a[0]["joints"], a[1]["joints"]);
+  args.push_back("0");  // seven values for six joints
+  ProgramRun wrong = kinematics(args, kGoal + "\n");
+  EXPECT_EQ(wrong.code, 2) << wrong.all();
+  EXPECT_THAT(soleError(wrong), HasSubstr("--seed needs 6 joint values"));
+}
+
+// Subnormal doubles down to the smallest (4.9e-324) are numbers; what rounds to 0 is too small.
+TEST(TinyNumbers, SubnormalsAreNumbersAndUnderflowIsTooSmall) {
+  for (const char* tiny : {"1e-310", "4.9e-324", "2.2250738585072014e-308"}) {
+    ProgramRun r = kinematics({"fk", tiny, "0", "0", "0", "0", "0"});
+    EXPECT_EQ(r.code, 0) << tiny << "\n" << r.all();
+  }
+  ProgramRun r = kinematics({"fk", "2e-324", "0", "0", "0", "0", "0"});
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("'2e-324' is too small for a double (it rounds to 0)"));
+}
+
+TEST(NumericOptions, NonFiniteSeedIsAUsageError) {
+  std::vector<std::string> args{"ik"};
+  for (const auto& w : words(kGoal)) args.push_back(w);
+  args.insert(args.end(), {"--seed", "nan", "0.3", "1.3", "0", "1.5415927", "0"});
+  ProgramRun r = kinematics(args);
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("--seed: values must be finite"));
+}
+
+TEST(NumericOptions, StarDeployStopTimeoutIsReadAsAPropertyWouldBe) {
+  const std::string sim = STAR_SOURCE_DIR "/cfg/deployments/prob3_sim.xml";
+  for (const std::string bad : {"nan", "inf", "0", "-1", "0.0009", "3600.1"}) {
+    ProgramRun r = deploy({sim, "--clock", "simulated", "--stop-timeout", bad});
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.all();
+    EXPECT_THAT(r.all(), HasSubstr("--stop-timeout")) << bad;
+    startest::expectNothingMoved(r);
+  }
+  for (const std::string good : {"0.001", "3600"}) {
+    ProgramRun r = deploy({sim, "--clock", "simulated", "--stop-timeout", good});
+    EXPECT_EQ(r.code, 0) << good << "\n" << r.all();
+    EXPECT_THAT(r.out, HasSubstr("\"result\":\"done\"")) << good;
+  }
+}
+
+}  // namespace
