@@ -178,6 +178,13 @@ Expected<FunctionalityConfig> parseFunctionalityConfig(const std::string& path) 
   FunctionalityConfig cfg;
   cfg.plugin = root->Attribute("plugin") ? root->Attribute("plugin") : "";
   if (Status s = parser.properties(root, cfg.properties); !s) return s;
+  // A file a property names (Urdf, Scene) is also looked for beside this file, as a cfg file
+  // named by another is: found only there, the property gets its path. The plugin resolves
+  // the name itself and knows nothing of this file.
+  for (PropertyEntry& e : cfg.properties) {
+    if (e.value.empty() || e.value[0] == '/' || findConfigFile(e.value)) continue;
+    if (auto beside = findConfigFile(e.value, foldersAround(path))) e.value = beside.value();
+  }
   return cfg;
 }
 

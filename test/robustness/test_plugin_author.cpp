@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "Programs.hpp"
 
 namespace {
@@ -117,6 +120,32 @@ TEST(PluginAuthor, MessagesAndHelpSayTheJointCountNotSix) {
   EXPECT_EQ(help.code, 0) << help.all();
   EXPECT_THAT(help.out, HasSubstr("one value per joint"));
   EXPECT_THAT(help.out, Not(HasSubstr("Q1..Q6")));
+}
+
+// A URDF named by a plugin cfg (relative) is found beside that cfg, for the kinematics plugin's
+// --cfg and for --collision-cfg alike; moved away, it is not found.
+TEST(PluginAuthor, AUrdfBesideTheCfgThatNamesItIsFound) {
+  const std::string dir = scratch("own");
+  mkdir(dir.c_str(), 0755);
+  const std::string urdf = dir + "/planar_beside.urdf";
+  writeFile(urdf, startest::readFile(planarUrdf()));
+  const std::string kin = writeFile(
+      dir + "/kin.xml",
+      "<functionality plugin=\"arm_prob3_kinematics\">\n  <property "
+      "name=\"Urdf\">planar_beside.urdf</property>\n  <property name=\"TipLink\">tool</property>\n"
+      "  <property name=\"JointAccelerationLimits\">2 2</property>\n</functionality>\n");
+  const std::string fcl = writeFile(
+      dir + "/fcl.xml",
+      "<functionality plugin=\"fcl_collision\">\n  <property "
+      "name=\"Urdf\">planar_beside.urdf</property>\n  <property name=\"TipLink\">tool</property>\n"
+      "</functionality>\n");
+  ProgramRun r = kinematics({"--cfg", kin, "--collision-cfg", fcl, "check", "0", "0.5"});
+  EXPECT_EQ(r.code, 0) << r.all();
+  EXPECT_EQ(answers(r).at(0)["colliding"], false) << r.out;
+  unlink(urdf.c_str());
+  ProgramRun gone = kinematics({"--cfg", kin, "--collision-cfg", fcl, "check", "0", "0.5"});
+  EXPECT_EQ(gone.code, 2) << gone.all();
+  EXPECT_THAT(soleError(gone), HasSubstr("file 'planar_beside.urdf' not found"));
 }
 
 // A property given to the component that belongs to one of its activities: the error names the
