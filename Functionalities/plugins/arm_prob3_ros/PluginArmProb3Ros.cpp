@@ -319,6 +319,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     ArmResult call(const std::string& service, PluginArmProb3Ros& arm) {
       const auto until = std::chrono::steady_clock::now() +
                          std::chrono::milliseconds(int64_t(arm.stopRetryTime_() * 1000));
+      int fastFailures = 0;
       for (int attempt = 1;; ++attempt) {
         const ArmResult r = once(service, arm);
         if (r.ok() || r.code == ArmResult::Code::Refused) {
@@ -326,6 +327,15 @@ class PluginArmProb3Ros final : public ArmInterface {
             arm.logger()->warn("{} acknowledged at attempt {}", service, attempt);
           return r;
         }
+        // A call that fails at once (nothing listens at the node's address, or no master to
+        // look it up) twice in a row: the node is known gone, or not to be found. Only one
+        // that goes unanswered (a node that stalls) is worth waiting for.
+        fastFailures = r.code == ArmResult::Code::Timeout ? 0 : fastFailures + 1;
+        if (fastFailures >= 2)
+          return ArmResult::failure(r.code, service +
+                                                " not delivered: the robot's node cannot be "
+                                                "reached (" +
+                                                r.message + ")");
         if (std::chrono::steady_clock::now() >= until)
           return ArmResult::failure(r.code, service + " not acknowledged within StopRetryTime (" +
                                                 std::to_string(arm.stopRetryTime_()) + " s, " +
@@ -571,7 +581,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   VProperty<double> stateTimeout_{"StateTimeout", 0.2, "s",
                                   "joint_states older than this: read_actuator_position instead",
                                   valid::inRange(0.001, 10.0)};
-  VProperty<double> stopRetryTime_{"StopRetryTime", 5.0, "s",
+  VProperty<double> stopRetryTime_{"StopRetryTime", 2.0, "s",
                                    "how long a stop (and a disconnect) is tried again until the "
                                    "robot's node acknowledges it",
                                    valid::inRange(0.0, 600.0)};
