@@ -5,7 +5,11 @@
 #
 # A guard is the statement right after a `// guard: <name>` comment, in any tracked C++ file.
 # Disabled, an `if (...)` has `false` for its condition (after the init-statement of an
-# `if (init; cond)`, which still runs); any other statement is left out. So that the whole run
+# `if (init; cond)`, which still runs); any other statement is left out. A guard is also
+# loosened, not only removed: each comment line `// loosened: A => B` right after its marker is
+# a mutant <name>~1, <name>~2, ... in which the expression A of the guard's statement reads B
+# (a bound made wider, a strict comparison non-strict): tests that trip a guard only with gross
+# violations let such a mutant survive; tests at the bound's edge kill it. So that the whole run
 # costs one build, the copy is compiled once with every guard switchable at run time (a
 # mutation schema): `if (cond)` becomes `if (!starMutant("<name>") && (cond))`, and the tests
 # run once per guard with STAR_MUTANT=<name> (the ROS tests' child processes inherit it). With
@@ -29,12 +33,28 @@ build="$tree/build"
 sim_tests=safety_tests
 ros_tests=safety_ros_tests
 
-# The guards: "file:line:name" for each marker in the tracked (and new) C++ files.
+# The guards: "file:line:name" for each marker in the tracked (and new) C++ files, then
+# "file:line:name~K" for the K-th `// loosened:` line after it.
 list_guards() {
   (cd "$root" && git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' |
     while read -r f; do
-      [ -f "$f" ] && grep -n -E '^[[:space:]]*// guard: [A-Za-z0-9_-]+' "$f" |
-        sed -E "s|^([0-9]+):[[:space:]]*// guard: ([A-Za-z0-9_-]+).*|$f:\1:\2|" || true
+      [ -f "$f" ] || continue
+      python3 - "$f" <<'PY'
+import re, sys
+f = sys.argv[1]
+lines = open(f).read().split('\n')
+for i, line in enumerate(lines):
+    m = re.match(r'^\s*// guard: ([A-Za-z0-9_-]+)', line)
+    if not m:
+        continue
+    print('%s:%d:%s' % (f, i + 1, m.group(1)))
+    k = 0
+    for follow in lines[i + 1:]:
+        if not re.match(r'^\s*// loosened: .+ => .+', follow):
+            break
+        k += 1
+        print('%s:%d:%s~%d' % (f, i + 1, m.group(1), k))
+PY
     done)
 }
 
@@ -70,6 +90,40 @@ def scan(s, pos, stop):
             return pos
         pos += 1
     sys.exit("mutation-test: unbalanced statement after a guard marker in " + src)
+
+def statement_end(s, i):
+    """End of the statement starting at i: an if's condition, or up to its ';'."""
+    if re.match(r'if\s*\(', s[i:]):
+        return scan(s, s.index('(', i) + 1, ')')
+    return scan(s, i, ';')
+
+# Loosenings first, inside each guard's statement: "name~K" makes the K-th `// loosened: A => B`
+# of that guard a switch between B (mutant on) and A.
+for name in [n for n in names if '~' in n]:
+    base, k = name.split('~')
+    m = re.search(r'^[ \t]*// guard: ' + re.escape(base) + r'\b[^\n]*\n', text, re.M)
+    if not m:
+        sys.exit("mutation-test: no marker for " + base + " in " + src)
+    pos, found = m.end(), []
+    for _ in range(64):
+        mm = re.match(r'[ \t]*// loosened: (.+?) => (.+)\n', text[pos:])
+        if not mm:
+            break
+        found.append((mm.group(1).strip(), mm.group(2).strip()))
+        pos += mm.end()
+    if int(k) > len(found):
+        sys.exit("mutation-test: " + name + ": no such `// loosened:` line in " + src)
+    a, b = found[int(k) - 1]
+    j = pos
+    while text[j] in ' \t\n' or text.startswith('//', j):
+        j = text.index('\n', j) + 1 if text.startswith('//', j) else j + 1
+    end = statement_end(text, j)
+    stmt = text[j:end]
+    if stmt.count(a) != 1:
+        sys.exit("mutation-test: " + name + ": '" + a + "' is not once in its guard's statement in " + src)
+    new = ('(%s)' % b) if mode == 'false' else '(starMutant("%s") ? (%s) : (%s))' % (name, b, a)
+    text = text[:j] + stmt.replace(a, new) + text[end:]
+names = [n for n in names if '~' not in n]  # the loosened ones are done
 
 for name in names:
     m = re.search(r'^[ \t]*// guard: ' + re.escape(name) + r'\b[^\n]*\n', text, re.M)

@@ -213,6 +213,7 @@ Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) 
       return at(std::to_string(p.velocities.size()) + " velocities for a " + std::to_string(n) +
                 "-joint arm");
     // guard: trajectory-times
+    // loosened: p.time_from_start <= last => p.time_from_start < last
     if (!std::isfinite(p.time_from_start) || p.time_from_start <= last)
       return at("time_from_start does not increase");
     last = p.time_from_start;
@@ -227,6 +228,7 @@ Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) 
   for (size_t j = 0; j < n; ++j) {
     const double off = std::fabs(t.points.front().positions[j] - measured_.positions[j]);
     // guard: start-tolerance
+    // loosened: off > startTolerance_() => off > 2 * startTolerance_()
     if (off > startTolerance_()) {
       std::ostringstream os;
       os << "trajectory starts " << off << " rad from the arm's joint " << j + 1
@@ -354,15 +356,18 @@ bool JointControlActivity::setpointIsSafe(double t, double dt) {
     return refuse(c.joint, describe(c, lim));
   for (size_t j = 0; j < setpoint_.size(); ++j) {
     // guard: setpoint-velocity
+    // loosened: lim.maxVelocity[j] * 1.001 => lim.maxVelocity[j] * 2.002
     if (std::fabs(setpointVelocity_[j]) > lim.maxVelocity[j] * 1.001)
       return refuse(j, "velocity above the joint's limit");
     const double step = std::fabs(setpoint_[j] - lastSetpoint_[j]);
     // guard: setpoint-step
+    // loosened: lim.maxVelocity[j] * dt * 1.05 => lim.maxVelocity[j] * dt * 2.1
     if (haveLastSetpoint_ && step > lim.maxVelocity[j] * dt * 1.05 + 1e-9)
       return refuse(
           j, "step of " + std::to_string(step) + " rad in one period exceeds the speed limit");
     const double off = std::fabs(setpoint_[j] - measured_.positions[j]);
     // guard: tracking-tolerance
+    // loosened: off > trackingTolerance_() => off > 2 * trackingTolerance_()
     if (off > trackingTolerance_())
       return refuse(j, std::to_string(off) + " rad from the measured joint (TrackingTolerance)");
   }
@@ -438,6 +443,7 @@ void JointControlActivity::report(double t, double duration) {
     return;
   }
   // guard: settle-timeout
+  // loosened: t - duration > settleTimeout_() => t - duration > 2 * settleTimeout_()
   if (t - duration > settleTimeout_()) {
     std::ostringstream os;
     os << "the arm did not settle within " << settleTimeout_() << " s after the trajectory (off by "

@@ -37,6 +37,7 @@ Status ToolControlActivity::readJoints() {
   if (!haveJointState_) return Status::Failure("no joint state received yet");
   const double age = toSeconds(clock().now()) - lastJointState_.stamp;
   // guard: joint-state-stale
+  // loosened: age > staleAfter_() => age > 2 * staleAfter_()
   if (age > staleAfter_()) {
     std::ostringstream os;
     os << "the last joint state is " << age << " s old (JointStateTimeout " << staleAfter_()
@@ -186,6 +187,7 @@ Status ToolControlActivity::executeKeptPlan(uint64_t id, double issuedAt) {
   for (size_t j = 0; j < plan->start_joints.size(); ++j) {
     const double moved = std::fabs(lastJointState_.positions[j] - plan->start_joints[j]);
     // guard: execute-start-tolerance
+    // loosened: moved > startTolerance_() => moved > 2 * startTolerance_()
     if (moved > startTolerance_()) {
       std::ostringstream os;
       os << "the arm has moved since the plan: joint " << j + 1 << " by " << moved

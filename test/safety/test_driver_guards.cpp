@@ -129,6 +129,83 @@ TEST(SafetyGuards, SettleTimeoutWhenTheArmDoesNotArrive) {
   for (const ArmStatus& st : rig.statuses) EXPECT_NE(st.state, State::Done);
 }
 
+// --- each bound at its edge: just past it trips, just inside it does not ------------------------
+// (scripts/mutation-test.sh widens each bound twofold: only tests this close catch that.)
+
+// A smooth move of joint 6 (it spins the tool: clear of everything) whose peak speed is `factor`
+// times its limit, at a peak acceleration (6.5 rad/s^2) the arm can follow (6.98).
+JointTrajectory aMoveAtSpeed(double factor) {
+  const double v = factor * 2.79253, a = 6.5;
+  return smoothMove(kReady, 5, 2 * v * v / a, v * M_PI / a);
+}
+
+TEST(SafetyGuards, SetpointVelocityAtTheEdgeOfTheLimit) {
+  {
+    Started s;
+    const uint64_t id = s.rig.publish(aMoveAtSpeed(1.01));
+    expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "velocity above the joint's limit");
+  }
+  Started s;
+  const auto done = s.rig.waitForStatus(s.rig.publish(aMoveAtSpeed(0.99)));
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+}
+
+// A jump of `factor` times the most joint 1 may move in one period, between two points one
+// period apart (sampled at the points: at rest there).
+JointTrajectory aJumpOf(double factor) {
+  std::vector<double> ahead = kReady;
+  ahead[0] += factor * kMaxVelocity1 * 0.01;
+  const std::vector<double> rest(6, 0.0);
+  JointTrajectory t;
+  t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.3}, {ahead, rest, 0.31}, {ahead, rest, 1.0}};
+  return t;
+}
+
+TEST(SafetyGuards, StepAtTheEdgeOfWhatOnePeriodAllows) {
+  {
+    Started s;  // the allowance is 1.05 x the limit: 1.1 x is past it
+    const uint64_t id = s.rig.publish(aJumpOf(1.1));
+    expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "exceeds the speed limit");
+  }
+  Started s;
+  const auto done = s.rig.waitForStatus(s.rig.publish(aJumpOf(0.95)));
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+}
+
+// The frozen arm of TrackingToleranceWhenTheArmFreezes: the fault comes at the first setpoint
+// past 0.1 rad, not later (a setpoint moves at most 0.0042 rad a period here).
+TEST(SafetyGuards, TrackingToleranceTripsAtTheFirstSetpointPastIt) {
+  Started s({"ArmDriver.ArmInterface.FreezeAfter=20"});
+  const auto status = s.rig.waitForStatus(s.rig.publish(smoothMove(kReady, 0, 0.4, 1.5)));
+  expectStoppedAtTheFault(s.rig, status, "(TrackingTolerance)");
+  const std::string& why = status->reason;
+  const size_t at = why.find(" rad from the measured joint");
+  ASSERT_NE(at, std::string::npos) << why;
+  const double off = std::stod(why.substr(why.rfind(' ', at - 1) + 1));
+  EXPECT_GT(off, 0.1);
+  EXPECT_LT(off, 0.105) << why;
+}
+
+// SettleTimeout (2 s) trips 2 s after the trajectory's end, within a period or two; not later.
+TEST(SafetyGuards, SettleTimeoutTripsWhenItRunsOutNotLater) {
+  Started s({"ArmDriver.ArmInterface.FreezeAfter=0"});
+  const double sent = star::toSeconds(s.rig.clock.now());
+  const uint64_t id = s.rig.publish(smoothMove(kReady, 0, 0.05, 0.5));
+  std::optional<ArmStatus> status;
+  double faultAt = 0;
+  for (int i = 0; i < 800 && !status; ++i) {  // 5 ms steps: the time of the fault to 5 ms
+    s.rig.step(0.005);
+    for (const ArmStatus& st : s.rig.statuses)
+      if (st.command_id == id && st.state == State::Error) status = st;
+    faultAt = star::toSeconds(s.rig.clock.now()) - sent;
+  }
+  expectStoppedAtTheFault(s.rig, status, "did not settle within 2 s");
+  EXPECT_GT(faultAt, 0.5 + 2.0);
+  EXPECT_LT(faultAt, 0.5 + 2.0 + 0.03);
+}
+
 // --- the arm's own refusals and failures ------------------------------------------------------
 
 TEST(SafetyGuards, RefusedSetpoint) {
@@ -241,6 +318,10 @@ INSTANTIATE_TEST_SUITE_P(
                       [](JointTrajectory& t) { t.points[3].velocities[5] = kInf; }},
         BadTrajectory{"TimeGoingBack", "time_from_start does not increase",
                       [](JointTrajectory& t) { t.points[3].time_from_start = 0.01; }},
+        // At the edge: two points at the same time (time must strictly increase).
+        BadTrajectory{
+            "EqualTimes", "time_from_start does not increase",
+            [](JointTrajectory& t) { t.points[3].time_from_start = t.points[2].time_from_start; }},
         BadTrajectory{"NanTime", "time_from_start does not increase",
                       [](JointTrajectory& t) { t.points[3].time_from_start = kNan; }},
         BadTrajectory{"OutsideTheLimits", "outside its limits",
@@ -248,6 +329,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrajectory{"StartsAwayFromTheArm", "(StartTolerance",
                       [](JointTrajectory& t) {
                         for (auto& p : t.points) p.positions[5] += 0.05;
+                      }},
+        // At the edge: 1.01 x StartTolerance (0.02 rad) off.
+        BadTrajectory{"StartsJustBeyondStartTolerance", "(StartTolerance",
+                      [](JointTrajectory& t) {
+                        for (auto& p : t.points) p.positions[5] += 0.0202;
                       }},
         // Joint 2 tips the arm forward and down through the table, within limits and speeds.
         BadTrajectory{"ThroughTheTable", "collision",
@@ -351,6 +437,58 @@ TEST(SafetyGuards, CommandOnAStaleJointStateIsRefused) {
   stale.stamp -= 5.0;
   s.rig.jointStateOut.write(stale);
   expectRefused(s.rig, s.rig.send(kNear), "(JointStateTimeout");
+}
+
+// At the edge of JointStateTimeout (0.5 s): 1.01 x is refused, 0.99 x is planned and moves.
+TEST(SafetyGuards, AJointStateAtTheEdgeOfJointStateTimeout) {
+  {
+    Started s;
+    JointState stale = s.rig.jointState();
+    stale.stamp = star::toSeconds(s.rig.clock.now()) - 0.505;
+    s.rig.jointStateOut.write(stale);
+    expectRefused(s.rig, s.rig.send(kNear), "(JointStateTimeout");
+  }
+  Started s;
+  JointState old = s.rig.jointState();
+  old.stamp = star::toSeconds(s.rig.clock.now()) - 0.495;
+  s.rig.jointStateOut.write(old);
+  s.rig.send(kNear);
+  s.rig.step(0.5);
+  EXPECT_EQ(s.rig.planned.size(), 1u) << "a joint state 0.495 s old is not stale";
+}
+
+// Plan, then execute with the arm found `moved` rad off on joint 1 (StartTolerance 0.02 rad).
+std::optional<ArmStatus> executeAfterTheArmMoved(Started& s, double moved) {
+  ToolMotionCommand plan;
+  plan.id = ++s.rig.nextId;
+  plan.target = kNear;
+  plan.mode = ToolMotionCommand::Mode::PlanOnly;
+  s.rig.commandOut.write(plan);
+  s.rig.step(1.0);
+  JointState here = s.rig.jointState();
+  here.positions[0] += moved;
+  s.rig.jointStateOut.write(here);
+  ToolMotionCommand execute;
+  execute.id = plan.id;
+  execute.mode = ToolMotionCommand::Mode::Execute;
+  s.rig.commandOut.write(execute);
+  return s.rig.waitForStatus(plan.id, 2.0);
+}
+
+TEST(SafetyGuards, ExecuteAtTheEdgeOfStartTolerance) {
+  {
+    Started s;
+    const auto r = executeAfterTheArmMoved(s, 0.0202);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->state, State::Error);
+    EXPECT_THAT(r->reason, HasSubstr("the arm has moved since the plan: joint 1"));
+  }
+  Started s;
+  executeAfterTheArmMoved(s, 0.0198);
+  // Taken by ToolControlActivity (the driver's own StartTolerance then judges it against the
+  // arm itself, which has not moved): no "has moved" refusal.
+  for (const ArmStatus& st : s.rig.statuses)
+    EXPECT_THAT(st.reason, ::testing::Not(HasSubstr("the arm has moved since the plan")));
 }
 
 // Plan, then execute: between the plan and the execute command the arm is found elsewhere (a
