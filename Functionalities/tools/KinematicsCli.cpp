@@ -1,5 +1,6 @@
 #include "KinematicsCli.hpp"
 
+#include <sys/stat.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -262,6 +263,11 @@ class Cli {
     // followed by an error.
     std::ofstream f;
     if (!csv.empty()) {
+      // Opening a FIFO to write waits for a reader, deaf to SIGINT: refused, as for every file
+      // STAR reads (a device such as /dev/stdout is fine).
+      struct stat st {};
+      if (stat(csv.c_str(), &st) == 0 && S_ISFIFO(st.st_mode))
+        return usage("--csv: " + csv + " is a FIFO, not a regular file");
       f.open(csv);
       if (!f) return usage("--csv: cannot write " + csv + ": " + std::strerror(errno));
     }

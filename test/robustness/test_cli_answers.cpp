@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "Programs.hpp"
 
 namespace {
@@ -63,6 +66,25 @@ TEST(EmptyCsv, IsAUsageError) {
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_THAT(soleError(r), HasSubstr("--csv: the file name is empty"));
   EXPECT_THAT(r.err, HasSubstr("--csv: the file name is empty"));
+}
+
+// A FIFO as --csv would block the open until a reader came; a device is written.
+TEST(CsvFifo, IsRefusedAndADeviceIsWritten) {
+  std::vector<std::string> args{"line", "--from"};
+  for (const auto& w : words(kReady)) args.push_back(w);
+  args.push_back("--to");
+  for (const auto& w : words(kGoal)) args.push_back(w);
+  const std::string fifo = scratch("csv");
+  unlink(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::vector<std::string> toFifo = args;
+  toFifo.insert(toFifo.end(), {"--csv", fifo});
+  ProgramRun r = kinematics(toFifo);
+  EXPECT_EQ(r.code, 2) << r.all();
+  EXPECT_THAT(soleError(r), HasSubstr("--csv: " + fifo + " is a FIFO, not a regular file"));
+  args.insert(args.end(), {"--csv", "/dev/null"});
+  ProgramRun device = kinematics(args);
+  EXPECT_EQ(device.code, 0) << device.all();
 }
 
 // From the zero seed NR_JL does not reach kGoal; from --seed (the ready pose) it does.
