@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
@@ -345,8 +346,8 @@ class Cli {
 struct Request {
   std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene, logLevel = "info";
   std::string csv;
-  std::vector<std::string> fkArgs, ikArgs, checkArgs;
-  std::vector<double> seed, from, to;
+  std::vector<std::string> fkArgs, ikArgs, checkArgs, seedText, fromText, toText;
+  std::vector<double> seed, from, to;  // read from the texts by readOptions
   bool all = false, noCollision = false;
   CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr;
 };
@@ -373,27 +374,30 @@ void addOptions(CLI::App& app, Request& r) {
       ->required();
   r.ik = app.add_subcommand("ik", "joint configuration for a tool pose");
   r.ik->add_option("pose", r.ikArgs, "X Y Z ROLL PITCH YAW (m, rad), or - for stdin")->required();
-  r.ik->add_option("--seed", r.seed,
+  r.ik->add_option("--seed", r.seedText,
                    "initial joints, one value per joint (default: zeros); clamped into the joint "
                    "limits; with -, for the lines that bring no seed of their own");
   r.ik->add_flag("--all", r.all, "every in-limit solution, each with a collision flag");
   r.check = app.add_subcommand("check", "collision check of a joint configuration");
   r.check->add_option("joints", r.checkArgs, "one value per joint (rad)")->required();
   r.line = app.add_subcommand("line", "straight line from a joint state to a pose");
-  r.line->add_option("--from", r.from, "start joints, one value per joint (rad)")->required();
-  r.line->add_option("--to", r.to, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
+  r.line->add_option("--from", r.fromText, "start joints, one value per joint (rad)")->required();
+  r.line->add_option("--to", r.toText, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
   r.line->add_option("--csv", r.csv, "write time, joints, velocities, tcp and deviation per point");
 }
 
-// The numeric options as a property would take them (CLI11 reads "nan" as a number), and an
-// empty --csv (which would otherwise mean "no file").
-Status checkOptions(const Request& r, size_t joints) {
-  for (const auto& [name, values] :
-       {std::pair<const char*, const std::vector<double>*>{"--seed", &r.seed},
-        {"--from", &r.from},
-        {"--to", &r.to}})
-    for (double v : *values)
-      if (!std::isfinite(v)) return Status::Failure(std::string(name) + ": values must be finite");
+// The numeric options, read as the positional numbers are (CLI11 took "nan" and made "1e-400"
+// 0 without a word), and an empty --csv (which would otherwise mean "no file").
+Status readOptions(Request& r, size_t joints) {
+  for (const auto& [name, text, values] :
+       {std::tuple<const char*, const std::vector<std::string>*, std::vector<double>*>{
+            "--seed", &r.seedText, &r.seed},
+        {"--from", &r.fromText, &r.from},
+        {"--to", &r.toText, &r.to}}) {
+    std::string joined, why;
+    for (const std::string& t : *text) joined += t + " ";
+    if (!numbers(joined, *values, why)) return Status::Failure(std::string(name) + ": " + why);
+  }
   if (!r.seed.empty() && r.seed.size() != joints)
     return Status::Failure("--seed needs " + std::to_string(joints) + " joint values");
   if (r.line->parsed() && r.line->count("--csv") > 0 && r.csv.empty())
@@ -499,7 +503,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, 
       if (f) f->dismiss();
     }
   } dismiss{&k};
-  if (Status bad = checkOptions(r, k.jointCount()); !bad) return usage(bad.message());
+  if (Status bad = readOptions(r, k.jointCount()); !bad) return usage(bad.message());
   if (r.noCollision && r.check->parsed())
     return usage("check is a collision check: leave out --no-collision");
   if (r.noCollision && !r.fk->parsed())

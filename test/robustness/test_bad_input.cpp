@@ -209,7 +209,7 @@ TEST(InvalidUtf8, StarKinematicsAnswersEveryErrorInValidJson) {
       {{"--plugin", "no\xffsuch", "fk", "0", "0", "0", "0", "0", "0"}, "", "plugin", 2},
       {{"fk", "-"}, "0 0 0 0 0 " + bad + "\n", "is not a finite number", 1},
       {{"ik", "-"}, "\xff\n", "is not a finite number", 1},
-      {{"ik", "0.3", "0.2", "0.25", "3.14", "0", "3.14", "--seed", bad}, "", "usage", 2, false},
+      {{"ik", "0.3", "0.2", "0.25", "3.14", "0", "3.14", "--seed", bad}, "", "--seed: ", 2},
       {{"fr\xffob"}, "", "usage", 2, false},
   };
   for (const Case& c : cases) {

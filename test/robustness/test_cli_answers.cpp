@@ -114,6 +114,18 @@ TEST(TinyNumbers, SubnormalsAreNumbersAndUnderflowIsTooSmall) {
   ProgramRun r = kinematics({"fk", "2e-324", "0", "0", "0", "0", "0"});
   EXPECT_EQ(r.code, 2) << r.all();
   EXPECT_THAT(soleError(r), HasSubstr("'2e-324' is too small for a double (it rounds to 0)"));
+  // The options read numbers alike (CLI11 made 1e-400 a 0 without a word).
+  std::vector<std::string> line{"line", "--from"};
+  for (const auto& w : words(kReady)) line.push_back(w);
+  line.back() = "1e-400";
+  line.push_back("--to");
+  for (const auto& w : words(kGoal)) line.push_back(w);
+  ProgramRun option = kinematics(line);
+  EXPECT_EQ(option.code, 2) << option.all();
+  EXPECT_THAT(soleError(option), HasSubstr("--from: '1e-400' is too small for a double"));
+  line[line.size() - 8] = "1e-310";  // the last joint of --from, a subnormal
+  ProgramRun subnormal = kinematics(line);
+  EXPECT_EQ(subnormal.code, 0) << subnormal.all();
 }
 
 TEST(NumericOptions, NonFiniteSeedIsAUsageError) {
@@ -122,7 +134,7 @@ TEST(NumericOptions, NonFiniteSeedIsAUsageError) {
   args.insert(args.end(), {"--seed", "nan", "0.3", "1.3", "0", "1.5415927", "0"});
   ProgramRun r = kinematics(args);
   EXPECT_EQ(r.code, 2) << r.all();
-  EXPECT_THAT(soleError(r), HasSubstr("--seed: values must be finite"));
+  EXPECT_THAT(soleError(r), HasSubstr("--seed: 'nan' is not a finite number"));
 }
 
 TEST(NumericOptions, StarDeployStopTimeoutIsReadAsAPropertyWouldBe) {
