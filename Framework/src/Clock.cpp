@@ -95,10 +95,13 @@ void SimulatedClock::detach() {
 void SimulatedClock::advanceIfAllIdle() {
   if (waiters_.empty() || static_cast<int>(waiters_.size()) < attached_) return;
   Time earliest = kForever;
+  bool participantWaits = false;
   for (const Waiter* w : waiters_) {
     if ((*w->ready)()) return;  // someone can run now: time stands still
     earliest = std::min(earliest, w->deadline);
+    participantWaits = participantWaits || w->participant;
   }
+  if (held_ && !participantWaits) return;
   if (earliest != kForever && earliest > now_) {
     now_ = earliest;
     cv_.notify_all();
@@ -107,8 +110,17 @@ void SimulatedClock::advanceIfAllIdle() {
 
 bool SimulatedClock::waitUntil(WaitSlot& /*slot*/, Time deadline,
                                const std::function<bool()>& ready) {
+  return wait(deadline, ready, false);
+}
+
+void SimulatedClock::hold() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  held_ = true;
+}
+
+bool SimulatedClock::wait(Time deadline, const std::function<bool()>& ready, bool participant) {
   std::unique_lock<std::mutex> lock(mutex_);
-  Waiter self{deadline, &ready};
+  Waiter self{deadline, &ready, participant};
   waiters_.push_back(&self);
   bool result = false;
   for (;;) {
@@ -138,7 +150,7 @@ void SimulatedClock::spend(Duration d) {
 
 void SimulatedClock::Participant::sleepUntil(Time t) {
   const std::function<bool()> never = [] { return false; };
-  clock_.waitUntil(slot_, t, never);
+  clock_.wait(t, never, true);
 }
 
 }  // namespace star

@@ -24,6 +24,8 @@ void Runtime::report(DeploymentOutcome o) {
     }
     outcome_ = std::move(o);
   }
+  // The run has ended: on the simulated clock nothing runs on until the runner stops it.
+  clock_.hold();
   cv_.notify_all();
 }
 

@@ -377,4 +377,32 @@ TEST(Deployment, NoThreadForAnActivityIsAFailedStartThatStopsWhatRuns) {
       << "10 load, 11 setrlimit, 12 started anyway, 13 another reason, 14 B still running";
 }
 
+// On the simulated clock a run ends the same every time: once B reports the deployment done
+// (after 50 cycles), time stands still, so C, which would run on until stopped, has run exactly
+// as many cycles in each of 20 runs.
+TEST(StarDeploy, ASimulatedRunEndsTheSameEveryTime) {
+  const std::string b =
+      writeTemp("DoneB.xml",
+                "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties><property "
+                "name=\"DoneAfter\">50</property></properties></activity></component>");
+  const std::string c = writeTemp(
+      "OnC.xml", "<component name=\"C\"><activity name=\"BehaviourActivity\"/></component>");
+  const std::string file =
+      writeTemp("repeatable_deployment.xml",
+                "<deployment name=\"repeatable\"><component name=\"B\" "
+                "library=\"startest_behaviour_component\" cfg=\"DoneB.xml\"/><component name=\"C\" "
+                "library=\"startest_behaviour_component\" cfg=\"OnC.xml\"/></deployment>");
+  std::string first;
+  for (int i = 0; i < 20; ++i) {
+    const DeployRun r = deploy(file + " --clock simulated");
+    ASSERT_EQ(r.exitCode, 0) << r.out;
+    const std::string line = lastLine(r.stdoutText);
+    if (i == 0) {
+      first = line;
+      EXPECT_THAT(line, HasSubstr("\"B_cycles\":51"));
+    }
+    EXPECT_EQ(line, first) << "run " << i + 1;
+  }
+}
+
 }  // namespace

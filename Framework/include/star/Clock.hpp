@@ -51,6 +51,10 @@ class Clock {
   // simulated clock's lock held.
   virtual bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) = 0;
   virtual void wake(WaitSlot& slot) = 0;
+  // The run has ended (a component said so, or failed): from now on time no longer passes by
+  // itself, so that no component runs on between the end and the stop, and a simulated run
+  // ends the same every time. The real-time clock cannot be held: a no-op.
+  virtual void hold() {}
 };
 
 // steady_clock: monotonic, unaffected by wall-clock jumps.
@@ -75,6 +79,8 @@ class SimulatedClock final : public Clock {
   void detach() override;
   bool waitUntil(WaitSlot& slot, Time deadline, const std::function<bool()>& ready) override;
   void wake(WaitSlot& slot) override;
+  // Held, time moves only for a Participant waiting in sleepUntil (a test stepping time on).
+  void hold() override;
 
   // Models work that takes time: the calling (attached, busy) thread moves time forward.
   void spend(Duration d);
@@ -99,14 +105,17 @@ class SimulatedClock final : public Clock {
   struct Waiter {
     Time deadline;
     const std::function<bool()>* ready;
+    bool participant;  // a test's Participant, which may move held time
   };
   // Called with mutex_ held.
   void advanceIfAllIdle();
+  bool wait(Time deadline, const std::function<bool()>& ready, bool participant);
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   Time now_;
   int attached_ = 0;
+  bool held_ = false;
   std::vector<Waiter*> waiters_;  // the waiting threads' own records, on their stacks
 };
 

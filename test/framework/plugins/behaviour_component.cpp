@@ -21,6 +21,7 @@ class BehaviourActivity final : public star::PeriodicActivity {
     registerFunctionality(greeter_);
   }
   std::function<void(bool)> onDone;
+  int cycles() const { return cycles_; }  // read after the thread has ended
 
  protected:
   // A configuration that takes a while (as a big scene file does), for signals during it.
@@ -70,6 +71,7 @@ class BehaviourComponent final : public star::StarComponent {
   }
   void addResultFields(nlohmann::json& fields) override {
     if (ok_) fields["ok"] = *ok_;
+    fields[name() + "_cycles"] = activity_.cycles();
   }
 
  private:
