@@ -29,7 +29,10 @@ namespace star {
 // 9: the realtime clock's WaitSlot is a futex word (its layout changed, and with it
 //    VariantActivity's), VariantActivity::error() and StarComponent::error() return a Status
 //    (were errorReason()), Runtime::transport() returns an Expected (was an out-string).
-inline constexpr uint32_t kPluginAbiVersion = 9;
+// 10: ToolMotionCommand, StopCommand and JointTrajectory carry issued_at (a stop cancels what
+//    was issued before it), ToolMotionCommand kMinSpeedScale and isKnown, ArmDescription's
+//    setpointPeriod_s, Clock::hold.
+inline constexpr uint32_t kPluginAbiVersion = 10;
 
 extern "C" {
 struct StarPluginExport {
