@@ -32,28 +32,6 @@ bool inputsChanged(const FunctionalitySlot& slot) {
   return false;
 }
 
-// For a component-level entry that names no property of the component: where a property of
-// that name is (an activity's, or the plugin's of a functionality that is made), as the path
-// --set takes: "; did you mean Comp.Activity.P?". Empty when there is none.
-std::string propertyElsewhere(const std::vector<PropertyEntry>& entries, const PropertySet& own,
-                              const std::string& component,
-                              const std::vector<VariantActivity*>& activities) {
-  for (const PropertyEntry& e : entries) {
-    if (own.find(e.name)) continue;
-    std::string paths;
-    for (VariantActivity* a : activities) {
-      if (a->properties().find(e.name))
-        paths += (paths.empty() ? "" : " or ") + component + "." + a->name() + "." + e.name;
-      for (const FunctionalitySlot* f : a->functionalities())
-        if (f->base() && f->base()->properties().find(e.name) &&
-            paths.find(component + "." + f->name() + "." + e.name) == std::string::npos)
-          paths += (paths.empty() ? "" : " or ") + component + "." + f->name() + "." + e.name;
-    }
-    return paths.empty() ? std::string() : "; did you mean " + paths + "?";
-  }
-  return std::string();
-}
-
 VariantActivity* findActivity(const std::vector<VariantActivity*>& activities,
                               const std::string& name) {
   for (VariantActivity* a : activities)
@@ -286,13 +264,40 @@ Status Configurator::apply(const ComponentConfig& cfgIn, const std::vector<Overr
   return Status::Ok();
 }
 
+std::string Configurator::propertyElsewhere(const ComponentConfig& cfg) const {
+  const PropertySet& own = component_.properties();
+  const std::string& component = component_.name();
+  for (const PropertyEntry& e : cfg.properties) {
+    if (own.find(e.name)) continue;
+    std::vector<std::string> paths;
+    auto add = [&paths](std::string path) {
+      if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+    };
+    for (VariantActivity* a : component_.activities()) {
+      if (a->properties().find(e.name)) add(component + "." + a->name() + "." + e.name);
+      for (FunctionalitySlot* f : a->functionalities()) {
+        // The plugin the cfg names, made but not set up (its constructor registers its
+        // properties): this runs only on the way to an error.
+        auto raw = runtime_ ? runtime_->plugins().createRaw(slotConfig(cfg, *a, *f).plugin,
+                                                            f->interfaceName())
+                            : Expected<std::shared_ptr<void>>(Status::Failure("no runtime"));
+        if (raw && f->as(raw.value())->properties().find(e.name))
+          add(component + "." + f->name() + "." + e.name);
+      }
+    }
+    std::string text;
+    for (const std::string& p : paths) text += (text.empty() ? "" : " or ") + p;
+    return text.empty() ? std::string() : "; did you mean " + text + "?";
+  }
+  return std::string();
+}
+
 Status Configurator::applyEntries(const ComponentConfig& cfg) {
   const std::string& name = component_.name();
   const std::vector<VariantActivity*>& activities = component_.activities();
   PropertySet& properties = component_.properties();
   if (Status s = applyProperties(properties, cfg.properties, "component '" + name + "'"); !s)
-    return Status::Failure(s.message() +
-                           propertyElsewhere(cfg.properties, properties, name, activities));
+    return Status::Failure(s.message() + propertyElsewhere(cfg));
   if (Status s = checkRequired(properties, "component '" + name + "'", cfg.source); !s) return s;
 
   for (const ActivityEntry& ae : cfg.activities) {

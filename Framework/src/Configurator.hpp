@@ -106,6 +106,10 @@ class Configurator {
 
  private:
   Status applyEntries(const ComponentConfig& cfg);
+  // For a component-level entry of `cfg` that names no property of the component: the paths
+  // --set takes to a property of that name of an activity or of a plugin the cfg names,
+  // "; did you mean Comp.Activity.P or Comp.Functionality.P?". Empty when there is none.
+  std::string propertyElsewhere(const ComponentConfig& cfg) const;
   Status makeFunctionalities(const ComponentConfig& cfg);
   Status connectPorts(const ComponentConfig& cfg);
   Expected<std::shared_ptr<void>> make(FunctionalitySlot& slot, const std::string& plugin,

@@ -161,6 +161,13 @@ TEST(PluginAuthor, APropertyOfAnActivityGivenToItsComponentIsPointedTo) {
   // Only the sporadic one of the two activities has it.
   EXPECT_THAT(two.err, HasSubstr("(known: (none)); did you mean "
                                  "ArmDriver.ToolControlActivity.SpinWindow?"));
+  // A plugin's property: the plugins the cfg names are asked.
+  ProgramRun plugin =
+      startest::deploy({sim, "--clock", "simulated", "--set", "ArmDriver.Padding=0.02"});
+  EXPECT_THAT(plugin.err, HasSubstr("did you mean ArmDriver.Collision.Padding?"));
+  ProgramRun both = startest::deploy({sim, "--clock", "simulated", "--set", "ArmDriver.Urdf=x"});
+  EXPECT_THAT(both.err,
+              HasSubstr("did you mean ArmDriver.Kinematics.Urdf or ArmDriver.Collision.Urdf?"));
   ProgramRun none = startest::deploy({sim, "--clock", "simulated", "--set", "ArmDriver.Perio=1"});
   EXPECT_EQ(none.code, 2) << none.all();
   EXPECT_THAT(none.err, HasSubstr("unknown property 'Perio'"));
