@@ -45,7 +45,9 @@ struct GateConfig {
   int maxConnectionsPerAddress = 128;
   int maxConnections = 1024;
   std::chrono::milliseconds requestDeadline{2000};  // from accept to the whole request read
-  size_t maxHeadBytes = 16 * 1024, maxBodyBytes = 64 * 1024;
+  // 8 KiB: what the server behind takes in a header line (cpp-httplib's limit), so that the
+  // gate's 431 is what a client meets, not the server's bare 400.
+  size_t maxHeadBytes = 8 * 1024, maxBodyBytes = 64 * 1024;
 };
 
 class Gate {

@@ -106,6 +106,38 @@ test('Host and Origin are checked on every endpoint: another name is refused, lo
   assert.doesNotMatch(deployment.stderr.slice(-2000), /\u001b/);
 });
 
+// The gate's bounds at their edges: a body of exactly 64 KiB is read (and refused by the server
+// for what it says), one byte more is 413; a head of 8 KiB is read, one byte more is 431; a request complete 1.5 s after its connection is answered, one not complete after its
+// 2 s is 408; chunked bodies are 501.
+test('the gate takes a request just inside each of its limits and refuses one just outside', async () => {
+  const body = n => `POST /api/plan HTTP/1.1\r\n${hostHeader()}\r\nContent-Length: ${n}\r\n\r\n${'x'.repeat(n)}`;
+  const inside = await raw(body(64 * 1024));
+  assert.equal(inside.status, 403, inside.text.slice(0, 200));  // read whole, then: no token
+  const outside = await raw(body(64 * 1024 + 1));
+  assert.equal(outside.status, 413, outside.text.slice(0, 200));
+  const head = n => `GET /api/info HTTP/1.1\r\n${hostHeader()}\r\nX-Padding: ${'a'.repeat(n)}\r\n\r\n`;
+  const fixed = head(0).length;
+  assert.equal((await raw(head(8 * 1024 - fixed))).status, 200);
+  assert.equal((await raw(head(8 * 1024 - fixed + 1))).status, 431);
+  const slowly = (text, pauseMs) => {
+    const { hostname, port } = new URL(deployment.base);
+    return new Promise((resolve, reject) => {
+      const sock = net.connect({ host: hostname, port: Number(port) }, () => {
+        sock.write(text.slice(0, 10));
+        setTimeout(() => sock.write(text.slice(10)), pauseMs);
+      });
+      let got = '';
+      sock.on('data', b => { got += b; });
+      sock.on('error', reject);
+      sock.on('close', () => resolve(Number(got.split(' ')[1])));
+    });
+  };
+  assert.equal(await slowly(`GET /api/info HTTP/1.1\r\n${hostHeader()}\r\n\r\n`, 1500), 200);
+  assert.equal(await slowly(`GET /api/info HTTP/1.1\r\n${hostHeader()}\r\n\r\n`, 2400), 408);
+  const chunked = await raw(`POST /api/plan HTTP/1.1\r\n${hostHeader()}\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n`);
+  assert.equal(chunked.status, 501);
+});
+
 test('the internal server answers only the gate', async () => {
   const m = deployment.stderr.match(/internal server on 127\.0\.0\.1:(\d+)/);
   assert.ok(m, 'the internal port is logged');
@@ -144,7 +176,10 @@ test('what an untrusted client sends reaches the log printable and at a bounded 
   for (let i = 0; i < 300; ++i) flood.push(send('/api/plan', GOAL, null).then(x => x.status));
   const statuses = await Promise.all(flood);
   assert.ok(statuses.every(s => s === 403), JSON.stringify(statuses.filter(s => s !== 403)));
-  await web.sleep(1500);
+  // The next refusal after the window says how many were left out.
+  await web.sleep(1100);
+  assert.equal((await send('/api/plan', GOAL, null)).status, 403);
+  await web.sleep(300);
   const log = deployment.stderr.slice(before);
   assert.doesNotMatch(log, /\u001b|\u0007/, 'a control character reached the log');
   const refusals = (log.match(/refused, no or wrong token/g) || []).length;
