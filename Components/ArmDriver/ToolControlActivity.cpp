@@ -105,8 +105,7 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   Transform3D& here = here_;
   if (auto r = k.computeDirectKinematics(q, here); !r.ok())
     return Status::Failure("FK: " + r.message);
-  // Not a guard (the IK and the collision check refuse such a goal too), but their words
-  // would be "did not converge" instead of where the goal is.
+  // Not a guard (IK and collision refuse it too), but they would not say where the goal is.
   if (Status inside = goalInsideObstacle(collision_.get(), cmd.target); !inside) return inside;
   atTarget = this->atTarget(cmd.target);
   if (atTarget) return Status::Ok();
