@@ -139,16 +139,21 @@ JointTrajectory aMoveAtSpeed(double factor) {
   return smoothMove(kReady, 5, 2 * v * v / a, v * M_PI / a);
 }
 
-TEST(SafetyGuards, SetpointVelocityAtTheEdgeOfTheLimit) {
+// `outside` (just past a bound) is a fault of `guard`; `inside` (just within it) runs to Done.
+void expectTheEdge(const JointTrajectory& outside, const JointTrajectory& inside,
+                   const std::string& guard) {
   {
     Started s;
-    const uint64_t id = s.rig.publish(aMoveAtSpeed(1.01));
-    expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "velocity above the joint's limit");
+    expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(s.rig.publish(outside)), guard);
   }
   Started s;
-  const auto done = s.rig.waitForStatus(s.rig.publish(aMoveAtSpeed(0.99)));
+  const auto done = s.rig.waitForStatus(s.rig.publish(inside));
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(done->state, State::Done) << done->reason;
+}
+
+TEST(SafetyGuards, SetpointVelocityAtTheEdgeOfTheLimit) {
+  expectTheEdge(aMoveAtSpeed(1.01), aMoveAtSpeed(0.99), "velocity above the joint's limit");
 }
 
 // A jump of `factor` times the most joint 1 may move in one period, between two points one
@@ -163,15 +168,8 @@ JointTrajectory aJumpOf(double factor) {
 }
 
 TEST(SafetyGuards, StepAtTheEdgeOfWhatOnePeriodAllows) {
-  {
-    Started s;  // the allowance is 1.05 x the limit: 1.1 x is past it
-    const uint64_t id = s.rig.publish(aJumpOf(1.1));
-    expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "exceeds the speed limit");
-  }
-  Started s;
-  const auto done = s.rig.waitForStatus(s.rig.publish(aJumpOf(0.95)));
-  ASSERT_TRUE(done.has_value());
-  EXPECT_EQ(done->state, State::Done) << done->reason;
+  // The allowance is 1.05 x the limit: 1.1 x is past it.
+  expectTheEdge(aJumpOf(1.1), aJumpOf(0.95), "exceeds the speed limit");
 }
 
 // The frozen arm of TrackingToleranceWhenTheArmFreezes: the fault comes at the first setpoint
