@@ -519,14 +519,18 @@ void Gate::expire() {
   for (const auto& [id, c] : connections_)
     if (c->phase != Connection::Phase::Relaying && now >= c->deadline) late.push_back(id);
   for (uint64_t id : late) {
-    Connection& c = *connections_.at(id);
+    const auto found = connections_.find(id);
+    if (found == connections_.end()) continue;
+    Connection& c = *found->second;
     if (c.phase == Connection::Phase::Reading && !c.in.empty()) {
       refusals_.warn("web view gate: request from " + c.peer + " not complete within " +
                      std::to_string(config_.requestDeadline.count()) + " ms: dropped");
       refuse(c, 408,
              "the request was not complete within " +
                  std::to_string(config_.requestDeadline.count()) + " ms");
-      c.deadline = now + std::chrono::milliseconds(100);  // a last chance to read the 408
+      // A last chance to read the 408 (unless it went out at once, and the connection with it).
+      if (const auto it = connections_.find(id); it != connections_.end())
+        it->second->deadline = now + std::chrono::milliseconds(100);
     } else if (c.phase == Connection::Phase::Connecting) {
       refuse(c, 502, "the web view's server does not answer");
     } else {
