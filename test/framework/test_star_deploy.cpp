@@ -379,14 +379,17 @@ TEST(Deployment, NoThreadForAnActivityIsAFailedStartThatStopsWhatRuns) {
 
 // On the simulated clock a run ends the same every time: once B reports the deployment done
 // (after 50 cycles), time stands still, so C, which would run on until stopped, has run exactly
-// as many cycles in each of 20 runs.
+// as many cycles in each of 20 runs. C's period (7 ms) never meets B's (10 ms) at the end: of
+// two activities due at the very instant the run ends, which runs first is the threads' race.
 TEST(StarDeploy, ASimulatedRunEndsTheSameEveryTime) {
   const std::string b =
       writeTemp("DoneB.xml",
                 "<component name=\"B\"><activity name=\"BehaviourActivity\"><properties><property "
                 "name=\"DoneAfter\">50</property></properties></activity></component>");
-  const std::string c = writeTemp(
-      "OnC.xml", "<component name=\"C\"><activity name=\"BehaviourActivity\"/></component>");
+  const std::string c =
+      writeTemp("OnC.xml",
+                "<component name=\"C\"><activity name=\"BehaviourActivity\"><properties><property "
+                "name=\"Period\">0.007</property></properties></activity></component>");
   const std::string file =
       writeTemp("repeatable_deployment.xml",
                 "<deployment name=\"repeatable\"><component name=\"B\" "
