@@ -67,7 +67,8 @@ bool readAt(int fd, void* out, size_t size, off_t offset) {
 // SIGBUS inside dlopen, which kills the process. So the header and every segment are checked
 // against the file first. Ok when the file looks loadable; otherwise why not.
 Status checkElfFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: a FIFO in a library's place is refused below, not waited on here.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return Status::Failure(std::string("cannot open it: ") + std::strerror(errno));
   struct Closer {
     int fd;

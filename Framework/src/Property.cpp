@@ -38,7 +38,13 @@ Status parseFiniteDouble(std::string_view token, double& out) {
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
   if (end != t.c_str() + t.size()) return Status::Failure("'" + t + "' is not a number");
-  if (std::isnan(v) || std::isinf(v) || errno == ERANGE)
+  // ERANGE: past the largest double (strtod gives inf), or below the smallest normal one:
+  // 1e-310 is a subnormal and kept; what rounds to 0 is said to.
+  if (errno == ERANGE && std::fabs(v) > 1.0)
+    return Status::Failure("'" + t + "' is not a finite number (beyond the largest double)");
+  if (errno == ERANGE && v == 0.0)
+    return Status::Failure("'" + t + "' is too small: it rounds to 0");
+  if (std::isnan(v) || std::isinf(v))
     return Status::Failure("'" + t + "' is not a finite number (NaN and inf are refused)");
   out = v;
   return Status::Ok();

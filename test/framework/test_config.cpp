@@ -99,6 +99,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{
             "out of range", wrap(prop("Gain", "11")), {"cfg/Comp.xml:4", "'Gain'", "out of range"}},
         BadCase{"nan", wrap(prop("Gain", "nan")), {"cfg/Comp.xml:4", "'Gain'", "NaN"}},
+        BadCase{"overflow",
+                wrap(prop("Gain", "1e999")),
+                {"cfg/Comp.xml:4", "'Gain'", "beyond the largest double"}},
+        BadCase{"underflow to 0",
+                wrap(prop("Gain", "1e-400")),
+                {"cfg/Comp.xml:4", "'Gain'", "too small: it rounds to 0"}},
         BadCase{"inf in pose",
                 wrap(prop("Target", "0 0 inf 0 0 0")),
                 {"cfg/Comp.xml:4", "'Target'", "finite"}},
@@ -337,6 +343,19 @@ TEST(Config, MergeReplacesByNameAndAPluginChangeDropsTheOldPluginsProperties) {
   EXPECT_EQ(f.properties[0].value, "k");
   EXPECT_EQ(f.properties[1].value, "new");
   EXPECT_EQ(c.activities[1].name, "Other");  // new: configure() says if there is none
+}
+
+// A subnormal is a finite number like any other (strtod's ERANGE for it once made it "not
+// finite"); past the largest double and what rounds to 0 are refused, each saying which.
+TEST(PropertyNumbers, ASubnormalIsTakenAndOverflowAndUnderflowAreNamed) {
+  double v = 0;
+  ASSERT_TRUE(star::PropertyCodec<double>::parse("1e-310", v).ok());
+  EXPECT_GT(v, 0.0);
+  EXPECT_LT(v, 1e-300);
+  EXPECT_THAT(star::PropertyCodec<double>::parse("-1e999", v).message(),
+              ::testing::HasSubstr("beyond the largest double"));
+  EXPECT_THAT(star::PropertyCodec<double>::parse("1e-400", v).message(),
+              ::testing::HasSubstr("too small"));
 }
 
 }  // namespace

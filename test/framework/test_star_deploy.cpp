@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -330,51 +331,48 @@ TEST(StarDeploy, ASignalWhileConfiguringEndsTheRunBeforeAnythingStarts) {
               HasSubstr("while configuring: nothing was started"));
 }
 
-// No thread to be had (an address-space limit, as `ulimit -v` sets) when the second component
-// starts, after the first one runs: a failed start naming the activity, and the first one is
-// stopped again (its quit() runs: for the driver, the arm's stop and disconnect), no abort.
-// In a child process: the limit must not reach the test runner.
-TEST(Deployment, NoThreadForAnActivityIsAFailedStartThatStopsWhatRuns) {
+// No thread to be had (an address-space limit, as `ulimit -v` sets): star-deploy's start fails
+// naming the activity, what had started is stopped again, and the run ends with its result
+// line, not an abort. The limit is searched from low to high until a run gets that far (below
+// it the libraries do not load, above it every thread fits), each run a fresh star-deploy.
+TEST(StarDeploy, NoThreadForAnActivityIsAFailedStartWithItsResultLine) {
+  // A run that gets all its threads ends by itself: B reports done after 3 cycles.
   for (const char* name : {"B", "C"})
-    writeTemp(std::string("Plain") + name + ".xml",
+    writeTemp(std::string("Done") + name + "3.xml",
               std::string("<component name=\"") + name +
-                  "\"><activity name=\"BehaviourActivity\"/></component>");
-  auto spec = star::parseDeployment(writeTemp(
+                  "\"><activity name=\"BehaviourActivity\"><properties><property "
+                  "name=\"DoneAfter\">3</property></properties></activity></component>");
+  const std::string file = writeTemp(
       "no_thread_deployment.xml",
       "<deployment name=\"t\"><component name=\"B\" library=\"startest_behaviour_component\" "
-      "cfg=\"PlainB.xml\"/><component name=\"C\" library=\"startest_behaviour_component\" "
-      "cfg=\"PlainC.xml\"/></deployment>"));
-  ASSERT_TRUE(spec.ok()) << spec.message();
-  const pid_t child = fork();
-  if (child == 0) {
-    star::SimulatedClock clock;
-    star::Runtime runtime(clock, star::PluginLoader({STAR_BUILD_LIB_DIR, STAR_TEST_PLUGIN_DIR}));
-    star::Deployment deployment(runtime);
-    if (const star::Status l = deployment.load(spec.value(), {}); !l) {
-      std::fprintf(stderr, "%s\n", l.message().c_str());
-      _exit(10);
-    }
-    // Room for the first thread's stack (8 MiB) and not for the second's.
-    long pages = 0;
-    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
-      if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
-      std::fclose(f);
-    }
-    const rlim_t now = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE));
-    const rlimit limit{now + 12 * 1024 * 1024, now + 12 * 1024 * 1024};
-    if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(11);
-    const star::Status s = deployment.start();
-    if (s.ok()) _exit(12);
-    if (s.message().find("cannot start its thread") == std::string::npos) _exit(13);
-    if (deployment.components().at(0)->state() == star::State::Running) _exit(14);
-    std::fprintf(stderr, "%s\n", s.message().c_str());
-    _exit(0);
+      "cfg=\"DoneB3.xml\"/><component name=\"C\" library=\"startest_behaviour_component\" "
+      "cfg=\"DoneC3.xml\"/></deployment>");
+  bool reached = false;
+  for (int mib = 8; mib <= 200 && !reached; mib += 2) {
+    const std::string out = ::testing::TempDir() + "/no_thread.out";
+    const std::string err = ::testing::TempDir() + "/no_thread.err";
+    const std::string cmd = "ulimit -v " + std::to_string(mib * 1024) + "; exec timeout 20 env " +
+                            env() + STAR_DEPLOY_BIN + " " + file + " --clock simulated >" + out +
+                            " 2>" + err;
+    const int status = std::system(("/bin/sh -c '" + cmd + "'").c_str());
+    DeployRun r;
+    std::ifstream o(out), e(err);
+    r.stdoutText =
+        std::string((std::istreambuf_iterator<char>(o)), std::istreambuf_iterator<char>());
+    const std::string stderrText((std::istreambuf_iterator<char>(e)),
+                                 std::istreambuf_iterator<char>());
+    ASSERT_FALSE(WIFSIGNALED(status)) << mib << " MiB: killed by a signal\n" << stderrText;
+    // Wanted: B started (its thread ran), C's thread could not be made.
+    if (stderrText.find("C.BehaviourActivity: cannot start its thread") == std::string::npos)
+      continue;
+    reached = true;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << stderrText;
+    const auto result = resultOf(r);
+    EXPECT_EQ(result["result"], "failed") << r.stdoutText;
+    EXPECT_THAT(result["reason"].get<std::string>(), HasSubstr("cannot start its thread"));
+    EXPECT_GE(result["B_cycles"].get<int>(), 1) << "B had run, and was stopped";
   }
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFEXITED(status)) << "the child ended by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0)
-      << "10 load, 11 setrlimit, 12 started anyway, 13 another reason, 14 B still running";
+  EXPECT_TRUE(reached) << "no address-space limit let B start and C not";
 }
 
 // On the simulated clock a run ends the same every time: once B reports the deployment done
