@@ -1,5 +1,7 @@
 #include "TcpViewActivity.hpp"
 
+#include "star/XmlFile.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -47,12 +49,11 @@ Status TcpViewActivity::init() {
     return bad.prefixed("functionality Collision");
   auto path = findConfigFile(urdf_());
   if (!path) return Status::Failure("property Urdf: " + path.message());
-  std::ifstream in(path.value());
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || text.str().empty())
-    return Status::Failure("property Urdf: cannot read " + path.value() + " (or it is empty)");
-  urdfText_ = text.str();
+  // Opened without blocking: a FIFO in the URDF's place is refused, not waited on.
+  auto text = readRegularFile(path.value(), "URDF");
+  if (!text) return text.status().prefixed("property Urdf");
+  if (text->empty()) return Status::Failure("property Urdf: " + path.value() + " is empty");
+  urdfText_ = text.value();
   const size_t n = kinematics_->jointCount();
   q_.assign(n, 0.0);
   trace_.poses.reserve(size_t(tracePoints_()));

@@ -3,7 +3,6 @@
 // motion and the status, and lets a user Plan, Execute, Stop and Recover. It is a component like
 // any other: it subscribes to the driver's topics and publishes commands (tool_command, stop,
 // recover); it never calls the driver. docs/webview.md.
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "WebServer.hpp"
 #include "star/Component.hpp"
 #include "star/Config.hpp"
+#include "star/XmlFile.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
@@ -42,13 +42,8 @@ struct WebViewProperties {
 
 namespace {
 
-Expected<std::string> readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Failure("cannot read '" + path + "'");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+// Opened without blocking: a FIFO in the URDF's or the scene's place is refused, not waited on.
+Expected<std::string> readFile(const std::string& path) { return readRegularFile(path, "file"); }
 
 // A plugin cfg file's property (`fallback` when the file does not give it).
 std::string cfgProperty(const FunctionalityConfig& cfg, const std::string& name,
