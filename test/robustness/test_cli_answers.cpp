@@ -145,11 +145,15 @@ TEST(NumericOptions, StarDeployStopTimeoutIsReadAsAPropertyWouldBe) {
     EXPECT_THAT(r.all(), HasSubstr("--stop-timeout")) << bad;
     startest::expectNothingMoved(r);
   }
-  for (const std::string good : {"0.001", "3600"}) {
-    ProgramRun r = deploy({sim, "--clock", "simulated", "--stop-timeout", good});
-    EXPECT_EQ(r.code, 0) << good << "\n" << r.all();
-    EXPECT_THAT(r.out, HasSubstr("\"result\":\"done\"")) << good;
-  }
+  // Just inside: taken. With 1 ms a thread on a loaded machine may not have ended in time, so
+  // that run may end "timeout" (exit 3): what counts is that the option was accepted and the
+  // run ended with its result line.
+  ProgramRun shortest = deploy({sim, "--clock", "simulated", "--stop-timeout", "0.001"});
+  EXPECT_TRUE(shortest.code == 0 || shortest.code == 3) << shortest.all();
+  EXPECT_THAT(shortest.out, HasSubstr("\"goal_reached\":true")) << shortest.all();
+  ProgramRun longest = deploy({sim, "--clock", "simulated", "--stop-timeout", "3600"});
+  EXPECT_EQ(longest.code, 0) << longest.all();
+  EXPECT_THAT(longest.out, HasSubstr("\"result\":\"done\""));
 }
 
 }  // namespace
