@@ -336,6 +336,10 @@ TEST(StarDeploy, ASignalWhileConfiguringEndsTheRunBeforeAnythingStarts) {
 // line, not an abort. The limit is searched from low to high until a run gets that far (below
 // it the libraries do not load, above it every thread fits), each run a fresh star-deploy.
 TEST(StarDeploy, NoThreadForAnActivityIsAFailedStartWithItsResultLine) {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a sanitizer's runtime reserves more address space than any ulimit -v under "
+                  "which a thread can fail to start (the plain build runs this test)";
+#endif
   // A run that gets all its threads ends by itself: B reports done after 3 cycles.
   for (const char* name : {"B", "C"})
     writeTemp(std::string("Done") + name + "3.xml",
