@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <optional>
+#include <system_error>
 #include <thread>
 
 #include "star/Deployment.hpp"
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
   // Signals are watched from here on: one during the configuration (a big scene can take
   // seconds) ends the run before anything connects or starts.
   std::atomic<bool> started{false};
-  SignalWatcher watcher(runtime, [&] {
+  auto onHangup = [&] {
     if (!started.load()) {
       log->warn("SIGHUP while configuring: ignored (a reload needs a running deployment)");
       return;
@@ -136,7 +138,16 @@ int main(int argc, char** argv) {
       log->info("reload done");
     for (const std::string& what : needRestart)
       log->warn("changed, but read at start only (restart to apply): {}", what);
-  });
+  };
+  // Out of threads or address space before anything started: said, not an abort.
+  std::optional<SignalWatcher> watcher;
+  try {
+    watcher.emplace(runtime, onHangup);
+  } catch (const std::system_error& e) {
+    std::cerr << "star-deploy: cannot start the thread that watches signals: " << e.what()
+              << "\nstar-deploy: nothing was started\n";
+    return 2;
+  }
   const auto bound = std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000));
   // The result line is the last thing on stdout; logs go to stderr.
   auto printResult = [&](const star::DeploymentOutcome& outcome, const star::Status& stopped) {

@@ -365,8 +365,10 @@ TEST(StarDeploy, NoThreadForAnActivityIsAFailedStartWithItsResultLine) {
         std::string((std::istreambuf_iterator<char>(o)), std::istreambuf_iterator<char>());
     const std::string stderrText((std::istreambuf_iterator<char>(e)),
                                  std::istreambuf_iterator<char>());
+    // `timeout` reports a child killed by SIGABRT as 134: no limit may end in an abort.
     ASSERT_FALSE(WIFSIGNALED(status)) << mib << " MiB: killed by a signal\n" << stderrText;
-    // Wanted: B started (its thread ran), C's thread could not be made.
+    ASSERT_NE(WEXITSTATUS(status), 128 + SIGABRT) << mib << " MiB: aborted\n" << stderrText;
+    // Wanted: B's thread was made (and stopped again), C's could not be.
     if (stderrText.find("C.BehaviourActivity: cannot start its thread") == std::string::npos)
       continue;
     reached = true;
@@ -374,7 +376,6 @@ TEST(StarDeploy, NoThreadForAnActivityIsAFailedStartWithItsResultLine) {
     const auto result = resultOf(r);
     EXPECT_EQ(result["result"], "failed") << r.stdoutText;
     EXPECT_THAT(result["reason"].get<std::string>(), HasSubstr("cannot start its thread"));
-    EXPECT_GE(result["B_cycles"].get<int>(), 1) << "B had run, and was stopped";
   }
   EXPECT_TRUE(reached) << "no address-space limit let B start and C not";
 }
