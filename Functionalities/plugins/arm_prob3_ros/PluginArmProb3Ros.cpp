@@ -46,6 +46,19 @@ const char* statusName(uint32_t s) {
                                 "RECORD", "CALIBRATE", "PROCESS",    "CHARGE", "LISTEN"};
   return s < 15 ? names[s] : "UNKNOWN";
 }
+
+// The persistent client for `service` kept in `clients`, made again once its connection broke
+// (one TCP connection per service, no master lookup per call).
+template <class Srv>
+ros::ServiceClient persistentClient(ros::NodeHandle& nh,
+                                    std::map<std::string, ros::ServiceClient>& clients,
+                                    const std::string& service) {
+  const std::string name = nh.resolveName(service);
+  auto it = clients.find(name);
+  if (it == clients.end() || !it->second.isValid())
+    it = clients.insert_or_assign(name, nh.serviceClient<Srv>(service, true)).first;
+  return it->second;
+}
 }  // namespace
 
 class PluginArmProb3Ros final : public ArmInterface {
@@ -354,14 +367,9 @@ class PluginArmProb3Ros final : public ArmInterface {
         clients.clear();
       }
       const std::string name = arm.nh_->resolveName(service);
-      auto it = clients.find(name);
-      if (it == clients.end() || !it->second.isValid())
-        it = clients
-                 .insert_or_assign(name,
-                                   arm.nh_->serviceClient<fp_core_msgs::RequestData>(service, true))
-                 .first;
+      ros::ServiceClient client =
+          persistentClient<fp_core_msgs::RequestData>(*arm.nh_, clients, service);
       auto box = std::make_shared<fp_core_msgs::RequestData>();
-      ros::ServiceClient client = it->second;
       const Status s =
           caller->run(name, std::chrono::milliseconds(int64_t(arm.callTimeout_() * 1000)),
                       [box, client]() mutable { return client.call(*box); });
@@ -381,11 +389,8 @@ class PluginArmProb3Ros final : public ArmInterface {
   // move_joint on the setpoint thread: the control loop hands it over and goes on.
   Status postSetpoint(fp_core_msgs::MoveJoint mj) {
     const std::string name = nh_->resolveName("core/move_joint");
-    auto it = clients_.find(name);
-    if (it == clients_.end() || !it->second.isValid())
-      it = clients_.insert_or_assign(name, nh_->serviceClient<fp_core_msgs::MoveJoint>(name, true))
-               .first;
-    ros::ServiceClient client = it->second;
+    ros::ServiceClient client =
+        persistentClient<fp_core_msgs::MoveJoint>(*nh_, clients_, "core/move_joint");
     auto box = std::make_shared<fp_core_msgs::MoveJoint>(std::move(mj));
     const auto deadline =
         std::chrono::milliseconds(int64_t(1000 * arm_.setpointPeriod_s * setpointDeadline_()) + 1);
@@ -520,18 +525,14 @@ class PluginArmProb3Ros final : public ArmInterface {
     stateCv_.notify_all();
   }
 
-  // A persistent client per service (one TCP connection, no master lookup per call); the call
-  // runs on the TimedCaller with everything it touches owned by the task, since a call that
-  // times out keeps running there.
+  // A persistent client per service (persistentClient); the call runs on the TimedCaller with
+  // everything it touches owned by the task, since a call that times out keeps running there.
   template <class Srv>
   ArmResult call(const std::string& service, Srv& srv) {
     const std::string name = nh_->resolveName(service);
-    auto it = clients_.find(name);
-    if (it == clients_.end() || !it->second.isValid())
-      it = clients_.insert_or_assign(name, nh_->serviceClient<Srv>(service, true)).first;
+    ros::ServiceClient client = persistentClient<Srv>(*nh_, clients_, service);
     auto box = std::make_shared<Srv>(srv);
     auto answered = std::make_shared<std::atomic<bool>>(false);
-    ros::ServiceClient client = it->second;
     Status s = caller_.run(name, std::chrono::milliseconds(int64_t(callTimeout_() * 1000)),
                            [box, answered, client]() mutable {
                              const bool ok = client.call(*box);
