@@ -133,24 +133,19 @@ Status Gate::start(const GateConfig& config) {
   ::getsockname(listener_, reinterpret_cast<sockaddr*>(&bound), &len);
   port_ = ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6&>(bound).sin6_port
                                             : reinterpret_cast<sockaddr_in&>(bound).sin_port);
-  std::vector<std::string> names = {"127.0.0.1", "localhost", "[::1]"};
-  const std::string a = lower(config_.address);
-  if (a != "0.0.0.0" && a != "::" && a != "localhost")
-    names.push_back(a.find(':') != std::string::npos ? "[" + a + "]" : a);
-  for (const std::string& n : config_.hostNames) names.push_back(lower(n));
-  std::sort(names.begin() + 3, names.end());  // loopback's three first, then each name once
-  names.erase(std::unique(names.begin() + 3, names.end()), names.end());
-  names.erase(std::remove_if(names.begin() + 3, names.end(),
-                             [&](const std::string& n) {
-                               return std::find(names.begin(), names.begin() + 3, n) !=
-                                      names.begin() + 3;
-                             }),
-              names.end());
+  // Loopback's three names, the bound address, the user's names: each once, with the port.
   hosts_.clear();
-  for (const std::string& n : names) {
+  auto add = [&](const std::string& name) {
+    const std::string n = lower(name);
+    if (std::find(hosts_.begin(), hosts_.end(), n + ":" + std::to_string(port_)) != hosts_.end())
+      return;
     hosts_.push_back(n + ":" + std::to_string(port_));
     if (port_ == 80) hosts_.push_back(n);
-  }
+  };
+  for (const char* n : {"127.0.0.1", "localhost", "[::1]"}) add(n);
+  const std::string a = lower(config_.address);
+  if (a != "0.0.0.0" && a != "::") add(a.find(':') != std::string::npos ? "[" + a + "]" : a);
+  for (const std::string& n : config_.hostNames) add(n);
   // A relayed connection takes three descriptors (the client's, the gate's to the server, the
   // server's own): the limit stays well inside the process's, so that the gate never runs out.
   if (rlimit fds{}; ::getrlimit(RLIMIT_NOFILE, &fds) == 0 && fds.rlim_cur != RLIM_INFINITY) {
