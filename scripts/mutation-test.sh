@@ -91,6 +91,23 @@ def scan(s, pos, stop):
         pos += 1
     sys.exit("mutation-test: unbalanced statement after a guard marker in " + src)
 
+def marker_end(name):
+    """Where the line after guard `name`'s marker starts."""
+    m = re.search(r'^[ \t]*// guard: ' + re.escape(name) + r'\b[^\n]*\n', text, re.M)
+    if not m:
+        sys.exit("mutation-test: no marker for " + name + " in " + src)
+    return m.end()
+
+def statement_start(i):
+    """The guarded statement's first character: past blank and comment lines from i."""
+    while True:
+        end = text.find('\n', i)
+        line = text[i:end if end >= 0 else len(text)]
+        if line.strip() == '' or line.strip().startswith('//'):
+            i = end + 1
+            continue
+        return i + len(line) - len(line.lstrip())
+
 def statement_end(s, i):
     """End of the statement starting at i: an if's condition, or up to its ';'."""
     if re.match(r'if\s*\(', s[i:]):
@@ -101,10 +118,7 @@ def statement_end(s, i):
 # of that guard a switch between B (mutant on) and A.
 for name in [n for n in names if '~' in n]:
     base, k = name.split('~')
-    m = re.search(r'^[ \t]*// guard: ' + re.escape(base) + r'\b[^\n]*\n', text, re.M)
-    if not m:
-        sys.exit("mutation-test: no marker for " + base + " in " + src)
-    pos, found = m.end(), []
+    pos, found = marker_end(base), []
     for _ in range(64):
         mm = re.match(r'[ \t]*// loosened: (.+?) => (.+)\n', text[pos:])
         if not mm:
@@ -114,9 +128,7 @@ for name in [n for n in names if '~' in n]:
     if int(k) > len(found):
         sys.exit("mutation-test: " + name + ": no such `// loosened:` line in " + src)
     a, b = found[int(k) - 1]
-    j = pos
-    while text[j] in ' \t\n' or text.startswith('//', j):
-        j = text.index('\n', j) + 1 if text.startswith('//', j) else j + 1
+    j = statement_start(pos)
     end = statement_end(text, j)
     stmt = text[j:end]
     if stmt.count(a) != 1:
@@ -126,18 +138,7 @@ for name in [n for n in names if '~' in n]:
 names = [n for n in names if '~' not in n]  # the loosened ones are done
 
 for name in names:
-    m = re.search(r'^[ \t]*// guard: ' + re.escape(name) + r'\b[^\n]*\n', text, re.M)
-    if not m:
-        sys.exit("mutation-test: no marker for " + name + " in " + src)
-    i = m.end()
-    while True:  # blank and comment lines up to the statement
-        end = text.find('\n', i)
-        line = text[i:end if end >= 0 else len(text)]
-        if line.strip() == '' or line.strip().startswith('//'):
-            i = end + 1
-            continue
-        break
-    i += len(line) - len(line.lstrip())
+    i = statement_start(marker_end(name))
     off = '!starMutant("%s")' % name
     if re.match(r'if\s*\(', text[i:]):
         open_paren = text.index('(', i)
