@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "ChildProcess.hpp"  // test/common
+#include "PrivateRosMaster.hpp"
 #include "WaitUntil.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/ArmKinematicsInterface.hpp"
@@ -56,18 +57,6 @@ bool subscribes(const std::string& node, const std::string& topic) {
       if (std::string(subscribers[i][1][k]) == node) return true;
   }
   return false;
-}
-
-// Something accepts connections on 127.0.0.1:port (a master that has started).
-bool listening(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  close(fd);
-  return ok;
 }
 
 // myp-sim-node in a child process, with private parameters; killed when the test ends.
@@ -359,19 +348,7 @@ TEST(RosBridge, RunSimplePathModeSendsEachTrajectoryOnceAndReachesTheGoal) {
 }
 
 TEST(RosBridge, LostMasterIsReportedByTheBridge) {
-  const std::string port = std::to_string(21000 + getpid() % 20000);
-  const pid_t master = fork();
-  if (master == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execlp("rosmaster", "rosmaster", "--core", "-p", port.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const std::string uri = "http://127.0.0.1:" + port;
-  const char* suiteMaster = std::getenv("ROS_MASTER_URI");
-  const std::string restore = suiteMaster ? suiteMaster : "";
-  setenv("ROS_MASTER_URI", uri.c_str(), 1);
-  ASSERT_TRUE(waitUntil([&] { return listening(std::stoi(port)); }, 30s)) << "no master";
+  startest::PrivateRosMaster master;
   {
     SimNodeProcess node({});
     DeployProcess run(
@@ -379,13 +356,11 @@ TEST(RosBridge, LostMasterIsReportedByTheBridge) {
          "ArmDriver.ArmInterface.Namespace=" + node.ns(), "--set", "ToolInput.SpeedScale=0.2"},
         "lost_master");
     ASSERT_TRUE(run.waitForLog("waypoint", 30s)) << run.output();  // moving
-    kill(master, SIGKILL);
-    waitpid(master, nullptr, 0);
+    master.kill();
     const int code = run.wait(20s);
     EXPECT_EQ(code, 1) << run.output();
     EXPECT_THAT(run.output(), HasSubstr("is gone"));
   }
-  setenv("ROS_MASTER_URI", restore.c_str(), 1);
 }
 
 TEST(RosBridge, NodeDyingMidMotionIsAnErrorWithinTheTimeout) {

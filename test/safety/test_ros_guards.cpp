@@ -3,12 +3,9 @@
 // robot, on a signal mid-motion and on a fault, and nothing is sent after the stop. What the
 // robot received is read from myp-sim-node's log: a line per stop and disconnect call, with
 // the move_joint calls before it, and the totals when it ends.
-#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +15,7 @@
 #include <thread>
 
 #include "ChildProcess.hpp"  // test/common
+#include "PrivateRosMaster.hpp"
 
 namespace {
 
@@ -186,62 +184,6 @@ TEST(SafetyRos, FrozenPathTripsTrackingToleranceAndStopsTheRobot) {
   EXPECT_EQ(c.moves, 0);
 }
 
-// A master of the test's own on a free loopback port, for the cases that kill or restart it
-// (the suite's shared master must live on). ROS_MASTER_URI points at it while it exists.
-class PrivateMaster {
- public:
-  PrivateMaster() : port_(freePort()), uri_("http://127.0.0.1:" + std::to_string(port_)) {
-    const char* old = std::getenv("ROS_MASTER_URI");
-    saved_ = old ? old : "";
-    setenv("ROS_MASTER_URI", uri_.c_str(), 1);
-    start();
-  }
-  ~PrivateMaster() {
-    master_.reset();
-    if (saved_.empty())
-      unsetenv("ROS_MASTER_URI");
-    else
-      setenv("ROS_MASTER_URI", saved_.c_str(), 1);
-  }
-  void start() {
-    master_ = std::make_unique<startest::ChildProcess>(
-        std::vector<std::string>{"/usr/bin/rosmaster", "--core", "-p", std::to_string(port_)},
-        ::testing::TempDir() + "/rosmaster_" + std::to_string(port_) + ".log");
-    // It answers once its XML-RPC port takes connections.
-    for (int i = 0; i < 200 && !listening(); ++i) std::this_thread::sleep_for(50ms);
-  }
-  void kill() {
-    if (master_) ::kill(master_->pid(), SIGKILL);
-    master_.reset();
-  }
-
- private:
-  static int freePort() {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    close(fd);
-    return ntohs(a.sin_port);
-  }
-  bool listening() const {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(uint16_t(port_));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool ok = connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-    close(fd);
-    return ok;
-  }
-  int port_;
-  std::string uri_, saved_;
-  std::unique_ptr<startest::ChildProcess> master_;
-};
-
 // The node freezes for 2 s mid-motion (SIGSTOP, as a robot computer that stalls): the driver's
 // setpoints go unanswered, it faults, and its stop, on its own connection and thread, is tried
 // again until the node is back and acknowledges it; then disconnect. Nothing moves after it.
@@ -275,7 +217,7 @@ TEST(SafetyRos, ASlowNodeIsANamedFaultAndTheRobotIsStopped) {
 // stop goes over the connection the driver made at connect, which needs no master, and
 // reaches the node.
 TEST(SafetyRos, AMasterRestartMidMotionStillLetsTheStopReachTheNode) {
-  PrivateMaster master;
+  startest::PrivateRosMaster master;
   SimNode node({});
   Deploy run(node, {"ToolInput.SpeedScale=0.2", "ArmDriver.ArmInterface.StopRetryTime=1"});
   ASSERT_TRUE(wellIntoTheMotion(run)) << run.output();
@@ -294,7 +236,7 @@ TEST(SafetyRos, AMasterRestartMidMotionStillLetsTheStopReachTheNode) {
 // StreamMode run_simple_path: the robot runs the whole path by itself, so a driver that loses
 // its master must still tell it to stop, or it runs on.
 TEST(SafetyRos, RunSimplePathIsStoppedWhenTheMasterDies) {
-  PrivateMaster master;
+  startest::PrivateRosMaster master;
   SimNode node({});
   Deploy run(node, {"ArmDriver.ArmInterface.StreamMode=run_simple_path", "ToolInput.SpeedScale=0.2",
                     "ArmDriver.ArmInterface.StopRetryTime=1"});
