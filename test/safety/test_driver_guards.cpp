@@ -455,8 +455,9 @@ TEST(SafetyGuards, AJointStateAtTheEdgeOfJointStateTimeout) {
   EXPECT_EQ(s.rig.planned.size(), 1u) << "a joint state 0.495 s old is not stale";
 }
 
-// Plan, then execute with the arm found `moved` rad off on joint 1 (StartTolerance 0.02 rad).
-std::optional<ArmStatus> executeAfterTheArmMoved(Started& s, double moved) {
+// Plan, then execute with the arm found `moved` rad off on joint 1 (StartTolerance 0.02 rad):
+// a joint state that far off takes the place of the driver's own. Returns the plan's id.
+uint64_t executeAfterTheArmMoved(Started& s, double moved) {
   ToolMotionCommand plan;
   plan.id = ++s.rig.nextId;
   plan.target = kNear;
@@ -470,19 +471,19 @@ std::optional<ArmStatus> executeAfterTheArmMoved(Started& s, double moved) {
   execute.id = plan.id;
   execute.mode = ToolMotionCommand::Mode::Execute;
   s.rig.commandOut.write(execute);
-  return s.rig.waitForStatus(plan.id, 2.0);
+  return plan.id;
 }
 
 TEST(SafetyGuards, ExecuteAtTheEdgeOfStartTolerance) {
   {
     Started s;
-    const auto r = executeAfterTheArmMoved(s, 0.0202);
+    const auto r = s.rig.waitForStatus(executeAfterTheArmMoved(s, 0.0202), 2.0);
     ASSERT_TRUE(r.has_value());
     EXPECT_EQ(r->state, State::Error);
     EXPECT_THAT(r->reason, HasSubstr("the arm has moved since the plan: joint 1"));
   }
   Started s;
-  executeAfterTheArmMoved(s, 0.0198);
+  s.rig.waitForStatus(executeAfterTheArmMoved(s, 0.0198), 2.0);
   // Taken by ToolControlActivity (the driver's own StartTolerance then judges it against the
   // arm itself, which has not moved): no "has moved" refusal.
   for (const ArmStatus& st : s.rig.statuses)
@@ -494,20 +495,8 @@ TEST(SafetyGuards, ExecuteAtTheEdgeOfStartTolerance) {
 // longer starts where the arm is, and is not sent.
 TEST(SafetyGuards, ExecuteOfAPlanTheArmHasLeftIsRefused) {
   Started s;
-  ToolMotionCommand plan;
-  plan.id = ++s.rig.nextId;
-  plan.target = kNear;
-  plan.mode = ToolMotionCommand::Mode::PlanOnly;
-  s.rig.commandOut.write(plan);
-  s.rig.step(1.0);
-  JointState moved = s.rig.jointState();
-  moved.positions[0] += 0.05;
-  s.rig.jointStateOut.write(moved);
-  ToolMotionCommand execute;
-  execute.id = plan.id;
-  execute.mode = ToolMotionCommand::Mode::Execute;
-  s.rig.commandOut.write(execute);
-  expectRefused(s.rig, plan.id, "the arm has moved since the plan: joint 1");
+  expectRefused(s.rig, executeAfterTheArmMoved(s, 0.05),
+                "the arm has moved since the plan: joint 1");
 }
 
 }  // namespace
