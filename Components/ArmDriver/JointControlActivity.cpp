@@ -250,10 +250,7 @@ void JointControlActivity::acceptTrajectories() {
       logger()->info("command {}: cancelled by the stop from {} (issued before it or in its cycle)",
                      incoming_.command_id, stopSource_.empty() ? "(unnamed)" : stopSource_);
       motionsStopped_.fetch_add(1);
-      statusMsg_.state = State::Idle;
-      statusMsg_.command_id = incoming_.command_id;
-      statusMsg_.reason = "stopped: the command was cancelled by a stop before it moved";
-      status_.write(statusMsg_);
+      answerIncoming(State::Idle, "stopped: the command was cancelled by a stop before it moved");
       continue;
     }
     Status ok = faulted_       ? Status::Failure("the driver holds after a fault (" + faultReason_ +
@@ -262,16 +259,21 @@ void JointControlActivity::acceptTrajectories() {
                                : check(incoming_);
     if (!ok) {
       // Refused; a running motion goes on.
-      statusMsg_.state = State::Error;
-      statusMsg_.command_id = incoming_.command_id;
-      statusMsg_.reason = "trajectory rejected: " + ok.message();
+      answerIncoming(State::Error, "trajectory rejected: " + ok.message());
       logger()->warn("command {}: {}", incoming_.command_id, statusMsg_.reason);
-      status_.write(statusMsg_);
       continue;
     }
     start(incoming_);
     if (faulted_) return;
   }
+}
+
+void JointControlActivity::answerIncoming(State state, std::string_view reason) {
+  // For the trajectory just read, not the running one (publishStatus's): it did not start.
+  statusMsg_.state = state;
+  statusMsg_.command_id = incoming_.command_id;
+  statusMsg_.reason.assign(reason.data(), reason.size());
+  status_.write(statusMsg_);
 }
 
 void JointControlActivity::start(manipulation_msgs::JointTrajectory& accepted) {

@@ -56,6 +56,7 @@ class JointControlActivity final : public PeriodicActivity {
   void stopMotion(const std::string& source);
   void recover(const std::string& source);
   void publishStatus(State state, std::string_view reason = {});
+  void answerIncoming(State state, std::string_view reason);
 
   VProperty<double> startTolerance_{"StartTolerance", 0.02, "rad",
                                     "how far a new trajectory's first point may be from the "
