@@ -57,20 +57,8 @@ Status chainMismatch(const ArmKinematicsInterface& kinematics,
   if (kn != cn)
     return Status::Failure("the collision functionality's chain has joints [" + list(cn) +
                            "], the kinematics' has [" + list(kn) +
-                           "]: give both the same Urdf, BaseLink and " + "TipLink");
-  const JointLimits& kl = kinematics.limits();
-  const JointLimits& cl = collision.limits();
-  for (size_t j = 0; j < kn.size(); ++j) {
-    const bool same = j < kl.lower.size() && j < cl.lower.size() && j < kl.upper.size() &&
-                      j < cl.upper.size() && std::fabs(kl.lower[j] - cl.lower[j]) <= 1e-9 &&
-                      std::fabs(kl.upper[j] - cl.upper[j]) <= 1e-9;
-    if (!same) {
-      std::ostringstream os;
-      os << "joint " << kn[j] << ": the collision functionality's limits differ from the "
-         << "kinematics' (give both the same Urdf)";
-      return Status::Failure(os.str());
-    }
-  }
+                           "]: both must model the same arm (the collision functionality's "
+                           "Urdf, BaseLink and TipLink)");
   return Status::Ok();
 }
 

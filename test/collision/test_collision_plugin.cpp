@@ -365,14 +365,34 @@ TEST(CollisionPlugin, ItsChainMustBeTheKinematics) {
   EXPECT_THAT(star::chainMismatch(*k.k, *shorter.c).message(), HasSubstr("prob3_joint1"));
 }
 
+// The joint limits are written once, where the kinematics reads them (issue 24, point 9): a
+// collision model whose URDF has continuous joints and no <limit> models the same arm, and a
+// configuration outside the kinematics' limits is still checked (refusing it is the planner's
+// and the driver's part, which have the limits).
+TEST(CollisionPlugin, ItsJointsNeedNoLimits) {
+  std::string urdf = shippedUrdf();
+  for (size_t at; (at = urdf.find("<limit ")) != std::string::npos;)
+    urdf.erase(at, urdf.find("/>", at) + 2 - at);
+  const std::string revolute = "type=\"revolute\"";
+  for (size_t at; (at = urdf.find(revolute)) != std::string::npos;)
+    urdf.replace(at, revolute.size(), "type=\"continuous\"");
+  auto k = loadKinematics("arm_prob3_kinematics");
+  ASSERT_TRUE(k.status.ok());
+  auto c = loadCollision({{"Urdf", writeFile("no_limits.urdf", urdf)}});
+  ASSERT_TRUE(c.status.ok()) << c.status.message();
+  EXPECT_TRUE(star::chainMismatch(*k.k, *c.c).ok());
+  std::vector<double> q(6, 0.0);
+  q[3] = 3.5;  // beyond joint 4's 2.95 rad
+  EXPECT_EQ(c.c->checkConfiguration(q).code, star::CollisionStatus::Clear);
+}
+
 TEST(CollisionPlugin, InvalidInputIsNamedNotChecked) {
   auto loaded = loadCollision();
   ASSERT_TRUE(loaded.status.ok());
   star::CollisionInterface& c = *loaded.c;
   EXPECT_EQ(c.checkConfiguration({0, 0, 0}).code, star::CollisionStatus::InvalidInput);
   EXPECT_EQ(c.checkConfiguration({NAN, 0, 0, 0, 0, 0}).code, star::CollisionStatus::InvalidInput);
-  EXPECT_EQ(c.checkConfiguration({0, 0, 3.5, 0, 0, 0}).code, star::CollisionStatus::InvalidInput);
-  EXPECT_THAT(c.describe(c.checkConfiguration({0, 0, 3.5, 0, 0, 0})), HasSubstr("joint limits"));
+  EXPECT_THAT(c.describe(c.checkConfiguration({0, NAN, 0, 0, 0, 0})), HasSubstr("not finite"));
   EXPECT_EQ(c.checkTrajectory({}).result.code, star::CollisionStatus::InvalidInput);
 }
 

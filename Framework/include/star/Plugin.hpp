@@ -32,7 +32,9 @@ namespace star {
 // 10: ToolMotionCommand, StopCommand and JointTrajectory carry issued_at (a stop cancels what
 //    was issued before it), ToolMotionCommand kMinSpeedScale and isKnown, ArmDescription's
 //    setpointPeriod_s, Clock::hold.
-inline constexpr uint32_t kPluginAbiVersion = 10;
+// 11: CollisionInterface::limits() gone (a collision model has no joint limits of its own:
+//    they are the kinematics').
+inline constexpr uint32_t kPluginAbiVersion = 11;
 
 extern "C" {
 struct StarPluginExport {

@@ -96,8 +96,12 @@ inline bool LinePlanner::turnsFurther(const Deviation& a, const Deviation& b) {
 
 inline bool LinePlanner::withinTolerance(const Deviation& d) const {
   const double tol = settings_.pathTolerance;
-  return d.pos2 <= tol * tol &&
-         (settings_.rotationTolerance >= M_PI || !turnsFurther(d, rotationTolerance_));
+  // guard: line-deviation
+  // loosened: d.pos2 > tol * tol => d.pos2 > 4 * tol * tol
+  if (d.pos2 > tol * tol) return false;
+  // guard: line-rotation-deviation
+  if (settings_.rotationTolerance < M_PI && turnsFurther(d, rotationTolerance_)) return false;
+  return true;
 }
 
 inline void LinePlanner::noteWorst(const Deviation& d) {
@@ -134,6 +138,8 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   };
   if (!start.isFinite()) return fail(KinematicsStatus::InvalidInput, "start pose is not finite");
   if (!end.isFinite()) return fail(KinematicsStatus::InvalidInput, "goal pose is not finite");
+  // guard: line-start-limits
+  // loosened: 1e-9 => 0.01
   if (Status bad = checkJointLimits(limits_, lastJointState, "lastJointState", 1e-9); !bad)
     return fail(KinematicsStatus::InvalidInput, bad.message());
 
@@ -143,6 +149,9 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   solver_.fk(a.start.data(), here);
   const double startOff = positionDistance(here, start);
   const double startRot = rotationDistance(here, start);
+  // guard: line-start-pose
+  // loosened: startOff > settings_.pathTolerance => startOff > 2 * settings_.pathTolerance
+  // loosened: startRot > settings_.rotationTolerance => startRot > 2 * settings_.rotationTolerance
   if (startOff > settings_.pathTolerance || startRot > settings_.rotationTolerance) {
     std::ostringstream os;
     os << "start pose is " << startOff * 1000 << " mm and " << startRot
@@ -382,6 +391,8 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
     const TrapezoidProfile profile = profileAt(scale);
     timeAt(profile);
     const double worst = worstRatio(nullptr);
+    // guard: line-timing
+    // loosened: worst <= 1.0 => worst <= 2.0
     if (worst <= 1.0) {
       report.timeScale = scale;
       report.duration_s = t.back();

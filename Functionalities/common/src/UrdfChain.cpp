@@ -201,7 +201,7 @@ Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPat
 }
 
 Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
-                                      const std::string& tipLink) {
+                                      const std::string& tipLink, UrdfLimits limits) {
   auto loaded = loadUrdfModel(urdfPath);
   if (!loaded) return loaded.status();
   const urdf::ModelInterface* model = loaded.value().get();
@@ -262,7 +262,7 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
                              "' mimics joint '" + uj->mimic->joint_name +
                              "'; the kinematics plugins take independent joints only");
     if (!fixed) {
-      if (!uj || !uj->limits)
+      if (!uj || (limits == UrdfLimits::Required && !uj->limits))
         return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
                                "' has no <limit>");
       // An <axis> without xyz, or "0 0 0", reads as a zero axis, which KDL normalises to NaN
@@ -287,6 +287,10 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
         return Status::Failure(os.str());
       }
     if (fixed) continue;
+    if (limits == UrdfLimits::Ignored) {
+      out.jointNames.push_back(j.getName());
+      continue;
+    }
     if (!std::isfinite(uj->limits->lower) || !std::isfinite(uj->limits->upper) ||
         !std::isfinite(uj->limits->velocity))
       return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +

@@ -164,7 +164,6 @@ class PluginFclCollision final : public CollisionInterface {
   }
 
   const std::vector<std::string>& jointNames() const override { return jointNames_; }
-  const JointLimits& limits() const override { return limits_; }
   const std::vector<std::string>& bodies() const override { return bodyNames_; }
   const std::vector<SceneObstacle>& obstacles() const override { return obstacles_; }
   double padding() const override { return padding_(); }
@@ -274,11 +273,6 @@ class PluginFclCollision final : public CollisionInterface {
       if (!std::isfinite(q[j])) {
         r.code = CollisionStatus::InvalidInput;
         r.invalid = "the configuration is not finite";
-        return r;
-      }
-      if (q[j] < limits_.lower[j] - 1e-9 || q[j] > limits_.upper[j] + 1e-9) {
-        r.code = CollisionStatus::InvalidInput;
-        r.invalid = "the configuration is outside the joint limits";
         return r;
       }
     }
@@ -488,7 +482,6 @@ class PluginFclCollision final : public CollisionInterface {
                                    "d' (link names, or scene:NAME)"};
 
   std::vector<std::string> jointNames_;
-  JointLimits limits_;
   KDL::Chain chain_;
   std::vector<std::string> bodyNames_;
   std::vector<Shape> shapes_;  // robot shapes first (robotShapes_ of them), then the scene's
@@ -507,12 +500,13 @@ class PluginFclCollision final : public CollisionInterface {
 Status PluginFclCollision::setup() {
   auto path = findConfigFile(urdf_());
   if (!path) return Status::Failure("property Urdf: " + path.message());
-  auto loaded = kinematics::loadChainFromUrdf(path.value(), baseLink_(), tipLink_());
+  // Geometry only: the joint limits are the kinematics' (given once, where its plugin reads them).
+  auto loaded = kinematics::loadChainFromUrdf(path.value(), baseLink_(), tipLink_(),
+                                              kinematics::UrdfLimits::Ignored);
   if (!loaded) return loaded.status();
   const kinematics::UrdfChain& c = loaded.value();
   chain_ = c.chain;
   jointNames_ = c.jointNames;
-  limits_ = JointLimits{c.lower, c.upper, c.maxVelocity, {}};
   std::vector<std::string> links{baseLink_()};
   size_t firstMoving = 0;  // links before it are fixed to the base
   for (const KDL::Segment& s : chain_.segments) {

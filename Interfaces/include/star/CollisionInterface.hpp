@@ -70,9 +70,11 @@ class CollisionInterface : public Functionality {
  public:
   static constexpr const char* kInterfaceName = "star::CollisionInterface";
 
-  // The chain the checker models (base to tip), to compare with the kinematics'.
+  // The chain the checker models (base to tip), to compare with the kinematics'. A checker
+  // has no joint limits of its own: it models geometry, and the kinematics' limits are the
+  // arm's (so an author writes them once); a configuration outside them is the planner's and
+  // the driver's to refuse.
   virtual const std::vector<std::string>& jointNames() const = 0;
-  virtual const JointLimits& limits() const = 0;  // lower, upper, maxVelocity from the URDF
   size_t jointCount() const { return jointNames().size(); }
 
   // The bodies: robot links (their URDF names) and scene obstacles ("scene:NAME").
@@ -108,7 +110,7 @@ class CollisionInterface : public Functionality {
 };
 
 // Ok when the collision functionality models the same chain as the kinematics (joint names in
-// order, position limits); else what differs.
+// order); else what differs.
 Status chainMismatch(const ArmKinematicsInterface& kinematics, const CollisionInterface& collision);
 
 }  // namespace star

@@ -13,9 +13,14 @@ namespace star::kinematics {
 
 struct UrdfChain {
   KDL::Chain chain;
-  std::vector<std::string> jointNames;  // the movable joints, base to tip
-  std::vector<double> lower, upper, maxVelocity;
+  std::vector<std::string> jointNames;            // the movable joints, base to tip
+  std::vector<double> lower, upper, maxVelocity;  // empty when read with UrdfLimits::Ignored
 };
+
+// Whether the chain's joint limits are read from the URDF. Kinematics needs them; a collision
+// model needs only geometry, and takes a joint's limits from the kinematics, so that an arm's
+// limits are written once (in whichever file the kinematics plugin reads them from).
+enum class UrdfLimits { Required, Ignored };
 
 // Joint origins farther than this from their parent link are refused: no arm is a kilometre
 // long, and such a value (1e308) makes every pose unreachable with a message blaming the goal.
@@ -33,8 +38,10 @@ std::string urdfWhere(const std::string& urdfPath, const std::string& joint = ""
 
 // Errors name the file and what is wrong: not parseable, a broken joint graph, BaseLink or
 // TipLink missing, BaseLink not an ancestor of TipLink (e.g. the two swapped), a joint that is
-// not revolute, without position or velocity limits, or with an absurd origin.
+// not revolute, without position or velocity limits (with UrdfLimits::Required; Ignored also
+// takes continuous joints), or with an absurd origin.
 Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
-                                      const std::string& tipLink);
+                                      const std::string& tipLink,
+                                      UrdfLimits limits = UrdfLimits::Required);
 
 }  // namespace star::kinematics
