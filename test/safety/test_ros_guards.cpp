@@ -212,6 +212,19 @@ TEST(SafetyRos, ASlowNodeIsANamedFaultAndTheRobotIsStopped) {
   expectStoppedAndDisconnected(node.finish(), false);
 }
 
+// The node's joint_states goes quiet mid-motion (2 s after connect) while its services answer,
+// read_actuator_position 0.3 s late (below CallTimeout): the control loop does not run at the
+// node's pace on the fallback read; the first read unanswered for SetpointDeadlinePeriods
+// periods is a named fault, and the robot is stopped and disconnected.
+TEST(SafetyRos, AQuietAndSlowNodeIsANamedFaultAndTheRobotIsStopped) {
+  SimNode node({"_quiet_states_after:=200", "_read_delay:=0.3"});
+  Deploy run(node, {"ToolInput.SpeedScale=0.2"});
+  EXPECT_EQ(run.wait(60s), 1) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("core/read_actuator_position did not answer within 51 ms"));
+  EXPECT_THAT(run.output(), ::testing::Not(HasSubstr("done in")));
+  expectStoppedAndDisconnected(node.finish(), false);
+}
+
 // The master restarts mid-motion while the node lives (a new master knows none of the node's
 // services, so nothing can be looked up any more); then the user stops the run (SIGINT). The
 // stop goes over the connection the driver made at connect, which needs no master, and

@@ -80,6 +80,9 @@ class PluginArmProb3Ros final : public ArmInterface {
       if (s != 1.0 && s != -1.0)
         return fail(ArmResult::Code::Refused, "JointSigns must be 1 or -1");
     arm_ = arm;
+    // A call of the last session that never came back holds the old caller's thread: this
+    // session gets a fresh one (the old one owns its state and ends on its own).
+    if (caller_->broken()) caller_ = std::make_unique<ros_bridge::TimedCaller>();
     nh_ = std::make_unique<ros::NodeHandle>(namespace_());
     // One driver per robot: the robot's node serves any caller, so a second driver would
     // command the same arm. The lease on the master says who drives it.
@@ -172,9 +175,20 @@ class PluginArmProb3Ros final : public ArmInterface {
         return ArmResult::success();
       }
     }
-    // No joint_states within StateTimeout: ask the robot directly (degrees).
+    // No joint_states within StateTimeout: ask the robot directly (degrees), but the control
+    // loop waits for the answer no longer than for a setpoint's (SetpointDeadlinePeriods): a
+    // node that is slow as well as quiet is a fault that stops the arm, not a loop running at
+    // the node's pace.
     fp_core_msgs::GetListFloat read;
-    if (ArmResult r = call("core/read_actuator_position", read); !r.ok()) return r;
+    if (ArmResult r = call("core/read_actuator_position", read, loopDeadline()); !r.ok()) {
+      if (r.code == ArmResult::Code::Timeout)
+        return fail(r.code, "joint_states is older than StateTimeout (" +
+                                std::to_string(stateTimeout_()) +
+                                " s) and core/read_actuator_position did not answer within " +
+                                std::to_string(loopDeadline().count()) +
+                                " ms (SetpointDeadlinePeriods): " + r.message);
+      return r;
+    }
     if (read.response.values.size() < n)
       return fail(ArmResult::Code::CommunicationError,
                   "read_actuator_position gave " + std::to_string(read.response.values.size()) +
@@ -386,14 +400,19 @@ class PluginArmProb3Ros final : public ArmInterface {
     }
   };
 
+  // The longest the control loop lets a call to the robot go unanswered.
+  std::chrono::milliseconds loopDeadline() const {
+    return std::chrono::milliseconds(int64_t(1000 * arm_.setpointPeriod_s * setpointDeadline_()) +
+                                     1);
+  }
+
   // move_joint on the setpoint thread: the control loop hands it over and goes on.
   Status postSetpoint(fp_core_msgs::MoveJoint mj) {
     const std::string name = nh_->resolveName("core/move_joint");
     ros::ServiceClient client =
         persistentClient<fp_core_msgs::MoveJoint>(*nh_, clients_, "core/move_joint");
     auto box = std::make_shared<fp_core_msgs::MoveJoint>(std::move(mj));
-    const auto deadline =
-        std::chrono::milliseconds(int64_t(1000 * arm_.setpointPeriod_s * setpointDeadline_()) + 1);
+    const auto deadline = loopDeadline();
     return setpoints_.post(
         name,
         [box, client]() mutable -> std::string {
@@ -529,16 +548,19 @@ class PluginArmProb3Ros final : public ArmInterface {
   // everything it touches owned by the task, since a call that times out keeps running there.
   template <class Srv>
   ArmResult call(const std::string& service, Srv& srv) {
+    return call(service, srv, std::chrono::milliseconds(int64_t(callTimeout_() * 1000)));
+  }
+  template <class Srv>
+  ArmResult call(const std::string& service, Srv& srv, std::chrono::milliseconds timeout) {
     const std::string name = nh_->resolveName(service);
     ros::ServiceClient client = persistentClient<Srv>(*nh_, clients_, service);
     auto box = std::make_shared<Srv>(srv);
     auto answered = std::make_shared<std::atomic<bool>>(false);
-    Status s = caller_.run(name, std::chrono::milliseconds(int64_t(callTimeout_() * 1000)),
-                           [box, answered, client]() mutable {
-                             const bool ok = client.call(*box);
-                             answered->store(ok);
-                             return ok;
-                           });
+    Status s = caller_->run(name, timeout, [box, answered, client]() mutable {
+      const bool ok = client.call(*box);
+      answered->store(ok);
+      return ok;
+    });
     if (!s) {
       clients_.erase(name);
       return fail(answered->load() ? ArmResult::Code::CommunicationError : ArmResult::Code::Timeout,
@@ -587,8 +609,9 @@ class PluginArmProb3Ros final : public ArmInterface {
                                    "robot's node acknowledges it",
                                    valid::inRange(0.0, 600.0)};
   VProperty<int> setpointDeadline_{"SetpointDeadlinePeriods", 5, "",
-                                   "a move_joint unanswered for this many driver periods is a "
-                                   "fault: the node is too slow to follow the setpoints",
+                                   "a move_joint (or, with joint_states stale, a "
+                                   "read_actuator_position) unanswered for this many driver "
+                                   "periods is a fault: the node is too slow for the loop",
                                    valid::inRange(1, 1000)};
 
   ArmDescription arm_;
@@ -597,7 +620,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   ros::Subscriber jointStates_;
   ros::WallTimer masterWatch_;
   std::atomic<bool> masterAlive_{true};
-  ros_bridge::TimedCaller caller_;
+  std::unique_ptr<ros_bridge::TimedCaller> caller_ = std::make_unique<ros_bridge::TimedCaller>();
   std::map<std::string, ros::ServiceClient> clients_;
   std::unique_ptr<StopLine> stopLine_;
   ros_bridge::LatestCaller setpoints_;

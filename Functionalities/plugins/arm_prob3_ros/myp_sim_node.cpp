@@ -75,6 +75,11 @@ class SimNode {
     if (dieAfter_ < -1) bad("die_after", "must be -1 (never) or a number of calls");
     param("delay", delay_, 0.0, "a number of seconds");
     if (!(delay_ >= 0 && delay_ <= 3600)) bad("delay", "must be 0..3600 s");
+    param("read_delay", readDelay_, 0.0, "a number of seconds");
+    if (!(readDelay_ >= 0 && readDelay_ <= 3600)) bad("read_delay", "must be 0..3600 s");
+    param("quiet_states_after", quietStatesAfter_, -1, "an integer");
+    if (quietStatesAfter_ < -1)
+      bad("quiet_states_after", "must be -1 (never) or a number of joint_states messages");
     param("fail_path", failPath_, false, "true or false");
     param("freeze_path_after", freezePathAfter_, -1, "an integer");
     if (freezePathAfter_ < -1) bad("freeze_path_after", "must be -1 (never) or a number of cycles");
@@ -341,6 +346,7 @@ class SimNode {
   bool onReadPosition(fp_core_msgs::GetListFloat::Request&,
                       fp_core_msgs::GetListFloat::Response& res) {
     if (!enter()) return false;
+    if (readDelay_ > 0) ros::WallDuration(readDelay_).sleep();
     std::lock_guard<std::mutex> lock(mutex_);
     if (!connected_) return answer(res, false, "not connected");
     for (size_t j = 0; j < 6; ++j) res.values.push_back(signs_[j] * current()[j] * kDeg);
@@ -382,6 +388,10 @@ class SimNode {
       m.position.push_back(signs_[j] * s.positions[j] * unit);
       m.velocity.push_back(signs_[j] * s.velocities[j] * unit);
     }
+    // Gone quiet (a robot whose state publisher died while its services still answer): the
+    // arm still moves, only joint_states stops.
+    if (quietStatesAfter_ >= 0 && statesPublished_ >= quietStatesAfter_) return;
+    ++statesPublished_;
     jointStates_.publish(m);
   }
 
@@ -390,8 +400,9 @@ class SimNode {
   bool refuse_ = false;
   bool failPath_ = false;
   int freezePathAfter_ = -1, pathTicks_ = 0;
+  int quietStatesAfter_ = -1, statesPublished_ = 0;
   int failAfter_ = -1, dieAfter_ = -1, moves_ = 0, stops_ = 0, disconnects_ = 0;
-  double delay_ = 0, rate_ = 100;
+  double delay_ = 0, readDelay_ = 0, rate_ = 100;
   std::vector<double> signs_;
   star::RealtimeClock clock_;
   std::shared_ptr<star::ArmKinematicsInterface> kinematics_;
