@@ -222,6 +222,7 @@ Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) 
       if (!std::isfinite(p.velocities[j]))
         return at("velocity of joint " + std::to_string(j + 1) + " is not finite");
     // guard: trajectory-limits
+    // loosened: p.positions) => p.positions, 0.01)
     if (JointLimitCheck c = checkJointLimits(k.limits(), p.positions); !c.ok())
       return at(describe(c, k.limits()));
   }
@@ -354,6 +355,7 @@ bool JointControlActivity::setpointIsSafe(double t, double dt) {
     return false;
   };
   // guard: setpoint-limits
+  // loosened: setpoint_) => setpoint_, 0.01)
   if (JointLimitCheck c = checkJointLimits(lim, setpoint_); !c.ok())
     return refuse(c.joint, describe(c, lim));
   for (size_t j = 0; j < setpoint_.size(); ++j) {

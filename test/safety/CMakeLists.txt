@@ -1,8 +1,10 @@
-# Label safety: every guard of ArmDriver triggered on purpose and its effect on the arm checked
+# Label safety: every guard of ArmDriver and of the line planner triggered on purpose and its effect on the arm checked
 # (docs/testing.md). scripts/mutation-test.sh builds these targets in a copy of the tree.
-add_executable(safety_tests test_driver_guards.cpp test_stop_recover.cpp)
-target_include_directories(safety_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/component)
-target_link_libraries(safety_tests PRIVATE star_interfaces GTest::gmock GTest::gtest_main)
+add_executable(safety_tests test_driver_guards.cpp test_planner_guards.cpp test_stop_recover.cpp)
+target_include_directories(safety_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/component
+  ${CMAKE_SOURCE_DIR}/test/kinematics)
+target_link_libraries(safety_tests PRIVATE star_interfaces Eigen3::Eigen GTest::gmock
+  GTest::gtest_main)
 target_compile_definitions(safety_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -204,6 +204,28 @@ TEST(SafetyGuards, SettleTimeoutTripsWhenItRunsOutNotLater) {
   EXPECT_LT(faultAt, 0.5 + 2.0 + 0.03);
 }
 
+// A trajectory's last point exactly at joint 6's upper limit (2.95833 rad) is run; 1e-4 rad past
+// it, the trajectory is refused when it arrives, before any setpoint (a looser check would let it
+// start, and the per-setpoint check would stop it only at the limit).
+TEST(SafetyGuards, ATrajectoryEndingAtTheEdgeOfTheLimits) {
+  const double upper6 = 2.95833;
+  {
+    Started s;
+    const auto status =
+        s.rig.waitForStatus(s.rig.publish(smoothMove(kReady, 5, upper6 + 1e-4, 2.5)));
+    ASSERT_TRUE(status.has_value());
+    EXPECT_EQ(status->state, State::Error);
+    EXPECT_THAT(status->reason, HasSubstr("outside its limits"));
+    EXPECT_EQ(s.rig.counts().setpoints, 0u);
+  }
+  Started s;
+  const auto done = s.rig.waitForStatus(s.rig.publish(smoothMove(kReady, 5, upper6, 2.5)));
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+  ASSERT_FALSE(s.rig.setpoints.empty());
+  EXPECT_EQ(s.rig.setpoints.back().positions[5], upper6);
+}
+
 // --- the arm's own refusals and failures ------------------------------------------------------
 
 TEST(SafetyGuards, RefusedSetpoint) {
