@@ -10,30 +10,8 @@
 
 namespace star {
 
-// Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility.
-// 4: KinematicsStatus::Collision, the CollisionInterface, Functionality::inputsChanged,
-//    ArmStatus's planned deviation and duration, result fields of components.
-// 5: one uniform ArmInterface (startTrajectory, disconnect; no takesWholeTrajectories),
-//    JointLimits in Interfaces; ArmKinematicsInterface: all-branch IK into a caller-owned
-//    JointSolutions buffer, the zero-seed IK overload in the base class.
-// 6: StarComponent's configuration engine moved inside the framework (its layout changed),
-//    the activity lifecycle private, deploymentDone public, cleanup() returns a Status,
-//    XmlFile.hpp's functions out of line, Semantics::text and Runtime::addTransport gone.
-// 7: CollisionInterface::obstacles() (a view draws the scene the check uses); messages
-//    PlannedTrajectory, StopCommand, RecoverCommand, ToolMotionCommand's mode.
-// 8: one error convention (Status.hpp): Status::message() (was reason()), Expected<T> on
-//    tl::expected, KinematicsResult and ArmResult as Result<Code> with `code` (KinematicsResult's
-//    was `status`, as was CollisionResult's), property validators return a Status,
-//    ArmKinematicsInterface::limitMargin(), star::checkJointLimits(..., what) (the planner's
-//    checkJoints gone), XmlFile.hpp no longer installed, chainMismatch returns a Status.
-// 9: the realtime clock's WaitSlot is a futex word (its layout changed, and with it
-//    VariantActivity's), VariantActivity::error() and StarComponent::error() return a Status
-//    (were errorReason()), Runtime::transport() returns an Expected (was an out-string).
-// 10: ToolMotionCommand, StopCommand and JointTrajectory carry issued_at (a stop cancels what
-//    was issued before it), ToolMotionCommand kMinSpeedScale and isKnown, ArmDescription's
-//    setpointPeriod_s, Clock::hold.
-// 11: CollisionInterface::limits() gone (a collision model has no joint limits of its own:
-//    they are the kinematics').
+// Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility, and the
+// package version with it (0.N.0 for ABI N); CHANGELOG.md says what each version changed.
 inline constexpr uint32_t kPluginAbiVersion = 11;
 
 extern "C" {
