@@ -1,10 +1,10 @@
 <?xml version="1.0"?>
-<!-- F&P Personal Robotics P-Rob 3: kinematic model written from shared/robots/prob3.md.
+<!-- F&P Personal Robotics P-Rob 3: kinematic model written from docs/prob3.md.
      Zero joint angles: arm straight up, tool pointing up (+z). Every joint origin is a pure
      translation along the parent's +z. tcp_link is the tool centre point of a P-Grip.
      Acceleration limits are not part of URDF: they live in the kinematics plugin's cfg.
-     No inertial data: the model is for kinematics only (link masses are in prob3.md).
-     Collision shapes: the coarse bounding shapes of prob3.md's "Collision geometry" table, in
+     No inertial data: the model is for kinematics only (link masses are in docs/prob3.md).
+     Collision shapes: the coarse bounding shapes of docs/prob3.md ("Collision shapes"), in
      each link's frame (a cylinder's axis is its z: "cyl y" shapes are turned by pi/2 about x).
      The collision functionality pads every shape (Padding, docs/collision.md).
      Visual shapes: the same shapes, coloured, so a viewer (RViz, the web view) draws exactly what

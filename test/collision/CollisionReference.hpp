@@ -1,6 +1,6 @@
 #pragma once
 // An independent reference for the P-Rob 3's collision model (no FCL, no URDF): the shapes of
-// prob3.md's "Collision geometry" table, placed by the reference FK, sampled on their surfaces,
+// docs/prob3.md's "Collision shapes" table, placed by the reference FK, sampled on their surfaces,
 // and exact point-to-shape distances. The sampled distance of two shapes is within the sample
 // spacing of the truth; a sample of one inside the other is a certain collision.
 #include <Eigen/Geometry>

@@ -1,6 +1,6 @@
 // The fcl_collision plugin against an independent reference (CollisionReference.hpp: the
-// table of prob3.md, sampled surfaces, exact point distances), exact half-space clearances, and
-// its errors (scene files, URDFs, properties).
+// table of docs/prob3.md, sampled surfaces, exact point distances), exact half-space clearances,
+// and its errors (scene files, URDFs, properties).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -127,7 +127,7 @@ TEST(CollisionPlugin, AFoldedArmCollidesWithItself) {
 
 TEST(CollisionPlugin, ClearanceToAHalfSpaceIsExact) {
   // A ceiling at z = 1.395: in the zero pose the top of the padded finger box is at
-  // 1.1895 + 0.1235 + 0.0655 + 0.01 = 1.3885 (prob3.md), 6.5 mm below it.
+  // 1.1895 + 0.1235 + 0.0655 + 0.01 = 1.3885 (docs/prob3.md), 6.5 mm below it.
   const std::string scene =
       writeFile("ceiling.xml",
                 sceneWith("  <halfspace name=\"ceiling\" normal=\"0 0 -1\" offset=\"-1.395\"/>\n"));

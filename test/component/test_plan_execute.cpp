@@ -1,4 +1,4 @@
-// Plan, then execute (ARCHITECTURE.md, "The driver contract"): ArmDriver as deployed, on the
+// Plan, then execute (docs/architecture.md, the driver contract): ArmDriver as deployed, on the
 // simulated clock. A plan-only command is published on planned_trajectory and nothing moves; an
 // execute command naming it sends exactly that plan, if the arm has not moved since; a command
 // without "plan only" plans and runs at once.

@@ -1,5 +1,5 @@
 #pragma once
-// An independent model of the P-Rob 3 for tests, written from shared/robots/prob3.md with Eigen
+// An independent model of the P-Rob 3 for tests, written from docs/prob3.md with Eigen
 // only (no KDL, no URDF): FK as the product of the joint transforms, and the closed-form IK of
 // its spherical-wrist geometry, used as an oracle for what is reachable on a branch.
 #include <Eigen/Geometry>
@@ -21,7 +21,8 @@ constexpr Q kLower = {-2.95903, -1.91148, -1.99927, -2.95153, -1.99770, -2.95833
 constexpr Q kUpper = {2.95903, 1.91148, 1.99927, 2.95153, 1.99770, 2.95833};
 constexpr Q kMaxVelocity = {1.74533, 1.74533, 2.44346, 2.79253, 2.79253, 2.79253};
 constexpr Q kMaxAcceleration = {2.61799, 2.61799, 4.36332, 3.49066, 3.49066, 6.98132};
-// Closed-form parameters (prob3.md): shoulder height, upper arm, forearm to wrist, wrist to tcp.
+// Closed-form parameters (docs/prob3.md, "Numbers the tests check"): shoulder height, upper arm,
+// forearm to wrist, wrist to tcp.
 constexpr double c1 = 0.3625, c2 = 0.290, c3 = 0.3095, c4 = 0.4165;
 
 inline Eigen::Isometry3d fk(const Q& q) {

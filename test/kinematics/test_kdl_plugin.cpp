@@ -1,4 +1,4 @@
-// The KDL kinematics plugin against an independent reference written from prob3.md.
+// The KDL kinematics plugin against an independent reference written from docs/prob3.md.
 #include <cstdlib>
 #include <fstream>
 

@@ -1,5 +1,5 @@
 // The generated fp_core_msgs types carry exactly the md5 sums of the robot's own definitions
-// (shared/robots/myp_ros.md): ROS 1 connects peers only when they agree.
+// (docs/ros.md, "The robot's node"): ROS 1 connects peers only when they agree.
 #include <gtest/gtest.h>
 #include <ros/message_traits.h>
 #include <ros/service_traits.h>

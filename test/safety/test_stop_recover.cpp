@@ -1,4 +1,4 @@
-// The driver contract's stop and recover (ARCHITECTURE.md): a stop brakes at once, drops the
+// The driver contract's stop and recover (docs/architecture.md): a stop brakes at once, drops
 // trajectory and leaves the driver ready; with EndOnFault=false a fault holds until recover,
 // which clears it only once the arm answers again. Checked on the simulated arm itself.
 #include "SafetyRig.hpp"

@@ -1,6 +1,6 @@
 // PluginArmProb3Ros: the ArmInterface over roscpp to the P-Rob 3's onboard node (myP), see
-// shared/robots/myp_ros.md. Degrees and actuator ids 1..6 on the wire; each joint's sign and
-// offset between myP and the URDF are properties. Any failed call (success false, no answer
+// docs/ros.md ("The robot's node"). Degrees and actuator ids 1..6 on the wire; each joint's sign
+// and offset between myP and the URDF are properties. Any failed call (success false, no answer
 // within the timeout, the service or the master gone) is an error the driver sees.
 //
 // Stop has a way of its own to the robot: its own service connection, made at connect (so that

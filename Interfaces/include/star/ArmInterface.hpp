@@ -26,7 +26,7 @@ enum class ArmError { Ok, NotConnected, Refused, InvalidSetpoint, Timeout, Commu
 using ArmResult = Result<ArmError>;
 const char* toString(ArmResult::Code c);
 
-// The calls, in the order the driver makes them (ARCHITECTURE.md, "The driver contract"):
+// The calls, in the order the driver makes them (docs/architecture.md, the driver contract):
 // connect in its setup; every period readJointState, and for a running motion one checked
 // setpoint; startTrajectory once per accepted trajectory; stop to brake; disconnect on every way
 // out. Every arm gets the same calls: an arm that follows setpoints moves to each one, an arm

@@ -1,5 +1,5 @@
 #pragma once
-// Commands to the arm driver that are not motions (ARCHITECTURE.md, "The driver contract").
+// Commands to the arm driver that are not motions (docs/architecture.md, the driver contract).
 // StopCommand on `stop`: brake within the joint limits at once, drop the trajectory, report Idle
 // with reason "stopped"; the driver stays Running and connected. Any component may publish it.
 // A stop also cancels every motion command issued at or before it that has not reached the

@@ -1,6 +1,6 @@
 #pragma once
 // "Move the tool to this pose": along a straight line (LINEAR) or by a joint-space motion (JOINT).
-// Plan, then execute (ARCHITECTURE.md, "The driver contract"): a PlanOnly command is planned and
+// Plan, then execute (docs/architecture.md, the driver contract): a PlanOnly command is planned and
 // published on planned_trajectory, and nothing moves; an Execute command with the same id runs
 // exactly that plan. PlanAndExecute (the default) plans and runs at once.
 #include <cstdint>

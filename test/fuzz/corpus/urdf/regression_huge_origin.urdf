@@ -1,9 +1,9 @@
 <?xml version="1.0"?>
-<!-- F&P Personal Robotics P-Rob 3: kinematic model written from shared/robots/prob3.md.
+<!-- F&P Personal Robotics P-Rob 3: kinematic model written from docs/prob3.md.
      Zero joint angles: arm straight up, tool pointing up (+z). Every joint origin is a pure
      translation along the parent's +z. tcp_link is the tool centre point of a P-Grip.
      Acceleration limits are not part of URDF: they live in the kinematics plugin's cfg.
-     No inertial data: the model is for kinematics only (link masses are in prob3.md). -->
+     No inertial data: the model is for kinematics only (link masses are in docs/prob3.md). -->
 <robot name="prob3">
   <link name="base_link"/>
   <link name="prob3_link1"/>
