@@ -1,4 +1,6 @@
-add_subdirectory(common)
+add_subdirectory(trajectory)
+add_subdirectory(kdl_chain)
+add_subdirectory(planning)
 add_subdirectory(plugins/arm_prob3_kinematics)
 add_subdirectory(tools)
 add_subdirectory(plugins/arm_simulated)

@@ -2,7 +2,9 @@
 # find_package(star) reads from there, and the Debian package of the same files (cpack -G DEB).
 #
 #   P/bin                  star-deploy, star-kinematics, myp-sim-node
-#   P/lib                  libstar_framework.so, libstar_interfaces.so, libstar_kinematics_common.so
+#   P/lib                  libstar_framework.so, libstar_interfaces.so, libstar_trajectory.so,
+#                          libstar_planning.so, libstar_kdl_chain.so
+#                          libstar_probes.so (arm_simulated's ArmProbe, for tests; no header)
 #   P/lib/star             the shipped components and plugins (STAR_PLUGIN_PATH)
 #   P/lib/cmake/star       starConfig.cmake, starConfigVersion.cmake, starTargets.cmake
 #   P/include/star         the public headers
@@ -29,21 +31,29 @@ set(STAR_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/star)
 
 # The libraries a plugin or component links. Installed files find each other relative to their
 # own place ($ORIGIN), so a prefix can be moved or unpacked anywhere.
-set(star_libraries star_framework star_interfaces star_kinematics_common)
+set(star_libraries star_framework star_interfaces star_trajectory star_planning star_kdl_chain)
 set_target_properties(star_framework PROPERTIES EXPORT_NAME framework)
 set_target_properties(star_interfaces PROPERTIES EXPORT_NAME interfaces)
-set_target_properties(star_kinematics_common PROPERTIES EXPORT_NAME kinematics_common)
+set_target_properties(star_trajectory PROPERTIES EXPORT_NAME trajectory)
+set_target_properties(star_planning PROPERTIES EXPORT_NAME planning)
+set_target_properties(star_kdl_chain PROPERTIES EXPORT_NAME kdl_chain)
 set_target_properties(${star_libraries} PROPERTIES INSTALL_RPATH "$ORIGIN"
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${star_abi})
 install(TARGETS ${star_libraries} EXPORT starTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The probes library (Probes/): the shipped arm_simulated links it for its ArmProbe. A test's
+# business, so it is not exported and its header is not installed.
+set_target_properties(star_probes PROPERTIES INSTALL_RPATH "$ORIGIN"
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${star_abi})
+install(TARGETS star_probes LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # Installing never deletes, so an install over an older one would keep the headers this one no
 # longer has, and a plugin that still includes one compiles and fails only when it is linked.
 # include/star is the framework's alone: it is emptied first.
 install(CODE "file(REMOVE_RECURSE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_INCLUDEDIR}/star\")")
 install(DIRECTORY Framework/include/star Interfaces/include/star
-                  Functionalities/common/include/star
+                  Functionalities/trajectory/include/star Functionalities/planning/include/star
+                  Functionalities/kdl_chain/include/star
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(star_modules example_ticker example_printer arm_driver tool_input arm_prob3_kinematics

@@ -36,26 +36,24 @@ ros_tests=safety_ros_tests
 # The guards: "file:line:name" for each marker in the tracked (and new) C++ files, then
 # "file:line:name~K" for the K-th `// loosened:` line after it.
 list_guards() {
-  (cd "$root" && git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' |
-    while read -r f; do
-      [ -f "$f" ] || continue
-      python3 - "$f" <<'PY'
-import re, sys
-f = sys.argv[1]
-lines = open(f).read().split('\n')
-for i, line in enumerate(lines):
-    m = re.match(r'^\s*// guard: ([A-Za-z0-9_-]+)', line)
-    if not m:
+  (cd "$root" && git ls-files -co --exclude-standard -- '*.cpp' '*.hpp' | python3 -c '
+import os, re, sys
+for f in sys.stdin.read().split("\n"):
+    if not f or not os.path.isfile(f):
         continue
-    print('%s:%d:%s' % (f, i + 1, m.group(1)))
-    k = 0
-    for follow in lines[i + 1:]:
-        if not re.match(r'^\s*// loosened: .+ => .+', follow):
-            break
-        k += 1
-        print('%s:%d:%s~%d' % (f, i + 1, m.group(1), k))
-PY
-    done)
+    lines = open(f).read().split("\n")
+    for i, line in enumerate(lines):
+        m = re.match(r"^\s*// guard: ([A-Za-z0-9_-]+)", line)
+        if not m:
+            continue
+        print("%s:%d:%s" % (f, i + 1, m.group(1)))
+        k = 0
+        for follow in lines[i + 1:]:
+            if not re.match(r"^\s*// loosened: .+ => .+", follow):
+                break
+            k += 1
+            print("%s:%d:%s~%d" % (f, i + 1, m.group(1), k))
+')
 }
 
 # rewrite MODE SRC OUT NAME...: MODE "false" disables the guards named; "schema" makes each
@@ -220,13 +218,14 @@ start=$(date +%s)
 mkdir -p "$tree"
 # The copy: every file as in the tree (the files with markers as their schema), written only
 # when it differs, so that make rebuilds only what changed since the last run.
-marked="$(list_guards | cut -d: -f1 | sort -u)"
+mapfile -t every_guard < <(list_guards)
+marked="$(printf '%s\n' "${every_guard[@]}" | cut -d: -f1 | sort -u)"
 staged="$work/staged"
 (cd "$root" && git ls-files -co --exclude-standard) | while read -r f; do
   [ -f "$root/$f" ] || continue
   if grep -qxF "$f" <<<"$marked"; then
     names=()
-    while IFS= read -r g; do [ "${g%%:*}" = "$f" ] && names+=("${g##*:}"); done < <(list_guards)
+    for g in "${every_guard[@]}"; do [ "${g%%:*}" = "$f" ] && names+=("${g##*:}"); done
     rewrite schema "$root/$f" "$staged" "${names[@]}"
   else
     cp "$root/$f" "$staged"

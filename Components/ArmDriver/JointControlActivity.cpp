@@ -9,6 +9,12 @@
 namespace star::arm_driver {
 
 namespace {
+// The driver takes the limits as they are: its trajectories' points come from planners that
+// keep within them, not from a solver's rounding (which the planners absorb).
+constexpr double kNoSlack = 0.0;
+}  // namespace
+
+namespace {
 std::string armSays(const ArmResult& r) {
   return std::string("(") + toString(r.code) + "): " + r.message;
 }
@@ -222,8 +228,8 @@ Status JointControlActivity::check(const manipulation_msgs::JointTrajectory& t) 
       if (!std::isfinite(p.velocities[j]))
         return at("velocity of joint " + std::to_string(j + 1) + " is not finite");
     // guard: trajectory-limits
-    // loosened: p.positions) => p.positions, 0.01)
-    if (JointLimitCheck c = checkJointLimits(k.limits(), p.positions); !c.ok())
+    // loosened: kNoSlack => 0.01
+    if (JointLimitCheck c = checkJointLimits(k.limits(), p.positions, kNoSlack); !c.ok())
       return at(describe(c, k.limits()));
   }
   for (size_t j = 0; j < n; ++j) {
@@ -286,7 +292,7 @@ void JointControlActivity::start(manipulation_msgs::JointTrajectory& accepted) {
   haveLastSetpoint_ = false;  // the new trajectory starts at the measured joints
   trajectoryTime_ = 0;
   lateThisMotion_ = 0;
-  segment_ = 0;
+  sampler_.restart();
   lastProgress_ = -1;
   maxDeviation_ = plannedDeviation_ = 0;
   statusMsg_.planned_duration_s = running_.duration();
@@ -312,36 +318,9 @@ void JointControlActivity::stream() {
   const double t = trajectoryTime_;
   const double duration = running_.duration();
   const double dt = toSeconds(period());
-  sample(std::min(t + dt, duration));
+  sampler_.sample(running_, std::min(t + dt, duration), setpoint_, setpointVelocity_);
   if (!setpointIsSafe(t, dt) || !sendSetpoint()) return;
   report(t, duration);
-}
-
-void JointControlActivity::sample(double t) {
-  const auto& pts = running_.points;
-  while (segment_ + 1 < pts.size() && pts[segment_ + 1].time_from_start <= t) ++segment_;
-  if (segment_ + 1 >= pts.size()) {
-    setpoint_ = pts.back().positions;
-    std::fill(setpointVelocity_.begin(), setpointVelocity_.end(), 0.0);
-    return;
-  }
-  // Cubic Hermite between the two points, from their positions and velocities: position and
-  // velocity agree (a straight segment with interpolated velocities would not, and a drive
-  // tracking both would be asked for an acceleration jump at every point, worst where points
-  // are far apart in time: at the start and end of a motion).
-  const auto& a = pts[segment_];
-  const auto& b = pts[segment_ + 1];
-  const double h = b.time_from_start - a.time_from_start;
-  const double s = std::clamp((t - a.time_from_start) / h, 0.0, 1.0);
-  const double s2 = s * s, s3 = s2 * s;
-  for (size_t j = 0; j < setpoint_.size(); ++j) {
-    const double p0 = a.positions[j], v0 = a.velocities[j];
-    const double p1 = b.positions[j], v1 = b.velocities[j];
-    setpoint_[j] = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 +
-                   (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * v1;
-    setpointVelocity_[j] = (6 * s2 - 6 * s) / h * p0 + (3 * s2 - 4 * s + 1) * v0 +
-                           (-6 * s2 + 6 * s) / h * p1 + (3 * s2 - 2 * s) * v1;
-  }
 }
 
 bool JointControlActivity::setpointIsSafe(double t, double dt) {
@@ -355,8 +334,8 @@ bool JointControlActivity::setpointIsSafe(double t, double dt) {
     return false;
   };
   // guard: setpoint-limits
-  // loosened: setpoint_) => setpoint_, 0.01)
-  if (JointLimitCheck c = checkJointLimits(lim, setpoint_); !c.ok())
+  // loosened: kNoSlack => 0.01
+  if (JointLimitCheck c = checkJointLimits(lim, setpoint_, kNoSlack); !c.ok())
     return refuse(c.joint, describe(c, lim));
   for (size_t j = 0; j < setpoint_.size(); ++j) {
     // guard: setpoint-velocity
@@ -409,7 +388,7 @@ bool JointControlActivity::sendSetpoint() {
 
 void JointControlActivity::report(double t, double duration) {
   const double dt = toSeconds(period());
-  statusMsg_.waypoint = segment_ + 1;
+  statusMsg_.waypoint = sampler_.segment() + 1;
   statusMsg_.waypoints = running_.points.size();
   statusMsg_.progress = duration > 0 ? std::min(1.0, t / duration) : 1.0;
   statusMsg_.duration_s = std::min(t, duration);
@@ -419,7 +398,7 @@ void JointControlActivity::report(double t, double duration) {
       const auto& p = tcp_.position();
       logger()->info(
           "command {}: waypoint {} of {}, tcp ({:.4f}, {:.4f}, {:.4f}) m, {:.1f} mm to the goal",
-          running_.command_id, segment_ + 1, running_.points.size(), p[0], p[1], p[2],
+          running_.command_id, sampler_.segment() + 1, running_.points.size(), p[0], p[1], p[2],
           1000 * positionDistance(tcp_, lineEnd_));
       publishStatus(State::Moving);
     }

@@ -17,6 +17,7 @@
 #include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/trajectory/Sampling.hpp"
 
 namespace star::arm_driver {
 
@@ -50,7 +51,6 @@ class JointControlActivity final : public PeriodicActivity {
   bool cancelledByStop(const manipulation_msgs::JointTrajectory& t) const;
   Status check(const manipulation_msgs::JointTrajectory& t) const;
   void start(manipulation_msgs::JointTrajectory& accepted);
-  void sample(double t);  // into setpoint_ / setpointVelocity_
   // Stops the arm, reports Error on arm_status and holds: nothing is sent until `recover`.
   void fault(const std::string& reason);
   void stopMotion(const std::string& source);
@@ -121,7 +121,7 @@ class JointControlActivity final : public PeriodicActivity {
   double plannedDeviation_ = 0;  // of the sent setpoints from the line
   Transform3D setpointTcp_;
   double lastProgress_ = -1;
-  size_t segment_ = 0;  // index of the trajectory point at or before the sampled time
+  trajectory::TrajectorySampler sampler_;  // of running_, into setpoint_ / setpointVelocity_
   std::vector<double> setpoint_, setpointVelocity_, lastSetpoint_;
   bool haveLastSetpoint_ = false;
   Transform3D lineStart_, lineEnd_, tcp_;

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "CollisionGuard.hpp"
-#include "JointMotion.hpp"
+#include "star/planning/CollisionCheck.hpp"
+#include "star/planning/JointMotion.hpp"
+#include "star/trajectory/Sampling.hpp"
 
 namespace star::arm_driver {
 
@@ -106,7 +107,8 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   if (auto r = k.computeDirectKinematics(q, here); !r.ok())
     return Status::Failure("FK: " + r.message);
   // Not a guard (IK and collision refuse it too), but they would not say where the goal is.
-  if (Status inside = goalInsideObstacle(collision_.get(), cmd.target); !inside) return inside;
+  if (Status inside = planning::goalInsideObstacle(collision_.get(), cmd.target); !inside)
+    return inside;
   atTarget = this->atTarget(cmd.target);
   if (atTarget) return Status::Ok();
   if (cmd.motion == manipulation_msgs::ToolMotionCommand::Motion::Linear) {
@@ -118,7 +120,7 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
       return Status::Failure(os.str());
     }
     // guard: plan-collision
-    if (Status c = collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
+    if (Status c = planning::collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
       return Status::Failure("the straight line to the target is refused: " + c.message());
     out.straight_line = true;
     logger()->info(
@@ -126,8 +128,8 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
         cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
         r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
   } else {
-    if (Status why =
-            planJointMotion(k, collision_.get(), q, cmd.target, jointMotionStep_(), out, &logger());
+    if (Status why = planning::planJointMotion(k, collision_.get(), q, cmd.target,
+                                               jointMotionStep_(), out, &logger());
         !why)
       return why;
     out.straight_line = false;
@@ -138,7 +140,7 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
     return Status::Failure(
         "the plan to the target has no motion (the tool is within rounding of it, but the arm is "
         "not at rest or the AtTarget tolerances are finer than that): nothing to send");
-  if (cmd.speed_scale < 1) scaleTime(out, cmd.speed_scale);
+  if (cmd.speed_scale < 1) trajectory::scaleTime(out, cmd.speed_scale);
   out.command_id = cmd.id;
   out.issued_at = cmd.issued_at;
   return Status::Ok();

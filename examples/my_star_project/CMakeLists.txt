@@ -9,10 +9,11 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 find_package(star 0.11 REQUIRED)
 
-# A plugin links what its interface and helpers live in: star::kinematics_common brings
-# star::interfaces, star::framework (and spdlog), KDL and urdfdom.
+# A plugin links what its interface and helpers live in: star::planning (the straight-line
+# rules; no KDL in its headers) brings star::interfaces and star::framework (and spdlog);
+# star::kdl_chain (the chain from a URDF) brings KDL and urdfdom, which this plugin is built on.
 add_library(my_kinematics MODULE my_kinematics/MyKinematics.cpp)
-target_link_libraries(my_kinematics PRIVATE star::kinematics_common)
+target_link_libraries(my_kinematics PRIVATE star::kdl_chain star::planning)
 
 # A component links star::framework, and star::interfaces for the arm's messages.
 add_library(joint_speed_watch MODULE joint_speed_watch/JointSpeedWatch.cpp)

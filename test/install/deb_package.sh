@@ -29,8 +29,8 @@ depends_on() { grep -qxF -- "$1" <<<"$names"; }
 owner() {  # a library's path as ldd prints it (/lib may stand for /usr/lib)
   { dpkg -S "$1" 2>/dev/null || dpkg -S "/usr$1"; } | sed -n '1s/:.*//p'
 }
-for bin in "$build/bin/star-deploy" "$build/bin/myp-sim-node" "$build/lib/libstar_kinematics_common.so" \
-  "$build/lib/libfcl_collision.so"; do
+for bin in "$build/bin/star-deploy" "$build/bin/myp-sim-node" "$build/lib/libstar_kdl_chain.so" \
+  "$build/lib/libstar_planning.so" "$build/lib/libfcl_collision.so"; do
   for needed in $(readelf -d "$bin" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
     case "$needed" in libstar_*) continue ;; esac
     lib="$(ldd "$bin" | sed -n "s|^[[:space:]]*$needed => \(/[^ ]*\) .*|\1|p")"
@@ -52,11 +52,12 @@ depends_on libtinyxml2-dev && fail "Depends names libtinyxml2-dev, which no inst
 # "MODE OWNER SIZE DATE TIME PATH[ -> TARGET]" per entry
 dpkg-deb -c "$deb" | sed -E 's/^([^ ]+ +){5}//; s/ -> .*//' >"$tmp/files"
 for f in ./usr/bin/star-deploy ./usr/bin/star-kinematics ./usr/bin/myp-sim-node \
-  ./usr/lib/libstar_framework.so ./usr/lib/libstar_interfaces.so ./usr/lib/libstar_kinematics_common.so \
+  ./usr/lib/libstar_framework.so ./usr/lib/libstar_interfaces.so ./usr/lib/libstar_kdl_chain.so \
+  ./usr/lib/libstar_planning.so ./usr/lib/libstar_trajectory.so \
   ./usr/lib/star/libarm_driver.so ./usr/lib/star/libtool_input.so ./usr/lib/star/libarm_prob3_kinematics.so \
   ./usr/lib/star/libfcl_collision.so ./usr/lib/star/libstar_transport_ros.so \
   ./usr/include/star/Component.hpp ./usr/include/star/ArmKinematicsInterface.hpp \
-  ./usr/include/star/kinematics/LinePlanner.hpp ./usr/lib/cmake/star/starConfig.cmake \
+  ./usr/include/star/planning/LinePlanner.hpp ./usr/lib/cmake/star/starConfig.cmake \
   ./usr/lib/cmake/star/starTargets.cmake ./usr/share/star/env-star.sh \
   ./usr/share/star/cfg/ArmDriver.xml ./usr/share/star/urdf/prob3.urdf; do
   grep -qx -- "$f" "$tmp/files" || fail "the package lacks $f"

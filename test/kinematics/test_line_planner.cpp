@@ -11,8 +11,9 @@
 #include <kdl/path_line.hpp>
 #include <kdl/rotational_interpolation_sa.hpp>
 
-#include "star/TrapezoidProfile.hpp"
-#include "star/kinematics/LinePlanner.hpp"
+#include "star/kdl_chain/KdlFrames.hpp"
+#include "star/planning/LinePlanner.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
 
 namespace {
 
@@ -21,7 +22,7 @@ using star::KinematicsStatus;
 using star::Transform3D;
 using ::testing::HasSubstr;
 
-class Gantry : public star::kinematics::ChainSolver {
+class Gantry : public star::planning::ChainSolver {
  public:
   void fk(const double* q, Transform3D& pose) override {
     pose = Transform3D({folded ? q[0] * q[0] : q[0], q[1], q[2]}, Transform3D().rotation());
@@ -62,8 +63,8 @@ struct Planned {
 };
 
 Planned plan(Gantry& g, const star::JointLimits& limits, const std::vector<double>& from,
-             const Transform3D& to, star::kinematics::LinePlannerSettings settings = {}) {
-  star::kinematics::LinePlanner planner(g, limits, {"x", "y", "z"});
+             const Transform3D& to, star::planning::LinePlannerSettings settings = {}) {
+  star::planning::LinePlanner planner(g, limits, {"x", "y", "z"});
   planner.setSettings(settings);
   Transform3D start;
   g.fk(from.data(), start);
@@ -80,7 +81,7 @@ class LinePlannerOnAGantry : public ::testing::TestWithParam<bool> {};
 TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByTheTrapezoid) {
   Gantry g;
   g.exactAnswers = GetParam();
-  const star::kinematics::LinePlannerSettings s;  // 1 mm steps, 0.25 m/s, 0.5 m/s^2
+  const star::planning::LinePlannerSettings s;  // 1 mm steps, 0.25 m/s, 0.5 m/s^2
   const Planned p = plan(g, gantryLimits(100, 100), {0, 0, 0}, kGoal, s);
   ASSERT_TRUE(p.result.ok()) << p.result.message;
   const double length = std::hypot(0.3, 0.1);
@@ -90,7 +91,7 @@ TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByTheTrapezoid) 
   EXPECT_EQ(p.result.report.waypoints, segments + 1);
   EXPECT_EQ(p.result.report.restarts, 0);
   EXPECT_EQ(p.result.report.timeScale, 1.0);  // the joints are never the limit here
-  const star::TrapezoidProfile profile(length, s.maxToolSpeed, s.maxToolAcceleration);
+  const star::trajectory::TrapezoidProfile profile(length, s.maxToolSpeed, s.maxToolAcceleration);
   EXPECT_NEAR(p.result.report.duration_s, profile.duration(), 1e-12);
   for (size_t i = 0; i < p.trajectory.points.size(); ++i) {
     const auto& point = p.trajectory.points[i];
@@ -108,7 +109,7 @@ TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByTheTrapezoid) 
 TEST_P(LinePlannerOnAGantry, SlowsTheLineUntilEveryJointIsWithinWhatItMayUse) {
   Gantry g;
   g.exactAnswers = GetParam();
-  star::kinematics::LinePlannerSettings s;
+  star::planning::LinePlannerSettings s;
   const star::JointLimits limits = gantryLimits(0.05, 0.05);  // far below the tool's 0.25 m/s
   const Planned p = plan(g, limits, {0, 0, 0}, kGoal, s);
   ASSERT_TRUE(p.result.ok()) << p.result.message;
@@ -132,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(Solvers, LinePlannerOnAGantry, ::testing::Values(false,
 
 // A free body: q = the tool's position and its rotation vector (axis times angle), exact both
 // ways, so that a line that turns can be checked against Path_Line point by point.
-class FreeBody : public star::kinematics::ChainSolver {
+class FreeBody : public star::planning::ChainSolver {
  public:
   void fk(const double* q, Transform3D& pose) override {
     const KDL::Vector turn(q[3], q[4], q[5]);
@@ -164,8 +165,8 @@ TEST_P(LinePlannerOnAGantry, EveryPointOfATurningLineIsPathLinesPose) {
   Transform3D start;
   body.fk(from.data(), start);
   const Transform3D goal = Transform3D::fromXYZRPY(0.4, 0.1, 0.2, 0.9, -0.4, 1.2);
-  const star::kinematics::LinePlannerSettings s;
-  star::kinematics::LinePlanner planner(body, limits, {"x", "y", "z", "rx", "ry", "rz"});
+  const star::planning::LinePlannerSettings s;
+  star::planning::LinePlanner planner(body, limits, {"x", "y", "z", "rx", "ry", "rz"});
   star::manipulation_msgs::JointTrajectory trajectory;
   const auto result = planner.plan(start, goal, trajectory, from);
   ASSERT_TRUE(result.ok()) << result.message;
@@ -191,7 +192,7 @@ TEST_P(LinePlannerOnAGantry, EveryPointOfATurningLineIsPathLinesPose) {
 TEST(LinePlanner, AFailingWaypointIsNamedAndNothingIsPlanned) {
   Gantry g;
   g.failBeyondX = 0.15;
-  star::kinematics::LinePlannerSettings s;
+  star::planning::LinePlannerSettings s;
   s.maxRestarts = 2;
   const Planned p = plan(g, gantryLimits(100, 100), {0, 0, 0}, kGoal, s);
   ASSERT_FALSE(p.result.ok());
@@ -225,7 +226,7 @@ TEST(LinePlanner, ASolverThatSwitchesBranchesIsADiscontinuity) {
 
 TEST(LinePlanner, TheStartMustBeWhereTheArmIs) {
   Gantry g;
-  star::kinematics::LinePlanner planner(g, gantryLimits(1, 1), {"x", "y", "z"});
+  star::planning::LinePlanner planner(g, gantryLimits(1, 1), {"x", "y", "z"});
   star::manipulation_msgs::JointTrajectory t;
   const auto r =
       planner.plan(Transform3D({0.1, 0, 0}, Transform3D().rotation()), kGoal, t, {0, 0, 0});

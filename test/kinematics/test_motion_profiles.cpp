@@ -1,18 +1,19 @@
 // The trapezoid profile (against KDL's VelocityProfile_Trap, the profile it replaced, as an
-// independent reference) and the driver's joint-space move built on it.
+// independent reference) and the joint-space move built on it.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <kdl/velocityprofile_trap.hpp>
 
 #include <cmath>
 
-#include "../../Components/ArmDriver/JointMotion.hpp"
 #include "Prob3Reference.hpp"
-#include "star/TrapezoidProfile.hpp"
+#include "star/planning/JointMotion.hpp"
+#include "star/trajectory/Sampling.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
 
 namespace {
 
-using star::TrapezoidProfile;
+using star::trajectory::TrapezoidProfile;
 
 struct ProfileCase {
   double distance, speed, acceleration;
@@ -98,7 +99,7 @@ TEST(JointMotion, StaysWithinTheLimitsItMayUseAndEndsAtRestOnTheGoal) {
   const star::JointLimits limits = prob3Limits();
   const std::vector<double> q0 = {0, 0.3, 1.3, 0, 1.5, 0}, q1 = {1.5, -0.5, 0.4, 2.0, -1.0, 2.5};
   const double margin = 0.8, dt = 0.01;
-  const auto t = star::arm_driver::jointSpaceTrajectory(q0, q1, limits, margin, dt);
+  const auto t = star::planning::jointSpaceTrajectory(q0, q1, limits, margin, dt);
   ASSERT_GE(t.points.size(), 3u);
   EXPECT_EQ(t.points.front().positions, q0);
   EXPECT_EQ(t.points.back().positions, q1);
@@ -131,7 +132,7 @@ TEST(JointMotion, StaysWithinTheLimitsItMayUseAndEndsAtRestOnTheGoal) {
 
 TEST(JointMotion, AlreadyThereIsOnePointAtRest) {
   const std::vector<double> q = {0, 0.3, 1.3, 0, 1.5, 0};
-  const auto t = star::arm_driver::jointSpaceTrajectory(q, q, prob3Limits(), 0.8, 0.01);
+  const auto t = star::planning::jointSpaceTrajectory(q, q, prob3Limits(), 0.8, 0.01);
   ASSERT_EQ(t.points.size(), 1u);
   EXPECT_EQ(t.points[0].positions, q);
   EXPECT_EQ(t.points[0].velocities, std::vector<double>(6, 0.0));
@@ -139,9 +140,9 @@ TEST(JointMotion, AlreadyThereIsOnePointAtRest) {
 
 TEST(JointMotion, ScaleTimeStretchesTheSamePath) {
   const std::vector<double> q0(6, 0.0), q1 = {0.5, 0, 0, 0, 0, 0};
-  auto t = star::arm_driver::jointSpaceTrajectory(q0, q1, prob3Limits(), 1.0, 0.01);
+  auto t = star::planning::jointSpaceTrajectory(q0, q1, prob3Limits(), 1.0, 0.01);
   const auto original = t;
-  star::arm_driver::scaleTime(t, 0.5);
+  star::trajectory::scaleTime(t, 0.5);
   ASSERT_EQ(t.points.size(), original.points.size());
   for (size_t i = 0; i < t.points.size(); ++i) {
     EXPECT_DOUBLE_EQ(t.points[i].time_from_start, 2 * original.points[i].time_from_start);

@@ -134,9 +134,10 @@ TEST(PlannerGuards, ALineStartsAtAJointLimitNotBeyond) {
 // --- what a planned line keeps to ------------------------------------------------------------
 
 // Coarse steps (5 cm), so that the joint-space midpoints leave the line by millimetres and the
-// planner must subdivide until each is within PathTolerance (1 mm).
+// planner must subdivide until each is within PathTolerance (1 mm); a loose rotation tolerance,
+// so that the position decides.
 TEST(PlannerGuards, EveryMidpointIsWithinPathToleranceWhenTheToleranceIsUsedUp) {
-  Planner p(Overrides{{"PathStep", "0.05"}});
+  Planner p(Overrides{{"PathStep", "0.05"}, {"RotationTolerance", "0.5"}});
   const Transform3D here = p.fk(kReady);
   const auto r = p.line(here, shifted(here, -0.1, 0.25, 0.05));
   ASSERT_TRUE(r.ok()) << r.message;
@@ -160,15 +161,17 @@ TEST(PlannerGuards, EveryMidpointIsWithinRotationToleranceWhenTheToleranceIsUsed
   EXPECT_GT(worst.radians, 0.0025) << "the line does not use its tolerance: not a test of it";
 }
 
-// A tool speed the joints cannot keep up with: the planner slows the line until the fastest
+// A tool speed and acceleration the joints cannot keep up with: the planner slows the line until the fastest
 // joint is at LimitMargin of its velocity or acceleration limit, and no faster (finite
 // differences of the planned points, at rest at both ends).
 TEST(PlannerGuards, JointSpeedsAreWithinLimitMarginWhenTheTimingUsesItUp) {
-  Planner p(Overrides{{"MaxToolSpeed", "1.5"}, {"MaxToolAcceleration", "3"}});
+  Planner p(Overrides{{"MaxToolSpeed", "0.4"}, {"MaxToolAcceleration", "1"}});
   const Transform3D here = p.fk(kReady);
   const auto r = p.line(here, shifted(here, 0, 0.3, 0));
   ASSERT_TRUE(r.ok()) << r.message;
+  // Slowed, but by less than half: a timing twice as loose would have taken it unslowed.
   EXPECT_LT(r.report.timeScale, 1.0) << "the joints did not limit the line: not a test of it";
+  EXPECT_GT(r.report.timeScale, 0.5);
   const star::JointLimits& lim = p.k->limits();
   const double margin = p.k->limitMargin();
   const auto& pts = p.trajectory.points;

@@ -9,7 +9,8 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
-#include "star/kinematics/PluginProperties.hpp"
+#include "star/kdl_chain/ChainProperties.hpp"
+#include "star/planning/LineProperties.hpp"
 
 namespace star {
 
@@ -27,7 +28,7 @@ const char* describe(const analytic::Branch& b) {
 }  // namespace
 
 class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
-                                               public kinematics::ChainSolver {
+                                               public planning::ChainSolver {
  public:
   PluginArmPRob3AnalyticKinematics() {
     chainProps_.addTo(properties());
@@ -132,7 +133,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     }
     candidates_.clear();
     candidates_.reserve(most);
-    planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
+    planner_ = std::make_unique<planning::LinePlanner>(*this, limits_, names_);
     planner_->setSettings(lineProps_.settings());
     if (logger())
       logger()->info("closed form from {}: c1={} c2={} c3={} c4={} m", chainProps_.urdf(),
@@ -218,7 +219,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   }
 
   kinematics::ChainProperties chainProps_;
-  kinematics::LineProperties lineProps_;
+  planning::LineProperties lineProps_;
   analytic::Prob3Parameters params_;
   std::vector<std::string> names_;
   JointLimits limits_;
@@ -226,7 +227,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   analytic::Solutions raw_;
   std::vector<analytic::Solution> candidates_;  // reserved for the most there can be
   analytic::Solution lastAnswer_;               // of ik(), with the branch it was built on
-  std::unique_ptr<kinematics::LinePlanner> planner_;
+  std::unique_ptr<planning::LinePlanner> planner_;
 };
 
 }  // namespace star

@@ -42,7 +42,7 @@ Status PluginArmPRob3Kinematics::setup() {
                                                       iterations, epsilon_() * perComponent);
   ikPrecise_ = std::make_unique<KDL::ChainIkSolverPos_NR_JL>(
       chain_, qMin_, qMax_, *fk_, *ikVel_, iterations, goalEpsilon_() * perComponent);
-  planner_ = std::make_unique<kinematics::LinePlanner>(*this, limits_, names_);
+  planner_ = std::make_unique<planning::LinePlanner>(*this, limits_, names_);
   planner_->setSettings(lineProps_.settings());
   if (logger())
     logger()->info("KDL chain {} -> {} from {}: {} joints", chainProps_.baseLink(),

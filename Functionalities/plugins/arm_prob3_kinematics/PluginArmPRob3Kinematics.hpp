@@ -10,13 +10,14 @@
 #include <memory>
 
 #include "star/ArmKinematicsInterface.hpp"
-#include "star/kinematics/LinePlanner.hpp"
-#include "star/kinematics/PluginProperties.hpp"
+#include "star/kdl_chain/ChainProperties.hpp"
+#include "star/kdl_chain/KdlFrames.hpp"
+#include "star/planning/LinePlanner.hpp"
+#include "star/planning/LineProperties.hpp"
 
 namespace star {
 
-class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
-                                       public kinematics::ChainSolver {
+class PluginArmPRob3Kinematics final : public ArmKinematicsInterface, public planning::ChainSolver {
  public:
   PluginArmPRob3Kinematics();
 
@@ -45,7 +46,7 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
 
  private:
   kinematics::ChainProperties chainProps_;
-  kinematics::LineProperties lineProps_;
+  planning::LineProperties lineProps_;
   VProperty<int> maxIterations_{"MaxIterations", 1000, "", "NR_JL iteration bound",
                                 valid::inRange(1, 1000000)};
   VProperty<double> epsilon_{"Epsilon", 1e-5, "m, rad",
@@ -68,7 +69,7 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface,
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
   std::unique_ptr<KDL::ChainIkSolverVel_pinv> ikVel_;
   std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> ik_, ikPrecise_;
-  std::unique_ptr<kinematics::LinePlanner> planner_;
+  std::unique_ptr<planning::LinePlanner> planner_;
 };
 
 }  // namespace star

@@ -13,8 +13,9 @@
 #include <sstream>
 
 #include "star/ArmInterface.hpp"
-#include "star/ArmProbe.hpp"
 #include "star/Plugin.hpp"
+#include "star/probes/ArmProbe.hpp"
+#include "star/trajectory/Sampling.hpp"
 
 namespace star {
 
@@ -160,8 +161,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     for (size_t j = 0; j < q_.size(); ++j)
       stopTime = std::max(stopTime, std::fabs(v_[j]) / arm_.limits.maxAcceleration[j]);
     for (size_t j = 0; j < q_.size(); ++j) {
-      target_[j] = std::clamp(q_[j] + 0.5 * v_[j] * stopTime, arm_.limits.lower[j],
-                              arm_.limits.upper[j]);
+      target_[j] =
+          std::clamp(q_[j] + 0.5 * v_[j] * stopTime, arm_.limits.lower[j], arm_.limits.upper[j]);
       fromPos_[j] = q_[j];
       fromVel_[j] = v_[j];
       targetVelocity_[j] = 0.0;
@@ -205,11 +206,9 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
       rd = toSeconds(t - due_) < span ? v1 : 0.0;
       return;
     }
-    const double s2 = s * s, s3 = s2 * s;
-    r = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * span * v0 + (-2 * s3 + 3 * s2) * p1 +
-        (s3 - s2) * span * v1;
-    rd = (6 * s2 - 6 * s) / span * p0 + (3 * s2 - 4 * s + 1) * v0 + (-6 * s2 + 6 * s) / span * p1 +
-         (3 * s2 - 2 * s) * v1;
+    const trajectory::JointSample q = trajectory::hermite(p0, v0, p1, v1, span, s);
+    r = q.position;
+    rd = q.velocity;
   }
 
   // Integrates the joint model from the last update to `now` in steps of at most 1 ms: each

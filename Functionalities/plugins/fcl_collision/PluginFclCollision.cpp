@@ -22,7 +22,7 @@
 #include "star/Config.hpp"
 #include "star/Plugin.hpp"
 #include "star/XmlFile.hpp"
-#include "star/kinematics/UrdfChain.hpp"
+#include "star/kdl_chain/UrdfChain.hpp"
 
 namespace star {
 

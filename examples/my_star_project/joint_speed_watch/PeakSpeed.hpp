@@ -16,7 +16,4 @@ struct PeakSpeed {
 
 // The name errors print for this type (a port of another type on the same topic, say), instead
 // of the compiler's mangled one.
-template <>
-struct star::TopicTypeName<my::PeakSpeed> {
-  static std::string get() { return "my::PeakSpeed"; }
-};
+STAR_TOPIC_TYPE_NAME(my::PeakSpeed);

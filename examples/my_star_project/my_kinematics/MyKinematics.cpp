@@ -1,6 +1,6 @@
 // my_kinematics: the P-Rob 3's kinematics with KDL's Levenberg-Marquardt solver
 // (ChainIkSolverPos_LMA), which has no joint limits of its own: an answer outside them is
-// refused. Straight lines follow the shared rules (star::kinematics::LinePlanner).
+// refused. Straight lines follow the shared rules (star::planning::LinePlanner).
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
 
@@ -9,16 +9,17 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Plugin.hpp"
-#include "star/kinematics/LinePlanner.hpp"
-#include "star/kinematics/PluginProperties.hpp"
+#include "star/kdl_chain/ChainProperties.hpp"
+#include "star/kdl_chain/KdlFrames.hpp"
+#include "star/planning/LinePlanner.hpp"
+#include "star/planning/LineProperties.hpp"
 
 namespace my {
 
 using star::KinematicsResult;
 using star::KinematicsStatus;
 
-class MyKinematics final : public star::ArmKinematicsInterface,
-                           public star::kinematics::ChainSolver {
+class MyKinematics final : public star::ArmKinematicsInterface, public star::planning::ChainSolver {
  public:
   MyKinematics() {
     chain_.addTo(properties());
@@ -77,7 +78,7 @@ class MyKinematics final : public star::ArmKinematicsInterface,
     ik_ = std::make_unique<KDL::ChainIkSolverPos_LMA>(kdlChain_, epsilon_(), maxIterations_());
     ikGoal_ =
         std::make_unique<KDL::ChainIkSolverPos_LMA>(kdlChain_, goalEpsilon_(), maxIterations_());
-    planner_ = std::make_unique<star::kinematics::LinePlanner>(*this, limits_, names_);
+    planner_ = std::make_unique<star::planning::LinePlanner>(*this, limits_, names_);
     planner_->setSettings(line_.settings());
     logger()->info("Levenberg-Marquardt IK on {} joints from {}", n, chain_.urdf());
     return star::Status::Ok();
@@ -113,7 +114,7 @@ class MyKinematics final : public star::ArmKinematicsInterface,
 
  private:
   star::kinematics::ChainProperties chain_;
-  star::kinematics::LineProperties line_;
+  star::planning::LineProperties line_;
   star::VProperty<int> maxIterations_{"MaxIterations", 500, "", "LMA iteration bound",
                                       star::valid::inRange(1, 100000)};
   star::VProperty<double> epsilon_{"Epsilon", 1e-5, "m, rad", "IK tolerance",
@@ -128,7 +129,7 @@ class MyKinematics final : public star::ArmKinematicsInterface,
   KDL::Frame frame_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
   std::unique_ptr<KDL::ChainIkSolverPos_LMA> ik_, ikGoal_;
-  std::unique_ptr<star::kinematics::LinePlanner> planner_;
+  std::unique_ptr<star::planning::LinePlanner> planner_;
 };
 
 }  // namespace my

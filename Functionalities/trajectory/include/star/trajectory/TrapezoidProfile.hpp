@@ -2,8 +2,8 @@
 // A rest-to-rest motion over a distance with bounded speed and acceleration: accelerate at the
 // bound, cruise at the top speed, brake at the bound; a triangle (no cruise) when the distance
 // is too short to reach the top speed. The one trapezoid of the project: the line planner times
-// a path with it, the driver a joint-space move. Units are the caller's (m or rad, s).
-namespace star {
+// a path with it, the joint planner a joint-space move. Units are the caller's (m or rad, s).
+namespace star::trajectory {
 
 class TrapezoidProfile {
  public:
@@ -28,4 +28,4 @@ class TrapezoidProfile {
   double rampDistance_ = 0;  // covered by each ramp
 };
 
-}  // namespace star
+}  // namespace star::trajectory

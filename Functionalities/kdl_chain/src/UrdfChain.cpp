@@ -1,4 +1,4 @@
-#include "star/kinematics/UrdfChain.hpp"
+#include "star/kdl_chain/UrdfChain.hpp"
 
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -318,7 +318,7 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
 }  // namespace star::kinematics
 
 #include "star/Config.hpp"
-#include "star/kinematics/PluginProperties.hpp"
+#include "star/kdl_chain/ChainProperties.hpp"
 
 namespace star::kinematics {
 

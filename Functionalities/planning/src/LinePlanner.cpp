@@ -1,4 +1,4 @@
-#include "star/kinematics/LinePlanner.hpp"
+#include "star/planning/LinePlanner.hpp"
 
 #include <kdl/path_line.hpp>
 #include <kdl/rotational_interpolation_sa.hpp>
@@ -8,37 +8,114 @@
 #include <memory>
 #include <sstream>
 
-#include "star/TrapezoidProfile.hpp"
+#include "star/kdl_chain/KdlFrames.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
 
-namespace star::kinematics {
+namespace star::planning {
 
-KDL::Frame toKdl(const Transform3D& t) {
-  const auto& r = t.rotation();
-  const auto& p = t.position();
-  return KDL::Frame(KDL::Rotation(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8]),
-                    KDL::Vector(p[0], p[1], p[2]));
-}
+using kinematics::fromKdl;
+using kinematics::toKdl;
+using trajectory::TrapezoidProfile;
 
-namespace {
-// fromKdl()'s body, where the planner converts per point: an exported function of a shared
-// library is not inlined (it could be interposed), this one is.
-inline Transform3D transformOf(const KDL::Frame& f) {
-  const KDL::Rotation& m = f.M;
-  return Transform3D({f.p.x(), f.p.y(), f.p.z()}, {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1),
-                                                   m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
-}
-}  // namespace
+class LinePlanner::Impl {
+ public:
+  Impl(ChainSolver& solver, const JointLimits& limits, std::vector<std::string> names);
+  LinearTrajectoryResult plan(const Transform3D& start, const Transform3D& end,
+                              manipulation_msgs::JointTrajectory& trajectory,
+                              const std::vector<double>& lastJointState);
+  LinePlannerSettings settings_;
 
-Transform3D fromKdl(const KDL::Frame& f) { return transformOf(f); }
+ private:
+  // How far a pose is from the path's pose where it should be, in a form compared without a
+  // root or an arctangent (one per midpoint adds up over a line): the squared distance, and the
+  // angle between the orientations as r (sin, cos) of it, r about 1. The report takes metres()
+  // and radians() of the worst ones only.
+  struct Deviation {
+    double pos2 = 0;          // m^2
+    double sin = 0, cos = 1;  // sin >= 0: the angle is in [0, pi]
+    inline double metres() const;
+    inline double radians() const;
+  };
+  static inline Deviation offset(const Transform3D& on, const Transform3D& actual);
+  // Whether a's angle is larger than b's.
+  static inline bool turnsFurther(const Deviation& a, const Deviation& b);
+  inline bool withinTolerance(const Deviation& d) const;
+  inline void noteWorst(const Deviation& d);  // into the attempt's worst deviations
+  // One attempt at the line; its buffers are kept from plan to plan.
+  struct Attempt {
+    std::unique_ptr<KDL::Path> path;
+    Transform3D startPose;      // the path's at 0
+    std::vector<double> start;  // lastJointState
+    double length = 0;          // path parameter range
+    size_t segments = 0;
+    std::vector<double> points;    // flat, n per point
+    std::vector<double> s;         // path parameter of each point
+    Deviation worstPos, worstRot;  // of the points and midpoints appended
+    double maxStep = 0;
+    size_t failedWaypoint = 0;
+    double completedFraction = 0;
+    size_t count() const { return s.size(); }
+  };
+  KinematicsResult solveAttempt(int restart);
+  // Appends qb (whose deviation from the path is devB) after qa if the step between them is
+  // continuous, halving it up to `depth` times; pa and pb are the path's poses at sa and sb.
+  bool appendContinuous(const double* qa, const Transform3D& pa, double sa, const double* qb,
+                        const Transform3D& pb, double sb, Deviation devB, int depth,
+                        KinematicsResult& failure);
+  inline void append(const double* q, double s);
+  const double* point(size_t i) const { return attempt_.points.data() + i * n_; }
+  // Deviation of FK(q) from `on`, the path's pose where q should be.
+  inline Deviation deviation(const double* q, const Transform3D& on);
+  // The same for a point ik() solved for `target`: zero for an exact solver.
+  inline Deviation solvedDeviation(const double* q, const Transform3D& target);
+  inline Transform3D pathPose(double s) const;
+  // The path's pose halfway between its poses a and b, a step of the given subdivision depth
+  // apart, in closed form (the same pose as pathPose() there, up to rounding).
+  inline Transform3D pathHalfway(const Transform3D& a, const Transform3D& b, int depth) const;
+  // The path's pose one step (of the line's waypoints) after a, in closed form.
+  inline Transform3D pathAfter(const Transform3D& a) const;
+  // Every so many points the pose comes from Path_Line itself, so that rounding cannot add up.
+  static constexpr size_t kPathAnchor = 16;
+  KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
+                                  LinearTrajectoryReport& report);
+
+  ChainSolver& solver_;
+  JointLimits limits_;
+  std::vector<std::string> names_;
+  size_t n_;
+  Attempt attempt_;
+  // Per subdivision depth: a copy of qa, the joint-space midpoint and the solved path midpoint.
+  std::vector<double> scratch_;
+  // The path's turn over a step (level 0) and over its halvings (level l: 2^-l of a step),
+  // and its shift over a step; see plan().
+  std::vector<Transform3D::Matrix> turns_;
+  Transform3D::Vector stepShift_{};
+  bool exact_ = false;           // solver_.exact(), asked once per plan
+  Deviation rotationTolerance_;  // settings_.rotationTolerance as a Deviation
+  std::vector<double> seed_, q_, times_, velocity_;
+  std::vector<double> perVelocity_, perAcceleration_;  // 1 / the limits the timing may use
+};
+
+LinePlanner::Impl::Impl(ChainSolver& solver, const JointLimits& limits,
+                        std::vector<std::string> names)
+    : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
 
 LinePlanner::LinePlanner(ChainSolver& solver, const JointLimits& limits,
                          std::vector<std::string> names)
-    : solver_(solver), limits_(limits), names_(std::move(names)), n_(limits.lower.size()) {}
+    : impl_(std::make_unique<Impl>(solver, limits, std::move(names))) {}
+LinePlanner::~LinePlanner() = default;
+void LinePlanner::setSettings(const LinePlannerSettings& s) { impl_->settings_ = s; }
+const LinePlannerSettings& LinePlanner::settings() const { return impl_->settings_; }
+LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transform3D& end,
+                                         manipulation_msgs::JointTrajectory& trajectory,
+                                         const std::vector<double>& lastJointState) {
+  return impl_->plan(start, end, trajectory, lastJointState);
+}
 
 // The private helpers below run per point or per midpoint: `inline` lets the compiler inline
 // them, which it does not do for a shared library's other functions (they could be interposed).
-inline Transform3D LinePlanner::pathPose(double s) const {
-  return transformOf(attempt_.path->Pos(s));
+inline Transform3D LinePlanner::Impl::pathPose(double s) const {
+  return fromKdl(attempt_.path->Pos(s));
 }
 
 namespace {
@@ -55,24 +132,24 @@ inline Transform3D turnedOn(const Transform3D& a, const Transform3D::Matrix& tur
 }
 }  // namespace
 
-inline Transform3D LinePlanner::pathHalfway(const Transform3D& a, const Transform3D& b,
-                                            int depth) const {
+inline Transform3D LinePlanner::Impl::pathHalfway(const Transform3D& a, const Transform3D& b,
+                                                  int depth) const {
   const auto& pa = a.position();
   const auto& pb = b.position();
   return turnedOn(a, turns_[static_cast<size_t>(settings_.maxSubdivisions - depth + 1)],
                   {0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
 }
 
-inline Transform3D LinePlanner::pathAfter(const Transform3D& a) const {
+inline Transform3D LinePlanner::Impl::pathAfter(const Transform3D& a) const {
   const auto& p = a.position();
   return turnedOn(a, turns_[0], {p[0] + stepShift_[0], p[1] + stepShift_[1], p[2] + stepShift_[2]});
 }
 
-inline double LinePlanner::Deviation::metres() const { return std::sqrt(pos2); }
-inline double LinePlanner::Deviation::radians() const { return std::atan2(sin, cos); }
+inline double LinePlanner::Impl::Deviation::metres() const { return std::sqrt(pos2); }
+inline double LinePlanner::Impl::Deviation::radians() const { return std::atan2(sin, cos); }
 
-inline LinePlanner::Deviation LinePlanner::offset(const Transform3D& on,
-                                                  const Transform3D& actual) {
+inline LinePlanner::Impl::Deviation LinePlanner::Impl::offset(const Transform3D& on,
+                                                              const Transform3D& actual) {
   const auto& pa = on.position();
   const auto& pb = actual.position();
   Deviation d;
@@ -89,12 +166,12 @@ inline LinePlanner::Deviation LinePlanner::offset(const Transform3D& on,
   return d;
 }
 
-inline bool LinePlanner::turnsFurther(const Deviation& a, const Deviation& b) {
+inline bool LinePlanner::Impl::turnsFurther(const Deviation& a, const Deviation& b) {
   // sin(angle a - angle b) > 0, both angles in [0, pi].
   return a.sin * b.cos - a.cos * b.sin > 0;
 }
 
-inline bool LinePlanner::withinTolerance(const Deviation& d) const {
+inline bool LinePlanner::Impl::withinTolerance(const Deviation& d) const {
   const double tol = settings_.pathTolerance;
   // guard: line-deviation
   // loosened: d.pos2 > tol * tol => d.pos2 > 4 * tol * tol
@@ -104,31 +181,32 @@ inline bool LinePlanner::withinTolerance(const Deviation& d) const {
   return true;
 }
 
-inline void LinePlanner::noteWorst(const Deviation& d) {
+inline void LinePlanner::Impl::noteWorst(const Deviation& d) {
   if (d.pos2 > attempt_.worstPos.pos2) attempt_.worstPos = d;
   if (turnsFurther(d, attempt_.worstRot)) attempt_.worstRot = d;
 }
 
-inline LinePlanner::Deviation LinePlanner::deviation(const double* q, const Transform3D& on) {
+inline LinePlanner::Impl::Deviation LinePlanner::Impl::deviation(const double* q,
+                                                                 const Transform3D& on) {
   Transform3D actual;
   solver_.fk(q, actual);
   return offset(on, actual);
 }
 
-inline LinePlanner::Deviation LinePlanner::solvedDeviation(const double* q,
-                                                           const Transform3D& target) {
+inline LinePlanner::Impl::Deviation LinePlanner::Impl::solvedDeviation(const double* q,
+                                                                       const Transform3D& target) {
   return exact_ ? Deviation{} : deviation(q, target);
 }
 
-inline void LinePlanner::append(const double* q, double s) {
+inline void LinePlanner::Impl::append(const double* q, double s) {
   // Value by value: a range insert of six doubles is a call to memmove.
   for (size_t j = 0; j < n_; ++j) attempt_.points.push_back(q[j]);
   attempt_.s.push_back(s);
 }
 
-LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transform3D& end,
-                                         manipulation_msgs::JointTrajectory& trajectory,
-                                         const std::vector<double>& lastJointState) {
+LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const Transform3D& end,
+                                               manipulation_msgs::JointTrajectory& trajectory,
+                                               const std::vector<double>& lastJointState) {
   LinearTrajectoryResult result;
   auto fail = [&](KinematicsStatus st, std::string why) {
     result.code = st;
@@ -228,7 +306,7 @@ LinearTrajectoryResult LinePlanner::plan(const Transform3D& start, const Transfo
   return result;
 }
 
-KinematicsResult LinePlanner::solveAttempt(int restart) {
+KinematicsResult LinePlanner::Impl::solveAttempt(int restart) {
   Attempt& a = attempt_;
   a.points.clear();
   a.s.clear();
@@ -277,9 +355,9 @@ KinematicsResult LinePlanner::solveAttempt(int restart) {
   return KinematicsResult::success();
 }
 
-bool LinePlanner::appendContinuous(const double* qaIn, const Transform3D& pa, double sa,
-                                   const double* qb, const Transform3D& pb, double sb,
-                                   Deviation devB, int depth, KinematicsResult& failure) {
+bool LinePlanner::Impl::appendContinuous(const double* qaIn, const Transform3D& pa, double sa,
+                                         const double* qb, const Transform3D& pb, double sb,
+                                         Deviation devB, int depth, KinematicsResult& failure) {
   double* qa = scratch_.data() + static_cast<size_t>(depth) * 3 * n_;
   double* mid = qa + n_;
   double* qm = mid + n_;
@@ -323,8 +401,8 @@ bool LinePlanner::appendContinuous(const double* qaIn, const Transform3D& pa, do
          appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
-KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory& out,
-                                             LinearTrajectoryReport& report) {
+KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTrajectory& out,
+                                                   LinearTrajectoryReport& report) {
   const Attempt& a = attempt_;
   const size_t m = a.count();
   std::vector<double>& t = times_;
@@ -429,4 +507,4 @@ KinematicsResult LinePlanner::timeTrajectory(manipulation_msgs::JointTrajectory&
   return KinematicsResult::failure(KinematicsStatus::LimitsExceeded, os.str());
 }
 
-}  // namespace star::kinematics
+}  // namespace star::planning

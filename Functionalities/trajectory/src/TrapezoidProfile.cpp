@@ -1,9 +1,9 @@
-#include "star/TrapezoidProfile.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace star {
+namespace star::trajectory {
 
 TrapezoidProfile::TrapezoidProfile(double distance, double maxSpeed, double maxAcceleration)
     : distance_(std::max(0.0, distance)), acceleration_(maxAcceleration) {
@@ -44,4 +44,4 @@ double TrapezoidProfile::timeAt(double s) const {
   return duration_ - std::sqrt(2 * (distance_ - s) / acceleration_);
 }
 
-}  // namespace star
+}  // namespace star::trajectory

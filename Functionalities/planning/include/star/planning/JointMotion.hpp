@@ -1,0 +1,27 @@
+#pragma once
+// JOINT motions: a move on a straight line in joint space, timed by the trapezoid profile so
+// that every joint stays within a fraction of its velocity and acceleration limits, and the
+// choice of the goal's joint solution that makes such a move clear of collisions.
+#include <vector>
+
+#include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
+#include "star/Logging.hpp"
+
+namespace star::planning {
+
+// Points every `dt` seconds (and at the end); the first is q0, at rest, the last q1, at rest.
+// limitMargin in (0, 1]: the fraction of the velocity and acceleration limits the move may use.
+manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double>& q0,
+                                                        const std::vector<double>& q1,
+                                                        const JointLimits& limits,
+                                                        double limitMargin, double dt);
+
+// A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
+// from q, then every branch the plugin enumerates), the first whose joint-space motion is
+// clear, timed within k's limitMargin() of its limits. Ok with `out` filled; else why not.
+Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                       const std::vector<double>& q, const Transform3D& target, double step,
+                       manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
+
+}  // namespace star::planning

@@ -1,0 +1,99 @@
+#include "star/planning/JointMotion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "star/planning/CollisionCheck.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
+
+namespace star::planning {
+
+using trajectory::TrapezoidProfile;
+
+manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double>& q0,
+                                                        const std::vector<double>& q1,
+                                                        const JointLimits& limits,
+                                                        double limitMargin, double dt) {
+  // Along the joint-space segment, s in [0, 1]: joint j moves s * d_j, so the path speed and
+  // acceleration are bounded by the tightest joint.
+  double vs = INFINITY, as = INFINITY;
+  for (size_t j = 0; j < q0.size(); ++j) {
+    const double d = std::fabs(q1[j] - q0[j]);
+    if (d < 1e-12) continue;
+    vs = std::min(vs, limitMargin * limits.maxVelocity[j] / d);
+    as = std::min(as, limitMargin * limits.maxAcceleration[j] / d);
+  }
+  manipulation_msgs::JointTrajectory t;
+  if (!std::isfinite(vs)) {  // already there
+    t.points.push_back({q0, std::vector<double>(q0.size(), 0.0), 0.0});
+    return t;
+  }
+  const TrapezoidProfile profile(1.0, vs, as);
+  const double total = profile.duration();
+  const size_t steps = static_cast<size_t>(std::ceil(total / dt));
+  t.points.reserve(steps + 1);
+  for (size_t i = 0; i <= steps; ++i) {
+    const bool last = i == steps;
+    const double time = last ? total : static_cast<double>(i) * dt;
+    const double s = last ? 1.0 : profile.position(time);
+    const double sd = last ? 0.0 : profile.speed(time);
+    manipulation_msgs::JointTrajectoryPoint p;
+    p.time_from_start = time;
+    p.positions.resize(q0.size());
+    p.velocities.resize(q0.size());
+    for (size_t j = 0; j < q0.size(); ++j) {
+      p.positions[j] = q0[j] + s * (q1[j] - q0[j]);
+      p.velocities[j] = sd * (q1[j] - q0[j]);
+    }
+    t.points.push_back(std::move(p));
+  }
+  return t;
+}
+
+Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                       const std::vector<double>& q, const Transform3D& target, double step,
+                       manipulation_msgs::JointTrajectory& out, const Logger* log) {
+  std::vector<std::vector<double>> candidates;
+  std::vector<double> seeded;
+  const KinematicsResult first = k.computeInverseKinematics(target, seeded, q);
+  if (first.ok()) candidates.push_back(seeded);
+  std::vector<std::vector<double>> all;
+  if (k.computeInverseKinematicsAll(target, all).ok())
+    for (const auto& s : all) {
+      const bool known = std::any_of(candidates.begin(), candidates.end(), [&](const auto& o) {
+        for (size_t j = 0; j < o.size(); ++j)
+          if (std::fabs(o[j] - s[j]) > 1e-6) return false;
+        return true;
+      });
+      if (!known) candidates.push_back(s);
+    }
+  if (candidates.empty())
+    return Status::Failure(std::string("no joint solution for the target: ") +
+                           toString(first.code) + ": " + first.message);
+  auto distance = [&](const std::vector<double>& s) {
+    double d = 0;
+    for (size_t j = 0; j < s.size(); ++j) d += (s[j] - q[j]) * (s[j] - q[j]);
+    return d;
+  };
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](const auto& a, const auto& b) { return distance(a) < distance(b); });
+  std::string nearestRefusal;
+  for (const auto& goal : candidates) {
+    manipulation_msgs::JointTrajectory t =
+        jointSpaceTrajectory(q, goal, k.limits(), k.limitMargin(), step);
+    t.joint_names = k.jointNames();
+    Status why = collisionRefusal(k, c, t, nullptr, log);
+    if (why) {
+      out = std::move(t);
+      return why;
+    }
+    if (nearestRefusal.empty()) nearestRefusal = why.message();
+  }
+  std::ostringstream os;
+  os << "every one of the " << candidates.size()
+     << " in-limit joint solutions collides on the way; the nearest: " << nearestRefusal;
+  return Status::Failure(os.str());
+}
+
+}  // namespace star::planning

@@ -1,0 +1,51 @@
+#pragma once
+// Where a joint trajectory is at a given time: between two of its points, the cubic Hermite
+// segment through their positions and velocities. One definition for everything that follows a
+// trajectory (the driver's setpoints, the simulated arm's drives), so that what the driver sends
+// and what the simulated arm does with it cannot drift apart.
+#include <cstddef>
+#include <vector>
+
+#include "star/manipulation_msgs/JointTrajectory.hpp"
+
+namespace star::trajectory {
+
+struct JointSample {
+  double position = 0;
+  double velocity = 0;
+};
+
+// The cubic Hermite segment from (p0, v0) to (p1, v1) over `span` s (> 0), at the fraction s in
+// [0, 1] of it. Its position and velocity agree: a straight segment with interpolated
+// velocities would ask a drive that tracks both for an acceleration jump at every point, worst
+// where points are far apart in time (at the start and end of a motion).
+inline JointSample hermite(double p0, double v0, double p1, double v1, double span, double s) {
+  const double s2 = s * s, s3 = s2 * s;
+  return {(2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * span * v0 + (-2 * s3 + 3 * s2) * p1 +
+              (s3 - s2) * span * v1,
+          (6 * s2 - 6 * s) / span * p0 + (3 * s2 - 4 * s + 1) * v0 + (-6 * s2 + 6 * s) / span * p1 +
+              (3 * s2 - 2 * s) * v1};
+}
+
+// Samples one trajectory at times that do not decrease (a control loop's), finding each time's
+// segment from the last one's rather than from the start: constant time per sample, and no
+// allocation once the output vectors have the joint count.
+class TrajectorySampler {
+ public:
+  // For a new trajectory: back to its first segment.
+  void restart() { segment_ = 0; }
+  // Positions and velocities at `time` (s from the start) into the two vectors, resized to the
+  // trajectory's joint count; past the last point, the last point at rest. Needs a point.
+  void sample(const manipulation_msgs::JointTrajectory& trajectory, double time,
+              std::vector<double>& positions, std::vector<double>& velocities);
+  // The point at or before the last sampled time (0-based).
+  size_t segment() const { return segment_; }
+
+ private:
+  size_t segment_ = 0;
+};
+
+// Stretches a trajectory in time by 1/scale (scale in (0, 1]): slower, the same path.
+void scaleTime(manipulation_msgs::JointTrajectory& trajectory, double scale);
+
+}  // namespace star::trajectory
