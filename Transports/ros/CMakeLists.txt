@@ -1,6 +1,9 @@
-# ROS 1 message and service types, generated to C++ by the ROS message generator (gencpp) from
-# the .msg/.srv files here, without catkin. fp_core_msgs must match the robot's own definitions
-# exactly (ROS connects peers only when the md5 sums agree): test/ros pins every md5.
+# ROS 1 as a wire: the framework's topics between processes (the transport plugin
+# star_transport_ros) and what every user of roscpp here builds on (the bridge to the robot, the
+# simulated robot node): the message and service types, generated to C++ by the ROS message
+# generator (gencpp) from the .msg/.srv files here, without catkin, and the master URI check.
+# fp_core_msgs must match the robot's own definitions exactly (ROS connects peers only when the
+# md5 sums agree): test/ros pins every md5.
 find_program(STAR_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 set(STAR_GENCPP /usr/lib/gencpp/gen_cpp.py)
 set(STAR_GENCPP_TEMPLATES /usr/share/gencpp)
@@ -65,7 +68,7 @@ pkg_check_modules(SENSOR_MSGS REQUIRED IMPORTED_TARGET sensor_msgs)
 pkg_check_modules(TRAJECTORY_MSGS REQUIRED IMPORTED_TARGET trajectory_msgs)
 pkg_check_modules(NAV_MSGS REQUIRED IMPORTED_TARGET nav_msgs)  # a viewer's Path (RViz)
 pkg_check_modules(VISUALIZATION_MSGS REQUIRED IMPORTED_TARGET visualization_msgs)  # MarkerArray
-add_library(star_transport_ros MODULE transport/RosTransport.cpp)
+add_library(star_transport_ros MODULE RosTransport.cpp)
 target_link_libraries(star_transport_ros PRIVATE star_interfaces star_ros_common
   star_manipulation_msgs
   PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS PkgConfig::NAV_MSGS
