@@ -1,5 +1,5 @@
 // myp-sim-node: a stand-in for the P-Rob 3's onboard node (myP 1.4), for tests and for users
-// without a robot. It offers the services and the joint_states topic of shared/robots/myp_ros.md
+// without a robot. It offers the services and the joint_states topic of docs/ros.md
 // under the namespace (degrees on the wire, actuator ids 1..6, READY only after connect), with
 // the simulated arm (plugin arm_simulated, limits from arm_prob3_kinematics) behind them.
 // It also publishes what move_joint received (~received_move_joint, degrees) and how many
