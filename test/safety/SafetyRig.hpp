@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "DriverRig.hpp"
-#include "star/ArmProbe.hpp"
 #include "star/Config.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/probes/ArmProbe.hpp"
 
 namespace startest {
 
