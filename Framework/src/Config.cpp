@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "ConfigXml.hpp"
 #include "SearchPath.hpp"
-#include "XmlFiles.hpp"
 #include "star/Property.hpp"
 
 namespace star {

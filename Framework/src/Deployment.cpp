@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "XmlFiles.hpp"
+#include "ConfigXml.hpp"
 
 namespace star {
 

@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "XmlFiles.hpp"
+#include "ConfigXml.hpp"
 
 namespace star {
 

@@ -1,6 +1,7 @@
 #pragma once
-// What the framework's XML readers (cfg, plugin cfg, deployment) share beyond
-// star/XmlFile.hpp.
+// What the framework's readers of cfg, plugin cfg and deployment files share beyond reading an
+// XML file (star/XmlFile.hpp): the malformed-XML error, and a <component> element parsed into a
+// ComponentConfig.
 #include <tinyxml2.h>
 
 #include <string>
