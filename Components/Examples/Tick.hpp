@@ -12,7 +12,4 @@ struct Tick {
 };
 }  // namespace star::examples
 
-template <>
-struct star::TopicTypeName<star::examples::Tick> {
-  static std::string get() { return "star::examples::Tick"; }
-};
+STAR_TOPIC_TYPE_NAME(star::examples::Tick);

@@ -1,13 +1,12 @@
 #pragma once
-// How errors name the type a topic carries. A message header gives its type a stable name by
-// specialising the template, without pulling in the rest of the topic machinery:
+// How errors name the type a topic carries. A message header gives its type a stable name in
+// one line, at global scope after the type, without pulling in the rest of the topic machinery:
 //
-//   template <>
-//   struct star::TopicTypeName<my::Count> {
-//     static std::string get() { return "my::Count"; }
-//   };
+//   STAR_TOPIC_TYPE_NAME(my::Count);  // named "my::Count", as written
 //
-// Without one, the compiler's name for the type is used, demangled where the platform can.
+// which specialises the template below (a name other than the type as written needs a
+// specialisation by hand). Without one, the compiler's name for the type is used, demangled
+// where the platform can.
 #include <string>
 #include <typeinfo>
 
@@ -23,3 +22,11 @@ struct TopicTypeName {
 };
 
 }  // namespace star
+
+// The specialisation of star::TopicTypeName for `Type`, naming it as written: the fully
+// qualified name (my::Count, not Count), at global scope, followed by a semicolon.
+#define STAR_TOPIC_TYPE_NAME(Type)             \
+  template <>                                  \
+  struct star::TopicTypeName<Type> {           \
+    static std::string get() { return #Type; } \
+  }

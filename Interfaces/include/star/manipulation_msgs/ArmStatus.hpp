@@ -47,7 +47,4 @@ inline const char* toString(ArmStatus::State s) {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::ArmStatus> {
-  static std::string get() { return "star::manipulation_msgs::ArmStatus"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::ArmStatus);

@@ -25,11 +25,5 @@ struct RecoverCommand {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::StopCommand> {
-  static std::string get() { return "star::manipulation_msgs::StopCommand"; }
-};
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::RecoverCommand> {
-  static std::string get() { return "star::manipulation_msgs::RecoverCommand"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::StopCommand);
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::RecoverCommand);

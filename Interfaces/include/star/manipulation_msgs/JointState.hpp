@@ -16,7 +16,4 @@ struct JointState {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::JointState> {
-  static std::string get() { return "star::manipulation_msgs::JointState"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::JointState);

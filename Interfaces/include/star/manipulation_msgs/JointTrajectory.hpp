@@ -27,7 +27,4 @@ struct JointTrajectory {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::JointTrajectory> {
-  static std::string get() { return "star::manipulation_msgs::JointTrajectory"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::JointTrajectory);

@@ -23,7 +23,4 @@ struct PlannedTrajectory {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::PlannedTrajectory> {
-  static std::string get() { return "star::manipulation_msgs::PlannedTrajectory"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::PlannedTrajectory);

@@ -61,7 +61,4 @@ inline const char* toString(ToolMotionCommand::Mode m) {
 
 }  // namespace star::manipulation_msgs
 
-template <>
-struct star::TopicTypeName<star::manipulation_msgs::ToolMotionCommand> {
-  static std::string get() { return "star::manipulation_msgs::ToolMotionCommand"; }
-};
+STAR_TOPIC_TYPE_NAME(star::manipulation_msgs::ToolMotionCommand);

@@ -16,7 +16,4 @@ struct Path {
 
 }  // namespace star::view_msgs
 
-template <>
-struct star::TopicTypeName<star::view_msgs::Path> {
-  static std::string get() { return "star::view_msgs::Path"; }
-};
+STAR_TOPIC_TYPE_NAME(star::view_msgs::Path);

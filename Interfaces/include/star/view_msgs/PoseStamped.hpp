@@ -15,7 +15,4 @@ struct PoseStamped {
 
 }  // namespace star::view_msgs
 
-template <>
-struct star::TopicTypeName<star::view_msgs::PoseStamped> {
-  static std::string get() { return "star::view_msgs::PoseStamped"; }
-};
+STAR_TOPIC_TYPE_NAME(star::view_msgs::PoseStamped);

@@ -13,7 +13,4 @@ struct RobotDescription {
 
 }  // namespace star::view_msgs
 
-template <>
-struct star::TopicTypeName<star::view_msgs::RobotDescription> {
-  static std::string get() { return "star::view_msgs::RobotDescription"; }
-};
+STAR_TOPIC_TYPE_NAME(star::view_msgs::RobotDescription);

@@ -29,7 +29,4 @@ struct Shapes {
 
 }  // namespace star::view_msgs
 
-template <>
-struct star::TopicTypeName<star::view_msgs::Shapes> {
-  static std::string get() { return "star::view_msgs::Shapes"; }
-};
+STAR_TOPIC_TYPE_NAME(star::view_msgs::Shapes);
