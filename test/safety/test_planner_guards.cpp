@@ -133,17 +133,19 @@ TEST(PlannerGuards, ALineStartsAtAJointLimitNotBeyond) {
 
 // --- what a planned line keeps to ------------------------------------------------------------
 
-// Coarse steps (5 cm), so that the joint-space midpoints leave the line by millimetres and the
-// planner must subdivide until each is within PathTolerance (1 mm); a loose rotation tolerance,
-// so that the position decides.
+// Coarse steps (7 cm), so that the joint-space midpoints leave the line by about a millimetre:
+// the planner must halve some steps until each midpoint is within PathTolerance (1 mm), and a
+// tolerance twice as loose would halve none. A loose rotation tolerance, so that the position
+// decides.
 TEST(PlannerGuards, EveryMidpointIsWithinPathToleranceWhenTheToleranceIsUsedUp) {
-  Planner p(Overrides{{"PathStep", "0.05"}, {"RotationTolerance", "0.5"}});
+  Planner p(Overrides{{"PathStep", "0.07"}, {"RotationTolerance", "0.5"}});
   const Transform3D here = p.fk(kReady);
-  const auto r = p.line(here, shifted(here, -0.1, 0.25, 0.05));
+  const Transform3D goal = shifted(here, -0.1, 0.25, 0.05);
+  const auto r = p.line(here, goal);
   ASSERT_TRUE(r.ok()) << r.message;
-  const MidpointDeviation worst = worstMidpoint(p);
-  EXPECT_LE(worst.metres, 1e-3 + 1e-6);
-  EXPECT_GT(worst.metres, 0.5e-3) << "the line does not use its tolerance: not a test of it";
+  EXPECT_LE(worstMidpoint(p).metres, 1e-3 + 1e-6);
+  const size_t coarse = static_cast<size_t>(std::ceil(star::positionDistance(here, goal) / 0.07));
+  EXPECT_GT(p.trajectory.points.size(), coarse + 1) << "no step was halved: not a test of it";
 }
 
 // The same for the orientation: a tilt of 0.6 rad in coarse steps of 0.3 rad, a loose path
@@ -161,8 +163,8 @@ TEST(PlannerGuards, EveryMidpointIsWithinRotationToleranceWhenTheToleranceIsUsed
   EXPECT_GT(worst.radians, 0.0025) << "the line does not use its tolerance: not a test of it";
 }
 
-// A tool speed and acceleration the joints cannot keep up with: the planner slows the line until the fastest
-// joint is at LimitMargin of its velocity or acceleration limit, and no faster (finite
+// A tool speed and acceleration the joints cannot keep up with: the planner slows the line until
+// the fastest joint is at LimitMargin of its velocity or acceleration limit, and no faster (finite
 // differences of the planned points, at rest at both ends).
 TEST(PlannerGuards, JointSpeedsAreWithinLimitMarginWhenTheTimingUsesItUp) {
   Planner p(Overrides{{"MaxToolSpeed", "0.4"}, {"MaxToolAcceleration", "1"}});
