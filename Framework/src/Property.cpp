@@ -218,6 +218,15 @@ Validator<std::vector<double>> sizeIsAndPositive(size_t n) {
     return Status::Ok();
   };
 }
+Validator<std::vector<double>> allPositive() {
+  return [](const std::vector<double>& v) -> Status {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!(v[i] > 0) || !std::isfinite(v[i]))
+        return Status::Failure("value " + std::to_string(i + 1) + " (" + formatDouble(v[i]) +
+                               ") must be finite and > 0");
+    return Status::Ok();
+  };
+}
 Validator<std::vector<PoseRPY>> notEmpty() {
   return [](const std::vector<PoseRPY>& v) -> Status {
     return v.empty() ? Status::Failure("expected at least one pose") : Status::Ok();

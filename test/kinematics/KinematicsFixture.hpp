@@ -13,6 +13,7 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
 #include "star/PluginSetup.hpp"
+#include "star/eigen/EigenFrames.hpp"
 
 namespace startest {
 
@@ -79,22 +80,6 @@ class EachKinematicsPlugin : public ::testing::TestWithParam<const char*> {
         return std::string(info.param) == ::startest::kKdlPlugin ? std::string("Kdl")         \
                                                                  : std::string("ClosedForm"); \
       })
-
-inline star::Transform3D toTransform(const Eigen::Isometry3d& t) {
-  const Eigen::Matrix3d& r = t.linear();
-  return star::Transform3D(
-      {t.translation().x(), t.translation().y(), t.translation().z()},
-      {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
-}
-
-inline Eigen::Isometry3d toIsometry(const star::Transform3D& t) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  for (int i = 0; i < 3; ++i) {
-    out.translation()[i] = t.position()[static_cast<size_t>(i)];
-    for (int j = 0; j < 3; ++j) out.linear()(i, j) = t.r(i, j);
-  }
-  return out;
-}
 
 inline std::vector<double> vec(const prob3ref::Q& q) { return {q.begin(), q.end()}; }
 inline prob3ref::Q arr(const std::vector<double>& v) {

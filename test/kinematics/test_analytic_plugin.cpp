@@ -40,7 +40,7 @@ void expectSolutions(star::ArmKinematicsInterface& a, const Q& truth, const std:
                      double truthTolerance = 1e-9) {
   const Eigen::Isometry3d ref = prob3ref::fk(truth);
   std::vector<std::vector<double>> all;
-  const auto r = a.computeInverseKinematicsAll(toTransform(ref), all);
+  const auto r = a.computeInverseKinematicsAll(star::fromEigen(ref), all);
   ASSERT_TRUE(r.ok()) << label << ": " << r.message;
   bool found = false;
   for (const auto& s : all) {
@@ -65,7 +65,7 @@ TEST_F(AnalyticPlugin, InverseKinematicsFindsTheTruthAmongAllSolutions) {
     expectSolutions(*a, q, "configuration " + std::to_string(i));
     if (HasFatalFailure() || HasFailure()) return;
     std::vector<std::vector<double>> all;
-    a->computeInverseKinematicsAll(toTransform(prob3ref::fk(q)), all);
+    a->computeInverseKinematicsAll(star::fromEigen(prob3ref::fk(q)), all);
     total += all.size();
   }
   std::cout << "[ measured ] " << double(total) / 100000 << " solutions within limits per pose\n";
@@ -83,7 +83,7 @@ TEST_F(AnalyticPlugin, SingularConfigurationsGiveValidSolutions) {
   for (const auto& [label, q] : cases) {
     const Eigen::Isometry3d ref = prob3ref::fk(q);
     std::vector<std::vector<double>> all;
-    const auto r = a->computeInverseKinematicsAll(toTransform(ref), all);
+    const auto r = a->computeInverseKinematicsAll(star::fromEigen(ref), all);
     ASSERT_TRUE(r.ok()) << label << ": " << r.message;
     ASSERT_FALSE(all.empty()) << label;
     for (const auto& s : all) {
@@ -93,7 +93,7 @@ TEST_F(AnalyticPlugin, SingularConfigurationsGiveValidSolutions) {
       EXPECT_LT(rotationAngle(got.linear(), ref.linear()), 1e-8) << label;
     }
     std::vector<double> single;
-    ASSERT_TRUE(a->computeInverseKinematics(toTransform(ref), single, vec(q)).ok()) << label;
+    ASSERT_TRUE(a->computeInverseKinematics(star::fromEigen(ref), single, vec(q)).ok()) << label;
     const Eigen::Isometry3d got = prob3ref::fk(arr(single));
     EXPECT_LT((got.translation() - ref.translation()).norm(), 1e-9) << label;
   }
@@ -105,7 +105,7 @@ TEST_F(AnalyticPlugin, SingleAnswerIsTheSolutionNearestTheSeed) {
     const Q q = prob3ref::randomWithinLimits(rng, 0.05);
     if (std::fabs(std::sin(q[4])) < 1e-3) continue;
     std::vector<double> got;
-    ASSERT_TRUE(a->computeInverseKinematics(toTransform(prob3ref::fk(q)), got, vec(q)).ok());
+    ASSERT_TRUE(a->computeInverseKinematics(star::fromEigen(prob3ref::fk(q)), got, vec(q)).ok());
     for (size_t j = 0; j < 6; ++j) ASSERT_NEAR(got[j], q[j], 1e-8) << i;
   }
 }
@@ -140,7 +140,7 @@ TEST_F(AnalyticPlugin, SingleAnswerIsTheSolutionNearestASeedBetweenBranches) {
               [&](const Q& x, const Q& y) { return distance(x) < distance(y); });
     if (distance(solutions[1]) - distance(solutions[0]) < 1e-6) continue;  // a tie: either is right
     std::vector<double> got;
-    const auto r = a->computeInverseKinematics(toTransform(pose), got, vec(seed));
+    const auto r = a->computeInverseKinematics(star::fromEigen(pose), got, vec(seed));
     ASSERT_TRUE(r.ok()) << i << ": " << r.message;
     for (size_t j = 0; j < 6; ++j)
       ASSERT_NEAR(got[j], solutions[0][j], 1e-7) << i << " joint " << j;
@@ -189,8 +189,8 @@ TEST_F(AnalyticPlugin, LinesMatchTheKdlPluginsAlongTheWay) {
     g.translation() += Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized() * 0.15;
     if (!prob3ref::lineFeasibleOnBranch(q0, g, 0.05, 0.15, 0.08)) continue;
     star::manipulation_msgs::JointTrajectory ta, tk;
-    const auto ra = a->computeLinearTrajectory(toTransform(s), toTransform(g), ta, vec(q0));
-    const auto rk = k->computeLinearTrajectory(toTransform(s), toTransform(g), tk, vec(q0));
+    const auto ra = a->computeLinearTrajectory(star::fromEigen(s), star::fromEigen(g), ta, vec(q0));
+    const auto rk = k->computeLinearTrajectory(star::fromEigen(s), star::fromEigen(g), tk, vec(q0));
     ASSERT_TRUE(ra.ok()) << ra.message;
     ASSERT_TRUE(rk.ok()) << rk.message;
     // Every point and midpoint of both lines on the line, within the limits and the margins.

@@ -92,7 +92,7 @@ double roundTripSuccessRate(star::ArmKinematicsInterface& k, bool seededNearTrut
   for (int i = 0; i < trials; ++i) {
     const Q q = prob3ref::randomWithinLimits(rng);
     const Eigen::Isometry3d ref = prob3ref::fk(q);
-    const Transform3D pose = toTransform(ref);
+    const Transform3D pose = star::fromEigen(ref);
     std::vector<double> seed = vec(q);
     for (size_t j = 0; j < 6; ++j)
       seed[j] = std::clamp(seed[j] + std::uniform_real_distribution<double>(-0.05, 0.05)(rng),
@@ -168,7 +168,7 @@ TEST_P(EachKinematicsPlugin, RandomFeasibleLinesAllSucceedOnTheLine) {
     star::manipulation_msgs::JointTrajectory traj;
     Transform3D start;
     ASSERT_TRUE(k->computeDirectKinematics(vec(l.start), start).ok());
-    const auto r = k->computeLinearTrajectory(start, toTransform(l.goal), traj, vec(l.start));
+    const auto r = k->computeLinearTrajectory(start, star::fromEigen(l.goal), traj, vec(l.start));
     ASSERT_TRUE(r.ok()) << "line " << i << ": " << r.message;
     restarts += r.report.restarts;
     worstDeviation = std::max(worstDeviation, r.report.maxPathDeviation_m);
@@ -202,7 +202,8 @@ TEST_P(EachKinematicsPlugin, PureRotationAndHalfTurnWork) {
   for (double angle : {0.4, M_PI}) {  // about the tool axis: q6 goes from -1.5 to -1.1 / 1.64
     Eigen::Isometry3d goal = a;
     goal.linear() = a.linear() * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ());
-    const auto r = k->computeLinearTrajectory(toTransform(a), toTransform(goal), c.traj, vec(c.q0));
+    const auto r =
+        k->computeLinearTrajectory(star::fromEigen(a), star::fromEigen(goal), c.traj, vec(c.q0));
     ASSERT_TRUE(r.ok()) << angle << ": " << r.message;
     expectGoodLine(c.traj, c.q0, goal, limitMargin(*k), "rotation " + std::to_string(angle));
     EXPECT_GE(c.traj.points.size(), size_t(angle / 0.01));
@@ -301,16 +302,16 @@ TEST(KdlPluginRestarts, ALineFromASingularStartNeedsARestartAndStaysOnTheLine) {
     Eigen::Isometry3d goal = a;
     goal.translation() += c.move;
     star::manipulation_msgs::JointTrajectory traj;
-    const auto first =
-        noRestarts.k->computeLinearTrajectory(toTransform(a), toTransform(goal), traj, vec(c.q0));
+    const auto first = noRestarts.k->computeLinearTrajectory(
+        star::fromEigen(a), star::fromEigen(goal), traj, vec(c.q0));
     ASSERT_FALSE(first.ok()) << c.what << ": the start no longer needs a restart";
     EXPECT_EQ(first.code, KinematicsStatus::DidNotConverge) << c.what << ": " << first.message;
     EXPECT_THAT(first.message, HasSubstr("waypoint 2 of"));
     EXPECT_THAT(first.message, HasSubstr("0 restarts"));
     EXPECT_TRUE(traj.points.empty());
 
-    const auto r =
-        withRestarts.k->computeLinearTrajectory(toTransform(a), toTransform(goal), traj, vec(c.q0));
+    const auto r = withRestarts.k->computeLinearTrajectory(star::fromEigen(a),
+                                                           star::fromEigen(goal), traj, vec(c.q0));
     ASSERT_TRUE(r.ok()) << c.what << ": " << r.message;
     EXPECT_GE(r.report.restarts, 1) << c.what;
     std::cout << "[ measured ] " << c.what << ": " << r.report.restarts << " restarts\n";
@@ -333,6 +334,13 @@ TEST(KdlPluginSetup, BadUrdfAndChainAreRefused) {
   auto acc = loadKinematics(kPlugin, {{"JointAccelerationLimits", "1 2 3"}});
   ASSERT_FALSE(acc.status.ok());
   EXPECT_THAT(acc.status.message(), HasSubstr("JointAccelerationLimits has 3 values"));
+  auto jerk = loadKinematics(kPlugin, {{"JointJerkLimits", "1 2 3"}});
+  ASSERT_FALSE(jerk.status.ok());
+  EXPECT_THAT(jerk.status.message(), HasSubstr("JointJerkLimits has 3 values"));
+  auto zero = loadKinematics(kPlugin, {{"JointJerkLimits", "1 2 3 0 5 6"}});
+  ASSERT_FALSE(zero.status.ok());
+  EXPECT_THAT(zero.status.message(), HasSubstr("JointJerkLimits"));
+  EXPECT_THAT(zero.status.message(), HasSubstr("value 4 (0) must be finite and > 0"));
 }
 
 // prob3.urdf with one thing made unusable. A missing or zero axis passes urdfdom and kdl_parser

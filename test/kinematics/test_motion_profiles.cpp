@@ -130,6 +130,48 @@ TEST(JointMotion, StaysWithinTheLimitsItMayUseAndEndsAtRestOnTheGoal) {
   EXPECT_GT(hardest, 0.99);
 }
 
+// With jerk limits the move is jerk-limited: every joint on the segment at every point (one
+// fraction s of the way for all), and each joint's speed, acceleration and jerk within the margin
+// of its limits (finite differences of the points: averages of the true values, so within them
+// too); the tightest joint uses its jerk limit, and the move takes the segment's time-optimal
+// duration, a little longer than the trapezoid's.
+TEST(JointMotion, WithJerkLimitsEveryJointIsOnTheSegmentWithinItsJerkLimit) {
+  star::JointLimits limits = prob3Limits();
+  for (double a : limits.maxAcceleration) limits.maxJerk.push_back(10 * a);
+  const std::vector<double> q0 = {0, 0.3, 1.3, 0, 1.5, 0}, q1 = {1.5, -0.5, 0.4, 2.0, -1.0, 2.5};
+  const double margin = 0.8, dt = 0.01;
+  const auto t = star::planning::jointSpaceTrajectory(q0, q1, limits, margin, dt);
+  ASSERT_GE(t.points.size(), 3u);
+  EXPECT_EQ(t.points.back().positions, q1);
+  double jerkUsed = 0;
+  std::vector<double> acc(6, 0.0);  // of the previous step
+  for (size_t i = 1; i < t.points.size(); ++i) {
+    const auto& p = t.points[i];
+    const auto& before = t.points[i - 1];
+    const double h = p.time_from_start - before.time_from_start;
+    const double s = (p.positions[0] - q0[0]) / (q1[0] - q0[0]);
+    for (size_t j = 0; j < 6; ++j) {
+      EXPECT_NEAR(p.positions[j], q0[j] + s * (q1[j] - q0[j]), 1e-12) << "point " << i;
+      const double v = (p.positions[j] - before.positions[j]) / h;
+      EXPECT_LE(std::fabs(v), margin * limits.maxVelocity[j] * (1 + 1e-9));
+      const double a = (p.velocities[j] - before.velocities[j]) / h;
+      EXPECT_LE(std::fabs(a), margin * limits.maxAcceleration[j] * (1 + 1e-9));
+      if (i > 1 && i + 1 < t.points.size()) {  // the last step is shorter than dt
+        const double jerk = std::fabs(a - acc[j]) / h;
+        EXPECT_LE(jerk, margin * limits.maxJerk[j] * (1 + 1e-6)) << "point " << i;
+        jerkUsed = std::max(jerkUsed, jerk / (margin * limits.maxJerk[j]));
+      }
+      acc[j] = a;
+    }
+  }
+  EXPECT_GT(jerkUsed, 0.95);
+  star::JointLimits noJerk = limits;
+  noJerk.maxJerk.clear();
+  const auto trapezoid = star::planning::jointSpaceTrajectory(q0, q1, noJerk, margin, dt);
+  EXPECT_GT(t.duration(), trapezoid.duration());
+  EXPECT_LT(t.duration(), trapezoid.duration() + 0.3);
+}
+
 TEST(JointMotion, AlreadyThereIsOnePointAtRest) {
   const std::vector<double> q = {0, 0.3, 1.3, 0, 1.5, 0};
   const auto t = star::planning::jointSpaceTrajectory(q, q, prob3Limits(), 0.8, 0.01);

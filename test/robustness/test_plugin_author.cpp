@@ -53,7 +53,8 @@ std::string planarUrdf(bool collisionShapes = true) {
 std::string planarCfg(bool collisionShapes = true) {
   return pluginCfg("arm_prob3_kinematics", {{"Urdf", planarUrdf(collisionShapes)},
                                             {"TipLink", "tool"},
-                                            {"JointAccelerationLimits", "2 2"}});
+                                            {"JointAccelerationLimits", "2 2"},
+                                            {"JointJerkLimits", "20 20"}});
 }
 
 TEST(PluginAuthor, CollisionFollowsTheKinematicsPluginsOwnUrdf) {
@@ -115,7 +116,7 @@ TEST(PluginAuthor, NoCollisionChecksNothingAndSaysSo) {
 TEST(PluginAuthor, MessagesAndHelpSayTheJointCountNotSix) {
   ProgramRun r = kinematics({"--cfg", planarCfg(), "fk", "0", "0", "0"});
   EXPECT_EQ(r.code, 2) << r.all();
-  EXPECT_THAT(soleError(r), HasSubstr("fk needs 2 joint values"));
+  EXPECT_THAT(soleError(r), HasSubstr("fk: 3 joint values for a 2-joint arm"));
   ProgramRun help = kinematics({"fk", "--help"});
   EXPECT_EQ(help.code, 0) << help.all();
   EXPECT_THAT(help.out, HasSubstr("one value per joint"));
@@ -133,7 +134,8 @@ TEST(PluginAuthor, AUrdfBesideTheCfgThatNamesItIsFound) {
       dir + "/kin.xml",
       "<functionality plugin=\"arm_prob3_kinematics\">\n  <property "
       "name=\"Urdf\">planar_beside.urdf</property>\n  <property name=\"TipLink\">tool</property>\n"
-      "  <property name=\"JointAccelerationLimits\">2 2</property>\n</functionality>\n");
+      "  <property name=\"JointAccelerationLimits\">2 2</property>\n"
+      "  <property name=\"JointJerkLimits\">20 20</property>\n</functionality>\n");
   const std::string fcl = writeFile(
       dir + "/fcl.xml",
       "<functionality plugin=\"fcl_collision\">\n  <property "

@@ -124,6 +124,8 @@ Validator<int> inRange(int lo, int hi);
 Validator<std::string> oneOf(std::vector<std::string> choices);
 Validator<std::vector<double>> sizeIs(size_t n);
 Validator<std::vector<double>> sizeIsAndPositive(size_t n);
+// Every value finite and > 0, however many (the count is checked where it is known).
+Validator<std::vector<double>> allPositive();
 Validator<std::vector<PoseRPY>> notEmpty();
 }  // namespace valid
 

@@ -200,6 +200,104 @@ Expected<urdf::ModelInterfaceSharedPtr> loadUrdfModel(const std::string& urdfPat
   return model;
 }
 
+namespace {
+
+// Both links exist, and BaseLink is an ancestor of TipLink: KDL would otherwise build a chain
+// through the common root (swapped links give a chain that runs backwards, which fails later as
+// "did not converge" instead of saying what is wrong).
+Status checkBaseAndTip(const urdf::ModelInterface& model, const std::string& baseLink,
+                       const std::string& tipLink, const std::string& where) {
+  for (const auto& [property, link] :
+       {std::pair<const char*, const std::string*>{"BaseLink", &baseLink}, {"TipLink", &tipLink}})
+    if (!model.getLink(*link))
+      return Status::Failure(where + "there is no link '" + *link + "' (property " + property +
+                             "; links: " + listLinks(model) + ")");
+  for (urdf::LinkConstSharedPtr l = model.getLink(tipLink); l; l = l->getParent())
+    if (l->name == baseLink) return Status::Ok();
+  bool swapped = false;
+  for (urdf::LinkConstSharedPtr l = model.getLink(baseLink); l; l = l->getParent())
+    if (l->name == tipLink) swapped = true;
+  return Status::Failure(where + "TipLink '" + tipLink + "' is not below BaseLink '" + baseLink +
+                         "'" +
+                         (swapped ? " (it is above it: are BaseLink and TipLink swapped?)"
+                                  : " (they are on different branches of the tree)"));
+}
+
+// A joint of a kind the plugins can move: revolute or fixed, independent, and (if movable) with
+// an axis and, unless `limits` says otherwise, a <limit>. `uj` is the URDF's joint, if any.
+Status checkJointKind(const urdf::Joint* uj, const std::string& name, bool fixed, UrdfLimits limits,
+                      const UrdfLines& lines) {
+  // kdl_parser turns planar and floating joints into fixed ones without a word, and a
+  // prismatic joint would be read in metres where every limit and message here says rad.
+  if (uj && uj->type != urdf::Joint::REVOLUTE && uj->type != urdf::Joint::CONTINUOUS &&
+      uj->type != urdf::Joint::FIXED) {
+    static const char* const kinds[] = {"unknown",  "revolute", "continuous", "prismatic",
+                                        "floating", "planar",   "fixed"};
+    const auto t = static_cast<size_t>(uj->type);
+    return Status::Failure(lines.atJoint(name) + "joint '" + name + "' is " +
+                           (t < 7 ? kinds[t] : "of an unknown type") +
+                           "; the kinematics plugins take revolute and fixed joints only");
+  }
+  // A mimic joint follows another one; planned as a free joint, it would be sent where the
+  // robot cannot put it.
+  if (uj && uj->mimic)
+    return Status::Failure(lines.atJoint(name) + "joint '" + name + "' mimics joint '" +
+                           uj->mimic->joint_name +
+                           "'; the kinematics plugins take independent joints only");
+  if (fixed) return Status::Ok();
+  if (!uj || (limits == UrdfLimits::Required && !uj->limits))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name + "' has no <limit>");
+  // An <axis> without xyz, or "0 0 0", reads as a zero axis, which KDL normalises to NaN
+  // (found by fuzzing).
+  const double axisLength =
+      std::sqrt(uj->axis.x * uj->axis.x + uj->axis.y * uj->axis.y + uj->axis.z * uj->axis.z);
+  if (!(axisLength > 1e-9) || !std::isfinite(axisLength))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name +
+                           "': its <axis xyz> is missing, zero or not finite");
+  return Status::Ok();
+}
+
+// urdfdom takes "nan" and "1e999" as numbers: FK would be NaN for every configuration. An
+// offset of kilometres is no arm's either.
+Status checkJointOrigin(const KDL::Segment& seg, const UrdfLines& lines) {
+  const std::string& name = seg.getJoint().getName();
+  if (!finite(seg.getFrameToTip()))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name +
+                           "': its <origin> is not finite");
+  for (int i = 0; i < 3; ++i)
+    if (std::fabs(seg.getFrameToTip().p(i)) > kMaxJointOffset_m) {
+      std::ostringstream os;
+      os << lines.atJoint(name) << "joint '" << name << "': its <origin xyz> puts it "
+         << seg.getFrameToTip().p(i) << " m from its parent link along "
+         << "xyz"[i] << " (more than " << kMaxJointOffset_m << " m: not an arm's dimension)";
+      return Status::Failure(os.str());
+    }
+  return Status::Ok();
+}
+
+// A movable joint's <limit>, checked, appended to `out` with its name.
+Status appendJointLimits(const urdf::Joint& uj, const UrdfLines& lines, UrdfChain& out) {
+  const std::string& name = uj.name;
+  if (!std::isfinite(uj.limits->lower) || !std::isfinite(uj.limits->upper) ||
+      !std::isfinite(uj.limits->velocity))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name +
+                           "': its <limit> values must be finite");
+  if (uj.type == urdf::Joint::CONTINUOUS)
+    return Status::Failure(lines.atJoint(name) + "joint '" + name +
+                           "' is continuous; this plugin needs position limits");
+  if (!(uj.limits->velocity > 0))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name + "' has no velocity limit");
+  if (!(uj.limits->lower < uj.limits->upper))
+    return Status::Failure(lines.atJoint(name) + "joint '" + name + "' has lower >= upper limit");
+  out.jointNames.push_back(name);
+  out.lower.push_back(uj.limits->lower);
+  out.upper.push_back(uj.limits->upper);
+  out.maxVelocity.push_back(uj.limits->velocity);
+  return Status::Ok();
+}
+
+}  // namespace
+
 Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::string& baseLink,
                                       const std::string& tipLink, UrdfLimits limits) {
   auto loaded = loadUrdfModel(urdfPath);
@@ -207,31 +305,7 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
   const urdf::ModelInterface* model = loaded.value().get();
   const UrdfLines lines(urdfPath);  // the file was read whole and checked above
   const std::string where = lines.atRobot();
-  for (const auto& [property, link] :
-       {std::pair<const char*, const std::string*>{"BaseLink", &baseLink}, {"TipLink", &tipLink}})
-    if (!model->getLink(*link))
-      return Status::Failure(where + "there is no link '" + *link + "' (property " + property +
-                             "; links: " + listLinks(*model) + ")");
-  // BaseLink must be an ancestor of TipLink: KDL would otherwise build a chain through the
-  // common root (swapped links give a chain that runs backwards, which fails later as "did
-  // not converge" instead of saying what is wrong).
-  {
-    bool below = false;
-    for (urdf::LinkConstSharedPtr l = model->getLink(tipLink); l; l = l->getParent())
-      if (l->name == baseLink) {
-        below = true;
-        break;
-      }
-    if (!below) {
-      bool swapped = false;
-      for (urdf::LinkConstSharedPtr l = model->getLink(baseLink); l; l = l->getParent())
-        if (l->name == tipLink) swapped = true;
-      return Status::Failure(where + "TipLink '" + tipLink + "' is not below BaseLink '" +
-                             baseLink + "'" +
-                             (swapped ? " (it is above it: are BaseLink and TipLink swapped?)"
-                                      : " (they are on different branches of the tree)"));
-    }
-  }
+  if (Status bad = checkBaseAndTip(*model, baseLink, tipLink, where); !bad) return bad;
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     return Status::Failure(where + "kdl_parser could not build a KDL tree");
@@ -244,70 +318,14 @@ Expected<UrdfChain> loadChainFromUrdf(const std::string& urdfPath, const std::st
     const KDL::Joint& j = seg.getJoint();
     const bool fixed = j.getType() == KDL::Joint::Fixed;
     urdf::JointConstSharedPtr uj = model->getJoint(j.getName());
-    // kdl_parser turns planar and floating joints into fixed ones without a word, and a
-    // prismatic joint would be read in metres where every limit and message here says rad.
-    if (uj && uj->type != urdf::Joint::REVOLUTE && uj->type != urdf::Joint::CONTINUOUS &&
-        uj->type != urdf::Joint::FIXED) {
-      static const char* const kinds[] = {"unknown",  "revolute", "continuous", "prismatic",
-                                          "floating", "planar",   "fixed"};
-      const auto t = static_cast<size_t>(uj->type);
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() + "' is " +
-                             (t < 7 ? kinds[t] : "of an unknown type") +
-                             "; the kinematics plugins take revolute and fixed joints only");
-    }
-    // A mimic joint follows another one; planned as a free joint, it would be sent where the
-    // robot cannot put it.
-    if (uj && uj->mimic)
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "' mimics joint '" + uj->mimic->joint_name +
-                             "'; the kinematics plugins take independent joints only");
-    if (!fixed) {
-      if (!uj || (limits == UrdfLimits::Required && !uj->limits))
-        return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                               "' has no <limit>");
-      // An <axis> without xyz, or "0 0 0", reads as a zero axis, which KDL normalises to NaN
-      // (found by fuzzing).
-      const double axisLength =
-          std::sqrt(uj->axis.x * uj->axis.x + uj->axis.y * uj->axis.y + uj->axis.z * uj->axis.z);
-      if (!(axisLength > 1e-9) || !std::isfinite(axisLength))
-        return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                               "': its <axis xyz> is missing, zero or not finite");
-    }
-    // urdfdom takes "nan" and "1e999" as numbers: FK would be NaN for every configuration.
-    if (!finite(seg.getFrameToTip()))
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "': its <origin> is not finite");
-    for (int i = 0; i < 3; ++i)
-      if (std::fabs(seg.getFrameToTip().p(i)) > kMaxJointOffset_m) {
-        std::ostringstream os;
-        os << lines.atJoint(j.getName()) << "joint '" << j.getName()
-           << "': its <origin xyz> puts it " << seg.getFrameToTip().p(i)
-           << " m from its parent link along "
-           << "xyz"[i] << " (more than " << kMaxJointOffset_m << " m: not an arm's dimension)";
-        return Status::Failure(os.str());
-      }
+    if (Status bad = checkJointKind(uj.get(), j.getName(), fixed, limits, lines); !bad) return bad;
+    if (Status bad = checkJointOrigin(seg, lines); !bad) return bad;
     if (fixed) continue;
     if (limits == UrdfLimits::Ignored) {
       out.jointNames.push_back(j.getName());
       continue;
     }
-    if (!std::isfinite(uj->limits->lower) || !std::isfinite(uj->limits->upper) ||
-        !std::isfinite(uj->limits->velocity))
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "': its <limit> values must be finite");
-    if (uj->type == urdf::Joint::CONTINUOUS)
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "' is continuous; this plugin needs position limits");
-    if (!(uj->limits->velocity > 0))
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "' has no velocity limit");
-    if (!(uj->limits->lower < uj->limits->upper))
-      return Status::Failure(lines.atJoint(j.getName()) + "joint '" + j.getName() +
-                             "' has lower >= upper limit");
-    out.jointNames.push_back(j.getName());
-    out.lower.push_back(uj->limits->lower);
-    out.upper.push_back(uj->limits->upper);
-    out.maxVelocity.push_back(uj->limits->velocity);
+    if (Status bad = appendJointLimits(*uj, lines, out); !bad) return bad;
   }
   if (out.jointNames.empty())
     return Status::Failure(where + "the chain from '" + baseLink + "' to '" + tipLink +
@@ -336,8 +354,16 @@ Expected<UrdfChain> loadChain(const ChainProperties& chain, std::vector<std::str
                            " values, the chain has " + std::to_string(n) + " joints");
   for (double a : chain.jointAcceleration())
     if (!(a > 0)) return Status::Failure("property JointAccelerationLimits: values must be > 0");
+  if (chain.jointJerk().size() != n)
+    return Status::Failure("property JointJerkLimits has " +
+                           std::to_string(chain.jointJerk().size()) + " values, the chain has " +
+                           std::to_string(n) + " joints");
+  for (double j : chain.jointJerk())
+    if (!(j > 0) || !std::isfinite(j))
+      return Status::Failure("property JointJerkLimits: values must be finite and > 0");
   names = c.jointNames;
-  limits = JointLimits{c.lower, c.upper, c.maxVelocity, chain.jointAcceleration()};
+  limits =
+      JointLimits{c.lower, c.upper, c.maxVelocity, chain.jointAcceleration(), chain.jointJerk()};
   return loaded;
 }
 

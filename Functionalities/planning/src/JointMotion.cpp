@@ -5,46 +5,79 @@
 #include <sstream>
 
 #include "star/planning/CollisionCheck.hpp"
+#include "star/trajectory/JerkLimitedProfile.hpp"
 #include "star/trajectory/TrapezoidProfile.hpp"
 
 namespace star::planning {
 
+using trajectory::AxisLimits;
+using trajectory::AxisState;
+using trajectory::JerkLimitedProfile;
 using trajectory::TrapezoidProfile;
+
+namespace {
+
+// The segment's parameter s, 0 to 1, over time: the jerk-limited profile when every joint has a
+// jerk limit, else the trapezoid.
+class SegmentTiming {
+ public:
+  SegmentTiming(const AxisLimits& s, bool jerkLimited)
+      : trapezoid_(1.0, s.velocity, s.acceleration) {
+    jerkLimited_ = jerkLimited && JerkLimitedProfile::restToRest(1.0, s, profile_).ok();
+  }
+  double duration() const { return jerkLimited_ ? profile_.duration() : trapezoid_.duration(); }
+  // s and ds/dt at `time`.
+  std::pair<double, double> at(double time) const {
+    if (!jerkLimited_) return {trapezoid_.position(time), trapezoid_.speed(time)};
+    const AxisState st = profile_.at(time);
+    return {st.position, st.velocity};
+  }
+
+ private:
+  TrapezoidProfile trapezoid_;
+  JerkLimitedProfile profile_;
+  bool jerkLimited_ = false;
+};
+
+}  // namespace
 
 manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double>& q0,
                                                         const std::vector<double>& q1,
                                                         const JointLimits& limits,
                                                         double limitMargin, double dt) {
-  // Along the joint-space segment, s in [0, 1]: joint j moves s * d_j, so the path speed and
-  // acceleration are bounded by the tightest joint.
-  double vs = INFINITY, as = INFINITY;
+  // Along the joint-space segment, s in [0, 1]: joint j moves s * d_j, so the segment's speed,
+  // acceleration and jerk are bounded by the tightest joint; every joint then starts and ends
+  // together, on the segment (phase synchronised), and the segment's time-optimal profile is the
+  // shortest such motion.
+  const bool jerkLimited = limits.maxJerk.size() == q0.size();
+  AxisLimits s{INFINITY, INFINITY, INFINITY};
   for (size_t j = 0; j < q0.size(); ++j) {
     const double d = std::fabs(q1[j] - q0[j]);
     if (d < 1e-12) continue;
-    vs = std::min(vs, limitMargin * limits.maxVelocity[j] / d);
-    as = std::min(as, limitMargin * limits.maxAcceleration[j] / d);
+    s.velocity = std::min(s.velocity, limitMargin * limits.maxVelocity[j] / d);
+    s.acceleration = std::min(s.acceleration, limitMargin * limits.maxAcceleration[j] / d);
+    if (jerkLimited) s.jerk = std::min(s.jerk, limitMargin * limits.maxJerk[j] / d);
   }
   manipulation_msgs::JointTrajectory t;
-  if (!std::isfinite(vs)) {  // already there
+  if (!std::isfinite(s.velocity)) {  // already there
     t.points.push_back({q0, std::vector<double>(q0.size(), 0.0), 0.0});
     return t;
   }
-  const TrapezoidProfile profile(1.0, vs, as);
-  const double total = profile.duration();
+  const SegmentTiming timing(s, jerkLimited);
+  const double total = timing.duration();
   const size_t steps = static_cast<size_t>(std::ceil(total / dt));
   t.points.reserve(steps + 1);
   for (size_t i = 0; i <= steps; ++i) {
     const bool last = i == steps;
     const double time = last ? total : static_cast<double>(i) * dt;
-    const double s = last ? 1.0 : profile.position(time);
-    const double sd = last ? 0.0 : profile.speed(time);
+    const auto [at, speed] = last ? std::pair{1.0, 0.0} : timing.at(time);
     manipulation_msgs::JointTrajectoryPoint p;
     p.time_from_start = time;
     p.positions.resize(q0.size());
     p.velocities.resize(q0.size());
     for (size_t j = 0; j < q0.size(); ++j) {
-      p.positions[j] = q0[j] + s * (q1[j] - q0[j]);
-      p.velocities[j] = sd * (q1[j] - q0[j]);
+      p.positions[j] = q0[j] + at * (q1[j] - q0[j]);
+      p.velocities[j] = speed * (q1[j] - q0[j]);
     }
     t.points.push_back(std::move(p));
   }

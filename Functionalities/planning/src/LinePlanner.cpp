@@ -56,6 +56,16 @@ class LinePlanner::Impl {
     double completedFraction = 0;
     size_t count() const { return s.size(); }
   };
+  // The line must start where the arm is: both poses finite, lastJointState within the limits
+  // and its pose (into `here`) at `start`.
+  KinematicsResult checkStart(const Transform3D& start, const Transform3D& end,
+                              const std::vector<double>& lastJointState, Transform3D& here);
+  // The path from `here` to `end`, its waypoints and the buffers and steps that solving and
+  // subdividing it use; refused if the line would need too many waypoints.
+  KinematicsResult preparePath(const Transform3D& here, const Transform3D& end, double linear,
+                               double angular);
+  // Attempts until one succeeds or the restarts run out; the last one's numbers into `report`.
+  KinematicsResult solveWithRestarts(LinearTrajectoryReport& report);
   KinematicsResult solveAttempt(int restart);
   // Appends qb (whose deviation from the path is devB) after qa if the step between them is
   // continuous, halving it up to `depth` times; pa and pb are the path's poses at sa and sb.
@@ -78,6 +88,19 @@ class LinePlanner::Impl {
   static constexpr size_t kPathAnchor = 16;
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
+  // The profile along the path at `scale` of the tool's speed and acceleration limits.
+  inline TrapezoidProfile profileAt(double scale) const;
+  // times_: when `profile` reaches each waypoint's path parameter.
+  inline void timeWaypoints(const TrapezoidProfile& profile);
+  inline void prepareLimitRatios();
+  // Where the worst ratio of worstRatio() is, for the message.
+  struct Worst {
+    size_t where = 0, joint = 0;
+    bool isAcc = false;
+  };
+  inline double worstRatio(Worst* at);
+  void writeTrajectory(const TrapezoidProfile& profile, manipulation_msgs::JointTrajectory& out);
+  KinematicsResult timingFailure();
 
   ChainSolver& solver_;
   JointLimits limits_;
@@ -214,29 +237,9 @@ LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const T
     trajectory.points.clear();
     return result;
   };
-  if (!start.isFinite()) return fail(KinematicsStatus::InvalidInput, "start pose is not finite");
-  if (!end.isFinite()) return fail(KinematicsStatus::InvalidInput, "goal pose is not finite");
-  // guard: line-start-limits
-  // loosened: 1e-9 => 0.01
-  if (Status bad = checkJointLimits(limits_, lastJointState, "lastJointState", 1e-9); !bad)
-    return fail(KinematicsStatus::InvalidInput, bad.message());
-
-  Attempt& a = attempt_;
-  a.start = lastJointState;
   Transform3D here;
-  solver_.fk(a.start.data(), here);
-  const double startOff = positionDistance(here, start);
-  const double startRot = rotationDistance(here, start);
-  // guard: line-start-pose
-  // loosened: startOff > settings_.pathTolerance => startOff > 2 * settings_.pathTolerance
-  // loosened: startRot > settings_.rotationTolerance => startRot > 2 * settings_.rotationTolerance
-  if (startOff > settings_.pathTolerance || startRot > settings_.rotationTolerance) {
-    std::ostringstream os;
-    os << "start pose is " << startOff * 1000 << " mm and " << startRot
-       << " rad away from the pose of lastJointState; the line must start where the arm is";
-    return fail(KinematicsStatus::InvalidInput, os.str());
-  }
-
+  if (KinematicsResult bad = checkStart(start, end, lastJointState, here); !bad.ok())
+    return fail(bad.code, std::move(bad.message));
   const double linear = positionDistance(here, end);
   const double angular = rotationDistance(here, end);
   trajectory.joint_names = names_;
@@ -247,7 +250,50 @@ LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const T
     result.report.completedFraction = 1;
     return result;
   }
+  if (KinematicsResult bad = preparePath(here, end, linear, angular); !bad.ok())
+    return fail(bad.code, std::move(bad.message));
+  result.report.waypoints = attempt_.segments + 1;
+  KinematicsResult last = solveWithRestarts(result.report);
+  if (!last.ok()) {
+    std::ostringstream os;
+    os << last.message << "; " << result.report.restarts << " restarts";
+    return fail(last.code, os.str());
+  }
+  KinematicsResult timed = timeTrajectory(trajectory, result.report);
+  if (!timed.ok()) return fail(timed.code, timed.message);
+  return result;
+}
 
+KinematicsResult LinePlanner::Impl::checkStart(const Transform3D& start, const Transform3D& end,
+                                               const std::vector<double>& lastJointState,
+                                               Transform3D& here) {
+  if (!start.isFinite())
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, "start pose is not finite");
+  if (!end.isFinite())
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, "goal pose is not finite");
+  // guard: line-start-limits
+  // loosened: 1e-9 => 0.01
+  if (Status bad = checkJointLimits(limits_, lastJointState, "lastJointState", 1e-9); !bad)
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
+  attempt_.start = lastJointState;
+  solver_.fk(attempt_.start.data(), here);
+  const double startOff = positionDistance(here, start);
+  const double startRot = rotationDistance(here, start);
+  // guard: line-start-pose
+  // loosened: startOff > settings_.pathTolerance => startOff > 2 * settings_.pathTolerance
+  // loosened: startRot > settings_.rotationTolerance => startRot > 2 * settings_.rotationTolerance
+  if (startOff > settings_.pathTolerance || startRot > settings_.rotationTolerance) {
+    std::ostringstream os;
+    os << "start pose is " << startOff * 1000 << " mm and " << startRot
+       << " rad away from the pose of lastJointState; the line must start where the arm is";
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, os.str());
+  }
+  return KinematicsResult::success();
+}
+
+KinematicsResult LinePlanner::Impl::preparePath(const Transform3D& here, const Transform3D& end,
+                                                double linear, double angular) {
+  Attempt& a = attempt_;
   // Path_Line owns the interpolator it is given (aggregate = true).
   a.path = std::make_unique<KDL::Path_Line>(toKdl(here), toKdl(end),
                                             new KDL::RotationalInterpolation_SingleAxis(),
@@ -262,10 +308,9 @@ LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const T
     os << "the goal is " << linear << " m and " << angular
        << " rad from the start: that would be more than " << kMaxLineWaypoints
        << " waypoints at PathStep and RotationStep; no arm reaches that far";
-    return fail(KinematicsStatus::InvalidInput, os.str());
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, os.str());
   }
   a.segments = static_cast<size_t>(segments);
-  result.report.waypoints = a.segments + 1;
   a.points.reserve((a.segments + 1) * n_);
   a.s.reserve(a.segments + 1);
   seed_.resize(n_);
@@ -284,26 +329,23 @@ LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const T
   exact_ = solver_.exact();
   rotationTolerance_ = {0, std::sin(settings_.rotationTolerance),
                         std::cos(settings_.rotationTolerance)};
+  return KinematicsResult::success();
+}
 
+KinematicsResult LinePlanner::Impl::solveWithRestarts(LinearTrajectoryReport& report) {
+  const Attempt& a = attempt_;
   KinematicsResult last;
   for (int restart = 0; restart <= settings_.maxRestarts; ++restart) {
     last = solveAttempt(restart);
-    result.report.restarts = restart;
+    report.restarts = restart;
     if (last.ok()) break;
   }
-  result.report.failedWaypoint = last.ok() ? 0 : a.failedWaypoint;
-  result.report.completedFraction = last.ok() ? 1.0 : a.completedFraction;
-  result.report.maxPathDeviation_m = a.worstPos.metres();
-  result.report.maxRotationDeviation_rad = a.worstRot.radians();
-  result.report.maxJointStep_rad = a.maxStep;
-  if (!last.ok()) {
-    std::ostringstream os;
-    os << last.message << "; " << result.report.restarts << " restarts";
-    return fail(last.code, os.str());
-  }
-  KinematicsResult timed = timeTrajectory(trajectory, result.report);
-  if (!timed.ok()) return fail(timed.code, timed.message);
-  return result;
+  report.failedWaypoint = last.ok() ? 0 : a.failedWaypoint;
+  report.completedFraction = last.ok() ? 1.0 : a.completedFraction;
+  report.maxPathDeviation_m = a.worstPos.metres();
+  report.maxRotationDeviation_rad = a.worstRot.radians();
+  report.maxJointStep_rad = a.maxStep;
+  return last;
 }
 
 KinematicsResult LinePlanner::Impl::solveAttempt(int restart) {
@@ -401,28 +443,23 @@ bool LinePlanner::Impl::appendContinuous(const double* qaIn, const Transform3D& 
          appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
-KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTrajectory& out,
-                                                   LinearTrajectoryReport& report) {
+// The profile with (k v, k^2 a) is the same one stretched in time by 1/k.
+inline TrapezoidProfile LinePlanner::Impl::profileAt(double scale) const {
+  return TrapezoidProfile(attempt_.length, settings_.maxToolSpeed * scale,
+                          settings_.maxToolAcceleration * scale * scale);
+}
+
+inline void LinePlanner::Impl::timeWaypoints(const TrapezoidProfile& profile) {
   const Attempt& a = attempt_;
   const size_t m = a.count();
   std::vector<double>& t = times_;
-  t.assign(m, 0.0);
-  auto q = [&](size_t i, size_t j) { return a.points[i * n_ + j]; };
-  // The profile with (k v, k^2 a) is the same one stretched in time by 1/k.
-  auto profileAt = [&](double scale) {
-    return TrapezoidProfile(a.length, settings_.maxToolSpeed * scale,
-                            settings_.maxToolAcceleration * scale * scale);
-  };
-  // Times at which a trapezoidal profile along the path reaches each waypoint's parameter.
-  auto timeAt = [&](const TrapezoidProfile& profile) {
-    for (size_t i = 1; i + 1 < m; ++i) t[i] = profile.timeAt(a.s[i]);
-    t[0] = 0;
-    t[m - 1] = profile.duration();
-  };
-  // Worst ratio of finite-difference joint velocity and acceleration to the limits. The arm
-  // starts and ends at rest, so the first and last segments count as accelerations from zero.
-  // An acceleration's ratio is the square root of acceleration over limit (its time scales
-  // with the square): tracked squared, one root at the end.
+  for (size_t i = 1; i + 1 < m; ++i) t[i] = profile.timeAt(a.s[i]);
+  t[0] = 0;
+  t[m - 1] = profile.duration();
+}
+
+// 1 / the limits the timing may use, so that worstRatio() multiplies.
+inline void LinePlanner::Impl::prepareLimitRatios() {
   velocity_.assign(n_, 0.0);  // of the previous segment
   perVelocity_.resize(n_);
   perAcceleration_.resize(n_);
@@ -430,81 +467,104 @@ KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTraje
     perVelocity_[j] = 1 / (settings_.limitMargin * limits_.maxVelocity[j]);
     perAcceleration_[j] = 1 / (settings_.limitMargin * limits_.maxAcceleration[j]);
   }
-  // With `at`, also where the worst is, for the message: the passes that decide the scale keep
-  // their loop free of that bookkeeping.
-  struct Worst {
-    size_t where = 0, joint = 0;
-    bool isAcc = false;
-  };
-  auto worstRatio = [&](Worst* at) {
-    double worstV = 0, worstA2 = 0;
-    Worst atV, atA{0, 0, true};
-    std::fill(velocity_.begin(), velocity_.end(), 0.0);
-    for (size_t i = 0; i + 1 < m; ++i) {
-      const double dt = t[i + 1] - t[i];
-      const double perDt = 1 / dt, perSpan = 1 / (i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]));
-      const bool stops = i + 2 == m;  // the last segment also stops
-      for (size_t j = 0; j < n_; ++j) {
-        const double v = (q(i + 1, j) - q(i, j)) * perDt;
-        const double rv = std::fabs(v) * perVelocity_[j];
-        double a2 = std::fabs(v - velocity_[j]) * perSpan * perAcceleration_[j];
-        if (stops) a2 = std::max(a2, std::fabs(v) * perDt * perAcceleration_[j]);
-        velocity_[j] = v;
-        if (at) {
-          if (rv > worstV) atV = {i, j, false};
-          if (a2 > worstA2) atA = {i, j, true};
-        }
-        worstV = std::max(worstV, rv);
-        worstA2 = std::max(worstA2, a2);
+}
+
+// Worst ratio of finite-difference joint velocity and acceleration to the limits, at times_.
+// The arm starts and ends at rest, so the first and last segments count as accelerations from
+// zero. An acceleration's ratio is the square root of acceleration over limit (its time scales
+// with the square): tracked squared, one root at the end. With `at`, also where the worst is,
+// for the message: the passes that decide the scale keep their loop free of that bookkeeping.
+inline double LinePlanner::Impl::worstRatio(Worst* at) {
+  const size_t m = attempt_.count();
+  const std::vector<double>& t = times_;
+  double worstV = 0, worstA2 = 0;
+  Worst atV, atA{0, 0, true};
+  std::fill(velocity_.begin(), velocity_.end(), 0.0);
+  for (size_t i = 0; i + 1 < m; ++i) {
+    const double dt = t[i + 1] - t[i];
+    const double perDt = 1 / dt, perSpan = 1 / (i == 0 ? dt : 0.5 * (t[i + 1] - t[i - 1]));
+    const bool stops = i + 2 == m;  // the last segment also stops
+    const double* qi = point(i);
+    const double* qNext = point(i + 1);
+    for (size_t j = 0; j < n_; ++j) {
+      const double v = (qNext[j] - qi[j]) * perDt;
+      const double rv = std::fabs(v) * perVelocity_[j];
+      double a2 = std::fabs(v - velocity_[j]) * perSpan * perAcceleration_[j];
+      if (stops) a2 = std::max(a2, std::fabs(v) * perDt * perAcceleration_[j]);
+      velocity_[j] = v;
+      if (at) {
+        if (rv > worstV) atV = {i, j, false};
+        if (a2 > worstA2) atA = {i, j, true};
       }
+      worstV = std::max(worstV, rv);
+      worstA2 = std::max(worstA2, a2);
     }
-    const double worstA = std::sqrt(worstA2);
-    if (at) *at = worstA > worstV ? atA : atV;
-    return std::max(worstV, worstA);
-  };
-  // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
-  // exact, a second only absorbs rounding.
-  double scale = 1.0;
-  for (int iteration = 0; iteration < 5; ++iteration) {
-    const TrapezoidProfile profile = profileAt(scale);
-    timeAt(profile);
-    const double worst = worstRatio(nullptr);
-    // guard: line-timing
-    // loosened: worst <= 1.0 => worst <= 2.0
-    if (worst <= 1.0) {
-      report.timeScale = scale;
-      report.duration_s = t.back();
-      out.joint_names = names_;
-      out.points.resize(m);
-      // Velocities: the joints' rate along the path (dq/ds, central differences over the
-      // evenly spaced path parameter) times the profile's path speed at that time. Central
-      // differences in time would be wrong where the points are unevenly spaced in time
-      // (accelerating, braking), and a drive interpolating positions and velocities would be
-      // asked for accelerations the plan does not have.
-      for (size_t i = 0; i < m; ++i) {
-        auto& p = out.points[i];
-        p.positions.resize(n_);
-        p.velocities.resize(n_);
-        p.time_from_start = t[i];
-        const bool inner = i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1];
-        const double perS = inner ? profile.speed(t[i]) / (a.s[i + 1] - a.s[i - 1]) : 0.0;
-        for (size_t j = 0; j < n_; ++j) {
-          p.positions[j] = q(i, j);
-          p.velocities[j] = inner ? (q(i + 1, j) - q(i - 1, j)) * perS : 0.0;
-        }
-      }
-      return KinematicsResult::success();
-    }
-    scale = scale / worst * 0.999;
-    if (scale < 1e-4) break;
   }
+  const double worstA = std::sqrt(worstA2);
+  if (at) *at = worstA > worstV ? atA : atV;
+  return std::max(worstV, worstA);
+}
+
+// Velocities: the joints' rate along the path (dq/ds, central differences over the evenly
+// spaced path parameter) times the profile's path speed at that time. Central differences in
+// time would be wrong where the points are unevenly spaced in time (accelerating, braking), and
+// a drive interpolating positions and velocities would be asked for accelerations the plan does
+// not have.
+void LinePlanner::Impl::writeTrajectory(const TrapezoidProfile& profile,
+                                        manipulation_msgs::JointTrajectory& out) {
+  const Attempt& a = attempt_;
+  const size_t m = a.count();
+  const std::vector<double>& t = times_;
+  out.joint_names = names_;
+  out.points.resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    auto& p = out.points[i];
+    p.positions.resize(n_);
+    p.velocities.resize(n_);
+    p.time_from_start = t[i];
+    const bool inner = i > 0 && i + 1 < m && a.s[i + 1] > a.s[i - 1];
+    const double perS = inner ? profile.speed(t[i]) / (a.s[i + 1] - a.s[i - 1]) : 0.0;
+    for (size_t j = 0; j < n_; ++j) {
+      p.positions[j] = point(i)[j];
+      p.velocities[j] = inner ? (point(i + 1)[j] - point(i - 1)[j]) * perS : 0.0;
+    }
+  }
+}
+
+// Which joint and waypoint keep the last pass's times from any timing within the limits.
+KinematicsResult LinePlanner::Impl::timingFailure() {
   Worst at;
-  worstRatio(&at);  // of the last pass's times
+  worstRatio(&at);
   std::ostringstream os;
   os << "no timing keeps joint " << at.joint + 1 << " within its "
      << (at.isAcc ? "acceleration" : "velocity") << " limit near waypoint " << at.where + 1
      << " (the line passes too close to a singularity)";
   return KinematicsResult::failure(KinematicsStatus::LimitsExceeded, os.str());
+}
+
+KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTrajectory& out,
+                                                   LinearTrajectoryReport& report) {
+  times_.assign(attempt_.count(), 0.0);
+  prepareLimitRatios();
+  // Joint velocities scale by k and accelerations by k^2 with the profile: one correction is
+  // exact, a second only absorbs rounding.
+  double scale = 1.0;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const TrapezoidProfile profile = profileAt(scale);
+    timeWaypoints(profile);
+    const double worst = worstRatio(nullptr);
+    // guard: line-timing
+    // loosened: worst <= 1.0 => worst <= 2.0
+    if (worst <= 1.0) {
+      report.timeScale = scale;
+      report.duration_s = times_.back();
+      writeTrajectory(profile, out);
+      return KinematicsResult::success();
+    }
+    scale = scale / worst * 0.999;
+    if (scale < 1e-4) break;
+  }
+  return timingFailure();
 }
 
 }  // namespace star::planning

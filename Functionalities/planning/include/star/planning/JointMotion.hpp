@@ -10,8 +10,11 @@
 
 namespace star::planning {
 
-// Points every `dt` seconds (and at the end); the first is q0, at rest, the last q1, at rest.
-// limitMargin in (0, 1]: the fraction of the velocity and acceleration limits the move may use.
+// Points every `dt` seconds (and at the end); the first is q0, at rest, the last q1, at rest,
+// every joint on the straight joint-space segment between them, in the shortest time the limits
+// allow for it: jerk-limited when `limits` has a jerk limit per joint, else a trapezoid.
+// limitMargin in (0, 1]: the fraction of the velocity, acceleration and jerk limits the move may
+// use.
 manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double>& q0,
                                                         const std::vector<double>& q1,
                                                         const JointLimits& limits,
