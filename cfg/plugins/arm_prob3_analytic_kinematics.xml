@@ -14,6 +14,7 @@
   <property name="MaxSubdivisions">4</property>
   <property name="MaxToolSpeed">0.25</property>
   <property name="MaxToolAcceleration">0.5</property>
+  <property name="MaxToolJerk">5</property>
   <property name="LimitMargin">0.8</property>
   <property name="JointAccelerationLimits">2.61799 2.61799 4.36332 3.49066 3.49066 6.98132</property>
   <property name="JointJerkLimits">26.1799 26.1799 43.6332 34.9066 34.9066 69.8132</property>

@@ -2,7 +2,7 @@
 add_executable(bench_kinematics bench_kinematics.cpp)
 target_include_directories(bench_kinematics PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics
   ${KDL_PARSER_INCLUDE_DIR})
-target_link_libraries(bench_kinematics PRIVATE star_interfaces Eigen3::Eigen PkgConfig::KDL
+target_link_libraries(bench_kinematics PRIVATE star_interfaces star_eigen_frames PkgConfig::KDL
   ${KDL_PARSER_LIBRARY} GTest::gmock benchmark::benchmark)
 target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -18,7 +18,7 @@ add_dependencies(bench_ros_bridge myp-sim-node arm_prob3_ros arm_prob3_kinematic
 
 add_executable(bench_collision bench_collision.cpp)
 target_include_directories(bench_collision PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics)
-target_link_libraries(bench_collision PRIVATE star_interfaces Eigen3::Eigen GTest::gmock
+target_link_libraries(bench_collision PRIVATE star_interfaces star_eigen_frames GTest::gmock
   benchmark::benchmark)
 target_compile_definitions(bench_collision PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -36,3 +36,6 @@ target_link_libraries(bench_webview PRIVATE star_framework PkgConfig::CPP_HTTPLI
 target_compile_definitions(bench_webview PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_webview web_view arm_driver arm_prob3_kinematics arm_simulated fcl_collision)
+
+add_executable(bench_trajectory bench_trajectory.cpp)
+target_link_libraries(bench_trajectory PRIVATE star_trajectory benchmark::benchmark)

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <map>
 #include <random>
 
 #include "KinematicsFixture.hpp"
@@ -81,7 +82,7 @@ void ikBench(benchmark::State& state, bool analytic, Ik mode) {
   std::vector<star::Transform3D> poses;
   std::vector<std::vector<double>> seeds;
   for (const auto& q : qs) {
-    poses.push_back(toTransform(prob3ref::fk(q)));
+    poses.push_back(star::fromEigen(prob3ref::fk(q)));
     std::vector<double> s = vec(q);
     for (size_t j = 0; j < 6; ++j)
       s[j] = std::clamp(s[j] + std::uniform_real_distribution<double>(-0.05, 0.05)(rng),
@@ -137,6 +138,7 @@ void lineBench(benchmark::State& state, bool analytic) {
     points = traj.points.size();
     timeScale = r.report.timeScale;
   }
+  state.counters["duration_s"] = traj.duration();
   state.counters["line_m"] = star::positionDistance(l.start, l.goal);
   state.counters["points"] = double(points);
   state.counters["time_scale"] = timeScale;  // below 1: a joint limit slowed the line
@@ -145,6 +147,28 @@ void BM_Line03mKdl(benchmark::State& s) { lineBench(s, false); }
 void BM_Line03mAnalytic(benchmark::State& s) { lineBench(s, true); }
 BENCHMARK(BM_Line03mKdl)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Line03mAnalytic)->Unit(benchmark::kMillisecond);
+
+// The same line timed by the trapezoid (MaxToolJerk 0), beside the jerk-limited rows above: what
+// the S-curve costs the planner (the planner's time, not the motion's: duration_s says that).
+void trapezoidLineBench(benchmark::State& state, const char* pluginName) {
+  static std::map<std::string, LoadedKinematics> loaded;
+  LoadedKinematics& l = loaded[pluginName];
+  if (!l.k) l = loadKinematics(pluginName, {{"MaxToolJerk", "0"}});
+  if (!l.status.ok()) throw std::runtime_error(l.status.message());
+  const BenchLine line = benchLine(*l.k);
+  star::manipulation_msgs::JointTrajectory traj;
+  for (auto _ : state) {
+    const auto r = l.k->computeLinearTrajectory(line.start, line.goal, traj, line.ready);
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
+  }
+  state.counters["duration_s"] = traj.duration();
+}
+void BM_Line03mKdlTrapezoid(benchmark::State& s) { trapezoidLineBench(s, "arm_prob3_kinematics"); }
+void BM_Line03mAnalyticTrapezoid(benchmark::State& s) {
+  trapezoidLineBench(s, "arm_prob3_analytic_kinematics");
+}
+BENCHMARK(BM_Line03mKdlTrapezoid)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Line03mAnalyticTrapezoid)->Unit(benchmark::kMillisecond);
 
 // The IK calls the line needs, alone: the poses of its planned points, solved in turn. The
 // closed form: all branches at every point; KDL: NR_JL seeded with the previous point (warm).

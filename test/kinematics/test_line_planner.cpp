@@ -13,7 +13,7 @@
 
 #include "star/kdl_chain/KdlFrames.hpp"
 #include "star/planning/LinePlanner.hpp"
-#include "star/trajectory/TrapezoidProfile.hpp"
+#include "star/trajectory/RestToRestProfile.hpp"
 
 namespace {
 
@@ -78,32 +78,40 @@ const Transform3D kGoal({0.3, 0.1, 0.0}, Transform3D().rotation());
 // Both ways a solver can be: checked at every point, or exact (points taken as on the path).
 class LinePlannerOnAGantry : public ::testing::TestWithParam<bool> {};
 
-TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByTheTrapezoid) {
-  Gantry g;
-  g.exactAnswers = GetParam();
-  const star::planning::LinePlannerSettings s;  // 1 mm steps, 0.25 m/s, 0.5 m/s^2
-  const Planned p = plan(g, gantryLimits(100, 100), {0, 0, 0}, kGoal, s);
-  ASSERT_TRUE(p.result.ok()) << p.result.message;
-  const double length = std::hypot(0.3, 0.1);
-  const size_t segments = static_cast<size_t>(std::ceil(length / s.pathStep - 1e-9));
-  ASSERT_EQ(p.trajectory.points.size(), segments + 1);
-  EXPECT_EQ(g.calls, static_cast<int>(segments));  // no subdivision, no restart
-  EXPECT_EQ(p.result.report.waypoints, segments + 1);
-  EXPECT_EQ(p.result.report.restarts, 0);
-  EXPECT_EQ(p.result.report.timeScale, 1.0);  // the joints are never the limit here
-  const star::trajectory::TrapezoidProfile profile(length, s.maxToolSpeed, s.maxToolAcceleration);
-  EXPECT_NEAR(p.result.report.duration_s, profile.duration(), 1e-12);
-  for (size_t i = 0; i < p.trajectory.points.size(); ++i) {
-    const auto& point = p.trajectory.points[i];
-    const double along = length * double(i) / double(segments);
-    ASSERT_NEAR(point.positions[0], 0.3 * along / length, 1e-12) << i;
-    ASSERT_NEAR(point.positions[1], 0.1 * along / length, 1e-12) << i;
-    ASSERT_NEAR(point.time_from_start, profile.timeAt(along), 1e-9) << i;
-    // The velocity is the path's direction times the profile's speed (zero at both ends).
-    const double speed = i == 0 || i == segments ? 0.0 : profile.speed(point.time_from_start);
-    ASSERT_NEAR(point.velocities[0], 0.3 / length * speed, 1e-9) << i;
+// Timed by the jerk-limited profile along the path (MaxToolJerk), or by the trapezoid with
+// MaxToolJerk 0.
+TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByThePathProfile) {
+  for (const double jerk : {star::planning::LinePlannerSettings{}.maxToolJerk, 0.0}) {
+    SCOPED_TRACE(jerk > 0 ? "jerk-limited" : "trapezoid");
+    Gantry g;
+    g.exactAnswers = GetParam();
+    star::planning::LinePlannerSettings s;  // 1 mm steps, 0.25 m/s, 0.5 m/s^2, 5 m/s^3
+    s.maxToolJerk = jerk;
+    const Planned p = plan(g, gantryLimits(100, 100), {0, 0, 0}, kGoal, s);
+    ASSERT_TRUE(p.result.ok()) << p.result.message;
+    const double length = std::hypot(0.3, 0.1);
+    const size_t segments = static_cast<size_t>(std::ceil(length / s.pathStep - 1e-9));
+    ASSERT_EQ(p.trajectory.points.size(), segments + 1);
+    EXPECT_EQ(g.calls, static_cast<int>(segments));  // no subdivision, no restart
+    EXPECT_EQ(p.result.report.waypoints, segments + 1);
+    EXPECT_EQ(p.result.report.restarts, 0);
+    EXPECT_EQ(p.result.report.timeScale, 1.0);  // the joints are never the limit here
+    const star::trajectory::RestToRestProfile profile(
+        length, {s.maxToolSpeed, s.maxToolAcceleration, jerk > 0 ? jerk : INFINITY});
+    EXPECT_EQ(profile.jerkLimited(), jerk > 0);
+    EXPECT_NEAR(p.result.report.duration_s, profile.duration(), 1e-12);
+    for (size_t i = 0; i < p.trajectory.points.size(); ++i) {
+      const auto& point = p.trajectory.points[i];
+      const double along = length * double(i) / double(segments);
+      ASSERT_NEAR(point.positions[0], 0.3 * along / length, 1e-12) << i;
+      ASSERT_NEAR(point.positions[1], 0.1 * along / length, 1e-12) << i;
+      ASSERT_NEAR(point.time_from_start, profile.timeAt(along), 1e-9) << i;
+      // The velocity is the path's direction times the profile's speed (zero at both ends).
+      const double speed = i == 0 || i == segments ? 0.0 : profile.speed(point.time_from_start);
+      ASSERT_NEAR(point.velocities[0], 0.3 / length * speed, 1e-9) << i;
+    }
+    EXPECT_LT(p.result.report.maxPathDeviation_m, 1e-12);
   }
-  EXPECT_LT(p.result.report.maxPathDeviation_m, 1e-12);
 }
 
 TEST_P(LinePlannerOnAGantry, SlowsTheLineUntilEveryJointIsWithinWhatItMayUse) {

@@ -5,41 +5,12 @@
 #include <sstream>
 
 #include "star/planning/CollisionCheck.hpp"
-#include "star/trajectory/JerkLimitedProfile.hpp"
-#include "star/trajectory/TrapezoidProfile.hpp"
+#include "star/trajectory/RestToRestProfile.hpp"
 
 namespace star::planning {
 
 using trajectory::AxisLimits;
-using trajectory::AxisState;
-using trajectory::JerkLimitedProfile;
-using trajectory::TrapezoidProfile;
-
-namespace {
-
-// The segment's parameter s, 0 to 1, over time: the jerk-limited profile when every joint has a
-// jerk limit, else the trapezoid.
-class SegmentTiming {
- public:
-  SegmentTiming(const AxisLimits& s, bool jerkLimited)
-      : trapezoid_(1.0, s.velocity, s.acceleration) {
-    jerkLimited_ = jerkLimited && JerkLimitedProfile::restToRest(1.0, s, profile_).ok();
-  }
-  double duration() const { return jerkLimited_ ? profile_.duration() : trapezoid_.duration(); }
-  // s and ds/dt at `time`.
-  std::pair<double, double> at(double time) const {
-    if (!jerkLimited_) return {trapezoid_.position(time), trapezoid_.speed(time)};
-    const AxisState st = profile_.at(time);
-    return {st.position, st.velocity};
-  }
-
- private:
-  TrapezoidProfile trapezoid_;
-  JerkLimitedProfile profile_;
-  bool jerkLimited_ = false;
-};
-
-}  // namespace
+using trajectory::RestToRestProfile;
 
 manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double>& q0,
                                                         const std::vector<double>& q1,
@@ -63,14 +34,16 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
     t.points.push_back({q0, std::vector<double>(q0.size(), 0.0), 0.0});
     return t;
   }
-  const SegmentTiming timing(s, jerkLimited);
+  // No jerk limit: infinite, which the profile takes for the trapezoid.
+  const RestToRestProfile timing(1.0, s);
   const double total = timing.duration();
   const size_t steps = static_cast<size_t>(std::ceil(total / dt));
   t.points.reserve(steps + 1);
   for (size_t i = 0; i <= steps; ++i) {
     const bool last = i == steps;
     const double time = last ? total : static_cast<double>(i) * dt;
-    const auto [at, speed] = last ? std::pair{1.0, 0.0} : timing.at(time);
+    const double at = last ? 1.0 : timing.position(time);
+    const double speed = last ? 0.0 : timing.speed(time);
     manipulation_msgs::JointTrajectoryPoint p;
     p.time_from_start = time;
     p.positions.resize(q0.size());

@@ -5,17 +5,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
 #include "star/kdl_chain/KdlFrames.hpp"
-#include "star/trajectory/TrapezoidProfile.hpp"
+#include "star/trajectory/RestToRestProfile.hpp"
 
 namespace star::planning {
 
 using kinematics::fromKdl;
 using kinematics::toKdl;
-using trajectory::TrapezoidProfile;
+using trajectory::RestToRestProfile;
 
 class LinePlanner::Impl {
  public:
@@ -89,9 +90,9 @@ class LinePlanner::Impl {
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
   // The profile along the path at `scale` of the tool's speed and acceleration limits.
-  inline TrapezoidProfile profileAt(double scale) const;
+  inline RestToRestProfile profileAt(double scale) const;
   // times_: when `profile` reaches each waypoint's path parameter.
-  inline void timeWaypoints(const TrapezoidProfile& profile);
+  inline void timeWaypoints(const RestToRestProfile& profile);
   inline void prepareLimitRatios();
   // Where the worst ratio of worstRatio() is, for the message.
   struct Worst {
@@ -99,7 +100,7 @@ class LinePlanner::Impl {
     bool isAcc = false;
   };
   inline double worstRatio(Worst* at);
-  void writeTrajectory(const TrapezoidProfile& profile, manipulation_msgs::JointTrajectory& out);
+  void writeTrajectory(const RestToRestProfile& profile, manipulation_msgs::JointTrajectory& out);
   KinematicsResult timingFailure();
 
   ChainSolver& solver_;
@@ -443,17 +444,20 @@ bool LinePlanner::Impl::appendContinuous(const double* qaIn, const Transform3D& 
          appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
-// The profile with (k v, k^2 a) is the same one stretched in time by 1/k.
-inline TrapezoidProfile LinePlanner::Impl::profileAt(double scale) const {
-  return TrapezoidProfile(attempt_.length, settings_.maxToolSpeed * scale,
-                          settings_.maxToolAcceleration * scale * scale);
+// The profile with (k v, k^2 a, k^3 j) is the same one stretched in time by 1/k; jerk-limited
+// when MaxToolJerk is > 0.
+inline RestToRestProfile LinePlanner::Impl::profileAt(double scale) const {
+  const double jerk = settings_.maxToolJerk > 0 ? settings_.maxToolJerk * scale * scale * scale
+                                                : std::numeric_limits<double>::infinity();
+  return RestToRestProfile(attempt_.length, {settings_.maxToolSpeed * scale,
+                                             settings_.maxToolAcceleration * scale * scale, jerk});
 }
 
-inline void LinePlanner::Impl::timeWaypoints(const TrapezoidProfile& profile) {
+inline void LinePlanner::Impl::timeWaypoints(const RestToRestProfile& profile) {
   const Attempt& a = attempt_;
   const size_t m = a.count();
   std::vector<double>& t = times_;
-  for (size_t i = 1; i + 1 < m; ++i) t[i] = profile.timeAt(a.s[i]);
+  if (m > 2) profile.timesAt(a.s.data() + 1, m - 2, t.data() + 1);
   t[0] = 0;
   t[m - 1] = profile.duration();
 }
@@ -510,7 +514,7 @@ inline double LinePlanner::Impl::worstRatio(Worst* at) {
 // time would be wrong where the points are unevenly spaced in time (accelerating, braking), and
 // a drive interpolating positions and velocities would be asked for accelerations the plan does
 // not have.
-void LinePlanner::Impl::writeTrajectory(const TrapezoidProfile& profile,
+void LinePlanner::Impl::writeTrajectory(const RestToRestProfile& profile,
                                         manipulation_msgs::JointTrajectory& out) {
   const Attempt& a = attempt_;
   const size_t m = a.count();
@@ -550,7 +554,7 @@ KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTraje
   // exact, a second only absorbs rounding.
   double scale = 1.0;
   for (int iteration = 0; iteration < 5; ++iteration) {
-    const TrapezoidProfile profile = profileAt(scale);
+    const RestToRestProfile profile = profileAt(scale);
     timeWaypoints(profile);
     const double worst = worstRatio(nullptr);
     // guard: line-timing

@@ -149,28 +149,49 @@ AxisState JerkLimitedProfile::at(double t) const {
 }
 
 double JerkLimitedProfile::timeAt(double s) const {
-  if (!(s > starts_[0].position)) return 0;
-  if (!(s < finish_.position)) return end_;
+  double t = 0;
+  timesAt(&s, 1, &t);
+  return t;
+}
+
+void JerkLimitedProfile::timesAt(const double* s, size_t n, double* times) const {
   size_t k = 0;
-  while (k + 1 < 7 && !(starts_[k + 1].position >= s)) ++k;
-  // The position is a cubic in the segment's own time, increasing: Newton's steps from the
-  // linear guess, kept inside the bracket by bisection where a step would leave it.
-  double lo = 0, hi = durations_[k];
-  const AxisState& a = starts_[k];
-  const double span = starts_[k + 1].position - a.position;
-  double t = span > 0 ? hi * (s - a.position) / span : 0;
-  for (int i = 0; i < 60; ++i) {
-    const AxisState at = advance(a, jerks_[k], t);
-    const double err = at.position - s;
-    if (err > 0)
-      hi = t;
-    else
-      lo = t;
-    if (std::fabs(err) <= 1e-15 * std::max(1.0, std::fabs(s)) || hi - lo <= 1e-15 * end_) break;
-    const double next = at.velocity > 0 ? t - err / at.velocity : 0.5 * (lo + hi);
-    t = next > lo && next < hi ? next : 0.5 * (lo + hi);
+  double guess = -1;  // the last answer's time in segment k; < 0: none yet
+  for (size_t i = 0; i < n; ++i) {
+    const double target = s[i];
+    if (!(target > starts_[0].position)) {
+      times[i] = 0;
+      continue;
+    }
+    if (!(target < finish_.position)) {
+      times[i] = end_;
+      continue;
+    }
+    const size_t before = k;
+    while (k + 1 < 7 && !(starts_[k + 1].position >= target)) ++k;
+    if (k != before) guess = -1;
+    // The position is a cubic in the segment's own time, increasing: Newton's steps from the
+    // last answer (or the linear guess), kept inside the bracket by bisection where a step would
+    // leave it.
+    const AxisState& a = starts_[k];
+    double lo = 0, hi = durations_[k];
+    const double span = starts_[k + 1].position - a.position;
+    double t = guess >= 0 ? guess : (span > 0 ? hi * (target - a.position) / span : 0);
+    for (int it = 0; it < 60; ++it) {
+      const AxisState at = advance(a, jerks_[k], t);
+      const double err = at.position - target;
+      if (err > 0)
+        hi = t;
+      else
+        lo = t;
+      if (std::fabs(err) <= 1e-15 * std::max(1.0, std::fabs(target)) || hi - lo <= 1e-15 * end_)
+        break;
+      const double next = at.velocity > 0 ? t - err / at.velocity : 0.5 * (lo + hi);
+      t = next > lo && next < hi ? next : 0.5 * (lo + hi);
+    }
+    guess = t;
+    times[i] = times_[k] + t;
   }
-  return times_[k] + t;
 }
 
 }  // namespace star::trajectory

@@ -24,6 +24,9 @@ struct LinePlannerSettings {
   int maxSubdivisions = 4;            // halvings of a step before it counts as discontinuous
   double maxToolSpeed = 0.25;         // m/s along the path (rotation via eqRadius)
   double maxToolAcceleration = 0.5;   // m/s^2
+  // m/s^3 along the path: the path's time profile is the jerk-limited double S; 0: the trapezoid
+  // (its acceleration steps at each corner).
+  double maxToolJerk = 5.0;
   // Fraction of the joint velocity and acceleration limits a trajectory may use; the rest is
   // headroom for the arm's tracking (a trajectory at 100% cannot be followed with any lag).
   double limitMargin = 0.8;

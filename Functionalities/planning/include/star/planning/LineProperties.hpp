@@ -38,17 +38,21 @@ struct LineProperties {
   VProperty<double> maxToolAcceleration{"MaxToolAcceleration", kDefaults.maxToolAcceleration,
                                         "m/s^2", "tool acceleration along the line",
                                         valid::inRange(1e-4, 50.0)};
-  VProperty<double> limitMargin{"LimitMargin", kDefaults.limitMargin, "",
-                                "fraction of the joint velocity and acceleration limits a planned "
-                                "motion (a line, the driver's joint motion) may use; the rest is "
-                                "headroom for tracking",
-                                valid::inRange(0.05, 1.0)};
+  VProperty<double> maxToolJerk{"MaxToolJerk", kDefaults.maxToolJerk, "m/s^3",
+                                "tool jerk along the line (0: a trapezoid, no jerk limit)",
+                                valid::inRange(0.0, 1000.0)};
+  VProperty<double> limitMargin{
+      "LimitMargin", kDefaults.limitMargin, "",
+      "fraction of the joint velocity, acceleration and jerk limits a planned "
+      "motion (a line, the driver's joint motion) may use; the rest is "
+      "headroom for tracking",
+      valid::inRange(0.05, 1.0)};
 
   void addTo(PropertySet& set) {
     for (PropertyBase* p : std::initializer_list<PropertyBase*>{
              &eqRadius, &pathStep, &rotationStep, &pathTolerance, &rotationTolerance, &maxRestarts,
              &restartPerturbation, &maxSubdivisions, &maxToolSpeed, &maxToolAcceleration,
-             &limitMargin})
+             &maxToolJerk, &limitMargin})
       set.add(*p);
   }
 
@@ -64,6 +68,7 @@ struct LineProperties {
     s.maxSubdivisions = maxSubdivisions();
     s.maxToolSpeed = maxToolSpeed();
     s.maxToolAcceleration = maxToolAcceleration();
+    s.maxToolJerk = maxToolJerk();
     s.limitMargin = limitMargin();
     return s;
   }

@@ -9,6 +9,7 @@
 // arm's gearboxes when a motion starts or stops), this one ramps it. Units are the caller's
 // (m or rad, s). Value types in and out; every refusal is a named ProfileStatus with a message.
 #include <array>
+#include <cstddef>
 #include <string>
 
 namespace star::trajectory {
@@ -57,6 +58,9 @@ class JerkLimitedProfile {
   // For a restToRest profile (position never decreases): the time at which it reaches s, s
   // clamped to [0, distance]. A few Newton steps inside the one segment that holds s.
   double timeAt(double s) const;
+  // timeAt() of n ascending positions into times: each search starts from the last one's segment
+  // and time, so a planner's waypoints cost a step or two of Newton each.
+  void timesAt(const double* s, size_t n, double* times) const;
   // The segments' durations (s), in order: jerk up, hold, jerk down, cruise, and the same braking.
   const std::array<double, 7>& segmentDurations() const { return durations_; }
 

@@ -1,0 +1,88 @@
+// Timing a six-joint JOINT motion: the time to compute the phase-synchronised profile of the
+// joint-space segment (each joint's limits over its distance, the tightest of them, the profile),
+// jerk-limited beside the trapezoid in the same run; and sampling it, as a planner does at every
+// point. Run: build/bin/bench_trajectory (docs/performance.md).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+
+#include "star/trajectory/JerkLimitedProfile.hpp"
+#include "star/trajectory/TrapezoidProfile.hpp"
+
+namespace {
+
+using star::trajectory::AxisLimits;
+using star::trajectory::JerkLimitedProfile;
+using star::trajectory::TrapezoidProfile;
+
+// The P-Rob 3's joint limits (rad/s, rad/s^2, rad/s^3), LimitMargin 0.8 applied.
+constexpr std::array<double, 6> kVelocity = {1.396, 1.396, 1.955, 2.234, 2.234, 2.234};
+constexpr std::array<double, 6> kAcceleration = {2.094, 2.094, 3.491, 2.793, 2.793, 5.585};
+constexpr std::array<double, 6> kJerk = {20.94, 20.94, 34.91, 27.93, 27.93, 55.85};
+
+// 1024 random moves of the six joints (up to 2 rad each), so that no branch is always taken.
+const std::vector<std::array<double, 6>>& moves() {
+  static const std::vector<std::array<double, 6>> all = [] {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-2, 2);
+    std::vector<std::array<double, 6>> out(1024);
+    for (auto& m : out)
+      for (double& d : m) d = u(rng);
+    return out;
+  }();
+  return all;
+}
+
+// The segment parameter's limits: the tightest joint's, over its distance.
+AxisLimits segmentLimits(const std::array<double, 6>& d) {
+  AxisLimits s{INFINITY, INFINITY, INFINITY};
+  for (size_t j = 0; j < 6; ++j) {
+    const double a = std::fabs(d[j]);
+    if (a < 1e-12) continue;
+    s.velocity = std::min(s.velocity, kVelocity[j] / a);
+    s.acceleration = std::min(s.acceleration, kAcceleration[j] / a);
+    s.jerk = std::min(s.jerk, kJerk[j] / a);
+  }
+  return s;
+}
+
+void BM_JointMotionTrapezoid(benchmark::State& state) {
+  size_t i = 0;
+  for (auto _ : state) {
+    const AxisLimits s = segmentLimits(moves()[i++ & 1023]);
+    const TrapezoidProfile p(1.0, s.velocity, s.acceleration);
+    benchmark::DoNotOptimize(p.duration());
+  }
+}
+BENCHMARK(BM_JointMotionTrapezoid);
+
+void BM_JointMotionJerkLimited(benchmark::State& state) {
+  size_t i = 0;
+  JerkLimitedProfile p;
+  for (auto _ : state) {
+    const AxisLimits s = segmentLimits(moves()[i++ & 1023]);
+    if (!JerkLimitedProfile::restToRest(1.0, s, p).ok()) state.SkipWithError("refused");
+    benchmark::DoNotOptimize(p.duration());
+  }
+}
+BENCHMARK(BM_JointMotionJerkLimited);
+
+// One sample of the profile (position, velocity, acceleration, jerk) at a random time.
+void BM_JerkLimitedSample(benchmark::State& state) {
+  JerkLimitedProfile p;
+  JerkLimitedProfile::restToRest(1.0, segmentLimits(moves()[0]), p);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0, p.duration());
+  std::vector<double> times(1024);
+  for (double& t : times) t = u(rng);
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(p.at(times[i++ & 1023]));
+}
+BENCHMARK(BM_JerkLimitedSample);
+
+}  // namespace
+
+BENCHMARK_MAIN();
