@@ -73,6 +73,29 @@ test('Plan shows the path and the arm does not move; Execute runs it to the goal
   assert.equal(seen.inside, seen.points, `${seen.points - seen.inside} points of the line are off the screen`);
   assert.ok(seen.onLine >= 0.95 * seen.points, `the line shows at ${seen.onLine} of its ${seen.points} points`);
   assert.ok(distance(planned.plan.tcp_path.at(-1), [GOAL.x, GOAL.y, GOAL.z]) < 0.001);
+  // Before Execute, the plan's joint velocities and accelerations are plotted: every point, the
+  // peaks those of the plan's own points (within the P-Rob 3's limits), drawn on the page.
+  const plotted = await page.evaluate(() => {
+    const shown = window.starView.planPlots.shown;
+    const inked = id => {
+      const c = document.querySelector(`#${id} canvas`);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && (d[i] !== d[i + 1] || d[i + 1] !== d[i + 2])) n++;
+      return n;
+    };
+    return { ...shown, velocityInk: inked('plot-plan-velocities'), accelerationInk: inked('plot-plan-accelerations') };
+  });
+  const points = planned.plan.trajectory.points;
+  assert.equal(plotted.points, points.length);
+  const VELOCITY = [1.74533, 1.74533, 2.44346, 2.79253, 2.79253, 2.79253];
+  const ACCELERATION = [2.61799, 2.61799, 4.36332, 3.49066, 3.49066, 6.98132];
+  plotted.maxVelocity.forEach((v, j) => assert.ok(v <= VELOCITY[j], `joint ${j + 1}: ${v} rad/s plotted`));
+  plotted.maxAcceleration.forEach((a, j) => assert.ok(a <= ACCELERATION[j], `joint ${j + 1}: ${a} rad/s² plotted`));
+  assert.ok(Math.max(...plotted.maxVelocity) > 0.05, `peaks ${plotted.maxVelocity}`);
+  assert.ok(plotted.velocityInk > 200 && plotted.accelerationInk > 200,
+    `${plotted.velocityInk} and ${plotted.accelerationInk} coloured pixels in the plan's plots`);
+  await page.screenshot({ path: path.join(web.OUTPUT_DIR, 'webview-plan.png'), fullPage: true });
   await web.sleep(1500);
   assert.ok(maxDiff(await web.serverJoints(ctx.deployment.base), before) < 1e-9, 'the arm moved on Plan');
   assert.equal(await page.$eval('#status', el => el.dataset.state), 'idle');

@@ -56,3 +56,47 @@ export class JointPlots {
     this.velocities.setData([t, ...this.v]);
   }
 }
+
+// The planned motion's joint velocities and accelerations over its time, shown with the plan,
+// before Execute: what the arm will be asked for. Accelerations are the points' velocity
+// differences over their time steps (what the driver's setpoints will change by).
+export class PlanPlots {
+  constructor(velocitiesEl, accelerationsEl, jointNames) {
+    const make = (el, unit) => new uPlot({
+      width: el.clientWidth || 400, height: 150,
+      legend: { show: true },
+      scales: { x: { time: false } },
+      axes: [{ label: 's' }, { label: unit, size: 50 }],
+      series: [{ label: 't' }, ...jointNames.map((n, i) => ({
+        label: `${i + 1}`, stroke: COLORS[i % COLORS.length], width: 1.5,
+      }))],
+    }, [[], ...jointNames.map(() => [])], el);
+    this.joints = jointNames.length;
+    this.velocities = make(velocitiesEl, 'rad/s');
+    this.accelerations = make(accelerationsEl, 'rad/s²');
+    this.shown = { points: 0, maxVelocity: [], maxAcceleration: [] };
+  }
+
+  destroy() {
+    this.velocities.destroy();
+    this.accelerations.destroy();
+  }
+
+  // points: [{t, q, v}] as the plan carries them.
+  show(points) {
+    const ok = Array.isArray(points) && points.every(p =>
+      Number.isFinite(p.t) && Array.isArray(p.v) && p.v.length === this.joints);
+    const pts = ok ? points : [];
+    const t = pts.map(p => p.t);
+    const v = [...Array(this.joints).keys()].map(j => pts.map(p => p.v[j]));
+    const a = v.map(vj => vj.map((x, i) => {
+      if (i === 0) return 0;
+      const dt = t[i] - t[i - 1];
+      return dt > 0 ? (x - vj[i - 1]) / dt : 0;
+    }));
+    this.velocities.setData([t, ...v]);
+    this.accelerations.setData([t, ...a]);
+    const peak = s => s.map(xs => xs.reduce((m, x) => Math.max(m, Math.abs(x)), 0));
+    this.shown = { points: pts.length, maxVelocity: peak(v), maxAcceleration: peak(a) };
+  }
+}

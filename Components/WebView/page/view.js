@@ -2,7 +2,7 @@
 // Plan, Execute, Stop and Recover. The token comes with the URL (?token=...), like Jupyter's; it
 // is kept for this tab and taken out of the address bar.
 import { Scene3D } from './scene3d.js';
-import { JointPlots } from './plots.js';
+import { JointPlots, PlanPlots } from './plots.js';
 
 const $ = id => document.getElementById(id);
 
@@ -31,6 +31,7 @@ const view = {
   v: null,           // and velocities
   status: null,      // the arm's own last state (an arm_status that is not a refusal)
   plan: null,        // the plan shown
+  planPlots: null,   // its joint velocities and accelerations (PlanPlots)
   myPlanId: 0,       // the last plan this page asked for
   myIds: new Set(),  // every command this page sent
   moved: new Set(),  // commands that went to the arm (a trajectory or a motion was seen)
@@ -190,6 +191,7 @@ function showPlan(p) {
   const goal = p.goal && isPoint(p.goal.xyz) && isPoint(p.goal.rpy) ? p.goal : null;
   view.scene.showPlan(p.tcp_path, goal);
   const t = p.trajectory;
+  if (view.planPlots) view.planPlots.show(t.points);
   $('plan-info').textContent =
     `plan ${p.id}: ${t.straight_line ? 'line' : 'joint motion'}, ${t.points.length} points, ` +
     `${fixed(t.duration_s, 2)} s` + (p.awaiting_execute ? ', not executed yet' : '');
@@ -443,6 +445,9 @@ async function loadModel() {
     });
     if (view.plots) view.plots.destroy();
     view.plots = new JointPlots($('plot-positions'), $('plot-velocities'), view.joints.map(j => j.name));
+    if (view.planPlots) view.planPlots.destroy();
+    view.planPlots = new PlanPlots($('plot-plan-velocities'), $('plot-plan-accelerations'),
+      view.joints.map(j => j.name));
     if (view.urdfLoads++) log('the URDF has changed: the arm is drawn from the new one');
   }
   if (scene !== view.sceneText) {
