@@ -53,7 +53,7 @@ depends_on libtinyxml2-dev && fail "Depends names libtinyxml2-dev, which no inst
 dpkg-deb -c "$deb" | sed -E 's/^([^ ]+ +){5}//; s/ -> .*//' >"$tmp/files"
 for f in ./usr/bin/star-deploy ./usr/bin/star-kinematics ./usr/bin/myp-sim-node \
   ./usr/lib/libstar_framework.so ./usr/lib/libstar_interfaces.so ./usr/lib/libstar_kdl_chain.so \
-  ./usr/lib/libstar_planning.so ./usr/lib/libstar_trajectory.so \
+  ./usr/lib/libstar_planning.so ./usr/lib/libstar_trajectory.so ./usr/lib/libstar_probes.so \
   ./usr/lib/star/libarm_driver.so ./usr/lib/star/libtool_input.so ./usr/lib/star/libarm_prob3_kinematics.so \
   ./usr/lib/star/libfcl_collision.so ./usr/lib/star/libstar_transport_ros.so \
   ./usr/include/star/Component.hpp ./usr/include/star/ArmKinematicsInterface.hpp \
