@@ -59,7 +59,9 @@ Status guard(Step step, State now, const std::string& component) {
 
 }  // namespace
 
-StarComponent::StarComponent() : configurator_(std::make_unique<detail::Configurator>(*this)) {}
+StarComponent::StarComponent()
+    : configurator_(std::make_unique<detail::Configurator>(
+          detail::ConfigTarget{name_, properties_, activities_})) {}
 
 StarComponent::~StarComponent() = default;
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <sstream>
 
-#include "star/Component.hpp"
 #include "star/PluginSetup.hpp"
 #include "star/Runtime.hpp"
 #include "star/XmlFile.hpp"
@@ -246,12 +245,12 @@ void recordReload(ComponentConfig& applied, const ComponentConfig& next) {
 
 Status Configurator::apply(const ComponentConfig& cfgIn, const std::vector<Override>& overrides,
                            Runtime& runtime) {
-  if (Status s = checkCfgName(cfgIn, component_.name()); !s) return s;
-  auto cfg = withOverrides(cfgIn, overrides, component_.name(), component_.activities());
+  if (Status s = checkCfgName(cfgIn, target_.name); !s) return s;
+  auto cfg = withOverrides(cfgIn, overrides, target_.name, target_.activities);
   if (!cfg) return cfg.status();
   runtime_ = &runtime;
-  for (PropertyBase* p : component_.properties().all()) p->resetToDefault();
-  for (VariantActivity* a : component_.activities())
+  for (PropertyBase* p : target_.properties.all()) p->resetToDefault();
+  for (VariantActivity* a : target_.activities)
     for (PropertyBase* p : a->properties().all()) p->resetToDefault();
   Status s = applyEntries(cfg.value());
   if (s) s = makeFunctionalities(cfg.value());
@@ -265,15 +264,15 @@ Status Configurator::apply(const ComponentConfig& cfgIn, const std::vector<Overr
 }
 
 std::string Configurator::propertyElsewhere(const ComponentConfig& cfg) const {
-  const PropertySet& own = component_.properties();
-  const std::string& component = component_.name();
+  const PropertySet& own = target_.properties;
+  const std::string& component = target_.name;
   for (const PropertyEntry& e : cfg.properties) {
     if (own.find(e.name)) continue;
     std::vector<std::string> paths;
     auto add = [&paths](std::string path) {
       if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
     };
-    for (VariantActivity* a : component_.activities()) {
+    for (VariantActivity* a : target_.activities) {
       if (a->properties().find(e.name)) add(component + "." + a->name() + "." + e.name);
       for (FunctionalitySlot* f : a->functionalities()) {
         // The plugin the cfg names, made but not set up (its constructor registers its
@@ -293,9 +292,9 @@ std::string Configurator::propertyElsewhere(const ComponentConfig& cfg) const {
 }
 
 Status Configurator::applyEntries(const ComponentConfig& cfg) {
-  const std::string& name = component_.name();
-  const std::vector<VariantActivity*>& activities = component_.activities();
-  PropertySet& properties = component_.properties();
+  const std::string& name = target_.name;
+  const std::vector<VariantActivity*>& activities = target_.activities;
+  PropertySet& properties = target_.properties;
   if (Status s = applyProperties(properties, cfg.properties, "component '" + name + "'"); !s)
     return Status::Failure(s.message() + propertyElsewhere(cfg));
   if (Status s = checkRequired(properties, "component '" + name + "'", cfg.source); !s) return s;
@@ -330,7 +329,7 @@ Status Configurator::applyEntries(const ComponentConfig& cfg) {
 Expected<std::shared_ptr<void>> Configurator::make(
     FunctionalitySlot& slot, const std::string& plugin, const Source& pluginSource,
     const std::vector<const FunctionalityEntry*>& entries) {
-  const std::string where = component_.name() + "." + slot.name();
+  const std::string where = target_.name + "." + slot.name();
   auto raw = runtime_->plugins().createRaw(plugin, slot.interfaceName());
   if (!raw)
     return Status::Failure(pluginSource.text() + ": functionality " + where + ": " + raw.message());
@@ -346,7 +345,7 @@ Expected<std::shared_ptr<void>> Configurator::make(
 }
 
 Status Configurator::makeFunctionalities(const ComponentConfig& cfg) {
-  for (VariantActivity* a : component_.activities()) {
+  for (VariantActivity* a : target_.activities) {
     for (FunctionalitySlot* slot : a->functionalities()) {
       const SlotConfig sc = slotConfig(cfg, *a, *slot);
       auto made = make(*slot, sc.plugin, sc.pluginSource, sc.entries);
@@ -361,7 +360,7 @@ Status Configurator::makeFunctionalities(const ComponentConfig& cfg) {
 
 Status Configurator::connectPorts(const ComponentConfig& cfg) {
   Runtime& runtime = *runtime_;
-  for (VariantActivity* a : component_.activities()) {
+  for (VariantActivity* a : target_.activities) {
     for (PortBase* p : a->ports()) {
       p->setPath(a->path() + "." + p->name());
       const Expected<Transport*> found = runtime.transport(p->transport());
@@ -402,7 +401,7 @@ void Configurator::release() {
         runtime_->inProcess().disconnect(*p);
     }
   connected_.clear();
-  for (VariantActivity* a : component_.activities())
+  for (VariantActivity* a : target_.activities)
     for (FunctionalitySlot* f : a->functionalities()) f->reset();
   applied_ = ComponentConfig{};
   runtime_ = nullptr;
@@ -418,7 +417,7 @@ Expected<Configurator::Offered> Configurator::offerSwap(const FunctionalityEntry
     std::shared_ptr<void> raw;
   };
   std::vector<Made> made;
-  for (VariantActivity* a : component_.activities()) {
+  for (VariantActivity* a : target_.activities) {
     if (!activity.empty() && a->name() != activity) continue;
     FunctionalitySlot* slot = a->findFunctionality(entry.name);
     if (!slot) continue;
@@ -431,7 +430,7 @@ Expected<Configurator::Offered> Configurator::offerSwap(const FunctionalityEntry
     made.push_back({slot, plugin, raw.value()});
   }
   if (made.empty())
-    return Status::Failure(entry.source.text() + ": component '" + component_.name() +
+    return Status::Failure(entry.source.text() + ": component '" + target_.name +
                            "' has no functionality '" + entry.name + "'");
   for (Made& m : made) {
     m.slot->setInputs(inputsOf(*m.slot->as(m.raw)));
@@ -445,11 +444,11 @@ Status Configurator::reload(
     const std::function<bool(const std::string&)>& swappable,
     const std::function<Status(const FunctionalityEntry&, const std::string&)>& swap,
     std::vector<std::string>& needRestart) {
-  if (Status s = checkCfgName(cfg, component_.name()); !s) return s;
-  auto next = withOverrides(cfg, overrides, component_.name(), component_.activities());
+  if (Status s = checkCfgName(cfg, target_.name); !s) return s;
+  auto next = withOverrides(cfg, overrides, target_.name, target_.activities);
   if (!next) return next.status();
   const ReloadPlan plan =
-      planReload(applied_, next.value(), component_.name(), component_.activities(), swappable);
+      planReload(applied_, next.value(), target_.name, target_.activities, swappable);
   for (const ReloadPlan::Swap& s : plan.swaps)
     if (Status done = swap(s.entry, s.activity); !done) return done;
   needRestart.insert(needRestart.end(), plan.needRestart.begin(), plan.needRestart.end());

@@ -14,9 +14,16 @@
 
 namespace star {
 
-class StarComponent;
-
 namespace detail {
+
+// What the engine configures: a component's name, its own properties and its activities (which
+// hold the functionality slots and the ports), and nothing else of it. References into the
+// component, which is named only after it is made.
+struct ConfigTarget {
+  const std::string& name;
+  PropertySet& properties;
+  const std::vector<VariantActivity*>& activities;
+};
 
 // Every property of `set` that must be given is. `where` is the element the property belongs
 // in (the component's, the activity's or the functionality's), so that the error points at
@@ -76,7 +83,7 @@ void recordReload(ComponentConfig& applied, const ComponentConfig& next);
 // The engine's state for one component: what it applied and which ports it connected.
 class Configurator {
  public:
-  explicit Configurator(StarComponent& component) : component_(component) {}
+  explicit Configurator(ConfigTarget target) : target_(target) {}
   Configurator(const Configurator&) = delete;
   Configurator& operator=(const Configurator&) = delete;
 
@@ -116,7 +123,7 @@ class Configurator {
                                        const Source& pluginSource,
                                        const std::vector<const FunctionalityEntry*>& entries);
 
-  StarComponent& component_;
+  ConfigTarget target_;
   Runtime* runtime_ = nullptr;
   std::vector<PortBase*> connected_;
   ComponentConfig applied_;  // overrides included, for reload
