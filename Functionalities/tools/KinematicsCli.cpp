@@ -18,6 +18,7 @@
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
+#include "star/JointLimits.hpp"
 #include "star/PluginSetup.hpp"
 
 namespace star::tools {
@@ -144,7 +145,7 @@ class Cli {
     const JointLimits& l = k_.limits();
     std::ostringstream warning;
     for (size_t j = 0; j < q.size() && j < l.lower.size(); ++j) {
-      if (q[j] >= l.lower[j] && q[j] <= l.upper[j]) continue;
+      if (l.contains(j, q[j])) continue;
       const std::string& name = j < k_.jointNames().size() ? k_.jointNames()[j] : "";
       outside.push_back(
           {{"joint", name}, {"value", q[j]}, {"lower", l.lower[j]}, {"upper", l.upper[j]}});
@@ -232,10 +233,8 @@ class Cli {
       if (!numbers(line, v, why)) {
         out = failure(why);
       } else if (isFk) {
-        out = v.size() == k_.jointCount()
-                  ? fk(v)
-                  : failure("fk needs " + std::to_string(k_.jointCount()) + " joint values, got " +
-                            std::to_string(v.size()));
+        const Status bad = checkJointValues(v, n, "fk");
+        out = bad.ok() ? fk(v) : failure(bad.message());
       } else if (v.size() == 6 || v.size() == 6 + n) {
         const bool own = v.size() == 6 + n;
         out = ik(std::vector<double>(v.begin(), v.begin() + 6),
@@ -254,10 +253,8 @@ class Cli {
 
   int line(const std::vector<double>& from, const std::vector<double>& to, const std::string& csv) {
     const size_t n = k_.jointCount();
-    if (from.size() != n) return usage("--from needs " + std::to_string(n) + " joint values");
+    if (Status bad = checkJointValues(from, n, "--from"); !bad) return usage(bad.message());
     if (to.size() != 6) return usage("--to needs X Y Z ROLL PITCH YAW");
-    for (double v : from)
-      if (!std::isfinite(v)) return usage("--from: values must be finite");
     for (double v : to)
       if (!std::isfinite(v)) return usage("--to: values must be finite");
     // The output file first: a line that cannot be written is one error, not a result
@@ -398,8 +395,8 @@ Status readOptions(Request& r, size_t joints) {
     for (const std::string& t : *text) joined += t + " ";
     if (!numbers(joined, *values, why)) return Status::Failure(std::string(name) + ": " + why);
   }
-  if (!r.seed.empty() && r.seed.size() != joints)
-    return Status::Failure("--seed needs " + std::to_string(joints) + " joint values");
+  if (!r.seed.empty())
+    if (Status bad = checkJointValues(r.seed, joints, "--seed"); !bad) return bad;
   if (r.line->parsed() && r.line->count("--csv") > 0 && r.csv.empty())
     return Status::Failure("--csv: the file name is empty");
   return Status::Ok();
@@ -450,7 +447,7 @@ int answer(const Request& r, ArmKinematicsInterface& k, CollisionInterface* c, s
     if (r.fkArgs.size() == 1 && r.fkArgs[0] == "-") return cli.batch(in, true);
     std::vector<double> q;
     if (!parseArgs(r.fkArgs, q)) return cli.usage(why);
-    if (q.size() != n) return cli.usage("fk needs " + std::to_string(n) + " joint values");
+    if (Status bad = checkJointValues(q, n, "fk"); !bad) return cli.usage(bad.message());
     json a = cli.fk(q);
     out << text(a) << std::endl;
     return failed(a) ? 1 : 0;
@@ -467,7 +464,7 @@ int answer(const Request& r, ArmKinematicsInterface& k, CollisionInterface* c, s
   if (r.check->parsed()) {
     std::vector<double> q;
     if (!parseArgs(r.checkArgs, q)) return cli.usage(why);
-    if (q.size() != n) return cli.usage("check needs " + std::to_string(n) + " joint values");
+    if (Status bad = checkJointValues(q, n, "check"); !bad) return cli.usage(bad.message());
     return cli.check(q);
   }
   return cli.line(r.from, r.to, r.csv);

@@ -72,4 +72,4 @@ add_library(star_transport_ros MODULE RosTransport.cpp)
 target_link_libraries(star_transport_ros PRIVATE star_interfaces star_ros_common
   star_manipulation_msgs
   PkgConfig::SENSOR_MSGS PkgConfig::TRAJECTORY_MSGS PkgConfig::NAV_MSGS
-  PkgConfig::VISUALIZATION_MSGS Eigen3::Eigen)  # Eigen: pose and quaternion conversions
+  PkgConfig::VISUALIZATION_MSGS star_eigen_frames)  # Eigen: pose and quaternion conversions

@@ -19,8 +19,6 @@
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include <Eigen/Geometry>
-
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -33,6 +31,7 @@
 
 #include "star/Plugin.hpp"
 #include "star/Topic.hpp"
+#include "star/eigen/EigenFrames.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
@@ -55,10 +54,7 @@ geometry_msgs::Pose toRos(const Transform3D& t) {
   p.position.x = t.position()[0];
   p.position.y = t.position()[1];
   p.position.z = t.position()[2];
-  Eigen::Matrix3d m;
-  m << t.r(0, 0), t.r(0, 1), t.r(0, 2), t.r(1, 0), t.r(1, 1), t.r(1, 2), t.r(2, 0), t.r(2, 1),
-      t.r(2, 2);
-  const Eigen::Quaterniond q(m);
+  const Eigen::Quaterniond q(eigenRotation(t));
   p.orientation.w = q.w(), p.orientation.x = q.x(), p.orientation.y = q.y(),
   p.orientation.z = q.z();
   return p;
@@ -74,10 +70,7 @@ Transform3D fromRos(const geometry_msgs::Pose& p) {
     q.coeffs() /= n;
   else
     q.coeffs().setConstant(std::nan(""));
-  const Eigen::Matrix3d m = q.toRotationMatrix();
-  return Transform3D(
-      {p.position.x, p.position.y, p.position.z},
-      {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)});
+  return fromEigen({p.position.x, p.position.y, p.position.z}, q.toRotationMatrix());
 }
 
 // Stamps of received samples are the local steady clock at arrival (the RealtimeClock's time

@@ -3,7 +3,7 @@
 add_executable(collision_tests test_collision_plugin.cpp test_collision_driver.cpp)
 target_include_directories(collision_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/component)
-target_link_libraries(collision_tests PRIVATE star_interfaces Eigen3::Eigen
+target_link_libraries(collision_tests PRIVATE star_interfaces star_eigen_frames
   nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
 target_compile_definitions(collision_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
@@ -20,7 +20,7 @@ list(APPEND STAR_COLLISION_TESTS collision_alloc_test)
 add_executable(collision_alloc_test test_collision_alloc.cpp)
 target_include_directories(collision_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics)
-target_link_libraries(collision_alloc_test PRIVATE star_interfaces Eigen3::Eigen GTest::gmock
+target_link_libraries(collision_alloc_test PRIVATE star_interfaces star_eigen_frames GTest::gmock
   GTest::gtest_main)
 target_compile_definitions(collision_alloc_test PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"

@@ -94,7 +94,7 @@ TEST(CollisionPlugin, AToolBelowTheTableCollidesWithTheTable) {
   ASSERT_TRUE(loaded.status.ok()) << loaded.status.message();
   star::CollisionInterface& c = *loaded.c;
   const Eigen::Isometry3d under =
-      toIsometry(star::Transform3D::fromXYZRPY(0.5, 0, -0.15, M_PI, 0, M_PI));
+      star::toEigen(star::Transform3D::fromXYZRPY(0.5, 0, -0.15, M_PI, 0, M_PI));
   int solutions = 0;
   for (bool shoulder : {false, true})
     for (bool elbow : {false, true})

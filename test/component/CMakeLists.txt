@@ -1,7 +1,7 @@
 add_executable(component_tests test_arm_driver.cpp test_deployment.cpp test_plan_execute.cpp)
 target_include_directories(component_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
-target_link_libraries(component_tests PRIVATE star_interfaces Eigen3::Eigen
+target_link_libraries(component_tests PRIVATE star_interfaces star_eigen_frames
   nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
 target_compile_definitions(component_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
@@ -19,7 +19,7 @@ gtest_discover_tests(component_tests
 add_executable(fault_tests test_faults.cpp)
 target_include_directories(fault_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/common)
-target_link_libraries(fault_tests PRIVATE star_interfaces Eigen3::Eigen
+target_link_libraries(fault_tests PRIVATE star_interfaces star_eigen_frames
   nlohmann_json::nlohmann_json GTest::gmock GTest::gtest_main)
 target_compile_definitions(fault_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"

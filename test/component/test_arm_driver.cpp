@@ -97,7 +97,7 @@ ArmStatus runRandomLine(DriverRig& rig, Q& q, std::mt19937& rng, double maxLen,
   const Eigen::Isometry3d start = prob3ref::fk(q);
   const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.03, maxLen);
   const size_t from = rig.setpoints.size();
-  auto done = rig.waitFor(rig.send(toTransform(goal)));
+  auto done = rig.waitFor(rig.send(star::fromEigen(goal)));
   if (!done) {
     ADD_FAILURE() << label << ": no answer";
     return {};
@@ -214,7 +214,7 @@ TEST(ArmDriver, JointMotionReachesTheTargetWithinLimits) {
   for (int i = 0; i < 5; ++i) {
     const Eigen::Isometry3d goal = randomGoalFrom(q, rng, 0.05, 0.3);
     const size_t from = rig.setpoints.size();
-    auto done = rig.waitFor(rig.send(toTransform(goal), ToolMotionCommand::Motion::Joint));
+    auto done = rig.waitFor(rig.send(star::fromEigen(goal), ToolMotionCommand::Motion::Joint));
     ASSERT_TRUE(done.has_value());
     ASSERT_EQ(done->state, ArmStatus::State::Done) << done->reason;
     const Eigen::Isometry3d reached = prob3ref::fk(arr(done->joints));
@@ -329,7 +329,8 @@ TEST(ArmDriver, BadArmInterfaceConfigurationStopsBeforeStart) {
   ASSERT_TRUE(rig.driver->start().ok());
   rig.step(0.05);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
-  EXPECT_THAT(rig.driver->error().message(), HasSubstr("InitialJointPositions has 3 values"));
+  EXPECT_THAT(rig.driver->error().message(),
+              HasSubstr("InitialJointPositions: 3 joint values for a 6-joint arm"));
   EXPECT_TRUE(rig.setpoints.empty());
   DriverRig missing;
   star::Status m =

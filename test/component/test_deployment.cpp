@@ -177,7 +177,7 @@ TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
           collref::lineClearOfTableAndBase(q, goal))  // the driver refuses collisions
         break;
     }
-    auto done = rig.waitFor(rig.send(toTransform(goal)));
+    auto done = rig.waitFor(rig.send(star::fromEigen(goal)));
     ASSERT_TRUE(done.has_value()) << "goal " << i;
     ASSERT_EQ(done->state, ArmStatus::State::Done) << "goal " << i << ": " << done->reason;
     const Eigen::Isometry3d at = prob3ref::fk(arr(done->joints));

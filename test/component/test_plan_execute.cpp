@@ -109,15 +109,15 @@ TEST(PlanExecute, PlanOnlyPublishesThePlanAndNothingMoves) {
   // The tcp path is the forward kinematics of the joint points, from where the tool is to the
   // goal, along the line.
   for (size_t i = 0; i < p->tcp_path.size(); ++i)
-    EXPECT_LT((toIsometry(p->tcp_path[i]).translation() -
+    EXPECT_LT((star::toEigen(p->tcp_path[i]).translation() -
                prob3ref::fk(arr(p->trajectory.points[i].positions)).translation())
                   .norm(),
               1e-6)
         << i;
   EXPECT_LT(star::positionDistance(p->tcp_path.back(), kGoalA), 0.001);
-  EXPECT_LT(
-      star::positionDistance(p->tcp_path.front(), toTransform(prob3ref::fk(arr(before.positions)))),
-      0.001);
+  EXPECT_LT(star::positionDistance(p->tcp_path.front(),
+                                   star::fromEigen(prob3ref::fk(arr(before.positions)))),
+            0.001);
   EXPECT_TRUE(rig.sent.empty()) << "a plan-only command sent a trajectory";
   EXPECT_TRUE(rig.setpoints.empty()) << "the arm was moved";
   EXPECT_EQ(rig.jointState().positions, before.positions);
@@ -268,7 +268,7 @@ TEST(PlanExecute, AGoalWhereTheToolAlreadyIsIsRefusedAsNoMotion) {
   PlanRig rig;
   ASSERT_TRUE(rig.configure().ok());
   ASSERT_TRUE(rig.start().ok());
-  const Transform3D here = toTransform(prob3ref::fk(arr(rig.jointState().positions)));
+  const Transform3D here = star::fromEigen(prob3ref::fk(arr(rig.jointState().positions)));
   for (auto motion : {ToolMotionCommand::Motion::Linear, ToolMotionCommand::Motion::Joint}) {
     ToolMotionCommand c;
     c.id = ++rig.nextId;

@@ -102,7 +102,7 @@ TEST(BatchIk, HonoursSeed) {
   args.push_back("0");  // seven values for six joints
   ProgramRun wrong = kinematics(args, kGoal + "\n");
   EXPECT_EQ(wrong.code, 2) << wrong.all();
-  EXPECT_THAT(soleError(wrong), HasSubstr("--seed needs 6 joint values"));
+  EXPECT_THAT(soleError(wrong), HasSubstr("--seed: 7 joint values for a 6-joint arm"));
 }
 
 // Subnormal doubles down to the smallest (4.9e-324) are numbers; what rounds to 0 is too small.

@@ -41,7 +41,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& q,
                                            Transform3D& pose) override {
-    if (star::Status bad = star::checkJointLimits(limits_, q, "joint state", INFINITY); !bad)
+    if (star::Status bad = star::checkJointValues(q, jointCount(), "joint state"); !bad)
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     pose = analytic::forward(params_, toJoints(q.data()));
     return KinematicsResult::success();
@@ -54,7 +54,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
     // A seed is a hint: outside the limits it is clamped into them (as TRAC-IK does); only
     // its size and finiteness are errors.
-    if (star::Status bad = star::checkJointLimits(limits_, seed, "seed", INFINITY); !bad)
+    if (star::Status bad = star::checkJointValues(seed, jointCount(), "seed"); !bad)
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     analytic::Joints s = toJoints(seed.data());
     for (size_t j = 0; j < 6; ++j) s[j] = std::clamp(s[j], limits_.lower[j], limits_.upper[j]);
@@ -170,7 +170,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
 
   bool withinLimits(const analytic::Joints& q) const {
     for (size_t j = 0; j < 6; ++j)
-      if (q[j] < limits_.lower[j] || q[j] > limits_.upper[j]) return false;
+      if (!limits_.contains(j, q[j])) return false;
     return true;
   }
 
@@ -190,7 +190,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     }
     for (int k = -1; k <= 1; ++k) {
       const double v = s.q[joint] + 2 * M_PI * k;
-      if (v < limits_.lower[joint] || v > limits_.upper[joint]) continue;
+      if (!limits_.contains(joint, v)) continue;
       q[joint] = v;
       addCopies(s, joint + 1, q);
     }

@@ -1,11 +1,12 @@
 #include "Prob3Geometry.hpp"
 
-#include <Eigen/Core>
 #include <kdl/frames.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "star/eigen/EigenFrames.hpp"
 
 namespace star::analytic {
 
@@ -103,9 +104,7 @@ Transform3D forward(const Prob3Parameters& p, const Joints& q) {
   const double reach = p.c2 * s2 + p.c3 * s23;  // in the arm's plane
   const Eigen::Vector3d tool =
       Eigen::Vector3d(c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23) + p.c4 * r.col(2);
-  Transform3D::Matrix m;
-  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m.data()) = r;
-  return Transform3D({tool.x(), tool.y(), tool.z()}, m);
+  return fromEigen(tool, r);
 }
 
 Branch branchOf(const Prob3Parameters& p, const Joints& q) {
@@ -116,11 +115,8 @@ Branch branchOf(const Prob3Parameters& p, const Joints& q) {
 SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
                     Solutions& out, const ArmFilter* only) {
   out.count = 0;
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(
-      pose.rotation().data());
-  const Eigen::Vector3d wrist =
-      Eigen::Vector3d(pose.position()[0], pose.position()[1], pose.position()[2]) -
-      p.c4 * rotation.col(2);
+  const auto rotation = eigenRotation(pose);
+  const Eigen::Vector3d wrist = eigenPosition(pose) - p.c4 * rotation.col(2);
   const double rxy = std::sqrt(wrist.x() * wrist.x() + wrist.y() * wrist.y());
   const double h = wrist.z() - p.c1;
   // Both shoulders put the wrist centre at the same distance from joint 2 (reach +-rxy, height

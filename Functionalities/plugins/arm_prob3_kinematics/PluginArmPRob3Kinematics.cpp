@@ -90,7 +90,7 @@ KinematicsResult PluginArmPRob3Kinematics::solve(const KDL::Frame& pose, bool pr
 KinematicsResult PluginArmPRob3Kinematics::computeDirectKinematics(
     const std::vector<double>& jointState, Transform3D& toolPose) {
   if (!fk_) return KinematicsResult::failure(KinematicsStatus::InvalidInput, "not set up");
-  if (star::Status bad = star::checkJointLimits(limits_, jointState, "joint state", INFINITY); !bad)
+  if (star::Status bad = star::checkJointValues(jointState, jointCount(), "joint state"); !bad)
     return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
   for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = jointState[j];
   fk_->JntToCart(seed_, frame_);
@@ -107,7 +107,7 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
   // A seed is a hint, not where the arm is: one outside the limits (a measured state a hair
   // beyond them, say) is clamped into them, as TRAC-IK does. Only its size and finiteness
   // are errors.
-  if (star::Status bad = star::checkJointLimits(limits_, jointInit, "seed", INFINITY); !bad)
+  if (star::Status bad = star::checkJointValues(jointInit, jointCount(), "seed"); !bad)
     return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
   for (unsigned j = 0; j < seed_.rows(); ++j)
     seed_(j) = std::clamp(jointInit[j], limits_.lower[j], limits_.upper[j]);

@@ -205,10 +205,8 @@ class PluginArmProb3Ros final : public ArmInterface {
     const size_t n = arm_.jointNames.size();
     if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())
       return fail(ArmResult::Code::InvalidSetpoint, "setpoint " + describe(c, arm_.limits));
-    if (velocities.size() != n)
-      return fail(ArmResult::Code::InvalidSetpoint,
-                  "setpoint has " + std::to_string(velocities.size()) + " velocities for a " +
-                      std::to_string(n) + "-joint arm");
+    if (JointLimitCheck c = checkJointValues(velocities, n); !c.ok())
+      return fail(ArmResult::Code::InvalidSetpoint, "setpoint velocities: " + describe(c));
     // The robot runs the path startTrajectory sent: the driver watches it against this setpoint
     // (its tracking check), nothing goes to the robot.
     if (pathRunning_) return ArmResult::success();

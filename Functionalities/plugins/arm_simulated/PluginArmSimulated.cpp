@@ -33,10 +33,6 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
   ArmResult connect(const ArmDescription& arm) override {
     const size_t n = arm.jointNames.size();
-    if (initial_().size() != n)
-      return ArmResult::failure(ArmResult::Code::Refused,
-                                "InitialJointPositions has " + std::to_string(initial_().size()) +
-                                    " values, the arm has " + std::to_string(n) + " joints");
     if (JointLimitCheck c = checkJointLimits(arm.limits, initial_()); !c.ok())
       return ArmResult::failure(ArmResult::Code::Refused,
                                 "InitialJointPositions: " + describe(c, arm.limits));
@@ -120,18 +116,12 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
       return ArmResult::failure(ArmResult::Code::Refused,
                                 "simulated arm refused the setpoint (fault injection after " +
                                     std::to_string(refuseAfter_()) + " setpoints)");
-    if (velocities.size() != q_.size())
-      return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
-                                "setpoint has " + std::to_string(velocities.size()) +
-                                    " velocities for a " + std::to_string(q_.size()) +
-                                    "-joint arm");
     if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())
       return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
                                 "setpoint " + describe(c, arm_.limits));
-    for (double v : velocities)
-      if (!std::isfinite(v))
-        return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
-                                  "setpoint velocity is not finite");
+    if (JointLimitCheck c = checkJointValues(velocities, q_.size()); !c.ok())
+      return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
+                                "setpoint velocities: " + describe(c));
     ++setpoints_;
     advanceTo(clock().now());
     command(positions, velocities);

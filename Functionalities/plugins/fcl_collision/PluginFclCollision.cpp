@@ -20,8 +20,10 @@
 #include "Scene.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
+#include "star/JointLimits.hpp"
 #include "star/Plugin.hpp"
 #include "star/XmlFile.hpp"
+#include "star/eigen/EigenFrames.hpp"
 #include "star/kdl_chain/UrdfChain.hpp"
 
 namespace star {
@@ -49,15 +51,6 @@ struct Shape {
 struct ShapePair {
   int a, b;  // shape indices; b may be a scene shape
 };
-
-Tf fromXyzRpy(const std::array<double, 3>& xyz, const std::array<double, 3>& rpy) {
-  Tf t = Tf::Identity();
-  t.linear() = (Eigen::AngleAxisd(rpy[2], Vec::UnitZ()) * Eigen::AngleAxisd(rpy[1], Vec::UnitY()) *
-                Eigen::AngleAxisd(rpy[0], Vec::UnitX()))
-                   .toRotationMatrix();
-  t.translation() = Vec(xyz[0], xyz[1], xyz[2]);
-  return t;
-}
 
 void setBox(Shape& s, double x, double y, double z) {
   s.kind = Kind::Box;
@@ -174,7 +167,7 @@ class PluginFclCollision final : public CollisionInterface {
 
   CollisionResult checkConfiguration(const std::vector<double>& q, CollisionQuery query, int skipA,
                                      int skipB) override {
-    CollisionResult r = validate(q);
+    CollisionResult r = validate(q, "configuration");
     if (!r.clear()) return r;
     computeFrames(q);
     return checkPairs(query, skipA, skipB);
@@ -182,8 +175,8 @@ class PluginFclCollision final : public CollisionInterface {
 
   CollisionResult checkMotion(const std::vector<double>& qa, const std::vector<double>& qb,
                               int allowFirst, int allowSecond) override {
-    CollisionResult r = validate(qa);
-    if (r.clear()) r = validate(qb);
+    CollisionResult r = validate(qa, "the motion's start");
+    if (r.clear()) r = validate(qb, "the motion's end");
     if (!r.clear()) return r;
     double depth = allowFirst == CollisionResult::kNone
                        ? 0
@@ -243,7 +236,8 @@ class PluginFclCollision final : public CollisionInterface {
     std::ostringstream os;
     switch (r.code) {
       case CollisionStatus::InvalidInput:
-        return std::string("invalid input: ") + r.invalid;
+        return std::string("invalid input: ") + r.invalid +
+               (r.joints.ok() ? "" : ": " + star::describe(r.joints));
       case CollisionStatus::Collision:
         os << bodyName(r.first) << " and " << bodyName(r.second) << " collide (padding "
            << padding_() << " m)";
@@ -262,19 +256,14 @@ class PluginFclCollision final : public CollisionInterface {
   Status setup() override;
 
  private:
-  CollisionResult validate(const std::vector<double>& q) const {
+  // Any finite configuration of the right size (the collision model holds no joint limits);
+  // `what` names it in the answer.
+  CollisionResult validate(const std::vector<double>& q, const char* what) const {
     CollisionResult r;
-    if (q.size() != jointNames_.size()) {
+    r.joints = checkJointValues(q, jointNames_.size());
+    if (!r.joints.ok()) {
       r.code = CollisionStatus::InvalidInput;
-      r.invalid = "the configuration has the wrong number of joints";
-      return r;
-    }
-    for (size_t j = 0; j < q.size(); ++j) {
-      if (!std::isfinite(q[j])) {
-        r.code = CollisionStatus::InvalidInput;
-        r.invalid = "the configuration is not finite";
-        return r;
-      }
+      r.invalid = what;
     }
     return r;
   }
@@ -416,9 +405,13 @@ class PluginFclCollision final : public CollisionInterface {
   CollisionResult motion(const std::vector<double>& qa, const std::vector<double>& qb,
                          bool withStart, int allowA, int allowB, CollisionQuery query,
                          double& depth) {
-    CollisionResult r = validate(qa);
-    if (r.clear()) r = validate(qb);
+    CollisionResult r = validate(qa, "configuration");
     if (!r.clear()) return r;
+    r = validate(qb, "configuration");
+    if (!r.clear()) {
+      r.fraction = 1;  // at qb: a trajectory's answer names qb's waypoint
+      return r;
+    }
     double travel = 0;
     for (size_t j = 0; j < qa.size(); ++j) travel += reach_[j] * std::fabs(qb[j] - qa[j]);
     const double steps = std::max(1.0, std::ceil(travel / step_ - 1e-12));
@@ -700,7 +693,8 @@ Status PluginFclCollision::loadScene() {
         s.bound = INFINITY;
         break;
     }
-    s.local = fromXyzRpy(o.xyz, o.rpy);
+    s.local = toEigen(
+        Transform3D::fromXYZRPY(o.xyz[0], o.xyz[1], o.xyz[2], o.rpy[0], o.rpy[1], o.rpy[2]));
     s.body = static_cast<int>(bodyNames_.size());
     bodyNames_.push_back("scene:" + o.name);
     shapes_.push_back(s);

@@ -12,6 +12,7 @@
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/Functionality.hpp"
+#include "star/JointLimits.hpp"
 #include "star/SceneObstacle.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 
@@ -20,7 +21,7 @@ namespace star {
 enum class CollisionStatus {
   Clear,         // no two checked bodies touch (with the padding)
   Collision,     // `first` and `second` touch
-  InvalidInput,  // wrong number of joints, NaN/inf, outside the joint limits, ...
+  InvalidInput,  // wrong number of joints, NaN/inf, a motion too long to check, ...
 };
 const char* toString(CollisionStatus s);
 
@@ -37,7 +38,10 @@ struct CollisionResult {
   // For a motion: where along it (0 = the first configuration, 1 = the second) the collision
   // was found.
   double fraction = 0;
-  const char* invalid = "";  // what is wrong, for InvalidInput (a static string)
+  // InvalidInput: what is wrong (a static string), or which configuration is, and `joints` why
+  // (checkJointValues: its size or a joint that is not finite).
+  const char* invalid = "";
+  JointLimitCheck joints;
 
   bool clear() const { return code == CollisionStatus::Clear; }
   bool colliding() const { return code == CollisionStatus::Collision; }

@@ -35,7 +35,7 @@ class MyKinematics final : public star::ArmKinematicsInterface, public star::pla
 
   KinematicsResult computeDirectKinematics(const std::vector<double>& q,
                                            star::Transform3D& pose) override {
-    if (star::Status bad = star::checkJointLimits(limits_, q, "joint state", INFINITY); !bad)
+    if (star::Status bad = star::checkJointValues(q, jointCount(), "joint state"); !bad)
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     fk(q.data(), pose);
     return KinematicsResult::success();
@@ -47,7 +47,7 @@ class MyKinematics final : public star::ArmKinematicsInterface, public star::pla
                                             const std::vector<double>& seed) override {
     if (!pose.isFinite())
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, "tool pose is not finite");
-    if (star::Status bad = star::checkJointLimits(limits_, seed, "seed", INFINITY); !bad)
+    if (star::Status bad = star::checkJointValues(seed, jointCount(), "seed"); !bad)
       return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
     std::vector<double> clamped(seed.size());
     for (size_t j = 0; j < seed.size(); ++j)
