@@ -71,8 +71,9 @@ def skip_quoted(s, k):
         k += 2 if s[k] == '\\' else 1
     return k
 
-def scan(s, pos, stop):
-    """Index of the first char in `stop` at nesting depth 0 from pos, skipping literals."""
+def scan(s, pos, stop, must=True):
+    """Index of the first char in `stop` at nesting depth 0 from pos, skipping literals; none
+    (-1) is an unbalanced statement unless not `must`."""
     depth = 0
     while pos < len(s):
         c = s[pos]
@@ -87,6 +88,8 @@ def scan(s, pos, stop):
         elif depth == 0 and c in stop:
             return pos
         pos += 1
+    if not must:
+        return -1
     sys.exit("mutation-test: unbalanced statement after a guard marker in " + src)
 
 def marker_end(name):
@@ -142,18 +145,10 @@ for name in names:
         open_paren = text.index('(', i)
         close = scan(text, open_paren + 1, ')')
         inner = text[open_paren + 1:close]
-        cut, depth, k = 0, 0, 0  # the condition starts after the last top-level ';'
-        while k < len(inner):
-            c = inner[k]
-            if c in '"\'':
-                k = skip_quoted(inner, k)
-            elif c in '([{':
-                depth += 1
-            elif c in ')]}':
-                depth -= 1
-            elif c == ';' and depth == 0:
-                cut = k + 1
-            k += 1
+        cut, k = 0, scan(inner, 0, ';', False)  # the condition starts after the last top-level ';'
+        while k >= 0:
+            cut = k + 1
+            k = scan(inner, cut, ';', False)
         start = open_paren + 1 + cut
         cond = text[start:close].strip()
         new = 'false' if mode == 'false' else '%s && (%s)' % (off, cond)

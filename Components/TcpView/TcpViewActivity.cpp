@@ -57,7 +57,7 @@ Status TcpViewActivity::init() {
   const size_t n = kinematics_->jointCount();
   q_.assign(n, 0.0);
   trace_.poses.reserve(size_t(tracePoints_()));
-  planPath_.frame = trace_.frame = shapes_.frame = frame_();
+  planPath_.header.frame = trace_.header.frame = shapes_.header.frame = frame_();
   return Status::Ok();
 }
 
@@ -77,7 +77,7 @@ void TcpViewActivity::publishScene() {
     colours.halfSpace[i] = float(halfSpaceColour_()[i]);
   }
   sceneShapes(collision_->obstacles(), halfSpaceSide_(), colours, shapes_.shapes);
-  shapes_.stamp = now();
+  shapes_.header.stamp = now();
   scene_.write(shapes_);
   shownCollision_ = collision_.base();
   logger()->info("scene: {} obstacle(s) on topic '{}'", shapes_.shapes.size(), scene_.topic());
@@ -142,7 +142,7 @@ void TcpViewActivity::onJointState() {
 }
 
 void TcpViewActivity::publishTrace(double t) {
-  trace_.stamp = t;
+  trace_.header.stamp = t;
   executedPath_.write(trace_);
   lastTracePublish_ = t;
   traceChanged_ = false;
@@ -175,12 +175,12 @@ void TcpViewActivity::onTrajectory() {
 
 void TcpViewActivity::showPlan(const std::vector<Transform3D>& tcpPath) {
   planPath_.poses = tcpPath;
-  planPath_.stamp = now();
+  planPath_.header.stamp = now();
   plannedPath_.write(planPath_);
   ++plansShown_;
   // The trace shows the motion that executes this plan: it starts where the plan starts.
   trace_.poses.assign(1, tcpPath.front());
-  publishTrace(planPath_.stamp);
+  publishTrace(planPath_.header.stamp);
 }
 
 void TcpViewActivity::onToolCommand() {
@@ -189,7 +189,7 @@ void TcpViewActivity::onToolCommand() {
       logger()->warn("tool_command {} not shown: its target is not finite", commandIn_.id);
       continue;
     }
-    goal_.write(view_msgs::PoseStamped{now(), frame_(), commandIn_.target});
+    goal_.write(view_msgs::PoseStamped{{now(), frame_()}, commandIn_.target});
   }
 }
 

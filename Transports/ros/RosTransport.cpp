@@ -16,6 +16,7 @@
 #include <star_manipulation_msgs/RecoverCommand.h>
 #include <star_manipulation_msgs/StopCommand.h>
 #include <star_manipulation_msgs/ToolMotionCommand.h>
+#include <std_msgs/Header.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -27,7 +28,10 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "star/Plugin.hpp"
 #include "star/Topic.hpp"
@@ -94,6 +98,9 @@ double issuedFromRos(const ros::Time& t) {
   return steady > 0 ? steady : 0;
 }
 
+template <bool kToRos, class From, class To>
+void copyField(const From& from, To& to);
+
 sensor_msgs::JointState toRos(const mm::JointState& s) {
   sensor_msgs::JointState m;
   m.header.stamp = ros::Time::now();
@@ -115,13 +122,7 @@ trajectory_msgs::JointTrajectory toRos(const mm::JointTrajectory& t) {
   m.header.frame_id =
       "star:" + std::to_string(t.command_id) + (t.straight_line ? ":line" : ":joint");
   m.joint_names = t.joint_names;
-  for (const auto& p : t.points) {
-    trajectory_msgs::JointTrajectoryPoint q;
-    q.positions = p.positions;
-    q.velocities = p.velocities;
-    q.time_from_start = ros::Duration(p.time_from_start);
-    m.points.push_back(std::move(q));
-  }
+  copyField<true>(t.points, m.points);
   return m;
 }
 mm::JointTrajectory fromRos(const trajectory_msgs::JointTrajectory& m) {
@@ -133,87 +134,107 @@ mm::JointTrajectory fromRos(const trajectory_msgs::JointTrajectory& m) {
   }
   t.issued_at = issuedFromRos(m.header.stamp);
   t.joint_names = m.joint_names;
-  for (const auto& q : m.points)
-    t.points.push_back({q.positions, q.velocities, q.time_from_start.toSec()});
+  copyField<false>(m.points, t.points);
   return t;
 }
 
-star_manipulation_msgs::ToolMotionCommand toRos(const mm::ToolMotionCommand& c) {
-  star_manipulation_msgs::ToolMotionCommand m;
-  m.id = c.id;
-  m.target = toRos(c.target);
-  m.motion = c.motion == mm::ToolMotionCommand::Motion::Joint
-                 ? star_manipulation_msgs::ToolMotionCommand::JOINT
-                 : star_manipulation_msgs::ToolMotionCommand::LINEAR;
-  m.speed_scale = c.speed_scale;
-  m.mode = uint8_t(c.mode);
-  m.issued_at = issuedToRos(c.issued_at);
-  return m;
-}
-mm::ToolMotionCommand fromRos(const star_manipulation_msgs::ToolMotionCommand& m) {
-  mm::ToolMotionCommand c;
-  c.id = m.id;
-  c.target = fromRos(m.target);
-  // Carried as they came: a motion or mode outside the enumerators is refused by the driver
-  // (with its number), never taken for another.
-  c.motion = mm::ToolMotionCommand::Motion(m.motion);
-  c.speed_scale = m.speed_scale;
-  c.mode = mm::ToolMotionCommand::Mode(m.mode);
-  c.issued_at = issuedFromRos(m.issued_at);
-  return c;
+// --- the messages that name their fields as their ROS types do ----------------------------
+// One list of those names serves both sides and both directions (fields()); copyField converts
+// one field into the other side's type, a listed message field by field.
+template <class T, class... U>
+constexpr bool kOneOf = (std::is_same_v<T, U> || ...);
+
+template <class M>
+auto fields(M& m) {
+  using T = std::remove_const_t<M>;
+  namespace sm = star_manipulation_msgs;
+  if constexpr (kOneOf<T, mm::ToolMotionCommand, sm::ToolMotionCommand>)
+    return std::tie(m.id, m.target, m.motion, m.speed_scale, m.mode, m.issued_at);
+  else if constexpr (kOneOf<T, mm::ArmStatus, sm::ArmStatus>)
+    return std::tie(m.state, m.command_id, m.waypoint, m.waypoints, m.progress, m.tcp,
+                    m.distance_to_goal_m, m.max_path_deviation_m, m.planned_max_path_deviation_m,
+                    m.duration_s, m.planned_duration_s, m.joints, m.reason);
+  else if constexpr (kOneOf<T, mm::PlannedTrajectory, sm::PlannedTrajectory>)
+    return std::tie(m.id, m.awaiting_execute, m.start_joints, m.trajectory, m.tcp_path);
+  else if constexpr (kOneOf<T, mm::StopCommand, sm::StopCommand>)  // who asked and when
+    return std::tie(m.source, m.issued_at);
+  else if constexpr (kOneOf<T, mm::RecoverCommand, sm::RecoverCommand>)  // who asked
+    return std::tie(m.source);
+  else if constexpr (kOneOf<T, mm::JointTrajectoryPoint, trajectory_msgs::JointTrajectoryPoint>)
+    return std::tie(m.positions, m.velocities, m.time_from_start);
+  else
+    return std::tuple<>();  // not listed: a toRos and a fromRos of its own
 }
 
-star_manipulation_msgs::ArmStatus toRos(const mm::ArmStatus& s) {
-  star_manipulation_msgs::ArmStatus m;
-  m.state = uint8_t(s.state);
-  m.command_id = s.command_id;
-  m.waypoint = uint32_t(s.waypoint);
-  m.waypoints = uint32_t(s.waypoints);
-  m.progress = s.progress;
-  m.tcp = toRos(s.tcp);
-  m.distance_to_goal_m = s.distance_to_goal_m;
-  m.max_path_deviation_m = s.max_path_deviation_m;
-  m.planned_max_path_deviation_m = s.planned_max_path_deviation_m;
-  m.duration_s = s.duration_s;
-  m.planned_duration_s = s.planned_duration_s;
-  m.joints = s.joints;
-  m.reason = s.reason;
-  return m;
+template <class T>
+constexpr bool kListed = !std::is_same_v<decltype(fields(std::declval<T&>())), std::tuple<>>;
+
+template <class T>
+struct IsVector : std::false_type {};
+template <class T, class A>
+struct IsVector<std::vector<T, A>> : std::true_type {};
+
+template <bool kToRos, class From, class To, size_t... I>
+void copyFields(const From& from, const To& to, std::index_sequence<I...>);
+
+template <bool kToRos, class From, class To>
+void copyField(const From& from, To& to) {
+  if constexpr (std::is_same_v<From, To>) {
+    to = from;
+  } else if constexpr (std::is_same_v<To, mm::ArmStatus::State>) {
+    // A state outside the enumerators is an error, never taken for another.
+    to = from <= uint8_t(To::Error) ? To(from) : To::Error;
+  } else if constexpr (std::is_same_v<To, ros::Time>) {
+    to = issuedToRos(from);  // the only times they carry: when a command was issued
+  } else if constexpr (std::is_same_v<From, ros::Time>) {
+    to = issuedFromRos(from);
+  } else if constexpr (std::is_same_v<To, ros::Duration>) {
+    to = ros::Duration(from);
+  } else if constexpr (std::is_same_v<From, ros::Duration>) {
+    to = from.toSec();
+  } else if constexpr (std::is_arithmetic_v<To> || std::is_enum_v<To>) {
+    // A count, a flag, an enumerator: carried as it came (the driver refuses a motion or a mode
+    // outside the enumerators, with its number).
+    to = static_cast<To>(from);
+  } else if constexpr (IsVector<To>::value) {
+    to.resize(from.size());
+    for (size_t i = 0; i < from.size(); ++i) copyField<kToRos>(from[i], to[i]);
+  } else if constexpr (kListed<From>) {
+    const auto f = fields(from);
+    copyFields<kToRos>(f, fields(to), std::make_index_sequence<std::tuple_size_v<decltype(f)>>());
+  } else if constexpr (kToRos) {
+    to = toRos(from);
+  } else {
+    to = fromRos(from);
+  }
 }
-mm::ArmStatus fromRos(const star_manipulation_msgs::ArmStatus& m) {
-  mm::ArmStatus s;
-  s.state = m.state <= 3 ? mm::ArmStatus::State(m.state) : mm::ArmStatus::State::Error;
-  s.command_id = m.command_id;
-  s.waypoint = m.waypoint;
-  s.waypoints = m.waypoints;
-  s.progress = m.progress;
-  s.tcp = fromRos(m.tcp);
-  s.distance_to_goal_m = m.distance_to_goal_m;
-  s.max_path_deviation_m = m.max_path_deviation_m;
-  s.planned_max_path_deviation_m = m.planned_max_path_deviation_m;
-  s.duration_s = m.duration_s;
-  s.planned_duration_s = m.planned_duration_s;
-  s.joints = m.joints;
-  s.reason = m.reason;
-  return s;
+
+template <bool kToRos, class From, class To, size_t... I>
+void copyFields(const From& from, const To& to, std::index_sequence<I...>) {
+  (copyField<kToRos>(std::get<I>(from), std::get<I>(to)), ...);
 }
 
 // --- a viewer's messages (TcpView), publish only ------------------------------------------
 // Stamp 0 ("the latest transform"): they are latched, and a latched message's send time is
 // older than anything in the TF buffer of an RViz started after it, which would drop it as too
 // old to transform.
+std_msgs::Header toRos(const view_msgs::Header& h) {
+  std_msgs::Header m;
+  m.stamp = ros::Time(0);
+  m.frame_id = h.frame;
+  return m;
+}
+
 geometry_msgs::PoseStamped toRos(const view_msgs::PoseStamped& p) {
   geometry_msgs::PoseStamped m;
-  m.header.stamp = ros::Time(0);
-  m.header.frame_id = p.frame;
+  m.header = toRos(p.header);
   m.pose = toRos(p.pose);
   return m;
 }
 
 nav_msgs::Path toRos(const view_msgs::Path& p) {
   nav_msgs::Path m;
-  m.header.stamp = ros::Time(0);
-  m.header.frame_id = p.frame;
+  m.header = toRos(p.header);
   m.poses.resize(p.poses.size());
   for (size_t i = 0; i < p.poses.size(); ++i) {
     m.poses[i].header = m.header;
@@ -228,7 +249,7 @@ nav_msgs::Path toRos(const view_msgs::Path& p) {
 visualization_msgs::MarkerArray toRos(const view_msgs::Shapes& s, const std::string& topic) {
   visualization_msgs::MarkerArray m;
   visualization_msgs::Marker clear;
-  clear.header.frame_id = s.frame;
+  clear.header = toRos(s.header);
   clear.ns = topic;
   clear.action = visualization_msgs::Marker::DELETEALL;
   clear.pose.orientation.w = 1;  // RViz warns about a zero quaternion, even on DELETEALL
@@ -236,8 +257,7 @@ visualization_msgs::MarkerArray toRos(const view_msgs::Shapes& s, const std::str
   for (size_t i = 0; i < s.shapes.size(); ++i) {
     const view_msgs::Shape& shape = s.shapes[i];
     visualization_msgs::Marker k;
-    k.header.stamp = ros::Time(0);
-    k.header.frame_id = s.frame;
+    k.header = clear.header;
     k.ns = shape.name;
     k.id = int32_t(i);
     using K = view_msgs::Shape::Kind;
@@ -283,57 +303,16 @@ class RosParameterSink final : public VPublisher<view_msgs::RobotDescription>::S
   std::string name_;
 };
 
-// --- plan / execute / stop / recover (the driver contract) ---------------------------------
-star_manipulation_msgs::PlannedTrajectory toRos(const mm::PlannedTrajectory& p) {
-  star_manipulation_msgs::PlannedTrajectory m;
-  m.id = p.id;
-  m.awaiting_execute = p.awaiting_execute;
-  m.start_joints = p.start_joints;
-  m.trajectory = toRos(p.trajectory);
-  m.tcp_path.reserve(p.tcp_path.size());
-  for (const Transform3D& t : p.tcp_path) m.tcp_path.push_back(toRos(t));
-  return m;
-}
-mm::PlannedTrajectory fromRos(const star_manipulation_msgs::PlannedTrajectory& m) {
-  mm::PlannedTrajectory p;
-  p.id = m.id;
-  p.awaiting_execute = m.awaiting_execute;
-  p.start_joints = m.start_joints;
-  p.trajectory = fromRos(m.trajectory);
-  p.tcp_path.reserve(m.tcp_path.size());
-  for (const auto& pose : m.tcp_path) p.tcp_path.push_back(fromRos(pose));
-  return p;
-}
-
-// Stop carries who asked and when; recover only who asked.
-star_manipulation_msgs::StopCommand toRos(const mm::StopCommand& c) {
-  star_manipulation_msgs::StopCommand m;
-  m.source = c.source;
-  m.issued_at = issuedToRos(c.issued_at);
-  return m;
-}
-mm::StopCommand fromRos(const star_manipulation_msgs::StopCommand& m) {
-  return mm::StopCommand{m.source, issuedFromRos(m.issued_at)};
-}
-template <class To, class From>
-To withSource(const From& from) {
-  To to;
-  to.source = from.source;
-  return to;
-}
-star_manipulation_msgs::RecoverCommand toRos(const mm::RecoverCommand& c) {
-  return withSource<star_manipulation_msgs::RecoverCommand>(c);
-}
-mm::RecoverCommand fromRos(const star_manipulation_msgs::RecoverCommand& m) {
-  return withSource<mm::RecoverCommand>(m);
-}
-
 // --- the transport -------------------------------------------------------------------------
 template <class T, class RosT>
 class RosSink final : public VPublisher<T>::Sink {
  public:
   explicit RosSink(const ros::Publisher& pub) : pub_(pub) {}  // ros::Publisher only copies
-  void write(const T& sample) override { pub_.publish(toRos(sample)); }
+  void write(const T& sample) override {
+    RosT m;
+    copyField<true>(sample, m);
+    pub_.publish(m);
+  }
   // roscpp counts the subscriber links of this process's publisher (remote nodes and, through
   // the intraprocess path, subscribers of this node).
   size_t subscribers() const override { return pub_.getNumSubscribers(); }
@@ -462,9 +441,12 @@ class RosTransport final : public Transport {
     auto& sub = static_cast<VSubscriber<T>&>(port);
     const auto& sem = sub.semantics();
     const uint32_t depth = sem.kind == Semantics::Kind::Latest ? 1 : uint32_t(sem.depth);
-    subscribers_[&port] = nh_->subscribe<RosT>(
-        port.topic(), depth,
-        [&sub](const typename RosT::ConstPtr& m) { sub.deliver(fromRos(*m)); });
+    subscribers_[&port] =
+        nh_->subscribe<RosT>(port.topic(), depth, [&sub](const typename RosT::ConstPtr& m) {
+          T sample;
+          copyField<false>(*m, sample);
+          sub.deliver(sample);
+        });
     return Status::Ok();
   }
 

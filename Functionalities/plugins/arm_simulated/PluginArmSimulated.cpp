@@ -7,10 +7,11 @@
 // after N reads. It counts what it received (ArmProbe), so that tests see the driver's effect
 // on the arm.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include "star/ArmInterface.hpp"
 #include "star/Plugin.hpp"
@@ -19,16 +20,34 @@
 
 namespace star {
 
+namespace {
+
+// A fault injected for the tests once this many calls of one kind were made (-1: never).
+class FaultAfter {
+ public:
+  FaultAfter(const char* name, const char* calls, const std::string& what)
+      : property_(name, -1, calls, "fault injection: " + what + " (-1: never)",
+                  valid::inRange(-1, 1 << 30)) {}
+  VProperty<int>& property() { return property_; }
+  int count() const { return property_(); }
+  bool due(uint64_t made) const { return property_() >= 0 && made >= uint64_t(property_()); }
+
+ private:
+  VProperty<int> property_;
+};
+
+}  // namespace
+
 class PluginArmSimulated final : public ArmInterface, public ArmProbe {
  public:
   PluginArmSimulated() {
     registerProperty(initial_);
     registerProperty(noise_);
-    registerProperty(refuseAfter_);
-    registerProperty(silentAfter_);
+    registerProperty(refuseAfter_.property());
+    registerProperty(silentAfter_.property());
     registerProperty(gain_);
-    registerProperty(freezeAfter_);
-    registerProperty(fewerJointsAfter_);
+    registerProperty(freezeAfter_.property());
+    registerProperty(fewerJointsAfter_.property());
   }
 
   ArmResult connect(const ArmDescription& arm) override {
@@ -62,7 +81,7 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
   // The drives follow setpoints: a trajectory needs nothing before its first one.
   ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& /*checked*/) override {
     if (!connected_) return notConnected();
-    ++counts_.trajectories;
+    count([](ArmCallCounts& c) { ++c.trajectories; });
     return ArmResult::success();
   }
 
@@ -74,31 +93,25 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
   ArmResult sendJointSetpoint(const std::vector<double>& positions,
                               const std::vector<double>& velocities) override {
-    ++counts_.sinceStop;
+    count([](ArmCallCounts& c) { ++c.setpointsSinceStop; });
     const ArmResult r = frozen() ? follow(frozenAt_, std::vector<double>(frozenAt_.size(), 0.0))
                                  : follow(positions, velocities);
-    ++(r.ok() ? counts_.setpoints : counts_.refused);
+    count([&r](ArmCallCounts& c) { ++(r.ok() ? c.setpoints : c.refusedSetpoints); });
     return r;
   }
 
   ArmCallCounts callCounts() const override {
-    ArmCallCounts c;
-    c.reads = counts_.reads;
-    c.setpoints = counts_.setpoints;
-    c.refusedSetpoints = counts_.refused;
-    c.trajectories = counts_.trajectories;
-    c.stops = counts_.stops;
-    c.setpointsSinceStop = counts_.sinceStop;
-    return c;
+    std::lock_guard<std::mutex> lock(countsMutex_);
+    return counts_;
   }
 
  private:
   ArmResult measure(manipulation_msgs::JointState& state) {
     if (!connected_) return notConnected();
-    if (silentAfter_() >= 0 && reads_ >= silentAfter_())
+    if (silentAfter_.due(uint64_t(reads_)))
       return ArmResult::failure(ArmResult::Code::Timeout,
                                 "simulated arm stopped answering (fault injection after " +
-                                    std::to_string(silentAfter_()) + " reads)");
+                                    std::to_string(silentAfter_.count()) + " reads)");
     ++reads_;
     advanceTo(clock().now());
     state.stamp = toSeconds(last_);
@@ -112,10 +125,10 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
   ArmResult follow(const std::vector<double>& positions, const std::vector<double>& velocities) {
     if (!connected_) return notConnected();
-    if (refuseAfter_() >= 0 && setpoints_ >= refuseAfter_())
+    if (refuseAfter_.due(uint64_t(setpoints_)))
       return ArmResult::failure(ArmResult::Code::Refused,
                                 "simulated arm refused the setpoint (fault injection after " +
-                                    std::to_string(refuseAfter_()) + " setpoints)");
+                                    std::to_string(refuseAfter_.count()) + " setpoints)");
     if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())
       return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
                                 "setpoint " + describe(c, arm_.limits));
@@ -131,8 +144,10 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
  public:
   ArmResult stop() override {
-    ++counts_.stops;
-    counts_.sinceStop = 0;
+    count([](ArmCallCounts& c) {
+      ++c.stops;
+      c.setpointsSinceStop = 0;
+    });
     if (!connected_) return notConnected();
     brake();
     return ArmResult::success();
@@ -164,16 +179,16 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
 
   // Fault injection on a state just read, and its count.
   void injectReadFaults(manipulation_msgs::JointState& state) {
-    ++counts_.reads;
-    if (fewerJointsAfter_() >= 0 && counts_.reads > uint64_t(fewerJointsAfter_()) &&
-        !state.positions.empty()) {
+    uint64_t before = 0;
+    count([&before](ArmCallCounts& c) { before = c.reads++; });
+    if (fewerJointsAfter_.due(before) && !state.positions.empty()) {
       state.positions.pop_back();
       state.velocities.pop_back();
     }
   }
   // After FreezeAfter accepted setpoints the arm holds where it was then, whatever it is sent.
   bool frozen() {
-    if (freezeAfter_() < 0 || counts_.setpoints < uint64_t(freezeAfter_())) return false;
+    if (!freezeAfter_.due(callCounts().setpoints)) return false;
     if (frozenAt_.empty()) frozenAt_ = q_;
     return true;
   }
@@ -253,30 +268,28 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
   VProperty<double> noise_{"PositionNoise", 0.0, "rad",
                            "standard deviation of the noise on measured positions",
                            valid::inRange(0.0, 0.01)};
-  VProperty<int> refuseAfter_{"RefuseSetpointsAfter", -1, "setpoints",
-                              "fault injection: refuse every setpoint after this many (-1: never)",
-                              valid::inRange(-1, 1 << 30)};
+  FaultAfter refuseAfter_{"RefuseSetpointsAfter", "setpoints",
+                          "refuse every setpoint after this many"};
   VProperty<double> gain_{"TrackingGain", 20.0, "1/s",
                           "proportional gain of the joint servo on the position error",
                           valid::inRange(0.1, 200.0)};
-  VProperty<int> silentAfter_{"StopAnsweringAfter", -1, "reads",
-                              "fault injection: time out every read after this many (-1: never)",
-                              valid::inRange(-1, 1 << 30)};
+  FaultAfter silentAfter_{"StopAnsweringAfter", "reads", "time out every read after this many"};
 
-  VProperty<int> freezeAfter_{"FreezeAfter", -1, "setpoints",
-                              "fault injection: after this many setpoints the arm brakes and "
-                              "holds still, accepting but ignoring every further one (-1: never)",
-                              valid::inRange(-1, 1 << 30)};
-  VProperty<int> fewerJointsAfter_{"ReportFewerJointsAfter", -1, "reads",
-                                   "fault injection: after this many reads every state misses "
-                                   "its last joint (-1: never)",
-                                   valid::inRange(-1, 1 << 30)};
+  FaultAfter freezeAfter_{"FreezeAfter", "setpoints",
+                          "after this many setpoints the arm brakes and holds still, accepting "
+                          "but ignoring every further one"};
+  FaultAfter fewerJointsAfter_{"ReportFewerJointsAfter", "reads",
+                               "after this many reads every state misses its last joint"};
 
-  // What the arm received (ArmProbe); atomics, as a test reads them from its own thread.
-  struct Counts {
-    std::atomic<uint64_t> reads{0}, setpoints{0}, refused{0}, stops{0}, sinceStop{0},
-        trajectories{0};
-  } counts_;
+  // What the arm received (ArmProbe), under a lock: a test reads it from its own thread, and sees
+  // the counts of one moment.
+  template <class Change>
+  void count(Change change) {
+    std::lock_guard<std::mutex> lock(countsMutex_);
+    change(counts_);
+  }
+  mutable std::mutex countsMutex_;
+  ArmCallCounts counts_;
   std::vector<double> frozenAt_;
 
   ArmDescription arm_;

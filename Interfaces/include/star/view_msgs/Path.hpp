@@ -5,12 +5,12 @@
 
 #include "star/Topic.hpp"
 #include "star/Transform3D.hpp"
+#include "star/view_msgs/Header.hpp"
 
 namespace star::view_msgs {
 
 struct Path {
-  double stamp = 0;   // s, on the deployment's clock
-  std::string frame;  // e.g. base_link
+  Header header;
   std::vector<Transform3D> poses;
 };
 

@@ -4,12 +4,12 @@
 
 #include "star/Topic.hpp"
 #include "star/Transform3D.hpp"
+#include "star/view_msgs/Header.hpp"
 
 namespace star::view_msgs {
 
 struct PoseStamped {
-  double stamp = 0;   // s, on the deployment's clock
-  std::string frame;  // e.g. base_link
+  Header header;
   Transform3D pose;
 };
 

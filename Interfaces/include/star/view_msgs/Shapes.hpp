@@ -7,6 +7,7 @@
 
 #include "star/Topic.hpp"
 #include "star/Transform3D.hpp"
+#include "star/view_msgs/Header.hpp"
 
 namespace star::view_msgs {
 
@@ -22,8 +23,7 @@ struct Shape {
 };
 
 struct Shapes {
-  double stamp = 0;   // s, on the deployment's clock
-  std::string frame;  // e.g. base_link
+  Header header;
   std::vector<Shape> shapes;
 };
 
