@@ -112,76 +112,101 @@ Branch branchOf(const Prob3Parameters& p, const Joints& q) {
   return Branch{reach < 0, q[2] < 0, q[4] < 0};
 }
 
-SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
-                    Solutions& out, const ArmFilter* only) {
-  out.count = 0;
-  const auto rotation = eigenRotation(pose);
-  const Eigen::Vector3d wrist = eigenPosition(pose) - p.c4 * rotation.col(2);
-  const double rxy = std::sqrt(wrist.x() * wrist.x() + wrist.y() * wrist.y());
-  const double h = wrist.z() - p.c1;
+namespace {
+
+using RotationMap = Eigen::Map<const EigenRowMajor3>;  // eigenRotation()
+
+// What every branch of one pose shares: the wrist centre as joint 2 sees it, the elbow angle,
+// the front shoulder's arm plane and the two angles q2 is made of.
+struct ArmPlane {
+  Eigen::Vector3d wrist;  // the wrist centre
+  double rxy = 0, h = 0;  // its distance from the base z axis, its height above joint 2
+  double cos3 = 1, sin3 = 0, q3 = 0;
+  double q1 = 0;          // the front shoulder
+  Matrix3 front;          // the pose's rotation seen from the front shoulder's arm plane
+  double ca = 1, sa = 0;  // alpha, the direction of the wrist centre from joint 2
+  double bx = 0, by = 0;  // the forearm seen from joint 2, beta its angle
+  double cb = 1, sb = 0;  // of beta
+  double cd = 1, sd = 0;  // of q3 - beta
+};
+
+// The wrist of the front shoulder for one elbow (the back shoulder's follows by symmetry).
+struct Wrist {
+  Matrix3 m;
+  bool straight = false;
+  double q4 = 0, q5 = 0, q6 = 0;
+};
+
+// False if no elbow angle puts the wrist centre where the pose wants it.
+bool solveElbow(const Prob3Parameters& p, const Transform3D& pose, const RotationMap& rotation,
+                ArmPlane& a) {
+  a.wrist = eigenPosition(pose) - p.c4 * rotation.col(2);
+  a.rxy = std::sqrt(a.wrist.x() * a.wrist.x() + a.wrist.y() * a.wrist.y());
+  a.h = a.wrist.z() - p.c1;
   // Both shoulders put the wrist centre at the same distance from joint 2 (reach +-rxy, height
   // h), so they share the elbow angle.
-  double cos3 = (rxy * rxy + h * h - p.c2 * p.c2 - p.c3 * p.c3) / (2 * p.c2 * p.c3);
-  if (!(cos3 <= 1 + 1e-12 && cos3 >= -1 - 1e-12)) return SolveStatus::OutOfReach;
-  cos3 = std::clamp(cos3, -1.0, 1.0);
-  const double q3 = std::acos(cos3);
-  const double sin3 = std::sqrt((1 - cos3) * (1 + cos3));  // (1 - c)(1 + c): exact near c = 1
+  double cos3 = (a.rxy * a.rxy + a.h * a.h - p.c2 * p.c2 - p.c3 * p.c3) / (2 * p.c2 * p.c3);
+  if (!(cos3 <= 1 + 1e-12 && cos3 >= -1 - 1e-12)) return false;
+  a.cos3 = std::clamp(cos3, -1.0, 1.0);
+  a.q3 = std::acos(a.cos3);
+  a.sin3 = std::sqrt((1 - a.cos3) * (1 + a.cos3));  // (1 - c)(1 + c): exact near c = 1
+  return true;
+}
 
-  // Joint 1, the front shoulder, and its cosine and sine without trigonometry.
-  const bool onAxis = rxy < 1e-12;
-  const double q1 = onAxis ? std::remainder(hint[0], 2 * M_PI) : std::atan2(wrist.y(), wrist.x());
-  const double c1 = onAxis ? std::cos(q1) : wrist.x() / rxy;
-  const double s1 = onAxis ? std::sin(q1) : wrist.y() / rxy;
+// Joint 1, the front shoulder, and its cosine and sine without trigonometry.
+void solveFrontShoulder(const RotationMap& rotation, double hint1, ArmPlane& a) {
+  const bool onAxis = a.rxy < 1e-12;
+  a.q1 = onAxis ? std::remainder(hint1, 2 * M_PI) : std::atan2(a.wrist.y(), a.wrist.x());
+  const double c1 = onAxis ? std::cos(a.q1) : a.wrist.x() / a.rxy;
+  const double s1 = onAxis ? std::sin(a.q1) : a.wrist.y() / a.rxy;
   // The pose's rotation seen from the front shoulder's arm plane: Rz(q1)^T R, row by row (Rz
   // mixes only the first two rows). The back shoulder turns that plane by pi.
-  Matrix3 front;
-  front.row(0) = c1 * rotation.row(0) + s1 * rotation.row(1);
-  front.row(1) = c1 * rotation.row(1) - s1 * rotation.row(0);
-  front.row(2) = rotation.row(2);
+  a.front.row(0) = c1 * rotation.row(0) + s1 * rotation.row(1);
+  a.front.row(1) = c1 * rotation.row(1) - s1 * rotation.row(0);
+  a.front.row(2) = rotation.row(2);
+}
 
-  // q2 = shoulder * alpha - elbow * beta with alpha the direction of the wrist centre from
-  // joint 2 and beta the forearm's angle seen from there; q2 + q3 = shoulder * alpha +
-  // elbow * (q3 - beta). Their cosines and sines by the sum formulas.
-  const double rho = std::sqrt(rxy * rxy + h * h);
-  const double ca = rho > 0 ? h / rho : 1.0, sa = rho > 0 ? rxy / rho : 0.0;
-  const double bx = p.c2 + p.c3 * cos3, by = p.c3 * sin3;
-  const double lb = std::sqrt(bx * bx + by * by);
-  const double cb = lb > 0 ? bx / lb : 1.0, sb = lb > 0 ? by / lb : 0.0;
-  const double cd = cos3 * cb + sin3 * sb, sd = sin3 * cb - cos3 * sb;  // of q3 - beta
+// q2 = shoulder * alpha - elbow * beta with alpha the direction of the wrist centre from
+// joint 2 and beta the forearm's angle seen from there; q2 + q3 = shoulder * alpha +
+// elbow * (q3 - beta). Their cosines and sines by the sum formulas.
+void solveShoulderAngles(const Prob3Parameters& p, ArmPlane& a) {
+  const double rho = std::sqrt(a.rxy * a.rxy + a.h * a.h);
+  a.ca = rho > 0 ? a.h / rho : 1.0;
+  a.sa = rho > 0 ? a.rxy / rho : 0.0;
+  a.bx = p.c2 + p.c3 * a.cos3;
+  a.by = p.c3 * a.sin3;
+  const double lb = std::sqrt(a.bx * a.bx + a.by * a.by);
+  a.cb = lb > 0 ? a.bx / lb : 1.0;
+  a.sb = lb > 0 ? a.by / lb : 0.0;
+  a.cd = a.cos3 * a.cb + a.sin3 * a.sb;
+  a.sd = a.sin3 * a.cb - a.cos3 * a.sb;
+}
 
-  // Which (shoulder, elbow) pairs to give: all, or those `only` lets through. Where the elbow
-  // is straight both elbows are the same solution, and a filter passes both.
-  bool wanted[2][2] = {{true, true}, {true, true}};
-  if (only)
-    for (int shoulder = 0; shoulder < 2; ++shoulder)
-      for (int elbow = 0; elbow < 2; ++elbow)
-        wanted[shoulder][elbow] =
-            (shoulder == 1) == only->shoulderBack &&
-            ((elbow == 1) == only->elbowNegative || only->anyElbow || q3 < 1e-9);
-  // Several pairs share alpha and beta; a single one (a line's next point) needs only its q2.
-  const int pairs = wanted[0][0] + wanted[0][1] + wanted[1][0] + wanted[1][1];
-  const double alpha = pairs > 1 ? std::atan2(rxy, h) : 0.0;
-  const double beta = pairs > 1 ? std::atan2(by, bx) : 0.0;
+// Which (shoulder, elbow) pairs to give: all, or those `only` lets through. Where the elbow is
+// straight both elbows are the same solution, and a filter passes both. Returns how many.
+int wantedPairs(const ArmFilter* only, double q3, bool (&wanted)[2][2]) {
+  for (int shoulder = 0; shoulder < 2; ++shoulder)
+    for (int elbow = 0; elbow < 2; ++elbow)
+      wanted[shoulder][elbow] =
+          !only || ((shoulder == 1) == only->shoulderBack &&
+                    ((elbow == 1) == only->elbowNegative || only->anyElbow || q3 < 1e-9));
+  return wanted[0][0] + wanted[0][1] + wanted[1][0] + wanted[1][1];
+}
 
-  // The wrist of the front shoulder, per elbow: R03^T R = Ry(q2 + q3)^T (Rz(q1)^T R), which is
-  // Rz(q4) Ry(q5) Rz(q6). The back shoulder needs no wrist of its own: its q2 + q3 is minus
-  // the front's with the other elbow, and Ry(-t) Rz(pi) = Rz(pi) Ry(t), so its wrist matrix
-  // with elbow e is Rz(pi) times the front's with elbow -e: the same q5 and q6, q4 + pi.
-  struct Wrist {
-    Matrix3 m;
-    bool straight = false;
-    double q4 = 0, q5 = 0, q6 = 0;
-  };
-  Wrist wrists[2];
+// The wrist of the front shoulder, per elbow: R03^T R = Ry(q2 + q3)^T (Rz(q1)^T R), which is
+// Rz(q4) Ry(q5) Rz(q6). The back shoulder needs no wrist of its own: its q2 + q3 is minus the
+// front's with the other elbow, and Ry(-t) Rz(pi) = Rz(pi) Ry(t), so its wrist matrix with
+// elbow e is Rz(pi) times the front's with elbow -e: the same q5 and q6, q4 + pi.
+void solveWrists(const ArmPlane& a, const bool (&wanted)[2][2], Wrist (&wrists)[2]) {
   for (int elbow = 0; elbow < 2; ++elbow) {
     if (!wanted[0][elbow] && !wanted[1][1 - elbow]) continue;
     const double eps = elbow ? -1.0 : 1.0;
     Wrist& w = wrists[elbow];
     // Ry(-(q2 + q3)) times front, row by row (Ry mixes only the first and the last row).
-    const double c23 = ca * cd - eps * sa * sd, s23 = sa * cd + eps * ca * sd;
-    w.m.row(0) = c23 * front.row(0) - s23 * front.row(2);
-    w.m.row(1) = front.row(1);
-    w.m.row(2) = s23 * front.row(0) + c23 * front.row(2);
+    const double c23 = a.ca * a.cd - eps * a.sa * a.sd, s23 = a.sa * a.cd + eps * a.ca * a.sd;
+    w.m.row(0) = c23 * a.front.row(0) - s23 * a.front.row(2);
+    w.m.row(1) = a.front.row(1);
+    w.m.row(2) = s23 * a.front.row(0) + c23 * a.front.row(2);
     const double s5 = std::sqrt(w.m(0, 2) * w.m(0, 2) + w.m(1, 2) * w.m(1, 2));
     w.straight = s5 < 1e-10;
     if (!w.straight) {
@@ -193,42 +218,66 @@ SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joi
       w.q6 = wrapAngle(std::atan2(w.m(1, 0) - w.m(0, 1), w.m(0, 0) + w.m(1, 1)) - w.q4);
     }
   }
+}
 
+// The arm's joints q1, q2, q3 of one (shoulder, elbow) pair with the wrist's two solutions.
+// `turn` is the back shoulder's Rz(pi): q4 + pi, or, with the wrist straight, q4 + q6 + pi.
+void appendWristFlips(double q1, double q2, double q3, const Wrist& w, double turn, Branch branch,
+                      const Joints& hint, Solutions& out) {
+  for (int flip = 0; flip < 2; ++flip) {
+    Solution& s = out.items[out.count++];
+    s.branch = branch;
+    s.branch.wristNegative = flip == 1;
+    if (w.straight) {  // only q4 + q6 (or q4 - q6) is fixed: q4 from the hint
+      const double q4hint = std::remainder(hint[3], 2 * M_PI);
+      const double sum = std::atan2(w.m(1, 0), w.m(0, 0)) + turn;  // q5 = 0: Rz(q4 + q6)
+      const bool up = w.m(2, 2) > 0;
+      s.q = {q1,
+             q2,
+             q3,
+             q4hint,
+             up ? 0.0 : (flip ? -M_PI : M_PI),
+             std::remainder(up ? sum - q4hint : q4hint - sum, 2 * M_PI)};
+    } else {
+      // The wrist's two solutions: (q4, q5, q6) and (q4 + pi, -q5, q6 + pi).
+      s.q = {q1,
+             q2,
+             q3,
+             wrapAngle(w.q4 + (flip ? M_PI - turn : turn)),
+             flip ? -w.q5 : w.q5,
+             flip ? wrapAngle(w.q6 + M_PI) : w.q6};
+    }
+  }
+}
+
+}  // namespace
+
+SolveStatus inverse(const Prob3Parameters& p, const Transform3D& pose, const Joints& hint,
+                    Solutions& out, const ArmFilter* only) {
+  out.count = 0;
+  const RotationMap rotation = eigenRotation(pose);
+  ArmPlane a;
+  if (!solveElbow(p, pose, rotation, a)) return SolveStatus::OutOfReach;
+  solveFrontShoulder(rotation, hint[0], a);
+  solveShoulderAngles(p, a);
+  bool wanted[2][2];
+  const int pairs = wantedPairs(only, a.q3, wanted);
+  // Several pairs share alpha and beta; a single one (a line's next point) needs only its q2.
+  const double alpha = pairs > 1 ? std::atan2(a.rxy, a.h) : 0.0;
+  const double beta = pairs > 1 ? std::atan2(a.by, a.bx) : 0.0;
+  Wrist wrists[2];
+  solveWrists(a, wanted, wrists);
   for (int shoulder = 0; shoulder < 2; ++shoulder) {
     const double sigma = shoulder ? -1.0 : 1.0;
-    const double q1s = shoulder ? wrapAngle(q1 + M_PI) : q1;
+    const double q1s = shoulder ? wrapAngle(a.q1 + M_PI) : a.q1;
     for (int elbow = 0; elbow < 2; ++elbow) {
       if (!wanted[shoulder][elbow]) continue;
       const double eps = elbow ? -1.0 : 1.0;
-      const double q2 =
-          pairs > 1 ? wrapAngle(sigma * alpha - eps * beta)
-                    : std::atan2(sigma * sa * cb - eps * ca * sb, ca * cb + sigma * eps * sa * sb);
-      const Wrist& w = wrists[shoulder ? 1 - elbow : elbow];
-      // Rz(pi) on the back shoulder: q4 + pi, or, with the wrist straight, q4 + q6 + pi.
-      const double turn = shoulder ? M_PI : 0.0;
-      for (int flip = 0; flip < 2; ++flip) {
-        Solution& s = out.items[out.count++];
-        s.branch = Branch{shoulder == 1, elbow == 1, flip == 1};
-        if (w.straight) {  // only q4 + q6 (or q4 - q6) is fixed: q4 from the hint
-          const double q4hint = std::remainder(hint[3], 2 * M_PI);
-          const double sum = std::atan2(w.m(1, 0), w.m(0, 0)) + turn;  // q5 = 0: Rz(q4 + q6)
-          const bool up = w.m(2, 2) > 0;
-          s.q = {q1s,
-                 q2,
-                 eps * q3,
-                 q4hint,
-                 up ? 0.0 : (flip ? -M_PI : M_PI),
-                 std::remainder(up ? sum - q4hint : q4hint - sum, 2 * M_PI)};
-        } else {
-          // The wrist's two solutions: (q4, q5, q6) and (q4 + pi, -q5, q6 + pi).
-          s.q = {q1s,
-                 q2,
-                 eps * q3,
-                 wrapAngle(w.q4 + (flip ? M_PI - turn : turn)),
-                 flip ? -w.q5 : w.q5,
-                 flip ? wrapAngle(w.q6 + M_PI) : w.q6};
-        }
-      }
+      const double q2 = pairs > 1 ? wrapAngle(sigma * alpha - eps * beta)
+                                  : std::atan2(sigma * a.sa * a.cb - eps * a.ca * a.sb,
+                                               a.ca * a.cb + sigma * eps * a.sa * a.sb);
+      appendWristFlips(q1s, q2, eps * a.q3, wrists[shoulder ? 1 - elbow : elbow],
+                       shoulder ? M_PI : 0.0, Branch{shoulder == 1, elbow == 1, false}, hint, out);
     }
   }
   return SolveStatus::Solved;
