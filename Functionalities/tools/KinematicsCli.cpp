@@ -260,57 +260,82 @@ class Cli {
     // The output file first: a line that cannot be written is one error, not a result
     // followed by an error.
     std::ofstream f;
-    if (!csv.empty()) {
-      // Opening a FIFO to write waits for a reader, deaf to SIGINT: refused, as for every file
-      // STAR reads (a device such as /dev/stdout is fine).
-      struct stat st {};
-      if (stat(csv.c_str(), &st) == 0 && S_ISFIFO(st.st_mode))
-        return usage("--csv: " + csv + " is a FIFO, not a regular file");
-      f.open(csv);
-      if (!f) return usage("--csv: cannot write " + csv + ": " + std::strerror(errno));
-    }
+    if (Status bad = openCsv(csv, f); !bad) return usage(bad.message());
     Transform3D start;
     if (auto r = k_.computeDirectKinematics(from, start); !r.ok()) return usage(r.message);
     const auto goal = Transform3D::fromXYZRPY(to[0], to[1], to[2], to[3], to[4], to[5]);
     manipulation_msgs::JointTrajectory traj;
     const LinearTrajectoryResult r = k_.computeLinearTrajectory(start, goal, traj, from);
-    if (!r.ok()) {
-      json out = failure(std::string(toString(r.code)) + ": " + r.message);
-      out["completed_fraction"] = r.report.completedFraction;
-      out_ << text(out) << std::endl;
-      return 1;
-    }
+    if (!r.ok()) return refuseLine(r);
     TrajectoryCollisionResult cr;
     if (c_) cr = c_->checkTrajectory(traj, true);
-    if (!cr.clear()) {
-      json out =
-          failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_->describe(cr));
-      out["colliding"] = true;
-      out["pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
-      out["waypoint"] = cr.waypoint;
-      out["path_fraction"] = cr.pathFraction;
-      out_ << text(out) << std::endl;
-      return 1;
-    }
+    if (!cr.clear()) return refuseCollision(cr);
     if (f.is_open()) {
-      f << "t";
-      for (size_t j = 1; j <= n; ++j) f << ",q" << j;
-      for (size_t j = 1; j <= n; ++j) f << ",v" << j;
-      f << ",x,y,z,deviation_m\n";
-      f.precision(10);
-      for (const auto& p : traj.points) {
-        Transform3D at;
-        k_.computeDirectKinematics(p.positions, at);
-        f << p.time_from_start;
-        for (double q : p.positions) f << "," << q;
-        for (double v : p.velocities) f << "," << v;
-        const auto& x = at.position();
-        f << "," << x[0] << "," << x[1] << "," << x[2] << "," << distanceToSegment(at, start, goal)
-          << "\n";
-      }
+      writeCsv(f, traj, start, goal);
       f.close();
       if (!f) return usage("--csv: writing " + csv + " failed (disk full?)");
     }
+    out_ << text(lineAnswer(traj, r, cr)) << std::endl;
+    return 0;
+  }
+
+  int usage(const std::string& why) { return usageError(why, out_, err_); }
+
+ private:
+  static Status openCsv(const std::string& csv, std::ofstream& f) {
+    if (csv.empty()) return Status::Ok();
+    // Opening a FIFO to write waits for a reader, deaf to SIGINT: refused, as for every file
+    // STAR reads (a device such as /dev/stdout is fine).
+    struct stat st {};
+    if (stat(csv.c_str(), &st) == 0 && S_ISFIFO(st.st_mode))
+      return Status::Failure("--csv: " + csv + " is a FIFO, not a regular file");
+    f.open(csv);
+    if (!f) return Status::Failure("--csv: cannot write " + csv + ": " + std::strerror(errno));
+    return Status::Ok();
+  }
+
+  int refuseLine(const LinearTrajectoryResult& r) {
+    json out = failure(std::string(toString(r.code)) + ": " + r.message);
+    out["completed_fraction"] = r.report.completedFraction;
+    out_ << text(out) << std::endl;
+    return 1;
+  }
+
+  int refuseCollision(const TrajectoryCollisionResult& cr) {
+    json out =
+        failure(std::string(toString(KinematicsStatus::Collision)) + ": " + c_->describe(cr));
+    out["colliding"] = true;
+    out["pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
+    out["waypoint"] = cr.waypoint;
+    out["path_fraction"] = cr.pathFraction;
+    out_ << text(out) << std::endl;
+    return 1;
+  }
+
+  // One row per point: time, joints, velocities, the tool's position and its distance from
+  // the straight line, for plotting.
+  void writeCsv(std::ofstream& f, const manipulation_msgs::JointTrajectory& traj,
+                const Transform3D& start, const Transform3D& goal) {
+    const size_t n = k_.jointCount();
+    f << "t";
+    for (size_t j = 1; j <= n; ++j) f << ",q" << j;
+    for (size_t j = 1; j <= n; ++j) f << ",v" << j;
+    f << ",x,y,z,deviation_m\n";
+    f.precision(10);
+    for (const auto& p : traj.points) {
+      Transform3D at;
+      k_.computeDirectKinematics(p.positions, at);
+      f << p.time_from_start;
+      for (double q : p.positions) f << "," << q;
+      for (double v : p.velocities) f << "," << v;
+      const auto& x = at.position();
+      f << "," << x[0] << "," << x[1] << "," << x[2] << "," << distanceToSegment(at, start, goal)
+        << "\n";
+    }
+  }
+
+  json lineAnswer(const manipulation_msgs::JointTrajectory& traj, const LinearTrajectoryResult& r,
+                  const TrajectoryCollisionResult& cr) const {
     json points = json::array();
     for (const auto& p : traj.points)
       points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
@@ -326,13 +351,9 @@ class Cli {
       answer["min_clearance_m"] = cr.result.clearance;
       answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
     }
-    out_ << text(answer) << std::endl;
-    return 0;
+    return answer;
   }
 
-  int usage(const std::string& why) { return usageError(why, out_, err_); }
-
- private:
   ArmKinematicsInterface& k_;
   CollisionInterface* c_;
   std::ostream& out_;
