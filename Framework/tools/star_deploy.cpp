@@ -8,6 +8,7 @@
 // needing a restart.
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <functional>
@@ -63,26 +64,17 @@ class SignalWatcher {
   std::thread thread_;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  SignalWatcher::blockSignals();
-  CLI::App app{"Runs a STAR deployment: loads its components, applies their cfg, starts them."};
+// What the command line asks for.
+struct Options {
   std::string deploymentFile, clockName = "realtime", logLevel = "info";
   std::vector<std::string> sets;
-  double stopBound = 3.0;
-  app.add_option("deployment", deploymentFile, "deployment XML file")->required();
-  app.add_option("--set", sets,
-                 "override a property: Component.Property=VALUE or "
-                 "Component.Activity.Property=VALUE or "
-                 "Component.Functionality.Property=VALUE");
-  app.add_option("--clock", clockName, "realtime, or simulated (as fast as possible)")
-      ->check(CLI::IsMember({"realtime", "simulated"}));
-  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  // Read as a property would be (CLI::PositiveNumber let "nan" through, and a successful run
-  // then ended "timeout"); at most an hour, which the bound in milliseconds holds.
-  const CLI::Validator stopSeconds(
+  double stopBound = 3.0;  // s
+};
+
+// --stop-timeout is read as a property would be (CLI::PositiveNumber let "nan" through, and a
+// successful run then ended "timeout"); at most an hour, which the bound in milliseconds holds.
+CLI::Validator stopSeconds() {
+  return CLI::Validator(
       [](std::string& text) -> std::string {
         double v = 0;
         if (star::Status s = star::PropertyCodec<double>::parse(text, v); !s) return s.message();
@@ -90,73 +82,100 @@ int main(int argc, char** argv) {
         return std::string();
       },
       "SECONDS (0.001 .. 3600)");
-  app.add_option("--stop-timeout", stopBound, "seconds to wait for each thread when stopping")
-      ->check(stopSeconds);
+}
+
+// Fills `o`; returns the exit code if the program ends here (0 after --help, 2 on a usage
+// error), nothing if it goes on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& o) {
+  CLI::App app{"Runs a STAR deployment: loads its components, applies their cfg, starts them."};
+  app.add_option("deployment", o.deploymentFile, "deployment XML file")->required();
+  app.add_option("--set", o.sets,
+                 "override a property: Component.Property=VALUE or "
+                 "Component.Activity.Property=VALUE or "
+                 "Component.Functionality.Property=VALUE");
+  app.add_option("--clock", o.clockName, "realtime, or simulated (as fast as possible)")
+      ->check(CLI::IsMember({"realtime", "simulated"}));
+  app.add_option("--log-level", o.logLevel, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--stop-timeout", o.stopBound, "seconds to wait for each thread when stopping")
+      ->check(stopSeconds());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  star::setLogLevel(logLevel);
-  auto log = star::makeLogger("star-deploy");
+  return std::nullopt;
+}
 
+// The --set overrides, or nothing once the first wrong one is named on stderr.
+std::optional<std::vector<star::Override>> parseOverrides(const std::vector<std::string>& sets) {
   std::vector<star::Override> overrides;
   for (const std::string& s : sets) {
     auto o = star::parseOverride(s);
     if (!o) {
       std::cerr << "star-deploy: " << o.message() << "\n";
-      return 2;
+      return std::nullopt;
     }
     overrides.push_back(o.value());
   }
-  auto spec = star::parseDeployment(deploymentFile);
-  if (!spec) {
-    std::cerr << "star-deploy: " << spec.message() << "\n";
-    return 2;
-  }
+  return overrides;
+}
 
-  star::RealtimeClock realtime;
-  star::SimulatedClock simulated;
-  star::Clock& clock = clockName == "simulated" ? static_cast<star::Clock&>(simulated) : realtime;
-  star::Runtime runtime(clock);
-  star::Deployment deployment(runtime);
-  log->info("deployment '{}' ({}), {} clock", spec->name, deploymentFile, clock.name());
-  // Signals are watched from here on: one during the configuration (a big scene can take
-  // seconds) ends the run before anything connects or starts.
-  std::atomic<bool> started{false};
-  auto onHangup = [&] {
-    if (!started.load()) {
-      log->warn("SIGHUP while configuring: ignored (a reload needs a running deployment)");
-      return;
-    }
-    log->info("SIGHUP: reading {} and its cfg files again", deploymentFile);
-    std::vector<std::string> needRestart;
-    if (star::Status s = deployment.reload(needRestart); !s)
-      log->error("reload refused, the deployment runs on unchanged: {}", s.message());
-    else
-      log->info("reload done");
-    for (const std::string& what : needRestart)
-      log->warn("changed, but read at start only (restart to apply): {}", what);
-  };
-  // Out of threads or address space before anything started: said, not an abort.
-  std::optional<SignalWatcher> watcher;
-  try {
-    watcher.emplace(runtime, onHangup);
-  } catch (const std::system_error& e) {
-    std::cerr << "star-deploy: cannot start the thread that watches signals: " << e.what()
-              << "\nstar-deploy: nothing was started\n";
-    return 2;
+// SIGHUP. Before the deployment has started there is nothing running to reload into.
+void reloadOnHangup(star::Deployment& deployment, bool started, const std::string& file,
+                    const star::Logger& log) {
+  if (!started) {
+    log->warn("SIGHUP while configuring: ignored (a reload needs a running deployment)");
+    return;
   }
-  const auto bound = std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000));
-  // The result line is the last thing on stdout; logs go to stderr.
-  auto printResult = [&](const star::DeploymentOutcome& outcome, const star::Status& stopped) {
-    std::cout << deployment.resultLine(outcome, stopped) << std::endl;
-  };
-  const star::Status loaded = deployment.load(spec.value(), overrides);
+  log->info("SIGHUP: reading {} and its cfg files again", file);
+  std::vector<std::string> needRestart;
+  if (star::Status s = deployment.reload(needRestart); !s)
+    log->error("reload refused, the deployment runs on unchanged: {}", s.message());
+  else
+    log->info("reload done");
+  for (const std::string& what : needRestart)
+    log->warn("changed, but read at start only (restart to apply): {}", what);
+}
+
+// The result line is the last thing on stdout; logs go to stderr.
+void printResult(star::Deployment& deployment, const star::DeploymentOutcome& outcome,
+                 const star::Status& stopped) {
+  std::cout << deployment.resultLine(outcome, stopped) << std::endl;
+}
+
+// The exit code of a run that ended with `outcome` and stopped cleanly, with a log line why.
+int exitCode(const star::DeploymentOutcome& outcome, const star::Logger& log) {
+  using Kind = star::DeploymentOutcome::Kind;
+  switch (outcome.kind) {
+    case Kind::Done:
+      log->info("{} reports the deployment done ({})", outcome.who,
+                outcome.success ? "success" : "failure");
+      return outcome.success ? 0 : 1;
+    case Kind::Failed:
+      log->error("{} failed: {}", outcome.who, outcome.message);
+      return 1;
+    case Kind::Timeout:
+      log->error("{} timed out: {}", outcome.who, outcome.message);
+      return 1;
+    case Kind::StopRequested:
+      log->info("stopped on {}", outcome.message);
+      return 130;
+  }
+  return 1;
+}
+
+// Configures and starts the deployment, waits for its outcome and stops it: the exit code.
+// `started` tells the signal watcher that a SIGHUP may reload from now on.
+int runDeployment(star::Runtime& runtime, star::Deployment& deployment,
+                  const star::DeploymentSpec& spec, const std::vector<star::Override>& overrides,
+                  std::atomic<bool>& started, double stopBound, const star::Logger& log) {
+  const star::Status loaded = deployment.load(spec, overrides);
   if (const auto interrupted = runtime.outcome()) {
     log->info("stopped on {} while configuring: nothing was started", interrupted->message);
-    printResult({interrupted->kind, false, interrupted->who,
+    printResult(deployment,
+                {interrupted->kind, false, interrupted->who,
                  interrupted->message + " while configuring: nothing was started"},
                 star::Status::Ok());
     return 130;
@@ -170,39 +189,60 @@ int main(int argc, char** argv) {
   if (star::Status s = deployment.start(); !s) {
     std::cerr << "star-deploy: start failed: " << s.message() << "\n";
     // Some components may have run: they were stopped, and report what they did.
-    printResult({star::DeploymentOutcome::Kind::Failed, false, "star-deploy",
+    printResult(deployment,
+                {star::DeploymentOutcome::Kind::Failed, false, "star-deploy",
                  "start failed: " + s.message()},
                 star::Status::Ok());
     return 1;
   }
   const star::DeploymentOutcome outcome = runtime.waitForOutcome();
-  const star::Status stopped = deployment.stop(bound);
+  const star::Status stopped =
+      deployment.stop(std::chrono::milliseconds(static_cast<int64_t>(stopBound * 1000)));
   if (!stopped) {
     log->error("stop did not complete: {}", stopped.message());
-    printResult(outcome, stopped);
+    printResult(deployment, outcome, stopped);
     std::fflush(nullptr);
     // A hung thread still references the components: leave without destroying them.
     std::_Exit(3);
   }
-  using Kind = star::DeploymentOutcome::Kind;
-  int code = 1;
-  switch (outcome.kind) {
-    case Kind::Done:
-      log->info("{} reports the deployment done ({})", outcome.who,
-                outcome.success ? "success" : "failure");
-      code = outcome.success ? 0 : 1;
-      break;
-    case Kind::Failed:
-      log->error("{} failed: {}", outcome.who, outcome.message);
-      break;
-    case Kind::Timeout:
-      log->error("{} timed out: {}", outcome.who, outcome.message);
-      break;
-    case Kind::StopRequested:
-      log->info("stopped on {}", outcome.message);
-      code = 130;
-      break;
-  }
-  printResult(outcome, stopped);
+  const int code = exitCode(outcome, log);
+  printResult(deployment, outcome, stopped);
   return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SignalWatcher::blockSignals();
+  Options o;
+  if (const std::optional<int> done = parseCommandLine(argc, argv, o)) return *done;
+  star::setLogLevel(o.logLevel);
+  auto log = star::makeLogger("star-deploy");
+  const auto overrides = parseOverrides(o.sets);
+  if (!overrides) return 2;
+  auto spec = star::parseDeployment(o.deploymentFile);
+  if (!spec) {
+    std::cerr << "star-deploy: " << spec.message() << "\n";
+    return 2;
+  }
+  star::RealtimeClock realtime;
+  star::SimulatedClock simulated;
+  star::Clock& clock = o.clockName == "simulated" ? static_cast<star::Clock&>(simulated) : realtime;
+  star::Runtime runtime(clock);
+  star::Deployment deployment(runtime);
+  log->info("deployment '{}' ({}), {} clock", spec->name, o.deploymentFile, clock.name());
+  // Signals are watched from here on: one during the configuration (a big scene can take
+  // seconds) ends the run before anything connects or starts.
+  std::atomic<bool> started{false};
+  // Out of threads or address space before anything started: said, not an abort.
+  std::optional<SignalWatcher> watcher;
+  try {
+    watcher.emplace(runtime,
+                    [&] { reloadOnHangup(deployment, started.load(), o.deploymentFile, log); });
+  } catch (const std::system_error& e) {
+    std::cerr << "star-deploy: cannot start the thread that watches signals: " << e.what()
+              << "\nstar-deploy: nothing was started\n";
+    return 2;
+  }
+  return runDeployment(runtime, deployment, spec.value(), *overrides, started, o.stopBound, log);
 }
