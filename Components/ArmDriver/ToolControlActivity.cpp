@@ -84,11 +84,7 @@ Status ToolControlActivity::answerAtTarget(const manipulation_msgs::ToolMotionCo
   return Status::Ok();
 }
 
-Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
-                                 manipulation_msgs::JointTrajectory& out, bool& atTarget) {
-  ArmKinematicsInterface& k = kinematics_.get();
-  if (Status why = readJoints(); !why) return why;
-  const std::vector<double>& q = lastJointState_.positions;
+Status ToolControlActivity::checkCommand(const manipulation_msgs::ToolMotionCommand& cmd) {
   // guard: target-finite
   if (!cmd.target.isFinite()) return Status::Failure("the target pose is not finite (NaN or inf)");
   // guard: motion-known
@@ -102,9 +98,38 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
        << ", 1]";
     return Status::Failure(os.str());
   }
+  return Status::Ok();
+}
 
-  Transform3D& here = here_;
-  if (auto r = k.computeDirectKinematics(q, here); !r.ok())
+Status ToolControlActivity::planLine(const manipulation_msgs::ToolMotionCommand& cmd,
+                                     const std::vector<double>& q,
+                                     manipulation_msgs::JointTrajectory& out) {
+  ArmKinematicsInterface& k = kinematics_.get();
+  const LinearTrajectoryResult r = k.computeLinearTrajectory(here_, cmd.target, out, q);
+  if (!r.ok()) {
+    std::ostringstream os;
+    os << "no straight line to the target: " << toString(r.code) << ": " << r.message << " ("
+       << 100 * r.report.completedFraction << "% of the line was feasible)";
+    return Status::Failure(os.str());
+  }
+  // guard: plan-collision
+  if (Status c = planning::collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
+    return Status::Failure("the straight line to the target is refused: " + c.message());
+  out.straight_line = true;
+  logger()->info(
+      "command {}: line of {:.1f} mm, {} points, {:.2f} s, {} restarts, time scale {:.2f}", cmd.id,
+      1000 * positionDistance(here_, cmd.target), out.points.size(),
+      r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
+  return Status::Ok();
+}
+
+Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
+                                 manipulation_msgs::JointTrajectory& out, bool& atTarget) {
+  ArmKinematicsInterface& k = kinematics_.get();
+  if (Status why = readJoints(); !why) return why;
+  const std::vector<double>& q = lastJointState_.positions;
+  if (Status why = checkCommand(cmd); !why) return why;
+  if (auto r = k.computeDirectKinematics(q, here_); !r.ok())
     return Status::Failure("FK: " + r.message);
   // Not a guard (IK and collision refuse it too), but they would not say where the goal is.
   if (Status inside = planning::goalInsideObstacle(collision_.get(), cmd.target); !inside)
@@ -112,21 +137,7 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   atTarget = this->atTarget(cmd.target);
   if (atTarget) return Status::Ok();
   if (cmd.motion == manipulation_msgs::ToolMotionCommand::Motion::Linear) {
-    const LinearTrajectoryResult r = k.computeLinearTrajectory(here, cmd.target, out, q);
-    if (!r.ok()) {
-      std::ostringstream os;
-      os << "no straight line to the target: " << toString(r.code) << ": " << r.message << " ("
-         << 100 * r.report.completedFraction << "% of the line was feasible)";
-      return Status::Failure(os.str());
-    }
-    // guard: plan-collision
-    if (Status c = planning::collisionRefusal(k, collision_.get(), out, nullptr, &logger()); !c)
-      return Status::Failure("the straight line to the target is refused: " + c.message());
-    out.straight_line = true;
-    logger()->info(
-        "command {}: line of {:.1f} mm, {} points, {:.2f} s, {} restarts, time scale {:.2f}",
-        cmd.id, 1000 * positionDistance(here, cmd.target), out.points.size(),
-        r.report.duration_s / cmd.speed_scale, r.report.restarts, r.report.timeScale);
+    if (Status why = planLine(cmd, q, out); !why) return why;
   } else {
     if (Status why = planning::planJointMotion(k, collision_.get(), q, cmd.target,
                                                jointMotionStep_(), out, &logger());

@@ -37,6 +37,12 @@ class ToolControlActivity final : public SporadicActivity {
   // then left empty and here_ is where the tool is.
   Status plan(const manipulation_msgs::ToolMotionCommand& cmd,
               manipulation_msgs::JointTrajectory& out, bool& atTarget);
+  // What a command itself must hold before anything is planned: a finite target, a known
+  // motion, a speed scale within range.
+  static Status checkCommand(const manipulation_msgs::ToolMotionCommand& cmd);
+  // The LINEAR motion from here_ (the tool at q) to the target, checked for collisions.
+  Status planLine(const manipulation_msgs::ToolMotionCommand& cmd, const std::vector<double>& q,
+                  manipulation_msgs::JointTrajectory& out);
   bool atTarget(const Transform3D& target) const;
   // Done for `cmd` at once, with the tool's pose: the motion to make is none.
   Status answerAtTarget(const manipulation_msgs::ToolMotionCommand& cmd);
