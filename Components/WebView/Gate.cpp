@@ -105,8 +105,7 @@ Gate::Gate(const Clock& clock, OnStop onStop, Logger logger)
 
 Gate::~Gate() { stop(); }
 
-Status Gate::start(const GateConfig& config) {
-  config_ = config;
+Status Gate::listen() {
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
@@ -133,7 +132,11 @@ Status Gate::start(const GateConfig& config) {
   ::getsockname(listener_, reinterpret_cast<sockaddr*>(&bound), &len);
   port_ = ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<sockaddr_in6&>(bound).sin6_port
                                             : reinterpret_cast<sockaddr_in&>(bound).sin_port);
-  // Loopback's three names, the bound address, the user's names: each once, with the port.
+  return Status::Ok();
+}
+
+// Loopback's three names, the bound address, the user's names: each once, with the port.
+void Gate::allowHosts() {
   hosts_.clear();
   auto add = [&](const std::string& name) {
     const std::string n = lower(name);
@@ -146,8 +149,11 @@ Status Gate::start(const GateConfig& config) {
   const std::string a = lower(config_.address);
   if (a != "0.0.0.0" && a != "::") add(a.find(':') != std::string::npos ? "[" + a + "]" : a);
   for (const std::string& n : config_.hostNames) add(n);
-  // A relayed connection takes three descriptors (the client's, the gate's to the server, the
-  // server's own): the limit stays well inside the process's, so that the gate never runs out.
+}
+
+// A relayed connection takes three descriptors (the client's, the gate's to the server, the
+// server's own): the limit stays well inside the process's, so that the gate never runs out.
+void Gate::fitConnectionsToFileLimit() {
   if (rlimit fds{}; ::getrlimit(RLIMIT_NOFILE, &fds) == 0 && fds.rlim_cur != RLIM_INFINITY) {
     const long fit = std::max(16L, (long(fds.rlim_cur) - 256) / 3);
     if (fit < config_.maxConnections) {
@@ -157,6 +163,13 @@ Status Gate::start(const GateConfig& config) {
       config_.maxConnectionsPerAddress = std::min(config_.maxConnectionsPerAddress, int(fit));
     }
   }
+}
+
+Status Gate::start(const GateConfig& config) {
+  config_ = config;
+  if (Status s = listen(); !s) return s;
+  allowHosts();
+  fitConnectionsToFileLimit();
   wake_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wake_ < 0) {
     stop();

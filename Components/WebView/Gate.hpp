@@ -68,6 +68,11 @@ class Gate {
 
  private:
   struct Connection;
+  // The steps of start(): the listening socket on config_'s address (port_ the one bound), the
+  // Host names requests may carry, the connection limits within the process's file limit.
+  Status listen();
+  void allowHosts();
+  void fitConnectionsToFileLimit();
   void run();
   void acceptAll();
   void admit(int fd, const sockaddr_storage& from);

@@ -89,8 +89,7 @@ WebServer::WebServer(EventHub& hub, CommandDesk& desk, CommandPorts ports, Logge
 
 WebServer::~WebServer() { stop(); }
 
-Status WebServer::start(const WebServerConfig& config) {
-  config_ = config;
+void WebServer::configureServer() {
   server_ = std::make_unique<httplib::Server>();
   // Every page's stream holds a thread for as long as it is open; the others serve requests,
   // so that a page full of streams never keeps Stop from being answered. httplib owns the pool.
@@ -114,7 +113,9 @@ Status WebServer::start(const WebServerConfig& config) {
        "script-src 'self' 'sha256-2LGvtskrILtACfxnjqyZPCGND+VdbK27rpSm6lVG1FM='; "
        "img-src 'self' data: blob:; connect-src 'self'; frame-ancestors 'none'"},
   });
-  routes();
+}
+
+Status WebServer::mountPages() {
   if (!server_->set_mount_point("/", config_.pageDir))
     return Status::Failure("the page's folder '" + config_.pageDir + "' does not exist");
   for (const char* lib : {"three", "urdf-loader", "uplot"}) {
@@ -125,9 +126,13 @@ Status WebServer::start(const WebServerConfig& config) {
   }
   server_->set_file_extension_and_mimetype_mapping("js", "text/javascript");
   server_->set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
-  // Only the gate talks to this server: on loopback, at a port of the kernel's choosing, and
-  // with the gate's secret in every request (another local program that finds the port is
-  // refused, and cannot pose as the gate to skip its checks).
+  return Status::Ok();
+}
+
+// Only the gate talks to this server: on loopback, at a port of the kernel's choosing, and
+// with the gate's secret in every request (another local program that finds the port is
+// refused, and cannot pose as the gate to skip its checks).
+void WebServer::requireGateSecret() {
   gateSecret_ = randomToken();
   server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (tokenMatches(gateSecret_, req.get_header_value("X-Star-Gate")))
@@ -135,6 +140,26 @@ Status WebServer::start(const WebServerConfig& config) {
     refuse(res, 403, "connect to the web view's own port, not to its internal server");
     return httplib::Server::HandlerResponse::Handled;
   });
+}
+
+GateConfig WebServer::gateConfig(int internalPort) const {
+  GateConfig g;
+  g.address = config_.address;
+  g.port = config_.port;
+  g.upstreamPort = internalPort;
+  g.upstreamSecret = gateSecret_;
+  g.hostNames = config_.hostNames;
+  g.token = config_.token;
+  g.maxStreams = config_.maxStreams;
+  return g;
+}
+
+Status WebServer::start(const WebServerConfig& config) {
+  config_ = config;
+  configureServer();
+  routes();
+  if (Status s = mountPages(); !s) return s;
+  requireGateSecret();
   const int internalPort = server_->bind_to_any_port("127.0.0.1");
   if (internalPort <= 0)
     return Status::Failure("the web view's internal server cannot listen on 127.0.0.1");
@@ -146,15 +171,7 @@ Status WebServer::start(const WebServerConfig& config) {
   }
   logger_->info("web view: internal server on 127.0.0.1:{} (it serves the gate only)",
                 internalPort);
-  GateConfig g;
-  g.address = config_.address;
-  g.port = config_.port;
-  g.upstreamPort = internalPort;
-  g.upstreamSecret = gateSecret_;
-  g.hostNames = config_.hostNames;
-  g.token = config_.token;
-  g.maxStreams = config_.maxStreams;
-  return gate_.start(g);
+  return gate_.start(gateConfig(internalPort));
 }
 
 void WebServer::stop() {

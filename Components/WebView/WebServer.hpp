@@ -63,6 +63,12 @@ class WebServer {
   int port() const { return gate_.port(); }
 
  private:
+  // The steps of start(): the server's threads, timeouts and headers; the page and its
+  // libraries; the gate's secret required of every request; the gate's own settings.
+  void configureServer();
+  Status mountPages();
+  void requireGateSecret();
+  GateConfig gateConfig(int internalPort) const;
   void routes();
   bool authorised(const httplib::Request& req, httplib::Response& res) const;
   void plan(const httplib::Request& req, httplib::Response& res);
