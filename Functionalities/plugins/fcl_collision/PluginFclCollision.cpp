@@ -331,51 +331,61 @@ class PluginFclCollision final : public CollisionInterface {
     return deepest;
   }
 
+  // Whether the pair's bodies are the two a query leaves out.
+  static bool skipped(const Shape& a, const Shape& b, int skipA, int skipB) {
+    return (a.body == skipA && b.body == skipB) || (a.body == skipB && b.body == skipA);
+  }
+
+  // The clearance starts from the pair that was closest last time (the arm moves little
+  // between two queries): with a small best distance at once, most pairs are skipped in
+  // checkPairs. Returns that pair's index (-1: none), its distance in `best` and its bodies in
+  // `r`, which is a collision if they touch.
+  int seedFromLastClosest(int skipA, int skipB, double& best, CollisionResult& r) {
+    if (lastClosest_ < 0) return -1;
+    const ShapePair& p = pairs_[static_cast<size_t>(lastClosest_)];
+    const Shape& a = shapes_[static_cast<size_t>(p.a)];
+    const Shape& b = shapes_[static_cast<size_t>(p.b)];
+    if (skipped(a, b, skipA, skipB)) return -1;
+    best = distance(p.a, p.b);
+    r.first = a.body;
+    r.second = b.body;
+    if (best <= 0) {
+      r.code = CollisionStatus::Collision;
+      r.clearance = best;
+    }
+    return lastClosest_;
+  }
+
+  // Whether a pair is farther apart than what counts (any gap without `wantClearance`, else
+  // `best`) without FCL's exact distance: first by the bounding spheres, then by the
+  // separating axes.
+  bool provablyFarther(const ShapePair& p, bool wantClearance, double best) {
+    const Shape& a = shapes_[static_cast<size_t>(p.a)];
+    const Shape& b = shapes_[static_cast<size_t>(p.b)];
+    const Tf& ta = world_[static_cast<size_t>(p.a)];
+    const double lower =
+        b.kind == Kind::HalfSpace
+            ? b.normal.dot(ta.translation()) - b.offset - a.bound
+            : (ta.translation() - world_[static_cast<size_t>(p.b)].translation()).norm() - a.bound -
+                  b.bound;
+    if (lower > 0 && (!wantClearance || lower >= best)) return true;
+    if (b.kind == Kind::HalfSpace) return false;
+    const double gap = separation(a, ta, b, world_[static_cast<size_t>(p.b)]);
+    return gap > 0 && (!wantClearance || gap >= best);
+  }
+
   CollisionResult checkPairs(CollisionQuery query, int skipA, int skipB) {
     CollisionResult r;
     const bool wantClearance = query == CollisionQuery::Clearance;
     double best = INFINITY;
-    auto skipped = [&](const Shape& a, const Shape& b) {
-      return (a.body == skipA && b.body == skipB) || (a.body == skipB && b.body == skipA);
-    };
-    // The clearance starts from the pair that was closest last time (the arm moves little
-    // between two queries): with a small best distance at once, most pairs are skipped below.
-    int seeded = -1;
-    if (wantClearance && lastClosest_ >= 0) {
-      const ShapePair& p = pairs_[static_cast<size_t>(lastClosest_)];
-      const Shape& a = shapes_[static_cast<size_t>(p.a)];
-      const Shape& b = shapes_[static_cast<size_t>(p.b)];
-      if (!skipped(a, b)) {
-        seeded = lastClosest_;
-        best = distance(p.a, p.b);
-        r.first = a.body;
-        r.second = b.body;
-        if (best <= 0) {
-          r.code = CollisionStatus::Collision;
-          r.clearance = best;
-          return r;
-        }
-      }
-    }
+    const int seeded = wantClearance ? seedFromLastClosest(skipA, skipB, best, r) : -1;
+    if (!r.clear()) return r;
     for (size_t i = 0; i < pairs_.size(); ++i) {
       if (static_cast<int>(i) == seeded) continue;
       const ShapePair& p = pairs_[i];
       const Shape& a = shapes_[static_cast<size_t>(p.a)];
       const Shape& b = shapes_[static_cast<size_t>(p.b)];
-      if (skipped(a, b)) continue;
-      const Tf& ta = world_[static_cast<size_t>(p.a)];
-      // The bounding spheres: a pair whose spheres are farther apart than what counts is skipped.
-      const double lower =
-          b.kind == Kind::HalfSpace
-              ? b.normal.dot(ta.translation()) - b.offset - a.bound
-              : (ta.translation() - world_[static_cast<size_t>(p.b)].translation()).norm() -
-                    a.bound - b.bound;
-      if (lower > 0 && (!wantClearance || lower >= best)) continue;
-      // Then the separating axes; FCL's exact distance only for what is still close.
-      if (b.kind != Kind::HalfSpace) {
-        const double gap = separation(a, ta, b, world_[static_cast<size_t>(p.b)]);
-        if (gap > 0 && (!wantClearance || gap >= best)) continue;
-      }
+      if (skipped(a, b, skipA, skipB) || provablyFarther(p, wantClearance, best)) continue;
       const double d = distance(p.a, p.b);
       if (d <= 0) {
         r.code = CollisionStatus::Collision;
@@ -568,6 +578,77 @@ static Expected<std::map<std::string, std::vector<int>>> collisionLines(
   return out;
 }
 
+// urdfdom drops a <collision> it cannot read (a NaN size, an empty <geometry>) with a line on
+// stderr and builds the link without it: a pose touching that part would be called clear.
+// Every <collision> of the file is in the model, or the model is refused.
+static Status checkEveryCollisionRead(const urdf::Link& link,
+                                      const std::map<std::string, std::vector<int>>& written,
+                                      const std::string& urdfPath) {
+  const auto lines = written.find(link.name);
+  const size_t inFile = lines == written.end() ? 0 : lines->second.size();
+  if (link.collision_array.size() == inFile) return Status::Ok();
+  std::string at;
+  if (lines != written.end())
+    for (int line : lines->second) at += (at.empty() ? "" : ", ") + std::to_string(line);
+  return Status::Failure("URDF " + urdfPath + ": link '" + link.name + "' has " +
+                         std::to_string(inFile) + " <collision> elements (lines " + at +
+                         ") but urdfdom read " + std::to_string(link.collision_array.size()) +
+                         ": at least one of them is not valid (a size, radius or origin that is "
+                         "not a finite number, or an empty <geometry>); the collision model "
+                         "would miss it");
+}
+
+static bool finitePositive(std::initializer_list<double> v) {
+  for (double x : v)
+    if (!std::isfinite(x) || !(x > 0)) return false;
+  return true;
+}
+
+// The shape of a <geometry>, grown by `pad` on every side; `where` names it in a refusal.
+static Status shapeOf(const urdf::Geometry& geometry, double pad, const std::string& where,
+                      Shape& s) {
+  switch (geometry.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(geometry);
+      if (!finitePositive({b.dim.x, b.dim.y, b.dim.z}))
+        return Status::Failure(where + "box sizes must be finite and > 0");
+      setBox(s, b.dim.x + 2 * pad, b.dim.y + 2 * pad, b.dim.z + 2 * pad);
+      return Status::Ok();
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+      if (!finitePositive({c.radius, c.length}))
+        return Status::Failure(where + "cylinder radius and length must be finite and > 0");
+      setCylinder(s, c.radius + pad, c.length + 2 * pad);
+      return Status::Ok();
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& sp = static_cast<const urdf::Sphere&>(geometry);
+      if (!finitePositive({sp.radius}))
+        return Status::Failure(where + "sphere radius must be finite and > 0");
+      setSphere(s, sp.radius + pad);
+      return Status::Ok();
+    }
+    default:
+      return Status::Failure(where +
+                             "is a mesh; this plugin checks boxes, cylinders and spheres "
+                             "(describe the link with those, docs/collision.md)");
+  }
+}
+
+// The shape's place on its link, from the <collision>'s <origin>.
+static Status placeShape(const urdf::Pose& o, const std::string& where, Shape& s) {
+  double qx = o.rotation.x, qy = o.rotation.y, qz = o.rotation.z, qw = o.rotation.w;
+  for (double v : {o.position.x, o.position.y, o.position.z, qx, qy, qz, qw})
+    if (!std::isfinite(v)) return Status::Failure(where + "its <origin> is not finite");
+  const double qn = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+  if (!(qn > 1e-9)) return Status::Failure(where + "its <origin> rotation is degenerate");
+  s.local = Tf::Identity();
+  s.local.linear() = Eigen::Quaterniond(qw / qn, qx / qn, qy / qn, qz / qn).toRotationMatrix();
+  s.local.translation() = Vec(o.position.x, o.position.y, o.position.z);
+  return Status::Ok();
+}
+
 Status PluginFclCollision::loadShapes(const std::string& urdfPath,
                                       const std::vector<std::string>& links) {
   // The URDF as the chain was read (no FIFO, no DOCTYPE, the joint graph checked).
@@ -580,23 +661,7 @@ Status PluginFclCollision::loadShapes(const std::string& urdfPath,
   for (size_t l = 0; l < links.size(); ++l) {
     urdf::LinkConstSharedPtr link = model->getLink(links[l]);
     if (!link) continue;
-    // urdfdom drops a <collision> it cannot read (a NaN size, an empty <geometry>) with a line
-    // on stderr and builds the link without it: a pose touching that part would be called
-    // clear. Every <collision> of the file is in the model, or the model is refused.
-    const auto lines = written->find(links[l]);
-    const size_t inFile = lines == written->end() ? 0 : lines->second.size();
-    if (link->collision_array.size() != inFile) {
-      std::string at;
-      if (lines != written->end())
-        for (int line : lines->second) at += (at.empty() ? "" : ", ") + std::to_string(line);
-      return Status::Failure(
-          "URDF " + urdfPath + ": link '" + links[l] + "' has " + std::to_string(inFile) +
-          " <collision> elements (lines " + at + ") but urdfdom read " +
-          std::to_string(link->collision_array.size()) +
-          ": at least one of them is not valid (a size, radius or origin that is not a "
-          "finite number, or an empty <geometry>); the collision model would "
-          "miss it");
-    }
+    if (Status bad = checkEveryCollisionRead(*link, written.value(), urdfPath); !bad) return bad;
     int body = -1;
     int k = 0;
     for (const urdf::CollisionSharedPtr& col : link->collision_array) {
@@ -605,47 +670,8 @@ Status PluginFclCollision::loadShapes(const std::string& urdfPath,
           "URDF " + urdfPath + ": link '" + links[l] + "', <collision> " + std::to_string(k) + ": ";
       if (!col || !col->geometry) return Status::Failure(where + "has no <geometry>");
       Shape s;
-      auto finitePositive = [](std::initializer_list<double> v) {
-        for (double x : v)
-          if (!std::isfinite(x) || !(x > 0)) return false;
-        return true;
-      };
-      switch (col->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(*col->geometry);
-          if (!finitePositive({b.dim.x, b.dim.y, b.dim.z}))
-            return Status::Failure(where + "box sizes must be finite and > 0");
-          setBox(s, b.dim.x + 2 * pad, b.dim.y + 2 * pad, b.dim.z + 2 * pad);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
-          if (!finitePositive({c.radius, c.length}))
-            return Status::Failure(where + "cylinder radius and length must be finite and > 0");
-          setCylinder(s, c.radius + pad, c.length + 2 * pad);
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto& sp = static_cast<const urdf::Sphere&>(*col->geometry);
-          if (!finitePositive({sp.radius}))
-            return Status::Failure(where + "sphere radius must be finite and > 0");
-          setSphere(s, sp.radius + pad);
-          break;
-        }
-        default:
-          return Status::Failure(where +
-                                 "is a mesh; this plugin checks boxes, cylinders and spheres "
-                                 "(describe the link with those, docs/collision.md)");
-      }
-      const auto& o = col->origin;
-      double qx = o.rotation.x, qy = o.rotation.y, qz = o.rotation.z, qw = o.rotation.w;
-      for (double v : {o.position.x, o.position.y, o.position.z, qx, qy, qz, qw})
-        if (!std::isfinite(v)) return Status::Failure(where + "its <origin> is not finite");
-      const double qn = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
-      if (!(qn > 1e-9)) return Status::Failure(where + "its <origin> rotation is degenerate");
-      s.local = Tf::Identity();
-      s.local.linear() = Eigen::Quaterniond(qw / qn, qx / qn, qy / qn, qz / qn).toRotationMatrix();
-      s.local.translation() = Vec(o.position.x, o.position.y, o.position.z);
+      if (Status bad = shapeOf(*col->geometry, pad, where, s); !bad) return bad;
+      if (Status bad = placeShape(col->origin, where, s); !bad) return bad;
       if (body < 0) {
         body = static_cast<int>(bodyNames_.size());
         bodyNames_.push_back(links[l]);
