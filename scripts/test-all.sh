@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, then runs every test: the full suite in build/ (with label install: build/ installed
-# into a temporary prefix, the out-of-tree example built against it and run, the .deb checked),
+# Sets up, then runs every test: the function-length check, the full suite in build/ (with label
+# install: build/ installed into a temporary prefix, the out-of-tree example built against it
+# and run, the .deb checked),
 # the framework tests and the framework's realtime (allocation) tests under ThreadSanitizer in
 # build-tsan/, the component tests under AddressSanitizer in build-asan/, the mutation test of
 # the driver's guards in build-mutation/, and each fuzz target under libFuzzer for a minute in
@@ -22,6 +23,10 @@ run() {  # name, then the command; keeps going so that every suite reports
     status=1
   fi
 }
+
+# First, what needs no build: no C++ function outside test/ is longer than 60 lines.
+run "no function longer than 60 lines (scripts/check-function-length.py)" \
+  python3 "$root/scripts/check-function-length.py"
 
 # The ROS tests (label ros) need a master: one on a free loopback port, stopped on exit
 # whatever happens (the trap in ros-master.sh).
