@@ -265,7 +265,10 @@ fi
 run_tests() {
   local mutant="$1" bin="$2" log="$work/test-$2.log"
   shift 2
+  # LD_LIBRARY_PATH too: env-star.sh puts build/lib on it, which would win over the copy's
+  # RUNPATH and load the unmutated shared libraries (the line planner's guards are in one).
   if env STAR_MUTANT="$mutant" STAR_CFG_PATH="$tree/cfg:$tree/urdf" STAR_PLUGIN_PATH="$build/lib" \
+    LD_LIBRARY_PATH="$build/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     timeout 600 "$build/bin/$bin" --gtest_fail_fast "$@" >"$log" 2>&1; then
     return 0
   fi
