@@ -20,6 +20,7 @@
 #include "star/Config.hpp"
 #include "star/JointLimits.hpp"
 #include "star/PluginSetup.hpp"
+#include "star/planning/CollisionCheck.hpp"
 
 namespace star::tools {
 
@@ -187,6 +188,11 @@ class Cli {
                                          : k_.computeInverseKinematics(pose, q);
     if (!r.ok()) {
       std::string why = std::string(toString(r.code)) + ": " + r.message;
+      // A goal inside an obstacle has no answer to seek: say that, as the driver does, rather
+      // than only that the solver did not converge.
+      if (c_)
+        if (Status inside = planning::goalInsideObstacle(*c_, pose); !inside)
+          return failure(inside.message() + " (" + why + ")");
       if (!seedGiven && r.code == KinematicsStatus::DidNotConverge)
         why +=
             " (here: --seed and one value per joint, or the seed after the pose on a batch line; "

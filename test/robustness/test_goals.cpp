@@ -109,6 +109,14 @@ TEST(GoalInsideAnObstacle, UnderTheTableIsSaidBeforeAnyIk) {
   EXPECT_THAT(above.all(), Not(HasSubstr("under the table")));
 }
 
+// star-kinematics ik says so too, when IK finds nothing for such a goal.
+TEST(GoalInsideAnObstacle, StarKinematicsIkNamesTheTable) {
+  ProgramRun r = kinematics({"ik", "0.3", "0.2", "-0.05", "3.14159265", "0", "3.14159265"});
+  EXPECT_EQ(r.code, 1) << r.all();
+  EXPECT_THAT(r.out,
+              HasSubstr("the goal's tool point (0.3, 0.2, -0.05) m is under the table 'table'"));
+}
+
 TEST(GoalInsideAnObstacle, InsideABoxOfTheSceneNamesIt) {
   const std::string scene = startest::writeFile(
       startest::scratch("crate.xml"),
