@@ -20,7 +20,10 @@
 #include "star/Config.hpp"
 #include "star/JointLimits.hpp"
 #include "star/PluginSetup.hpp"
+#include "star/manipulation_msgs/ToolMotionCommand.hpp"
 #include "star/planning/CollisionCheck.hpp"
+#include "star/planning/JointMotion.hpp"
+#include "star/trajectory/Sampling.hpp"
 
 namespace star::tools {
 
@@ -128,6 +131,9 @@ json collisionFailure(CollisionInterface& c, const CollisionResult& r) {
   out["pair"] = {c.bodyName(r.first), c.bodyName(r.second)};
   return out;
 }
+
+// The time between a JOINT motion's points: the driver's JointMotionStep default.
+constexpr double kJointStep = 0.01;
 
 class Cli {
  public:
@@ -257,7 +263,8 @@ class Cli {
     return allOk ? 0 : 1;
   }
 
-  int line(const std::vector<double>& from, const std::vector<double>& to, const std::string& csv) {
+  int line(const std::vector<double>& from, const std::vector<double>& to, const std::string& csv,
+           double sampleDt) {
     const size_t n = k_.jointCount();
     if (Status bad = checkJointValues(from, n, "--from"); !bad) return usage(bad.message());
     if (to.size() != 6) return usage("--to needs X Y Z ROLL PITCH YAW");
@@ -281,7 +288,36 @@ class Cli {
       f.close();
       if (!f) return usage("--csv: writing " + csv + " failed (disk full?)");
     }
-    out_ << text(lineAnswer(traj, r, cr)) << std::endl;
+    json answer = lineAnswer(traj, r, cr);
+    addMotion(answer, traj, 1.0, sampleDt);
+    out_ << text(answer) << std::endl;
+    return 0;
+  }
+
+  // A JOINT motion from one joint state to another, as the driver plans it (the joint-space
+  // segment, jerk-limited when the plugin has jerk limits), checked for collisions.
+  int joint(const std::vector<double>& from, const std::vector<double>& to, double speedScale,
+            double sampleDt) {
+    if (Status bad = checkJointLimits(k_.limits(), from, "--from"); !bad)
+      return usage(bad.message());
+    if (Status bad = checkJointLimits(k_.limits(), to, "--to"); !bad) return usage(bad.message());
+    manipulation_msgs::JointTrajectory traj =
+        planning::jointSpaceTrajectory(from, to, k_.limits(), k_.limitMargin(), kJointStep);
+    traj.joint_names = k_.jointNames();
+    if (speedScale < 1) trajectory::scaleTime(traj, speedScale);
+    TrajectoryCollisionResult cr;
+    if (c_) cr = c_->checkTrajectory(traj, true);
+    if (!cr.clear()) return refuseCollision(cr);
+    json points = json::array();
+    for (const auto& p : traj.points)
+      points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
+    json answer{{"ok", true}, {"points", points}, {"duration_s", traj.duration()}};
+    if (c_) {
+      answer["min_clearance_m"] = cr.result.clearance;
+      answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
+    }
+    addMotion(answer, traj, speedScale, sampleDt);
+    out_ << text(answer) << std::endl;
     return 0;
   }
 
@@ -340,6 +376,36 @@ class Cli {
     }
   }
 
+  // The limits the motion was planned within (LimitMargin and the speed scale applied: a
+  // motion scaled by k in time moves k, k^2, k^3 slower in velocity, acceleration and jerk) and,
+  // with a sample step, the motion as the driver samples it at every step and at its end.
+  void addMotion(json& answer, const manipulation_msgs::JointTrajectory& traj, double scale,
+                 double sampleDt) const {
+    const JointLimits& l = k_.limits();
+    const double m = k_.limitMargin();
+    auto scaled = [&](const std::vector<double>& v, int power) {
+      std::vector<double> out;
+      for (double x : v) out.push_back(m * x * std::pow(scale, power));
+      return out;
+    };
+    answer["limits"] = {{"max_velocity", scaled(l.maxVelocity, 1)},
+                        {"max_acceleration", scaled(l.maxAcceleration, 2)},
+                        {"max_jerk", scaled(l.maxJerk, 3)}};
+    answer["duration_s"] = traj.duration();
+    if (!(sampleDt > 0) || traj.points.empty()) return;
+    trajectory::TrajectorySampler sampler;
+    std::vector<double> q, qd, qdd;
+    json samples = json::array();
+    const double end = traj.duration();
+    for (size_t i = 0;; ++i) {
+      const double t = std::min(end, static_cast<double>(i) * sampleDt);
+      sampler.sample(traj, t, q, qd, qdd);
+      samples.push_back({{"t", t}, {"q", q}, {"qd", qd}, {"qdd", qdd}});
+      if (t >= end) break;
+    }
+    answer["samples"] = samples;
+  }
+
   json lineAnswer(const manipulation_msgs::JointTrajectory& traj, const LinearTrajectoryResult& r,
                   const TrajectoryCollisionResult& cr) const {
     json points = json::array();
@@ -370,10 +436,12 @@ class Cli {
 struct Request {
   std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene, logLevel = "info";
   std::string csv;
-  std::vector<std::string> fkArgs, ikArgs, checkArgs, seedText, fromText, toText;
-  std::vector<double> seed, from, to;  // read from the texts by readOptions
+  std::vector<std::string> fkArgs, ikArgs, checkArgs, seedText, fromText, toText, jointFromText,
+      jointToText;
+  std::vector<double> seed, from, to, jointFrom, jointTo;  // read from the texts by readOptions
+  double speedScale = 1, sample = 0;
   bool all = false, noCollision = false;
-  CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr;
+  CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr, *joint = nullptr;
 };
 
 void addOptions(CLI::App& app, Request& r) {
@@ -408,6 +476,17 @@ void addOptions(CLI::App& app, Request& r) {
   r.line->add_option("--from", r.fromText, "start joints, one value per joint (rad)")->required();
   r.line->add_option("--to", r.toText, "goal pose X Y Z ROLL PITCH YAW (m, rad)")->required();
   r.line->add_option("--csv", r.csv, "write time, joints, velocities, tcp and deviation per point");
+  r.joint = app.add_subcommand("joint", "JOINT motion from a joint state to another");
+  r.joint->add_option("--from", r.jointFromText, "start joints, one value per joint (rad)")
+      ->required();
+  r.joint->add_option("--to", r.jointToText, "goal joints, one value per joint (rad)")->required();
+  r.joint->add_option("--speed-scale", r.speedScale, "fraction of the limits' speed, 0.01..1")
+      ->check(CLI::Range(manipulation_msgs::kMinSpeedScale, 1.0));
+  for (CLI::App* sub : {r.line, r.joint})
+    sub->add_option("--sample", r.sample,
+                    "add samples {t, q, qd, qdd} every DT s and at the end, as the driver "
+                    "samples the motion")
+        ->check(CLI::Range(1e-4, 10.0));
 }
 
 // The numeric options, read as the positional numbers are (CLI11 took "nan" and made "1e-400"
@@ -417,7 +496,9 @@ Status readOptions(Request& r, size_t joints) {
        {std::tuple<const char*, const std::vector<std::string>*, std::vector<double>*>{
             "--seed", &r.seedText, &r.seed},
         {"--from", &r.fromText, &r.from},
-        {"--to", &r.toText, &r.to}}) {
+        {"--to", &r.toText, &r.to},
+        {"--from", &r.jointFromText, &r.jointFrom},
+        {"--to", &r.jointToText, &r.jointTo}}) {
     std::string joined, why;
     for (const std::string& t : *text) joined += t + " ";
     if (!numbers(joined, *values, why)) return Status::Failure(std::string(name) + ": " + why);
@@ -494,7 +575,8 @@ int answer(const Request& r, ArmKinematicsInterface& k, CollisionInterface* c, s
     if (Status bad = checkJointValues(q, n, "check"); !bad) return cli.usage(bad.message());
     return cli.check(q);
   }
-  return cli.line(r.from, r.to, r.csv);
+  if (r.joint->parsed()) return cli.joint(r.jointFrom, r.jointTo, r.speedScale, r.sample);
+  return cli.line(r.from, r.to, r.csv, r.sample);
 }
 
 int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {

@@ -82,6 +82,41 @@ TEST_P(StarKinematicsTool, FkIkAndLine) {
   EXPECT_EQ(rows, 302);
 }
 
+// A JOINT motion with samples every 10 ms: it ends at rest on the goal at the last sample, exactly
+// at its duration; every sampled velocity is within the limits it reports (LimitMargin applied);
+// at half the speed it takes twice as long within half the velocity limits. (The sampled
+// accelerations and jerks, cubic Hermite between points 10 ms apart, exceed the reported limits
+// by up to 1.5 % and 10 %: docs/kinematics.md.)
+TEST_P(StarKinematicsTool, JointMotionWithSamples) {
+  const std::string from = "--from 0 0.3 1.3 0 1.5415927 0 ", to = "--to 0.5 0.2 1.0 0.3 1.2 0.4 ";
+  ToolRun full = tool(plugin() + "joint " + from + to + "--sample 0.01");
+  ASSERT_EQ(full.code, 0) << full.out;
+  auto a = nlohmann::json::parse(full.out);
+  const double duration = a["duration_s"].get<double>();
+  const auto& samples = a["samples"];
+  ASSERT_GT(samples.size(), 50u);
+  EXPECT_EQ(samples.back()["t"].get<double>(), duration);
+  EXPECT_EQ(samples.back()["q"].get<std::vector<double>>(),
+            (std::vector<double>{0.5, 0.2, 1.0, 0.3, 1.2, 0.4}));
+  EXPECT_EQ(samples.back()["qd"].get<std::vector<double>>(), std::vector<double>(6, 0.0));
+  const auto vmax = a["limits"]["max_velocity"].get<std::vector<double>>();
+  ASSERT_EQ(vmax.size(), 6u);
+  EXPECT_EQ(a["limits"]["max_jerk"].size(), 6u);
+  for (const auto& s : samples)
+    for (size_t j = 0; j < 6; ++j)
+      EXPECT_LE(std::fabs(s["qd"][j].get<double>()), vmax[j] * (1 + 1e-9)) << s.dump();
+  ToolRun half = tool(plugin() + "joint " + from + to + "--speed-scale 0.5");
+  ASSERT_EQ(half.code, 0) << half.out;
+  auto h = nlohmann::json::parse(half.out);
+  EXPECT_NEAR(h["duration_s"].get<double>(), 2 * duration, 1e-9);
+  EXPECT_NEAR(h["limits"]["max_velocity"][0].get<double>(), 0.5 * vmax[0], 1e-12);
+  EXPECT_FALSE(h.contains("samples"));
+  // A goal outside the limits is a usage error naming it.
+  ToolRun outside = tool(plugin() + "joint " + from + "--to 0 3 0 0 0 0");
+  EXPECT_EQ(outside.code, 2) << outside.out;
+  EXPECT_NE(outside.out.find("--to"), std::string::npos) << outside.out;
+}
+
 TEST_P(StarKinematicsTool, BatchModeAnswersOneLinePerRequest) {
   ToolRun fk = tool(plugin() + "fk -", "0 0 0 0 0 0\n0.1 0.2 0.3 0.4 0.5 0.6\nnot numbers\n");
   EXPECT_EQ(fk.code, 1);  // one request failed

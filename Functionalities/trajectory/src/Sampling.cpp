@@ -6,14 +6,29 @@ namespace star::trajectory {
 
 void TrajectorySampler::sample(const manipulation_msgs::JointTrajectory& trajectory, double time,
                                std::vector<double>& positions, std::vector<double>& velocities) {
+  sampleInto(trajectory, time, positions, velocities, nullptr);
+}
+
+void TrajectorySampler::sample(const manipulation_msgs::JointTrajectory& trajectory, double time,
+                               std::vector<double>& positions, std::vector<double>& velocities,
+                               std::vector<double>& accelerations) {
+  sampleInto(trajectory, time, positions, velocities, &accelerations);
+}
+
+void TrajectorySampler::sampleInto(const manipulation_msgs::JointTrajectory& trajectory,
+                                   double time, std::vector<double>& positions,
+                                   std::vector<double>& velocities,
+                                   std::vector<double>* accelerations) {
   const auto& pts = trajectory.points;
   while (segment_ + 1 < pts.size() && pts[segment_ + 1].time_from_start <= time) ++segment_;
   const size_t n = pts[segment_].positions.size();
   positions.resize(n);
   velocities.resize(n);
+  if (accelerations) accelerations->resize(n);
   if (segment_ + 1 >= pts.size()) {
     positions = pts.back().positions;
     std::fill(velocities.begin(), velocities.end(), 0.0);
+    if (accelerations) std::fill(accelerations->begin(), accelerations->end(), 0.0);
     return;
   }
   const auto& a = pts[segment_];
@@ -25,6 +40,7 @@ void TrajectorySampler::sample(const manipulation_msgs::JointTrajectory& traject
         hermite(a.positions[j], a.velocities[j], b.positions[j], b.velocities[j], span, s);
     positions[j] = q.position;
     velocities[j] = q.velocity;
+    if (accelerations) (*accelerations)[j] = q.acceleration;
   }
 }
 

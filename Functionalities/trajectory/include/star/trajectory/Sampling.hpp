@@ -13,6 +13,7 @@ namespace star::trajectory {
 struct JointSample {
   double position = 0;
   double velocity = 0;
+  double acceleration = 0;
 };
 
 // The cubic Hermite segment from (p0, v0) to (p1, v1) over `span` s (> 0), at the fraction s in
@@ -24,7 +25,8 @@ inline JointSample hermite(double p0, double v0, double p1, double v1, double sp
   return {(2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * span * v0 + (-2 * s3 + 3 * s2) * p1 +
               (s3 - s2) * span * v1,
           (6 * s2 - 6 * s) / span * p0 + (3 * s2 - 4 * s + 1) * v0 + (-6 * s2 + 6 * s) / span * p1 +
-              (3 * s2 - 2 * s) * v1};
+              (3 * s2 - 2 * s) * v1,
+          ((12 * s - 6) / span * (p0 - p1) + (6 * s - 4) * v0 + (6 * s - 2) * v1) / span};
 }
 
 // Samples one trajectory at times that do not decrease (a control loop's), finding each time's
@@ -38,10 +40,17 @@ class TrajectorySampler {
   // trajectory's joint count; past the last point, the last point at rest. Needs a point.
   void sample(const manipulation_msgs::JointTrajectory& trajectory, double time,
               std::vector<double>& positions, std::vector<double>& velocities);
+  // The same with the accelerations (for a plot or a check; the driver sends none).
+  void sample(const manipulation_msgs::JointTrajectory& trajectory, double time,
+              std::vector<double>& positions, std::vector<double>& velocities,
+              std::vector<double>& accelerations);
   // The point at or before the last sampled time (0-based).
   size_t segment() const { return segment_; }
 
  private:
+  void sampleInto(const manipulation_msgs::JointTrajectory& trajectory, double time,
+                  std::vector<double>& positions, std::vector<double>& velocities,
+                  std::vector<double>* accelerations);
   size_t segment_ = 0;
 };
 
