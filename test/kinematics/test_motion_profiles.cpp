@@ -145,10 +145,15 @@ TEST(JointMotion, WithJerkLimitsEveryJointIsOnTheSegmentWithinItsJerkLimit) {
   EXPECT_EQ(t.points.back().positions, q1);
   double jerkUsed = 0;
   std::vector<double> acc(6, 0.0);  // of the previous step
+  double previousStep = 0;
+  // Steps are dt, and shorter where the jerk changes (a point there keeps the driver's cubic on
+  // the profile): the jerk estimate divides by the distance between the steps' middles.
   for (size_t i = 1; i < t.points.size(); ++i) {
     const auto& p = t.points[i];
     const auto& before = t.points[i - 1];
     const double h = p.time_from_start - before.time_from_start;
+    ASSERT_GT(h, 0) << "point " << i;
+    ASSERT_LE(h, dt + 1e-12) << "point " << i;
     const double s = (p.positions[0] - q0[0]) / (q1[0] - q0[0]);
     for (size_t j = 0; j < 6; ++j) {
       EXPECT_NEAR(p.positions[j], q0[j] + s * (q1[j] - q0[j]), 1e-12) << "point " << i;
@@ -156,13 +161,14 @@ TEST(JointMotion, WithJerkLimitsEveryJointIsOnTheSegmentWithinItsJerkLimit) {
       EXPECT_LE(std::fabs(v), margin * limits.maxVelocity[j] * (1 + 1e-9));
       const double a = (p.velocities[j] - before.velocities[j]) / h;
       EXPECT_LE(std::fabs(a), margin * limits.maxAcceleration[j] * (1 + 1e-9));
-      if (i > 1 && i + 1 < t.points.size()) {  // the last step is shorter than dt
-        const double jerk = std::fabs(a - acc[j]) / h;
+      if (i > 1) {
+        const double jerk = std::fabs(a - acc[j]) / (0.5 * (h + previousStep));
         EXPECT_LE(jerk, margin * limits.maxJerk[j] * (1 + 1e-6)) << "point " << i;
         jerkUsed = std::max(jerkUsed, jerk / (margin * limits.maxJerk[j]));
       }
       acc[j] = a;
     }
+    previousStep = h;
   }
   EXPECT_GT(jerkUsed, 0.95);
   star::JointLimits noJerk = limits;

@@ -83,10 +83,9 @@ TEST_P(StarKinematicsTool, FkIkAndLine) {
 }
 
 // A JOINT motion with samples every 10 ms: it ends at rest on the goal at the last sample, exactly
-// at its duration; every sampled velocity is within the limits it reports (LimitMargin applied);
-// at half the speed it takes twice as long within half the velocity limits. (The sampled
-// accelerations and jerks, cubic Hermite between points 10 ms apart, exceed the reported limits
-// by up to 1.5 % and 10 %: docs/kinematics.md.)
+// at its duration; every sample's velocity, acceleration and jerk (between samples) is within the
+// limits it reports (LimitMargin applied); at half the speed it takes twice as long within half
+// the velocity limits.
 TEST_P(StarKinematicsTool, JointMotionWithSamples) {
   const std::string from = "--from 0 0.3 1.3 0 1.5415927 0 ", to = "--to 0.5 0.2 1.0 0.3 1.2 0.4 ";
   ToolRun full = tool(plugin() + "joint " + from + to + "--sample 0.01");
@@ -102,9 +101,19 @@ TEST_P(StarKinematicsTool, JointMotionWithSamples) {
   const auto vmax = a["limits"]["max_velocity"].get<std::vector<double>>();
   ASSERT_EQ(vmax.size(), 6u);
   EXPECT_EQ(a["limits"]["max_jerk"].size(), 6u);
-  for (const auto& s : samples)
-    for (size_t j = 0; j < 6; ++j)
+  const auto amax = a["limits"]["max_acceleration"].get<std::vector<double>>();
+  const auto jmax = a["limits"]["max_jerk"].get<std::vector<double>>();
+  for (size_t i = 0; i < samples.size(); ++i)
+    for (size_t j = 0; j < 6; ++j) {
+      const auto& s = samples[i];
       EXPECT_LE(std::fabs(s["qd"][j].get<double>()), vmax[j] * (1 + 1e-9)) << s.dump();
+      EXPECT_LE(std::fabs(s["qdd"][j].get<double>()), amax[j] * (1 + 1e-6)) << s.dump();
+      if (i == 0) continue;
+      const auto& b = samples[i - 1];
+      const double jerk = std::fabs(s["qdd"][j].get<double>() - b["qdd"][j].get<double>()) /
+                          (s["t"].get<double>() - b["t"].get<double>());
+      EXPECT_LE(jerk, jmax[j] * (1 + 1e-6)) << "sample " << i << " joint " << j + 1;
+    }
   ToolRun half = tool(plugin() + "joint " + from + to + "--speed-scale 0.5");
   ASSERT_EQ(half.code, 0) << half.out;
   auto h = nlohmann::json::parse(half.out);

@@ -37,11 +37,27 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
   // No jerk limit: infinite, which the profile takes for the trapezoid.
   const RestToRestProfile timing(1.0, s);
   const double total = timing.duration();
+  // Every dt, and where the jerk changes: between two points the driver samples a cubic (Hermite
+  // on their positions and velocities), which is the profile itself only when no jerk change
+  // lies between them; across one it would overshoot the acceleration and the jerk.
+  std::vector<double> times;
+  const std::vector<double> corners = timing.jerkChanges();
   const size_t steps = static_cast<size_t>(std::ceil(total / dt));
-  t.points.reserve(steps + 1);
-  for (size_t i = 0; i <= steps; ++i) {
-    const bool last = i == steps;
-    const double time = last ? total : static_cast<double>(i) * dt;
+  times.reserve(steps + 1 + corners.size());
+  size_t c = 0;
+  for (size_t i = 0; i < steps; ++i) {
+    const double time = static_cast<double>(i) * dt;
+    for (; c < corners.size() && corners[c] <= time; ++c)
+      if (corners[c] < time - 1e-9 && corners[c] > times.back() + 1e-9) times.push_back(corners[c]);
+    times.push_back(time);
+  }
+  for (; c < corners.size(); ++c)
+    if (corners[c] < total - 1e-9 && corners[c] > times.back() + 1e-9) times.push_back(corners[c]);
+  times.push_back(total);
+  t.points.reserve(times.size());
+  for (size_t i = 0; i < times.size(); ++i) {
+    const bool last = i + 1 == times.size();
+    const double time = times[i];
     const double at = last ? 1.0 : timing.position(time);
     const double speed = last ? 0.0 : timing.speed(time);
     manipulation_msgs::JointTrajectoryPoint p;

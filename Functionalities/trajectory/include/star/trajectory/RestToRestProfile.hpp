@@ -4,6 +4,7 @@
 // that a planner times its path the same way whichever it gets.
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "star/trajectory/JerkLimitedProfile.hpp"
 #include "star/trajectory/TrapezoidProfile.hpp"
@@ -26,6 +27,19 @@ class RestToRestProfile {
     return jerkLimited_ ? jerk_.at(t).position : trapezoid_.position(t);
   }
   double speed(double t) const { return jerkLimited_ ? jerk_.at(t).velocity : trapezoid_.speed(t); }
+  // The times at which the jerk changes (the double S's segment boundaries, inside the motion),
+  // in order; none for the trapezoid. A cubic between two points on either side of one would
+  // round off the corner: a planner puts points there.
+  std::vector<double> jerkChanges() const {
+    std::vector<double> out;
+    if (!jerkLimited_) return out;
+    double t = 0;
+    for (size_t k = 0; k + 1 < 7; ++k) {
+      t += jerk_.segmentDurations()[k];
+      if (t > 0 && t < jerk_.duration() && (out.empty() || t > out.back())) out.push_back(t);
+    }
+    return out;
+  }
   // When position() reaches s.
   double timeAt(double s) const { return jerkLimited_ ? jerk_.timeAt(s) : trapezoid_.timeAt(s); }
   // timeAt() of n ascending positions (a path's waypoints) into times.
