@@ -311,7 +311,7 @@ class Cli {
     json points = json::array();
     for (const auto& p : traj.points)
       points.push_back({{"q", p.positions}, {"t", p.time_from_start}});
-    json answer{{"ok", true}, {"points", points}, {"duration_s", traj.duration()}};
+    json answer{{"ok", true}, {"points", points}};
     if (c_) {
       answer["min_clearance_m"] = cr.result.clearance;
       answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
@@ -416,7 +416,6 @@ class Cli {
                 {"max_path_deviation_m", r.report.maxPathDeviation_m},
                 {"max_rotation_deviation_rad", r.report.maxRotationDeviation_rad},
                 {"max_joint_step_rad", r.report.maxJointStep_rad},
-                {"duration_s", r.report.duration_s},
                 {"restarts", r.report.restarts},
                 {"time_scale", r.report.timeScale}};
     if (c_) {

@@ -4,20 +4,25 @@ import uPlot from 'uplot';
 const COLORS = ['#2f6fd6', '#d6452f', '#2f9e44', '#9c36b5', '#e07b00', '#0b7285'];
 const WINDOW_S = 20;
 
+// One line per joint over time, in `unit`.
+function jointPlot(el, unit, jointNames) {
+  return new uPlot({
+    width: el.clientWidth || 400, height: 150,
+    legend: { show: true },
+    scales: { x: { time: false } },
+    axes: [{ label: 's' }, { label: unit, size: 50 }],
+    series: [{ label: 't' }, ...jointNames.map((n, i) => ({
+      label: `${i + 1}`, stroke: COLORS[i % COLORS.length], width: 1.5,
+    }))],
+  }, [[], ...jointNames.map(() => [])], el);
+}
+
 export class JointPlots {
   constructor(positionsEl, velocitiesEl, jointNames) {
     this.t = [];
     this.q = jointNames.map(() => []);
     this.v = jointNames.map(() => []);
-    const make = (el, unit) => new uPlot({
-      width: el.clientWidth || 400, height: 150,
-      legend: { show: true },
-      scales: { x: { time: false } },
-      axes: [{ label: 's' }, { label: unit, size: 50 }],
-      series: [{ label: 't' }, ...jointNames.map((n, i) => ({
-        label: `${i + 1}`, stroke: COLORS[i % COLORS.length], width: 1.5,
-      }))],
-    }, [[], ...jointNames.map(() => [])], el);
+    const make = (el, unit) => jointPlot(el, unit, jointNames);
     this.positions = make(positionsEl, 'rad');
     this.velocities = make(velocitiesEl, 'rad/s');
     this.dirty = false;
@@ -62,15 +67,7 @@ export class JointPlots {
 // differences over their time steps (what the driver's setpoints will change by).
 export class PlanPlots {
   constructor(velocitiesEl, accelerationsEl, jointNames) {
-    const make = (el, unit) => new uPlot({
-      width: el.clientWidth || 400, height: 150,
-      legend: { show: true },
-      scales: { x: { time: false } },
-      axes: [{ label: 's' }, { label: unit, size: 50 }],
-      series: [{ label: 't' }, ...jointNames.map((n, i) => ({
-        label: `${i + 1}`, stroke: COLORS[i % COLORS.length], width: 1.5,
-      }))],
-    }, [[], ...jointNames.map(() => [])], el);
+    const make = (el, unit) => jointPlot(el, unit, jointNames);
     this.joints = jointNames.length;
     this.velocities = make(velocitiesEl, 'rad/s');
     this.accelerations = make(accelerationsEl, 'rad/s²');

@@ -348,19 +348,12 @@ Expected<UrdfChain> loadChain(const ChainProperties& chain, std::vector<std::str
   if (!loaded) return loaded.status();
   const UrdfChain& c = loaded.value();
   const size_t n = c.jointNames.size();
-  if (chain.jointAcceleration().size() != n)
-    return Status::Failure("property JointAccelerationLimits has " +
-                           std::to_string(chain.jointAcceleration().size()) +
-                           " values, the chain has " + std::to_string(n) + " joints");
-  for (double a : chain.jointAcceleration())
-    if (!(a > 0)) return Status::Failure("property JointAccelerationLimits: values must be > 0");
-  if (chain.jointJerk().size() != n)
-    return Status::Failure("property JointJerkLimits has " +
-                           std::to_string(chain.jointJerk().size()) + " values, the chain has " +
-                           std::to_string(n) + " joints");
-  for (double j : chain.jointJerk())
-    if (!(j > 0) || !std::isfinite(j))
-      return Status::Failure("property JointJerkLimits: values must be finite and > 0");
+  // One value per joint; each finite and > 0 is their validator's (valid::allPositive), checked
+  // whenever they are set.
+  for (const VProperty<std::vector<double>>* p : {&chain.jointAcceleration, &chain.jointJerk})
+    if (p->get().size() != n)
+      return Status::Failure("property " + p->name() + " has " + std::to_string(p->get().size()) +
+                             " values, the chain has " + std::to_string(n) + " joints");
   names = c.jointNames;
   limits =
       JointLimits{c.lower, c.upper, c.maxVelocity, chain.jointAcceleration(), chain.jointJerk()};

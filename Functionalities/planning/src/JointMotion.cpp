@@ -40,19 +40,15 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
   // Every dt, and where the jerk changes: between two points the driver samples a cubic (Hermite
   // on their positions and velocities), which is the profile itself only when no jerk change
   // lies between them; across one it would overshoot the acceleration and the jerk.
-  std::vector<double> times;
-  const std::vector<double> corners = timing.jerkChanges();
+  std::vector<double> times = timing.jerkChanges();
   const size_t steps = static_cast<size_t>(std::ceil(total / dt));
-  times.reserve(steps + 1 + corners.size());
-  size_t c = 0;
-  for (size_t i = 0; i < steps; ++i) {
-    const double time = static_cast<double>(i) * dt;
-    for (; c < corners.size() && corners[c] <= time; ++c)
-      if (corners[c] < time - 1e-9 && corners[c] > times.back() + 1e-9) times.push_back(corners[c]);
-    times.push_back(time);
-  }
-  for (; c < corners.size(); ++c)
-    if (corners[c] < total - 1e-9 && corners[c] > times.back() + 1e-9) times.push_back(corners[c]);
+  for (size_t i = 0; i < steps; ++i) times.push_back(static_cast<double>(i) * dt);
+  std::sort(times.begin(), times.end());
+  // A jerk change within rounding of a grid time, or of the end, is that point.
+  times.erase(
+      std::unique(times.begin(), times.end(), [](double a, double b) { return b - a <= 1e-9; }),
+      times.end());
+  while (!times.empty() && times.back() >= total - 1e-9) times.pop_back();
   times.push_back(total);
   t.points.reserve(times.size());
   for (size_t i = 0; i < times.size(); ++i) {
