@@ -12,9 +12,7 @@ namespace {
 // The driver takes the limits as they are: its trajectories' points come from planners that
 // keep within them, not from a solver's rounding (which the planners absorb).
 constexpr double kNoSlack = 0.0;
-}  // namespace
 
-namespace {
 std::string armSays(const ArmResult& r) {
   return std::string("(") + toString(r.code) + "): " + r.message;
 }
