@@ -34,6 +34,9 @@ packages=(
   clang libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
   stress-ng   # CPU load for the realtime runs of scripts/load-test.sh (late driver cycles)
   dpkg-dev file   # the .deb (cpack -G DEB): dpkg-shlibdeps finds its runtime dependencies, file its ELF files
+  libompl-dev   # motion planning around obstacles (RRTConnect and the path simplifier)
+  cyclonedds-dev cyclonedds-tools   # the DDS transport (ROS 2 on the wire) and idlc for its types
+  libfastrtps-dev fastddsgen   # a second DDS implementation: the interoperability test's peer
   apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
 )
 if [ "${1:-}" = "--list-packages" ]; then
