@@ -1,5 +1,6 @@
 add_executable(kinematics_tests test_kdl_plugin.cpp test_analytic_plugin.cpp
-  test_star_kinematics_tool.cpp test_line_planner.cpp test_motion_profiles.cpp)
+  test_star_kinematics_tool.cpp test_line_planner.cpp test_motion_profiles.cpp
+  test_jacobian.cpp)
 target_include_directories(kinematics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinematics_tests PRIVATE star_interfaces star_kdl_chain star_planning star_trajectory
   star_eigen_frames

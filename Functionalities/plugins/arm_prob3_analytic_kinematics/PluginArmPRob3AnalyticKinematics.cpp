@@ -47,6 +47,16 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
     return KinematicsResult::success();
   }
 
+  KinematicsResult computeJacobian(const std::vector<double>& q, ToolJacobian& out) override {
+    if (star::Status bad = star::checkJointValues(q, jointCount(), "jacobian"); !bad)
+      return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
+    const analytic::Jacobian j = analytic::jacobian(params_, toJoints(q.data()));
+    out.reset(6);
+    for (size_t c = 0; c < 6; ++c)
+      for (size_t r = 0; r < 6; ++r) out(r, c) = j[c * 6 + r];
+    return KinematicsResult::success();
+  }
+
   using ArmKinematicsInterface::computeInverseKinematics;
   KinematicsResult computeInverseKinematics(const Transform3D& pose, std::vector<double>& q,
                                             const std::vector<double>& seed) override {

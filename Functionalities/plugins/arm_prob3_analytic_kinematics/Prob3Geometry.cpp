@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "star/eigen/EigenFrames.hpp"
 
@@ -105,6 +106,40 @@ Transform3D forward(const Prob3Parameters& p, const Joints& q) {
   const Eigen::Vector3d tool =
       Eigen::Vector3d(c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23) + p.c4 * r.col(2);
   return fromEigen(tool, r);
+}
+
+Jacobian jacobian(const Prob3Parameters& p, const Joints& q) {
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  const double s23 = std::sin(q[1] + q[2]), c23 = std::cos(q[1] + q[2]);
+  const double s4 = std::sin(q[3]), c4 = std::cos(q[3]);
+  const double s5 = std::sin(q[4]), c5 = std::cos(q[4]);
+  // Joints 2 and 3 turn about the arm plane's normal; 4 about the forearm; 5 about the forearm's
+  // y after q4; 6 about the tool's z. Joints 4 to 6 pass through the wrist centre.
+  const Eigen::Vector3d z1(0, 0, 1), zArm(-s1, c1, 0), zForearm(c1 * s23, s1 * s23, c23);
+  const Eigen::Vector3d x23(c1 * c23, s1 * c23, -s23);  // the forearm frame's x
+  const Eigen::Vector3d z5 = -s4 * x23 + c4 * zArm;
+  const Eigen::Vector3d z6 = c5 * zForearm + s5 * (c4 * x23 + s4 * zArm);
+  const double reach = p.c2 * s2 + p.c3 * s23;
+  const Eigen::Vector3d shoulder(0, 0, p.c1);
+  const Eigen::Vector3d elbow(c1 * p.c2 * s2, s1 * p.c2 * s2, p.c1 + p.c2 * c2);
+  const Eigen::Vector3d wrist(c1 * reach, s1 * reach, p.c1 + p.c2 * c2 + p.c3 * c23);
+  const Eigen::Vector3d tool = wrist + p.c4 * z6;
+  const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 6> axes{{{z1, shoulder},
+                                                                         {zArm, shoulder},
+                                                                         {zArm, elbow},
+                                                                         {zForearm, wrist},
+                                                                         {z5, wrist},
+                                                                         {z6, wrist}}};
+  Jacobian out{};
+  for (size_t j = 0; j < 6; ++j) {
+    const Eigen::Vector3d v = axes[j].first.cross(tool - axes[j].second);
+    for (int i = 0; i < 3; ++i) {
+      out[j * 6 + static_cast<size_t>(i)] = v[i];
+      out[j * 6 + 3 + static_cast<size_t>(i)] = axes[j].first[i];
+    }
+  }
+  return out;
 }
 
 Branch branchOf(const Prob3Parameters& p, const Joints& q) {

@@ -27,6 +27,12 @@ Expected<Prob3Parameters> parametersFromChain(const KDL::Chain& chain);
 
 Transform3D forward(const Prob3Parameters& p, const Joints& q);
 
+// The tool's geometric Jacobian, column-major (6 values per joint: the tool centre point's
+// velocity, then the angular velocity, both in the base frame), from the joint axes of forward():
+// column i is (z_i x (tool - p_i), z_i) for joint i's axis z_i through a point p_i of it.
+using Jacobian = std::array<double, 36>;
+Jacobian jacobian(const Prob3Parameters& p, const Joints& q);
+
 // Which of the (up to) eight solutions: shoulder towards the wrist centre or away from it,
 // sign of the elbow (q3) and of the wrist (q5).
 struct Branch {

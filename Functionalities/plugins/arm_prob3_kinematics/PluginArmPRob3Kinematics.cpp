@@ -33,6 +33,8 @@ Status PluginArmPRob3Kinematics::setup() {
     qMax_(j) = c.upper[j];
   }
   fk_ = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain_);
+  jacobian_ = std::make_unique<KDL::ChainJntToJacSolver>(chain_);
+  kdlJacobian_.resize(nj);
   ikVel_ = std::make_unique<KDL::ChainIkSolverVel_pinv>(chain_);
   // NR_JL tests each twist component against eps; dividing by sqrt(3) makes Epsilon a bound
   // on the norm of the position error (m) and of the rotation error (rad).
@@ -116,6 +118,22 @@ KinematicsResult PluginArmPRob3Kinematics::computeInverseKinematics(
   jointState.resize(names_.size());
   for (unsigned j = 0; j < out_.rows(); ++j) jointState[j] = out_(j);
   return r;
+}
+
+KinematicsResult PluginArmPRob3Kinematics::computeJacobian(const std::vector<double>& jointState,
+                                                           ToolJacobian& jacobian) {
+  if (!jacobian_) return KinematicsResult::failure(KinematicsStatus::InvalidInput, "not set up");
+  if (star::Status bad = star::checkJointValues(jointState, jointCount(), "jacobian"); !bad)
+    return KinematicsResult::failure(KinematicsStatus::InvalidInput, bad.message());
+  for (unsigned j = 0; j < seed_.rows(); ++j) seed_(j) = jointState[j];
+  if (const int rc = jacobian_->JntToJac(seed_, kdlJacobian_); rc < 0)
+    return KinematicsResult::failure(
+        KinematicsStatus::InvalidInput,
+        std::string("ChainJntToJacSolver failed: ") + jacobian_->strError(rc));
+  jacobian.reset(jointCount());
+  for (unsigned j = 0; j < seed_.rows(); ++j)
+    for (unsigned i = 0; i < ToolJacobian::kRows; ++i) jacobian(i, j) = kdlJacobian_(i, j);
+  return KinematicsResult::success();
 }
 
 LinearTrajectoryResult PluginArmPRob3Kinematics::computeLinearTrajectory(

@@ -6,6 +6,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 
 #include <memory>
 
@@ -35,6 +36,9 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface, public pla
       const Transform3D& start, const Transform3D& end,
       manipulation_msgs::JointTrajectory& trajectory,
       const std::vector<double>& lastJointState) override;
+  // ChainJntToJacSolver: the reference point is the tip, the frame the base, as ToolJacobian.
+  KinematicsResult computeJacobian(const std::vector<double>& jointState,
+                                   ToolJacobian& jacobian) override;
 
  protected:
   Status setup() override;
@@ -66,7 +70,9 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface, public pla
 
   KDL::JntArray qMin_, qMax_, seed_, out_;
   KDL::Frame frame_;
+  KDL::Jacobian kdlJacobian_;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jacobian_;
   std::unique_ptr<KDL::ChainIkSolverVel_pinv> ikVel_;
   std::unique_ptr<KDL::ChainIkSolverPos_NR_JL> ik_, ikPrecise_;
   std::unique_ptr<planning::LinePlanner> planner_;

@@ -84,6 +84,28 @@ class JointSolutions {
   std::vector<double> values_;
 };
 
+// The tool centre point's geometric Jacobian at one configuration: column j is the tool's twist
+// per rad/s of joint j, rows vx vy vz (m/s, the velocity of the tool centre point) and wx wy wz
+// (rad/s), both in the base frame. Stored column-major in a buffer the caller owns, which
+// allocates only when it grows (the jog controller asks for one every driver period).
+class ToolJacobian {
+ public:
+  static constexpr size_t kRows = 6;
+  // For implementations: 6 x `joints`, every value 0.
+  void reset(size_t joints) {
+    joints_ = joints;
+    values_.assign(kRows * joints, 0.0);
+  }
+  size_t joints() const { return joints_; }
+  double operator()(size_t row, size_t joint) const { return values_[joint * kRows + row]; }
+  double& operator()(size_t row, size_t joint) { return values_[joint * kRows + row]; }
+  const double* column(size_t joint) const { return values_.data() + joint * kRows; }
+
+ private:
+  size_t joints_ = 0;
+  std::vector<double> values_;
+};
+
 class ArmKinematicsInterface : public Functionality {
  public:
   static constexpr const char* kInterfaceName = "star::ArmKinematicsInterface";
@@ -128,6 +150,12 @@ class ArmKinematicsInterface : public Functionality {
     for (size_t i = 0; i < all.size(); ++i) solutions.push_back(all[i].toVector());
     return r;
   }
+  // The tool's Jacobian at `jointState` (ToolJacobian says what it holds). A plugin that knows
+  // its chain overrides this with the exact one, without allocating once `jacobian` has its
+  // size; the default differentiates computeDirectKinematics numerically (central differences,
+  // error about 1e-9) and allocates, for plugins written before there was a Jacobian.
+  virtual KinematicsResult computeJacobian(const std::vector<double>& jointState,
+                                           ToolJacobian& jacobian);
   // A straight line from start to end, every waypoint solved, timed within the limits. The
   // first point is lastJointState (the arm is there; start must be its pose).
   virtual LinearTrajectoryResult computeLinearTrajectory(
