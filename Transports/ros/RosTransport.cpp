@@ -66,15 +66,8 @@ geometry_msgs::Pose toRos(const Transform3D& t) {
 
 Transform3D fromRos(const geometry_msgs::Pose& p) {
   const auto& o = p.orientation;
-  Eigen::Quaterniond q(o.w, o.x, o.y, o.z);
-  // A zero or non-finite quaternion is no rotation: it becomes NaN, which the receiver refuses
-  // (Eigen's normalized() leaves a zero quaternion as it is, and its matrix is the identity).
-  const double n = q.norm();
-  if (n > 0 && std::isfinite(n))
-    q.coeffs() /= n;
-  else
-    q.coeffs().setConstant(std::nan(""));
-  return fromEigen({p.position.x, p.position.y, p.position.z}, q.toRotationMatrix());
+  return fromPositionQuaternion({p.position.x, p.position.y, p.position.z},
+                                Eigen::Quaterniond(o.w, o.x, o.y, o.z));
 }
 
 // Stamps of received samples are the local steady clock at arrival (the RealtimeClock's time

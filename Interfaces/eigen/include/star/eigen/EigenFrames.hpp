@@ -5,6 +5,7 @@
 // Interfaces includes it, so that no Eigen type crosses a boundary. Not installed. Inline: the
 // views are free, and an exported function of a shared library is not inlined.
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "star/Transform3D.hpp"
 
@@ -27,6 +28,18 @@ inline Transform3D fromEigen(const Eigen::Vector3d& position, const Eigen::Matri
 }
 inline Transform3D fromEigen(const Eigen::Isometry3d& t) {
   return fromEigen(t.translation(), t.linear());
+}
+
+// A pose as messages carry it, a position and a quaternion: the quaternion normalised. One that
+// is not finite or of zero length is no rotation: it becomes NaN, which receivers refuse
+// (Eigen's normalized() leaves a zero quaternion as it is, and its matrix is the identity).
+inline Transform3D fromPositionQuaternion(const Eigen::Vector3d& position, Eigen::Quaterniond q) {
+  const double n = q.norm();
+  if (n > 0 && std::isfinite(n))
+    q.coeffs() /= n;
+  else
+    q.coeffs().setConstant(std::nan(""));
+  return fromEigen(position, q.toRotationMatrix());
 }
 
 inline Eigen::Isometry3d toEigen(const Transform3D& t) {

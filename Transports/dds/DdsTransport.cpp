@@ -1,0 +1,367 @@
+// The DDS transport (plugin star_transport_dds): a framework port whose cfg names transport
+// "dds" is a DDS topic in the types ROS 2 puts on the wire, so that ROS 2 nodes and tools (ros2
+// topic echo, RViz 2, rosbag2) on the same domain see and drive the arm without a bridge. The
+// topic `name` is the DDS topic `rt/name`, a type pkg/msg/Name is pkg::msg::dds_::Name_, samples
+// are plain CDR (final types). Cyclone DDS is the engine; nothing here is home-made beyond the
+// conversions (DdsMessages) and the mapping of the framework's topic semantics to QoS:
+// - every writer and reader is reliable;
+// - a subscriber's `latest` is keep-last 1, `queue(N)` keep-last N (the framework's own queue
+//   still drops and counts what overflows it); a writer keeps the last 10, as ROS 2's default;
+// - the types that are "the current state" (arm_status, planned_trajectory, a viewer's path,
+//   goal and robot_description) are transient-local on both sides, keep-last 1 on the writer:
+//   a reader that joins late gets the last sample at once (what `initial="last"` asks for in
+//   process, and what ROS 1 calls latched); the others are volatile, as ROS 2's default, so
+//   that a ROS 2 node with default QoS matches them, and `initial="last"` on them holds the
+//   newest sample that arrived after the reader matched.
+// The domain is ROS_DOMAIN_ID (0 to 232, default 0), as for ROS 2 nodes; the network Cyclone
+// uses is CYCLONEDDS_URI's (docs/ros2.md: localhost only).
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "DdsMessages.hpp"
+#include "star/Logging.hpp"
+#include "star/Plugin.hpp"
+#include "star/Topic.hpp"
+
+namespace star::dds_transport {
+
+// The DDS type of a framework message type; kLatched: transient-local (see above).
+template <class T>
+struct Wire;
+#define STAR_DDS_WIRE(T, D, DESC, LATCHED)                       \
+  template <>                                                    \
+  struct Wire<T> {                                               \
+    using Dds = D;                                               \
+    static const dds_topic_descriptor_t& desc() { return DESC; } \
+    static constexpr bool kLatched = LATCHED;                    \
+  }
+STAR_DDS_WIRE(mm::JointState, JointStateDds, sensor_msgs_msg_dds__JointState__desc, false);
+STAR_DDS_WIRE(mm::JointTrajectory, JointTrajectoryDds,
+              trajectory_msgs_msg_dds__JointTrajectory__desc, false);
+STAR_DDS_WIRE(mm::ToolMotionCommand, ToolMotionCommandDds,
+              star_msgs_msg_dds__ToolMotionCommand__desc, false);
+STAR_DDS_WIRE(mm::ArmStatus, ArmStatusDds, star_msgs_msg_dds__ArmStatus__desc, true);
+STAR_DDS_WIRE(mm::PlannedTrajectory, PlannedTrajectoryDds,
+              star_msgs_msg_dds__PlannedTrajectory__desc, true);
+STAR_DDS_WIRE(mm::StopCommand, StopCommandDds, star_msgs_msg_dds__StopCommand__desc, false);
+STAR_DDS_WIRE(mm::RecoverCommand, RecoverCommandDds, star_msgs_msg_dds__RecoverCommand__desc,
+              false);
+STAR_DDS_WIRE(view_msgs::Path, PathDds, nav_msgs_msg_dds__Path__desc, true);
+STAR_DDS_WIRE(view_msgs::PoseStamped, PoseStampedDds, geometry_msgs_msg_dds__PoseStamped__desc,
+              true);
+STAR_DDS_WIRE(view_msgs::RobotDescription, StringDds, std_msgs_msg_dds__String__desc, true);
+#undef STAR_DDS_WIRE
+
+// Goals from ROS 2 (RViz 2's Goal Pose tool): read beside every ToolMotionCommand subscriber.
+inline constexpr const char* kGoalPoseTopic = "rt/goal_pose";
+// Their command ids start here, above any id a STAR sender counts to, so that answers on
+// arm_status name them apart.
+inline constexpr uint64_t kGoalPoseFirstId = uint64_t(1) << 32;
+// How long a publisher of joint states looks for another one on its topic before it publishes.
+inline constexpr std::chrono::milliseconds kDiscoveryWait{1000};
+
+// One DDS entity, deleted with its children when the holder goes.
+class Entity {
+ public:
+  explicit Entity(dds_entity_t e = 0) : e_(e) {}
+  Entity(Entity&& o) noexcept : e_(std::exchange(o.e_, 0)) {}
+  Entity& operator=(Entity&& o) noexcept {
+    std::swap(e_, o.e_);
+    return *this;
+  }
+  ~Entity() {
+    if (e_ > 0) dds_delete(e_);
+  }
+  dds_entity_t get() const { return e_; }
+  bool ok() const { return e_ > 0; }
+
+ private:
+  dds_entity_t e_;
+};
+
+using Qos = std::unique_ptr<dds_qos_t, void (*)(dds_qos_t*)>;
+
+Qos qos(bool latched, int32_t depth) {
+  Qos q(dds_create_qos(), dds_delete_qos);
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q.get(), latched ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  return q;
+}
+
+Status failure(const std::string& what, dds_return_t rc) {
+  return Status::Failure(what + ": " + dds_strretcode(rc));
+}
+
+template <class T>
+class DdsSink final : public VPublisher<T>::Sink {
+ public:
+  DdsSink(Entity writer, Logger logger, std::string topic)
+      : writer_(std::move(writer)), logger_(std::move(logger)), topic_(std::move(topic)) {}
+  // Under the publisher's lock: out_ is never shared between two writes.
+  void write(const T& sample) override {
+    typename Wire<T>::Dds m{};
+    toDds(sample, out_, m);
+    if (const dds_return_t rc = dds_write(writer_.get(), &m); rc < 0 && failures_++ == 0)
+      logger_->warn("{}: a write failed ({}); later failures are not logged", topic_,
+                    dds_strretcode(rc));
+  }
+  size_t subscribers() const override {
+    dds_publication_matched_status_t s{};
+    dds_get_publication_matched_status(writer_.get(), &s);
+    return s.current_count;
+  }
+
+ private:
+  Entity writer_;
+  Logger logger_;
+  std::string topic_;
+  Outgoing out_;
+  uint64_t failures_ = 0;
+};
+
+// A reader and what it delivers to: samples taken in Cyclone's listener thread, converted and
+// checked, delivered or refused with a log line.
+class ReaderBase {
+ public:
+  virtual ~ReaderBase() = default;
+};
+
+template <class T, class D>
+class Reader final : public ReaderBase {
+ public:
+  using Convert = std::function<Status(const D&, T&)>;
+  Reader(VSubscriber<T>& sub, Logger logger, std::string topic, Convert convert)
+      : sub_(sub),
+        logger_(std::move(logger)),
+        topic_(std::move(topic)),
+        convert_(std::move(convert)) {}
+  // The reader first, which waits for a listener call under way: nothing uses this after.
+  ~Reader() override { reader_ = Entity(); }
+
+  Status open(dds_entity_t participant, dds_entity_t topic, const dds_qos_t* q) {
+    std::unique_ptr<dds_listener_t, void (*)(dds_listener_t*)> l(dds_create_listener(this),
+                                                                 dds_delete_listener);
+    dds_lset_data_available(
+        l.get(), [](dds_entity_t r, void* self) { static_cast<Reader*>(self)->take(r); });
+    dds_lset_requested_incompatible_qos(
+        l.get(), [](dds_entity_t, const dds_requested_incompatible_qos_status_t s, void* self) {
+          static_cast<Reader*>(self)->logger_->warn(
+              "{}: a writer offers incompatible QoS (policy {}), not matched",
+              static_cast<Reader*>(self)->topic_, s.last_policy_id);
+        });
+    reader_ = Entity(dds_create_reader(participant, topic, q, l.get()));
+    if (!reader_.ok()) return failure(topic_ + ": creating the reader", reader_.get());
+    return Status::Ok();
+  }
+
+ private:
+  void take(dds_entity_t r) {
+    constexpr int kMax = 16;
+    void* samples[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    for (int n; (n = dds_take(r, samples, infos, kMax, kMax)) > 0;) {
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        T sample;
+        if (const Status s = convert_(*static_cast<const D*>(samples[i]), sample); s)
+          sub_.deliver(sample);
+        else
+          logger_->warn("{}: refused a sample: {}", topic_, s.message());
+      }
+      dds_return_loan(r, samples, n);
+    }
+  }
+
+  VSubscriber<T>& sub_;
+  Logger logger_;
+  std::string topic_;
+  Convert convert_;
+  Entity reader_;
+};
+
+class DdsTransport final : public Transport {
+ public:
+  const char* name() const override { return "dds"; }
+
+  Status connect(PortBase& port) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (Status s = start(); !s) return s.prefixed("port '" + port.path() + "'");
+    const Status s = bindAny(port);
+    return s ? s : s.prefixed("port '" + port.path() + "'");
+  }
+
+  void disconnect(PortBase& port) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    readers_.erase(&port);
+    if (auto it = clearers_.find(&port); it != clearers_.end()) {
+      it->second();
+      clearers_.erase(it);
+    }
+  }
+
+ private:
+  Status start() {
+    if (participant_.ok()) return Status::Ok();
+    const Expected<dds_domainid_t> domain = domainFromEnvironment();
+    if (!domain) return domain.status();
+    participant_ = Entity(dds_create_participant(*domain, nullptr, nullptr));
+    if (!participant_.ok())
+      return failure("the dds transport: creating a participant on domain " +
+                         std::to_string(*domain) + " (see CYCLONEDDS_URI)",
+                     participant_.get());
+    domain_ = *domain;
+    dds_get_guid(participant_.get(), &guid_);
+    logger_->info("DDS participant on domain {}", domain_);
+    return Status::Ok();
+  }
+
+  static Expected<dds_domainid_t> domainFromEnvironment() {
+    const char* env = std::getenv("ROS_DOMAIN_ID");
+    if (!env || !*env) return dds_domainid_t(0);
+    char* end = nullptr;
+    const long id = std::strtol(env, &end, 10);
+    // 232 is the last domain whose RTPS ports fit in 16 bits.
+    if (*end || id < 0 || id > 232)
+      return Status::Failure("the dds transport: environment variable ROS_DOMAIN_ID='" +
+                             std::string(env) + "' is not a domain id from 0 to 232");
+    return dds_domainid_t(id);
+  }
+
+  Status bindAny(PortBase& port) {
+    const auto& t = port.type();
+    if (t == typeid(mm::JointState)) return bind<mm::JointState>(port);
+    if (t == typeid(mm::JointTrajectory)) return bind<mm::JointTrajectory>(port);
+    if (t == typeid(mm::ToolMotionCommand)) return bind<mm::ToolMotionCommand>(port);
+    if (t == typeid(mm::ArmStatus)) return bind<mm::ArmStatus>(port);
+    if (t == typeid(mm::PlannedTrajectory)) return bind<mm::PlannedTrajectory>(port);
+    if (t == typeid(mm::StopCommand)) return bind<mm::StopCommand>(port);
+    if (t == typeid(mm::RecoverCommand)) return bind<mm::RecoverCommand>(port);
+    if (t == typeid(view_msgs::Path)) return publishOnly<view_msgs::Path>(port);
+    if (t == typeid(view_msgs::PoseStamped)) return publishOnly<view_msgs::PoseStamped>(port);
+    if (t == typeid(view_msgs::RobotDescription))
+      return publishOnly<view_msgs::RobotDescription>(port);
+    return Status::Failure("the dds transport has no DDS type for " + port.typeName());
+  }
+
+  static std::string ddsTopic(const std::string& topic) {
+    return "rt/" + (topic.rfind('/', 0) == 0 ? topic.substr(1) : topic);
+  }
+
+  Expected<Entity> topic(const dds_topic_descriptor_t& desc, const std::string& name) {
+    Entity t(dds_create_topic(participant_.get(), &desc, name.c_str(), nullptr, nullptr));
+    if (!t.ok()) return failure(name + ": creating the topic (" + desc.m_typename + ")", t.get());
+    return t;
+  }
+
+  template <class T>
+  Status bind(PortBase& port) {
+    if (port.direction() == PortBase::Direction::Publisher) return advertise<T>(port);
+    auto& sub = static_cast<VSubscriber<T>&>(port);
+    using D = typename Wire<T>::Dds;
+    const Status s = subscribe<T, D>(sub, ddsTopic(port.topic()), Wire<T>::desc(),
+                                     [](const D& m, T& out) { return fromDds(m, out); });
+    if (!s || !std::is_same_v<T, mm::ToolMotionCommand>) return s;
+    // Beside the project's command type, the standard goal of ROS 2 tools.
+    return subscribe<T, PoseStampedDds>(
+        sub, kGoalPoseTopic, geometry_msgs_msg_dds__PoseStamped__desc,
+        [next = kGoalPoseFirstId](const PoseStampedDds& m, T& out) mutable {
+          if constexpr (std::is_same_v<T, mm::ToolMotionCommand>) {
+            const Status ok = goalFromDds(m, next, out);
+            if (ok) ++next;
+            return ok;
+          } else {
+            return Status::Failure("not a command port");
+          }
+        });
+  }
+
+  template <class T>
+  Status publishOnly(PortBase& port) {
+    if (port.direction() == PortBase::Direction::Publisher) return advertise<T>(port);
+    return Status::Failure("the dds transport sends " + port.typeName() +
+                           " to viewers such as RViz 2 but receives none");
+  }
+
+  template <class T>
+  Status advertise(PortBase& port) {
+    const std::string name = ddsTopic(port.topic());
+    Expected<Entity> t = topic(Wire<T>::desc(), name);
+    if (!t) return t.status();
+    if constexpr (std::is_same_v<T, mm::JointState>)
+      if (Status s = checkNoOtherWriter(t->get(), name); !s) return s;
+    const Qos q = qos(Wire<T>::kLatched, Wire<T>::kLatched ? 1 : 10);
+    Entity w(dds_create_writer(participant_.get(), t->get(), q.get(), nullptr));
+    if (!w.ok()) return failure(name + ": creating the writer", w.get());
+    auto& pub = static_cast<VPublisher<T>&>(port);
+    pub.addSink(std::make_unique<DdsSink<T>>(std::move(w), logger_, name));
+    clearers_[&port] = [&pub] { pub.clearSinks(); };
+    topics_.push_back(std::move(*t));
+    return Status::Ok();
+  }
+
+  template <class T, class D>
+  Status subscribe(VSubscriber<T>& sub, const std::string& name, const dds_topic_descriptor_t& desc,
+                   typename Reader<T, D>::Convert convert) {
+    Expected<Entity> t = topic(desc, name);
+    if (!t) return t.status();
+    const Semantics& sem = sub.semantics();
+    const auto depth = int32_t(sem.kind == Semantics::Kind::Latest ? 1 : sem.depth);
+    const Qos q = qos(Wire<T>::kLatched && std::is_same_v<D, typename Wire<T>::Dds>, depth);
+    auto reader = std::make_unique<Reader<T, D>>(sub, logger_, name, std::move(convert));
+    if (Status s = reader->open(participant_.get(), t->get(), q.get()); !s) return s;
+    readers_[&sub].push_back(std::move(reader));
+    topics_.push_back(std::move(*t));
+    return Status::Ok();
+  }
+
+  // Two arms' states on one topic would mix: a publisher of joint states that finds another
+  // participant's writer on its topic refuses to start (a second driver for the same arm).
+  Status checkNoOtherWriter(dds_entity_t topic, const std::string& name) {
+    const Qos q = qos(false, 1);
+    Entity probe(dds_create_reader(participant_.get(), topic, q.get(), nullptr));
+    if (!probe.ok()) return failure(name + ": creating the discovery probe", probe.get());
+    const auto end = std::chrono::steady_clock::now() + kDiscoveryWait;
+    do {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      dds_instance_handle_t handles[16];
+      const dds_return_t n = dds_get_matched_publications(probe.get(), handles, 16);
+      for (dds_return_t i = 0; i < n && i < 16; ++i) {
+        dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(probe.get(), handles[i]);
+        if (!e) continue;
+        const bool foreign = std::memcmp(e->participant_key.v, guid_.v, sizeof guid_.v) != 0;
+        dds_builtintopic_free_endpoint(e);
+        if (foreign)
+          return Status::Failure("another participant on DDS domain " + std::to_string(domain_) +
+                                 " already publishes " + name +
+                                 " (a second driver for this arm?): refusing to publish a "
+                                 "second arm state on it");
+      }
+    } while (std::chrono::steady_clock::now() < end);
+    return Status::Ok();
+  }
+
+  std::mutex mutex_;
+  Logger logger_ = makeLogger("dds");
+  Entity participant_;
+  dds_domainid_t domain_ = 0;
+  dds_guid_t guid_{};
+  std::vector<Entity> topics_;
+  std::map<PortBase*, std::vector<std::unique_ptr<ReaderBase>>> readers_;
+  std::map<PortBase*, std::function<void()>> clearers_;
+};
+
+}  // namespace star::dds_transport
+
+STAR_EXPORT_PLUGIN(star::dds_transport::DdsTransport, star::Transport)
