@@ -1,4 +1,5 @@
 add_subdirectory(trajectory)
+add_subdirectory(jogging)
 add_subdirectory(kdl_chain)
 add_subdirectory(planning)
 add_subdirectory(plugins/arm_prob3_kinematics)

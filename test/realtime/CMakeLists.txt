@@ -30,3 +30,20 @@ if(TARGET arm_driver)
                ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
     DISCOVERY_TIMEOUT 60)
 endif()
+
+# The jog controller's step on the real kinematics and collision plugins.
+if(TARGET star_jogging)
+  add_executable(jog_realtime_tests test_jog_realtime.cpp)
+  target_include_directories(jog_realtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics
+    ${CMAKE_SOURCE_DIR}/test/collision)
+  target_link_libraries(jog_realtime_tests PRIVATE star_realtime_harness star_jogging
+    star_eigen_frames GTest::gmock GTest::gtest_main)
+  target_compile_definitions(jog_realtime_tests PRIVATE
+    STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+    STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(jog_realtime_tests arm_prob3_kinematics fcl_collision)
+  gtest_discover_tests(jog_realtime_tests
+    PROPERTIES LABELS realtime
+               ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+    DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,277 @@
+// The JogController on the real KDL kinematics and FCL collision plugins: into the table, through
+// a wrist singularity, the deadman, joint limits, the way out, bad commands.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "JogRig.hpp"
+#include "star/trajectory/JerkLimitedProfile.hpp"
+
+namespace {
+
+using star::jogging::JogCause;
+using star::jogging::JogState;
+using star::manipulation_msgs::JogCommand;
+using startest::JogRig;
+
+// The tool pointing down 0.245 m above the table (q2 + q3 + q5 = pi), in front of the base.
+const std::vector<double> kAboveTable = {0, 0.3, 1.2, 0, 1.6415927, 0};
+
+double toolZ(JogRig& rig, const std::vector<double>& q) {
+  star::Transform3D t;
+  EXPECT_TRUE(rig.kinematics().computeDirectKinematics(q, t).ok());
+  return t.position()[2];
+}
+
+TEST(JogIntoTheTable, AtFullSpeedStopsWithTheToolAtLeastThePaddingAboveIt) {
+  JogRig rig;
+  ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();
+  const JogCommand down = startest::twist(JogCommand::Frame::Base, {0, 0, -1, 0, 0, 0});
+  rig.run(400, [&](int) { return &down; });
+  startest::expectWithinLimits(rig.records, kAboveTable, rig.limits(), rig.settings.period_s);
+  double lowest = INFINITY;
+  bool slowed = false;
+  for (const auto& r : rig.records) {
+    lowest = std::min(lowest, r.clearance);
+    slowed = slowed || (r.step.state == JogState::Slowed && r.step.cause == JogCause::Obstacle);
+  }
+  // Clearance is between padded shapes: >= 0 keeps the padding.
+  EXPECT_GE(lowest, 0.0);
+  EXPECT_TRUE(slowed) << "it went down without slowing";
+  const auto& last = rig.records.back();
+  EXPECT_EQ(last.step.state, JogState::Stopped);
+  EXPECT_EQ(last.step.cause, JogCause::Obstacle);
+  EXPECT_TRUE(rig.controller.atRest());
+  // It got close: within the slowdown distance of the table, not stopped far above.
+  EXPECT_LT(last.clearance, rig.settings.slowdownClearance);
+  std::string text;
+  rig.controller.describe(last.step, text);
+  EXPECT_THAT(text, ::testing::HasSubstr("jog stopped: obstacle ("));
+  EXPECT_THAT(text, ::testing::HasSubstr("scene:table"));
+  EXPECT_LT(toolZ(rig, last.q), toolZ(rig, kAboveTable) - 0.1);
+}
+
+TEST(JogIntoTheTable, AJogAwayIsAllowedAtOnce) {
+  JogRig rig;
+  ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();
+  const JogCommand down = startest::twist(JogCommand::Frame::Base, {0, 0, -1, 0, 0, 0});
+  rig.run(400, [&](int) { return &down; });
+  ASSERT_EQ(rig.records.back().step.cause, JogCause::Obstacle);
+  const double before = toolZ(rig, rig.records.back().q);
+  const double clearanceBefore = rig.records.back().clearance;
+  rig.records.clear();
+  const JogCommand up = startest::twist(JogCommand::Frame::Base, {0, 0, 1, 0, 0, 0});
+  rig.run(2, [&](int) { return &up; });
+  // The first step already moves up (a jerk-limited start: a little).
+  EXPECT_EQ(rig.records[0].step.state, JogState::Moving);
+  EXPECT_GT(toolZ(rig, rig.records[1].q), before);
+  rig.run(50, [&](int) { return &up; });
+  EXPECT_GT(rig.records.back().clearance, clearanceBefore);
+}
+
+TEST(JogIntoTheTable, AJogInTheToolFrameStopsToo) {
+  JogRig rig;
+  ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();
+  // The tool's z points down here: +z of the tool is down.
+  const JogCommand forward = startest::twist(JogCommand::Frame::Tool, {0, 0, 1, 0, 0, 0});
+  rig.run(400, [&](int) { return &forward; });
+  startest::expectWithinLimits(rig.records, kAboveTable, rig.limits(), rig.settings.period_s);
+  for (const auto& r : rig.records) ASSERT_GE(r.clearance, 0.0);
+  EXPECT_EQ(rig.records.back().step.cause, JogCause::Obstacle);
+  EXPECT_LT(toolZ(rig, rig.records.back().q), toolZ(rig, kAboveTable) - 0.1);
+}
+
+// The wrist straightens (q5 -> 0: joints 4 and 6 in line) as the tool pitches about its own y.
+TEST(JogThroughAWristSingularity, TheSpeedDropsAndNoJointJumps) {
+  JogRig rig;
+  const std::vector<double> q0 = {0.2, 0.3, 1.0, 0.4, 0.6, -0.3};
+  ASSERT_TRUE(rig.start(q0)) << rig.status.message();
+  // The pitch that decreases q5, found from the Jacobian's column of joint 5 in the tool frame.
+  star::ToolJacobian j;
+  ASSERT_TRUE(rig.kinematics().computeJacobian(q0, j).ok());
+  const JogCommand pitch =
+      startest::twist(JogCommand::Frame::Base, {0, 0, 0, -j(3, 4), -j(4, 4), -j(5, 4)});
+  rig.run(300, [&](int) { return &pitch; });
+  startest::expectWithinLimits(rig.records, q0, rig.limits(), rig.settings.period_s);
+  double fastest = 0, slowest = 1;
+  bool singular = false;
+  for (const auto& r : rig.records) {
+    singular = singular || r.step.cause == JogCause::Singular;
+    if (r.step.state == JogState::Moving) fastest = std::max(fastest, r.step.scale);
+    if (r.step.state == JogState::Slowed) slowest = std::min(slowest, r.step.scale);
+    ASSERT_LT(r.step.condition, rig.settings.singularStop * 1.5);
+  }
+  EXPECT_TRUE(singular);
+  EXPECT_EQ(fastest, 1.0);
+  EXPECT_LT(slowest, 0.2);
+  EXPECT_EQ(rig.records.back().step.state, JogState::Stopped);
+  EXPECT_EQ(rig.records.back().step.cause, JogCause::Singular);
+  EXPECT_GT(std::fabs(rig.records.back().q[4]), 0.005) << "it reached the singularity";
+}
+
+// A straight line past the singular wrist: damped least squares keeps every joint within its
+// velocity limit, with no jump, where the exact inverse would spin joints 4 and 6.
+TEST(JogThroughAWristSingularity, ALinePastItKeepsEveryJointWithinItsLimits) {
+  JogRig rig(false);
+  const std::vector<double> q0 = {0.3, 0.4, 1.0, 0.5, 0.03, -0.5};
+  ASSERT_TRUE(rig.start(q0)) << rig.status.message();
+  const JogCommand sideways = startest::twist(JogCommand::Frame::Base, {0, 1, 0, 0, 0, 0});
+  rig.run(150, [&](int) { return &sideways; });
+  startest::expectWithinLimits(rig.records, q0, rig.limits(), rig.settings.period_s);
+}
+
+// Joint 1 at its fastest for a second, then no command: the arm rests within the deadman time
+// plus the stopping time (the jerk-limited stop from that speed), and says why.
+TEST(JogDeadman, NoCommandForTheDeadmanTimeStopsTheArm) {
+  JogRig rig(false);
+  const std::vector<double> q0 = {-1.5, 0.3, 1.2, 0, 1.6, 0};
+  ASSERT_TRUE(rig.start(q0)) << rig.status.message();
+  const JogCommand fast = startest::jointJog({10, 0, 0, 0, 0, 0});
+  const int held = 100;
+  const double dt = rig.settings.period_s;
+  rig.run(
+      400, [&](int) { return &fast; }, [&](int k) { return k < held ? 0.0 : (k - held + 1) * dt; });
+  startest::expectWithinLimits(rig.records, q0, rig.limits(), dt);
+  const double vmax = rig.limits().maxVelocity[0] * rig.settings.limitMargin;
+  EXPECT_NEAR(rig.records[held - 1].qd[0], vmax, 1e-6) << "not at full speed when released";
+  star::trajectory::JerkLimitedProfile stop;
+  const star::trajectory::AxisLimits axis{
+      vmax, rig.limits().maxAcceleration[0] * rig.settings.limitMargin,
+      rig.limits().maxJerk[0] * rig.settings.limitMargin};
+  ASSERT_TRUE(star::trajectory::JerkLimitedProfile::stopFrom(vmax, 0, axis, stop).ok());
+  const double bound = rig.settings.deadman_s + stop.duration() + dt;
+  int restAt = -1;
+  for (size_t k = held; k < rig.records.size(); ++k)
+    if (rig.records[k].step.state == JogState::Stopped) {
+      restAt = static_cast<int>(k);
+      break;
+    }
+  ASSERT_GE(restAt, 0) << "never at rest";
+  EXPECT_LE((restAt - held + 1) * dt, bound);
+  // And not before the deadman ran out.
+  EXPECT_EQ(rig.records[held + 8].step.state, JogState::Moving);
+  EXPECT_EQ(rig.records[restAt].step.cause, JogCause::Deadman);
+  std::string text;
+  rig.controller.describe(rig.records[restAt].step, text);
+  EXPECT_EQ(text, "jog stopped: deadman (no jog command for 0.1 s)");
+}
+
+TEST(JogDeadman, JustWithinTheDeadmanTimeKeepsMovingJustBeyondStops) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start({0, 0.3, 1.2, 0, 1.6, 0})) << rig.status.message();
+  const JogCommand slow = startest::jointJog({0.2, 0, 0, 0, 0, 0});
+  rig.run(
+      50, [&](int) { return &slow; }, [&](int) { return rig.settings.deadman_s; });
+  EXPECT_EQ(rig.records.back().step.state, JogState::Moving);
+  rig.run(
+      1, [&](int) { return &slow; }, [&](int) { return rig.settings.deadman_s + 1e-9; });
+  EXPECT_EQ(rig.records.back().step.state, JogState::Stopping);
+  EXPECT_EQ(rig.records.back().step.cause, JogCause::Deadman);
+}
+
+TEST(JogJointLimits, AJointJogSlowsAndStopsBeforeTheLimitAndBacksOutAtOnce) {
+  JogRig rig(false);
+  const std::vector<double> q0 = {0, 0.3, 1.2, 0, 1.6, 0};
+  ASSERT_TRUE(rig.start(q0)) << rig.status.message();
+  const JogCommand up = startest::jointJog({0, 0, 0, 0, 0, 3});
+  rig.run(600, [&](int) { return &up; });
+  startest::expectWithinLimits(rig.records, q0, rig.limits(), rig.settings.period_s);
+  const double upper = rig.limits().upper[5];
+  bool slowed = false;
+  for (const auto& r : rig.records) {
+    ASSERT_LE(r.q[5], upper - rig.settings.jointStop + 1e-9);
+    slowed = slowed || (r.step.state == JogState::Slowed && r.step.cause == JogCause::JointLimit);
+  }
+  EXPECT_TRUE(slowed);
+  const auto& last = rig.records.back();
+  EXPECT_EQ(last.step.state, JogState::Stopped);
+  EXPECT_EQ(last.step.cause, JogCause::JointLimit);
+  EXPECT_EQ(last.step.joint, 5u);
+  EXPECT_GT(last.q[5], upper - rig.settings.jointSlowdown) << "stopped far from the limit";
+  std::string text;
+  rig.controller.describe(last.step, text);
+  EXPECT_EQ(text, "jog stopped: limit of joint 6");
+  const JogCommand down = startest::jointJog({0, 0, 0, 0, 0, -3});
+  rig.run(1, [&](int) { return &down; });
+  EXPECT_EQ(rig.records.back().step.state, JogState::Moving);
+  EXPECT_LT(rig.records.back().qd[5], 0.0);
+}
+
+TEST(JogCommands, ABadCommandBrakesAndSaysWhy) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start({0, 0.3, 1.2, 0, 1.6, 0})) << rig.status.message();
+  const JogCommand go = startest::jointJog({0.5, 0, 0, 0, 0, 0});
+  rig.run(30, [&](int) { return &go; });
+  JogCommand bad = go;
+  bad.velocities[2] = std::numeric_limits<double>::quiet_NaN();
+  rig.run(1, [&](int) { return &bad; });
+  const auto& r = rig.records.back();
+  EXPECT_EQ(r.step.state, JogState::Stopping);
+  EXPECT_EQ(r.step.cause, JogCause::Refused);
+  std::string text;
+  rig.controller.describe(r.step, text);
+  EXPECT_EQ(text, "jog stopping: the jog command was refused (velocities[2] is not finite (nan))");
+  for (double v : r.q) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(JogCommands, AStopBrakesWhateverIsCommanded) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start({0, 0.3, 1.2, 0, 1.6, 0})) << rig.status.message();
+  const JogCommand go = startest::jointJog({0.5, 0, 0, 0, 0, 0});
+  rig.run(50, [&](int) { return &go; });
+  int k = 0;
+  while (!rig.controller.atRest() && k++ < 200) rig.controller.stop();
+  EXPECT_LT(k, 200);
+  EXPECT_EQ(rig.controller.stop().state, JogState::Stopped);
+}
+
+TEST(JogConfigure, RefusesLimitsWithoutJerkAndBadSettings) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start({0, 0.3, 1.2, 0, 1.6, 0})) << rig.status.message();
+  star::jogging::JogController c;
+  star::JointLimits noJerk = rig.limits();
+  noJerk.maxJerk.clear();
+  EXPECT_THAT(c.configure({}, noJerk, rig.kinematics(), nullptr).message(),
+              ::testing::HasSubstr("jerk"));
+  star::jogging::JogSettings s;
+  s.singularStop = s.singularSlowdown;  // just not above: refused
+  EXPECT_THAT(c.configure(s, rig.limits(), rig.kinematics(), nullptr).message(),
+              ::testing::HasSubstr("singularSlowdown < singularStop"));
+  s.singularStop = s.singularSlowdown * (1 + 1e-12);  // just above: taken
+  EXPECT_TRUE(c.configure(s, rig.limits(), rig.kinematics(), nullptr).ok());
+  EXPECT_FALSE(c.start({0, 0, 5, 0, 0, 0}).ok());
+}
+
+TEST(JogCommandCheck, SpeedSizeAndFinitenessAtTheirEdges) {
+  using star::manipulation_msgs::checkJogCommand;
+  using Code = star::manipulation_msgs::JogCommandCheck::Code;
+  JogCommand c = startest::jointJog({0, 0, 0, 0, 0, 0});
+  c.speed = 1;
+  EXPECT_TRUE(checkJogCommand(c, 6).ok());
+  c.speed = std::nextafter(1.0, 2.0);
+  EXPECT_EQ(checkJogCommand(c, 6).code, Code::SpeedOutOfRange);
+  c.speed = std::numeric_limits<double>::denorm_min();
+  EXPECT_TRUE(checkJogCommand(c, 6).ok());
+  c.speed = 0;
+  EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(c, 6)), "speed 0 is outside (0, 1]");
+  c.speed = 1;
+  c.velocities.pop_back();
+  EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(c, 6)),
+            "5 velocities for a 6-joint arm");
+  JogCommand t = startest::twist(JogCommand::Frame::Tool, {0, 0, 0, 0, 0, 0});
+  EXPECT_TRUE(checkJogCommand(t, 6).ok());
+  t.twist[4] = INFINITY;
+  EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(t, 6)),
+            "twist[4] is not finite (inf)");
+  t.twist[4] = 0;
+  t.velocities = {0};
+  EXPECT_EQ(checkJogCommand(t, 6).code, Code::WrongSize);
+  t.velocities.clear();
+  t.frame = static_cast<JogCommand::Frame>(7);
+  EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(t, 6)),
+            "frame 7 is none of joint (0), base (1), tool (2)");
+}
+
+}  // namespace
