@@ -18,6 +18,7 @@
       <publisher name="tool_command" topic="tool_command"/>
       <publisher name="stop" topic="stop"/>
       <publisher name="recover" topic="recover"/>
+      <publisher name="jog_command" topic="jog_command"/>
     </publishers>
     <subscribers>
       <subscriber name="joint_state" topic="joint_state" semantics="latest"/>

@@ -60,6 +60,63 @@ json toJson(const mm::ToolMotionCommand& c) {
           {"target", toJson(c.target)}};
 }
 
+namespace {
+
+Status numbersInto(const json& j, const char* field, std::vector<double>& out) {
+  const auto it = j.find(field);
+  if (it == j.end() || !it->is_array())
+    return Status::Failure(std::string("jog field '") + field + "' must be an array of numbers");
+  for (const json& v : *it) {
+    if (!v.is_number())
+      return Status::Failure(std::string("jog field '") + field + "' must hold numbers only");
+    out.push_back(v.get<double>());
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<mm::JogCommand> jogFromJson(const std::string& body, size_t joints) {
+  const json j = json::parse(body, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return Status::Failure("the jog is not a JSON object");
+  mm::JogCommand c;
+  const json frame = j.value("frame", json());
+  if (frame == "joint")
+    c.frame = mm::JogCommand::Frame::Joint;
+  else if (frame == "base")
+    c.frame = mm::JogCommand::Frame::Base;
+  else if (frame == "tool")
+    c.frame = mm::JogCommand::Frame::Tool;
+  else
+    return Status::Failure("jog field 'frame' must be \"base\", \"tool\" or \"joint\"");
+  const bool joint = c.frame == mm::JogCommand::Frame::Joint;
+  const char* wanted = joint ? "velocities" : "twist";
+  const char* other = joint ? "twist" : "velocities";
+  if (j.contains(other))
+    return Status::Failure(std::string("jog field '") + other + "' does not go with frame " +
+                           frame.get<std::string>() + " (give '" + wanted + "')");
+  std::vector<double> values;
+  if (Status bad = numbersInto(j, wanted, values); !bad) return bad;
+  if (joint) {
+    c.velocities = values;
+  } else {
+    if (values.size() != 6)
+      return Status::Failure(
+          "jog field 'twist' must hold 6 numbers (vx vy vz in m/s, wx wy wz "
+          "in rad/s), not " +
+          std::to_string(values.size()));
+    std::copy(values.begin(), values.end(), c.twist.begin());
+  }
+  const json speed = j.value("speed", json(1.0));
+  if (!speed.is_number()) return Status::Failure("jog field 'speed' must be a number in (0, 1]");
+  c.speed = speed.get<double>();
+  // The message's own check: the speed's range, finiteness and (when known) the joint count.
+  const mm::JogCommandCheck check =
+      mm::checkJogCommand(c, joint && joints == 0 ? c.velocities.size() : joints);
+  if (!check.ok()) return Status::Failure("jog: " + mm::describe(check));
+  return c;
+}
+
 Expected<mm::ToolMotionCommand> goalFromJson(const std::string& body) {
   const json j = json::parse(body, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Status::Failure("the goal is not a JSON object");

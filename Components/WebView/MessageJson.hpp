@@ -8,6 +8,7 @@
 
 #include "star/Status.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/PlannedTrajectory.hpp"
@@ -26,5 +27,11 @@ nlohmann::json toJson(const manipulation_msgs::ToolMotionCommand& c);
 // "JOINT", "speed_scale": (0, 1]}. Everything but the id and the mode; the failure names the
 // field and what is wrong with it.
 Expected<manipulation_msgs::ToolMotionCommand> goalFromJson(const std::string& body);
+
+// A jog from a page or a script: {"frame": "base" | "tool" | "joint", "twist": [6 numbers]
+// (base, tool) | "velocities": [a number per joint] (joint), "speed": (0, 1]}. Everything but
+// source and issued_at; `joints` (0: not known yet) bounds the velocities' count. The failure
+// names the field and what is wrong with it (docs/webview.md).
+Expected<manipulation_msgs::JogCommand> jogFromJson(const std::string& body, size_t joints);
 
 }  // namespace star::web_view

@@ -208,6 +208,8 @@ void WebServer::routes() {
                 [this](const httplib::Request& req, httplib::Response& res) { plan(req, res); });
   server_->Post("/api/execute",
                 [this](const httplib::Request& req, httplib::Response& res) { execute(req, res); });
+  server_->Post("/api/jog",
+                [this](const httplib::Request& req, httplib::Response& res) { jog(req, res); });
   // POST /api/stop never gets here: the gate answers it (never behind the token: whoever sees
   // the arm may stop it).
   server_->Post("/api/recover", [this](const httplib::Request& req, httplib::Response& res) {
@@ -265,6 +267,20 @@ void WebServer::execute(const httplib::Request& req, httplib::Response& res) {
   if (a.kind == CommandDesk::Answer::Kind::Closed)
     return refuse(res, 503, "the web view is stopping");
   noAnswer(res, id, config_.answerTimeout);
+}
+
+// A jog goes out at once and is not answered by the driver: it moves while the page keeps sending
+// (10 to 100 Hz) and stops by itself when the page stops (the driver's deadman). What the driver
+// makes of it (moving, slowed, refused while a trajectory runs) is on arm_status.
+void WebServer::jog(const httplib::Request& req, httplib::Response& res) {
+  if (!authorised(req, res)) return;
+  Expected<mm::JogCommand> jog = jogFromJson(req.body, ports_.joints.load());
+  if (!jog) return refuse(res, 400, jog.message());
+  mm::JogCommand cmd = std::move(jog.value());
+  cmd.source = source(req);
+  cmd.issued_at = arrived(req, ports_.clock);
+  ports_.jog.write(cmd);
+  reply(res, 200, {{"sent", "jog"}});
 }
 
 void WebServer::stream(const httplib::Request& req, httplib::Response& res) {

@@ -2,7 +2,9 @@
 // The web view's HTTP server: the gate (Gate.hpp) on the user's address and port, which answers
 // Stop itself, and behind it cpp-httplib on an internal loopback port, serving only the gate:
 // the page and its libraries, the robot and the scene, the event stream, and the commands.
-// Plan, Execute and Recover need the token (header X-Star-Token; 403 without it); Stop never does.
+// Plan, Execute, Jog and Recover need the token (header X-Star-Token; 403 without it); Stop never
+// does.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -18,6 +20,7 @@
 #include "star/Status.hpp"
 #include "star/Topic.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
 
 namespace httplib {
@@ -47,6 +50,9 @@ struct CommandPorts {
   VPublisher<manipulation_msgs::ToolMotionCommand>& command;
   VPublisher<manipulation_msgs::StopCommand>& stop;
   VPublisher<manipulation_msgs::RecoverCommand>& recover;
+  VPublisher<manipulation_msgs::JogCommand>& jog;
+  // The arm's joint count as joint_state last gave it (0: none yet), to check a jog's velocities.
+  const std::atomic<size_t>& joints;
 };
 
 class WebServer {
@@ -73,6 +79,7 @@ class WebServer {
   bool authorised(const httplib::Request& req, httplib::Response& res) const;
   void plan(const httplib::Request& req, httplib::Response& res);
   void execute(const httplib::Request& req, httplib::Response& res);
+  void jog(const httplib::Request& req, httplib::Response& res);
   void stream(const httplib::Request& req, httplib::Response& res);
 
   EventHub& hub_;

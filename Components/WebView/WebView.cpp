@@ -16,6 +16,7 @@
 #include "star/XmlFile.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/PlannedTrajectory.hpp"
@@ -81,6 +82,7 @@ class WebViewActivity final : public SporadicActivity {
     registerPublisher(commandOut_);
     registerPublisher(stopOut_);
     registerPublisher(recoverOut_);
+    registerPublisher(jogOut_);
   }
   const std::string& url() const { return url_; }
 
@@ -124,7 +126,7 @@ class WebViewActivity final : public SporadicActivity {
             {"scene_file", sceneName},
             {"padding_m", std::stod(cfgProperty(col.value(), "Padding", "0"))},
             {"max_rate_hz", p_.maxRate()},
-            {"commands_need_token", {"plan", "execute", "recover"}},
+            {"commands_need_token", {"plan", "execute", "jog", "recover"}},
         }
             .dump();
     return Status::Ok();
@@ -148,7 +150,8 @@ class WebViewActivity final : public SporadicActivity {
     std::istringstream names(p_.allowedHosts());
     for (std::string n; names >> n;) c.hostNames.push_back(n);
     server_ = std::make_unique<WebServer>(
-        hub_, desk_, CommandPorts{clock(), commandOut_, stopOut_, recoverOut_}, logger());
+        hub_, desk_, CommandPorts{clock(), commandOut_, stopOut_, recoverOut_, jogOut_, joints_},
+        logger());
     if (Status s = server_->start(c); !s) return s;
     const bool everywhere = c.address == "0.0.0.0" || c.address == "::";
     const std::string host = everywhere ? "localhost" : c.address;
@@ -174,6 +177,7 @@ class WebViewActivity final : public SporadicActivity {
  private:
   void onJointState() {
     if (jointState_.read(js_) == ReadResult::NoData) return;
+    joints_.store(js_.positions.size());
     hub_.publishLatest("joint_state", toJson(js_).dump());
   }
   void onStatus() {
@@ -213,6 +217,8 @@ class WebViewActivity final : public SporadicActivity {
   VPublisher<mm::ToolMotionCommand> commandOut_{"tool_command"};
   VPublisher<mm::StopCommand> stopOut_{"stop"};
   VPublisher<mm::RecoverCommand> recoverOut_{"recover"};
+  VPublisher<mm::JogCommand> jogOut_{"jog_command"};
+  std::atomic<size_t> joints_{0};  // of the latest joint_state, for the jog's check
 
   EventHub hub_{256};
   CommandDesk desk_;

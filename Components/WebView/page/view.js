@@ -3,6 +3,7 @@
 // is kept for this tab and taken out of the address bar.
 import { Scene3D } from './scene3d.js';
 import { JointPlots, PlanPlots } from './plots.js';
+import { JogPanel } from './jog.js';
 
 const $ = id => document.getElementById(id);
 
@@ -448,6 +449,7 @@ async function loadModel() {
     if (view.planPlots) view.planPlots.destroy();
     view.planPlots = new PlanPlots($('plot-plan-velocities'), $('plot-plan-accelerations'),
       view.joints.map(j => j.name));
+    view.jog.setJoints(view.joints, urdf);
     if (view.urdfLoads++) log('the URDF has changed: the arm is drawn from the new one');
   }
   if (scene !== view.sceneText) {
@@ -461,14 +463,15 @@ async function start() {
   view.scene = new Scene3D($('scene'));
   view.urdfLoads = 0;
   view.sceneLoads = 0;
+  view.jog = new JogPanel($('jog'), { post, connected: () => view.connected, say: message });
   await loadModel();
   $('plan').addEventListener('click', guarded(plan));
   $('execute').addEventListener('click', guarded(execute));
   $('stop').addEventListener('click', guarded(stop));
   $('recover').addEventListener('click', guarded(recover));
   $('use-current').addEventListener('click', guarded(useCurrentPose));
-  document.addEventListener('keydown', e => { if (stopKey(e)) guarded(stop)(); });
-  document.addEventListener('keyup', stopKey);
+  document.addEventListener('keydown', e => { if (stopKey(e)) guarded(stop)(); else view.jog.key(e, true); });
+  document.addEventListener('keyup', e => { if (!stopKey(e)) view.jog.key(e, false); });
   if (!view.token) message('no token in the URL: you can watch and Stop; Plan, Execute and Recover need the URL star-deploy printed');
   connect();
   updateButtons();
