@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
 <!-- ArmDriver: the kinematics plugin fills Kinematics in both activities, the collision plugin
-     Collision (every plan, every received trajectory and every setpoint is checked); the
+     Collision (every plan, every received trajectory and every setpoint is checked), the
+     planning plugin MotionPlanner (JOINT motions around obstacles); the
      ArmInterface is the simulated arm unless a deployment overrides it. -->
 <component name="ArmDriver">
   <functionalities>
@@ -45,5 +46,8 @@
       <subscriber name="tool_command" topic="tool_command" semantics="queue(8)"/>
       <subscriber name="joint_state" topic="joint_state" semantics="latest"/>
     </subscribers>
+    <functionalities>
+      <functionality name="MotionPlanner" cfg="plugins/ompl_planning.xml"/>
+    </functionalities>
   </activity>
 </component>

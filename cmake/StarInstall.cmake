@@ -57,7 +57,8 @@ install(DIRECTORY Framework/include/star Interfaces/include/star
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(star_modules example_ticker example_printer arm_driver tool_input arm_prob3_kinematics
-    arm_prob3_analytic_kinematics arm_simulated arm_prob3_ros fcl_collision star_transport_ros)
+    arm_prob3_analytic_kinematics arm_simulated arm_prob3_ros fcl_collision ompl_planning
+    star_transport_ros)
 set_target_properties(${star_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS ${star_modules} LIBRARY DESTINATION ${STAR_INSTALL_PLUGINDIR})
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "star/planning/CollisionCheck.hpp"
-#include "star/planning/JointMotion.hpp"
+#include "star/planning/JointPath.hpp"
 #include "star/trajectory/Sampling.hpp"
 
 namespace star::arm_driver {
@@ -20,6 +20,7 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerProperty(atTargetOrientation_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
+  registerFunctionality(planner_);
   registerSubscriber(command_, [](VariantActivity* va) {
     static_cast<ToolControlActivity*>(va)->onToolCommand();
   });
@@ -123,6 +124,27 @@ Status ToolControlActivity::planLine(const manipulation_msgs::ToolMotionCommand&
   return Status::Ok();
 }
 
+Status ToolControlActivity::planJoint(const manipulation_msgs::ToolMotionCommand& cmd,
+                                      const std::vector<double>& q,
+                                      manipulation_msgs::JointTrajectory& out) {
+  planning::JointPath path;
+  // The trajectory is checked whole inside (collisionRefusal), as a line is below.
+  const MotionPlanningResult r = planning::planJointMotionAround(
+      kinematics_.get(), collision_.get(), planner_.get(), q,
+      planning::JointGoal::ofPose(cmd.target), jointMotionStep_(), out, path, &logger());
+  if (!r.ok())
+    return Status::Failure(std::string("no JOINT motion to the target: ") + toString(r.code) +
+                           ": " + r.message);
+  out.straight_line = false;
+  const MotionPlanningReport& p = r.report;
+  logger()->info(
+      "command {}: JOINT motion, {} waypoints ({}; {:.1f} ms, {} states, {} collision checks), "
+      "{:.2f} s",
+      cmd.id, path.waypoints.size(), p.planner, 1000 * p.planningTime_s, p.statesExplored,
+      p.collisionChecks, out.duration() / cmd.speed_scale);
+  return Status::Ok();
+}
+
 Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd,
                                  manipulation_msgs::JointTrajectory& out, bool& atTarget) {
   ArmKinematicsInterface& k = kinematics_.get();
@@ -138,12 +160,8 @@ Status ToolControlActivity::plan(const manipulation_msgs::ToolMotionCommand& cmd
   if (atTarget) return Status::Ok();
   if (cmd.motion == manipulation_msgs::ToolMotionCommand::Motion::Linear) {
     if (Status why = planLine(cmd, q, out); !why) return why;
-  } else {
-    if (Status why = planning::planJointMotion(k, collision_.get(), q, cmd.target,
-                                               jointMotionStep_(), out, &logger());
-        !why)
-      return why;
-    out.straight_line = false;
+  } else if (Status why = planJoint(cmd, q, out); !why) {
+    return why;
   }
   // A goal within rounding of the tool plans to points all at time 0, which the driver would
   // refuse later for a reason that says nothing to the user. At rest it was answered above.

@@ -1,18 +1,20 @@
 #pragma once
 // ToolControlActivity (sporadic): keeps the last joint_state; on each tool_command it computes
 // where the tool is (FK), then a straight line (LINEAR) or a joint-space move to the IK of the
-// target (JOINT), publishes the plan on planned_trajectory and sends it on joint_trajectory, or
-// says on arm_status why not and sends nothing. A plan-only command's plan is kept instead of
-// sent, until an execute command names its id: then exactly that plan goes out, if the arm is
-// still within StartTolerance of where the plan starts. The last few plans are kept. A goal the
-// resting tool is already at (within AtTargetPositionTolerance and AtTargetOrientationTolerance)
-// is answered Done at once: there is nothing to move, and the answer must not depend on
-// sub-micron residues of the last motion.
+// target (JOINT: the straight segment when it is clear, else a path around the obstacles from the
+// MotionPlanner functionality, planning::JointPath), publishes the plan on planned_trajectory and
+// sends it on joint_trajectory, or says on arm_status why not and sends nothing. A plan-only
+// command's plan is kept instead of sent, until an execute command names its id: then exactly that
+// plan goes out, if the arm is still within StartTolerance of where the plan starts. The last few
+// plans are kept. A goal the resting tool is already at (within AtTargetPositionTolerance and
+// AtTargetOrientationTolerance) is answered Done at once: there is nothing to move, and the answer
+// must not depend on sub-micron residues of the last motion.
 #include <deque>
 
 #include "star/ArmKinematicsInterface.hpp"
 #include "star/CollisionInterface.hpp"
 #include "star/Component.hpp"
+#include "star/MotionPlanningInterface.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
@@ -43,6 +45,10 @@ class ToolControlActivity final : public SporadicActivity {
   // The LINEAR motion from here_ (the tool at q) to the target, checked for collisions.
   Status planLine(const manipulation_msgs::ToolMotionCommand& cmd, const std::vector<double>& q,
                   manipulation_msgs::JointTrajectory& out);
+  // The JOINT motion from q to the target, around the scene's obstacles when the straight
+  // segment collides.
+  Status planJoint(const manipulation_msgs::ToolMotionCommand& cmd, const std::vector<double>& q,
+                   manipulation_msgs::JointTrajectory& out);
   bool atTarget(const Transform3D& target) const;
   // Done for `cmd` at once, with the tool's pose: the motion to make is none.
   Status answerAtTarget(const manipulation_msgs::ToolMotionCommand& cmd);
@@ -72,6 +78,7 @@ class ToolControlActivity final : public SporadicActivity {
                                          valid::inRange(1e-9, 0.1)};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
+  VFunctionality<MotionPlanningInterface> planner_{"MotionPlanner", "ompl_planning"};
   VSubscriber<manipulation_msgs::ToolMotionCommand> command_{"tool_command", Semantics::queue(8)};
   VSubscriber<manipulation_msgs::JointState> jointState_{"joint_state", Semantics::latest()};
   VPublisher<manipulation_msgs::JointTrajectory> trajectory_{"joint_trajectory"};

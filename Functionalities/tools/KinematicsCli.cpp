@@ -19,10 +19,12 @@
 #include "star/CollisionInterface.hpp"
 #include "star/Config.hpp"
 #include "star/JointLimits.hpp"
+#include "star/MotionPlanningInterface.hpp"
 #include "star/PluginSetup.hpp"
 #include "star/manipulation_msgs/ToolMotionCommand.hpp"
 #include "star/planning/CollisionCheck.hpp"
 #include "star/planning/JointMotion.hpp"
+#include "star/planning/JointPath.hpp"
 #include "star/trajectory/Sampling.hpp"
 
 namespace star::tools {
@@ -321,6 +323,41 @@ class Cli {
     return 0;
   }
 
+  // A JOINT motion around the scene's obstacles, as the driver plans one (planning::JointPath):
+  // to joints, or to a pose (`toPose`: X Y Z R P Y) on the nearest in-limit IK branch that can
+  // be reached.
+  int plan(MotionPlanningInterface& planner, const std::vector<double>& from,
+           const std::vector<double>& toJoints, const std::vector<double>& toPose,
+           double sampleDt) {
+    if (Status bad = checkJointLimits(k_.limits(), from, "--from"); !bad)
+      return usage(bad.message());
+    planning::JointGoal goal;
+    if (!toPose.empty()) {
+      if (toPose.size() != 6) return usage("--to needs X Y Z ROLL PITCH YAW");
+      goal = planning::JointGoal::ofPose(Transform3D::fromXYZRPY(toPose[0], toPose[1], toPose[2],
+                                                                 toPose[3], toPose[4], toPose[5]));
+      if (Status inside = planning::goalInsideObstacle(*c_, goal.pose); !inside)
+        return planFailure(MotionPlanningStatus::NoClearGoal, inside.message(), {});
+    } else {
+      if (Status bad = checkJointLimits(k_.limits(), toJoints, "--to-joints"); !bad)
+        return usage(bad.message());
+      goal = planning::JointGoal::ofJoints(toJoints);
+    }
+    manipulation_msgs::JointTrajectory traj;
+    planning::JointPath path;
+    const MotionPlanningResult r =
+        planning::planJointMotionAround(k_, *c_, planner, from, goal, kJointStep, traj, path);
+    if (!r.ok()) return planFailure(r.code, r.message, r.report);
+    const TrajectoryCollisionResult cr = c_->checkTrajectory(traj, true);
+    json answer{
+        {"ok", true}, {"waypoints", path.waypoints}, {"min_clearance_m", cr.result.clearance}};
+    answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
+    addReport(answer, r.report);
+    addMotion(answer, traj, 1.0, sampleDt);
+    out_ << text(answer) << std::endl;
+    return 0;
+  }
+
   int usage(const std::string& why) { return usageError(why, out_, err_); }
 
  private:
@@ -334,6 +371,23 @@ class Cli {
     f.open(csv);
     if (!f) return Status::Failure("--csv: cannot write " + csv + ": " + std::strerror(errno));
     return Status::Ok();
+  }
+
+  static void addReport(json& answer, const MotionPlanningReport& report) {
+    answer["planner"] = report.planner;
+    answer["planning_time_s"] = report.planningTime_s;
+    answer["states_explored"] = report.statesExplored;
+    answer["collision_checks"] = report.collisionChecks;
+    answer["collision_time_s"] = report.collisionTime_s;
+  }
+
+  int planFailure(MotionPlanningStatus code, const std::string& why,
+                  const MotionPlanningReport& report) {
+    json out = failure(std::string(toString(code)) + ": " + why);
+    out["code"] = toString(code);
+    addReport(out, report);
+    out_ << text(out) << std::endl;
+    return 1;
   }
 
   int refuseLine(const LinearTrajectoryResult& r) {
@@ -435,12 +489,15 @@ class Cli {
 struct Request {
   std::string plugin = "arm_prob3_kinematics", cfgFile, collisionCfg, scene, logLevel = "info";
   std::string csv;
+  std::string plannerCfg;
   std::vector<std::string> fkArgs, ikArgs, checkArgs, seedText, fromText, toText, jointFromText,
-      jointToText;
-  std::vector<double> seed, from, to, jointFrom, jointTo;  // read from the texts by readOptions
+      jointToText, planFromText, planToText, planToJointsText;
+  // read from the texts by readOptions
+  std::vector<double> seed, from, to, jointFrom, jointTo, planFrom, planTo, planToJoints;
   double speedScale = 1, sample = 0;
   bool all = false, noCollision = false;
-  CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr, *joint = nullptr;
+  CLI::App *fk = nullptr, *ik = nullptr, *check = nullptr, *line = nullptr, *joint = nullptr,
+           *plan = nullptr;
 };
 
 void addOptions(CLI::App& app, Request& r) {
@@ -481,7 +538,17 @@ void addOptions(CLI::App& app, Request& r) {
   r.joint->add_option("--to", r.jointToText, "goal joints, one value per joint (rad)")->required();
   r.joint->add_option("--speed-scale", r.speedScale, "fraction of the limits' speed, 0.01..1")
       ->check(CLI::Range(manipulation_msgs::kMinSpeedScale, 1.0));
-  for (CLI::App* sub : {r.line, r.joint})
+  r.plan = app.add_subcommand("plan", "JOINT motion around the scene's obstacles (a planned path)");
+  r.plan->add_option("--from", r.planFromText, "start joints, one value per joint (rad)")
+      ->required();
+  auto* toPose =
+      r.plan->add_option("--to", r.planToText, "goal pose X Y Z ROLL PITCH YAW (m, rad)");
+  auto* toJoints = r.plan->add_option("--to-joints", r.planToJointsText,
+                                      "goal joints, one value per joint (rad)");
+  toPose->excludes(toJoints);
+  r.plan->add_option("--planner-cfg", r.plannerCfg,
+                     "the planning plugin's cfg (default: cfg/plugins/ompl_planning.xml)");
+  for (CLI::App* sub : {r.line, r.joint, r.plan})
     sub->add_option("--sample", r.sample,
                     "add samples {t, q, qd, qdd} every DT s and at the end, as the driver "
                     "samples the motion")
@@ -497,7 +564,10 @@ Status readOptions(Request& r, size_t joints) {
         {"--from", &r.fromText, &r.from},
         {"--to", &r.toText, &r.to},
         {"--from", &r.jointFromText, &r.jointFrom},
-        {"--to", &r.jointToText, &r.jointTo}}) {
+        {"--to", &r.jointToText, &r.jointTo},
+        {"--from", &r.planFromText, &r.planFrom},
+        {"--to", &r.planToText, &r.planTo},
+        {"--to-joints", &r.planToJointsText, &r.planToJoints}}) {
     std::string joined, why;
     for (const std::string& t : *text) joined += t + " ";
     if (!numbers(joined, *values, why)) return Status::Failure(std::string(name) + ": " + why);
@@ -578,6 +648,25 @@ int answer(const Request& r, ArmKinematicsInterface& k, CollisionInterface* c, s
   return cli.line(r.from, r.to, r.csv, r.sample);
 }
 
+// plan: the planning plugin (--planner-cfg names it, else the shipped ompl_planning cfg) and the
+// answer.
+int planAnswer(const Request& r, ArmKinematicsInterface& k, CollisionInterface& c,
+               PluginLoader& loader, Clock& clock, std::ostream& out, std::ostream& err) {
+  if ((r.planTo.empty() ? 0 : 1) + (r.planToJoints.empty() ? 0 : 1) != 1)
+    return usageError("plan needs --to X Y Z ROLL PITCH YAW or --to-joints and one value per joint",
+                      out, err);
+  std::string plugin = "ompl_planning";
+  auto file = pluginCfgFile(plugin, false, r.plannerCfg, "--planner-cfg", err);
+  if (!file) return usageError(file.message(), out, err);
+  auto made = startPlugin<MotionPlanningInterface>(loader, plugin, {file.value(), {}},
+                                                   {&clock, makeLogger(plugin), plugin});
+  if (!made) return usageError(made.message(), out, err);
+  Cli cli(k, &c, out, err);
+  const int code = cli.plan(*made.value(), r.planFrom, r.planToJoints, r.planTo, r.sample);
+  made.value()->dismiss();
+  return code;
+}
+
 int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, std::ostream& err) {
   auto usage = [&out, &err](const std::string& why) { return usageError(why, out, err); };
   CLI::App app{"Forward and inverse kinematics and straight lines with a STAR kinematics plugin."};
@@ -611,6 +700,8 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, 
   if (Status bad = readOptions(r, k.jointCount()); !bad) return usage(bad.message());
   if (r.noCollision && r.check->parsed())
     return usage("check is a collision check: leave out --no-collision");
+  if (r.noCollision && r.plan->parsed())
+    return usage("plan plans around the scene's obstacles: leave out --no-collision");
   if (r.noCollision && !r.fk->parsed())
     err << "star-kinematics: warning: --no-collision: nothing is checked for collisions, an "
            "answer may put the arm through itself or an obstacle\n";
@@ -618,6 +709,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, 
   auto collision = startCollision(r, k, loader, clock, err);
   if (!collision) return usage(collision.message());
   Dismiss dismissCollision{collision.value().get()};
+  if (r.plan->parsed()) return planAnswer(r, k, *collision.value(), loader, clock, out, err);
   return answer(r, k, collision.value().get(), in, out, err);
 }
 

@@ -57,7 +57,7 @@ TEST(CollisionDriver, GoalsUnderTheTableAreRefusedAndTheArmDoesNotMove) {
       EXPECT_THAT(r->reason, HasSubstr("waypoint"));
       EXPECT_THAT(r->reason, HasSubstr("% of the path"));
     } else {
-      EXPECT_THAT(r->reason, HasSubstr("in-limit joint solutions collide"));
+      EXPECT_THAT(r->reason, HasSubstr("in-limit joint solutions of the goal collides"));
     }
     expectArmStill(rig, before);
   }

@@ -69,9 +69,10 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
   return t;
 }
 
-Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                       const std::vector<double>& q, const Transform3D& target, double step,
-                       manipulation_msgs::JointTrajectory& out, const Logger* log) {
+std::vector<std::vector<double>> jointSolutionsNearestFirst(ArmKinematicsInterface& k,
+                                                            const std::vector<double>& q,
+                                                            const Transform3D& target,
+                                                            std::string& why) {
   std::vector<std::vector<double>> candidates;
   std::vector<double> seeded;
   const KinematicsResult first = k.computeInverseKinematics(target, seeded, q);
@@ -87,8 +88,8 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
       if (!known) candidates.push_back(s);
     }
   if (candidates.empty())
-    return Status::Failure(std::string("no joint solution for the target: ") +
-                           toString(first.code) + ": " + first.message);
+    why = std::string("no joint solution for the target: ") + toString(first.code) + ": " +
+          first.message;
   auto distance = [&](const std::vector<double>& s) {
     double d = 0;
     for (size_t j = 0; j < s.size(); ++j) d += (s[j] - q[j]) * (s[j] - q[j]);
@@ -96,6 +97,16 @@ Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
   };
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](const auto& a, const auto& b) { return distance(a) < distance(b); });
+  return candidates;
+}
+
+Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
+                       const std::vector<double>& q, const Transform3D& target, double step,
+                       manipulation_msgs::JointTrajectory& out, const Logger* log) {
+  std::string none;
+  const std::vector<std::vector<double>> candidates =
+      jointSolutionsNearestFirst(k, q, target, none);
+  if (candidates.empty()) return Status::Failure(none);
   std::string nearestRefusal;
   for (const auto& goal : candidates) {
     manipulation_msgs::JointTrajectory t =

@@ -2,6 +2,7 @@
 // JOINT motions: a move on a straight line in joint space, timed by the trapezoid profile so
 // that every joint stays within a fraction of its velocity and acceleration limits, and the
 // choice of the goal's joint solution that makes such a move clear of collisions.
+#include <string>
 #include <vector>
 
 #include "star/ArmKinematicsInterface.hpp"
@@ -19,6 +20,13 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
                                                         const std::vector<double>& q1,
                                                         const JointLimits& limits,
                                                         double limitMargin, double dt);
+
+// The in-limit IK solutions of `target`, nearest to q (joint-space distance) first: the one seeded
+// from q, then every branch the plugin enumerates. Empty, with `why`, when there is none.
+std::vector<std::vector<double>> jointSolutionsNearestFirst(ArmKinematicsInterface& k,
+                                                            const std::vector<double>& q,
+                                                            const Transform3D& target,
+                                                            std::string& why);
 
 // A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
 // from q, then every branch the plugin enumerates), the first whose joint-space motion is
