@@ -9,7 +9,12 @@ target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_
 add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinematics)
 
 add_executable(bench_topics bench_topics.cpp)
-target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)
+target_link_libraries(bench_topics PRIVATE star_framework star_interfaces PkgConfig::ROSCPP
+  benchmark::benchmark)
+# The DDS rows load the transport plugin from this build and Cyclone's loopback configuration.
+target_compile_definitions(bench_topics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_topics star_transport_dds)
 
 add_executable(bench_ros_bridge bench_ros_bridge.cpp)
 target_link_libraries(bench_ros_bridge PRIVATE star_interfaces benchmark::benchmark)
@@ -39,3 +44,10 @@ add_dependencies(bench_webview web_view arm_driver arm_prob3_kinematics arm_simu
 
 add_executable(bench_trajectory bench_trajectory.cpp)
 target_link_libraries(bench_trajectory PRIVATE star_trajectory benchmark::benchmark)
+
+# JOINT motions around obstacles on the fixed scene set of test/bench/planning_scenes.
+add_executable(bench_planning bench_planning.cpp)
+target_link_libraries(bench_planning PRIVATE star_interfaces star_planning benchmark::benchmark)
+target_compile_definitions(bench_planning PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_planning ompl_planning fcl_collision arm_prob3_kinematics)
