@@ -69,6 +69,7 @@ struct Options {
   std::string deploymentFile, clockName = "realtime", logLevel = "info";
   std::vector<std::string> sets;
   double stopBound = 3.0;  // s
+  std::string record;      // --record FILE.csv; empty: no recording
 };
 
 // --stop-timeout is read as a property would be (CLI::PositiveNumber let "nan" through, and a
@@ -99,6 +100,10 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& o) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--stop-timeout", o.stopBound, "seconds to wait for each thread when stopping")
       ->check(stopSeconds());
+  app.add_option("--record", o.record,
+                 "write the measured joints of every driver cycle (joint_state: time, q1..qN, "
+                 "and arm_status: the driver's state and reason) to this CSV file")
+      ->type_name("FILE.csv");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -120,6 +125,28 @@ std::optional<std::vector<star::Override>> parseOverrides(const std::vector<std:
     overrides.push_back(o.value());
   }
   return overrides;
+}
+
+// --record: the component that writes joint_state and arm_status to the file, added to the
+// deployment as if its file named it. star-deploy knows it by its library's name only: the
+// framework stays apart from the messages it records (docs/application.md, recording).
+bool addRecorder(star::DeploymentSpec& spec, std::vector<star::Override>& overrides,
+                 const std::string& file) {
+  const std::string name = "JointRecorder";
+  for (const auto& e : spec.components)
+    if (e.name == name) {
+      std::cerr << "star-deploy: --record: the deployment already has a component named " << name
+                << "\n";
+      return false;
+    }
+  star::DeploymentSpec::Entry e;
+  e.name = name;
+  e.library = "joint_recorder";
+  e.cfg = "JointRecorder.xml";
+  e.source = star::Source{"star-deploy --record", 0};
+  spec.components.push_back(e);
+  overrides.push_back({name, {"RecordActivity", "File"}, file, "--record " + file});
+  return true;
 }
 
 // SIGHUP. Before the deployment has started there is nothing running to reload into.
@@ -218,13 +245,14 @@ int main(int argc, char** argv) {
   if (const std::optional<int> done = parseCommandLine(argc, argv, o)) return *done;
   star::setLogLevel(o.logLevel);
   auto log = star::makeLogger("star-deploy");
-  const auto overrides = parseOverrides(o.sets);
+  auto overrides = parseOverrides(o.sets);
   if (!overrides) return 2;
   auto spec = star::parseDeployment(o.deploymentFile);
   if (!spec) {
     std::cerr << "star-deploy: " << spec.message() << "\n";
     return 2;
   }
+  if (!o.record.empty() && !addRecorder(spec.value(), *overrides, o.record)) return 2;
   star::RealtimeClock realtime;
   star::SimulatedClock simulated;
   star::Clock& clock = o.clockName == "simulated" ? static_cast<star::Clock&>(simulated) : realtime;

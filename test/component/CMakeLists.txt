@@ -26,7 +26,7 @@ target_compile_definitions(fault_tests PRIVATE
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   STAR_DEPLOY_BIN="$<TARGET_FILE:star-deploy>")
 add_dependencies(fault_tests star-deploy arm_driver tool_input arm_prob3_kinematics
-  arm_simulated)
+  arm_simulated joint_recorder)
 # Two labels: gtest_discover_tests cannot pass a list property, so the tests are found in the
 # source (plain TEST() cases) and labelled here.
 gtest_add_tests(TARGET fault_tests SOURCES test_faults.cpp TEST_LIST fault_test_names)

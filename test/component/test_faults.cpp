@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 
 #include "ChildProcess.hpp"
 #include "DriverRig.hpp"
@@ -334,6 +335,66 @@ TEST(StarDeployResultLine, ADoneRunEndsWithTheResultLast) {
   EXPECT_EQ(r.result["goal_reached"], true);
   EXPECT_LT(r.result["max_path_deviation_m"].get<double>(), 0.001);
   EXPECT_LT(r.result["planned_max_path_deviation_m"].get<double>(), 0.001);
+}
+
+// --- star-deploy --record -----------------------------------------------------------------
+
+// The CSV's rows: the header's names, then one vector of numbers per row (time, q1..qN) and the
+// state (the quoted reason, last, is not read).
+struct Recording {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> states;
+};
+
+Recording readRecording(const std::string& path, size_t joints) {
+  Recording r;
+  std::istringstream in(readFile(path));
+  std::string line;
+  if (!std::getline(in, line)) return r;
+  std::istringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) r.header.push_back(f);
+  while (std::getline(in, line)) {
+    std::istringstream l(line);
+    std::vector<double> v;
+    std::string f;
+    for (size_t i = 0; i <= joints && std::getline(l, f, ','); ++i) v.push_back(std::stod(f));
+    std::getline(l, f, ',');
+    r.rows.push_back(v);
+    r.states.push_back(f);
+  }
+  return r;
+}
+
+TEST(StarDeployRecord, EveryDriverCycleIsARowFromTheStartToTheGoal) {
+  const std::string csv = ::testing::TempDir() + "/record_" + std::to_string(getpid()) + ".csv";
+  const ProcessRun r = starDeploy(kProb3Sim + " --clock simulated --record " + csv, "record");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Recording rec = readRecording(csv, 6);
+  EXPECT_THAT(rec.header, ::testing::ElementsAre("time_s", "q1", "q2", "q3", "q4", "q5", "q6",
+                                                 "state", "reason"));
+  ASSERT_GT(rec.rows.size(), 100u);
+  EXPECT_EQ(r.result["recorded_rows"], rec.rows.size()) << r.result.dump();
+  EXPECT_EQ(r.result["recorded_dropped"], 0) << r.result.dump();
+  // One row per 10 ms period, none missing, none twice.
+  for (size_t i = 1; i < rec.rows.size(); ++i)
+    ASSERT_NEAR(rec.rows[i][0] - rec.rows[i - 1][0], 0.01, 1e-6) << "row " << i;
+  // From the start the cfg gives to the joints the run ended at.
+  const std::vector<double> start = {0, 0.3, 1.3, 0, 1.5415927, 0};
+  for (size_t j = 0; j < 6; ++j) {
+    EXPECT_NEAR(rec.rows.front()[j + 1], start[j], 1e-6);
+    EXPECT_NEAR(rec.rows.back()[j + 1], r.result["final_joints"][j].get<double>(), 1e-4);
+  }
+  EXPECT_EQ(rec.states.front(), "idle");
+  EXPECT_NE(std::find(rec.states.begin(), rec.states.end(), "moving"), rec.states.end());
+}
+
+TEST(StarDeployRecord, AFileThatCannotBeWrittenIsRefusedBeforeAnythingStarts) {
+  const ProcessRun r =
+      starDeploy(kProb3Sim + " --clock simulated --record /nonexistent-folder/run.csv", "norecord");
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot write '/nonexistent-folder/run.csv'"));
+  EXPECT_THAT(r.err, HasSubstr("nothing was started"));
 }
 
 }  // namespace
