@@ -9,12 +9,7 @@ target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_
 add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinematics)
 
 add_executable(bench_topics bench_topics.cpp)
-target_link_libraries(bench_topics PRIVATE star_framework star_interfaces PkgConfig::ROSCPP
-  benchmark::benchmark)
-# The DDS rows load the transport plugin from this build and Cyclone's loopback configuration.
-target_compile_definitions(bench_topics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
-  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bench_topics star_transport_dds)
+target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)
 
 add_executable(bench_ros_bridge bench_ros_bridge.cpp)
 target_link_libraries(bench_ros_bridge PRIVATE star_interfaces benchmark::benchmark)
