@@ -1,0 +1,140 @@
+// Jogging from the page and from a script: the panel sends POST /api/jog about every 50 ms while
+// a button or a key is held, one zero jog on release and nothing after it, nothing once the
+// window loses focus or the connection is lost; /api/jog needs the token and names what is
+// wrong with a bad jog.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import * as web from './support.mjs';
+
+let deployment, browser;
+before(async () => {
+  deployment = await web.startDeployment();
+  browser = await web.launchBrowser();
+});
+after(async () => {
+  if (browser) await browser.close();
+  if (deployment) await web.stopDeployment(deployment);
+});
+
+const jog = (body, token = web.TOKEN) => fetch(`${deployment.base}/api/jog`, {
+  method: 'POST',
+  headers: { 'Content-Type': 'application/json', ...(token ? { 'X-Star-Token': token } : {}) },
+  body: JSON.stringify(body),
+});
+
+// Every jog the page sends, with when it went (ms since the recording began).
+function recordJogs(page) {
+  const sent = [];
+  const t0 = Date.now();
+  page.on('request', r => {
+    if (r.url().endsWith('/api/jog') && r.method() === 'POST') sent.push({ t: Date.now() - t0, body: JSON.parse(r.postData()) });
+  });
+  return sent;
+}
+
+async function holdButton(page, selector, ms) {
+  const box = await (await page.$(selector)).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await web.sleep(ms);
+  await page.mouse.up();
+}
+
+test('holding +z sends a jog every 50 ms; releasing sends one zero jog, then nothing', async () => {
+  const { page, problems } = await web.openView(browser, deployment.url);
+  const sent = recordJogs(page);
+  await holdButton(page, '#jog-z-plus', 1000);
+  await web.sleep(400);
+  const afterRelease = sent.length;
+  await web.sleep(400);
+  assert.equal(sent.length, afterRelease, 'jogs were sent after the release');
+  const moving = sent.slice(0, -1), last = sent[sent.length - 1];
+  // 20 in the second held; a loaded machine skips a tick now and then (never queues them).
+  assert.ok(moving.length >= 12 && moving.length <= 22, `${moving.length} jogs in 1 s`);
+  for (const s of moving) {
+    assert.equal(s.body.frame, 'base');
+    assert.deepEqual(s.body.twist, [0, 0, 0.25, 0, 0, 0]);
+    assert.equal(s.body.speed, 0.25);
+  }
+  assert.deepEqual(last.body.twist, [0, 0, 0, 0, 0, 0], 'no zero jog on release');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a key jogs a joint while it is down; Shift with it the other way; the tool frame by its radio', async () => {
+  const { page, problems } = await web.openView(browser, deployment.url);
+  const sent = recordJogs(page);
+  await page.keyboard.down('2');
+  await web.sleep(300);
+  await page.keyboard.up('2');
+  await web.sleep(200);
+  assert.ok(sent.length >= 3, `${sent.length} jogs`);
+  assert.equal(sent[0].body.frame, 'joint');
+  assert.equal(sent[0].body.velocities.length, 6);
+  assert.ok(sent[0].body.velocities[1] > 0 && sent[0].body.velocities.every((v, i) => i === 1 || v === 0));
+  sent.length = 0;
+  await page.keyboard.down('Shift');
+  await page.keyboard.down('2');
+  await web.sleep(200);
+  await page.keyboard.up('2');
+  await page.keyboard.up('Shift');
+  assert.ok(sent[0].body.velocities[1] < 0, JSON.stringify(sent[0].body));
+  sent.length = 0;
+  await page.click('input[name="jog-frame"][value="tool"]');
+  await page.keyboard.down('f');
+  await web.sleep(200);
+  await page.keyboard.up('f');
+  assert.equal(sent[0].body.frame, 'tool');
+  assert.deepEqual(sent[0].body.twist, [0, 0, -0.25, 0, 0, 0]);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('losing the focus or the connection mid-jog ends the sending', async () => {
+  const { page } = await web.openView(browser, deployment.url);
+  const sent = recordJogs(page);
+  const box = await (await page.$('#jog-x-plus')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await web.sleep(300);
+  await page.evaluate(() => window.dispatchEvent(new Event('blur')));
+  await web.sleep(200);
+  const n = sent.length;
+  await web.sleep(400);
+  assert.equal(sent.length, n, 'still sending after the window lost the focus');
+  await page.mouse.up();
+  // Held again, then the network goes: the page stops sending (the driver's deadman stops the arm).
+  await page.mouse.down();
+  await web.sleep(300);
+  await page.setOfflineMode(true);
+  await web.sleep(600);
+  const m = sent.length;
+  await web.sleep(400);
+  assert.equal(sent.length, m, 'still sending after the connection was lost');
+  await page.setOfflineMode(false);
+  await page.mouse.up();
+  await page.close();
+});
+
+test('POST /api/jog needs the token and names what is wrong with a bad jog', async () => {
+  const ok = await jog({ frame: 'base', twist: [0, 0, 0, 0, 0, 0], speed: 1 });
+  assert.equal(ok.status, 200, await ok.clone().text());
+  assert.deepEqual(await ok.json(), { sent: 'jog' });
+  assert.equal((await jog({ frame: 'base', twist: [0, 0, 0, 0, 0, 0] }, null)).status, 403);
+  const cases = [
+    [{ frame: 'up', twist: [0, 0, 0, 0, 0, 0] }, "jog field 'frame'"],
+    [{ frame: 'base', twist: [0, 0, 1, 0, 0] }, "must hold 6 numbers"],
+    [{ frame: 'joint', velocities: [0, 0, 1] }, '3 velocities for a 6-joint arm'],
+    [{ frame: 'joint', twist: [0, 0, 0, 0, 0, 0] }, "does not go with frame joint"],
+    [{ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 0 }, 'speed 0 is outside (0, 1]'],
+    [{ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 1.0000001 }, 'outside (0, 1]'],
+    [{ frame: 'tool', twist: [0, 'x', 0, 0, 0, 0] }, 'numbers only'],
+  ];
+  for (const [body, why] of cases) {
+    const r = await jog(body);
+    assert.equal(r.status, 400, JSON.stringify(body));
+    assert.match((await r.json()).error, new RegExp(why.replace(/[()[\]]/g, '\\$&')), JSON.stringify(body));
+  }
+  // Just inside the speed's range: taken.
+  assert.equal((await jog({ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 1e-9 })).status, 200);
+});
