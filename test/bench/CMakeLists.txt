@@ -9,7 +9,12 @@ target_compile_definitions(bench_kinematics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_
 add_dependencies(bench_kinematics arm_prob3_kinematics arm_prob3_analytic_kinematics)
 
 add_executable(bench_topics bench_topics.cpp)
-target_link_libraries(bench_topics PRIVATE star_framework PkgConfig::ROSCPP benchmark::benchmark)
+target_link_libraries(bench_topics PRIVATE star_framework star_interfaces PkgConfig::ROSCPP
+  benchmark::benchmark)
+# The DDS rows load the transport plugin from this build and Cyclone's loopback configuration.
+target_compile_definitions(bench_topics PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_topics star_transport_dds)
 
 add_executable(bench_ros_bridge bench_ros_bridge.cpp)
 target_link_libraries(bench_ros_bridge PRIVATE star_interfaces benchmark::benchmark)
@@ -46,3 +51,13 @@ target_link_libraries(bench_planning PRIVATE star_interfaces star_planning bench
 target_compile_definitions(bench_planning PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bench_planning ompl_planning fcl_collision arm_prob3_kinematics)
+
+# The jog controller's step against one clearance query and one Jacobian.
+add_executable(bench_jogging bench_jogging.cpp)
+target_include_directories(bench_jogging PRIVATE ${CMAKE_SOURCE_DIR}/test/kinematics
+  ${CMAKE_SOURCE_DIR}/test/collision)
+target_link_libraries(bench_jogging PRIVATE star_jogging star_eigen_frames GTest::gmock
+  GTest::gtest benchmark::benchmark)
+target_compile_definitions(bench_jogging PRIVATE STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bench_jogging fcl_collision arm_prob3_kinematics)
