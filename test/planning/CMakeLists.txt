@@ -10,9 +10,11 @@ target_link_libraries(planning_tests PRIVATE star_interfaces star_planning star_
 target_compile_definitions(planning_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
   STAR_KINEMATICS_BIN="$<TARGET_FILE:star-kinematics>"
+  STAR_DEPLOY_BIN="$<TARGET_FILE:star-deploy>"
   STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(planning_tests ompl_planning fcl_collision arm_prob3_kinematics arm_driver
-  arm_simulated star-kinematics)
+add_dependencies(planning_tests ompl_planning fcl_collision arm_prob3_kinematics
+  arm_prob3_analytic_kinematics arm_driver arm_simulated tool_input joint_recorder star-kinematics
+  star-deploy)
 include(GoogleTest)
 gtest_discover_tests(planning_tests
   PROPERTIES LABELS planning

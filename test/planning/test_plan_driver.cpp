@@ -1,12 +1,17 @@
 // Through the deployment: ArmDriver (its shipped cfg, the simulated arm on the simulated clock,
 // DriverRig) takes a JOINT goal behind a post around it; every setpoint it sent to the arm is
 // judged collision-free by the independent reference. A LINEAR goal through the post stays
-// refused, and a JOINT goal that cannot be reached moves nothing.
+// refused, and a JOINT goal that cannot be reached moves nothing. Then the same through
+// star-deploy, the executed trace recorded.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "DriverRig.hpp"
 #include "PlanningFixture.hpp"
+#include "RealBinaries.hpp"
 
 namespace {
 
@@ -82,6 +87,41 @@ TEST(PlanDriver, AnUnreachableJointGoalMovesNothing) {
   EXPECT_TRUE(rig.setpoints.empty());
   EXPECT_EQ(rig.jointState().positions, before);
   EXPECT_EQ(rig.driver->state(), star::State::Running);
+}
+
+// The whole deployment as a user runs it (star-deploy, prob3_sim_analytic: the closed-form IK,
+// the simulated arm, ToolInput), the executed trace recorded (--record) and every row of it
+// judged by the reference.
+TEST(PlanDeployment, AJointGoalBehindAPostIsReachedWithTheExecutedTraceClear) {
+  const std::vector<Box> boxes{kPost};
+  const std::string scene = writeScene("deploy_post.xml", boxes);
+  const std::string trace = ::testing::TempDir() + "plan_deploy_trace.csv";
+  const startest::ProgramRun r = startest::runProgram(
+      {STAR_DEPLOY_BIN, STAR_SOURCE_DIR "/cfg/deployments/prob3_sim_analytic.xml", "--clock",
+       "simulated", "--record", trace, "--set", "ArmDriver.Collision.Scene=" + scene, "--set",
+       std::string("ArmDriver.ArmInterface.InitialJointPositions=") + kLeft, "--set",
+       "ToolInput.ToolEnd=0.2752471329010534 -0.28340506075249045 0.21401032969417733 "
+       "3.141592653589793 0 2.3415926535897933",
+       "--set", "ToolInput.MotionType=JOINT"});
+  ASSERT_EQ(r.code, 0) << r.all();
+  EXPECT_THAT(r.err, HasSubstr("RRTConnect"));
+  EXPECT_THAT(r.out, HasSubstr("\"result\":\"done\""));
+  std::ifstream f(trace);
+  std::string line;
+  std::getline(f, line);  // the header
+  size_t rows = 0;
+  for (; std::getline(f, line); ++rows) {
+    std::istringstream is(line);
+    std::string cell;
+    std::getline(is, cell, ',');  // time_s
+    std::vector<double> q(6);
+    for (double& v : q) {
+      std::getline(is, cell, ',');
+      v = std::stod(cell);
+    }
+    ASSERT_EQ(referenceCollision(q, boxes), "") << "row " << rows + 1 << ": " << line;
+  }
+  EXPECT_GT(rows, 100u);
 }
 
 }  // namespace
