@@ -224,7 +224,41 @@ class DdsTransport final : public Transport {
     domain_ = *domain;
     dds_get_guid(participant_.get(), &guid_);
     logger_->info("DDS participant on domain {}", domain_);
+    return watchPublications();
+  }
+
+  // A peer's writer on a topic read here but of another type never matches: said in the log,
+  // since nothing else would say why its samples do not arrive.
+  Status watchPublications() {
+    std::unique_ptr<dds_listener_t, void (*)(dds_listener_t*)> l(dds_create_listener(this),
+                                                                 dds_delete_listener);
+    dds_lset_data_available(l.get(), [](dds_entity_t r, void* self) {
+      static_cast<DdsTransport*>(self)->checkPublications(r);
+    });
+    watch_ = Entity(
+        dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, l.get()));
+    if (!watch_.ok()) return failure("the dds transport: reading DCPSPublication", watch_.get());
     return Status::Ok();
+  }
+
+  void checkPublications(dds_entity_t r) {
+    constexpr int kMax = 8;
+    void* samples[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    for (int n; (n = dds_take(r, samples, infos, kMax, kMax)) > 0;) {
+      for (int i = 0; i < n; ++i) {
+        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        if (!infos[i].valid_data || !e->topic_name || !e->type_name) continue;
+        std::lock_guard<std::mutex> lock(typesMutex_);
+        const auto it = readTypes_.find(e->topic_name);
+        if (it != readTypes_.end() && it->second != e->type_name)
+          logger_->warn(
+              "a peer publishes {} as {}; it is read here as {}: its samples are "
+              "ignored",
+              e->topic_name, e->type_name, it->second);
+      }
+      dds_return_loan(r, samples, n);
+    }
   }
 
   static Expected<dds_domainid_t> domainFromEnvironment() {
@@ -323,6 +357,8 @@ class DdsTransport final : public Transport {
     if (Status s = reader->open(participant_.get(), t->get(), q.get()); !s) return s;
     readers_[&sub].push_back(std::move(reader));
     topics_.push_back(std::move(*t));
+    std::lock_guard<std::mutex> types(typesMutex_);
+    readTypes_[name] = desc.m_typename;
     return Status::Ok();
   }
 
@@ -360,6 +396,9 @@ class DdsTransport final : public Transport {
   std::vector<Entity> topics_;
   std::map<PortBase*, std::vector<std::unique_ptr<ReaderBase>>> readers_;
   std::map<PortBase*, std::function<void()>> clearers_;
+  std::mutex typesMutex_;  // the publication watch reads readTypes_ in Cyclone's thread
+  std::map<std::string, std::string> readTypes_;  // topic -> the DDS type read on it
+  Entity watch_;  // last: deleted first, before what its listener uses
 };
 
 }  // namespace star::dds_transport

@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "star/Component.hpp"
+#include "star/Plugin.hpp"
+#include "star/manipulation_msgs/JointState.hpp"
 
 namespace {
 
@@ -299,19 +301,43 @@ int subscriberMain(int fd, int messages) {
   return 0;
 }
 
-// The subscriber runs in a fresh process: a fork after ros::init would inherit a dead roscpp.
-std::vector<double> rosRun(int messages, bool paced, double& seconds) {
-  int fd[2];
-  if (pipe(fd) != 0) return {};
+// What a subscriber process wrote to `fd`: the count, the span in s, the latencies in us.
+std::vector<double> readLatencies(int fd, double& seconds) {
+  int n = 0;
+  std::vector<double> us;
+  if (read(fd, &n, sizeof n) == sizeof n && read(fd, &seconds, sizeof seconds) > 0) {
+    us.resize(size_t(n));
+    size_t got = 0;
+    while (got < us.size() * sizeof(double)) {
+      const ssize_t r =
+          read(fd, reinterpret_cast<char*>(us.data()) + got, us.size() * sizeof(double) - got);
+      if (r <= 0) break;
+      got += size_t(r);
+    }
+  }
+  return us;
+}
+
+// This program again as the subscriber (`flag` FD N), writing to fd[1]; the parent keeps fd[0].
+pid_t spawnSubscriber(const char* flag, int messages, int fd[2]) {
+  if (pipe(fd) != 0) return -1;
   const pid_t child = fork();
   if (child == 0) {
     close(fd[0]);
     const std::string out = std::to_string(fd[1]), n = std::to_string(messages);
-    execl("/proc/self/exe", "bench_topics", "--subscriber", out.c_str(), n.c_str(),
+    execl("/proc/self/exe", "bench_topics", flag, out.c_str(), n.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
   close(fd[1]);
+  return child;
+}
+
+// The subscriber runs in a fresh process: a fork after ros::init would inherit a dead roscpp.
+std::vector<double> rosRun(int messages, bool paced, double& seconds) {
+  int fd[2];
+  const pid_t child = spawnSubscriber("--subscriber", messages, fd);
+  if (child < 0) return {};
   int argc = 0;
   if (!ros::isInitialized())
     ros::init(argc, nullptr, "star_bench_pub",
@@ -328,43 +354,147 @@ std::vector<double> rosRun(int messages, bool paced, double& seconds) {
     pub.publish(msg);
     if (paced) std::this_thread::sleep_for(kLatencyGap);
   }
-  int n = 0;
-  std::vector<double> us;
-  if (read(fd[0], &n, sizeof n) == sizeof n && read(fd[0], &seconds, sizeof seconds) > 0) {
-    us.resize(size_t(n));
-    size_t got = 0;
-    while (got < us.size() * sizeof(double)) {
-      const ssize_t r =
-          read(fd[0], reinterpret_cast<char*>(us.data()) + got, us.size() * sizeof(double) - got);
-      if (r <= 0) break;
-      got += size_t(r);
+  std::vector<double> us = readLatencies(fd[0], seconds);
+  close(fd[0]);
+  waitpid(child, nullptr, 0);
+  return us;
+}
+
+// A two-process run (messages, paced, the span in s) -> the latencies in us.
+using TwoProcessRun = std::vector<double> (*)(int, bool, double&);
+
+void latencyRun(benchmark::State& state, TwoProcessRun run, const char* error) {
+  for (auto _ : state) {
+    double s = 0;
+    auto us = run(kLatencyMessages, true, s);
+    if (us.empty()) state.SkipWithError(error);
+    report(state, us);
+  }
+}
+
+void throughputRun(benchmark::State& state, TwoProcessRun run, const char* error) {
+  for (auto _ : state) {
+    double s = 0;
+    auto us = run(kThroughputMessages, false, s);
+    if (us.empty()) state.SkipWithError(error);
+    state.counters["msgs_per_s"] = s > 0 ? double(us.size()) / s : 0;
+    state.counters["received"] = double(us.size());
+  }
+}
+
+void BM_RoscppTopicLatency(benchmark::State& state) {
+  latencyRun(state, rosRun, "no ROS master? (start one: scripts/bench.sh)");
+}
+BENCHMARK(BM_RoscppTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_RoscppTopicThroughput(benchmark::State& state) {
+  throughputRun(state, rosRun, "no ROS master? (start one: scripts/bench.sh)");
+}
+BENCHMARK(BM_RoscppTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// --- STAR's DDS transport, subscriber in a child process -----------------------------------
+// A joint state of the P-Rob 3's size (6 joints) from a VPublisher on transport dds to a
+// VSubscriber on it in another process, as the driver's joint_states reach a view: the time
+// of sending travels in positions[0] (CLOCK_MONOTONIC ns, exact in a double). Cyclone on
+// loopback without multicast (cfg/dds/cyclonedds-localhost.xml) unless CYCLONEDDS_URI says
+// otherwise: no benchmark traffic leaves the machine.
+namespace mm = star::manipulation_msgs;
+
+std::shared_ptr<star::Transport> ddsTransport() {
+  setenv("CYCLONEDDS_URI", "file://" STAR_SOURCE_DIR "/cfg/dds/cyclonedds-localhost.xml", 0);
+  star::PluginLoader loader({STAR_BUILD_LIB_DIR});
+  auto t = loader.create<star::Transport>("star_transport_dds");
+  return t ? t.value() : nullptr;
+}
+
+class DdsLatencyListener final : public star::SampleListener {
+ public:
+  explicit DdsLatencyListener(star::VSubscriber<mm::JointState>& in) : in_(in) {}
+  void onSample(star::SubscriberBase&) override {
+    mm::JointState s;
+    while (in_.read(s) == star::ReadResult::NewData) {
+      const int64_t now = monotonicNs();
+      std::lock_guard<std::mutex> lock(mutex);
+      if (us.empty()) first = int64_t(s.positions[0]);
+      last = now;
+      us.push_back(double(now - int64_t(s.positions[0])) / 1000.0);
     }
+  }
+  std::mutex mutex;
+  std::vector<double> us;
+  int64_t first = 0, last = 0;
+
+ private:
+  star::VSubscriber<mm::JointState>& in_;
+};
+
+// bench_topics --dds-subscriber FD N: receives N joint states, writes the latencies to FD.
+int ddsSubscriberMain(int fd, int messages) {
+  auto transport = ddsTransport();
+  if (!transport) return 1;
+  star::VSubscriber<mm::JointState> in("joint_states", star::Semantics::queue(size_t(messages)));
+  in.bind("star_bench_joint_states", "dds");
+  DdsLatencyListener listener(in);
+  in.setListener(&listener);
+  in.setActive(true);
+  if (!transport->connect(in)) return 1;
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  size_t n = 0;
+  while (n < size_t(messages) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(10ms);
+    std::lock_guard<std::mutex> lock(listener.mutex);
+    n = listener.us.size();
+  }
+  transport->disconnect(in);
+  std::lock_guard<std::mutex> lock(listener.mutex);
+  const double span = double(listener.last - listener.first) * 1e-9;
+  const int count = int(listener.us.size());
+  if (write(fd, &count, sizeof count) < 0 || write(fd, &span, sizeof span) < 0 ||
+      write(fd, listener.us.data(), listener.us.size() * sizeof(double)) < 0)
+    return 1;
+  return 0;
+}
+
+std::vector<double> ddsRun(int messages, bool paced, double& seconds) {
+  auto transport = ddsTransport();
+  if (!transport) return {};
+  int fd[2];
+  const pid_t child = spawnSubscriber("--dds-subscriber", messages, fd);
+  if (child < 0) return {};
+  star::VPublisher<mm::JointState> pub("joint_states");
+  pub.bind("star_bench_joint_states", "dds");
+  std::vector<double> us;
+  if (transport->connect(pub)) {
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (pub.subscriberCount() == 0 && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(200ms);  // let the reader find the writer too
+    mm::JointState s{0,
+                     {"j1", "j2", "j3", "j4", "j5", "j6"},
+                     std::vector<double>(6, 0.5),
+                     std::vector<double>(6, 0.0)};
+    for (int i = 0; i < messages; ++i) {
+      s.positions[0] = double(monotonicNs());
+      pub.write(s);
+      if (paced) std::this_thread::sleep_for(kLatencyGap);
+    }
+    us = readLatencies(fd[0], seconds);
+    transport->disconnect(pub);
   }
   close(fd[0]);
   waitpid(child, nullptr, 0);
   return us;
 }
 
-void BM_RoscppTopicLatency(benchmark::State& state) {
-  for (auto _ : state) {
-    double s = 0;
-    auto us = rosRun(kLatencyMessages, true, s);
-    if (us.empty()) state.SkipWithError("no ROS master? (start one: scripts/bench.sh)");
-    report(state, us);
-  }
+void BM_StarDdsTopicLatency(benchmark::State& state) {
+  latencyRun(state, ddsRun, "the dds transport did not run");
 }
-BENCHMARK(BM_RoscppTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StarDdsTopicLatency)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-void BM_RoscppTopicThroughput(benchmark::State& state) {
-  for (auto _ : state) {
-    double s = 0;
-    auto us = rosRun(kThroughputMessages, false, s);
-    if (us.empty()) state.SkipWithError("no ROS master? (start one: scripts/bench.sh)");
-    state.counters["msgs_per_s"] = s > 0 ? double(us.size()) / s : 0;
-    state.counters["received"] = double(us.size());
-  }
+void BM_StarDdsTopicThroughput(benchmark::State& state) {
+  throughputRun(state, ddsRun, "the dds transport did not run");
 }
-BENCHMARK(BM_RoscppTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StarDdsTopicThroughput)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // --- Wake-up jitter at 1 kHz, 10 s each -----------------------------------------------------
 // The host's noise comes in bursts of seconds; to give both the same share of it, STAR and
@@ -475,6 +605,8 @@ BENCHMARK(BM_PeriodicJitter1kHzStarVsRosRate)->Iterations(1)->Unit(benchmark::kM
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--subscriber")
     return subscriberMain(std::atoi(argv[2]), std::atoi(argv[3]));
+  if (argc == 4 && std::string(argv[1]) == "--dds-subscriber")
+    return ddsSubscriberMain(std::atoi(argv[2]), std::atoi(argv[3]));
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

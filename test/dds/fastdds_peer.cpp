@@ -1,0 +1,225 @@
+// A second DDS implementation on the arm's topics: a Fast DDS participant (the default of ROS 2
+// Humble and Jazzy) whose types fastddsgen generated from the ROS 2 message definitions in
+// test/dds/ros2_msgs and Transports/dds/star_msgs (through msg_to_idl.py), not from the
+// transport's IDL. It listens to rt/joint_states and rt/arm_status, may publish one goal on
+// rt/goal_pose, and prints what it saw as one JSON line.
+//   dds_fastdds_peer SECONDS [--goal x y z qx qy qz qw] [--frame F] [--malformed] [--wrong-type]
+// On loopback only (UDPv4 on 127.0.0.1, the Cyclone participants' unicast discovery ports as
+// initial peers), for the tests' network namespace.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "MalformedPosePubSubTypes.h"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "star_msgs/msg/ArmStatusPubSubTypes.h"
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+namespace {
+
+struct Seen {
+  std::mutex mutex;
+  nlohmann::json joint_states = nlohmann::json::array();  // first and last only
+  int joint_state_count = 0;
+  nlohmann::json arm_status = nlohmann::json::array();
+};
+
+class JointStateListener : public DataReaderListener {
+ public:
+  explicit JointStateListener(Seen& seen) : seen_(seen) {}
+  void on_data_available(DataReader* reader) override {
+    sensor_msgs::msg::JointState m;
+    SampleInfo info;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      nlohmann::json j = {{"stamp", m.header().stamp().sec() + m.header().stamp().nanosec() * 1e-9},
+                          {"name", m.name()},
+                          {"position", m.position()},
+                          {"velocity", m.velocity()}};
+      std::lock_guard<std::mutex> lock(seen_.mutex);
+      if (seen_.joint_states.size() == 2) seen_.joint_states.erase(1);
+      seen_.joint_states.push_back(j);
+      ++seen_.joint_state_count;
+    }
+  }
+
+ private:
+  Seen& seen_;
+};
+
+class ArmStatusListener : public DataReaderListener {
+ public:
+  explicit ArmStatusListener(Seen& seen) : seen_(seen) {}
+  void on_data_available(DataReader* reader) override {
+    star_msgs::msg::ArmStatus m;
+    SampleInfo info;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(seen_.mutex);
+      seen_.arm_status.push_back(
+          {{"state", m.state()}, {"command_id", m.command_id()}, {"reason", m.reason()}});
+    }
+  }
+
+ private:
+  Seen& seen_;
+};
+
+DomainParticipant* participantOnLoopback(int domain) {
+  DomainParticipantQos q = PARTICIPANT_QOS_DEFAULT;
+  q.name("star_fastdds_peer");
+  q.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.push_back("127.0.0.1");
+  q.transport().user_transports.push_back(udp);
+  // The RTPS unicast discovery ports of participants 0 to 31 on this domain.
+  for (int i = 0; i < 32; ++i) {
+    Locator_t peer;
+    IPLocator::setIPv4(peer, 127, 0, 0, 1);
+    peer.port = uint32_t(7400 + 250 * domain + 10 + 2 * i);
+    q.wire_protocol().builtin.initialPeersList.push_back(peer);
+  }
+  return DomainParticipantFactory::get_instance()->create_participant(domain, q);
+}
+
+template <class PubSub>
+Topic* topic(DomainParticipant* p, const char* name, const char* typeName = nullptr) {
+  TypeSupport t(new PubSub());
+  if (typeName) t->setName(typeName);
+  t.register_type(p);
+  return p->create_topic(name, t.get_type_name(), TOPIC_QOS_DEFAULT);
+}
+
+DataReaderQos readerQos(bool latched) {
+  DataReaderQos q = DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = latched ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = latched ? 1 : 10;
+  return q;
+}
+
+// The goal's writer: a PoseStamped, or under that type's name 4 bytes that are none, or a
+// JointState (another type on the topic, which no reader of PoseStamped matches).
+DataWriter* goalWriter(DomainParticipant* p, Publisher* pub, bool malformed, bool wrongType) {
+  Topic* t = malformed   ? topic<MalformedPosePubSubType>(p, "rt/goal_pose",
+                                                        "geometry_msgs::msg::dds_::PoseStamped_")
+             : wrongType ? topic<sensor_msgs::msg::JointStatePubSubType>(p, "rt/goal_pose")
+                         : topic<geometry_msgs::msg::PoseStampedPubSubType>(p, "rt/goal_pose");
+  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = VOLATILE_DURABILITY_QOS;
+  return pub->create_datawriter(t, q);
+}
+
+// Waits until the writer reaches a reader (the driver's), at most 5 s.
+bool matched(DataWriter* w) {
+  for (int i = 0; i < 100; ++i) {
+    PublicationMatchedStatus s;
+    w->get_publication_matched_status(s);
+    if (s.current_count > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: dds_fastdds_peer SECONDS [--goal x y z qx qy qz qw] [--frame F] "
+                 "[--malformed] [--wrong-type]\n";
+    return 2;
+  }
+  const double seconds = std::atof(argv[1]);
+  std::vector<double> goal;
+  std::string frame = "base_link";
+  bool malformed = false, wrongType = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--goal" && i + 7 < argc)
+      for (int k = 0; k < 7; ++k) goal.push_back(std::atof(argv[++i]));
+    else if (a == "--frame" && i + 1 < argc)
+      frame = argv[++i];
+    else if (a == "--malformed")
+      malformed = true;
+    else if (a == "--wrong-type")
+      wrongType = true;
+  }
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  DomainParticipant* p = participantOnLoopback(env ? std::atoi(env) : 0);
+  if (!p) return 1;
+  Seen seen;
+  JointStateListener jsl(seen);
+  ArmStatusListener asl(seen);
+  Subscriber* sub = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  sub->create_datareader(topic<sensor_msgs::msg::JointStatePubSubType>(p, "rt/joint_states"),
+                         readerQos(false), &jsl);
+  sub->create_datareader(topic<star_msgs::msg::ArmStatusPubSubType>(p, "rt/arm_status"),
+                         readerQos(true), &asl);
+  Publisher* pub = p->create_publisher(PUBLISHER_QOS_DEFAULT);
+  bool goalMatched = false;
+  if (!goal.empty() || malformed || wrongType) {
+    DataWriter* w = goalWriter(p, pub, malformed, wrongType);
+    goalMatched = matched(w);
+    // The writer has found the driver's reader; the reader may not have found the writer yet,
+    // and a volatile reader drops samples of a writer it does not know.
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    if (malformed) {
+      MalformedPose m;
+      m.count(7);
+      w->write(&m);
+    } else if (wrongType) {
+      sensor_msgs::msg::JointState m;
+      m.name({"a"});
+      m.position({1.0});
+      w->write(&m);
+    } else {
+      geometry_msgs::msg::PoseStamped m;
+      m.header().frame_id(frame);
+      m.pose().position().x(goal[0]);
+      m.pose().position().y(goal[1]);
+      m.pose().position().z(goal[2]);
+      m.pose().orientation().x(goal[3]);
+      m.pose().orientation().y(goal[4]);
+      m.pose().orientation().z(goal[5]);
+      m.pose().orientation().w(goal[6]);
+      w->write(&m);
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  nlohmann::json out;
+  {
+    std::lock_guard<std::mutex> lock(seen.mutex);
+    out = {{"joint_state_count", seen.joint_state_count},
+           {"joint_states", seen.joint_states},
+           {"arm_status", seen.arm_status},
+           {"goal_matched", goalMatched}};
+  }
+  std::cout << out.dump() << std::endl;
+  p->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(p);
+  return 0;
+}
