@@ -3,7 +3,7 @@
 # libraries come from scripts/setup.sh's npm ci in build/web. One browser at a time: on two
 # cores a second one would make the timings of the first meaningless.
 find_program(STAR_NODE node PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(suite page motion layout security reconnect ros stop jog)
+foreach(suite page motion layout security reconnect ros stop jog planning)
   add_test(NAME web.${suite}
     COMMAND ${STAR_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.test.mjs)
   set_tests_properties(web.${suite} PROPERTIES
