@@ -37,6 +37,9 @@ PROGRAMS = ["sh", "env", "rosmaster", "rosbag", "check_urdf", "python3", "kill",
             # robot_state_publisher (not on PATH), ImageMagick's checks of the screenshot
             "Xvfb", "xauth", "/usr/lib/robot_state_publisher/robot_state_publisher", "rviz",
             "import", "convert", "compare", "identify",
+            # the DDS tests (test/dds/run-confined.sh, ctest's emulator for them): their network
+            # namespace, its loopback, and the independent CDR serializer's runtime
+            "unshare", "ip", "/usr/bin/node",
             # the browser tests (test/web)
             "chromium"]
 

@@ -37,6 +37,7 @@ packages=(
   libompl-dev   # motion planning around obstacles (RRTConnect and the path simplifier)
   cyclonedds-dev cyclonedds-tools   # the DDS transport (ROS 2 on the wire) and idlc for its types
   libfastrtps-dev fastddsgen   # a second DDS implementation: the interoperability test's peer
+  iproute2   # `ip link set lo up` in the DDS tests' own network namespace (test/dds/run-confined.sh)
   apt python3   # setup itself and the helper scripts (scripts/check-packages.py)
 )
 if [ "${1:-}" = "--list-packages" ]; then
