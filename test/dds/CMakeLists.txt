@@ -66,6 +66,7 @@ target_compile_definitions(dds_tests PRIVATE
   STAR_NODE_MODULES="${CMAKE_BINARY_DIR}/web/node_modules"
   STAR_DDS_PEER="$<TARGET_FILE:dds_fastdds_peer>")
 add_dependencies(dds_tests dds_fastdds_peer star_transport_dds star-deploy arm_driver tool_input
+  tcp_view
   arm_prob3_kinematics arm_simulated fcl_collision)
 if(TARGET ompl_planning)  # the driver's MotionPlanner
   add_dependencies(dds_tests ompl_planning)

@@ -137,6 +137,74 @@ TEST(TwoProcess, TheInputInAnotherProcessReachesItsGoalOverDds) {
   EXPECT_EQ(driver->wait(std::chrono::seconds(10)), 130) << driver->output();
 }
 
+// --- a view in another process: what RViz 2 draws ------------------------------------------
+// The last sample of a transient-local topic, read by a reader that joins after it was sent
+// (what `initial="last"` and ROS's latching promise), or nothing within 5 s.
+template <class D, class F>
+bool lastSample(dds_entity_t participant, const dds_topic_descriptor_t& desc, const char* name,
+                F use) {
+  const dds_entity_t topic = dds_create_topic(participant, &desc, name, nullptr, nullptr);
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  const dds_entity_t reader = dds_create_reader(participant, topic, q, nullptr);
+  dds_delete_qos(q);
+  void* samples[1] = {};
+  dds_sample_info_t info;
+  bool got = false;
+  for (int i = 0; i < 500 && !got; ++i) {
+    if (dds_take(reader, samples, &info, 1, 1) == 1) {
+      if (info.valid_data) got = true, use(*static_cast<const D*>(samples[0]));
+      dds_return_loan(reader, samples, 1);
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  dds_delete(reader);
+  return got;
+}
+
+TEST(View, PathsGoalAndRobotDescriptionReachALateReaderInRos2Types) {
+  auto driver = startDriver("view_driver");
+  ChildProcess view(deploy("prob3_dds_view.xml"), logFile("view"));
+  ASSERT_TRUE(view.waitForOutput("started TcpView", std::chrono::seconds(20))) << view.output();
+  ChildProcess input(deploy("prob3_dds_input.xml"), logFile("view_input"));
+  ASSERT_EQ(input.wait(std::chrono::seconds(40)), 0) << input.output();
+
+  const dds_entity_t p = dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr);
+  std::string frame;
+  size_t poses = 0;
+  double x = 0, y = 0, z = 0;
+  EXPECT_TRUE(lastSample<dt::PathDds>(p, nav_msgs_msg_dds__Path__desc, "rt/tcp_planned_path",
+                                      [&](const dt::PathDds& m) {
+                                        frame = m.header.frame_id;
+                                        poses = m.poses._length;
+                                        const auto& last = m.poses._buffer[poses - 1].pose;
+                                        x = last.position.x, y = last.position.y;
+                                        z = last.position.z;
+                                      }));
+  EXPECT_EQ(frame, "base_link");
+  EXPECT_GT(poses, 2u);
+  // The planned line ends at ToolInput.xml's goal.
+  EXPECT_NEAR(x, 0.30, 1e-3);
+  EXPECT_NEAR(y, 0.20, 1e-3);
+  EXPECT_NEAR(z, 0.25, 1e-3);
+  size_t executed = 0;
+  EXPECT_TRUE(lastSample<dt::PathDds>(p, nav_msgs_msg_dds__Path__desc, "rt/tcp_executed_path",
+                                      [&](const dt::PathDds& m) { executed = m.poses._length; }));
+  EXPECT_GT(executed, 2u);
+  double gz = 0;
+  EXPECT_TRUE(
+      lastSample<dt::PoseStampedDds>(p, geometry_msgs_msg_dds__PoseStamped__desc, "rt/tcp_goal",
+                                     [&](const dt::PoseStampedDds& m) { gz = m.pose.position.z; }));
+  EXPECT_NEAR(gz, 0.25, 1e-9);
+  std::string urdf;
+  EXPECT_TRUE(lastSample<dt::StringDds>(p, std_msgs_msg_dds__String__desc, "rt/robot_description",
+                                        [&](const dt::StringDds& m) { urdf = m.data; }));
+  EXPECT_THAT(urdf, HasSubstr("<robot"));
+  dds_delete(p);
+}
+
 // --- a second DDS implementation ------------------------------------------------------------
 TEST(FastDdsPeer, SeesTheJointStatesAndItsGoalPoseIsExecuted) {
   auto driver = startDriver("peer_driver");
@@ -227,7 +295,11 @@ TEST(Domain, APeerOnAnotherDomainSeesNothingAndOneOnTheSameSeesTheArm) {
   auto driver = startDriver("domain_driver", "7");
   EXPECT_THAT(driver->output(), HasSubstr("DDS participant on domain 7"));
   EXPECT_EQ(runPeer("domain0", {"2"}, "0")["joint_state_count"], 0);
-  EXPECT_GT(runPeer("domain7", {"2"}, "7")["joint_state_count"].get<int>(), 50);
+  const nlohmann::json peer7 = runPeer("domain7", {"2"}, "7");
+  EXPECT_GT(peer7["joint_state_count"].get<int>(), 50);
+  // The driver's first Idle, sent before the peer started: arm_status is transient-local.
+  ASSERT_FALSE(peer7["arm_status"].empty()) << peer7.dump();
+  EXPECT_EQ(peer7["arm_status"][0]["state"], 0);
 }
 
 TEST(Domain, TheLastIdIsTakenAndEveryOtherIdIsRefused) {
