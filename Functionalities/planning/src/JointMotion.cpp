@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
-#include "star/planning/CollisionCheck.hpp"
 #include "star/trajectory/RestToRestProfile.hpp"
 
 namespace star::planning {
@@ -98,31 +96,6 @@ std::vector<std::vector<double>> jointSolutionsNearestFirst(ArmKinematicsInterfa
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](const auto& a, const auto& b) { return distance(a) < distance(b); });
   return candidates;
-}
-
-Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                       const std::vector<double>& q, const Transform3D& target, double step,
-                       manipulation_msgs::JointTrajectory& out, const Logger* log) {
-  std::string none;
-  const std::vector<std::vector<double>> candidates =
-      jointSolutionsNearestFirst(k, q, target, none);
-  if (candidates.empty()) return Status::Failure(none);
-  std::string nearestRefusal;
-  for (const auto& goal : candidates) {
-    manipulation_msgs::JointTrajectory t =
-        jointSpaceTrajectory(q, goal, k.limits(), k.limitMargin(), step);
-    t.joint_names = k.jointNames();
-    Status why = collisionRefusal(k, c, t, nullptr, log);
-    if (why) {
-      out = std::move(t);
-      return why;
-    }
-    if (nearestRefusal.empty()) nearestRefusal = why.message();
-  }
-  std::ostringstream os;
-  os << "every one of the " << candidates.size()
-     << " in-limit joint solutions collides on the way; the nearest: " << nearestRefusal;
-  return Status::Failure(os.str());
 }
 
 }  // namespace star::planning

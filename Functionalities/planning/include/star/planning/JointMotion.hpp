@@ -1,13 +1,11 @@
 #pragma once
-// JOINT motions: a move on a straight line in joint space, timed by the trapezoid profile so
-// that every joint stays within a fraction of its velocity and acceleration limits, and the
-// choice of the goal's joint solution that makes such a move clear of collisions.
+// JOINT motions: a move on a straight line in joint space, timed so that every joint stays
+// within a fraction of its velocity, acceleration (and jerk) limits, and the goal's joint
+// solutions nearest first. JointPath.hpp plans a JOINT motion with them, around obstacles.
 #include <string>
 #include <vector>
 
 #include "star/ArmKinematicsInterface.hpp"
-#include "star/CollisionInterface.hpp"
-#include "star/Logging.hpp"
 
 namespace star::planning {
 
@@ -27,12 +25,5 @@ std::vector<std::vector<double>> jointSolutionsNearestFirst(ArmKinematicsInterfa
                                                             const std::vector<double>& q,
                                                             const Transform3D& target,
                                                             std::string& why);
-
-// A JOINT motion to `target`: the in-limit IK solutions nearest to q first (the one seeded
-// from q, then every branch the plugin enumerates), the first whose joint-space motion is
-// clear, timed within k's limitMargin() of its limits. Ok with `out` filled; else why not.
-Status planJointMotion(ArmKinematicsInterface& k, CollisionInterface& c,
-                       const std::vector<double>& q, const Transform3D& target, double step,
-                       manipulation_msgs::JointTrajectory& out, const Logger* log = nullptr);
 
 }  // namespace star::planning
