@@ -127,9 +127,12 @@ function showStatus(s) {
   }
   view.status = s;
   let state = s.state, text;
+  const jog = typeof s.reason === 'string' && s.reason.startsWith('jog ');  // docs/jogging.md
   if (s.state === 'moving') {
-    text = s.inferred ? 'moving' :
+    text = s.inferred ? 'moving' : jog ? s.reason :
       `moving: waypoint ${s.waypoint} of ${s.waypoints} (${fixed(100 * s.progress, 0)} %)`;
+  } else if (s.state === 'idle' && jog) {
+    text = `idle: ${s.reason}`;
   } else if (s.state === 'idle' && s.reason === 'stopped') {
     state = 'stopped';
     text = 'stopped';
