@@ -1,10 +1,9 @@
 // The jog panel: hold a button (or a key) and a joint or the tool moves; let go and it stops.
-// While held, the page sends POST /api/jog every 50 ms (20 Hz); on release it sends one zero jog
-// (the arm brakes at once) and nothing more. Whatever else ends the sending (the window loses
+// While held, POST /api/jog goes out every 50 ms (20 Hz, from jog-worker.js, so that a page busy
+// drawing never lapses); on release one zero jog (the arm brakes at once) and nothing more. Whatever else ends the sending (the window loses
 // focus, the tab is hidden, the connection is lost, a request fails) the driver stops the arm by
 // itself once no jog came for its deadman time (100 ms): the page never has to say "stop".
 
-const PERIOD_MS = 50;
 const AXES = ['x', 'y', 'z', 'roll', 'pitch', 'yaw'];
 // The tool's axes on the keyboard: + and - of each (letters, so that no key types into a field
 // the user is not in: they only act outside the form's fields).
@@ -24,18 +23,20 @@ function velocityLimits(urdfText, joints) {
 }
 
 export class JogPanel {
-  // `post(path, body)` resolves with {ok, status, body}; `connected()` says whether the stream is
-  // up; `say(text, kind)` shows a message.
-  constructor(root, { post, connected, say }) {
+  // `headers()` gives a request's headers (the token, the page's id); `connected()` says whether
+  // the stream is up; `say(text, kind)` shows a message.
+  constructor(root, { headers, connected, say }) {
     this.root = root;
-    this.post = post;
+    this.headers = headers;
     this.connected = connected;
     this.say = say;
     this.held = null;      // {key, body} of the button or key held
-    this.timer = 0;
-    this.inFlight = false;
-    this.sent = 0;         // jogs sent since the page opened (the browser tests read it)
+    this.sent = 0;         // jogs answered since the page opened
     this.limits = [];
+    this.worker = new Worker('/jog-worker.js');
+    this.worker.onmessage = e => this.answered(e.data);
+    // A lost stream ends the jog even when no request fails (the worker's may still get through).
+    this.watch = setInterval(() => { if (this.held && !this.connected()) this.release(); }, 100);
     root.querySelector('#jog-speed').addEventListener('input', () => this.showSpeed());
     this.showSpeed();
     this.axisButtons(root.querySelector('#jog-axes'));
@@ -120,13 +121,17 @@ export class JogPanel {
     return true;
   }
 
+  request(body) {
+    return { headers: { ...this.headers(), 'Content-Type': 'application/json' },
+      body: JSON.stringify({ ...body, speed: this.speed() }) };
+  }
+
   hold(key, body) {
     this.release();
     if (!this.connected()) return this.say('not connected: the jog would not be seen moving');
     this.held = { key, body };
     this.root.classList.add('jogging');
-    this.tick();
-    this.timer = setInterval(() => this.tick(), PERIOD_MS);
+    this.worker.postMessage({ type: 'hold', request: this.request(body()) });
   }
 
   // Ends the jog held (or only `key`'s): one zero jog so that the arm brakes now, not after the
@@ -135,28 +140,16 @@ export class JogPanel {
     if (!this.held || (key && key !== this.held.key)) return;
     const last = this.held.body();
     this.held = null;
-    clearInterval(this.timer);
     this.root.classList.remove('jogging');
     if (last.frame === 'joint') last.velocities = last.velocities.map(() => 0);
     else last.twist = [0, 0, 0, 0, 0, 0];
-    this.send(last);
+    this.worker.postMessage({ type: 'release', request: this.request(last) });
   }
 
-  tick() {
-    if (!this.held) return;
-    if (!this.connected()) return this.release();
-    if (this.inFlight) return;  // never a queue: a slow answer skips a tick, the deadman covers it
-    this.send(this.held.body());
-  }
-
-  async send(body) {
-    this.inFlight = true;
-    const r = await this.post('/api/jog', { ...body, speed: this.speed() });
-    this.inFlight = false;
+  answered(r) {
     ++this.sent;
-    if (!r.ok) {
-      this.say(`jog refused: ${typeof r.body.error === 'string' ? r.body.error : `HTTP ${r.status}`}`);
-      if (this.held) this.release();
-    }
+    if (r.ok) return;
+    this.say(`jog refused: ${r.error || `HTTP ${r.status}`}`);
+    if (this.held) this.release();
   }
 }

@@ -60,9 +60,15 @@ function message(text, kind = 'error') {
   $('message').dataset.kind = kind;
 }
 
-async function post(path, body) {
-  const headers = { 'Content-Type': 'application/json', 'X-Star-Page': view.page };
+// What every command carries: the page's id and, if it has one, the token.
+function commandHeaders() {
+  const headers = { 'X-Star-Page': view.page };
   if (view.token) headers['X-Star-Token'] = view.token;
+  return headers;
+}
+
+async function post(path, body) {
+  const headers = { 'Content-Type': 'application/json', ...commandHeaders() };
   let res;
   try {
     res = await fetch(path, { method: 'POST', headers, body: JSON.stringify(body || {}) });
@@ -466,7 +472,7 @@ async function start() {
   view.scene = new Scene3D($('scene'));
   view.urdfLoads = 0;
   view.sceneLoads = 0;
-  view.jog = new JogPanel($('jog'), { post, connected: () => view.connected, say: message });
+  view.jog = new JogPanel($('jog'), { headers: commandHeaders, connected: () => view.connected, say: message });
   await loadModel();
   $('plan').addEventListener('click', guarded(plan));
   $('execute').addEventListener('click', guarded(execute));
