@@ -58,7 +58,7 @@ install(DIRECTORY Framework/include/star Interfaces/include/star
 
 set(star_modules example_ticker example_printer arm_driver tool_input arm_prob3_kinematics
     arm_prob3_analytic_kinematics arm_simulated arm_prob3_ros fcl_collision ompl_planning
-    star_transport_ros)
+    star_transport_ros star_transport_dds)
 list(APPEND star_modules joint_recorder)  # what star-deploy --record loads
 set_target_properties(${star_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS ${star_modules} LIBRARY DESTINATION ${STAR_INSTALL_PLUGINDIR})

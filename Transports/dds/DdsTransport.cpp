@@ -17,6 +17,7 @@
 // uses is CYCLONEDDS_URI's (docs/ros2.md: localhost only).
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -181,6 +182,7 @@ class Reader final : public ReaderBase {
           logger_->warn("{}: refused a sample: {}", topic_, s.message());
       }
       dds_return_loan(r, samples, n);
+      std::fill(samples, samples + kMax, nullptr);  // null: loan again, never write into it
     }
   }
 
@@ -258,6 +260,7 @@ class DdsTransport final : public Transport {
               e->topic_name, e->type_name, it->second);
       }
       dds_return_loan(r, samples, n);
+      std::fill(samples, samples + kMax, nullptr);  // null: loan again, never write into it
     }
   }
 

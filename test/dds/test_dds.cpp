@@ -156,6 +156,7 @@ bool lastSample(dds_entity_t participant, const dds_topic_descriptor_t& desc, co
     if (dds_take(reader, samples, &info, 1, 1) == 1) {
       if (info.valid_data) got = true, use(*static_cast<const D*>(samples[0]));
       dds_return_loan(reader, samples, 1);
+      samples[0] = nullptr;  // null: loan again
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

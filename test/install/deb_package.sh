@@ -56,6 +56,7 @@ for f in ./usr/bin/star-deploy ./usr/bin/star-kinematics ./usr/bin/myp-sim-node 
   ./usr/lib/libstar_planning.so ./usr/lib/libstar_trajectory.so ./usr/lib/libstar_probes.so \
   ./usr/lib/star/libarm_driver.so ./usr/lib/star/libtool_input.so ./usr/lib/star/libarm_prob3_kinematics.so \
   ./usr/lib/star/libfcl_collision.so ./usr/lib/star/libstar_transport_ros.so \
+  ./usr/lib/star/libstar_transport_dds.so ./usr/share/star/cfg/dds/cyclonedds-localhost.xml \
   ./usr/include/star/Component.hpp ./usr/include/star/ArmKinematicsInterface.hpp \
   ./usr/include/star/planning/LinePlanner.hpp ./usr/lib/cmake/star/starConfig.cmake \
   ./usr/lib/cmake/star/starTargets.cmake ./usr/share/star/env-star.sh \
