@@ -5,8 +5,11 @@
 // Each period runs the steps read, requests (stop, recover), accept, then for a running motion
 // sample, check, send and report, as ros2_control separates read, update and write. A failed
 // check is a fault: the arm is stopped, arm_status says Error and why, and nothing more is sent
-// until `recover` (or, with EndOnFault, the activity fails and the deployment ends). The steady
-// state allocates nothing (test/realtime).
+// until `recover` (or, with EndOnFault, the activity fails and the deployment ends). A stop
+// command brakes a moving trajectory along its own path, jerk-limited (PathBrake), each brake
+// setpoint checked like any other; a fault uses the arm's own stop at once. One motion at a
+// time: a trajectory that comes while another moves is refused. The steady state allocates
+// nothing (test/realtime).
 #include <limits>
 #include <string_view>
 
@@ -17,6 +20,7 @@
 #include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
+#include "star/trajectory/PathBrake.hpp"
 #include "star/trajectory/Sampling.hpp"
 
 namespace star::arm_driver {
@@ -44,16 +48,25 @@ class JointControlActivity final : public PeriodicActivity {
   void handleRequests();
   void acceptTrajectories();
   void stream();
+  // This period's setpoint_, setpointVelocity_ and setpointAcceleration_: the running
+  // trajectory's at `t`, or while braking, the brake's.
+  void sampleSetpoint(double t);
   bool setpointIsSafe(double t, double dt);
   bool sendSetpoint();
   void report(double t, double duration);
 
   bool cancelledByStop(const manipulation_msgs::JointTrajectory& t) const;
+  Status checkNothingMoves() const;
   Status check(const manipulation_msgs::JointTrajectory& t) const;
   void start(manipulation_msgs::JointTrajectory& accepted);
   // Stops the arm, reports Error on arm_status and holds: nothing is sent until `recover`.
   void fault(const std::string& reason);
   void stopMotion(const std::string& source);
+  // A stop of a moving trajectory: a controlled brake along its path (true), or false when
+  // none keeps within the limits and the arm's own stop must do.
+  bool brakeAlongPath(const std::string& source);
+  // The motion is over (at rest where it ended): counted, reported, the driver ready again.
+  void finishMotion(double t);
   void recover(const std::string& source);
   void publishStatus(State state, std::string_view reason = {});
   void answerIncoming(State state, std::string_view reason);
@@ -121,8 +134,13 @@ class JointControlActivity final : public PeriodicActivity {
   double plannedDeviation_ = 0;  // of the sent setpoints from the line
   Transform3D setpointTcp_;
   double lastProgress_ = -1;
-  trajectory::TrajectorySampler sampler_;  // of running_, into setpoint_ / setpointVelocity_
-  std::vector<double> setpoint_, setpointVelocity_, lastSetpoint_;
+  trajectory::TrajectorySampler sampler_;  // of running_, into the setpoint vectors
+  // A stop's brake along running_'s path, while braking_: trajectoryTime_ is then brake time.
+  trajectory::PathBrake brake_;
+  bool braking_ = false;
+  std::string brakeSource_;
+  std::vector<double> setpoint_, setpointVelocity_, setpointAcceleration_, lastSetpoint_,
+      lastSetpointAcceleration_;
   bool haveLastSetpoint_ = false;
   Transform3D lineStart_, lineEnd_, tcp_;
   double maxDeviation_ = 0;

@@ -272,7 +272,10 @@ TEST(ArmDriver, NanTargetWrongSizedAndStaleJointStatesAreRefused) {
   EXPECT_TRUE(rig.setpoints.empty());
 }
 
-TEST(ArmDriver, NewCommandWhileMovingReplacesTheRunningMotion) {
+// One motion at a time: a new goal while the arm moves is refused with the reason (replacing it
+// would step every joint to rest in one period), the running motion reaches its goal, and the
+// same goal sent again once it is done is reached.
+TEST(ArmDriver, NewCommandWhileMovingIsRefusedAndTheRunningMotionGoesOn) {
   DriverRig rig;
   ASSERT_TRUE(rig.configure().ok());
   ASSERT_TRUE(rig.start().ok());
@@ -281,13 +284,18 @@ TEST(ArmDriver, NewCommandWhileMovingReplacesTheRunningMotion) {
   const uint64_t a = rig.send(first);
   rig.step(0.6);  // moving
   ASSERT_FALSE(rig.setpoints.empty());
-  const uint64_t b = rig.send(second);
-  auto done = rig.waitFor(b);
+  auto refused = rig.waitFor(rig.send(second));
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->state, ArmStatus::State::Error);
+  EXPECT_THAT(refused->reason, HasSubstr("command " + std::to_string(a) + " is moving"));
+  auto done = rig.waitFor(a);
   ASSERT_TRUE(done.has_value());
   ASSERT_EQ(done->state, ArmStatus::State::Done) << done->reason;
-  EXPECT_LT(star::positionDistance(done->tcp, second), 0.001);
-  for (const ArmStatus& s : rig.statuses)  // the first never completed
-    EXPECT_FALSE(s.command_id == a && s.state == ArmStatus::State::Done);
+  EXPECT_LT(star::positionDistance(done->tcp, first), 0.001);
+  auto again = rig.waitFor(rig.send(second));
+  ASSERT_TRUE(again.has_value());
+  ASSERT_EQ(again->state, ArmStatus::State::Done) << again->reason;
+  EXPECT_LT(star::positionDistance(again->tcp, second), 0.001);
   EXPECT_EQ(rig.driver->state(), star::State::Running);
 }
 

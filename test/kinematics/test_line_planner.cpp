@@ -91,7 +91,8 @@ TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByThePathProfile
     ASSERT_TRUE(p.result.ok()) << p.result.message;
     const double length = std::hypot(0.3, 0.1);
     const size_t segments = static_cast<size_t>(std::ceil(length / s.pathStep - 1e-9));
-    ASSERT_EQ(p.trajectory.points.size(), segments + 1);
+    // The waypoints, and where the profile is slow (near the ends) points between them.
+    ASSERT_GT(p.trajectory.points.size(), segments + 1);
     EXPECT_EQ(g.calls, static_cast<int>(segments));  // no subdivision, no restart
     EXPECT_EQ(p.result.report.waypoints, segments + 1);
     EXPECT_EQ(p.result.report.restarts, 0);
@@ -100,16 +101,24 @@ TEST_P(LinePlannerOnAGantry, SolvesEveryWaypointOnceAndTimesThemByThePathProfile
         length, {s.maxToolSpeed, s.maxToolAcceleration, jerk > 0 ? jerk : INFINITY});
     EXPECT_EQ(profile.jerkLimited(), jerk > 0);
     EXPECT_NEAR(p.result.report.duration_s, profile.duration(), 1e-12);
+    double lastTime = -1;
     for (size_t i = 0; i < p.trajectory.points.size(); ++i) {
       const auto& point = p.trajectory.points[i];
-      const double along = length * double(i) / double(segments);
-      ASSERT_NEAR(point.positions[0], 0.3 * along / length, 1e-12) << i;
-      ASSERT_NEAR(point.positions[1], 0.1 * along / length, 1e-12) << i;
+      const double along = std::hypot(point.positions[0], point.positions[1]);
+      ASSERT_NEAR(point.positions[1], point.positions[0] / 3, 1e-12) << i;  // on the line
       ASSERT_NEAR(point.time_from_start, profile.timeAt(along), 1e-9) << i;
-      // The velocity is the path's direction times the profile's speed (zero at both ends).
-      const double speed = i == 0 || i == segments ? 0.0 : profile.speed(point.time_from_start);
-      ASSERT_NEAR(point.velocities[0], 0.3 / length * speed, 1e-9) << i;
+      ASSERT_GT(point.time_from_start, lastTime) << i;
+      if (i > 0) {
+        ASSERT_LE(point.time_from_start - lastTime, 0.0101) << i;  // close in time
+      }
+      lastTime = point.time_from_start;
+      // The velocity is the path's direction times the profile's speed (zero at both ends),
+      // up to the spline's rounding of the profile.
+      const double speed = profile.speed(point.time_from_start);
+      ASSERT_NEAR(point.velocities[0], 0.3 / length * speed, 1e-3 * s.maxToolSpeed) << i;
     }
+    EXPECT_EQ(p.trajectory.points.front().velocities[0], 0.0);
+    EXPECT_EQ(p.trajectory.points.back().velocities[0], 0.0);
     EXPECT_LT(p.result.report.maxPathDeviation_m, 1e-12);
   }
 }
@@ -178,18 +187,30 @@ TEST_P(LinePlannerOnAGantry, EveryPointOfATurningLineIsPathLinesPose) {
   star::manipulation_msgs::JointTrajectory trajectory;
   const auto result = planner.plan(start, goal, trajectory, from);
   ASSERT_TRUE(result.ok()) << result.message;
-  const size_t segments = trajectory.points.size() - 1;
+  const size_t segments = result.report.waypoints - 1;
   ASSERT_GT(segments, 100u);  // many points between two anchors
   KDL::Path_Line path(star::kinematics::toKdl(start), star::kinematics::toKdl(goal),
                       new KDL::RotationalInterpolation_SingleAxis(), s.eqRadius, true);
-  for (size_t i = 0; i <= segments; ++i) {
+  // Where along the path a point is, from its position (the position moves evenly with the
+  // path parameter); the waypoints are at whole steps, the points added where the profile is
+  // slow lie between them on the waypoints' parabola in joint space (about 1e-9 off here).
+  const double step = path.PathLength() / double(segments);
+  const Transform3D goalPose = star::kinematics::fromKdl(path.Pos(path.PathLength()));
+  size_t waypoints = 0;
+  for (const auto& point : trajectory.points) {
     Transform3D planned;
-    body.fk(trajectory.points[i].positions.data(), planned);
-    const Transform3D onPath =
-        star::kinematics::fromKdl(path.Pos(path.PathLength() * double(i) / double(segments)));
-    ASSERT_LT(star::positionDistance(planned, onPath), 1e-12) << i;
-    ASSERT_LT(star::rotationDistance(planned, onPath), 1e-12) << i;
+    body.fk(point.positions.data(), planned);
+    const double along = path.PathLength() * star::positionDistance(planned, start) /
+                         star::positionDistance(goalPose, start);
+    const bool waypoint = std::fabs(along / step - std::round(along / step)) < 1e-6;
+    const double at = waypoint ? step * std::round(along / step) : along;
+    const Transform3D onPath = star::kinematics::fromKdl(path.Pos(at));
+    const double tolerance = waypoint ? 1e-12 : 1e-8;
+    waypoints += waypoint;
+    ASSERT_LT(star::positionDistance(planned, onPath), tolerance) << along;
+    ASSERT_LT(star::rotationDistance(planned, onPath), tolerance) << along;
   }
+  EXPECT_EQ(waypoints, segments + 1);
   // A joint-space midpoint of two rotation vectors leaves the single-axis turn by second order
   // in the step (about 4e-8 rad here); a midpoint pose off the path would be off by about half
   // a step (1e-3 rad).

@@ -70,7 +70,7 @@ TEST_P(StarKinematicsTool, FkIkAndLine) {
   ASSERT_EQ(line.code, 0) << line.out;
   auto l = nlohmann::json::parse(line.out);
   EXPECT_TRUE(l["ok"].get<bool>());
-  EXPECT_EQ(l["points"].size(), 302u);
+  EXPECT_EQ(l["points"].size(), 344u);  // 302 waypoints, 42 more where the profile is slow
   EXPECT_LT(l["max_path_deviation_m"].get<double>(), 0.001);
   EXPECT_GT(l["duration_s"].get<double>(), 0.5);
   std::ifstream f(csv);
@@ -79,7 +79,34 @@ TEST_P(StarKinematicsTool, FkIkAndLine) {
   EXPECT_EQ(header, "t,q1,q2,q3,q4,q5,q6,v1,v2,v3,v4,v5,v6,x,y,z,deviation_m");
   int rows = 0;
   for (std::string row; std::getline(f, row);) ++rows;
-  EXPECT_EQ(rows, 302);
+  EXPECT_EQ(rows, 344);
+}
+
+// Every sample's velocity and acceleration, and the jerk between two samples, within the
+// limits the answer reports (LimitMargin applied); the last sample at rest, at the duration.
+void expectSamplesWithinTheirLimits(const nlohmann::json& a) {
+  const auto& samples = a["samples"];
+  ASSERT_GT(samples.size(), 50u);
+  EXPECT_EQ(samples.back()["t"].get<double>(), a["duration_s"].get<double>());
+  EXPECT_EQ(samples.back()["qd"].get<std::vector<double>>(), std::vector<double>(6, 0.0));
+  const auto vmax = a["limits"]["max_velocity"].get<std::vector<double>>();
+  const auto amax = a["limits"]["max_acceleration"].get<std::vector<double>>();
+  const auto jmax = a["limits"]["max_jerk"].get<std::vector<double>>();
+  ASSERT_EQ(vmax.size(), 6u);
+  ASSERT_EQ(amax.size(), 6u);
+  ASSERT_EQ(jmax.size(), 6u);
+  for (size_t i = 0; i < samples.size(); ++i)
+    for (size_t j = 0; j < 6; ++j) {
+      const auto& s = samples[i];
+      EXPECT_LE(std::fabs(s["qd"][j].get<double>()), vmax[j] * (1 + 1e-9)) << s.dump();
+      EXPECT_LE(std::fabs(s["qdd"][j].get<double>()), amax[j] * (1 + 1e-6)) << s.dump();
+      // The first against rest before the motion.
+      const double before = i == 0 ? 0.0 : samples[i - 1]["qdd"][j].get<double>();
+      const double dt = s["t"].get<double>() - (i == 0 ? 0.0 : samples[i - 1]["t"].get<double>());
+      if (dt <= 0) continue;
+      const double jerk = std::fabs(s["qdd"][j].get<double>() - before) / dt;
+      EXPECT_LE(jerk, jmax[j] * (1 + 1e-6)) << "sample " << i << " joint " << j + 1;
+    }
 }
 
 // A JOINT motion with samples every 10 ms: it ends at rest on the goal at the last sample, exactly
@@ -92,28 +119,10 @@ TEST_P(StarKinematicsTool, JointMotionWithSamples) {
   ASSERT_EQ(full.code, 0) << full.out;
   auto a = nlohmann::json::parse(full.out);
   const double duration = a["duration_s"].get<double>();
-  const auto& samples = a["samples"];
-  ASSERT_GT(samples.size(), 50u);
-  EXPECT_EQ(samples.back()["t"].get<double>(), duration);
-  EXPECT_EQ(samples.back()["q"].get<std::vector<double>>(),
+  EXPECT_EQ(a["samples"].back()["q"].get<std::vector<double>>(),
             (std::vector<double>{0.5, 0.2, 1.0, 0.3, 1.2, 0.4}));
-  EXPECT_EQ(samples.back()["qd"].get<std::vector<double>>(), std::vector<double>(6, 0.0));
   const auto vmax = a["limits"]["max_velocity"].get<std::vector<double>>();
-  ASSERT_EQ(vmax.size(), 6u);
-  EXPECT_EQ(a["limits"]["max_jerk"].size(), 6u);
-  const auto amax = a["limits"]["max_acceleration"].get<std::vector<double>>();
-  const auto jmax = a["limits"]["max_jerk"].get<std::vector<double>>();
-  for (size_t i = 0; i < samples.size(); ++i)
-    for (size_t j = 0; j < 6; ++j) {
-      const auto& s = samples[i];
-      EXPECT_LE(std::fabs(s["qd"][j].get<double>()), vmax[j] * (1 + 1e-9)) << s.dump();
-      EXPECT_LE(std::fabs(s["qdd"][j].get<double>()), amax[j] * (1 + 1e-6)) << s.dump();
-      if (i == 0) continue;
-      const auto& b = samples[i - 1];
-      const double jerk = std::fabs(s["qdd"][j].get<double>() - b["qdd"][j].get<double>()) /
-                          (s["t"].get<double>() - b["t"].get<double>());
-      EXPECT_LE(jerk, jmax[j] * (1 + 1e-6)) << "sample " << i << " joint " << j + 1;
-    }
+  expectSamplesWithinTheirLimits(a);
   ToolRun half = tool(plugin() + "joint " + from + to + "--speed-scale 0.5");
   ASSERT_EQ(half.code, 0) << half.out;
   auto h = nlohmann::json::parse(half.out);
@@ -124,6 +133,23 @@ TEST_P(StarKinematicsTool, JointMotionWithSamples) {
   ToolRun outside = tool(plugin() + "joint " + from + "--to 0 3 0 0 0 0");
   EXPECT_EQ(outside.code, 2) << outside.out;
   EXPECT_NE(outside.out.find("--to"), std::string::npos) << outside.out;
+}
+
+// The same for LINEAR motions, on lines in several directions: velocity, acceleration and jerk
+// of every joint within the limits at every sample, ending at rest on the goal.
+TEST_P(StarKinematicsTool, LineMotionsWithSamplesKeepEveryJointWithinItsLimits) {
+  for (const char* to :
+       {"0.245 0.26 0.214 3.14159265 0 3.14159265", "0.405 0.257 0.45 3.142 0.393 3.313",
+        "0.323 -0.21 0.253 3.142 0.215 3.514", "0.223 0.06 0.161 3.142 -0.242 3.05"}) {
+    SCOPED_TRACE(to);
+    ToolRun line =
+        tool(plugin() + "line --from 0 0.3 1.3 0 1.5415927 0 --to " + to + " --sample 0.01");
+    ASSERT_EQ(line.code, 0) << line.out;
+    auto a = nlohmann::json::parse(line.out);
+    ASSERT_TRUE(a["ok"].get<bool>()) << line.out;
+    expectSamplesWithinTheirLimits(a);
+    EXPECT_EQ(a["samples"].back()["q"], a["points"].back()["q"]);
+  }
 }
 
 TEST_P(StarKinematicsTool, BatchModeAnswersOneLinePerRequest) {

@@ -19,7 +19,7 @@ if(TARGET arm_driver)
   target_include_directories(driver_realtime_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/safety
     ${CMAKE_SOURCE_DIR}/test/component)
   target_link_libraries(driver_realtime_tests PRIVATE star_realtime_harness star_interfaces
-    star_probes GTest::gmock GTest::gtest_main)
+    star_trajectory star_probes GTest::gmock GTest::gtest_main)
   target_compile_definitions(driver_realtime_tests PRIVATE
     STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
     STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

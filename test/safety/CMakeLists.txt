@@ -3,7 +3,7 @@
 add_executable(safety_tests test_driver_guards.cpp test_planner_guards.cpp test_stop_recover.cpp)
 target_include_directories(safety_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/component
   ${CMAKE_SOURCE_DIR}/test/kinematics)
-target_link_libraries(safety_tests PRIVATE star_interfaces star_probes star_eigen_frames GTest::gmock
+target_link_libraries(safety_tests PRIVATE star_interfaces star_probes star_eigen_frames star_trajectory GTest::gmock
   GTest::gtest_main)
 target_compile_definitions(safety_tests PRIVATE
   STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"

@@ -70,26 +70,23 @@ TEST(SafetyGuards, SetpointOutsideTheLimitsAfterTheLimitsNarrowed) {
   for (const JointState& c : rig.setpoints) EXPECT_LE(c.positions[0], 0.15);
 }
 
-// check() does not bound the velocities, only their finiteness: the feed-forward between two
-// points rises to 3 rad/s on joint 1 (limit 1.745) while the positions stand still.
+// check() does not bound the velocities, accelerations or jerks of a trajectory, only its
+// positions' limits and finiteness: a move of joint 1 along a profile that allows 1.9 rad/s
+// (limit 1.745) within its acceleration and jerk limits goes out until the velocity trips.
 TEST(SafetyGuards, SetpointVelocityAboveTheLimit) {
   Started s;
   SafetyRig& rig = s.rig;
-  JointTrajectory t;
-  const std::vector<double> rest(6, 0.0);
-  std::vector<double> fast = rest;
-  fast[0] = 3.0;
-  t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.5}, {kReady, fast, 0.6}, {kReady, rest, 1.0}};
-  const uint64_t id = rig.publish(t);
+  const uint64_t id = rig.publish(profileMove(kReady, 0, 2.5, {1.9, 2.0, 20.0}));
   const auto status = rig.waitForStatus(id);
-  EXPECT_GT(rig.setpoints.size(), 30u);  // the still part went out
+  EXPECT_GT(rig.setpoints.size(), 30u);  // the part below the limit went out
   expectStoppedAtTheFault(rig, status, "velocity above the joint's limit");
   for (const JointState& c : rig.setpoints) EXPECT_LE(std::fabs(c.velocities[0]), kMaxVelocity1);
 }
 
-// Points within the limits, at rest, but 0.05 rad apart in 10 ms on joint 1: each setpoint is
-// within TrackingTolerance of the arm, the step between two is not within the speed limit.
-TEST(SafetyGuards, StepTooLargeForOnePeriod) {
+// Points within the limits, at rest, but 0.05 rad apart in 10 ms on joint 1: the cubic between
+// them asks for 3000 rad/s^2, and the acceleration guard trips at the setpoint before the jump,
+// so that the arm never moves towards it.
+TEST(SafetyGuards, AJumpBetweenTwoPointsTripsTheAccelerationBeforeTheJump) {
   Started s;
   SafetyRig& rig = s.rig;
   std::vector<double> ahead = kReady;
@@ -99,9 +96,9 @@ TEST(SafetyGuards, StepTooLargeForOnePeriod) {
   t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.3}, {ahead, rest, 0.31}, {ahead, rest, 1.0}};
   const uint64_t id = rig.publish(t);
   const auto status = rig.waitForStatus(id);
-  expectStoppedAtTheFault(rig, status, "exceeds the speed limit");
+  expectStoppedAtTheFault(rig, status, "rad/s^2 above the joint's limit");
   EXPECT_GT(rig.setpoints.size(), 20u);  // the still part went out
-  for (const JointState& c : rig.setpoints) EXPECT_LT(c.positions[0] - kReady[0], 0.025);
+  for (const JointState& c : rig.setpoints) EXPECT_EQ(c.positions[0], kReady[0]);
 }
 
 // The arm's drives stop following after 20 setpoints (FreezeAfter): the setpoints run away
@@ -123,7 +120,7 @@ TEST(SafetyGuards, TrackingToleranceWhenTheArmFreezes) {
 TEST(SafetyGuards, SettleTimeoutWhenTheArmDoesNotArrive) {
   Started s({"ArmDriver.ArmInterface.FreezeAfter=0"});
   SafetyRig& rig = s.rig;
-  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.05, 0.5));
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.05, 0.6));
   const auto status = rig.waitForStatus(id);
   expectStoppedAtTheFault(rig, status, "did not settle within 2 s");
   for (const ArmStatus& st : rig.statuses) EXPECT_NE(st.state, State::Done);
@@ -132,11 +129,17 @@ TEST(SafetyGuards, SettleTimeoutWhenTheArmDoesNotArrive) {
 // --- each bound at its edge: just past it trips, just inside it does not ------------------------
 // (scripts/mutation-test.sh widens each bound twofold: only tests this close catch that.)
 
-// A smooth move of joint 6 (it spins the tool: clear of everything) whose peak speed is `factor`
-// times its limit, at a peak acceleration (6.5 rad/s^2) the arm can follow (6.98).
+// Joint 6 (it spins the tool: clear of everything) along a jerk-limited profile whose peak
+// velocity, acceleration or jerk is `factor` times the joint's limit, the other two within
+// theirs. The profile's points are exact: the setpoints have just these peaks.
 JointTrajectory aMoveAtSpeed(double factor) {
-  const double v = factor * 2.79253, a = 6.5;
-  return smoothMove(kReady, 5, 2 * v * v / a, v * M_PI / a);
+  return profileMove(kReady, 5, 2.0, {factor * kMaxVelocity6, 6.0, 60.0});
+}
+JointTrajectory aMoveAtAcceleration(double factor) {
+  return profileMove(kReady, 5, 2.0, {2.5, factor * kMaxAcceleration6, 60.0});
+}
+JointTrajectory aMoveAtJerk(double factor) {
+  return profileMove(kReady, 5, 2.0, {2.5, 6.0, factor * kMaxJerk6});
 }
 
 // `outside` (just past a bound) is a fault of `guard`; `inside` (just within it) runs to Done.
@@ -152,24 +155,31 @@ void expectTheEdge(const JointTrajectory& outside, const JointTrajectory& inside
   EXPECT_EQ(done->state, State::Done) << done->reason;
 }
 
+// The guards allow 0.1 % over each limit (the rounding of a plan that uses all of it).
 TEST(SafetyGuards, SetpointVelocityAtTheEdgeOfTheLimit) {
-  expectTheEdge(aMoveAtSpeed(1.01), aMoveAtSpeed(0.99), "velocity above the joint's limit");
+  expectTheEdge(aMoveAtSpeed(1.002), aMoveAtSpeed(1.0), "velocity above the joint's limit");
 }
 
-// A jump of `factor` times the most joint 1 may move in one period, between two points one
-// period apart (sampled at the points: at rest there).
-JointTrajectory aJumpOf(double factor) {
-  std::vector<double> ahead = kReady;
-  ahead[0] += factor * kMaxVelocity1 * 0.01;
-  const std::vector<double> rest(6, 0.0);
-  JointTrajectory t;
-  t.points = {{kReady, rest, 0.0}, {kReady, rest, 0.3}, {ahead, rest, 0.31}, {ahead, rest, 1.0}};
-  return t;
+TEST(SafetyGuards, SetpointAccelerationAtTheEdgeOfTheLimit) {
+  expectTheEdge(aMoveAtAcceleration(1.002), aMoveAtAcceleration(1.0), "above the joint's limit");
 }
 
-TEST(SafetyGuards, StepAtTheEdgeOfWhatOnePeriodAllows) {
-  // The allowance is 1.05 x the limit: 1.1 x is past it.
-  expectTheEdge(aJumpOf(1.1), aJumpOf(0.95), "exceeds the speed limit");
+TEST(SafetyGuards, SetpointJerkAtTheEdgeOfTheLimit) {
+  expectTheEdge(aMoveAtJerk(1.002), aMoveAtJerk(1.0), "jerk of");
+}
+
+// A move far past each: the fault names it, and no setpoint beyond the limit went out.
+TEST(SafetyGuards, SetpointAccelerationAboveTheLimit) {
+  Started s;
+  const uint64_t id = s.rig.publish(aMoveAtAcceleration(1.5));
+  expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "rad/s^2 above the joint's limit");
+}
+
+TEST(SafetyGuards, SetpointJerkAboveTheLimit) {
+  Started s;
+  const uint64_t id = s.rig.publish(aMoveAtJerk(1.5));
+  expectStoppedAtTheFault(s.rig, s.rig.waitForStatus(id), "rad/s^3 above the joint's limit");
+  EXPECT_EQ(s.rig.setpoints.size(), 0u) << "the first setpoint already jerks too hard";
 }
 
 // The frozen arm of TrackingToleranceWhenTheArmFreezes: the fault comes at the first setpoint
@@ -190,7 +200,7 @@ TEST(SafetyGuards, TrackingToleranceTripsAtTheFirstSetpointPastIt) {
 TEST(SafetyGuards, SettleTimeoutTripsWhenItRunsOutNotLater) {
   Started s({"ArmDriver.ArmInterface.FreezeAfter=0"});
   const double sent = star::toSeconds(s.rig.clock.now());
-  const uint64_t id = s.rig.publish(smoothMove(kReady, 0, 0.05, 0.5));
+  const uint64_t id = s.rig.publish(smoothMove(kReady, 0, 0.05, 0.6));
   std::optional<ArmStatus> status;
   double faultAt = 0;
   for (int i = 0; i < 800 && !status; ++i) {  // 5 ms steps: the time of the fault to 5 ms
@@ -200,8 +210,8 @@ TEST(SafetyGuards, SettleTimeoutTripsWhenItRunsOutNotLater) {
     faultAt = star::toSeconds(s.rig.clock.now()) - sent;
   }
   expectStoppedAtTheFault(s.rig, status, "did not settle within 2 s");
-  EXPECT_GT(faultAt, 0.5 + 2.0);
-  EXPECT_LT(faultAt, 0.5 + 2.0 + 0.03);
+  EXPECT_GT(faultAt, 0.6 + 2.0);
+  EXPECT_LT(faultAt, 0.6 + 2.0 + 0.03);
 }
 
 // A trajectory's last point exactly at joint 6's upper limit (2.95833 rad) is run; 1e-4 rad past
@@ -276,11 +286,9 @@ TEST(SafetyGuards, QuitMidMotionStopsTheArm) {
   EXPECT_EQ(rig.counts().setpoints, stopped.setpoints);
 }
 
-// --- trajectories refused by check() while another motion runs ------------------------------
+// --- trajectories refused by check(): nothing moves, the driver stays ready ---------------------
 
-// Each bad trajectory is otherwise valid and would move joint 6, which the running motion
-// (joint 1 by 0.3 rad) leaves alone: if it were taken, joint 6 would move and the running
-// motion would not reach its goal.
+// Each bad trajectory is otherwise valid and would move joint 6 from where the arm rests.
 struct BadTrajectory {
   const char* name;
   const char* reason;
@@ -289,31 +297,51 @@ struct BadTrajectory {
 
 void PrintTo(const BadTrajectory& b, std::ostream* os) { *os << b.name; }
 
-class RejectedWhileMoving : public ::testing::TestWithParam<BadTrajectory> {};
+class Rejected : public ::testing::TestWithParam<BadTrajectory> {};
 
-TEST_P(RejectedWhileMoving, TheRunningMotionGoesOnAndReachesItsGoal) {
+TEST_P(Rejected, NothingMovesAndTheNextMotionRuns) {
   Started s;
   SafetyRig& rig = s.rig;
-  const uint64_t running = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
-  rig.step(0.5);  // moving
-  ASSERT_GT(rig.setpoints.size(), 20u);
+  rig.step(0.1);
   const JointState here = rig.jointState();
   JointTrajectory bad = smoothMove(here.positions, 5, 0.2, 1.0);
   bad.joint_names = here.names;
   GetParam().spoil(bad);
-  const size_t before = rig.statuses.size();
   const uint64_t refused = rig.publish(bad);
   const auto rejection = rig.waitForStatus(refused, 1.0);
   ASSERT_TRUE(rejection.has_value()) << "no answer to the bad trajectory";
   EXPECT_EQ(rejection->state, State::Error);
   EXPECT_THAT(rejection->reason, HasSubstr("trajectory rejected: "));
   EXPECT_THAT(rejection->reason, HasSubstr(GetParam().reason));
-  EXPECT_GT(rig.statuses.size(), before);
+  rig.step(0.3);
+  EXPECT_EQ(rig.counts().setpoints, 0u);
+  EXPECT_EQ(rig.counts().stops, 0u);
+  const auto done = rig.waitForStatus(rig.publish(smoothMove(here.positions, 0, 0.3, 1.5)));
+  ASSERT_TRUE(done.has_value());
+  EXPECT_EQ(done->state, State::Done) << done->reason;
+  EXPECT_NEAR(done->joints[0], here.positions[0] + 0.3, 1e-3);
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+  for (const JointState& c : rig.setpoints) EXPECT_EQ(c.positions[5], here.positions[5]);
+}
+
+// One motion at a time: a valid trajectory that comes while another moves is refused, and the
+// running one goes on to its goal, even 0.05 s before its end.
+TEST(SafetyGuards, ATrajectoryWhileAnotherMovesIsRefusedAndTheRunningOneGoesOn) {
+  Started s;
+  SafetyRig& rig = s.rig;
+  const uint64_t running = rig.publish(smoothMove(kReady, 0, 0.3, 1.5));
+  rig.step(1.45);  // moving, 0.05 s before its end
+  const JointState here = rig.jointState();
+  JointTrajectory other = smoothMove(here.positions, 5, 0.2, 1.0);
+  other.joint_names = here.names;
+  const auto rejection = rig.waitForStatus(rig.publish(other), 0.2);
+  ASSERT_TRUE(rejection.has_value());
+  EXPECT_EQ(rejection->state, State::Error);
+  EXPECT_THAT(rejection->reason, HasSubstr("is moving"));
   const auto done = rig.waitForStatus(running);
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(done->state, State::Done) << done->reason;
   EXPECT_NEAR(done->joints[0], 0.3, 1e-3);
-  EXPECT_EQ(rig.driver->state(), star::State::Running);
   for (const JointState& c : rig.setpoints) EXPECT_EQ(c.positions[5], kReady[5]);
   EXPECT_EQ(rig.counts().stops, 0u);
 }
@@ -322,7 +350,7 @@ const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
 INSTANTIATE_TEST_SUITE_P(
-    SafetyGuards, RejectedWhileMoving,
+    SafetyGuards, Rejected,
     ::testing::Values(
         BadTrajectory{"NoPoint", "trajectory has no point",
                       [](JointTrajectory& t) { t.points.clear(); }},

@@ -79,7 +79,9 @@ struct MidpointDeviation {
 };
 
 // Of the joint-space midpoints of consecutive points (where the driver's interpolation passes)
-// from the line, the largest.
+// from the line, the largest. With the planner's own figure for its waypoints' midpoints (the
+// report), which is what its tolerance bounds: the points it adds between waypoints where the
+// profile is slow lie closer together still.
 MidpointDeviation worstMidpoint(const Planner& p) {
   MidpointDeviation worst;
   const auto& points = p.trajectory.points;
@@ -144,8 +146,10 @@ TEST(PlannerGuards, EveryMidpointIsWithinPathToleranceWhenTheToleranceIsUsedUp) 
   const auto r = p.line(here, goal);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LE(worstMidpoint(p).metres, 1e-3 + 1e-6);
-  const size_t coarse = static_cast<size_t>(std::ceil(star::positionDistance(here, goal) / 0.07));
-  EXPECT_GT(p.trajectory.points.size(), coarse + 1) << "no step was halved: not a test of it";
+  EXPECT_LE(r.report.maxPathDeviation_m, 1e-3 + 1e-6);
+  // The coarse steps' midpoints are 1.7 mm off (a tolerance twice as loose takes them); halved,
+  // a quarter of that.
+  EXPECT_GT(r.report.maxPathDeviation_m, 0.3e-3) << "the line does not use its tolerance";
 }
 
 // The same for the orientation: a tilt of 0.6 rad in coarse steps of 0.3 rad, a loose path
@@ -158,9 +162,9 @@ TEST(PlannerGuards, EveryMidpointIsWithinRotationToleranceWhenTheToleranceIsUsed
   const Transform3D here = p.fk(kReady);
   const auto r = p.line(here, turned(shifted(here, 0, 0.1, 0), Eigen::Vector3d::UnitX(), 0.6));
   ASSERT_TRUE(r.ok()) << r.message;
-  const MidpointDeviation worst = worstMidpoint(p);
-  EXPECT_LE(worst.radians, 0.005 + 1e-6);
-  EXPECT_GT(worst.radians, 0.0025) << "the line does not use its tolerance: not a test of it";
+  EXPECT_LE(worstMidpoint(p).radians, 0.005 + 1e-6);
+  EXPECT_LE(r.report.maxRotationDeviation_rad, 0.005 + 1e-6);
+  EXPECT_GT(r.report.maxRotationDeviation_rad, 0.0025) << "the line does not use its tolerance";
 }
 
 // A tool speed and acceleration the joints cannot keep up with: the planner slows the line until

@@ -1,6 +1,8 @@
 // The driver contract's stop and recover (docs/architecture.md): a stop brakes at once, drops
 // trajectory and leaves the driver ready; with EndOnFault=false a fault holds until recover,
 // which clears it only once the arm answers again. Checked on the simulated arm itself.
+#include <array>
+
 #include "SafetyRig.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
 
@@ -78,7 +80,30 @@ struct CommandRig : SafetyRig {
 const Transform3D kGoal = Transform3D::fromXYZRPY(0.30, 0.20, 0.25, M_PI, 0, M_PI);
 const Transform3D kOtherGoal = Transform3D::fromXYZRPY(0.25, -0.20, 0.30, M_PI, 0, M_PI);
 
-TEST(StopCommand, MidMotionBrakesWithinTheLimitsAndTheDriverStaysReadyForTheNextMotion) {
+// Joint j's worst velocity, acceleration and jerk over a stream of setpoints one period apart,
+// as ratios to the arm's limits (finite differences of the positions: what the arm is asked to
+// do, whatever velocities came with them).
+std::array<double, 3> worstRatios(const std::vector<JointState>& sent, const star::JointLimits& l,
+                                  double dt) {
+  std::array<double, 3> worst{0, 0, 0};
+  for (size_t k = 3; k < sent.size(); ++k)
+    for (size_t j = 0; j < l.maxVelocity.size(); ++j) {
+      auto q = [&](size_t back) { return sent[k - back].positions[j]; };
+      const double v = (q(0) - q(1)) / dt;
+      const double a = (q(0) - 2 * q(1) + q(2)) / (dt * dt);
+      const double jerk = (q(0) - 3 * q(1) + 3 * q(2) - q(3)) / (dt * dt * dt);
+      worst[0] = std::max(worst[0], std::fabs(v) / l.maxVelocity[j]);
+      worst[1] = std::max(worst[1], std::fabs(a) / l.maxAcceleration[j]);
+      worst[2] = std::max(worst[2], std::fabs(jerk) / l.maxJerk[j]);
+    }
+  return worst;
+}
+
+// A stop while a LINEAR motion moves brakes along the line: the driver streams the brake (each
+// setpoint checked as any other), the arm's own stop is not called, the tool stays on the line,
+// no joint exceeds its velocity, acceleration or jerk limit, and the arm is at rest in about the
+// time the joint braking hardest needs on its own. Then the driver is ready for the next motion.
+TEST(StopCommand, MidMotionBrakesAlongThePathWithinTheLimitsAndTheDriverStaysReady) {
   CommandRig rig;
   {
     const star::Status c = rig.configure();
@@ -89,24 +114,46 @@ TEST(StopCommand, MidMotionBrakesWithinTheLimitsAndTheDriverStaysReadyForTheNext
   rig.step(0.8);
   ASSERT_GT(rig.fastestJoint(), 0.05) << "the arm should be moving before the stop";
   const ArmCallCounts before = rig.counts();
+  const size_t sentBefore = rig.setpoints.size();
   rig.stop();
   rig.step(0.02);  // the driver's next period takes it
-  const std::optional<ArmStatus> s = rig.last();
-  ASSERT_TRUE(s.has_value());
-  EXPECT_EQ(s->state, State::Idle);
-  EXPECT_EQ(s->reason, "stopped");
-  const ArmCallCounts at = rig.counts();
-  EXPECT_EQ(at.stops, before.stops + 1) << "the arm itself was told to stop";
-  EXPECT_EQ(at.setpointsSinceStop, 0u) << "no setpoint after the stop";
-  // Braking at once and within the limits: no joint gets faster than it was at the stop (no
-  // overshoot that comes back), and the arm is at rest within a second.
-  const double atStop = rig.fastestJoint();
-  for (int i = 0; i < 20; ++i) {
-    rig.step(0.05);
-    EXPECT_LE(rig.fastestJoint(), atStop + 1e-6) << 0.05 * (i + 1) << " s after the stop";
+  ASSERT_TRUE(rig.last().has_value());
+  EXPECT_EQ(rig.last()->state, State::Moving);
+  EXPECT_EQ(rig.last()->reason, "stopping");
+  std::optional<ArmStatus> stopped;
+  double brakeTime = 0;
+  for (int i = 0; i < 200 && !stopped; ++i) {
+    rig.step(0.01);
+    brakeTime += 0.01;
+    if (rig.last() && rig.last()->command_id == id && rig.last()->state == State::Idle)
+      stopped = rig.last();
   }
+  ASSERT_TRUE(stopped.has_value()) << "not at rest 2 s after the stop";
+  EXPECT_EQ(stopped->reason, "stopped");
   EXPECT_LT(rig.fastestJoint(), 1e-3);
-  EXPECT_EQ(rig.counts().setpoints, at.setpoints);
+  EXPECT_EQ(rig.counts().stops, before.stops) << "a controlled stop, not the arm's own";
+  EXPECT_GT(rig.setpoints.size(), sentBefore + 5) << "the brake is streamed";
+  const star::JointLimits limits = prob3Limits();
+  const std::vector<JointState> brake(rig.setpoints.begin() + sentBefore - 3, rig.setpoints.end());
+  const std::array<double, 3> worst = worstRatios(brake, limits, 0.01);
+  EXPECT_LE(worst[0], 1.001) << "velocity";
+  EXPECT_LE(worst[1], 1.001) << "acceleration";
+  EXPECT_LE(worst[2], 1.01) << "jerk";
+  EXPECT_LT(stopped->planned_max_path_deviation_m, 1e-4) << "the brake left the line";
+  // No faster than the joint with the longest stop of its own (from its speed at the stop, within
+  // its limits) allows, and not much slower (measured: 0.38 s against 0.36 s).
+  const std::vector<double> v0 = rig.setpoints[sentBefore - 1].velocities;
+  double alone = 0;
+  for (size_t j = 0; j < v0.size(); ++j) {
+    star::trajectory::JerkLimitedProfile p;
+    ASSERT_TRUE(
+        star::trajectory::JerkLimitedProfile::stopFrom(
+            v0[j], 0.0, {limits.maxVelocity[j], limits.maxAcceleration[j], limits.maxJerk[j]}, p)
+            .ok());
+    alone = std::max(alone, p.duration());
+  }
+  EXPECT_GE(brakeTime, alone);
+  EXPECT_LT(brakeTime, 1.25 * alone + 0.02) << "the joint braking hardest alone needs " << alone;
   for (const ArmStatus& st : rig.statuses)
     EXPECT_FALSE(st.command_id == id && st.state == State::Done);
   EXPECT_EQ(rig.driver->state(), star::State::Running) << "stop is not an error";
