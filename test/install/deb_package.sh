@@ -30,7 +30,7 @@ owner() {  # a library's path as ldd prints it (/lib may stand for /usr/lib)
   { dpkg -S "$1" 2>/dev/null || dpkg -S "/usr$1"; } | sed -n '1s/:.*//p'
 }
 for bin in "$build/bin/star-deploy" "$build/bin/myp-sim-node" "$build/lib/libstar_kdl_chain.so" \
-  "$build/lib/libstar_planning.so" "$build/lib/libfcl_collision.so"; do
+  "$build/lib/libstar_planning.so" "$build/lib/libfcl_collision.so" "$build/lib/libompl_planning.so"; do
   for needed in $(readelf -d "$bin" | sed -n 's/.*Shared library: \[\(.*\)\]/\1/p'); do
     case "$needed" in libstar_*) continue ;; esac
     lib="$(ldd "$bin" | sed -n "s|^[[:space:]]*$needed => \(/[^ ]*\) .*|\1|p")"
@@ -57,6 +57,8 @@ for f in ./usr/bin/star-deploy ./usr/bin/star-kinematics ./usr/bin/myp-sim-node 
   ./usr/lib/star/libarm_driver.so ./usr/lib/star/libtool_input.so ./usr/lib/star/libarm_prob3_kinematics.so \
   ./usr/lib/star/libfcl_collision.so ./usr/lib/star/libstar_transport_ros.so \
   ./usr/lib/star/libstar_transport_dds.so ./usr/share/star/cfg/dds/cyclonedds-localhost.xml \
+  ./usr/lib/star/libompl_planning.so ./usr/share/star/cfg/plugins/ompl_planning.xml \
+  ./usr/include/star/MotionPlanningInterface.hpp ./usr/include/star/planning/JointPath.hpp \
   ./usr/include/star/Component.hpp ./usr/include/star/ArmKinematicsInterface.hpp \
   ./usr/include/star/planning/LinePlanner.hpp ./usr/lib/cmake/star/starConfig.cmake \
   ./usr/lib/cmake/star/starTargets.cmake ./usr/share/star/env-star.sh \
