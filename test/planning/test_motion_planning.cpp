@@ -254,6 +254,16 @@ TEST(MotionPlanningPlugin, BadInputIsRefusedWithoutASearch) {
   EXPECT_THAT(r.message, HasSubstr("outside"));
   r = f.planner->planPath(*f.c, f.k->limits(), {0.1, 0.2}, kRight, path);
   EXPECT_EQ(r.code, MotionPlanningStatus::InvalidInput);
+  // A joint held at one value (its interval empty of width): searched in the others, or refused
+  // by name; never a crash.
+  star::JointLimits held = f.k->limits();
+  held.lower[5] = held.upper[5] = 0;
+  r = f.planner->planPath(*f.c, held, kLeft, kRight, path);
+  if (r.ok()) {
+    for (const auto& q : path) EXPECT_EQ(q[5], 0);
+  } else {
+    EXPECT_FALSE(r.message.empty());
+  }
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <ompl/util/Console.h>
 
 #include <chrono>
+#include <exception>
 #include <memory>
 #include <sstream>
 #include <tuple>
@@ -154,6 +155,20 @@ class PluginOmplPlanning final : public MotionPlanningInterface {
                                 std::vector<std::vector<double>>& path) override {
     path.clear();
     if (MotionPlanningResult bad = checkEnds(c, limits, start, goal); !bad.ok()) return bad;
+    // OMPL reports what it cannot take (bounds that are no interval, say) by throwing: bad input
+    // is an answer here, never a crash.
+    try {
+      return search(c, limits, start, goal, path);
+    } catch (const std::exception& e) {
+      path.clear();
+      return failure(MotionPlanningStatus::InvalidInput, std::string("OMPL: ") + e.what());
+    }
+  }
+
+ private:
+  MotionPlanningResult search(CollisionInterface& c, const JointLimits& limits,
+                              const std::vector<double>& start, const std::vector<double>& goal,
+                              std::vector<std::vector<double>>& path) {
     const auto t0 = SteadyClock::now();
     CheckCounts counts;
     const std::uint_fast32_t seed = nextSeed();
@@ -183,7 +198,6 @@ class PluginOmplPlanning final : public MotionPlanningInterface {
     return r;
   }
 
- private:
   static MotionPlanningResult checkEnds(CollisionInterface& c, const JointLimits& limits,
                                         const std::vector<double>& start,
                                         const std::vector<double>& goal) {
