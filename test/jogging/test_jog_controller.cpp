@@ -53,6 +53,27 @@ TEST(JogIntoTheTable, AtFullSpeedStopsWithTheToolAtLeastThePaddingAboveIt) {
   EXPECT_LT(toolZ(rig, last.q), toolZ(rig, kAboveTable) - 0.1);
 }
 
+// With the slowing band all but gone the tool still stops above the padding, braking
+// jerk-limited: where braking would end is what both the taper and the invariant judge (a
+// setpoint is taken only if braking from it ends clear), not where the tool is.
+TEST(JogIntoTheTable, WithoutTheSlowingBandItStillBrakesAboveThePadding) {
+  star::jogging::JogSettings s;
+  s.slowdownClearance = s.stopClearance * (1 + 1e-9);
+  JogRig rig(true, s);
+  ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();
+  const JogCommand down = startest::twist(JogCommand::Frame::Base, {0, 0, -1, 0, 0, 0});
+  rig.run(400, [&](int) { return &down; });
+  startest::expectWithinLimits(rig.records, kAboveTable, rig.limits(), rig.settings.period_s);
+  bool braked = false;
+  for (const auto& r : rig.records) {
+    ASSERT_GE(r.clearance, 0.0);
+    braked = braked || (r.step.state == JogState::Stopping && r.step.cause == JogCause::Obstacle);
+  }
+  EXPECT_TRUE(braked) << "it never braked for the table";
+  EXPECT_EQ(rig.records.back().step.state, JogState::Stopped);
+  EXPECT_LT(toolZ(rig, rig.records.back().q), toolZ(rig, kAboveTable) - 0.1);
+}
+
 TEST(JogIntoTheTable, AJogAwayIsAllowedAtOnce) {
   JogRig rig;
   ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();

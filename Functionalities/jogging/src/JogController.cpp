@@ -222,13 +222,13 @@ JogStep JogController::step(const manipulation_msgs::JogCommand* command, double
   // The slowest of the three reasons to slow is the one named.
   double scale = 1;
   JogStep why = out;
-  for (int k = 0; k < 3; ++k) {
-    JogStep candidate = out;
-    const double s = k == 0   ? (twistJog_ ? singularScale(candidate) : 1.0)
-                     : k == 1 ? jointLimitScale(candidate)
-                              : obstacleScale(candidate);
+  auto slowest = [&](JogStep candidate, double (JogController::*rule)(JogStep&)) {
+    const double s = (this->*rule)(candidate);
     if (s < scale) scale = s, why = candidate;
-  }
+  };
+  if (twistJog_) slowest(out, &JogController::singularScale);
+  slowest(out, &JogController::jointLimitScale);
+  slowest(out, &JogController::obstacleScale);
   why.condition = out.condition;
   // Below 1 % of the commanded speed a taper has stopped the jog: it stands still instead of
   // creeping towards the stop threshold ever more slowly.
@@ -329,6 +329,11 @@ bool JogController::twistTarget(const manipulation_msgs::JogCommand& command, Jo
   return true;
 }
 
+// Where the target velocity takes the arm in kProbeAhead_s: the direction of the jog.
+void JogController::probeAhead() {
+  for (size_t j = 0; j < joints_; ++j) probe_[j] = current_.q[j] + target_[j] * kProbeAhead_s;
+}
+
 double JogController::conditionAt(const std::vector<double>& q, bool& ok) {
   ok = kinematics_->computeJacobian(q, jacobian_).ok();
   if (!ok) return kInf;
@@ -342,7 +347,7 @@ double JogController::conditionAt(const std::vector<double>& q, bool& ok) {
 double JogController::singularScale(JogStep& out) {
   const double condition = std::max(out.condition, restCondition_);
   if (!(condition > settings_.singularSlowdown)) return 1;
-  for (size_t j = 0; j < joints_; ++j) probe_[j] = current_.q[j] + target_[j] * kProbeAhead_s;
+  probeAhead();
   bool ok = false;
   const double ahead = conditionAt(probe_, ok);
   if (ok && !(ahead > out.condition * (1 + kConditionRounding))) return 1;
@@ -355,7 +360,7 @@ double JogController::singularScale(JogStep& out) {
 
 // Each joint moving towards a limit: a linear taper over the slowdown margin, and never faster
 // than what stops (at half the acceleration, for the follower's lag) before jointStop.
-double JogController::jointLimitScale(JogStep& out) const {
+double JogController::jointLimitScale(JogStep& out) {
   double scale = 1;
   for (size_t j = 0; j < joints_; ++j) {
     const double v = target_[j];
@@ -382,7 +387,7 @@ double JogController::jointLimitScale(JogStep& out) const {
 double JogController::obstacleScale(JogStep& out) {
   const double clearance = std::min(clearanceNow_, restClearance_);
   if (!collision_ || !(clearance < settings_.slowdownClearance)) return 1;
-  for (size_t j = 0; j < joints_; ++j) probe_[j] = current_.q[j] + target_[j] * kProbeAhead_s;
+  probeAhead();
   CollisionResult r;
   const double ahead = clearanceAt(probe_, r);
   if (ahead >= clearanceNow_ - kClearanceRounding) return 1;

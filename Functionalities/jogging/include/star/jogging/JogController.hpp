@@ -96,7 +96,7 @@ class JogController {
   bool targetFor(const manipulation_msgs::JogCommand& command, JogStep& out);
   bool twistTarget(const manipulation_msgs::JogCommand& command, JogStep& out);
   double singularScale(JogStep& out);
-  double jointLimitScale(JogStep& out) const;
+  double jointLimitScale(JogStep& out);
   double obstacleScale(JogStep& out);
   void follow(double scale);
   bool restIsSafe(JogStep& out);
@@ -105,6 +105,7 @@ class JogController {
   void brake();
   void accept();
   void findConstantPair();
+  void probeAhead();
   double conditionAt(const std::vector<double>& q, bool& ok);
   double clearanceAt(const std::vector<double>& q, CollisionResult& result);
   JogStep finish(JogStep out, bool braking);
