@@ -11,6 +11,7 @@ source "$root/env-star.sh" >/dev/null
 source "$root/scripts/ros-master.sh"
 "$root/build/bin/bench_kinematics" "$@"
 "$root/build/bin/bench_collision" "$@"
+"$root/build/bin/bench_planning" "$@"
 "$root/build/bin/bench_topics" "$@"
 "$root/build/bin/bench_ros_bridge" "$@"
 "$root/build/bin/bench_webview" "$@"
