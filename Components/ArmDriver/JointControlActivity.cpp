@@ -438,7 +438,8 @@ bool JointControlActivity::setpointIsSafe(double t, double dt) {
 
 bool JointControlActivity::sendSetpoint() {
   // guard: setpoint-refused
-  if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_); !r.ok()) {
+  if (ArmResult r = arm_->sendJointSetpoint(setpoint_, setpointVelocity_, setpointAcceleration_);
+      !r.ok()) {
     fault("the arm refused the setpoint " + armSays(r));
     return false;
   }

@@ -278,7 +278,8 @@ class SimNode {
     }
     lastTarget_ = target;
     lastMove_ = now;
-    const star::ArmResult r = arm_->sendJointSetpoint(target, velocity);
+    const star::ArmResult r =
+        arm_->sendJointSetpoint(target, velocity, std::vector<double>(target.size(), 0.0));
     if (r.ok()) status_ = GetStatus::Response::RUN;
     return answer(res, r.ok(), r.ok() ? "moving" : r.message);
   }
@@ -332,7 +333,8 @@ class SimNode {
       }
       budget = 0;
     }
-    arm_->sendJointSetpoint(reference_, velocity);
+    // The robot's controller takes no acceleration from a path: none is fed forward.
+    arm_->sendJointSetpoint(reference_, velocity, std::vector<double>(6, 0.0));
   }
   bool onGetStatus(GetStatus::Request&, GetStatus::Response& res) {
     if (!enter()) return false;

@@ -88,6 +88,7 @@ void BM_BridgeSetpointRoundTrip100Hz(benchmark::State& state) {
     }
     std::vector<double> callMs, reflectMs;
     std::vector<double> q = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+    const std::vector<double> zeros(6, 0.0);
     star::manipulation_msgs::JointState s;
     auto next = Clock::now();
     for (int i = 0; i < 300; ++i) {
@@ -96,7 +97,7 @@ void BM_BridgeSetpointRoundTrip100Hz(benchmark::State& state) {
       const double before = s.positions[0];
       q[0] = 0.05 * std::sin(i * 0.05);  // a gentle motion of joint 1
       const auto t0 = Clock::now();
-      if (!rig.arm->sendJointSetpoint(q, std::vector<double>(6, 0.0)).ok()) break;
+      if (!rig.arm->sendJointSetpoint(q, zeros, zeros).ok()) break;
       const auto t1 = Clock::now();
       callMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       // joint_states reflecting it: the first state after the call in which joint 1 moved.
@@ -126,12 +127,13 @@ void BM_BridgeSetpointsPerSecond(benchmark::State& state) {
       return;
     }
     std::vector<double> q = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+    const std::vector<double> zeros(6, 0.0);
     const int n = 2000;
     const auto t0 = Clock::now();
     int sent = 0;
     for (int i = 0; i < n; ++i) {
       q[0] = 0.01 * std::sin(i * 0.01);
-      if (!rig.arm->sendJointSetpoint(q, std::vector<double>(6, 0.0)).ok()) break;
+      if (!rig.arm->sendJointSetpoint(q, zeros, zeros).ok()) break;
       ++sent;
     }
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();

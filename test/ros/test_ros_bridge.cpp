@@ -192,7 +192,9 @@ TEST(RosBridge, DegreesAndSignsOnTheWire) {
   ASSERT_TRUE(waitUntil([&] { return sub.getNumPublishers() > 0; }, 20s))
       << "the subscription never connected";
   const std::vector<double> target = {0.01, 0.31, 1.29, 0.0, 1.5415927, 0.02};
-  ASSERT_TRUE(b.arm->sendJointSetpoint(target, std::vector<double>(6, 0.0)).ok());
+  ASSERT_TRUE(
+      b.arm->sendJointSetpoint(target, std::vector<double>(6, 0.0), std::vector<double>(6, 0.0))
+          .ok());
   for (int i = 0; i < 100; ++i) {
     {
       std::lock_guard<std::mutex> l(m);

@@ -199,8 +199,11 @@ class PluginArmProb3Ros final : public ArmInterface {
     return ArmResult::success();
   }
 
+  // move_joint takes positions, with one speed and one acceleration limit for all joints: the
+  // accelerations (as the per-joint velocities) only inform those, they are not sent.
   ArmResult sendJointSetpoint(const std::vector<double>& positions,
-                              const std::vector<double>& velocities) override {
+                              const std::vector<double>& velocities,
+                              const std::vector<double>& /*accelerations*/) override {
     if (!connected_) return fail(ArmResult::Code::NotConnected, "not connected");
     const size_t n = arm_.jointNames.size();
     if (JointLimitCheck c = checkJointLimits(arm_.limits, positions); !c.ok())

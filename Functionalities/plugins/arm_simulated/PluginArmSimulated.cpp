@@ -1,11 +1,11 @@
-// PluginArmSimulated: an arm whose drives take position and velocity setpoints and interpolate
-// between them (cubic Hermite, position-velocity-time, as servo drives fed a setpoint stream
-// do), each joint tracking that reference within its velocity and acceleration limits, on the
-// framework's clock (so it runs as fast as a simulated clock goes). It refuses setpoints outside
-// the joint limits. Fault injection for tests: refuse setpoints after N, stop answering after N
-// reads, freeze (hold still, ignoring setpoints) after N setpoints, report one joint too few
-// after N reads. It counts what it received (ArmProbe), so that tests see the driver's effect
-// on the arm.
+// PluginArmSimulated: an arm whose drives take position, velocity and acceleration setpoints and
+// interpolate between them (a quintic from the reference's state to each setpoint's, as servo
+// drives fed a setpoint stream with feed-forward do: continuous in acceleration), each joint
+// tracking that reference within its velocity and acceleration limits, on the framework's clock (so
+// it runs as fast as a simulated clock goes). It refuses setpoints outside the joint limits. Fault
+// injection for tests: refuse setpoints after N, stop answering after N reads, freeze (hold still,
+// ignoring setpoints) after N setpoints, report one joint too few after N reads. It counts what it
+// received (ArmProbe), so that tests see the driver's effect on the arm.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -59,8 +59,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     q_ = initial_();
     v_.assign(n, 0.0);
     target_ = fromPos_ = q_;
-    targetVelocity_.assign(n, 0.0);
-    fromVel_.assign(n, 0.0);
+    for (auto* v : {&targetVelocity_, &targetAcceleration_, &fromVel_, &fromAcc_})
+      v->assign(n, 0.0);
     last_ = lastSetpoint_ = due_ = from_ = clock().now();
     connected_ = true;
     status_ = ArmStatusCode::Ready;
@@ -92,10 +92,12 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
   }
 
   ArmResult sendJointSetpoint(const std::vector<double>& positions,
-                              const std::vector<double>& velocities) override {
+                              const std::vector<double>& velocities,
+                              const std::vector<double>& accelerations) override {
     count([](ArmCallCounts& c) { ++c.setpointsSinceStop; });
-    const ArmResult r = frozen() ? follow(frozenAt_, std::vector<double>(frozenAt_.size(), 0.0))
-                                 : follow(positions, velocities);
+    const ArmResult r = frozen() ? follow(frozenAt_, std::vector<double>(frozenAt_.size(), 0.0),
+                                          std::vector<double>(frozenAt_.size(), 0.0))
+                                 : follow(positions, velocities, accelerations);
     count([&r](ArmCallCounts& c) { ++(r.ok() ? c.setpoints : c.refusedSetpoints); });
     return r;
   }
@@ -123,7 +125,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     return ArmResult::success();
   }
 
-  ArmResult follow(const std::vector<double>& positions, const std::vector<double>& velocities) {
+  ArmResult follow(const std::vector<double>& positions, const std::vector<double>& velocities,
+                   const std::vector<double>& accelerations) {
     if (!connected_) return notConnected();
     if (refuseAfter_.due(uint64_t(setpoints_)))
       return ArmResult::failure(ArmResult::Code::Refused,
@@ -135,9 +138,12 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     if (JointLimitCheck c = checkJointValues(velocities, q_.size()); !c.ok())
       return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
                                 "setpoint velocities: " + describe(c));
+    if (JointLimitCheck c = checkJointValues(accelerations, q_.size()); !c.ok())
+      return ArmResult::failure(ArmResult::Code::InvalidSetpoint,
+                                "setpoint accelerations: " + describe(c));
     ++setpoints_;
     advanceTo(clock().now());
-    command(positions, velocities);
+    command(positions, velocities, accelerations);
     status_ = ArmStatusCode::Moving;
     return ArmResult::success();
   }
@@ -158,8 +164,9 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
  private:
   // As a drive's quick stop does: every joint decelerates at a constant rate to rest, all
   // within the same time, which the joint with the longest stop sets (so none is above its
-  // acceleration limit). The reference from (q, v) to (q + v T / 2, 0) over T is then a linear
-  // velocity ramp from the arm's own state: it does not overshoot or come back.
+  // acceleration limit). The reference from (q, v) to (q + v T / 2, 0) over T, decelerating at
+  // v / T throughout, is then a linear velocity ramp from the arm's own state: it does not
+  // overshoot or come back.
   void brake() {
     advanceTo(clock().now());
     double stopTime = 1e-3;
@@ -170,6 +177,7 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
           std::clamp(q_[j] + 0.5 * v_[j] * stopTime, arm_.limits.lower[j], arm_.limits.upper[j]);
       fromPos_[j] = q_[j];
       fromVel_[j] = v_[j];
+      fromAcc_[j] = targetAcceleration_[j] = -v_[j] / stopTime;
       targetVelocity_[j] = 0.0;
     }
     from_ = last_;
@@ -197,23 +205,20 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     return ArmResult::failure(ArmResult::Code::NotConnected, "simulated arm is not connected");
   }
 
-  // The reference of each joint: a cubic Hermite segment from where the reference was when the
-  // setpoint came (position and velocity) to the setpoint, due one setpoint interval later.
-  // Past its end it goes on at the setpoint's velocity for one more interval (a drive
-  // bridging one missing setpoint), then holds still.
-  void reference(size_t j, Time t, double& r, double& rd) const {
+  // The reference of each joint: a quintic from where the reference was when the setpoint came
+  // (position, velocity, acceleration) to the setpoint, due one setpoint interval later. Past
+  // its end it goes on at the setpoint's velocity for one more interval (a drive bridging one
+  // missing setpoint), then holds still.
+  trajectory::JointSample reference(size_t j, Time t) const {
     const double span = toSeconds(due_ - from_);
     const double s = span > 0 ? toSeconds(t - from_) / span : 1.0;
-    const double p0 = fromPos_[j], v0 = fromVel_[j], p1 = target_[j], v1 = targetVelocity_[j];
+    const double p1 = target_[j], v1 = targetVelocity_[j];
     if (s >= 1.0) {
       const double past = std::min(toSeconds(t - due_), span);
-      r = p1 + v1 * past;
-      rd = toSeconds(t - due_) < span ? v1 : 0.0;
-      return;
+      return {p1 + v1 * past, toSeconds(t - due_) < span ? v1 : 0.0, 0.0};
     }
-    const trajectory::JointSample q = trajectory::hermite(p0, v0, p1, v1, span, s);
-    r = q.position;
-    rd = q.velocity;
+    return trajectory::quinticHermite(fromPos_[j], fromVel_[j], fromAcc_[j], p1, v1,
+                                      targetAcceleration_[j], span, s);
   }
 
   // Integrates the joint model from the last update to `now` in steps of at most 1 ms: each
@@ -231,9 +236,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
       t += fromSeconds(dt);
       for (size_t j = 0; j < q_.size(); ++j) {
         const double amax = arm_.limits.maxAcceleration[j], vmax = arm_.limits.maxVelocity[j];
-        double r = 0, rd = 0;
-        reference(j, t, r, rd);
-        const double wanted = rd + gain_() * (r - q_[j]);
+        const trajectory::JointSample ref = reference(j, t);
+        const double wanted = ref.velocity + gain_() * (ref.position - q_[j]);
         const double a = std::clamp((wanted - v_[j]) / dt, -amax, amax);
         const double v = std::clamp(v_[j] + a * dt, -vmax, vmax);
         q_[j] =
@@ -243,20 +247,28 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     }
   }
 
-  // A new setpoint: the reference goes on from where it is now (continuous in position and
-  // velocity, however early or late the setpoint comes) and reaches it one interval from now.
-  void command(const std::vector<double>& positions, const std::vector<double>& velocities) {
+  // A new setpoint: the reference goes on from where it is now (continuous in position, velocity
+  // and acceleration, however early or late the setpoint comes) and reaches it one interval from
+  // now.
+  void command(const std::vector<double>& positions, const std::vector<double>& velocities,
+               const std::vector<double>& accelerations) {
     // The stream's period, averaged: a setpoint that comes early or late (a loaded machine, a
     // network) moves one arrival, not the period the drive interpolates over.
     const double since = toSeconds(last_ - lastSetpoint_);
     if (since >= 0.0005 && since <= 0.2)
       interval_ += 0.2 * (since - interval_);  // else the first one, or after a pause
     const double interval = interval_;
-    for (size_t j = 0; j < q_.size(); ++j) reference(j, last_, fromPos_[j], fromVel_[j]);
+    for (size_t j = 0; j < q_.size(); ++j) {
+      const trajectory::JointSample now = reference(j, last_);
+      fromPos_[j] = now.position;
+      fromVel_[j] = now.velocity;
+      fromAcc_[j] = now.acceleration;
+    }
     lastSetpoint_ = from_ = last_;
     due_ = last_ + fromSeconds(interval);
     target_ = positions;
     targetVelocity_ = velocities;
+    targetAcceleration_ = accelerations;
   }
 
   VProperty<std::vector<double>> initial_{
@@ -293,7 +305,8 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
   std::vector<double> frozenAt_;
 
   ArmDescription arm_;
-  std::vector<double> q_, v_, target_, targetVelocity_, fromPos_, fromVel_;
+  std::vector<double> q_, v_, target_, targetVelocity_, targetAcceleration_, fromPos_, fromVel_,
+      fromAcc_;
   Time last_{0}, lastSetpoint_{0}, due_{0}, from_{0};
   double interval_ = 0.01;  // s, the setpoint stream's period as measured
   bool connected_ = false;

@@ -47,11 +47,14 @@ class ArmInterface : public Functionality {
   // StartTolerance of the measured joints). A path-running arm starts it here.
   virtual ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& checked) = 0;
   // This period's checked setpoint: where the arm must be one period from now, with
-  // `velocities` (rad/s) as feed-forward. A setpoint-following arm moves to it; a path-running
-  // arm refuses a setpoint it would not reach (e.g. one outside the limits) and otherwise only
-  // watches. A later setpoint replaces it.
+  // `velocities` (rad/s) and `accelerations` (rad/s^2) there as feed-forward (an arm takes what
+  // its drives take: the P-Rob 3's move_joint takes positions only, with one speed and one
+  // acceleration limit). A setpoint-following arm moves to it; a path-running arm refuses a
+  // setpoint it would not reach (e.g. one outside the limits) and otherwise only watches. A later
+  // setpoint replaces it.
   virtual ArmResult sendJointSetpoint(const std::vector<double>& positions,
-                                      const std::vector<double>& velocities) = 0;
+                                      const std::vector<double>& velocities,
+                                      const std::vector<double>& accelerations) = 0;
   // Brings the arm to rest where it is, within its limits. Stays connected.
   virtual ArmResult stop() = 0;
   // What the arm last said about itself: the driver names it in its fault reports and

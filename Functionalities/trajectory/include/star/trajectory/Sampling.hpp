@@ -29,6 +29,22 @@ inline JointSample hermite(double p0, double v0, double p1, double v1, double sp
           ((12 * s - 6) / span * (p0 - p1) + (6 * s - 4) * v0 + (6 * s - 2) * v1) / span};
 }
 
+// The quintic from (p0, v0, a0) to (p1, v1, a1) over `span` s (> 0), at the fraction s in [0, 1]
+// of it: what a drive that takes acceleration setpoints as well interpolates between two, so
+// that its acceleration is continuous too (a cubic's steps at every setpoint).
+inline JointSample quinticHermite(double p0, double v0, double a0, double p1, double v1, double a1,
+                                  double span, double s) {
+  const double T = span, d = p1 - p0;
+  const double c3 = (20 * d - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T * T * T);
+  const double c4 =
+      (-30 * d + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) / (2 * T * T * T * T);
+  const double c5 = (12 * d - 6 * (v1 + v0) * T + (a1 - a0) * T * T) / (2 * T * T * T * T * T);
+  const double t = s * T;
+  return {p0 + t * (v0 + t * (0.5 * a0 + t * (c3 + t * (c4 + t * c5)))),
+          v0 + t * (a0 + t * (3 * c3 + t * (4 * c4 + t * 5 * c5))),
+          a0 + t * (6 * c3 + t * (12 * c4 + t * 20 * c5))};
+}
+
 // Samples one trajectory at times that do not decrease (a control loop's), finding each time's
 // segment from the last one's rather than from the start: constant time per sample, and no
 // allocation once the output vectors have the joint count.
