@@ -4,8 +4,6 @@ add_library(star_framework SHARED
   src/Activity.cpp
   src/Clock.cpp
   src/Component.cpp
-  src/Config.cpp
-  src/Configurator.cpp
   src/Deployment.cpp
   src/Logging.cpp
   src/PluginLoader.cpp
@@ -15,9 +13,14 @@ add_library(star_framework SHARED
   src/SearchPath.cpp
   src/Topic.cpp
   src/TopicTypeName.cpp
-  src/XmlFile.cpp)
+  src/XmlFile.cpp
+  # The configuration engine: cfg files read, laid over each other, applied to a component.
+  src/config/ConfigFiles.cpp
+  src/config/ConfigMerge.cpp
+  src/config/ConfigParser.cpp
+  src/config/Configurator.cpp)
 target_include_directories(star_framework PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(star_framework
   PUBLIC PkgConfig::SPDLOG Threads::Threads nlohmann_json::nlohmann_json tl::expected
   PRIVATE PkgConfig::TINYXML2 ${CMAKE_DL_LIBS})

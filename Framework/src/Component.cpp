@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "Configurator.hpp"
+#include "config/Configurator.hpp"
 
 namespace star {
 

@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ConfigXml.hpp"
+#include "config/ConfigXml.hpp"
 
 namespace star {
 

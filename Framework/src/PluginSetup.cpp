@@ -2,7 +2,7 @@
 
 #include <exception>
 
-#include "Configurator.hpp"
+#include "config/Configurator.hpp"
 
 namespace star::detail {
 

@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "ConfigXml.hpp"
+#include "config/ConfigXml.hpp"
 
 namespace star {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "Configurator.hpp"
+#include "config/Configurator.hpp"
 #include "TestSupport.hpp"
 #include "plugins/Greeter.hpp"
 

@@ -31,26 +31,6 @@ bool inputsChanged(const FunctionalitySlot& slot) {
   return false;
 }
 
-VariantActivity* findActivity(const std::vector<VariantActivity*>& activities,
-                              const std::string& name) {
-  for (VariantActivity* a : activities)
-    if (a->name() == name) return a;
-  return nullptr;
-}
-
-const ActivityEntry* findEntry(const ComponentConfig& cfg, const std::string& activity) {
-  for (const ActivityEntry& ae : cfg.activities)
-    if (ae.name == activity) return &ae;
-  return nullptr;
-}
-
-std::vector<PropertyEntry> merged(const std::vector<PropertyEntry>& entries) {
-  std::vector<PropertyEntry> out;
-  for (const PropertyEntry& p : entries) upsertProperty(out, p);
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  return out;
-}
-
 bool sameValues(const std::vector<PropertyEntry>& a, const std::vector<PropertyEntry>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
     return x.name == y.name && x.value == y.value;
@@ -121,77 +101,6 @@ Status checkCfgName(const ComponentConfig& cfg, const std::string& component) {
                          "', but it is deployed as '" + component + "'");
 }
 
-Expected<ComponentConfig> withOverrides(const ComponentConfig& cfgIn,
-                                        const std::vector<Override>& overrides,
-                                        const std::string& component,
-                                        const std::vector<VariantActivity*>& activities) {
-  ComponentConfig cfg = cfgIn;
-  for (const Override& o : overrides) {
-    if (o.component != component) continue;
-    const Source src{"--set " + o.text, 0};
-    if (o.path.size() == 1) {
-      upsertProperty(cfg.properties, PropertyEntry{o.path[0], o.value, src});
-      continue;
-    }
-    const std::string& owner = o.path[0];
-    if (findActivity(activities, owner)) {
-      auto it = std::find_if(cfg.activities.begin(), cfg.activities.end(),
-                             [&](const ActivityEntry& a) { return a.name == owner; });
-      if (it == cfg.activities.end()) {
-        cfg.activities.push_back(ActivityEntry{owner, src, {}, {}, {}, {}});
-        it = cfg.activities.end() - 1;
-      }
-      upsertProperty(it->properties, PropertyEntry{o.path[1], o.value, src});
-      continue;
-    }
-    bool isSlot = false;
-    for (VariantActivity* a : activities) isSlot = isSlot || a->findFunctionality(owner);
-    if (!isSlot) {
-      std::string known;
-      for (VariantActivity* a : activities) {
-        known += (known.empty() ? "" : ", ") + a->name();
-        for (FunctionalitySlot* f : a->functionalities()) known += ", " + f->name();
-      }
-      return Status::Failure(src.text() + ": component '" + component +
-                             "' has no activity or functionality '" + owner +
-                             "' (it has: " + known + ")");
-    }
-    auto it = std::find_if(cfg.functionalities.begin(), cfg.functionalities.end(),
-                           [&](const FunctionalityEntry& f) { return f.name == owner; });
-    if (it == cfg.functionalities.end()) {
-      cfg.functionalities.push_back(FunctionalityEntry{owner, "", src, {}});
-      it = cfg.functionalities.end() - 1;
-    }
-    upsertProperty(it->properties, PropertyEntry{o.path[1], o.value, src});
-  }
-  return cfg;
-}
-
-SlotConfig slotConfig(const ComponentConfig& cfg, const VariantActivity& a,
-                      const FunctionalitySlot& slot) {
-  SlotConfig out{
-      slot.defaultPlugin(), Source{cfg.source.file + " (default of " + a.path() + ")", 0}, {}};
-  for (const ActivityEntry& ae : cfg.activities)
-    if (ae.name == a.name())
-      for (const FunctionalityEntry& fe : ae.functionalities)
-        if (fe.name == slot.name()) out.entries.push_back(&fe);
-  for (const FunctionalityEntry& fe : cfg.functionalities)
-    if (fe.name == slot.name()) out.entries.push_back(&fe);
-  for (const FunctionalityEntry* fe : out.entries)
-    if (!fe->plugin.empty()) {
-      out.plugin = fe->plugin;
-      out.pluginSource = fe->source;
-    }
-  return out;
-}
-
-std::vector<PropertyEntry> mergedProperties(const std::vector<const FunctionalityEntry*>& entries) {
-  std::vector<PropertyEntry> all;
-  for (const FunctionalityEntry* fe : entries)
-    all.insert(all.end(), fe->properties.begin(), fe->properties.end());
-  return merged(all);
-}
-
 ReloadPlan planReload(const ComponentConfig& applied, const ComponentConfig& next,
                       const std::string& component, const std::vector<VariantActivity*>& activities,
                       const std::function<bool(const std::string&)>& swappable) {
@@ -215,15 +124,15 @@ ReloadPlan planReload(const ComponentConfig& applied, const ComponentConfig& nex
           FunctionalityEntry{slot->name(), after.plugin, after.pluginSource, std::move(props)}});
     }
   }
-  if (!sameValues(merged(applied.properties), merged(next.properties)))
+  if (!sameValues(mergedByName(applied.properties), mergedByName(next.properties)))
     plan.needRestart.push_back(component + ": component properties");
   for (VariantActivity* a : activities) {
     const ActivityEntry none{};
-    const ActivityEntry* was = findEntry(applied, a->name());
-    const ActivityEntry* is = findEntry(next, a->name());
+    const ActivityEntry* was = findActivityEntry(applied, a->name());
+    const ActivityEntry* is = findActivityEntry(next, a->name());
     const ActivityEntry& w = was ? *was : none;
     const ActivityEntry& i = is ? *is : none;
-    if (!sameValues(merged(w.properties), merged(i.properties)))
+    if (!sameValues(mergedByName(w.properties), mergedByName(i.properties)))
       plan.needRestart.push_back(a->path() + ": properties");
     if (!samePorts(w.publishers, i.publishers) || !samePorts(w.subscribers, i.subscribers))
       plan.needRestart.push_back(a->path() + ": ports");
@@ -234,11 +143,11 @@ ReloadPlan planReload(const ComponentConfig& applied, const ComponentConfig& nex
 void recordReload(ComponentConfig& applied, const ComponentConfig& next) {
   applied.functionalities = next.functionalities;
   for (ActivityEntry& ae : applied.activities) {
-    const ActivityEntry* is = findEntry(next, ae.name);
+    const ActivityEntry* is = findActivityEntry(next, ae.name);
     ae.functionalities = is ? is->functionalities : std::vector<FunctionalityEntry>{};
   }
   for (const ActivityEntry& ae : next.activities)
-    if (!findEntry(applied, ae.name))
+    if (!findActivityEntry(applied, ae.name))
       applied.activities.push_back(
           ActivityEntry{ae.name, ae.source, {}, {}, {}, ae.functionalities});
 }
@@ -317,7 +226,7 @@ Status Configurator::applyEntries(const ComponentConfig& cfg) {
                                fe.name + "'");
   }
   for (VariantActivity* a : activities) {
-    const ActivityEntry* entry = findEntry(cfg, a->name());
+    const ActivityEntry* entry = findActivityEntry(cfg, a->name());
     const Source& where = entry ? entry->source : cfg.source;
     if (Status s = checkRequired(a->properties(), "activity '" + a->path() + "'", where); !s)
       return s;
@@ -459,3 +368,22 @@ Status Configurator::reload(
 }
 
 }  // namespace star::detail
+
+namespace star {
+
+Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entries,
+                       const std::string& owner) {
+  for (const PropertyEntry& e : entries) {
+    PropertyBase* p = set.find(e.name);
+    if (!p)
+      return Status::Failure(e.source.text() + ": unknown property '" + e.name + "' of " + owner +
+                             " (known: " + set.names() + ")");
+    if (Status s = p->setFromText(e.value); !s)
+      return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
+                             p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
+                             "): " + s.message());
+  }
+  return Status::Ok();
+}
+
+}  // namespace star

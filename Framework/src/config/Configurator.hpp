@@ -1,14 +1,16 @@
 #pragma once
-// The configuration engine of a component, inside the framework: it turns a cfg (with the
-// --set overrides) into property values, port bindings, functionality objects and connected
-// ports, undoes that, and works out what a reload changes. StarComponent keeps the lifecycle
-// and calls it; the functions that compute without touching a component's state are free so
-// that they can be tested without threads.
+// The configuration engine of a component, inside the framework (this folder: the parser of
+// cfg files, ConfigMerge for laying one cfg over another, ConfigFiles for finding them): it
+// turns a cfg (with the --set overrides) into property values, port bindings, functionality objects
+// and connected ports, undoes that, and works out what a reload changes. StarComponent keeps the
+// lifecycle and calls it; the functions that compute without touching a component's state are free
+// so that they can be tested without threads.
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "ConfigMerge.hpp"
 #include "star/Activity.hpp"
 #include "star/Config.hpp"
 
@@ -32,31 +34,6 @@ Status checkRequired(const PropertySet& set, const std::string& owner, const Sou
 
 // The cfg is for the component deployed as `component`.
 Status checkCfgName(const ComponentConfig& cfg, const std::string& component);
-
-// The --set overrides of `component` laid over `cfg` as entries of their own (their source
-// is "--set TEXT"), so that they pass exactly the checks of a file's entries.
-// Component.Name.Property goes to activity Name if there is one, else to the component-level
-// entry of functionality Name (which reaches that slot in every activity); anything else is an
-// error naming what the component has.
-Expected<ComponentConfig> withOverrides(const ComponentConfig& cfg,
-                                        const std::vector<Override>& overrides,
-                                        const std::string& component,
-                                        const std::vector<VariantActivity*>& activities);
-
-// What the cfg says for one activity's slot: the plugin, where that was said, and the entries
-// whose properties apply, in order: the activity's own first, then component-level ones, which
-// hold the --set overrides and so must come last. The plugin is the last one named, else the
-// code's default.
-struct SlotConfig {
-  std::string plugin;
-  Source pluginSource;
-  std::vector<const FunctionalityEntry*> entries;
-};
-SlotConfig slotConfig(const ComponentConfig& cfg, const VariantActivity& activity,
-                      const FunctionalitySlot& slot);
-
-// The properties a list of entries ends up setting, by name (later entries win), sorted.
-std::vector<PropertyEntry> mergedProperties(const std::vector<const FunctionalityEntry*>& entries);
 
 // What a reload from `applied` (what configure applied) to `next` does. A functionality whose
 // plugin, merged properties or input files changed is swapped, unless `swappable` says no for

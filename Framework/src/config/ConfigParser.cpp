@@ -1,14 +1,10 @@
+// Reading cfg files and plugin cfg files into entries that say where each value came from.
 #include "star/Config.hpp"
 
-#include <sys/stat.h>
 #include <tinyxml2.h>
 
-#include <algorithm>
-#include <filesystem>
-#include <sstream>
-
+#include "ConfigMerge.hpp"
 #include "ConfigXml.hpp"
-#include "SearchPath.hpp"
 #include "star/Property.hpp"
 
 namespace star {
@@ -97,7 +93,7 @@ struct Parser {
       }
       std::vector<PropertyEntry> own;
       if (Status s = properties(f, own); !s) return s;
-      for (PropertyEntry& p : own) upsertProperty(e.properties, std::move(p));
+      detail::mergeProperties(e.properties, own);
       out.push_back(std::move(e));
     }
     return Status::Ok();
@@ -202,154 +198,9 @@ Expected<ComponentConfig> parseComponentConfigText(const std::string& xml,
   return Parser{nameForErrors}.document(doc);
 }
 
-void upsertProperty(std::vector<PropertyEntry>& list, PropertyEntry entry) {
-  for (PropertyEntry& existing : list)
-    if (existing.name == entry.name) {
-      existing = std::move(entry);
-      return;
-    }
-  list.push_back(std::move(entry));
-}
-
 Expected<ComponentConfig> detail::parseComponentElement(const tinyxml2::XMLElement& element,
                                                         const std::string& file) {
   return Parser{file}.component(element);
-}
-
-namespace {
-
-template <class Entry>
-Entry* findByName(std::vector<Entry>& entries, const std::string& name) {
-  for (Entry& e : entries)
-    if (e.name == name) return &e;
-  return nullptr;
-}
-
-void mergeProperties(std::vector<PropertyEntry>& base, const std::vector<PropertyEntry>& layer) {
-  for (const PropertyEntry& p : layer) upsertProperty(base, p);
-}
-
-void mergeFunctionalities(std::vector<FunctionalityEntry>& base,
-                          const std::vector<FunctionalityEntry>& layer) {
-  for (const FunctionalityEntry& f : layer) {
-    FunctionalityEntry* b = findByName(base, f.name);
-    if (!b)
-      base.push_back(f);
-    else if (!f.plugin.empty())
-      *b = f;  // another plugin: the old one's properties would not fit it
-    else
-      mergeProperties(b->properties, f.properties);
-  }
-}
-
-void mergePorts(std::vector<PortEntry>& base, const std::vector<PortEntry>& layer) {
-  for (const PortEntry& p : layer) {
-    PortEntry* b = findByName(base, p.name);
-    if (!b) {
-      base.push_back(p);
-      continue;
-    }
-    for (auto field :
-         {&PortEntry::topic, &PortEntry::transport, &PortEntry::semantics, &PortEntry::initial})
-      if (!(p.*field).empty()) b->*field = p.*field;
-    b->source = p.source;
-  }
-}
-
-}  // namespace
-
-void mergeConfig(ComponentConfig& base, const ComponentConfig& layer) {
-  mergeProperties(base.properties, layer.properties);
-  mergeFunctionalities(base.functionalities, layer.functionalities);
-  for (const ActivityEntry& a : layer.activities) {
-    ActivityEntry* b = findByName(base.activities, a.name);
-    if (!b) {
-      base.activities.push_back(a);
-      continue;
-    }
-    mergeProperties(b->properties, a.properties);
-    mergePorts(b->publishers, a.publishers);
-    mergePorts(b->subscribers, a.subscribers);
-    mergeFunctionalities(b->functionalities, a.functionalities);
-  }
-}
-
-Expected<Override> parseOverride(const std::string& text) {
-  const size_t eq = text.find('=');
-  const std::string bad = "--set '" + text + "': ";
-  if (eq == std::string::npos) return Status::Failure(bad + "expected Component.Property=VALUE");
-  Override o;
-  o.text = text;
-  o.value = text.substr(eq + 1);
-  std::stringstream ss(text.substr(0, eq));
-  std::string part;
-  std::vector<std::string> parts;
-  while (std::getline(ss, part, '.')) {
-    if (part.empty()) return Status::Failure(bad + "empty name in the property path");
-    parts.push_back(part);
-  }
-  if (parts.size() < 2 || parts.size() > 3)
-    return Status::Failure(bad +
-                           "expected Component.Property or Component.Activity.Property "
-                           "(or Component.Functionality.Property)");
-  o.component = parts[0];
-  o.path.assign(parts.begin() + 1, parts.end());
-  return o;
-}
-
-Status applyProperties(PropertySet& set, const std::vector<PropertyEntry>& entries,
-                       const std::string& owner) {
-  for (const PropertyEntry& e : entries) {
-    PropertyBase* p = set.find(e.name);
-    if (!p)
-      return Status::Failure(e.source.text() + ": unknown property '" + e.name + "' of " + owner +
-                             " (known: " + set.names() + ")");
-    if (Status s = p->setFromText(e.value); !s)
-      return Status::Failure(e.source.text() + ": property '" + e.name + "' of " + owner + " (" +
-                             p->typeName() + (p->unit().empty() ? "" : ", " + p->unit()) +
-                             "): " + s.message());
-  }
-  return Status::Ok();
-}
-
-std::vector<std::string> foldersAround(const std::string& file) {
-  const std::string dir = file.substr(0, file.find_last_of('/') + 1);
-  return {dir.empty() ? "." : dir, dir + ".."};
-}
-
-Expected<std::string> findConfigFile(const std::string& name,
-                                     const std::vector<std::string>& extraDirs) {
-  // Only a regular file counts: a folder of the same name is not a cfg file.
-  auto isFile = [](const std::string& p) {
-    struct stat st {};
-    return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-  };
-  struct stat st {};
-  if (!name.empty() && name[0] == '/') {
-    if (isFile(name)) return name;
-    if (stat(name.c_str(), &st) == 0)
-      return Status::Failure("'" + name + "' is not a file (" + fileTypeName(st.st_mode) +
-                             ", not a regular file)");
-    return Status::Failure("file '" + name + "' does not exist");
-  }
-  // The working directory first, as a shell would, then STAR_CFG_PATH, then the folders
-  // around the file that names this one.
-  if (isFile(name)) return name;
-  std::error_code noCwd;
-  const std::filesystem::path cwd = std::filesystem::current_path(noCwd);
-  std::string searched =
-      noCwd ? name + " (in the working directory)" : detail::joinPath(cwd.string(), name);
-  const std::vector<std::string> cfgPath = detail::searchPathFromEnvironment("STAR_CFG_PATH");
-  std::vector<std::string> dirs = cfgPath;
-  dirs.insert(dirs.end(), extraDirs.begin(), extraDirs.end());
-  for (const std::string& d : dirs) {
-    const std::string p = detail::joinPath(d, name);
-    searched += ", " + p;
-    if (isFile(p)) return p;
-  }
-  return Status::Failure("file '" + name + "' not found (searched " + searched +
-                         (cfgPath.empty() ? "; STAR_CFG_PATH is empty: source env-star.sh" : "") +
-                         ")");
 }
 
 }  // namespace star
