@@ -1,19 +1,21 @@
 #include "star/trajectory/PathBrake.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 namespace star::trajectory {
 
 namespace {
-// Halvings of the family's fraction: the brake found is within 2^-kBisections of the fastest.
+// The rate's deceleration A (1/s^2) is searched by bisection of its logarithm, within 2^-20 of
+// its range, for each ratio A / J (s) of the rate's deceleration to its jerk: a stop where the
+// trajectory already brakes hard wants a gentle, long ramp of the rate (large ratios), one right
+// after a start, where the joints barely move but accelerate, a quick drop (small ratios).
 constexpr int kBisections = 20;
-// Below this a joint's rate along the path counts as still: it bounds nothing.
-constexpr double kStill = 1e-9;
-// The rate's deceleration and jerk when no joint bounds them (every joint still where the brake
-// starts): a brake well inside one period, which the sampled check then judges like any other.
-constexpr double kUnbounded = 1e6;
+constexpr std::array<double, 6> kRatios = {0.3, 0.1, 0.03, 0.01, 0.003, 0.001};
+constexpr double kMostDeceleration = 1e4;  // 1/s^2: the rate falls to 0 in about 10 ms
+constexpr double kInfinite = std::numeric_limits<double>::infinity();
 }  // namespace
 
 const char* toString(BrakeStatus s) {
@@ -45,40 +47,98 @@ BrakeResult PathBrake::plan(const manipulation_msgs::JointTrajectory& trajectory
   reserve(n);
   from_ = std::isfinite(from) ? std::max(from, 0.0) : 0.0;
   trajectoryEnd_ = trajectory.duration();
-  // Where the brake starts, Q' bounds the rate's change: q'' gets Q' dr, q''' gets Q' d2r.
-  sampler_.restart();
-  sampler_.sample(trajectory, from_, q_, qd_, qdd_);
-  full_ = {1.0, kUnbounded, kUnbounded};
-  for (size_t j = 0; j < n; ++j) {
-    const double rate = std::fabs(qd_[j]);
-    if (rate < kStill) continue;
-    full_.acceleration = std::min(full_.acceleration, scale * limits.maxAcceleration[j] / rate);
-    if (!limits.maxJerk.empty())
-      full_.jerk = std::min(full_.jerk, scale * limits.maxJerk[j] / rate);
+  if (planOnSegment(trajectory, lastAcceleration, limits, scale) &&
+      withinLimits(trajectory, lastAcceleration, limits, scale, period)) {
+    sampler_.restart();
+    return {};
   }
-  double feasible = 1, infeasible = 1;
-  if (!makeRate(1.0) || !withinLimits(trajectory, lastAcceleration, limits, scale, period))
-    feasible = 0;
-  for (int i = 0; feasible < infeasible && i < kBisections; ++i) {
-    const double mid = 0.5 * (feasible + infeasible);
-    if (makeRate(mid) && withinLimits(trajectory, lastAcceleration, limits, scale, period))
-      feasible = mid;
-    else
-      infeasible = mid;
+  onSegment_ = false;
+  auto feasible = [&](double deceleration, double ratio) {
+    return makeRate(deceleration, ratio) &&
+           withinLimits(trajectory, lastAcceleration, limits, scale, period);
+  };
+  // Curved paths (lines): the candidates are running out (the trajectory's own end), and per ratio
+  // the hardest feasible brake; the shortest wins. A brake slower than running out is no candidate,
+  // which bounds the search from below.
+  double best = feasible(0.0, 0.0) ? duration_ : kInfinite;
+  double bestDeceleration = 0, bestRatio = 0;
+  const double left = trajectoryEnd_ - from_;
+  const double gentlest = std::log(std::max(1.0 / std::max(left, period), 1e-3));
+  for (double ratio : kRatios) {
+    double lo = gentlest, hi = std::log(kMostDeceleration);
+    if (!feasible(std::exp(lo), ratio)) continue;
+    if (feasible(std::exp(hi), ratio)) lo = hi;
+    for (int i = 0; i < kBisections && hi - lo > 1e-6; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (feasible(std::exp(mid), ratio) ? lo : hi) = mid;
+    }
+    if (makeRate(std::exp(lo), ratio) && duration_ < best) {
+      best = duration_;
+      bestDeceleration = std::exp(lo);
+      bestRatio = ratio;
+    }
   }
-  if (feasible == 0 || !makeRate(feasible))
+  if (best == kInfinite)
     return {BrakeStatus::NoBrake, "no brake along the path keeps within the limits"};
+  makeRate(bestDeceleration, bestRatio);
   sampler_.restart();  // for the caller's sample() calls, from the brake's start
   return {};
 }
 
-// The rate's stop at `fraction` of full_; duration_ up to where the arm is at rest: the rate's
+// A trajectory on one straight joint-space segment (a JOINT motion: every point on the line
+// from the first to the last) brakes as its segment parameter's own jerk-limited stop, within the
+// tightest joint's limits over its share of the segment: the fastest stop on it there is.
+bool PathBrake::planOnSegment(const manipulation_msgs::JointTrajectory& trajectory,
+                              const std::vector<double>& lastAcceleration,
+                              const JointLimits& limits, double scale) {
+  const auto& first = trajectory.points.front().positions;
+  const auto& last = trajectory.points.back().positions;
+  const size_t n = first.size();
+  size_t far = 0;
+  for (size_t j = 1; j < n; ++j)
+    if (std::fabs(last[j] - first[j]) > std::fabs(last[far] - first[far])) far = j;
+  const double d = last[far] - first[far];
+  if (std::fabs(d) < 1e-9 || limits.maxJerk.empty()) return false;
+  for (const auto& p : trajectory.points) {
+    const double f = (p.positions[far] - first[far]) / d;
+    for (size_t j = 0; j < n; ++j)
+      if (std::fabs(p.positions[j] - first[j] - f * (last[j] - first[j])) > 1e-9) return false;
+  }
+  // A hair inside `scale`, so that the sampled check's rounding cannot refuse the limits' edge.
+  scale *= 1 - 1e-9;
+  AxisLimits path{kInfinite, kInfinite, kInfinite};
+  for (size_t j = 0; j < n; ++j) {
+    const double share = std::fabs((last[j] - first[j]) / d);
+    if (share < 1e-12) continue;
+    path.velocity = std::min(path.velocity, scale * limits.maxVelocity[j] / share);
+    path.acceleration = std::min(path.acceleration, scale * limits.maxAcceleration[j] / share);
+    path.jerk = std::min(path.jerk, scale * limits.maxJerk[j] / share);
+  }
+  // In the far joint's units along the segment (its position, rate and acceleration).
+  sampler_.restart();
+  sampler_.sample(trajectory, from_, q_, qd_, qdd_);
+  segmentFrom_ = q_[far];
+  segmentUnit_ = far;
+  const double acceleration =
+      std::clamp(lastAcceleration[far], -path.acceleration, path.acceleration);
+  onSegment_ = JerkLimitedProfile::stopFrom(qd_[far], acceleration, path, rate_).ok();
+  if (onSegment_) duration_ = rate_.duration();
+  return onSegment_;
+}
+
+// The rate's stop with `deceleration` and deceleration / ratio as its jerk (deceleration 0: no
+// brake, the trajectory runs out at rate 1); duration_ up to where the arm is at rest: the rate's
 // end, or the trajectory's if the path runs out first.
-bool PathBrake::makeRate(double fraction) {
-  const AxisLimits l{1.0, fraction * full_.acceleration, fraction * full_.jerk};
+bool PathBrake::makeRate(double deceleration, double ratio) {
+  const double left = trajectoryEnd_ - from_;
+  runOut_ = deceleration == 0.0;
+  if (runOut_ || left <= 0) {
+    duration_ = std::max(left, 0.0);
+    return true;
+  }
+  const AxisLimits l{1.0, deceleration, deceleration / ratio};
   if (!JerkLimitedProfile::stopFrom(1.0, 0.0, l, rate_).ok()) return false;
   duration_ = rate_.duration();
-  const double left = trajectoryEnd_ - from_;
   if (rate_.finalPosition() <= left) return true;
   // The trajectory time covered never decreases with brake time: bisect for where it is `left`.
   double lo = 0, hi = duration_;
@@ -122,7 +182,9 @@ bool PathBrake::withinLimits(const manipulation_msgs::JointTrajectory& trajector
 void PathBrake::sample(const manipulation_msgs::JointTrajectory& trajectory, double t,
                        std::vector<double>& positions, std::vector<double>& velocities,
                        std::vector<double>& accelerations) {
-  const AxisState r = rate_.at(std::clamp(t, 0.0, duration_));
+  const double clamped = std::clamp(t, 0.0, duration_);
+  if (onSegment_) return sampleOnSegment(trajectory, clamped, positions, velocities, accelerations);
+  const AxisState r = runOut_ ? AxisState{clamped, 1.0, 0.0, 0.0} : rate_.at(clamped);
   const double tau = std::min(from_ + r.position, trajectoryEnd_);
   sampler_.sample(trajectory, tau, positions, velocities, accelerations);
   const bool atRest = t >= duration_;
@@ -130,6 +192,27 @@ void PathBrake::sample(const manipulation_msgs::JointTrajectory& trajectory, dou
     accelerations[j] =
         atRest ? 0.0 : accelerations[j] * r.velocity * r.velocity + velocities[j] * r.acceleration;
     velocities[j] = atRest ? 0.0 : velocities[j] * r.velocity;
+  }
+}
+
+void PathBrake::sampleOnSegment(const manipulation_msgs::JointTrajectory& trajectory, double t,
+                                std::vector<double>& positions, std::vector<double>& velocities,
+                                std::vector<double>& accelerations) const {
+  const auto& first = trajectory.points.front().positions;
+  const auto& last = trajectory.points.back().positions;
+  const size_t n = first.size(), far = segmentUnit_;
+  positions.resize(n);
+  velocities.resize(n);
+  accelerations.resize(n);
+  const AxisState a = rate_.at(t);
+  const double d = last[far] - first[far];
+  const double along = std::clamp((segmentFrom_ + a.position - first[far]) / d, 0.0, 1.0);
+  const bool atRest = t >= duration_;
+  for (size_t j = 0; j < n; ++j) {
+    const double share = (last[j] - first[j]) / d;
+    positions[j] = first[j] + along * (last[j] - first[j]);
+    velocities[j] = atRest ? 0.0 : a.velocity * share;
+    accelerations[j] = atRest ? 0.0 : a.acceleration * share;
   }
 }
 

@@ -6,10 +6,14 @@
 // trajectory's time tau(t), rate r = dtau/dt and its change dr = dr/dt:
 //   q(t) = Q(tau),  q'(t) = Q'(tau) r,  q''(t) = Q''(tau) r^2 + Q'(tau) dr,
 // where Q is the trajectory as TrajectorySampler samples it. The brake is the fastest of a
-// one-parameter family (the rate's deceleration and jerk scaled together, found by bisection)
-// whose samples, one every period from where the last setpoint was, keep every joint within its
-// velocity, acceleration and jerk limits; a trajectory that ends sooner than that brake would
-// simply runs to its end (its own stop). Value types in, a named result out.
+// family (the rate's stop profiles, by their deceleration, found by bisection, and six ratios of
+// deceleration to jerk) whose samples, one every period from where the last setpoint was, keep
+// every joint within its velocity, acceleration and jerk limits; a trajectory that would end
+// sooner than any such brake simply runs to its end (its own stop). That is not the
+// time-optimal stop along a curved path (a time-optimal path parameterisation problem), and
+// right after a start, where the joints accelerate but barely move, it is slow. A trajectory on
+// one straight joint-space segment (a JOINT motion) brakes instead as the segment parameter's
+// own jerk-limited stop, the fastest there is on it. Value types in, a named result out.
 #include <cstddef>
 #include <vector>
 
@@ -56,9 +60,19 @@ class PathBrake {
   bool withinLimits(const manipulation_msgs::JointTrajectory& trajectory,
                     const std::vector<double>& lastAcceleration, const JointLimits& limits,
                     double scale, double period);
-  bool makeRate(double fraction);
+  bool makeRate(double deceleration, double ratio);
+  bool planOnSegment(const manipulation_msgs::JointTrajectory& trajectory,
+                     const std::vector<double>& lastAcceleration, const JointLimits& limits,
+                     double scale);
+  void sampleOnSegment(const manipulation_msgs::JointTrajectory& trajectory, double t,
+                       std::vector<double>& positions, std::vector<double>& velocities,
+                       std::vector<double>& accelerations) const;
+  // On a single joint-space segment rate_ is the far joint's own stop, from segmentFrom_.
+  bool onSegment_ = false;
+  size_t segmentUnit_ = 0;
+  double segmentFrom_ = 0;
   JerkLimitedProfile rate_;
-  AxisLimits full_;  // the rate's deceleration and jerk at fraction 1 of the family
+  bool runOut_ = false;
   double from_ = 0, duration_ = 0, trajectoryEnd_ = 0;
   TrajectorySampler sampler_;
   std::vector<double> q_, qd_, qdd_, previous_;
