@@ -1,7 +1,9 @@
 // Timing a six-joint JOINT motion: the time to compute the phase-synchronised profile of the
 // joint-space segment (each joint's limits over its distance, the tightest of them, the profile),
 // jerk-limited beside the trapezoid in the same run; and sampling it, as a planner does at every
-// point. Run: build/bin/bench_trajectory (docs/performance.md).
+// point; and planning a controlled stop (PathBrake) in the driver's period, on a JOINT motion's
+// segment and on a curved path, against that period (10 ms).
+// Run: build/bin/bench_trajectory (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,6 +12,8 @@
 #include <random>
 
 #include "star/trajectory/JerkLimitedProfile.hpp"
+#include "star/trajectory/PathBrake.hpp"
+#include "star/trajectory/Sampling.hpp"
 #include "star/trajectory/TrapezoidProfile.hpp"
 
 namespace {
@@ -82,6 +86,65 @@ void BM_JerkLimitedSample(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(p.at(times[i++ & 1023]));
 }
 BENCHMARK(BM_JerkLimitedSample);
+
+// A trajectory as the driver gets one: points every 10 ms with their velocities, joint j at
+// `position(j, angle)` as the angle runs along a jerk-limited profile of 2 rad.
+template <typename Position, typename Rate>
+star::manipulation_msgs::JointTrajectory alongAnAngle(Position position, Rate rate) {
+  JerkLimitedProfile angle;
+  JerkLimitedProfile::restToRest(2.0, {1.0, 1.5, 15.0}, angle);
+  star::manipulation_msgs::JointTrajectory t;
+  for (double time = 0;; time += 0.01) {
+    const double at = std::min(time, angle.duration());
+    const auto a = angle.at(at);
+    star::manipulation_msgs::JointTrajectoryPoint p;
+    for (size_t j = 0; j < 6; ++j) {
+      p.positions.push_back(position(j, a.position));
+      p.velocities.push_back(rate(j, a.position) * a.velocity);
+    }
+    p.time_from_start = at;
+    t.points.push_back(p);
+    if (at >= angle.duration()) break;
+  }
+  return t;
+}
+
+star::JointLimits fullLimits() {
+  star::JointLimits l;
+  for (size_t j = 0; j < 6; ++j) {  // the arm's own: kVelocity... are 0.8 of them
+    l.maxVelocity.push_back(kVelocity[j] / 0.8);
+    l.maxAcceleration.push_back(kAcceleration[j] / 0.8);
+    l.maxJerk.push_back(kJerk[j] / 0.8);
+  }
+  return l;
+}
+
+// Planning the brake from 1 s into the motion (at cruise), as the driver does when a stop comes.
+void planBrakes(benchmark::State& state, const star::manipulation_msgs::JointTrajectory& t) {
+  const star::JointLimits l = fullLimits();
+  star::trajectory::PathBrake brake;
+  brake.reserve(6);
+  std::vector<double> q, qd, qdd;  // where the last setpoint was
+  star::trajectory::TrajectorySampler().sample(t, 1.0, q, qd, qdd);
+  for (auto _ : state) {
+    if (!brake.plan(t, 1.0, qdd, l, 0.999, 0.01).ok()) state.SkipWithError("no brake");
+    benchmark::DoNotOptimize(brake.duration());
+  }
+  state.counters["brake_s"] = brake.duration();
+}
+
+void BM_PathBrakeOnASegment(benchmark::State& state) {
+  planBrakes(state, alongAnAngle([](size_t j, double a) { return 0.1 * double(j + 1) * a; },
+                                 [](size_t j, double) { return 0.1 * double(j + 1); }));
+}
+BENCHMARK(BM_PathBrakeOnASegment);
+
+void BM_PathBrakeOnACurve(benchmark::State& state) {
+  planBrakes(state,
+             alongAnAngle([](size_t j, double a) { return 0.5 * std::cos(a + double(j)); },
+                          [](size_t j, double a) { return -0.5 * std::sin(a + double(j)); }));
+}
+BENCHMARK(BM_PathBrakeOnACurve);
 
 }  // namespace
 
