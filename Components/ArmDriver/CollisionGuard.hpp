@@ -22,6 +22,8 @@ class SetpointGuard {
     if (why) leaving_ = leaving;
     return why;
   }
+  // Nothing skipped: a jog starts from wherever the arm is, with no trajectory's way out.
+  void clearAllowance() { leaving_ = {CollisionResult::kNone, CollisionResult::kNone}; }
   Status check(CollisionInterface& c, const std::vector<double>& setpoint) const {
     const CollisionResult r =
         c.checkConfiguration(setpoint, CollisionQuery::Collision, leaving_.first, leaving_.second);

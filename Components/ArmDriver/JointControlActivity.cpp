@@ -30,12 +30,14 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerProperty(settleTimeout_);
   registerProperty(progressInterval_);
   registerProperty(endOnFault_);
+  jogProps_.addTo(properties());
   registerFunctionality(arm_);
   registerFunctionality(kinematics_);
   registerFunctionality(collision_);
   registerSubscriber(trajectoryIn_);
   registerSubscriber(stopIn_);
   registerSubscriber(recoverIn_);
+  registerSubscriber(jogIn_);
   registerPublisher(jointState_);
   registerPublisher(jointCommand_);
   registerPublisher(status_);
@@ -63,6 +65,16 @@ Status JointControlActivity::setup() {
   measured_.velocities.reserve(n);
   statusMsg_.joints.reserve(n);
   statusMsg_.reason.reserve(256);
+  const double period_s = toSeconds(period());
+  if (Status s = jog_.configure(jogProps_.settings(period_s, k.limitMargin()), k.limits(),
+                                kinematics_.get(), &collision_.get());
+      !s)
+    return s;
+  latestJog_.velocities.reserve(n);
+  jogMsg_.velocities.reserve(n);
+  latestJog_.source.reserve(128);
+  jogReason_.reserve(256);
+  haveJog_ = jogging_ = jogStopped_ = false;
   executing_ = faulted_ = braking_ = haveLastSetpoint_ = haveLastCycle_ = false;
   faultReason_.clear();
   return Status::Ok();
@@ -82,7 +94,11 @@ Status JointControlActivity::task() {
   if (cycles() == 0 && measuredOk_) publishStatus(State::Idle);
   handleRequests();
   acceptTrajectories();
-  if (executing_) stream();
+  readJogs();
+  if (executing_)
+    stream();
+  else
+    jog();
   if (faulted_ && endOnFault_()) return Status::Failure(faultReason_);
   return Status::Ok();
 }
@@ -158,6 +174,11 @@ void JointControlActivity::stopMotion(const std::string& source) {
   // Stop is not an error: the motion ends, the driver stays ready. A trajectory still moving
   // brakes along its path; otherwise (at rest, settling, no trajectory) the arm's own stop holds
   // it where it is.
+  if (jogging_) {  // braked by the jog controller, jerk-limited, until at rest
+    if (!jogStopped_) logger()->info("stop requested by {}: the jog brakes", source);
+    jogStopped_ = true;
+    return;
+  }
   const bool moving = executing_ && !faulted_ && haveLastSetpoint_ &&
                       (braking_ || trajectoryTime_ < running_.duration());
   if (moving && braking_) {
@@ -288,6 +309,12 @@ Status JointControlActivity::checkNothingMoves() const {
   // after the trajectory's end counts as at rest.
   // guard: one-motion-at-a-time
   // loosened: trajectoryTime_ < running_.duration() => trajectoryTime_ < 0.5 * running_.duration()
+  if (jogging_) {
+    std::string now;
+    jog_.describe(lastJog_, now);
+    return Status::Failure("a jog moves the arm (" + now +
+                           "): release it, or wait until it has stopped");
+  }
   if (executing_ && (braking_ || trajectoryTime_ < running_.duration())) {
     std::ostringstream os;
     os << "command " << running_.command_id << " is " << (braking_ ? "braking to a stop" : "moving")
@@ -443,7 +470,7 @@ bool JointControlActivity::sendSetpoint() {
     fault("the arm refused the setpoint " + armSays(r));
     return false;
   }
-  if (running_.straight_line) {  // the planned deviation, as sent
+  if (executing_ && running_.straight_line) {  // the planned deviation, as sent
     if (KinematicsResult r = kinematics_->computeDirectKinematics(setpoint_, setpointTcp_);
         !r.ok()) {
       fault("forward kinematics of the setpoint failed: " + r.message);
@@ -521,6 +548,105 @@ void JointControlActivity::finishMotion(double t) {
   publishStatus(State::Idle);
 }
 
+// --- jogging: the arm moves while jog commands keep coming (docs/jogging.md) --------------
+
+void JointControlActivity::readJogs() {
+  const double now = toSeconds(lastCycle_);
+  while (jogIn_.read(jogMsg_) == ReadResult::NewData) {
+    // A stop wins over a jog as over a trajectory: one issued before it, or read in its cycle,
+    // is dropped.
+    const double issued = jogMsg_.issued_at > 0 ? jogMsg_.issued_at : now;
+    if (stoppedThisCycle_ || issued <= stopFence_) continue;
+    // One motion at a time: a trajectory that runs (or a fault held) goes on, the jog is refused.
+    if (executing_ || faulted_) {
+      refuseJog(faulted_ ? "the driver holds after a fault: send recover first"
+                         : "a trajectory runs: stop it, or wait until it is done");
+      continue;
+    }
+    latestJog_ = jogMsg_;  // the sizes were reserved: no allocation
+    jogReceived_ = now;
+    haveJog_ = true;
+  }
+}
+
+void JointControlActivity::refuseJog(std::string_view why) {
+  // Jogs come 10 to 100 times a second: the refusal is said twice a second at most.
+  const double now = toSeconds(lastCycle_);
+  if (now - lastJogRefusal_ < 0.5) return;
+  lastJogRefusal_ = now;
+  jogReason_.assign("jog refused: ");
+  jogReason_.append(why.data(), why.size());
+  logger()->warn("{}", jogReason_);
+  publishStatus(faulted_ ? State::Error : State::Moving, jogReason_);
+}
+
+bool JointControlActivity::startJog(double age) {
+  // A command of all zeros (a released button's last) starts nothing.
+  const bool moves = std::any_of(latestJog_.velocities.begin(), latestJog_.velocities.end(),
+                                 [](double v) { return v != 0; }) ||
+                     std::any_of(latestJog_.twist.begin(), latestJog_.twist.end(),
+                                 [](double v) { return v != 0; });
+  if (!haveJog_ || !moves || jogStopped_ || !(age <= jogProps_.deadman())) return false;
+  if (Status s = jog_.start(measured_.positions); !s) {
+    haveJog_ = false;
+    refuseJog(s.message());
+    return false;
+  }
+  jogging_ = true;
+  jogTime_ = 0;
+  haveLastSetpoint_ = false;  // from the measured joints, at rest
+  std::fill(lastSetpointAcceleration_.begin(), lastSetpointAcceleration_.end(), 0.0);
+  collisionGuard_.clearAllowance();  // no pair a past trajectory was leaving is skipped
+  lastJog_ = jogging::JogStep{};
+  lastJog_.state = jogging::JogState::Stopping;  // so that the first step is reported
+  logger()->info("jog from {}",
+                 latestJog_.source.empty() ? "(unnamed)" : latestJog_.source.c_str());
+  return true;
+}
+
+void JointControlActivity::jog() {
+  if (!measuredOk_ || faulted_) return;
+  const double age = haveJog_ ? toSeconds(lastCycle_) - jogReceived_ : 1e9;
+  // After a Stop the commands must pause (the button released) before a jog may start again.
+  if (jogStopped_ && !jogging_ && age > jogProps_.deadman()) jogStopped_ = false;
+  if (!jogging_ && !startJog(age)) return;
+  const jogging::JogStep s = jogStopped_ ? jog_.stop() : jog_.step(&latestJog_, age);
+  const jogging::JogSetpoint& p = jog_.setpoint();
+  setpoint_ = p.q;  // same sizes: copies, no allocation
+  setpointVelocity_ = p.qd;
+  setpointAcceleration_ = p.qdd;
+  const double dt = toSeconds(period());
+  // Every guard of a trajectory's setpoints: limits, velocity, step, acceleration, jerk,
+  // tracking, collision. A refusal is a fault, as for a trajectory.
+  if (!setpointIsSafe(jogTime_, dt) || !sendSetpoint()) return;
+  jogTime_ += dt;
+  // The jog ends once at rest with no command coming (or after a Stop); held at an obstacle or
+  // a limit it stays, at rest, for the way out.
+  const bool ended =
+      s.state == jogging::JogState::Stopped &&
+      (jogStopped_ || !(age <= jogProps_.deadman()) || s.cause == jogging::JogCause::None);
+  reportJog(s, ended);
+  if (ended) {
+    jogging_ = false;
+    haveLastSetpoint_ = false;
+  }
+}
+
+void JointControlActivity::reportJog(const jogging::JogStep& s, bool ended) {
+  const double now = toSeconds(lastCycle_);
+  const bool changed = s.state != lastJog_.state || s.cause != lastJog_.cause ||
+                       s.joint != lastJog_.joint || s.first != lastJog_.first ||
+                       s.second != lastJog_.second;
+  lastJog_ = s;
+  if (!changed && !ended && now - lastJogReport_ < progressInterval_()) return;
+  lastJogReport_ = now;
+  jog_.describe(s, jogReason_);
+  if (jogStopped_ && ended) jogReason_.assign("stopped");
+  if (ended) logger()->info("{}", jogReason_);
+  // While jogging_ the status names no command (the last trajectory's id is not the jog's).
+  publishStatus(ended ? State::Idle : State::Moving, jogReason_);
+}
+
 // --- faults and status ----------------------------------------------------------------------
 
 void JointControlActivity::fault(const std::string& reason) {
@@ -528,7 +654,7 @@ void JointControlActivity::fault(const std::string& reason) {
   // guard: stop-on-fault
   if (arm_) arm_->stop();
   if (executing_) motionsFailed_.fetch_add(1);
-  executing_ = braking_ = false;
+  executing_ = braking_ = jogging_ = false;
   faulted_ = true;
   faultReason_ = reason;
   // With EndOnFault the activity's failure logs it; a driver that holds says so itself.
@@ -540,7 +666,7 @@ void JointControlActivity::fault(const std::string& reason) {
 
 void JointControlActivity::publishStatus(State state, std::string_view reason) {
   statusMsg_.state = state;
-  statusMsg_.command_id = running_.command_id;
+  statusMsg_.command_id = jogging_ ? 0 : running_.command_id;
   statusMsg_.tcp = tcp_;
   statusMsg_.joints = measured_.positions;
   statusMsg_.max_path_deviation_m = maxDeviation_;

@@ -16,8 +16,11 @@
 #include "CollisionGuard.hpp"
 #include "star/ArmInterface.hpp"
 #include "star/Component.hpp"
+#include "star/jogging/JogController.hpp"
+#include "star/jogging/JogProperties.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/trajectory/PathBrake.hpp"
@@ -69,6 +72,14 @@ class JointControlActivity final : public PeriodicActivity {
   void finishMotion(double t);
   void recover(const std::string& source);
   void publishStatus(State state, std::string_view reason = {});
+  // Jogging (docs/jogging.md): the jog commands read (refused while a trajectory runs or after
+  // a fault), then, when no trajectory runs, one period of the jog: the controller's setpoint
+  // through every setpoint guard, and its state on arm_status when it changes.
+  void readJogs();
+  void jog();
+  bool startJog(double age);
+  void reportJog(const jogging::JogStep& s, bool ended);
+  void refuseJog(std::string_view why);
   void answerIncoming(State state, std::string_view reason);
 
   VProperty<double> startTolerance_{"StartTolerance", 0.02, "rad",
@@ -100,12 +111,15 @@ class JointControlActivity final : public PeriodicActivity {
   VFunctionality<ArmInterface> arm_{"ArmInterface", "arm_simulated"};
   VFunctionality<ArmKinematicsInterface> kinematics_{"Kinematics", "arm_prob3_kinematics"};
   VFunctionality<CollisionInterface> collision_{"Collision", "fcl_collision"};
-  mutable SetpointGuard collisionGuard_;  // check() accepts, stream() checks each setpoint
+  mutable SetpointGuard collisionGuard_;
+  jogging::JogProperties jogProps_;
+  jogging::JogController jog_;  // check() accepts, stream() checks each setpoint
   VSubscriber<manipulation_msgs::JointTrajectory> trajectoryIn_{"joint_trajectory",
                                                                 Semantics::queue(4)};
   // Queues: a stop or a recover is never lost to a second one in the same period.
   VSubscriber<manipulation_msgs::StopCommand> stopIn_{"stop", Semantics::queue(8)};
   VSubscriber<manipulation_msgs::RecoverCommand> recoverIn_{"recover", Semantics::queue(8)};
+  VSubscriber<manipulation_msgs::JogCommand> jogIn_{"jog_command", Semantics::queue(8)};
   VPublisher<manipulation_msgs::JointState> jointState_{"joint_state"};
   VPublisher<manipulation_msgs::JointState> jointCommand_{"joint_command"};
   VPublisher<manipulation_msgs::ArmStatus> status_{"arm_status"};
@@ -121,6 +135,14 @@ class JointControlActivity final : public PeriodicActivity {
   bool stoppedThisCycle_ = false;
   std::string stopSource_;
   bool executing_ = false;
+  // The latest jog command taken and when it was read (s on the clock); whether the jog
+  // controller makes the setpoints; a Stop's brake of a jog, held until the commands pause (a
+  // button held through a Stop does not move the arm again: it is pressed again).
+  manipulation_msgs::JogCommand jogMsg_, latestJog_;
+  bool haveJog_ = false, jogging_ = false, jogStopped_ = false;
+  double jogReceived_ = 0, jogTime_ = 0, lastJogRefusal_ = -1e9, lastJogReport_ = -1e9;
+  jogging::JogStep lastJog_;
+  std::string jogReason_;
   bool faulted_ = false;
   std::string faultReason_;
   bool measuredOk_ = false;  // this period's read succeeded

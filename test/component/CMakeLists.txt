@@ -33,3 +33,19 @@ gtest_add_tests(TARGET fault_tests SOURCES test_faults.cpp TEST_LIST fault_test_
 set_tests_properties(${fault_test_names} PROPERTIES
   LABELS "component;robustness"
   ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf")
+
+# Jogging through the driver (issue 28): the jog commands, every setpoint guard, the deadman,
+# the table, one motion at a time, Stop.
+add_executable(jog_driver_tests test_jog_driver.cpp)
+target_include_directories(jog_driver_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
+target_link_libraries(jog_driver_tests PRIVATE star_interfaces star_trajectory star_eigen_frames
+  GTest::gmock GTest::gtest_main)
+target_compile_definitions(jog_driver_tests PRIVATE
+  STAR_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  STAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(jog_driver_tests arm_driver arm_prob3_kinematics fcl_collision arm_simulated)
+gtest_discover_tests(jog_driver_tests
+  PROPERTIES LABELS component
+             ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
+  DISCOVERY_TIMEOUT 60)

@@ -4,8 +4,11 @@
 // on arm_status and in the log every period (ProgressInterval at one period). Counted over the
 // whole process; the test's own thread, which drives the simulated clock and drains what the
 // driver published into vectors, is exempt.
+#include <cmath>
 #include "AllocationCounter.hpp"
+
 #include "SafetyRig.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 
 namespace startest {
 namespace {
@@ -43,6 +46,50 @@ TEST(DriverRealtime, StreamingATrajectoryAllocatesNothingPerPeriod) {
   auto done = rig.waitForStatus(id, 20);
   ASSERT_TRUE(done.has_value());
   EXPECT_EQ(done->state, ArmStatus::State::Done) << done->reason;
+}
+
+// Jogging (issue 28): the jog commands read, the jog controller's step (Jacobian, damped least
+// squares, clearance queries), every setpoint guard, the send and the jog's reports, over 2000
+// periods of jogs of joint 1 back and forth with a deadman stop between them.
+TEST(DriverRealtime, JoggingAllocatesNothingPerPeriod) {
+  SafetyRig rig;
+  const star::Status c = rig.configure({"ArmDriver.JointControlActivity.ProgressInterval=0.01"});
+  ASSERT_TRUE(c.ok()) << c.message();
+  star::VPublisher<star::manipulation_msgs::JogCommand> jogOut{"test_jog"};
+  jogOut.bind("jog_command", "inprocess");
+  jogOut.setPath("realtime.jog");
+  ASSERT_TRUE(rig.runtime.inProcess().connect(jogOut).ok());
+  ASSERT_TRUE(rig.start().ok());
+  star::manipulation_msgs::JogCommand there, back, up;
+  there.velocities = {0.4, 0, 0, 0, 0, 0};
+  back.velocities = {-0.4, 0, 0, 0, 0, 0};
+  up.frame = star::manipulation_msgs::JogCommand::Frame::Base;
+  up.twist = {0, 0.05, 0.02, 0, 0, 0};
+  for (auto* j : {&there, &back, &up}) j->source = "a page with a name longer than a short string";
+  Uncounted exempt;  // this thread
+  // 1.5 s of each, then 0.5 s without commands (the deadman stops it), again and again.
+  auto cycle = [&](double seconds) {
+    for (double t = 0; t < seconds; t += 0.02) {
+      const int phase = static_cast<int>(t / 2.0) % 3;
+      if (std::fmod(t, 2.0) < 1.5) jogOut.write(phase == 0 ? there : phase == 1 ? back : up);
+      rig.step(0.02);
+    }
+  };
+  // Warm-up: every kind of period, every slot of the test's queue(1024) of joint_command written
+  // once (jogs send a setpoint in three periods of four), and every slot of its queue(256) of
+  // arm_status written with the jog's longest reasons: a slot's string grows to the longest it
+  // has held, once.
+  cycle(36.0);
+  const size_t before = rig.counts().setpoints;
+  AllocationCounter counter;
+  counter.start();
+  cycle(24.0);
+  const AllocationReport r = counter.stop();
+  const size_t streamed = rig.counts().setpoints - before;
+  EXPECT_GE(streamed, 1500u);
+  EXPECT_EQ(r.allocations, 0u) << r.describe() << " over " << streamed << " jog setpoints";
+  EXPECT_EQ(rig.driver->state(), star::State::Running);
+  rig.runtime.inProcess().disconnect(jogOut);
 }
 
 }  // namespace

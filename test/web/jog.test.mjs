@@ -1,7 +1,8 @@
 // Jogging from the page and from a script: the panel sends POST /api/jog about every 50 ms while
 // a button or a key is held, one zero jog on release and nothing after it, nothing once the
-// window loses focus or the connection is lost; /api/jog needs the token and names what is
-// wrong with a bad jog.
+// window loses focus or the connection is lost; the arm moves up while +z is held and stops when
+// released or when the connection is lost; /api/jog needs the token and names what is wrong with
+// a bad jog.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import * as web from './support.mjs';
@@ -113,6 +114,48 @@ test('losing the focus or the connection mid-jog ends the sending', async () => 
   assert.equal(sent.length, m, 'still sending after the connection was lost');
   await page.setOfflineMode(false);
   await page.mouse.up();
+  await page.close();
+});
+
+const maxDiff = (a, b) => Math.max(...a.map((x, i) => Math.abs(x - b[i])));
+const toolZ = (page, q) => page.evaluate(q => window.starView.scene.poseFor(q)[2], q);
+
+test('holding +z for a second moves the tool up; released, the arm stops', async () => {
+  const { page, problems } = await web.openView(browser, deployment.url);
+  const q0 = await web.serverJoints(deployment.base);
+  await holdButton(page, '#jog-z-plus', 1000);
+  await web.sleep(600);
+  const q1 = await web.serverJoints(deployment.base);
+  await web.sleep(300);
+  const q2 = await web.serverJoints(deployment.base);
+  assert.ok(maxDiff(q1, q2) < 1e-4, `still moving 0.6 s after the release: ${maxDiff(q1, q2)} rad`);
+  // At most 25 % of 0.25 m/s for a second; less for the jerk-limited start and stop, and as the
+  // wrist folds up link 6 nears link 4 (closer than 5 cm: the jog slows, docs/jogging.md).
+  const up = (await toolZ(page, q2)) - (await toolZ(page, q0));
+  assert.ok(up > 0.01 && up < 0.0625, `the tool rose ${up} m`);
+  await page.waitForFunction(() => /jog|stopped|idle/.test(document.getElementById('status').textContent),
+    { timeout: 5000, polling: 100 });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a connection lost mid-jog stops the arm within the deadman and stopping time', async () => {
+  const { page } = await web.openView(browser, deployment.url);
+  const q0 = await web.serverJoints(deployment.base);
+  const box = await (await page.$('#jog-z-minus')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await web.sleep(500);
+  await page.setOfflineMode(true);
+  // The deadman (0.1 s) and a stop from a quarter of the tool's speed (well under 0.5 s).
+  await web.sleep(600);
+  const q1 = await web.serverJoints(deployment.base);
+  await web.sleep(300);
+  const q2 = await web.serverJoints(deployment.base);
+  await page.setOfflineMode(false);
+  await page.mouse.up();
+  assert.ok(maxDiff(q0, q1) > 0.005, 'it never moved');
+  assert.ok(maxDiff(q1, q2) < 1e-4, `still moving after the connection was lost: ${maxDiff(q1, q2)} rad`);
   await page.close();
 });
 
