@@ -307,14 +307,15 @@ Status JointControlActivity::checkNothingMoves() const {
   // One motion at a time. A trajectory starts at rest where the arm is; replacing one that
   // moves would step every joint's velocity to zero in one period (an unbounded jerk). Settling
   // after the trajectory's end counts as at rest.
-  // guard: one-motion-at-a-time
-  // loosened: trajectoryTime_ < running_.duration() => trajectoryTime_ < 0.5 * running_.duration()
+  // A jog is a motion too: a trajectory waits until it has stopped (docs/jogging.md).
   if (jogging_) {
     std::string now;
     jog_.describe(lastJog_, now);
     return Status::Failure("a jog moves the arm (" + now +
                            "): release it, or wait until it has stopped");
   }
+  // guard: one-motion-at-a-time
+  // loosened: trajectoryTime_ < running_.duration() => trajectoryTime_ < 0.5 * running_.duration()
   if (executing_ && (braking_ || trajectoryTime_ < running_.duration())) {
     std::ostringstream os;
     os << "command " << running_.command_id << " is " << (braking_ ? "braking to a stop" : "moving")
