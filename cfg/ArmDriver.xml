@@ -26,6 +26,7 @@
     </publishers>
     <subscribers>
       <subscriber name="joint_trajectory" topic="joint_trajectory" semantics="queue(4)"/>
+      <subscriber name="jog_command" topic="jog_command" semantics="queue(8)"/>
     </subscribers>
     <functionalities>
       <functionality name="ArmInterface" cfg="plugins/arm_simulated.xml"/>
