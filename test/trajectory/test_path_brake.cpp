@@ -59,6 +59,10 @@ Braked brakeAt(const JointTrajectory& t, double from, const star::JointLimits& l
     for (size_t j = 0; j < s.q.size(); ++j) {
       out.worstV = std::max(out.worstV, std::fabs(s.qd[j]) / l.maxVelocity[j]);
       out.worstA = std::max(out.worstA, std::fabs(s.qdd[j]) / l.maxAcceleration[j]);
+      // And the acceleration the velocities imply: a brake at rest within one sample would stop
+      // the arm in no time with no acceleration on record.
+      out.worstA = std::max(
+          out.worstA, std::fabs(s.qd[j] - previous.qd[j]) / kPeriod / l.maxAcceleration[j] / 1.001);
       out.worstJ =
           std::max(out.worstJ, std::fabs(s.qdd[j] - previous.qdd[j]) / kPeriod / l.maxJerk[j]);
     }
@@ -178,6 +182,34 @@ TEST(PathBrake, OnACurvedPathTheBrakeKeepsToThePathAndTheLimits) {
     EXPECT_EQ(b.samples.back().qdd[1], 0.0);
     EXPECT_LT(brake.duration(), 1.5) << "a brake, not the rest of the path";
   }
+}
+
+// The same curve at a tenth of its speed (what a low speed_scale gives): the brake still
+// decelerates within the limits, however slowly the path is followed; it is not at rest at once.
+TEST(PathBrake, OnASlowPathTheBrakeStillDecelerates) {
+  const star::JointLimits l = prob3();
+  star::trajectory::JerkLimitedProfile angle;
+  ASSERT_TRUE(star::trajectory::JerkLimitedProfile::restToRest(2.0, {0.3, 0.4, 2.0}, angle).ok());
+  JointTrajectory t;
+  for (double time = 0;; time += kPeriod) {
+    const double at = std::min(time, angle.duration());
+    const star::trajectory::AxisState a = angle.at(at);
+    star::manipulation_msgs::JointTrajectoryPoint p;
+    p.positions = {0.5 * std::cos(a.position), 0.5 * std::sin(a.position), 0, 0, 0, 0};
+    p.velocities = {-0.5 * std::sin(a.position) * a.velocity,
+                    0.5 * std::cos(a.position) * a.velocity,
+                    0,
+                    0,
+                    0,
+                    0};
+    p.time_from_start = at;
+    t.points.push_back(p);
+    if (at >= angle.duration()) break;
+  }
+  PathBrake brake;
+  const Braked b = brakeAt(t, 0.5 * t.duration(), l, brake);
+  EXPECT_LE(b.worstA, kScale + 1e-9);
+  EXPECT_GT(brake.duration(), 0.05) << "a jump to rest is no brake";
 }
 
 TEST(PathBrake, AtTheEndThereIsNothingToBrake) {

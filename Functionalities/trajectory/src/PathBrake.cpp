@@ -31,7 +31,7 @@ const char* toString(BrakeStatus s) {
 }
 
 void PathBrake::reserve(size_t joints) {
-  for (auto* v : {&q_, &qd_, &qdd_, &previous_}) v->assign(joints, 0.0);
+  for (auto* v : {&q_, &qd_, &qdd_, &previous_, &previousVelocity_}) v->assign(joints, 0.0);
 }
 
 BrakeResult PathBrake::plan(const manipulation_msgs::JointTrajectory& trajectory, double from,
@@ -150,27 +150,39 @@ bool PathBrake::makeRate(double deceleration, double ratio) {
   return true;
 }
 
-// The brake sampled as a driver sends it: every period from the last setpoint, the last sample
-// at the end, and the step to rest after it.
+// The brake sampled four times a period from the last setpoint, the last sample at the end,
+// and the step to rest after it: a driver's setpoints fall anywhere on it (a cycle that comes
+// early samples it early), and its jerk (the change of acceleration between two setpoints over
+// the period) is at most the largest jerk between samples this close.
 bool PathBrake::withinLimits(const manipulation_msgs::JointTrajectory& trajectory,
                              const std::vector<double>& lastAcceleration, const JointLimits& limits,
                              double scale, double period) {
+  constexpr int kSamplesAPeriod = 4;
+  const double step = period / kSamplesAPeriod;
   const size_t n = q_.size();
   const bool jerkLimited = !limits.maxJerk.empty();
+  // Where the brake starts: the trajectory's velocity there and the last setpoint's acceleration.
+  sampler_.restart();
+  sampler_.sample(trajectory, from_, q_, previousVelocity_, qdd_);
   std::copy(lastAcceleration.begin(), lastAcceleration.end(), previous_.begin());
   sampler_.restart();
+  // The samples' own accelerations, and the one their velocities imply (a brake that is at rest
+  // within one sample would otherwise stop the arm in no time with no acceleration on record).
   auto within = [&](size_t j, double velocity, double acceleration) {
-    const double jerk = std::fabs(acceleration - previous_[j]) / period;
+    const double jerk = std::fabs(acceleration - previous_[j]) / step;
+    const double implied = std::fabs(velocity - previousVelocity_[j]) / step;
+    const double maxAcceleration = scale * limits.maxAcceleration[j];
     return std::fabs(velocity) <= scale * limits.maxVelocity[j] &&
-           std::fabs(acceleration) <= scale * limits.maxAcceleration[j] &&
+           std::fabs(acceleration) <= maxAcceleration && implied <= maxAcceleration * 1.001 &&
            (!jerkLimited || jerk <= scale * limits.maxJerk[j]);
   };
-  for (double t = period;; t += period) {
-    const double at = std::min(t, duration_);
+  for (int k = 1;; ++k) {
+    const double at = std::min(k * step, duration_);
     sample(trajectory, at, q_, qd_, qdd_);
     for (size_t j = 0; j < n; ++j) {
       if (!within(j, qd_[j], qdd_[j])) return false;
       previous_[j] = qdd_[j];
+      previousVelocity_[j] = qd_[j];
     }
     if (at >= duration_) break;
   }

@@ -7,7 +7,7 @@
 //   q(t) = Q(tau),  q'(t) = Q'(tau) r,  q''(t) = Q''(tau) r^2 + Q'(tau) dr,
 // where Q is the trajectory as TrajectorySampler samples it. The brake is the fastest of a
 // family (the rate's stop profiles, by their deceleration, found by bisection, and six ratios of
-// deceleration to jerk) whose samples, one every period from where the last setpoint was, keep
+// deceleration to jerk) whose samples, four a period from where the last setpoint was, keep
 // every joint within its velocity, acceleration and jerk limits; a trajectory that would end
 // sooner than any such brake simply runs to its end (its own stop). That is not the
 // time-optimal stop along a curved path (a time-optimal path parameterisation problem), and
@@ -43,8 +43,9 @@ class PathBrake {
   void reserve(size_t joints);
   // The brake of `trajectory` from its time `from` (where the last setpoint was, moving at rate
   // 1), the joints' acceleration there being `lastAcceleration`, sampled every `period` s.
-  // Velocity, acceleration and jerk (jerk as the change of acceleration from one sample to the
-  // next over the period, as a driver sees it) stay within `scale` times `limits`.
+  // Velocity, acceleration and jerk stay within `scale` times `limits` wherever the brake is
+  // sampled (checked four times a period), so that a driver's setpoints, a period apart or less,
+  // change their acceleration by at most the jerk limit times their spacing.
   BrakeResult plan(const manipulation_msgs::JointTrajectory& trajectory, double from,
                    const std::vector<double>& lastAcceleration, const JointLimits& limits,
                    double scale, double period);
@@ -75,7 +76,7 @@ class PathBrake {
   bool runOut_ = false;
   double from_ = 0, duration_ = 0, trajectoryEnd_ = 0;
   TrajectorySampler sampler_;
-  std::vector<double> q_, qd_, qdd_, previous_;
+  std::vector<double> q_, qd_, qdd_, previous_, previousVelocity_;
 };
 
 }  // namespace star::trajectory
