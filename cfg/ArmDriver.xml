@@ -9,16 +9,6 @@
     <functionality name="Collision" cfg="plugins/fcl_collision.xml"/>
   </functionalities>
   <activity name="JointControlActivity">
-    <properties>
-      <property name="Period">0.01</property>
-      <property name="OverrunPolicy">skip</property>
-      <property name="StartTolerance">0.02</property>
-      <property name="TrackingTolerance">0.1</property>
-      <property name="SettleTolerance">1e-4</property>
-      <property name="SettleVelocity">1e-3</property>
-      <property name="SettleTimeout">2.0</property>
-      <property name="ProgressInterval">0.25</property>
-    </properties>
     <publishers>
       <publisher name="joint_state" topic="joint_state"/>
       <publisher name="joint_command" topic="joint_command"/>
@@ -33,11 +23,6 @@
     </functionalities>
   </activity>
   <activity name="ToolControlActivity">
-    <properties>
-      <property name="JointStateTimeout">0.5</property>
-      <property name="JointMotionStep">0.01</property>
-      <property name="StartTolerance">0.02</property>
-    </properties>
     <publishers>
       <publisher name="joint_trajectory" topic="joint_trajectory"/>
       <publisher name="arm_status" topic="arm_status"/>

@@ -8,14 +8,6 @@
     <functionality name="Collision" cfg="plugins/fcl_collision.xml"/>
   </functionalities>
   <activity name="TcpViewActivity">
-    <properties>
-      <property name="Urdf">prob3.urdf</property>
-      <property name="Frame">base_link</property>
-      <property name="TraceStep">0.002</property>
-      <property name="TracePoints">5000</property>
-      <property name="TracePeriod">0.1</property>
-      <property name="HalfSpaceSide">1.6</property>
-    </properties>
     <subscribers>
       <subscriber name="joint_state" topic="joint_state" semantics="latest"/>
       <subscriber name="joint_trajectory" topic="joint_trajectory" semantics="queue(4)"/>

@@ -4,10 +4,6 @@
 <component name="ToolInput">
   <properties>
     <property name="ToolEnd">0.30 0.20 0.25 3.14159265 0 3.14159265</property>
-    <property name="MotionType">LINEAR</property>
-    <property name="SpeedScale">1.0</property>
-    <property name="GoalPositionTolerance">0.001</property>
-    <property name="GoalOrientationTolerance">0.01</property>
   </properties>
   <activity name="ToolInputCommandActivity">
     <publishers>

@@ -2,17 +2,6 @@
 <!-- WebView: the arm in the browser (docs/webview.md). Loopback only unless Address says
      otherwise; Plan, Execute and Recover need the token printed with the URL. -->
 <component name="WebView">
-  <properties>
-    <property name="Address">127.0.0.1</property>
-    <property name="Port">8080</property>
-    <property name="Token"></property>
-    <property name="TokenFile"></property>
-    <property name="MaxPages">8</property>
-    <property name="MaxRate">60</property>
-    <property name="AnswerTimeout">20</property>
-    <property name="KinematicsCfg">plugins/arm_prob3_kinematics.xml</property>
-    <property name="CollisionCfg">plugins/fcl_collision.xml</property>
-  </properties>
   <activity name="WebViewActivity">
     <publishers>
       <publisher name="tool_command" topic="tool_command"/>

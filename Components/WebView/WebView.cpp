@@ -11,8 +11,11 @@
 #include "MessageJson.hpp"
 #include "Token.hpp"
 #include "WebServer.hpp"
+#include "star/ArmKinematicsInterface.hpp"
+#include "star/CollisionInterface.hpp"
 #include "star/Component.hpp"
 #include "star/Config.hpp"
+#include "star/Plugin.hpp"
 #include "star/XmlFile.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
@@ -46,20 +49,33 @@ namespace {
 // Opened without blocking: a FIFO in the URDF's or the scene's place is refused, not waited on.
 Expected<std::string> readFile(const std::string& path) { return readRegularFile(path, "file"); }
 
-// A plugin cfg file's property (`fallback` when the file does not give it).
-std::string cfgProperty(const FunctionalityConfig& cfg, const std::string& name,
-                        const std::string& fallback) {
-  for (const auto& p : cfg.properties)
-    if (p.name == name) return p.value;
-  return fallback;
-}
-
-Expected<FunctionalityConfig> pluginCfg(const std::string& property, const std::string& name) {
+// What a plugin cfg file gives its plugin, defaults included: the plugin named by the file is
+// made (not set up) and the file's properties applied to it, so that the page draws what the
+// driver's plugin uses and no second copy of the plugin's defaults lives here.
+template <class Interface>
+Expected<std::shared_ptr<Interface>> pluginOf(const std::string& property,
+                                              const std::string& name) {
   auto path = findConfigFile(name);
   if (!path) return Status::Failure("property " + property + ": " + path.message());
   auto cfg = parseFunctionalityConfig(path.value());
   if (!cfg) return Status::Failure("property " + property + ": " + cfg.message());
-  return cfg;
+  if (cfg->plugin.empty())
+    return Status::Failure("property " + property + ": " + path.value() +
+                           " names no plugin (<functionality plugin=\"...\">)");
+  PluginLoader loader(PluginLoader::searchPathFromEnvironment());
+  auto made = loader.create<Interface>(cfg->plugin);
+  if (!made) return Status::Failure("property " + property + ": " + made.message());
+  if (Status s =
+          applyProperties(made.value()->properties(), cfg->properties, "plugin " + cfg->plugin);
+      !s)
+    return Status::Failure("property " + property + ": " + s.message());
+  return made.value();
+}
+
+// A property the plugin is known to have (a missing one is a programming error, said in text).
+std::string valueOf(Functionality& f, const char* name) {
+  const PropertyBase* p = f.properties().find(name);
+  return p ? p->valueText() : std::string("(no property ") + name + ")";
 }
 
 }  // namespace
@@ -97,17 +113,16 @@ class WebViewActivity final : public SporadicActivity {
     if (!token) return token.status();
     token_ = token.value();
 
-    auto kin = pluginCfg("KinematicsCfg", p_.kinematicsCfg());
+    auto kin = pluginOf<ArmKinematicsInterface>("KinematicsCfg", p_.kinematicsCfg());
     if (!kin) return kin.status();
-    auto col = pluginCfg("CollisionCfg", p_.collisionCfg());
+    auto col = pluginOf<CollisionInterface>("CollisionCfg", p_.collisionCfg());
     if (!col) return col.status();
-    const std::string urdfName = cfgProperty(kin.value(), "Urdf", "prob3.urdf");
-    auto urdfPath = findConfigFile(urdfName);
+    auto urdfPath = findConfigFile(valueOf(*kin.value(), "Urdf"));
     if (!urdfPath) return Status::Failure("the kinematics' Urdf: " + urdfPath.message());
     auto urdf = readFile(urdfPath.value());
     if (!urdf) return urdf.status();
     urdf_ = urdf.value();
-    const std::string sceneName = cfgProperty(col.value(), "Scene", "scenes/default.xml");
+    const std::string sceneName = valueOf(*col.value(), "Scene");
     scene_ = "<scene/>";  // Scene empty: no obstacles, as for the collision check
     if (!sceneName.empty()) {
       auto scenePath = findConfigFile(sceneName);
@@ -116,15 +131,17 @@ class WebViewActivity final : public SporadicActivity {
       if (!scene) return scene.status();
       scene_ = scene.value();
     }
+    double padding = 0;  // a collision plugin without a Padding draws none
+    (void)PropertyCodec<double>::parse(valueOf(*col.value(), "Padding"), padding);
     info_ =
         nlohmann::json{
             {"urdf", "/robot.urdf"},
             {"urdf_file", urdfPath.value()},
-            {"base_link", cfgProperty(kin.value(), "BaseLink", "base_link")},
-            {"tip_link", cfgProperty(kin.value(), "TipLink", "tcp_link")},
+            {"base_link", valueOf(*kin.value(), "BaseLink")},
+            {"tip_link", valueOf(*kin.value(), "TipLink")},
             {"scene", "/scene.xml"},
             {"scene_file", sceneName},
-            {"padding_m", std::stod(cfgProperty(col.value(), "Padding", "0"))},
+            {"padding_m", padding},
             {"max_rate_hz", p_.maxRate()},
             {"commands_need_token", {"plan", "execute", "jog", "recover"}},
         }

@@ -1,11 +1,6 @@
 <?xml version="1.0"?>
-<!-- The collision plugin's shipped properties (see docs/collision.md, docs/configuration.md). -->
+<!-- The collision plugin's shipped properties. Every one is at the default its code declares
+     (docs/configuration.md lists them), so none is written out: a cfg sets only what differs
+     from the default. A change to the shipped plugin goes here. -->
 <functionality plugin="fcl_collision">
-  <property name="Urdf">prob3.urdf</property>
-  <property name="BaseLink">base_link</property>
-  <property name="TipLink">tcp_link</property>
-  <property name="Scene">scenes/default.xml</property>
-  <property name="Padding">0.01</property>
-  <property name="Resolution">0.01</property>
-  <property name="ExcludedPairs"></property>
 </functionality>

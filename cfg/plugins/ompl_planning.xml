@@ -1,7 +1,6 @@
 <?xml version="1.0"?>
-<!-- The motion-planning plugin's shipped properties (see docs/planning.md, docs/configuration.md). -->
+<!-- The motion-planning plugin's shipped properties. Every one is at the default its code declares
+     (docs/configuration.md lists them), so none is written out: a cfg sets only what differs
+     from the default. A change to the shipped plugin goes here. -->
 <functionality plugin="ompl_planning">
-  <property name="Planner">RRTConnect</property>
-  <property name="PlanningTime">1.0</property>
-  <property name="RandomSeed">1</property>
 </functionality>

@@ -4,7 +4,9 @@
 #include "CollisionReference.hpp"
 #include "DriverRig.hpp"
 #include "KinematicsFixture.hpp"
+#include "star/ArmKinematicsInterface.hpp"
 #include "star/Config.hpp"
+#include "star/Plugin.hpp"
 
 namespace {
 
@@ -32,24 +34,18 @@ Eigen::Isometry3d randomGoalFrom(const Q& q0, std::mt19937& rng, double minLen, 
   }
 }
 
-// A property of the shipped cfg files, as the driver reads it (activity or plugin cfg file).
-double shippedProperty(const std::string& cfgFile, const std::string& activity,
-                       const std::string& name) {
-  if (activity.empty()) {
-    auto f = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
-    if (f)
-      for (const auto& p : f->properties)
-        if (p.name == name) return std::stod(p.value);
-  } else {
-    auto c = star::parseComponentConfig(STAR_SOURCE_DIR "/cfg/" + cfgFile);
-    if (c)
-      for (const auto& a : c->activities)
-        if (a.name == activity)
-          for (const auto& p : a.properties)
-            if (p.name == name) return std::stod(p.value);
-  }
-  ADD_FAILURE() << "no property " << name << " in cfg/" << cfgFile;
-  return 1.0;
+// A property of the shipped kinematics plugin as the driver's plugin has it: its cfg file
+// applied to the plugin itself, so that a value the file leaves at its default is read too.
+double shippedKinematicsProperty(const std::string& name) {
+  star::PluginLoader loader({STAR_BUILD_LIB_DIR});
+  auto k = loader.create<star::ArmKinematicsInterface>("arm_prob3_kinematics");
+  auto f = star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/arm_prob3_kinematics.xml");
+  const star::PropertyBase* p = k ? k.value()->properties().find(name) : nullptr;
+  double value = 1.0;
+  if (!f || !p || !star::applyProperties(k.value()->properties(), f->properties, "plugin") ||
+      !star::PropertyCodec<double>::parse(p->valueText(), value))
+    ADD_FAILURE() << "no property " << name << " of arm_prob3_kinematics";
+  return value;
 }
 
 // Every setpoint the driver sent since `from`: within the limits, continuous and, for a line,
@@ -62,7 +58,7 @@ double shippedProperty(const std::string& cfgFile, const std::string& activity,
 void expectSetpointsOnLine(const DriverRig& rig, size_t from, const Eigen::Isometry3d& a,
                            const Eigen::Isometry3d& b, bool line, const std::string& label) {
   // One margin for both: the kinematics plugin's, which the driver's joint motions use too.
-  const double margin = shippedProperty("plugins/arm_prob3_kinematics.xml", "", "LimitMargin");
+  const double margin = shippedKinematicsProperty("LimitMargin");
   ASSERT_LT(margin, 1.0) << "the test needs a plan below the limits to tell plan from guard";
   const Eigen::Vector3d pa = a.translation(), pb = b.translation();
   const double len2 = (pb - pa).squaredNorm();
