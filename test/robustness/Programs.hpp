@@ -71,14 +71,20 @@ inline std::string replaced(std::string text, const std::string& from, const std
   return text;
 }
 
-// A plugin cfg for star-kinematics: the shipped one with some properties replaced.
+// A plugin cfg for star-kinematics: the shipped one with some properties set (replaced where
+// the file gives them, added where it leaves them at their defaults).
 inline std::string pluginCfg(const std::string& plugin,
                              const std::map<std::string, std::string>& set) {
   std::string text = readFile(STAR_SOURCE_DIR "/cfg/plugins/" + plugin + ".xml");
   for (const auto& [name, value] : set) {
     const std::string open = "<property name=\"" + name + "\">";
     const size_t at = text.find(open);
-    EXPECT_NE(at, std::string::npos) << name;
+    if (at == std::string::npos) {
+      const size_t close = text.rfind("</functionality>");
+      EXPECT_NE(close, std::string::npos) << plugin;
+      text.insert(close, "  " + open + value + "</property>\n");
+      continue;
+    }
     const size_t end = text.find("</property>", at);
     text.replace(at + open.size(), end - at - open.size(), value);
   }

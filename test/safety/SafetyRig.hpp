@@ -165,11 +165,9 @@ inline star::FunctionalityEntry kinematicsWithUrdf(const std::string& urdf) {
   auto cfg =
       star::parseFunctionalityConfig(STAR_SOURCE_DIR "/cfg/plugins/arm_prob3_kinematics.xml");
   EXPECT_TRUE(cfg.ok()) << cfg.message();
-  if (cfg)
-    for (star::PropertyEntry p : cfg->properties) {
-      if (p.name == "Urdf") p.value = urdf;
-      e.properties.push_back(p);
-    }
+  if (cfg) e.properties = cfg->properties;
+  // Set whether or not the shipped file gives it (it leaves what is at its default out).
+  star::upsertProperty(e.properties, star::PropertyEntry{"Urdf", urdf, e.source});
   return e;
 }
 
