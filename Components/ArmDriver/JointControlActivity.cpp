@@ -588,7 +588,13 @@ bool JointControlActivity::startJog(double age) {
                      std::any_of(latestJog_.twist.begin(), latestJog_.twist.end(),
                                  [](double v) { return v != 0; });
   if (!haveJog_ || !moves || jogStopped_ || !(age <= jogProps_.deadman())) return false;
-  if (Status s = jog_.start(measured_.positions); !s) {
+  // Configured again at every start: the functionalities may have been swapped at run time (a
+  // reload), and the controller holds them. Same sizes as before: nothing is allocated.
+  const ArmKinematicsInterface& k = kinematics_.get();
+  Status s = jog_.configure(jogProps_.settings(toSeconds(period()), k.limitMargin()), k.limits(),
+                            kinematics_.get(), &collision_.get());
+  if (s) s = jog_.start(measured_.positions);
+  if (!s) {
     haveJog_ = false;
     refuseJog(s.message());
     return false;
