@@ -50,8 +50,11 @@ test('holding +z sends a jog every 50 ms; releasing sends one zero jog, then not
   await web.sleep(400);
   assert.equal(sent.length, afterRelease, 'jogs were sent after the release');
   const moving = sent.slice(0, -1), last = sent[sent.length - 1];
-  // 20 in the second held; a loaded machine skips a tick now and then (never queues them).
-  assert.ok(moving.length >= 12 && moving.length <= 22, `${moving.length} jogs in 1 s`);
+  // About 20 a second for as long as the button was down (a loaded machine delivers the release
+  // late, and may skip a tick, never queue one).
+  const rate = (moving.length - 1) / ((moving[moving.length - 1].t - moving[0].t) / 1000);
+  assert.ok(moving.length >= 12, `${moving.length} jogs`);
+  assert.ok(rate >= 12 && rate <= 21, `${rate.toFixed(1)} jogs a second`);
   for (const s of moving) {
     assert.equal(s.body.frame, 'base');
     assert.deepEqual(s.body.twist, [0, 0, 0.25, 0, 0, 0]);
