@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "config/Configurator.hpp"
 #include "TestSupport.hpp"
+#include "config/Configurator.hpp"
 #include "plugins/Greeter.hpp"
 
 namespace {
