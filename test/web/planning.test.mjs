@@ -14,8 +14,8 @@ fs.writeFileSync(SCENE, '<?xml version="1.0"?>\n<scene>\n  <halfspace name="tabl
   '  <box name="post" size="0.08 0.08 0.45" xyz="0.40 0 0.225"/>\n</scene>\n');
 // The view draws the scene of the collision cfg it is given: the shipped one with this scene.
 const COLLISION_CFG = path.join(web.OUTPUT_DIR, 'planning_collision.xml');
-fs.writeFileSync(COLLISION_CFG, fs.readFileSync(path.join(web.SOURCE_DIR, 'cfg', 'plugins', 'fcl_collision.xml'),
-  'utf8').replace(/<property name="Scene">[^<]*<\/property>/, `<property name="Scene">${SCENE}</property>`));
+fs.writeFileSync(COLLISION_CFG, web.withProperty(fs.readFileSync(
+  path.join(web.SOURCE_DIR, 'cfg', 'plugins', 'fcl_collision.xml'), 'utf8'), 'Scene', SCENE));
 const ctx = web.deploymentWithView({
   sets: [`ArmDriver.Collision.Scene=${SCENE}`, `WebView.CollisionCfg=${COLLISION_CFG}`,
     'ArmDriver.ArmInterface.InitialJointPositions=0.8 0.3 1.3 0 1.5415927 0'],

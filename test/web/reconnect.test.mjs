@@ -25,7 +25,7 @@ function pillarScene() {
 `);
   const cfg = path.join(web.OUTPUT_DIR, 'fcl_collision_pillar.xml');
   const shipped = readFileSync(path.join(web.SOURCE_DIR, 'cfg', 'plugins', 'fcl_collision.xml'), 'utf8');
-  const changed = shipped.replace(/(<property name="Scene">)[^<]*/, `$1${scene}`);
+  const changed = web.withProperty(shipped, 'Scene', scene);
   assert.notEqual(changed, shipped);
   writeFileSync(cfg, changed);
   return [`ArmDriver.Collision.Scene=${scene}`, `WebView.CollisionCfg=${cfg}`];

@@ -213,3 +213,12 @@ export async function openViewAt(browser, url, viewport) {
     { timeout: 60000, polling: 100 });
   return { page, problems };
 }
+
+// A cfg file's text with the property `name` set to `value`: replaced where the file sets it,
+// added where it leaves it at its default (the shipped cfg files set only what differs).
+export function withProperty(cfgText, name, value) {
+  const set = `<property name="${name}">${value}</property>`;
+  const existing = new RegExp(`<property name="${name}">[^<]*</property>`);
+  if (existing.test(cfgText)) return cfgText.replace(existing, set);
+  return cfgText.replace(/(\s*)<\/functionality>/, `\n  ${set}$1</functionality>`);
+}
