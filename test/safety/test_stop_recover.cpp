@@ -170,8 +170,13 @@ TEST(StopCommand, WhileIdleIsHarmless) {
     ASSERT_TRUE(c.ok()) << c.message();
   }
   ASSERT_TRUE(rig.start().ok());
+  rig.step(0.05);
+  const ArmCallCounts before = rig.counts();
   rig.stop();
   rig.step(0.05);
+  // With nothing moving, the arm's own stop holds it where it is (a controlled stop along a
+  // path is only for a trajectory that moves).
+  EXPECT_EQ(rig.counts().stops, before.stops + 1);
   ASSERT_TRUE(rig.last().has_value());
   EXPECT_EQ(rig.last()->state, State::Idle);
   EXPECT_EQ(rig.driver->state(), star::State::Running);
