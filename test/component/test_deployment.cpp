@@ -161,11 +161,17 @@ TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   prob3ref::Q q = {0.0, 0.3, 1.3, 0.0, 1.5415927, 0.0};
+  // The walk stays within 0.15 m of the ready pose's tool point: wandering off, it reached the
+  // edge of the workspace near the table, where hardly any random step was a feasible line.
+  const Eigen::Vector3d ready = prob3ref::fk(q).translation();
   long afterWarmUp = 0;
   int reached = 0;
+  Eigen::Isometry3d cameFrom = prob3ref::fk(q);
   for (int i = 0; i < 1000; ++i) {
-    Eigen::Isometry3d goal;
-    for (;;) {
+    Eigen::Isometry3d goal = cameFrom;
+    // A bounded search: from a corner where no random step is a feasible line, the walk goes
+    // back the way it came (the last line, reversed).
+    for (int tries = 0; tries < 20000; ++tries) {
       const Eigen::Isometry3d a = prob3ref::fk(q);
       Eigen::Vector3d d(u(rng), u(rng), u(rng));
       if (d.norm() < 1e-3) continue;
@@ -173,10 +179,13 @@ TEST(Soak, ThousandGoalsInARowAllReachedWithoutMemoryGrowth) {
       goal.translation() +=
           d.normalized() * std::uniform_real_distribution<double>(0.01, 0.08)(rng);
       goal.linear() = a.linear() * Eigen::AngleAxisd(0.1 * u(rng), Eigen::Vector3d::UnitZ());
-      if (prob3ref::lineFeasibleOnBranch(q, goal, 0.1, 0.2, 0.1) &&
+      if ((goal.translation() - ready).norm() < 0.15 &&
+          prob3ref::lineFeasibleOnBranch(q, goal, 0.1, 0.2, 0.1) &&
           collref::lineClearOfTableAndBase(q, goal))  // the driver refuses collisions
         break;
+      goal = cameFrom;
     }
+    cameFrom = prob3ref::fk(q);
     auto done = rig.waitFor(rig.send(star::fromEigen(goal)));
     ASSERT_TRUE(done.has_value()) << "goal " << i;
     ASSERT_EQ(done->state, ArmStatus::State::Done) << "goal " << i << ": " << done->reason;
