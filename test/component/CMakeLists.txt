@@ -9,13 +9,9 @@ target_compile_definitions(component_tests PRIVATE
 add_dependencies(component_tests arm_driver tool_input arm_prob3_kinematics fcl_collision
   arm_prob3_analytic_kinematics arm_simulated)
 include(GoogleTest)
-# TIMEOUT: Soak.ThousandGoalsInARow runs 1000 lines on the simulated clock, about 6 minutes on
-# this machine when alone and over the suite's 600 s beside the other tests of ctest -j2 (each
-# line's S-curve, points and checks cost more than the trapezoid's did).
 gtest_discover_tests(component_tests
   PROPERTIES LABELS component
              ENVIRONMENT "STAR_CFG_PATH=${CMAKE_SOURCE_DIR}/cfg:${CMAKE_SOURCE_DIR}/urdf"
-             TIMEOUT 1500
   DISCOVERY_TIMEOUT 60)
 
 # Faults and the runtime's answers (issue 11): result lines, timeouts, late cycles; in process
