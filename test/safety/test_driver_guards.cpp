@@ -24,6 +24,9 @@ void expectStoppedAtTheFault(SafetyRig& rig, const std::optional<ArmStatus>& sta
   ASSERT_TRUE(status.has_value()) << "no Done or Error for the command";
   EXPECT_EQ(status->state, State::Error) << status->reason;
   EXPECT_THAT(status->reason, HasSubstr(guard));
+  // The component takes its Error state from the failed activity on another thread: a test that
+  // stops stepping as soon as the status comes can look before it has.
+  for (int i = 0; i < 20 && rig.driver->state() != star::State::Error; ++i) rig.step(0.005);
   EXPECT_EQ(rig.driver->state(), star::State::Error);
   EXPECT_THAT(rig.driver->error().message(), HasSubstr(guard));
   const ArmCallCounts at = rig.counts();
