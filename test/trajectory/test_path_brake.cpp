@@ -141,13 +141,11 @@ TEST(PathBrake, RandomJointMotionsStoppedAnywhereBrakeWithinTheLimitsOnTheirSegm
   EXPECT_LT(slowest, 1e-6) << "on a segment the brake is the fastest stop there is";
 }
 
-// A curved path (joints 1 and 2 on a circle of 0.5 rad, the angle along a jerk-limited profile,
-// points every 10 ms): the brake keeps to the circle, within the limits, forward only, and ends
-// at rest, wherever it starts.
-TEST(PathBrake, OnACurvedPathTheBrakeKeepsToThePathAndTheLimits) {
-  const star::JointLimits l = prob3();
+// Joints 1 and 2 on a circle of 0.5 rad, its angle moving 2 rad along the jerk-limited profile
+// of `limits`, a point every period with its velocities.
+JointTrajectory alongACircle(const star::trajectory::AxisLimits& limits) {
   star::trajectory::JerkLimitedProfile angle;
-  ASSERT_TRUE(star::trajectory::JerkLimitedProfile::restToRest(2.0, {1.5, 2.0, 15.0}, angle).ok());
+  EXPECT_TRUE(star::trajectory::JerkLimitedProfile::restToRest(2.0, limits, angle).ok());
   JointTrajectory t;
   for (double time = 0;; time += kPeriod) {
     const double at = std::min(time, angle.duration());
@@ -164,6 +162,15 @@ TEST(PathBrake, OnACurvedPathTheBrakeKeepsToThePathAndTheLimits) {
     t.points.push_back(p);
     if (at >= angle.duration()) break;
   }
+  return t;
+}
+
+// A curved path (joints 1 and 2 on a circle of 0.5 rad, the angle along a jerk-limited profile,
+// points every 10 ms): the brake keeps to the circle, within the limits, forward only, and ends
+// at rest, wherever it starts.
+TEST(PathBrake, OnACurvedPathTheBrakeKeepsToThePathAndTheLimits) {
+  const star::JointLimits l = prob3();
+  const JointTrajectory t = alongACircle({1.5, 2.0, 15.0});
   PathBrake brake;
   for (double from = 0.05; from < t.duration(); from += 0.173) {
     SCOPED_TRACE("stopped at " + std::to_string(from));
@@ -188,24 +195,7 @@ TEST(PathBrake, OnACurvedPathTheBrakeKeepsToThePathAndTheLimits) {
 // decelerates within the limits, however slowly the path is followed; it is not at rest at once.
 TEST(PathBrake, OnASlowPathTheBrakeStillDecelerates) {
   const star::JointLimits l = prob3();
-  star::trajectory::JerkLimitedProfile angle;
-  ASSERT_TRUE(star::trajectory::JerkLimitedProfile::restToRest(2.0, {0.3, 0.4, 2.0}, angle).ok());
-  JointTrajectory t;
-  for (double time = 0;; time += kPeriod) {
-    const double at = std::min(time, angle.duration());
-    const star::trajectory::AxisState a = angle.at(at);
-    star::manipulation_msgs::JointTrajectoryPoint p;
-    p.positions = {0.5 * std::cos(a.position), 0.5 * std::sin(a.position), 0, 0, 0, 0};
-    p.velocities = {-0.5 * std::sin(a.position) * a.velocity,
-                    0.5 * std::cos(a.position) * a.velocity,
-                    0,
-                    0,
-                    0,
-                    0};
-    p.time_from_start = at;
-    t.points.push_back(p);
-    if (at >= angle.duration()) break;
-  }
+  const JointTrajectory t = alongACircle({0.3, 0.4, 2.0});
   PathBrake brake;
   const Braked b = brakeAt(t, 0.5 * t.duration(), l, brake);
   EXPECT_LE(b.worstA, kScale + 1e-9);
