@@ -249,7 +249,9 @@ TEST_P(BadInput, IsRefusedOrIgnoredAndNothingMoves) {
   EXPECT_FALSE(moved(peer)) << peer.dump();
   for (const auto& s : peer["arm_status"]) EXPECT_NE(s["state"], 1) << "moving: " << peer.dump();
   const std::string log = driver->output();
-  if (!bad.logged.empty()) EXPECT_THAT(log, HasSubstr(bad.logged)) << log;
+  if (!bad.logged.empty()) {
+    EXPECT_THAT(log, HasSubstr(bad.logged)) << log;
+  }
   EXPECT_THAT(log, Not(HasSubstr(": done"))) << log;
   driver->interrupt();
   EXPECT_EQ(driver->wait(std::chrono::seconds(10)), 130) << log;
@@ -466,15 +468,19 @@ TEST(Cdr, EveryTypeMatchesAnIndependentSerializer) {
 
   dt::PoseStampedDds ps{};
   dt::Outgoing psOut;
-  dt::toDds(star::view_msgs::PoseStamped{{0, "base_link"}, pose(0.3, 0.2, 0.25, 3.14, 0, 3.14)},
-            psOut, ps);
+  // Members set one by one: a brace-initialised Header makes GCC 12 at -O2 warn
+  // (maybe-uninitialized, a false positive) where the string member is destroyed.
+  star::view_msgs::PoseStamped goal;
+  goal.header.frame = "base_link", goal.pose = pose(0.3, 0.2, 0.25, 3.14, 0, 3.14);
+  dt::toDds(goal, psOut, ps);
   add("geometry_msgs/msg/PoseStamped", geometry_msgs_msg_dds__PoseStamped__desc, ps);
 
+  star::view_msgs::Path toolPath;
+  toolPath.header.frame = "base_link";
+  toolPath.poses = {pose(0, 0, 0, 0, 0, 0), pose(1, 2, 3, 0.1, 0.2, 0.3)};
   dt::PathDds path{};
   dt::Outgoing pathOut;
-  dt::toDds(star::view_msgs::Path{{0, "base_link"},
-                                  {pose(0, 0, 0, 0, 0, 0), pose(1, 2, 3, 0.1, 0.2, 0.3)}},
-            pathOut, path);
+  dt::toDds(toolPath, pathOut, path);
   add("nav_msgs/msg/Path", nav_msgs_msg_dds__Path__desc, path);
 
   dt::StringDds str{};
