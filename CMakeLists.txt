@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.16)
 # The minor version is the plugin ABI version (star::kPluginAbiVersion; cmake/StarInstall.cmake
 # checks it): a change of a public interface bumps both.
-project(star LANGUAGES CXX VERSION 0.12.0)
+project(star LANGUAGES CXX VERSION 0.13.0)
 
 # One plain-CMake build for the framework, interfaces, plugins, components, tools and tests.
 set(CMAKE_CXX_STANDARD 17)

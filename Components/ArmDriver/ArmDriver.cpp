@@ -17,7 +17,7 @@ class ArmDriver final : public StarComponent {
   }
 
  protected:
-  // The arm is connected in JointControlActivity::setup(): a new one would never be; and the
+  // The arm is connected in JointControlActivity::startHook(): a new one would never be; and the
   // kinematics may change, between two periods, without harm.
   bool swappableAtRunTime(const std::string& name) const override { return name != "ArmInterface"; }
 

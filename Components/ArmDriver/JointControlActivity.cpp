@@ -43,7 +43,7 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerPublisher(status_);
 }
 
-Status JointControlActivity::setup() {
+Status JointControlActivity::startHook() {
   const ArmKinematicsInterface& k = kinematics_.get();
   const ArmResult r =
       arm_->connect(ArmDescription{k.jointNames(), k.limits(), toSeconds(period())});
@@ -80,7 +80,7 @@ Status JointControlActivity::setup() {
   return Status::Ok();
 }
 
-Status JointControlActivity::quit() {
+Status JointControlActivity::stopHook() {
   // Every way out stops the arm, whatever it was doing, and lets it go.
   // guard: stop-at-quit
   if (arm_) arm_->stop();
@@ -88,7 +88,8 @@ Status JointControlActivity::quit() {
   return Status::Ok();
 }
 
-Status JointControlActivity::task() {
+Status JointControlActivity::updateHook(const Cycle& cycle) {
+  cycle_ = cycle;  // the steps below take this cycle's time and period from here
   measuredOk_ = readArm();
   advanceTime();
   if (cycles() == 0 && measuredOk_) publishStatus(State::Idle);
@@ -130,8 +131,8 @@ bool JointControlActivity::readArm() {
 
 void JointControlActivity::advanceTime() {
   // Late cycles never make setpoints jump: the time base advances by at most one period.
-  const Time now = clock().now();
-  const double period_s = toSeconds(period());
+  const Time now = cycle_.time;
+  const double period_s = toSeconds(cycle_.period);
   const double sinceLast = haveLastCycle_ ? toSeconds(now - lastCycle_) : period_s;
   lastCycle_ = now;
   haveLastCycle_ = true;
@@ -154,7 +155,7 @@ void JointControlActivity::handleRequests() {
     // must not cancel the commands that come after its stop.
     const double now = toSeconds(lastCycle_);
     const double issued = stopMsg_.issued_at > 0 ? std::min(stopMsg_.issued_at, now) : now;
-    stopFence_ = std::max(stopFence_, issued + toSeconds(period()));
+    stopFence_ = std::max(stopFence_, issued + toSeconds(cycle_.period));
     stoppedThisCycle_ = true;
     stopSource_ = stopMsg_.source;
     stopMotion(stopMsg_.source);
@@ -207,7 +208,7 @@ bool JointControlActivity::brakeAlongPath(const std::string& source) {
   const double from = std::min(trajectoryTime_, running_.duration());
   const trajectory::BrakeResult b =
       brake_.plan(running_, from, lastSetpointAcceleration_, kinematics_->limits(),
-                  kBrakeLimitScale, toSeconds(period()));
+                  kBrakeLimitScale, toSeconds(cycle_.period));
   if (!b.ok()) {
     logger()->warn("stop requested by {}: {} ({}); the arm's own stop instead", source, b.message,
                    trajectory::toString(b.status));
@@ -398,7 +399,7 @@ void JointControlActivity::stream() {
   // gets there by the time the next setpoint comes.
   const double t = trajectoryTime_;
   const double duration = braking_ ? brake_.duration() : running_.duration();
-  const double dt = toSeconds(period());
+  const double dt = toSeconds(cycle_.period);
   sampleSetpoint(std::min(t + dt, duration));
   if (!setpointIsSafe(t, dt) || !sendSetpoint()) return;
   report(t, duration);
@@ -491,7 +492,7 @@ bool JointControlActivity::sendSetpoint() {
 }
 
 void JointControlActivity::report(double t, double duration) {
-  const double dt = toSeconds(period());
+  const double dt = toSeconds(cycle_.period);
   statusMsg_.waypoint = sampler_.segment() + 1;
   statusMsg_.waypoints = running_.points.size();
   statusMsg_.progress = duration > 0 ? std::min(1.0, t / duration) : 1.0;
@@ -591,8 +592,8 @@ bool JointControlActivity::startJog(double age) {
   // Configured again at every start: the functionalities may have been swapped at run time (a
   // reload), and the controller holds them. Same sizes as before: nothing is allocated.
   const ArmKinematicsInterface& k = kinematics_.get();
-  Status s = jog_.configure(jogProps_.settings(toSeconds(period()), k.limitMargin()), k.limits(),
-                            kinematics_.get(), &collision_.get());
+  Status s = jog_.configure(jogProps_.settings(toSeconds(cycle_.period), k.limitMargin()),
+                            k.limits(), kinematics_.get(), &collision_.get());
   if (s) s = jog_.start(measured_.positions);
   if (!s) {
     haveJog_ = false;
@@ -622,7 +623,7 @@ void JointControlActivity::jog() {
   setpoint_ = p.q;  // same sizes: copies, no allocation
   setpointVelocity_ = p.qd;
   setpointAcceleration_ = p.qdd;
-  const double dt = toSeconds(period());
+  const double dt = toSeconds(cycle_.period);
   // Every guard of a trajectory's setpoints: limits, velocity, step, acceleration, jerk,
   // tracking, collision. A refusal is a fault, as for a trajectory.
   if (!setpointIsSafe(jogTime_, dt) || !sendSetpoint()) return;

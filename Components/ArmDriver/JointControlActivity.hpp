@@ -39,9 +39,9 @@ class JointControlActivity final : public PeriodicActivity {
   uint64_t motionsStopped() const { return motionsStopped_.load(); }
 
  protected:
-  Status setup() override;
-  Status task() override;
-  Status quit() override;
+  Status startHook() override;
+  Status updateHook(const Cycle& cycle) override;
+  Status stopHook() override;
 
  private:
   using State = manipulation_msgs::ArmStatus::State;
@@ -149,6 +149,7 @@ class JointControlActivity final : public PeriodicActivity {
   // The running trajectory's time: it advances by the time since the previous cycle, but never
   // by more than one period, so that a late cycle never makes the setpoint jump ahead.
   double trajectoryTime_ = 0;
+  Cycle cycle_{};  // this update's time and period, handed down by the activity
   Time lastCycle_{0};
   bool haveLastCycle_ = false;
   std::atomic<uint64_t> lateCycles_{0}, motionsDone_{0}, motionsFailed_{0}, motionsStopped_{0};

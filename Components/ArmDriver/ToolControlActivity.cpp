@@ -30,7 +30,7 @@ ToolControlActivity::ToolControlActivity(StarComponent& owner)
   registerPublisher(planned_);
 }
 
-Status ToolControlActivity::init() {
+Status ToolControlActivity::configureHook() {
   return chainMismatch(kinematics_.get(), collision_.get()).prefixed("functionality Collision");
 }
 

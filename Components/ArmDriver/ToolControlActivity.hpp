@@ -28,7 +28,7 @@ class ToolControlActivity final : public SporadicActivity {
   explicit ToolControlActivity(StarComponent& owner);
 
  protected:
-  Status init() override;  // the collision model's chain must be the kinematics'
+  Status configureHook() override;  // the collision model's chain must be the kinematics'
 
  private:
   void onToolCommand();

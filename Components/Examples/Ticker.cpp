@@ -12,7 +12,7 @@ class TickActivity final : public PeriodicActivity {
   }
 
  protected:
-  Status task() override {
+  Status updateHook(const Cycle& /*cycle*/) override {
     if (sent_ >= count_.get()) return Status::Ok();
     const Tick tick{++sent_, toSeconds(clock().now())};
     logger()->info("tick {} of {}", tick.sequence, count_.get());

@@ -53,14 +53,14 @@ class RecordActivity final : public SporadicActivity {
  protected:
   // Opened before anything starts: a path that cannot be written ends the run at once, before
   // the arm moves, instead of after a run nobody can plot.
-  Status init() override {
+  Status configureHook() override {
     out_.reset(std::fopen(file_().c_str(), "w"));
     if (!out_)
       return Status::Failure("property File: cannot write '" + file_() +
                              "': " + std::strerror(errno));
     return Status::Ok();
   }
-  Status quit() override {
+  Status stopHook() override {
     if (out_ && std::fflush(out_.get()) != 0)
       return Status::Failure("recording to '" + file_() + "': " + std::strerror(errno));
     return Status::Ok();

@@ -43,7 +43,7 @@ Validator<std::vector<double>> TcpViewActivity::unitColour() {
   };
 }
 
-Status TcpViewActivity::init() {
+Status TcpViewActivity::configureHook() {
   // The model drawn must be the one the poses come from: the same joints, in the same order.
   if (Status bad = chainMismatch(kinematics_.get(), collision_.get()); !bad)
     return bad.prefixed("functionality Collision");
@@ -61,7 +61,7 @@ Status TcpViewActivity::init() {
   return Status::Ok();
 }
 
-Status TcpViewActivity::setup() {
+Status TcpViewActivity::startHook() {
   trace_.poses.clear();
   traceChanged_ = false;
   plansShown_ = 0;

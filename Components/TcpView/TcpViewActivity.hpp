@@ -30,8 +30,8 @@ class TcpViewActivity final : public SporadicActivity {
   size_t tracePoints() const { return trace_.poses.size(); }
 
  protected:
-  Status init() override;   // reads the URDF and checks the two functionalities' chains
-  Status setup() override;  // publishes the robot's description and the scene
+  Status configureHook() override;  // reads the URDF and checks the two functionalities' chains
+  Status startHook() override;      // publishes the robot's description and the scene
 
  private:
   void onJointState();

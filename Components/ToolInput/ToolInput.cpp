@@ -64,7 +64,7 @@ class ToolInputCommandActivity final : public SporadicActivity {
   }
 
  protected:
-  Status setup() override {
+  Status startHook() override {
     next_ = 0;
     waiting_ = 0;
     heardFromDriver_ = finished_ = false;

@@ -104,7 +104,7 @@ class WebViewActivity final : public SporadicActivity {
 
  protected:
   // Everything that can be wrong in the cfg is found here, before anything starts.
-  Status init() override {
+  Status configureHook() override {
     if (!clock().isRealTime())
       return Status::Failure(
           "the web view runs on the real-time clock only: on --clock simulated the arm would "
@@ -149,7 +149,7 @@ class WebViewActivity final : public SporadicActivity {
     return Status::Ok();
   }
 
-  Status setup() override {
+  Status startHook() override {
     desk_.reopen();
     hub_.reopen();
     WebServerConfig c;
@@ -182,7 +182,7 @@ class WebViewActivity final : public SporadicActivity {
     return Status::Ok();
   }
 
-  Status quit() override {
+  Status stopHook() override {
     // Wake every stream and waiting request first: the server waits for them.
     hub_.close();
     desk_.close();

@@ -121,11 +121,11 @@ Status VariantActivity::configure(Runtime& runtime) {
   }
   Status s = Status::Ok();
   try {
-    s = init();
+    s = configureHook();
   } catch (const std::exception& e) {
     s = Status::Failure(std::string("threw: ") + e.what());
   }
-  if (!s) return s.prefixed(path() + ": init");
+  if (!s) return s.prefixed(path() + ": configureHook");
   state_.store(State::Configured);
   return Status::Ok();
 }
@@ -169,9 +169,9 @@ Status VariantActivity::launch() {
 }
 
 void VariantActivity::threadMain() {
-  if (guard("setup", [this] { return setup(); })) {
+  if (guard("startHook", [this] { return startHook(); })) {
     run();
-    guard("quit", [this] { return quit(); });
+    guard("stopHook", [this] { return stopHook(); });
   }
   State expected = State::Running;
   state_.compare_exchange_strong(expected, State::Stopped);
@@ -219,7 +219,7 @@ void VariantActivity::cleanup() { state_.store(State::Created); }
 PeriodicActivity::PeriodicActivity(StarComponent& owner, std::string name,
                                    double defaultPeriodSeconds)
     : VariantActivity(owner, std::move(name)),
-      period_("Period", defaultPeriodSeconds, "s", "time between two task() calls",
+      period_("Period", defaultPeriodSeconds, "s", "time between two updateHook() calls",
               valid::inRange(1e-6, 3600.0)),
       overrunPolicy_("OverrunPolicy", "skip", "",
                      "after an overrun: 'skip' to the next future deadline, or 'catchup' to "
@@ -240,16 +240,17 @@ void PeriodicActivity::run() {
   while (!stopRequested()) {
     if (clock().waitUntil(slot_, deadline, stopping)) break;
     deadline_.store(deadline.count());
-    installPendingFunctionalities();  // between two task() calls, never during one
-    if (!guard("task", [this] { return task(); })) return;
+    installPendingFunctionalities();  // between two updateHook() calls, never during one
+    const Cycle cycle{clock().now(), period};
+    if (!guard("updateHook", [this, &cycle] { return updateHook(cycle); })) return;
     cycles_.fetch_add(1);
     deadline += period;
     const Time now = clock().now();
     if (now > deadline) {
       overruns_.fetch_add(1);
       const Duration late = now - deadline;
-      if (!guard("missed", [&] {
-            missed(late);
+      if (!guard("overrunHook", [&] {
+            overrunHook(late);
             return Status::Ok();
           }))
         return;

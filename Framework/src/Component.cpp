@@ -115,7 +115,7 @@ Status StarComponent::swapFunctionality(const FunctionalityEntry& entry,
     return Status::Failure(where + " is not swapped at run time: restart the component");
   auto offered = configurator_->offerSwap(entry, activity);
   if (!offered) return offered.status();
-  // An activity whose thread does not run takes it now; a running one before its next task()
+  // An activity whose thread does not run takes it now; a running one before its next updateHook()
   // or callback (one that stopped, when it starts again).
   for (VariantActivity* a : activities_)
     if (!a->threadActive()) a->installPendingFunctionalities();

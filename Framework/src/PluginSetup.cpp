@@ -12,13 +12,13 @@ Status setUp(Functionality& f, const std::vector<PropertyEntry>& properties,
   if (Status s = checkRequired(f.properties(), owner, namedAt); !s) return s;
   Status s = Status::Ok();
   try {
-    s = f.start(std::move(context));
+    s = f.configure(std::move(context));
   } catch (const std::exception& e) {
     s = Status::Failure(std::string("threw: ") + e.what());
   }
   if (s) return s;
   // A plugin that fails without a reason is a plugin bug; the message must still say something.
-  return Status::Failure(owner + ": setup failed: " +
+  return Status::Failure(owner + ": configureHook failed: " +
                          (s.message().empty() ? "(the plugin gave no reason)" : s.message()));
 }
 

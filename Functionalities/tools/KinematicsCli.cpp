@@ -604,7 +604,7 @@ Expected<std::shared_ptr<CollisionInterface>> startCollision(const Request& r,
                                               {&clock, makeLogger(plugin), plugin});
   if (!made) return Status::Failure(made.message() + (following ? instead : ""));
   if (Status bad = chainMismatch(k, *made.value()); !bad) {
-    made.value()->dismiss();
+    made.value()->cleanupHook();
     return Status::Failure(bad.message() + instead);
   }
   return made;
@@ -663,7 +663,7 @@ int planAnswer(const Request& r, ArmKinematicsInterface& k, CollisionInterface& 
   if (!made) return usageError(made.message(), out, err);
   Cli cli(k, &c, out, err);
   const int code = cli.plan(*made.value(), r.planFrom, r.planToJoints, r.planTo, r.sample);
-  made.value()->dismiss();
+  made.value()->cleanupHook();
   return code;
 }
 
@@ -694,7 +694,7 @@ int run(int argc, const char* const* argv, std::istream& in, std::ostream& out, 
   struct Dismiss {
     Functionality* f;
     ~Dismiss() {
-      if (f) f->dismiss();
+      if (f) f->cleanupHook();
     }
   } dismiss{&k};
   if (Status bad = readOptions(r, k.jointCount()); !bad) return usage(bad.message());

@@ -7,7 +7,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 # Both libraries in one folder, the one to put on STAR_PLUGIN_PATH.
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-find_package(star 0.12 REQUIRED)
+find_package(star 0.13 REQUIRED)
 
 # A plugin links what its interface and helpers live in: star::planning (the straight-line
 # rules; no KDL in its headers) brings star::interfaces and star::framework (and spdlog);

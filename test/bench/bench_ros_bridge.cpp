@@ -64,7 +64,7 @@ struct Rig {
         error = r.message;
   }
   ~Rig() {
-    if (arm) arm->dismiss();
+    if (arm) arm->cleanupHook();
     if (node > 0) {
       kill(node, SIGINT);
       waitpid(node, nullptr, 0);

@@ -530,7 +530,7 @@ class Waker final : public star::PeriodicActivity {
 
  protected:
   // Wake-up lateness against the deadline this cycle was released for.
-  star::Status task() override {
+  star::Status updateHook(const star::Cycle& /*cycle*/) override {
     if (int(out->lateUs.size()) >= limit) return star::Status::Ok();
     out->wakeNs.push_back(monotonicNs());
     out->lateUs.push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);

@@ -38,7 +38,7 @@ class Probe final : public star::PeriodicActivity {
   std::vector<double>* out = nullptr;  // written by the probe's thread only while it runs
 
  protected:
-  star::Status task() override {
+  star::Status updateHook(const star::Cycle& /*cycle*/) override {
     out->push_back(double((clock().now() - currentDeadline()).count()) / 1000.0);
     return star::Status::Ok();
   }

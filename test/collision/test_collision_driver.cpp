@@ -190,7 +190,7 @@ TEST(CollisionDriver, AReloadPicksUpAChangedSceneFile) {
   const star::Status s = rig.driver->reconfigure(cfg.value(), overrides, needRestart);
   ASSERT_TRUE(s.ok()) << s.message();
   EXPECT_TRUE(needRestart.empty());
-  rig.step(0.05);  // each activity installs its new object between two task() calls
+  rig.step(0.05);  // each activity installs its new object between two updateHook() calls
   auto r = rig.waitFor(rig.send(kShippedGoal));
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->state, ArmStatus::State::Error);

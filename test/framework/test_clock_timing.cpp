@@ -18,12 +18,12 @@ class CountingActivity final : public star::PeriodicActivity {
   star::SimulatedClock* sim = nullptr;
 
  protected:
-  Status task() override {
+  Status updateHook(const Cycle& /*cycle*/) override {
     taskTimes.push_back(clock().now());
     if (static_cast<int>(taskTimes.size()) - 1 == spendAtTask) sim->spend(spendFor);
     return Status::Ok();
   }
-  void missed(star::Duration late) override { missedLate.push_back(late); }
+  void overrunHook(star::Duration late) override { missedLate.push_back(late); }
 };
 
 class CountingComponent final : public star::StarComponent {

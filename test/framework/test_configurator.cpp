@@ -30,7 +30,7 @@ class Work final : public star::PeriodicActivity {
   star::VPublisher<double> out{"out"};
 
  protected:
-  star::Status task() override { return star::Status::Ok(); }
+  star::Status updateHook(const star::Cycle& /*cycle*/) override { return star::Status::Ok(); }
 };
 
 class TwoWorks final : public star::StarComponent {
@@ -210,7 +210,7 @@ TEST(ConfiguratorReload, AChangedInputFileIsSwappedThoughNoPropertyChanged) {
   TwoWorks c;
   const std::string path = ::testing::TempDir() + "/star_configurator_input.xml";
   std::ofstream(path) << "<scene/>";
-  c.a.greeter.setInputs({{path, "<scene/>"}});  // as a setup() that read it would leave it
+  c.a.greeter.setInputs({{path, "<scene/>"}});  // as a configureHook() that read it would leave it
   const ComponentConfig same = cfg(greeting("A", "hi"));
   EXPECT_TRUE(plan(c, same, same).swaps.empty());
   std::ofstream(path) << "<scene><box/></scene>";

@@ -20,21 +20,21 @@ class HookActivity final : public star::PeriodicActivity {
   std::atomic<bool> hangInTask{false}, releaseHang{false};
 
  protected:
-  Status init() override {
+  Status configureHook() override {
     return failInit ? Status::Failure("init refused on purpose") : Status::Ok();
   }
-  Status setup() override {
+  Status startHook() override {
     ++setups;
     return failSetup ? Status::Failure("setup refused on purpose") : Status::Ok();
   }
-  Status task() override {
+  Status updateHook(const Cycle& /*cycle*/) override {
     const int n = ++tasks;
     if (throwInTask) throw std::runtime_error("boom from task");
     if (n == failTaskAt) return Status::Failure("task failed on purpose");
     while (hangInTask && !releaseHang) std::this_thread::sleep_for(1ms);
     return Status::Ok();
   }
-  Status quit() override {
+  Status stopHook() override {
     ++quits;
     return Status::Ok();
   }
@@ -146,7 +146,7 @@ TEST(Lifecycle, FailingTaskPutsComponentInErrorAndStopsTheOthers) {
   ASSERT_TRUE(r.configure().ok());
   ASSERT_TRUE(r.c.start().ok());
   ASSERT_TRUE(r.waitFor([&] { return r.c.state() == State::Error; }));
-  // The other activity was asked to stop and ran its quit().
+  // The other activity was asked to stop and ran its stopHook().
   ASSERT_TRUE(r.waitFor([&] { return r.c.b.quits == 1; }));
   EXPECT_EQ(r.c.a.state(), State::Error);
   EXPECT_THAT(r.c.a.error().message(), HasSubstr("task failed on purpose"));
@@ -191,7 +191,7 @@ TEST(Lifecycle, FailingSetupIsAnError) {
   ASSERT_TRUE(r.configure().ok());
   ASSERT_TRUE(r.c.start().ok());
   ASSERT_TRUE(r.waitFor([&] { return r.c.state() == State::Error; }));
-  EXPECT_THAT(r.c.a.error().message(), HasSubstr("setup failed: setup refused on purpose"));
+  EXPECT_THAT(r.c.a.error().message(), HasSubstr("startHook failed: setup refused on purpose"));
   ASSERT_TRUE(r.c.stop().ok());
   EXPECT_EQ(r.c.a.tasks, 0);
   r.c.cleanup();

@@ -222,7 +222,7 @@ TEST(Functionality, PluginErrorsNameTheSlotAndThePlugin) {
              {"test.xml:1", "unknown property 'Greting'", "startest_greeter_plugin"}},
         Case{"<functionality name=\"Greeter\"><property name=\"FailSetup\">true</property>"
              "</functionality>",
-             {"G.Greeter", "setup failed", "FailSetup is true"}}}) {
+             {"G.Greeter", "configureHook failed", "FailSetup is true"}}}) {
     star::SimulatedClock clock;
     star::Runtime runtime(clock, startest::testLoader());
     GreeterComponent c;
@@ -256,7 +256,7 @@ class GreetsEveryPeriod final : public star::PeriodicActivity {
   }
 
  protected:
-  star::Status task() override {
+  star::Status updateHook(const star::Cycle& /*cycle*/) override {
     std::string a = greeter->greet("a");
     // Widens the window in which a swap that did not wait for the task's end would show.
     if (spread) std::this_thread::sleep_for(std::chrono::microseconds(200));

@@ -244,8 +244,9 @@ TEST(StarDeploy, ComponentFailureExits1) {
   EXPECT_THAT(r.out, HasSubstr("failing on purpose after 3 cycles"));
   const auto result = resultOf(r);
   EXPECT_EQ(result["result"], "failed");
-  EXPECT_THAT(result["reason"].get<std::string>(),
-              HasSubstr("B.BehaviourActivity: task failed: failing on purpose after 3 cycles"));
+  EXPECT_THAT(
+      result["reason"].get<std::string>(),
+      HasSubstr("B.BehaviourActivity: updateHook failed: failing on purpose after 3 cycles"));
 }
 
 TEST(StarDeploy, DoneWithSuccessOrFailureSetsTheExitCode) {

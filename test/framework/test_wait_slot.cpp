@@ -262,7 +262,7 @@ class Sleeper final : public star::PeriodicActivity {
   std::atomic<int> tasks{0};
 
  protected:
-  Status task() override {
+  Status updateHook(const Cycle& /*cycle*/) override {
     ++tasks;
     return Status::Ok();
   }
@@ -301,7 +301,7 @@ class PastTimer final : public star::SporadicActivity {
   std::atomic<int> fired{0};
 
  protected:
-  Status setup() override {
+  Status startHook() override {
     startTimer(star::Duration(-1s), rearm());
     return Status::Ok();
   }

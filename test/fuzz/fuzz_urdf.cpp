@@ -160,7 +160,7 @@ void tryPlugins(const std::string& text) {
     const auto r = k->computeDirectKinematics(zero, t);
     if (!r.ok() && r.message.empty()) contractBroken(plugin, "FK failed without a reason");
     if (r.ok() && !t.isFinite()) contractBroken(plugin, "FK at zero is not finite");
-    k->dismiss();
+    k->cleanupHook();
   }
 }
 

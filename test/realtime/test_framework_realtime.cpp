@@ -59,7 +59,7 @@ class Loop final : public star::PeriodicActivity {
   double sum = 0;
 
  protected:
-  star::Status task() override {
+  star::Status updateHook(const star::Cycle& /*cycle*/) override {
     sum += 1e-3;  // some work, none of it allocating
     return star::Status::Ok();
   }
@@ -71,7 +71,7 @@ class LoopComponent final : public star::StarComponent {
   Loop loop{*this};
 };
 
-// Both overrun policies: a loaded machine overruns now and then, which runs missed() and, on
+// Both overrun policies: a loaded machine overruns now and then, which runs overrunHook() and, on
 // skip, the skipping arithmetic.
 class PeriodicLoop : public ::testing::TestWithParam<const char*> {};
 
@@ -114,7 +114,7 @@ class Reader final : public star::PeriodicActivity {
   star::VSubscriber<Sample> in{"in"};
 
  protected:
-  star::Status task() override { return star::Status::Ok(); }
+  star::Status updateHook(const star::Cycle& /*cycle*/) override { return star::Status::Ok(); }
 };
 
 class ReaderComponent final : public star::StarComponent {

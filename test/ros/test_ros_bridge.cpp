@@ -116,7 +116,7 @@ struct Bridge {
     return arm->connect({kinematics->jointNames(), kinematics->limits()});
   }
   ~Bridge() {
-    if (arm) arm->dismiss();
+    if (arm) arm->cleanupHook();
   }
 };
 

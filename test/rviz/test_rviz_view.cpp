@@ -134,7 +134,7 @@ class RvizView : public ::testing::Test {
         << "the view never subscribed to /joint_state";
   }
   void TearDown() override {
-    if (kinematics_) kinematics_->dismiss();
+    if (kinematics_) kinematics_->cleanupHook();
   }
 
   star::Transform3D fk(const std::vector<double>& q) {

@@ -1,10 +1,13 @@
 #pragma once
 // Activities: the threads of a component. Hooks, in the activity's thread unless noted:
-//   init()   at configure time, in the configuring thread;
-//   setup()  once after start, before the first task or callback;
-//   task()   every Period (PeriodicActivity) / the registered callback per sample (Sporadic);
-//   missed() after a task() that overran its next deadline (PeriodicActivity);
-//   quit()   once after the last task, when stopping.
+//   configureHook()  at configure time, in the configuring thread;
+//   startHook()      once after start, before the first update or callback;
+//   updateHook(c)    every Period (PeriodicActivity) / the registered callback per sample
+//                    (SporadicActivity);
+//   overrunHook(l)   after an updateHook() that overran its next deadline (PeriodicActivity);
+//   stopHook()       once after the last update, when stopping.
+// The component's own steps have the same names (configure, start, stop, cleanup), and so do a
+// functionality's hooks (configureHook, cleanupHook): one vocabulary, as in Orocos RTT.
 // A hook that returns a failure or throws puts the activity, and its component, in Error.
 #include <atomic>
 #include <condition_variable>
@@ -27,6 +30,14 @@ class StarComponent;
 class Runtime;
 
 enum class State { Created, Configured, Running, Stopped, Error };
+
+// What a periodic activity hands each updateHook(), read once per cycle (as ros2_control's
+// update(time, period)): the steps of an update and the functionalities they call use these
+// instead of reading the clock again, so that one cycle sees one time.
+struct Cycle {
+  Time time;        // when this update began (read once, after the wake-up)
+  Duration period;  // the activity's Period
+};
 const char* toString(State s);
 
 class VariantActivity {
@@ -50,7 +61,7 @@ class VariantActivity {
   const std::vector<PortBase*>& ports() const { return ports_; }
   const std::vector<FunctionalitySlot*>& functionalities() const { return functionalities_; }
 
-  // Its thread exists and has not finished (it may be in Error and still running quit()).
+  // Its thread exists and has not finished (it may be in Error and still running stopHook()).
   bool threadActive() const;
 
   // Marks the activity failed (as if the running hook had failed); the reason is reported.
@@ -58,9 +69,9 @@ class VariantActivity {
   bool stopRequested() const { return stop_.load(); }
 
  protected:
-  virtual Status init() { return Status::Ok(); }
-  virtual Status setup() { return Status::Ok(); }
-  virtual Status quit() { return Status::Ok(); }
+  virtual Status configureHook() { return Status::Ok(); }
+  virtual Status startHook() { return Status::Ok(); }
+  virtual Status stopHook() { return Status::Ok(); }
 
   template <class T>
   void registerProperty(VProperty<T>& p) {
@@ -84,13 +95,13 @@ class VariantActivity {
   StarComponent& component() const { return owner_; }
   Runtime& runtime() const { return *runtime_; }
 
-  // The body of the thread between setup() and quit(); returns when stop is requested.
+  // The body of the thread between startHook() and stopHook(); returns when stop is requested.
   virtual void run() = 0;
   // Runs a hook, turning a failure or an exception into Error. Returns false on failure.
   bool guard(const char* hook, const std::function<Status()>& f);
 
   // Installs functionalities offered for a run-time swap (FunctionalitySlot::offer). The
-  // activity's own thread calls it before each task() or callback (the run loops of the
+  // activity's own thread calls it before each updateHook() or callback (the run loops of the
   // activity kinds); the component only while it does not run.
   void installPendingFunctionalities();
 
@@ -146,13 +157,14 @@ class PeriodicActivity : public VariantActivity {
   uint64_t cycles() const { return cycles_.load(); }
   uint64_t overruns() const { return overruns_.load(); }
   Duration period() const { return fromSeconds(period_.get()); }
-  // The deadline the running task() was released for (its wake-up lateness is now() - this).
+  // The deadline the running updateHook() was released for (its wake-up lateness is
+  // now() - this); the same as the Cycle's time.
   Time currentDeadline() const { return Time(deadline_.load()); }
 
  protected:
-  virtual Status task() = 0;
-  // After a task() that ended past its next deadline; `late` is by how much.
-  virtual void missed(Duration /*late*/) {}
+  virtual Status updateHook(const Cycle& cycle) = 0;
+  // After an updateHook() that ended past its next deadline; `late` is by how much.
+  virtual void overrunHook(Duration /*late*/) {}
 
  private:
   void run() override;
@@ -176,7 +188,7 @@ class SporadicActivity : public VariantActivity, public SampleListener {
   // has passed on its clock, unless a sample's callback cancels or restarts it first (the
   // thread sleeps until the earlier of the next sample and the timer; it never polls for it).
   // One timer per activity: a later start replaces it. Only from the activity's own thread
-  // (setup() or a callback).
+  // (startHook() or a callback).
   void startTimer(Duration after, Callback cb);
   void cancelTimer();
   bool timerRunning() const { return timerDeadline_ != kForever; }

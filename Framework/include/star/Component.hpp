@@ -49,7 +49,7 @@ class StarComponent {
   // An activity whose hook fails puts the component in Error.
 
   // Applies the cfg and the overrides, loads the functionalities, connects the ports and runs
-  // every activity's init(). On failure nothing stays connected or loaded, the state stays
+  // every activity's configureHook(). On failure nothing stays connected or loaded, the state stays
   // Created and the reason names the file, line and key.
   Status configure(const ComponentConfig& cfg, const std::vector<Override>& overrides,
                    Runtime& runtime);
@@ -65,7 +65,7 @@ class StarComponent {
   // Run-time plugin swap: every activity's functionality `entry.name` gets a new object of
   // `entry.plugin` (empty: the current plugin) with `entry.properties`. All are made and set up
   // in the calling thread first, so a failure changes nothing; then each activity installs its
-  // own between two task() calls (an activity that is not running, at once) and dismisses the
+  // own between two updateHook() calls (an activity that is not running, at once) and dismisses the
   // old one. Configured, Running or Stopped components only.
   // `activity` non-empty: only that activity's slot.
   Status swapFunctionality(const FunctionalityEntry& entry, const std::string& activity = "");
@@ -101,7 +101,7 @@ class StarComponent {
   virtual Status configureHook() { return Status::Ok(); }
   // Whether functionality `name` may be swapped while the component runs (swapFunctionality
   // refuses it otherwise, and reconfigure reports it as needing a restart). A component says no
-  // for a functionality it prepares in an activity's setup(), such as a connection.
+  // for a functionality it prepares in an activity's startHook(), such as a connection.
   virtual bool swappableAtRunTime(const std::string& /*name*/) const { return true; }
   const Logger& logger() const { return logger_; }
 

@@ -14,7 +14,7 @@
 
 namespace star {
 
-// What the framework hands a plugin before setup().
+// What the framework hands a plugin before configureHook().
 struct FunctionalityContext {
   Clock* clock = nullptr;
   Logger logger;
@@ -31,21 +31,21 @@ class Functionality {
   PropertySet& properties() { return properties_; }
 
   // Framework side: called once, after the plugin's properties were applied.
-  Status start(FunctionalityContext ctx) {
+  Status configure(FunctionalityContext ctx) {
     context_ = std::move(ctx);
-    return setup();
+    return configureHook();
   }
 
-  // Releases what setup() acquired; called before the object is destroyed.
-  virtual void dismiss() {}
+  // Releases what configureHook() acquired; called before the object is destroyed.
+  virtual void cleanupHook() {}
 
-  // Files setup() read besides its properties (e.g. a scene of obstacles). A reload swaps the
-  // object when one of them changed, even if no property did. Called after setup().
+  // Files configureHook() read besides its properties (e.g. a scene of obstacles). A reload swaps
+  // the object when one of them changed, even if no property did. Called after configureHook().
   virtual std::vector<std::string> inputFiles() const { return {}; }
 
  protected:
   // Reads the properties and prepares everything the calls will need.
-  virtual Status setup() { return Status::Ok(); }
+  virtual Status configureHook() { return Status::Ok(); }
 
   template <class T>
   void registerProperty(VProperty<T>& p) {
@@ -100,7 +100,7 @@ class FunctionalitySlot {
       pending.swap(pending_);
       hasPending_.store(false);
     }
-    if (pending) as(pending)->dismiss();
+    if (pending) as(pending)->cleanupHook();
     drop();
   }
   // `raw` points to the interface type (the loader checked its name).
@@ -108,7 +108,7 @@ class FunctionalitySlot {
   virtual Functionality* as(const std::shared_ptr<void>& raw) const = 0;
 
   // A run-time swap in two steps: any thread offers a set-up object; the owning activity's
-  // thread installs it between two task() calls (or callbacks), so a task never sees two
+  // thread installs it between two updateHook() calls (or callbacks), so a task never sees two
   // plugins. The old object is dismissed there.
   void offer(std::shared_ptr<void> raw, std::string plugin) {
     std::shared_ptr<void> superseded;
@@ -119,7 +119,7 @@ class FunctionalitySlot {
       pendingPlugin_ = std::move(plugin);
       hasPending_.store(true, std::memory_order_release);
     }
-    if (superseded) as(superseded)->dismiss();
+    if (superseded) as(superseded)->cleanupHook();
   }
   // True if an offered object was installed. One atomic load when there is none.
   bool installPending() {
@@ -170,7 +170,7 @@ class VFunctionality final : public FunctionalitySlot {
 
  protected:
   void drop() override {
-    if (impl_) impl_->dismiss();
+    if (impl_) impl_->cleanupHook();
     impl_.reset();
   }
 

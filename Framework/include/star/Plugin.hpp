@@ -12,7 +12,7 @@ namespace star {
 
 // Bumped whenever a change to Framework/ or Interfaces/ breaks binary compatibility, and the
 // package version with it (0.N.0 for ABI N); CHANGELOG.md says what each version changed.
-inline constexpr uint32_t kPluginAbiVersion = 12;
+inline constexpr uint32_t kPluginAbiVersion = 13;
 
 extern "C" {
 struct StarPluginExport {

@@ -1,7 +1,7 @@
 #pragma once
 // Making a plugin ready the way a component's configure makes each functionality: load it,
 // give it its properties (those of its cfg file, then the caller's own), check that every
-// required one is set, and run its setup(). Components get this from their cfg; a tool or a
+// required one is set, and run its configureHook(). Components get this from their cfg; a tool or a
 // test that uses a plugin on its own calls startPlugin.
 #include <memory>
 #include <string>
@@ -24,7 +24,7 @@ struct PluginSettings {
 
 namespace detail {
 // The steps after loading, for an object already made (a component holds its objects
-// type-erased): applies `properties` in order, checks the required ones, runs setup() (an
+// type-erased): applies `properties` in order, checks the required ones, runs configureHook() (an
 // exception is a failure). Errors name the entry's file, line and key and `owner`; a missing
 // required property is placed at `namedAt`, where the plugin was chosen (nowhere when empty).
 Status setUp(Functionality& f, const std::vector<PropertyEntry>& properties,
@@ -40,7 +40,7 @@ Status setUpPlugin(Functionality& f, const std::string& plugin, const PluginSett
 //       loader, "arm_prob3_kinematics", {}, {&clock, star::makeLogger("kinematics"),
 //       "kinematics"});
 // Errors say which file, line and key, or "plugin NAME: setup failed: why". The object keeps
-// its library loaded; call its dismiss() when done with it.
+// its library loaded; call its cleanupHook() when done with it.
 template <class I>
 Expected<std::shared_ptr<I>> startPlugin(PluginLoader& loader, const std::string& plugin,
                                          const PluginSettings& settings,

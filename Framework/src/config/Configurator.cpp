@@ -333,7 +333,7 @@ Expected<Configurator::Offered> Configurator::offerSwap(const FunctionalityEntry
     const std::string plugin = entry.plugin.empty() ? slot->plugin() : entry.plugin;
     auto raw = make(*slot, plugin, entry.source, {&entry});
     if (!raw) {
-      for (Made& m : made) m.slot->as(m.raw)->dismiss();
+      for (Made& m : made) m.slot->as(m.raw)->cleanupHook();
       return raw.status();
     }
     made.push_back({slot, plugin, raw.value()});

@@ -123,7 +123,7 @@ class PluginArmPRob3AnalyticKinematics final : public ArmKinematicsInterface,
   bool exact() const override { return true; }
 
  protected:
-  Status setup() override {
+  Status configureHook() override {
     auto loaded = kinematics::loadChain(chainProps_, names_, limits_);
     if (!loaded) return loaded.status();
     auto params = analytic::parametersFromChain(loaded->chain);

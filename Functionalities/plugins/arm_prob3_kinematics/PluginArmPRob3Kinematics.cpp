@@ -17,7 +17,7 @@ PluginArmPRob3Kinematics::PluginArmPRob3Kinematics() {
   lineProps_.addTo(properties());
 }
 
-Status PluginArmPRob3Kinematics::setup() {
+Status PluginArmPRob3Kinematics::configureHook() {
   auto loaded = kinematics::loadChain(chainProps_, names_, limits_);
   if (!loaded) return loaded.status();
   const kinematics::UrdfChain& c = loaded.value();

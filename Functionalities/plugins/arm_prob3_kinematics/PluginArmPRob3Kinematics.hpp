@@ -41,7 +41,7 @@ class PluginArmPRob3Kinematics final : public ArmKinematicsInterface, public pla
                                    ToolJacobian& jacobian) override;
 
  protected:
-  Status setup() override;
+  Status configureHook() override;
 
   // ChainSolver, for the LinePlanner.
   void fk(const double* q, Transform3D& pose) override;

@@ -307,7 +307,7 @@ class PluginArmProb3Ros final : public ArmInterface {
     return ArmResult::success();
   }
 
-  void dismiss() override {
+  void cleanupHook() override {
     disconnect();
     stopLine_.reset();
     if (spinner_) spinner_->stop();
@@ -319,7 +319,7 @@ class PluginArmProb3Ros final : public ArmInterface {
   }
 
  protected:
-  Status setup() override {
+  Status configureHook() override {
     // The robot moves in real time; on a simulated clock the driver would race through its
     // periods, streaming setpoints far faster than the arm can follow.
     if (!clock().isRealTime())

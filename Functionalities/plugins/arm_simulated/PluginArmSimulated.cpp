@@ -76,7 +76,7 @@ class PluginArmSimulated final : public ArmInterface, public ArmProbe {
     if (logger()) logger()->info("simulated arm disconnected");
   }
 
-  void dismiss() override { disconnect(); }
+  void cleanupHook() override { disconnect(); }
 
   // The drives follow setpoints: a trajectory needs nothing before its first one.
   ArmResult startTrajectory(const manipulation_msgs::JointTrajectory& /*checked*/) override {

@@ -253,7 +253,7 @@ class PluginFclCollision final : public CollisionInterface {
   }
 
  protected:
-  Status setup() override;
+  Status configureHook() override;
 
  private:
   // Any finite configuration of the right size (the collision model holds no joint limits);
@@ -500,7 +500,7 @@ class PluginFclCollision final : public CollisionInterface {
   fcl::detail::GJKSolver_indep<double> solver_;
 };
 
-Status PluginFclCollision::setup() {
+Status PluginFclCollision::configureHook() {
   auto path = findConfigFile(urdf_());
   if (!path) return Status::Failure("property Urdf: " + path.message());
   // Geometry only: the joint limits are the kinematics' (given once, where its plugin reads them).

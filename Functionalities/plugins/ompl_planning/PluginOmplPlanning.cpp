@@ -305,7 +305,7 @@ class PluginOmplPlanning final : public MotionPlanningInterface {
     return r;
   }
 
-  Status setup() override {
+  Status configureHook() override {
     // OMPL's progress lines would go to stderr beside the deployment's log; its warnings and
     // errors still do.
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

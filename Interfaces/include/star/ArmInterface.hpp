@@ -38,7 +38,7 @@ class ArmInterface : public Functionality {
 
   virtual ArmResult connect(const ArmDescription& arm) = 0;
   // Releases the arm (the robot's session, its lease), braking first if it still moves. Safe to
-  // call twice, and when connect failed or never ran. The plugin's dismiss() calls it too, so
+  // call twice, and when connect failed or never ran. The plugin's cleanupHook() calls it too, so
   // a component that never quits still lets go.
   virtual void disconnect() = 0;
   // Measured joint positions and velocities, stamped with the clock's time.

@@ -67,7 +67,7 @@ class MyKinematics final : public star::ArmKinematicsInterface, public star::pla
 
  protected:
   // Reads the properties: the cfg and --set have been applied by now.
-  star::Status setup() override {
+  star::Status configureHook() override {
     auto loaded = star::kinematics::loadChain(chain_, names_, limits_);
     if (!loaded) return loaded.status();
     kdlChain_ = loaded.value().chain;

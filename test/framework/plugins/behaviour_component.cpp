@@ -25,14 +25,14 @@ class BehaviourActivity final : public star::PeriodicActivity {
 
  protected:
   // A configuration that takes a while (as a big scene file does), for signals during it.
-  star::Status init() override {
+  star::Status configureHook() override {
     if (slowInit_() > 0) {
       logger()->info("configuring slowly ({} s)", slowInit_());
       std::this_thread::sleep_for(std::chrono::duration<double>(slowInit_()));
     }
     return star::Status::Ok();
   }
-  star::Status task() override {
+  star::Status updateHook(const star::Cycle& /*cycle*/) override {
     ++cycles_;
     if (std::string g = greeter_->greet("B"); g != lastGreeting_) {
       logger()->info("greets: {}", g);
@@ -44,18 +44,18 @@ class BehaviourActivity final : public star::PeriodicActivity {
     if (doneAfter_() >= 0 && cycles_ == doneAfter_() + 1) onDone(doneSuccess_());
     return star::Status::Ok();
   }
-  star::Status quit() override {
+  star::Status stopHook() override {
     if (hangInQuit_() > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(hangInQuit_()));
     return star::Status::Ok();
   }
 
  private:
-  star::VProperty<int> failAfter_{"FailAfter", -1, "cycles", "fail task() after this many"};
+  star::VProperty<int> failAfter_{"FailAfter", -1, "cycles", "fail updateHook() after this many"};
   star::VProperty<int> doneAfter_{"DoneAfter", -1, "cycles", "report done after this many"};
   star::VProperty<bool> doneSuccess_{"DoneSuccess", true, "", "success flag reported with done"};
-  star::VProperty<double> hangInQuit_{"HangInQuit", 0.0, "s", "sleep this long in quit()"};
-  star::VProperty<double> slowInit_{"SlowInit", 0.0, "s", "sleep this long in init()"};
+  star::VProperty<double> hangInQuit_{"HangInQuit", 0.0, "s", "sleep this long in stopHook()"};
+  star::VProperty<double> slowInit_{"SlowInit", 0.0, "s", "sleep this long in configureHook()"};
   star::VFunctionality<Greeter> greeter_{"Greeter", "startest_greeter_plugin"};
   std::string lastGreeting_;
   int cycles_ = 0;

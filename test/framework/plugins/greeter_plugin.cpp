@@ -13,14 +13,14 @@ class PluginGreeter final : public Greeter {
   std::string greet(const std::string& who) const override { return greeting_() + ", " + who; }
 
  protected:
-  star::Status setup() override {
+  star::Status configureHook() override {
     if (failSetup_()) return star::Status::Failure("FailSetup is true");
     return star::Status::Ok();
   }
 
  private:
   star::VProperty<std::string> greeting_{"Greeting", "hello", "", "first word of the greeting"};
-  star::VProperty<bool> failSetup_{"FailSetup", false, "", "make setup() fail"};
+  star::VProperty<bool> failSetup_{"FailSetup", false, "", "make configureHook() fail"};
 };
 
 }  // namespace startest
