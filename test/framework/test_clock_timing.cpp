@@ -6,6 +6,7 @@
 namespace {
 
 using namespace std::chrono_literals;
+using star::Cycle;
 using star::Status;
 
 class CountingActivity final : public star::PeriodicActivity {

@@ -8,6 +8,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using star::State;
+using star::Cycle;
 using star::Status;
 using ::testing::HasSubstr;
 

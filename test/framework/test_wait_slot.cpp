@@ -16,6 +16,7 @@
 namespace {
 
 using namespace std::chrono_literals;
+using star::Cycle;
 using star::Status;
 
 double threadCpuSeconds() {
