@@ -17,8 +17,18 @@ Expected<DeploymentSpec> parseDeployment(const std::string& path) {
   spec.name = root->Attribute("name") ? root->Attribute("name") : path;
   for (const tinyxml2::XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
     const std::string at = path + ":" + std::to_string(c->GetLineNum()) + ": ";
+    if (std::string(c->Name()) == "transport") {
+      auto t = detail::parseTransportElement(*c, path);
+      if (!t) return t.status();
+      for (const auto& other : spec.transports)
+        if (other.name == t->name)
+          return Status::Failure(at + "transport '" + t->name + "' is configured twice");
+      spec.transports.push_back(std::move(t.value()));
+      continue;
+    }
     if (std::string(c->Name()) != "component")
-      return Status::Failure(at + "unknown element <" + c->Name() + ">, expected <component>");
+      return Status::Failure(at + "unknown element <" + c->Name() +
+                             ">, expected <component> or <transport>");
     if (Status s =
             checkXmlAttributes(path, c, {"name", "library", "cfg"}, {"name", "library", "cfg"});
         !s)
@@ -75,6 +85,7 @@ Status Deployment::load(const DeploymentSpec& spec, const std::vector<Override>&
       return Status::Failure("--set " + o.text + ": deployment '" + spec.name +
                              "' has no component '" + o.component + "'");
   }
+  if (Status s = runtime_.configureTransports(spec.name, spec.transports); !s) return s;
   for (const auto& e : spec.components) {
     // A stop asked for meanwhile (a signal) ends the configuration between two components.
     if (const auto stop = runtime_.outcome(); stop) break;
@@ -125,12 +136,15 @@ Status Deployment::reload(std::vector<std::string>& needRestart) {
   auto describe = [](const DeploymentSpec& d) {
     std::string out;
     for (const auto& e : d.components) out += e.name + "(" + e.library + ", " + e.cfg + ") ";
+    // A transport's properties are taken once, before its first port: a change needs a restart.
+    for (const auto& t : d.transports)
+      for (const auto& p : t.properties) out += t.name + "." + p.name + "=" + p.value + " ";
     return out;
   };
   if (describe(spec.value()) != describe(spec_))
     return Status::Failure(spec_.file +
-                           ": its components, libraries or cfg files changed; that needs a "
-                           "restart (nothing was changed)");
+                           ": its components, libraries, cfg files or transport properties "
+                           "changed; that needs a restart (nothing was changed)");
   for (size_t i = 0; i < spec->components.size(); ++i) {
     auto cfg = componentConfig(spec.value(), spec->components[i]);
     if (!cfg) return cfg.status();

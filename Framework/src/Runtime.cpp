@@ -11,8 +11,34 @@ Expected<Transport*> Runtime::transport(const std::string& name) {
     if (name == t->name()) return t.get();
   auto loaded = loader_.create<Transport>("star_transport_" + name);
   if (!loaded) return loaded.status();
+  // Its properties from the deployment, if it names this transport; a transport that does not
+  // configure is not kept, so that every port on it fails with the same reason.
+  const std::string owner = "transport '" + name + "'";
+  for (const TransportEntry& e : transportCfg_)
+    if (e.name == name)
+      if (Status s = applyProperties(loaded.value()->properties(), e.properties, owner); !s)
+        return s;
+  TransportContext context{deployment_,
+                           [this, owner](const std::string& why) { reportError(owner, why); }};
+  if (Status s = loaded.value()->configure(std::move(context)); !s) return s.prefixed(owner);
   transports_.push_back(loaded.value());
   return loaded.value().get();
+}
+
+Status Runtime::configureTransports(std::string deployment, std::vector<TransportEntry> entries) {
+  {
+    std::lock_guard<std::mutex> lock(transportsMutex_);
+    deployment_ = std::move(deployment);
+    transportCfg_ = entries;
+  }
+  for (const TransportEntry& e : entries) {
+    const Expected<Transport*> t = transport(e.name);
+    if (t) continue;
+    // A property's error already says where it is; a plugin that is missing does not.
+    if (t.message().rfind(e.source.file, 0) == 0) return t.status();
+    return Status::Failure(e.source.text() + ": transport '" + e.name + "': " + t.message());
+  }
+  return Status::Ok();
 }
 
 void Runtime::report(DeploymentOutcome o) {

@@ -40,6 +40,14 @@ struct PortEntry {
   Source source;
 };
 
+// A transport's properties in a deployment (star/Deployment.hpp):
+//   <transport name="dds"> <property name="DomainId">7</property> </transport>
+struct TransportEntry {
+  std::string name;
+  Source source;
+  std::vector<PropertyEntry> properties;
+};
+
 struct FunctionalityEntry {
   std::string name, plugin;  // plugin empty: the code's default
   Source source;

@@ -2,8 +2,12 @@
 // A deployment: which components run in this process, from which library, with which cfg.
 //
 //   <deployment name="prob3_sim">
+//     <transport name="dds"> <property name="DomainId">7</property> </transport>
 //     <component name="ArmDriver" library="arm_driver" cfg="ArmDriver.xml"/>
 //   </deployment>
+//
+// A <transport> gives the properties of a transport its ports name (optional; each one loaded
+// and configured before any component, so that a bad value starts nothing).
 //
 // A <component> may hold what a cfg file holds (properties, functionalities, activities); it is
 // laid over the cfg (mergeConfig), so that a deployment says how it differs from the shipped
@@ -27,6 +31,7 @@ struct DeploymentSpec {
     ComponentConfig layer;  // from the deployment file; empty if it gives nothing
   };
   std::string name, file;
+  std::vector<TransportEntry> transports;
   std::vector<Entry> components;
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "star/Clock.hpp"
+#include "star/Config.hpp"
 #include "star/Plugin.hpp"
 #include "star/Topic.hpp"
 
@@ -42,8 +43,12 @@ class Runtime {
   PluginLoader& plugins() { return loader_; }
   InProcessTransport& inProcess() { return inProcess_; }
   // The transport of that name: inprocess, one added, or the plugin star_transport_<name>
-  // (loaded on first use), or why there is none.
+  // (loaded and configured on first use), or why there is none.
   Expected<Transport*> transport(const std::string& name);
+  // What a deployment gives its transports: its name (TransportContext::node) and their
+  // properties. Each one named is loaded and configured now, so that a bad value fails before
+  // any component is configured; the first error names the entry's file and line.
+  Status configureTransports(std::string deployment, std::vector<TransportEntry> entries);
 
   // Called from any thread. The first outcome wins; later ones are logged only.
   void reportDone(const std::string& who, bool success, std::string result);
@@ -63,6 +68,8 @@ class Runtime {
   InProcessTransport inProcess_;
   std::mutex transportsMutex_;
   std::vector<std::shared_ptr<Transport>> transports_;
+  std::string deployment_;                    // under transportsMutex_
+  std::vector<TransportEntry> transportCfg_;  // under transportsMutex_
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<DeploymentOutcome> outcome_;

@@ -5,6 +5,7 @@
 // and counts it).
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "star/Logging.hpp"
+#include "star/Property.hpp"
 #include "star/Status.hpp"
 #include "star/TopicTypeName.hpp"
 
@@ -301,6 +303,13 @@ class VPublisher final : public PortBase {
 // chosen per port in the cfg. A publisher always delivers in process too (so that subscribers
 // of its own process get it); another transport adds a way out. A subscriber listens on its
 // transport only.
+// What the runtime hands a transport before its first connect.
+struct TransportContext {
+  std::string node;  // the deployment's name: how the process names itself to peers
+  // Ends the deployment as failed with this reason (a transport that must not go on).
+  std::function<void(const std::string&)> fail;
+};
+
 class Transport {
  public:
   // Transports other than inprocess are plugins: library star_transport_<name>.
@@ -309,6 +318,27 @@ class Transport {
   virtual const char* name() const = 0;
   virtual Status connect(PortBase& port) = 0;
   virtual void disconnect(PortBase& port) = 0;
+
+  // A deployment's <transport name="..."> gives these, as a cfg gives a plugin's.
+  PropertySet& properties() { return properties_; }
+  // Framework side: once, after the properties were applied, before the first connect.
+  Status configure(TransportContext context) {
+    context_ = std::move(context);
+    return configureHook();
+  }
+
+ protected:
+  // Reads the properties; a value the transport cannot use fails here, before anything starts.
+  virtual Status configureHook() { return Status::Ok(); }
+  template <class T>
+  void registerProperty(VProperty<T>& p) {
+    properties_.add(p);
+  }
+  const TransportContext& context() const { return context_; }
+
+ private:
+  PropertySet properties_;
+  TransportContext context_;
 };
 
 // The in-process broker: ports of one topic must carry the same type.

@@ -203,4 +203,13 @@ Expected<ComponentConfig> detail::parseComponentElement(const tinyxml2::XMLEleme
   return Parser{file}.component(element);
 }
 
+Expected<TransportEntry> detail::parseTransportElement(const tinyxml2::XMLElement& element,
+                                                       const std::string& file) {
+  const Parser parser{file};
+  if (Status s = parser.checkAttributes(&element, {"name"}, {"name"}); !s) return s;
+  TransportEntry entry{element.Attribute("name"), parser.at(&element), {}};
+  if (Status s = parser.properties(&element, entry.properties); !s) return s;
+  return entry;
+}
+
 }  // namespace star

@@ -18,4 +18,8 @@ Status malformedXml(const tinyxml2::XMLDocument& doc, const std::string& file);
 Expected<ComponentConfig> parseComponentElement(const tinyxml2::XMLElement& element,
                                                 const std::string& file);
 
+// A deployment's <transport name="..."> element with its <property> children.
+Expected<TransportEntry> parseTransportElement(const tinyxml2::XMLElement& element,
+                                               const std::string& file);
+
 }  // namespace star::detail
