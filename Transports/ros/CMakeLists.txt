@@ -49,11 +49,13 @@ star_generate_ros_messages(PACKAGE fp_core_msgs FILES ${fp_msgs} ${fp_srvs}
 
 # The project's own types for framework topics over ROS.
 # PlannedTrajectory, StopCommand and RecoverCommand: plan / execute / stop / recover (the driver
-# contract), so that a web view in another process drives the driver over ROS.
+# contract), so that a web view in another process drives the driver over ROS; JogCommand: a
+# gamepad node or a rospy script jogs the arm (docs/jogging.md).
 star_generate_ros_messages(PACKAGE star_manipulation_msgs
   FILES star_manipulation_msgs/msg/ToolMotionCommand.msg star_manipulation_msgs/msg/ArmStatus.msg
         star_manipulation_msgs/msg/PlannedTrajectory.msg
         star_manipulation_msgs/msg/StopCommand.msg star_manipulation_msgs/msg/RecoverCommand.msg
+        star_manipulation_msgs/msg/JogCommand.msg
   SEARCH star_manipulation_msgs:${CMAKE_CURRENT_SOURCE_DIR}/star_manipulation_msgs/msg
          geometry_msgs:/usr/share/geometry_msgs/msg
          trajectory_msgs:/usr/share/trajectory_msgs/msg

@@ -2,7 +2,8 @@
 // "ros" is a ROS 1 topic of the same name. Standard types where they exist, so that rostopic,
 // rosbag and RViz work on the same topics: joint_state as sensor_msgs/JointState,
 // joint_trajectory as trajectory_msgs/JointTrajectory; ToolMotionCommand, ArmStatus,
-// PlannedTrajectory, StopCommand and RecoverCommand as the project's star_manipulation_msgs. A
+// PlannedTrajectory, StopCommand, RecoverCommand and JogCommand as the project's
+// star_manipulation_msgs. A
 // viewer's messages (star::view_msgs, published by TcpView) go out as what RViz draws:
 // nav_msgs/Path, geometry_msgs/PoseStamped, visualization_msgs/MarkerArray, and the robot's
 // URDF as the parameter robot_description. ROS is the distributed engine; nothing here is
@@ -12,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <star_manipulation_msgs/ArmStatus.h>
+#include <star_manipulation_msgs/JogCommand.h>
 #include <star_manipulation_msgs/PlannedTrajectory.h>
 #include <star_manipulation_msgs/RecoverCommand.h>
 #include <star_manipulation_msgs/StopCommand.h>
@@ -20,6 +22,8 @@
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <array>
+#include <boost/array.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -38,6 +42,7 @@
 #include "star/eigen/EigenFrames.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/PlannedTrajectory.hpp"
@@ -153,6 +158,8 @@ auto fields(M& m) {
     return std::tie(m.source, m.issued_at);
   else if constexpr (kOneOf<T, mm::RecoverCommand, sm::RecoverCommand>)  // who asked
     return std::tie(m.source);
+  else if constexpr (kOneOf<T, mm::JogCommand, sm::JogCommand>)
+    return std::tie(m.frame, m.velocities, m.twist, m.speed, m.source, m.issued_at);
   else if constexpr (kOneOf<T, mm::JointTrajectoryPoint, trajectory_msgs::JointTrajectoryPoint>)
     return std::tie(m.positions, m.velocities, m.time_from_start);
   else
@@ -161,6 +168,14 @@ auto fields(M& m) {
 
 template <class T>
 constexpr bool kListed = !std::is_same_v<decltype(fields(std::declval<T&>())), std::tuple<>>;
+
+// A jog's twist: std::array here, boost::array in roscpp's float64[6].
+template <class T>
+struct IsFixedArray : std::false_type {};
+template <class T, size_t N>
+struct IsFixedArray<std::array<T, N>> : std::true_type {};
+template <class T, size_t N>
+struct IsFixedArray<boost::array<T, N>> : std::true_type {};
 
 template <class T>
 struct IsVector : std::false_type {};
@@ -189,6 +204,9 @@ void copyField(const From& from, To& to) {
     // A count, a flag, an enumerator: carried as it came (the driver refuses a motion or a mode
     // outside the enumerators, with its number).
     to = static_cast<To>(from);
+  } else if constexpr (IsFixedArray<To>::value) {
+    static_assert(sizeof(from) == sizeof(to), "fixed-size arrays of one length");
+    for (size_t i = 0; i < to.size(); ++i) copyField<kToRos>(from[i], to[i]);
   } else if constexpr (IsVector<To>::value) {
     to.resize(from.size());
     for (size_t i = 0; i < from.size(); ++i) copyField<kToRos>(from[i], to[i]);
@@ -419,6 +437,9 @@ class RosTransport final : public Transport {
       return bind<mm::StopCommand, star_manipulation_msgs::StopCommand>(port, false);
     if (port.type() == typeid(mm::RecoverCommand))
       return bind<mm::RecoverCommand, star_manipulation_msgs::RecoverCommand>(port, false);
+    // Not latched either: a jog is "move while I hold", never for a driver that starts later.
+    if (port.type() == typeid(mm::JogCommand))
+      return bind<mm::JogCommand, star_manipulation_msgs::JogCommand>(port, false);
     return std::nullopt;
   }
 

@@ -15,6 +15,8 @@
         <!-- Any process may stop the arm or recover the driver (the web view does). -->
         <subscriber name="stop" transport="ros"/>
         <subscriber name="recover" transport="ros"/>
+        <!-- Jogs from a gamepad node, a rospy script or the web view (docs/jogging.md). -->
+        <subscriber name="jog_command" transport="ros"/>
       </subscribers>
       <functionalities>
         <functionality name="ArmInterface" plugin="arm_prob3_ros"/>

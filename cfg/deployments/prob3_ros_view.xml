@@ -10,6 +10,7 @@
         <publisher name="tool_command" transport="ros"/>
         <publisher name="stop" transport="ros"/>
         <publisher name="recover" transport="ros"/>
+        <publisher name="jog_command" transport="ros"/>
       </publishers>
       <subscribers>
         <subscriber name="joint_state" transport="ros"/>
