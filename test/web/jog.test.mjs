@@ -1,5 +1,6 @@
 // Jogging from the page and from a script: the panel sends POST /api/jog about every 50 ms while
-// a button or a key is held, one zero jog on release and nothing after it, nothing once the
+// a button or a key is held (at the slider's speed as it is now), one zero jog on release and
+// nothing after it, nothing once the
 // window loses focus or the connection is lost; the arm moves up while +z is held and stops when
 // released or when the connection is lost; /api/jog needs the token and names what is wrong with
 // a bad jog.
@@ -61,6 +62,36 @@ test('holding +z sends a jog every 50 ms; releasing sends one zero jog, then not
     assert.equal(s.body.speed, 0.25);
   }
   assert.deepEqual(last.body.twist, [0, 0, 0, 0, 0, 0], 'no zero jog on release');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the speed slider moved while +z is held takes effect on the next jog', async () => {
+  const { page, problems } = await web.openView(browser, deployment.url);
+  const sent = recordJogs(page);
+  const box = await (await page.$('#jog-z-plus')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await web.sleep(300);
+  // As a second hand (or a gamepad's trigger) would: the slider to 50 % while the button stays down.
+  await page.evaluate(() => {
+    const s = document.getElementById('jog-speed');
+    s.value = '0.5';
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  const changedAt = sent.length;
+  await web.sleep(400);
+  await page.mouse.up();
+  await web.sleep(200);
+  assert.ok(changedAt >= 3, `${changedAt} jogs before the change`);
+  for (const s of sent.slice(0, changedAt)) assert.equal(s.body.speed, 0.25);
+  const after = sent.slice(changedAt, -1);  // the held ones after the change (the last is the zero jog)
+  // The first jog after the change may have been on its way already; from the next one on, 50 %.
+  assert.ok(after.length >= 4, `${after.length} jogs after the change`);
+  for (const s of after.slice(1)) assert.equal(s.body.speed, 0.5, JSON.stringify(s.body));
+  assert.deepEqual(after[1].body.twist, [0, 0, 0.25, 0, 0, 0]);
+  assert.equal(sent[sent.length - 1].body.speed, 0.5, 'the release jog at the old speed');
+  assert.equal(await page.$eval('#jog-speed-value', e => e.textContent), '50 %');
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -2,7 +2,8 @@
 // 50 ms whatever the page's own thread is busy with (drawing a moving arm in software WebGL can
 // hold it for a quarter of a second), so that a held button never lapses into the driver's
 // deadman. The page says hold (with the request) and release (with the zero jog to send last);
-// the worker answers each request it sent with {ok, status, error}.
+// update replaces the held request (the speed slider moved) from the next tick on; the worker
+// answers each request it sent with {ok, status, error}.
 const PERIOD_MS = 50;
 let held = null, timer = 0, inFlight = false;
 
@@ -28,6 +29,10 @@ function tick() {
 
 onmessage = e => {
   const m = e.data;
+  if (m.type === 'update') {  // the same hold at another speed or frame: no new tick, no gap
+    if (held) held = m.request;
+    return;
+  }
   clearInterval(timer);
   held = null;
   if (m.type === 'hold') {

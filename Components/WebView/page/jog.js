@@ -37,7 +37,9 @@ export class JogPanel {
     this.worker.onmessage = e => this.answered(e.data);
     // A lost stream ends the jog even when no request fails (the worker's may still get through).
     this.watch = setInterval(() => { if (this.held && !this.connected()) this.release(); }, 100);
-    root.querySelector('#jog-speed').addEventListener('input', () => this.showSpeed());
+    // A change while a button is held goes out with the next jog, not only with the next press.
+    root.querySelector('#jog-speed').addEventListener('input', () => { this.showSpeed(); this.update(); });
+    for (const r of root.querySelectorAll('input[name="jog-frame"]')) r.addEventListener('change', () => this.update());
     this.showSpeed();
     this.axisButtons(root.querySelector('#jog-axes'));
     // Anything that takes the user's hand off ends the jog.
@@ -132,6 +134,12 @@ export class JogPanel {
     this.held = { key, body };
     this.root.classList.add('jogging');
     this.worker.postMessage({ type: 'hold', request: this.request(body()) });
+  }
+
+  // The held jog with the slider and the frame as they are now: the worker sends it from its
+  // next tick on (its 50 ms rhythm kept).
+  update() {
+    if (this.held) this.worker.postMessage({ type: 'update', request: this.request(this.held.body()) });
   }
 
   // Ends the jog held (or only `key`'s): one zero jog so that the arm brakes now, not after the
