@@ -18,7 +18,9 @@ set(STAR_DDS_IDL
   trajectory_msgs/msg/JointTrajectoryPoint trajectory_msgs/msg/JointTrajectory
   nav_msgs/msg/Path
   star_msgs/msg/ToolMotionCommand star_msgs/msg/ArmStatus star_msgs/msg/PlannedTrajectory
-  star_msgs/msg/StopCommand star_msgs/msg/RecoverCommand)
+  star_msgs/msg/StopCommand star_msgs/msg/RecoverCommand star_msgs/msg/JogCommand
+  rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo
+  rmw_dds_common/msg/ParticipantEntitiesInfo)
 file(GLOB_RECURSE STAR_DDS_IDL_FILES CONFIGURE_DEPENDS ${STAR_DDS_IDL_DIR}/*.idl)
 set(generated)
 foreach(idl ${STAR_DDS_IDL})
@@ -39,7 +41,7 @@ target_include_directories(star_dds_msgs PUBLIC ${STAR_DDS_GEN_DIR})
 target_link_libraries(star_dds_msgs PUBLIC CycloneDDS::ddsc)
 target_compile_options(star_dds_msgs PRIVATE -Wno-unused-parameter)
 
-add_library(star_dds_conversions STATIC DdsMessages.cpp)
+add_library(star_dds_conversions STATIC DdsMessages.cpp CycloneLog.cpp NodeGraph.cpp)
 set_target_properties(star_dds_conversions PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(star_dds_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(star_dds_conversions PUBLIC star_dds_msgs star_interfaces

@@ -1,5 +1,7 @@
 #include "DdsMessages.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -51,6 +53,90 @@ std::string text(const char* s) { return s ? s : ""; }
 HeaderDds header(double wall_s, const std::string& frame) { return {toTime(wall_s), text(frame)}; }
 
 bool sizeFits(size_t size, size_t expected) { return size == 0 || size == expected; }
+
+// A command's issue time, in a field list: it crosses between the clocks (issuedToDds).
+template <class D>
+struct IssuedAt {
+  D& seconds;
+};
+template <class D>
+IssuedAt<D> issuedAt(D& seconds) {
+  return {seconds};
+}
+
+// One field's crossing, each way. The field lists below name each field once for both
+// directions; what has no overload here crosses as a number (an enum as its number).
+struct Out {  // framework -> DDS: sequences and strings view the message, nothing is copied
+  template <class A, class B>
+  void operator()(const A& a, B& b) const {
+    b = B(a);
+  }
+  void operator()(const Transform3D& a, PoseDds& b) const { b = toDds(a); }
+  void operator()(const std::vector<double>& a, dds_sequence_double& b) const { viewDoubles(b, a); }
+  void operator()(const std::string& a, char*& b) const { b = text(a); }
+  void operator()(const std::array<double, 6>& a, double (&b)[6]) const {
+    std::copy(a.begin(), a.end(), b);
+  }
+  void operator()(IssuedAt<const double> a, TimeDds& b) const { b = issuedToDds(a.seconds); }
+};
+
+struct In {  // DDS -> framework
+  template <class A, class B>
+  void operator()(A& a, const B& b) const {
+    a = A(b);
+  }
+  void operator()(Transform3D& a, const PoseDds& b) const { a = fromDds(b); }
+  void operator()(std::vector<double>& a, const dds_sequence_double& b) const { a = doubles(b); }
+  void operator()(std::string& a, char* const& b) const { a = text(b); }
+  void operator()(std::array<double, 6>& a, const double (&b)[6]) const {
+    std::copy(b, b + 6, a.begin());
+  }
+  void operator()(IssuedAt<double> a, const TimeDds& b) const { a.seconds = issuedFromDds(b); }
+};
+
+// The field lists: `s` a framework message, `m` its DDS sample, `f` Out or In.
+#define STAR_DDS_FIELDS(name)          \
+  template <class S, class M, class F> \
+  void name(S& s, M& m, F f)
+STAR_DDS_FIELDS(commandFields) {
+  f(s.id, m.id), f(s.target, m.target), f(s.motion, m.motion);
+  f(s.speed_scale, m.speed_scale), f(s.mode, m.mode), f(issuedAt(s.issued_at), m.issued_at);
+}
+
+STAR_DDS_FIELDS(armStatusFields) {
+  f(s.command_id, m.command_id), f(s.waypoint, m.waypoint), f(s.waypoints, m.waypoints);
+  f(s.progress, m.progress), f(s.tcp, m.tcp), f(s.distance_to_goal_m, m.distance_to_goal_m);
+  f(s.max_path_deviation_m, m.max_path_deviation_m);
+  f(s.planned_max_path_deviation_m, m.planned_max_path_deviation_m);
+  f(s.duration_s, m.duration_s), f(s.planned_duration_s, m.planned_duration_s);
+  f(s.joints, m.joints), f(s.reason, m.reason);
+}
+
+STAR_DDS_FIELDS(planFields) {
+  f(s.id, m.id), f(s.awaiting_execute, m.awaiting_execute), f(s.start_joints, m.start_joints);
+}
+
+STAR_DDS_FIELDS(stopFields) { f(s.source, m.source), f(issuedAt(s.issued_at), m.issued_at); }
+
+STAR_DDS_FIELDS(jogFields) {
+  f(s.frame, m.frame), f(s.velocities, m.velocities), f(s.twist, m.twist);
+  f(s.speed, m.speed), f(s.source, m.source), f(issuedAt(s.issued_at), m.issued_at);
+}
+
+STAR_DDS_FIELDS(recoverFields) { f(s.source, m.source); }
+#undef STAR_DDS_FIELDS
+
+// toDds and fromDds of a message whose fields all cross by its field list.
+#define STAR_DDS_LISTED(T, D, FIELDS)               \
+  void toDds(const T& s, Outgoing& /*out*/, D& m) { \
+    m = D{};                                        \
+    FIELDS(s, m, Out{});                            \
+  }                                                 \
+  Status fromDds(const D& m, T& s) {                \
+    s = T{};                                        \
+    FIELDS(s, m, In{});                             \
+    return Status::Ok();                            \
+  }
 
 }  // namespace
 
@@ -160,22 +246,13 @@ Status fromDds(const JointTrajectoryDds& m, mm::JointTrajectory& t) {
   return Status::Ok();
 }
 
-void toDds(const mm::ToolMotionCommand& c, Outgoing& /*out*/, ToolMotionCommandDds& m) {
-  m = {c.id,          toDds(c.target), uint8_t(c.motion),
-       c.speed_scale, uint8_t(c.mode), issuedToDds(c.issued_at)};
-}
-
 // A motion or mode outside the enumerators is carried as it came: the driver refuses it with
 // its number (the driver contract), never taken for another one.
-Status fromDds(const ToolMotionCommandDds& m, mm::ToolMotionCommand& c) {
-  c = mm::ToolMotionCommand{m.id,
-                            fromDds(m.target),
-                            mm::ToolMotionCommand::Motion(m.motion),
-                            m.speed_scale,
-                            mm::ToolMotionCommand::Mode(m.mode),
-                            issuedFromDds(m.issued_at)};
-  return Status::Ok();
-}
+STAR_DDS_LISTED(mm::ToolMotionCommand, ToolMotionCommandDds, commandFields)
+STAR_DDS_LISTED(mm::StopCommand, StopCommandDds, stopFields)
+STAR_DDS_LISTED(mm::JogCommand, JogCommandDds, jogFields)
+STAR_DDS_LISTED(mm::RecoverCommand, RecoverCommandDds, recoverFields)
+#undef STAR_DDS_LISTED
 
 Status goalFromDds(const PoseStampedDds& m, uint64_t id, mm::ToolMotionCommand& c) {
   const std::string frame = text(m.header.frame_id);
@@ -198,33 +275,15 @@ Status goalFromDds(const PoseStampedDds& m, uint64_t id, mm::ToolMotionCommand& 
 void toDds(const mm::ArmStatus& s, Outgoing& /*out*/, ArmStatusDds& m) {
   m = ArmStatusDds{};
   m.state = uint8_t(s.state);
-  m.command_id = s.command_id;
-  m.waypoint = uint32_t(s.waypoint), m.waypoints = uint32_t(s.waypoints);
-  m.progress = s.progress;
-  m.tcp = toDds(s.tcp);
-  m.distance_to_goal_m = s.distance_to_goal_m;
-  m.max_path_deviation_m = s.max_path_deviation_m;
-  m.planned_max_path_deviation_m = s.planned_max_path_deviation_m;
-  m.duration_s = s.duration_s, m.planned_duration_s = s.planned_duration_s;
-  viewDoubles(m.joints, s.joints);
-  m.reason = text(s.reason);
+  armStatusFields(s, m, Out{});
 }
 
 Status fromDds(const ArmStatusDds& m, mm::ArmStatus& s) {
   using State = mm::ArmStatus::State;
   s = mm::ArmStatus{};
+  armStatusFields(s, m, In{});
   // A state outside the enumerators is an error, never taken for another.
   s.state = m.state <= uint8_t(State::Error) ? State(m.state) : State::Error;
-  s.command_id = m.command_id;
-  s.waypoint = m.waypoint, s.waypoints = m.waypoints;
-  s.progress = m.progress;
-  s.tcp = fromDds(m.tcp);
-  s.distance_to_goal_m = m.distance_to_goal_m;
-  s.max_path_deviation_m = m.max_path_deviation_m;
-  s.planned_max_path_deviation_m = m.planned_max_path_deviation_m;
-  s.duration_s = m.duration_s, s.planned_duration_s = m.planned_duration_s;
-  s.joints = doubles(m.joints);
-  s.reason = text(m.reason);
   if (m.state > uint8_t(State::Error))
     s.reason = "unknown state " + std::to_string(m.state) + ": " + s.reason;
   return Status::Ok();
@@ -232,9 +291,7 @@ Status fromDds(const ArmStatusDds& m, mm::ArmStatus& s) {
 
 void toDds(const mm::PlannedTrajectory& p, Outgoing& out, PlannedTrajectoryDds& m) {
   m = PlannedTrajectoryDds{};
-  m.id = p.id;
-  m.awaiting_execute = p.awaiting_execute;
-  viewDoubles(m.start_joints, p.start_joints);
+  planFields(p, m, Out{});
   toDds(p.trajectory, out, m.trajectory);
   out.tcp.resize(p.tcp_path.size());
   for (size_t i = 0; i < p.tcp_path.size(); ++i) out.tcp[i] = toDds(p.tcp_path[i]);
@@ -244,26 +301,9 @@ void toDds(const mm::PlannedTrajectory& p, Outgoing& out, PlannedTrajectoryDds& 
 Status fromDds(const PlannedTrajectoryDds& m, mm::PlannedTrajectory& p) {
   p = mm::PlannedTrajectory{};
   if (Status s = fromDds(m.trajectory, p.trajectory); !s) return s.prefixed("planned trajectory");
-  p.id = m.id;
-  p.awaiting_execute = m.awaiting_execute;
-  p.start_joints = doubles(m.start_joints);
+  planFields(p, m, In{});
   for (uint32_t i = 0; i < m.tcp_path._length; ++i)
     p.tcp_path.push_back(fromDds(m.tcp_path._buffer[i]));
-  return Status::Ok();
-}
-
-void toDds(const mm::StopCommand& c, Outgoing& /*out*/, StopCommandDds& m) {
-  m = {text(c.source), issuedToDds(c.issued_at)};
-}
-Status fromDds(const StopCommandDds& m, mm::StopCommand& c) {
-  c = mm::StopCommand{text(m.source), issuedFromDds(m.issued_at)};
-  return Status::Ok();
-}
-void toDds(const mm::RecoverCommand& c, Outgoing& /*out*/, RecoverCommandDds& m) {
-  m = {text(c.source)};
-}
-Status fromDds(const RecoverCommandDds& m, mm::RecoverCommand& c) {
-  c = mm::RecoverCommand{text(m.source)};
   return Status::Ok();
 }
 
@@ -282,6 +322,25 @@ void toDds(const view_msgs::PoseStamped& p, Outgoing& out, PoseStampedDds& m) {
 
 void toDds(const view_msgs::RobotDescription& d, Outgoing& /*out*/, StringDds& m) {
   m = {text(d.urdf)};
+}
+
+void toDds(const ParticipantNodes& p, Outgoing& out, ParticipantEntitiesInfoDds& m) {
+  auto gids = [](const std::vector<dds_guid_t>& guids, std::vector<GidDds>& to) {
+    to.resize(guids.size());
+    for (size_t i = 0; i < guids.size(); ++i)
+      std::memcpy(to[i].data, guids[i].v, sizeof to[i].data);
+  };
+  gids(p.readers, out.readers);
+  gids(p.writers, out.writers);
+  // Bounded strings (string<256>) are arrays in the sample: a longer name is cut at 256.
+  out.node = NodeEntitiesInfoDds{};
+  p.node_namespace.copy(out.node.node_namespace, sizeof out.node.node_namespace - 1);
+  p.node_name.copy(out.node.node_name, sizeof out.node.node_name - 1);
+  view(out.node.reader_gid_seq, out.readers.data(), out.readers.size());
+  view(out.node.writer_gid_seq, out.writers.data(), out.writers.size());
+  m = ParticipantEntitiesInfoDds{};
+  std::memcpy(m.gid.data, p.participant.v, sizeof m.gid.data);
+  view(m.node_entities_info_seq, &out.node, 1);
 }
 
 }  // namespace star::dds_transport

@@ -7,10 +7,13 @@
 // never a sample delivered.
 #include <builtin_interfaces/msg/Duration.h>
 #include <builtin_interfaces/msg/Time.h>
+#include <dds/dds.h>
 #include <geometry_msgs/msg/PoseStamped.h>
 #include <nav_msgs/msg/Path.h>
+#include <rmw_dds_common/msg/ParticipantEntitiesInfo.h>
 #include <sensor_msgs/msg/JointState.h>
 #include <star_msgs/msg/ArmStatus.h>
+#include <star_msgs/msg/JogCommand.h>
 #include <star_msgs/msg/PlannedTrajectory.h>
 #include <star_msgs/msg/RecoverCommand.h>
 #include <star_msgs/msg/StopCommand.h>
@@ -25,6 +28,7 @@
 #include "star/Status.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
+#include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/manipulation_msgs/JointState.hpp"
 #include "star/manipulation_msgs/JointTrajectory.hpp"
 #include "star/manipulation_msgs/PlannedTrajectory.hpp"
@@ -52,6 +56,10 @@ using ArmStatusDds = star_msgs_msg_dds__ArmStatus_;
 using PlannedTrajectoryDds = star_msgs_msg_dds__PlannedTrajectory_;
 using StopCommandDds = star_msgs_msg_dds__StopCommand_;
 using RecoverCommandDds = star_msgs_msg_dds__RecoverCommand_;
+using JogCommandDds = star_msgs_msg_dds__JogCommand_;
+using GidDds = rmw_dds_common_msg_dds__Gid_;
+using NodeEntitiesInfoDds = rmw_dds_common_msg_dds__NodeEntitiesInfo_;
+using ParticipantEntitiesInfoDds = rmw_dds_common_msg_dds__ParticipantEntitiesInfo_;
 
 // The frame goals are planned in: the P-Rob 3's URDF root. A goal pose may name it or no frame.
 inline constexpr const char* kBaseFrame = "base_link";
@@ -63,6 +71,16 @@ struct Outgoing {
   std::vector<PoseStampedDds> poses;
   std::vector<PoseDds> tcp;
   std::string frame;
+  std::vector<GidDds> readers, writers;  // ros_discovery_info's
+  NodeEntitiesInfoDds node{};
+};
+
+// What ros_discovery_info says of a participant (NodeGraph.hpp): one node, with the GUIDs of
+// its readers and writers.
+struct ParticipantNodes {
+  dds_guid_t participant{};
+  std::string node_namespace = "/", node_name;
+  std::vector<dds_guid_t> readers, writers;
 };
 
 // Wall-clock seconds (ROS 2 stamps are system time), and the two clocks apart: samples that
@@ -82,34 +100,34 @@ PoseDds toDds(const Transform3D& t);
 // A quaternion that is not finite or of zero length is no rotation: NaN, which receivers refuse.
 Transform3D fromDds(const PoseDds& p);
 
-void toDds(const mm::JointState& s, Outgoing& out, JointStateDds& m);
-Status fromDds(const JointStateDds& m, mm::JointState& s);
+// A framework message to the DDS sample it is sent as, and a received sample back (checked).
+#define STAR_DDS_BOTH_WAYS(T, D)                   \
+  void toDds(const T& value, Outgoing& out, D& m); \
+  Status fromDds(const D& m, T& value)
 
+STAR_DDS_BOTH_WAYS(mm::JointState, JointStateDds);
 // command_id and straight_line travel in header.frame_id ("star:<id>:line" or ":joint"), as
 // over ROS 1, so that a view in another process knows which command a trajectory executes.
-void toDds(const mm::JointTrajectory& t, Outgoing& out, JointTrajectoryDds& m);
-Status fromDds(const JointTrajectoryDds& m, mm::JointTrajectory& t);
+STAR_DDS_BOTH_WAYS(mm::JointTrajectory, JointTrajectoryDds);
+STAR_DDS_BOTH_WAYS(mm::ToolMotionCommand, ToolMotionCommandDds);
+STAR_DDS_BOTH_WAYS(mm::ArmStatus, ArmStatusDds);
+STAR_DDS_BOTH_WAYS(mm::PlannedTrajectory, PlannedTrajectoryDds);
+STAR_DDS_BOTH_WAYS(mm::StopCommand, StopCommandDds);
+STAR_DDS_BOTH_WAYS(mm::RecoverCommand, RecoverCommandDds);
+// A frame outside the enumerators is carried as it came: the driver refuses it with its number.
+STAR_DDS_BOTH_WAYS(mm::JogCommand, JogCommandDds);
+#undef STAR_DDS_BOTH_WAYS
 
-void toDds(const mm::ToolMotionCommand& c, Outgoing& out, ToolMotionCommandDds& m);
-Status fromDds(const ToolMotionCommandDds& m, mm::ToolMotionCommand& c);
 // A goal pose as RViz 2's Goal Pose tool sends it: a LINEAR plan-and-execute command with `id`,
 // in kBaseFrame (or no frame) only.
 Status goalFromDds(const PoseStampedDds& m, uint64_t id, mm::ToolMotionCommand& c);
-
-void toDds(const mm::ArmStatus& s, Outgoing& out, ArmStatusDds& m);
-Status fromDds(const ArmStatusDds& m, mm::ArmStatus& s);
-
-void toDds(const mm::PlannedTrajectory& p, Outgoing& out, PlannedTrajectoryDds& m);
-Status fromDds(const PlannedTrajectoryDds& m, mm::PlannedTrajectory& p);
-
-void toDds(const mm::StopCommand& c, Outgoing& out, StopCommandDds& m);
-Status fromDds(const StopCommandDds& m, mm::StopCommand& c);
-void toDds(const mm::RecoverCommand& c, Outgoing& out, RecoverCommandDds& m);
-Status fromDds(const RecoverCommandDds& m, mm::RecoverCommand& c);
 
 // A viewer's messages, publish only: stamped with the wall clock when sent.
 void toDds(const view_msgs::Path& p, Outgoing& out, PathDds& m);
 void toDds(const view_msgs::PoseStamped& p, Outgoing& out, PoseStampedDds& m);
 void toDds(const view_msgs::RobotDescription& d, Outgoing& out, StringDds& m);
+
+// ros_discovery_info's sample; the GUIDs' bytes as they are (a ROS 2 gid is the DDS GUID).
+void toDds(const ParticipantNodes& p, Outgoing& out, ParticipantEntitiesInfoDds& m);
 
 }  // namespace star::dds_transport

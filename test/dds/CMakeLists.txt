@@ -14,13 +14,16 @@ file(GLOB peer_msg_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs
      ${CMAKE_SOURCE_DIR}/Transports/dds/star_msgs/msg/*.msg)
 set(peer_types builtin_interfaces/msg/Time std_msgs/msg/Header geometry_msgs/msg/Point
     geometry_msgs/msg/Quaternion geometry_msgs/msg/Pose geometry_msgs/msg/PoseStamped
-    sensor_msgs/msg/JointState star_msgs/msg/ArmStatus)
+    sensor_msgs/msg/JointState star_msgs/msg/ArmStatus star_msgs/msg/JogCommand
+    rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo
+    rmw_dds_common/msg/ParticipantEntitiesInfo)
 set(peer_idl_files)
 foreach(t ${peer_types})
   list(APPEND peer_idl_files ${peer_idl}/${t}.idl)
 endforeach()
 set(pkgs)
-foreach(p builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs nav_msgs)
+foreach(p builtin_interfaces std_msgs geometry_msgs sensor_msgs trajectory_msgs nav_msgs
+    rmw_dds_common)
   list(APPEND pkgs ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs/${p})
 endforeach()
 add_custom_command(OUTPUT ${peer_idl_files}

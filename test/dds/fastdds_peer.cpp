@@ -2,8 +2,12 @@
 // Humble and Jazzy) whose types fastddsgen generated from the ROS 2 message definitions in
 // test/dds/ros2_msgs and Transports/dds/star_msgs (through msg_to_idl.py), not from the
 // transport's IDL. It listens to rt/joint_states and rt/arm_status, may publish one goal on
-// rt/goal_pose, and prints what it saw as one JSON line.
+// rt/goal_pose, may jog (star_msgs/msg/JogCommand on rt/jog_command, joint 1 at 0.2 rad/s, 50
+// times a second for JOG seconds, then silence), may read ROS 2's node graph
+// (rmw_dds_common/msg/ParticipantEntitiesInfo on ros_discovery_info), and prints what it saw as
+// one JSON line.
 //   dds_fastdds_peer SECONDS [--goal x y z qx qy qz qw] [--frame F] [--malformed] [--wrong-type]
+//                    [--jog JOG] [--graph]
 // On loopback only (UDPv4 on 127.0.0.1, the Cyclone participants' unicast discovery ports as
 // initial peers), for the tests' network namespace.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -18,9 +22,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -30,8 +36,10 @@
 
 #include "MalformedPosePubSubTypes.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 #include "star_msgs/msg/ArmStatusPubSubTypes.h"
+#include "star_msgs/msg/JogCommandPubSubTypes.h"
 
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::IPLocator;
@@ -44,48 +52,69 @@ struct Seen {
   nlohmann::json joint_states = nlohmann::json::array();  // first and last only
   int joint_state_count = 0;
   nlohmann::json arm_status = nlohmann::json::array();
+  std::vector<std::string> joint_state_writers;  // the GUIDs the joint states came from
+  nlohmann::json graph;                          // the last ros_discovery_info sample
 };
 
-class JointStateListener : public DataReaderListener {
+template <class Bytes>
+std::string hex(const Bytes& bytes, size_t n) {
+  static const char* kDigits = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < n; ++i)
+    out += {kDigits[uint8_t(bytes[i]) >> 4], kDigits[uint8_t(bytes[i]) & 15]};
+  return out;
+}
+
+std::string hex(const rmw_dds_common::msg::Gid& g) { return hex(g.data(), g.data().size()); }
+
+// Takes every valid sample of a reader and hands it to `use`, under the mutex of what is seen.
+template <class Msg>
+class Listener : public DataReaderListener {
  public:
-  explicit JointStateListener(Seen& seen) : seen_(seen) {}
+  using Use = std::function<void(const Msg&, const SampleInfo&)>;
+  Listener(Seen& seen, Use use) : seen_(seen), use_(std::move(use)) {}
   void on_data_available(DataReader* reader) override {
-    sensor_msgs::msg::JointState m;
+    Msg m;
     SampleInfo info;
     while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      nlohmann::json j = {{"stamp", m.header().stamp().sec() + m.header().stamp().nanosec() * 1e-9},
-                          {"name", m.name()},
-                          {"position", m.position()},
-                          {"velocity", m.velocity()}};
       std::lock_guard<std::mutex> lock(seen_.mutex);
-      if (seen_.joint_states.size() == 2) seen_.joint_states.erase(1);
-      seen_.joint_states.push_back(j);
-      ++seen_.joint_state_count;
+      use_(m, info);
     }
   }
 
  private:
   Seen& seen_;
+  Use use_;
 };
 
-class ArmStatusListener : public DataReaderListener {
- public:
-  explicit ArmStatusListener(Seen& seen) : seen_(seen) {}
-  void on_data_available(DataReader* reader) override {
-    star_msgs::msg::ArmStatus m;
-    SampleInfo info;
-    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      std::lock_guard<std::mutex> lock(seen_.mutex);
-      seen_.arm_status.push_back(
-          {{"state", m.state()}, {"command_id", m.command_id()}, {"reason", m.reason()}});
-    }
+void sawJointState(Seen& seen, const sensor_msgs::msg::JointState& m, const SampleInfo& info) {
+  nlohmann::json j = {{"stamp", m.header().stamp().sec() + m.header().stamp().nanosec() * 1e-9},
+                      {"name", m.name()},
+                      {"position", m.position()},
+                      {"velocity", m.velocity()}};
+  // A handle is the writer's GUID in Fast DDS.
+  const std::string writer = hex(info.publication_handle.value, 16);
+  auto& writers = seen.joint_state_writers;
+  if (std::find(writers.begin(), writers.end(), writer) == writers.end()) writers.push_back(writer);
+  if (seen.joint_states.size() == 2) seen.joint_states.erase(1);
+  seen.joint_states.push_back(j);
+  ++seen.joint_state_count;
+}
+
+void sawGraph(Seen& seen, const rmw_dds_common::msg::ParticipantEntitiesInfo& m) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const auto& n : m.node_entities_info_seq()) {
+    nlohmann::json readers = nlohmann::json::array(), writers = nlohmann::json::array();
+    for (const auto& g : n.reader_gid_seq()) readers.push_back(hex(g));
+    for (const auto& g : n.writer_gid_seq()) writers.push_back(hex(g));
+    nodes.push_back({{"namespace", n.node_namespace()},
+                     {"name", n.node_name()},
+                     {"readers", readers},
+                     {"writers", writers}});
   }
-
- private:
-  Seen& seen_;
-};
+  seen.graph = {{"gid", hex(m.gid())}, {"nodes", nodes}};
+}
 
 DomainParticipant* participantOnLoopback(int domain) {
   DomainParticipantQos q = PARTICIPANT_QOS_DEFAULT;
@@ -145,6 +174,30 @@ bool matched(DataWriter* w) {
   return false;
 }
 
+// Jogs joint 1 at 0.2 rad/s, 50 commands a second, for `seconds`; then sends nothing more, so
+// that the driver's deadman stops the arm.
+int jog(DomainParticipant* p, Publisher* pub, double seconds) {
+  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = VOLATILE_DURABILITY_QOS;
+  DataWriter* w =
+      pub->create_datawriter(topic<star_msgs::msg::JogCommandPubSubType>(p, "rt/jog_command"), q);
+  if (!matched(w)) return 0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // as for the goal, below
+  star_msgs::msg::JogCommand m;
+  m.frame(star_msgs::msg::JogCommand_Constants::JOINT);
+  m.velocities({0.2, 0, 0, 0, 0, 0});
+  m.speed(1.0);
+  m.source("fastdds peer");
+  int sent = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (; std::chrono::steady_clock::now() < end; ++sent) {
+    w->write(&m);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return sent;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,7 +209,8 @@ int main(int argc, char** argv) {
   const double seconds = std::atof(argv[1]);
   std::vector<double> goal;
   std::string frame = "base_link";
-  bool malformed = false, wrongType = false;
+  bool malformed = false, wrongType = false, graph = false;
+  double jogSeconds = 0;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--goal" && i + 7 < argc)
@@ -167,19 +221,36 @@ int main(int argc, char** argv) {
       malformed = true;
     else if (a == "--wrong-type")
       wrongType = true;
+    else if (a == "--jog" && i + 1 < argc)
+      jogSeconds = std::atof(argv[++i]);
+    else if (a == "--graph")
+      graph = true;
   }
   const char* env = std::getenv("ROS_DOMAIN_ID");
   DomainParticipant* p = participantOnLoopback(env ? std::atoi(env) : 0);
   if (!p) return 1;
   Seen seen;
-  JointStateListener jsl(seen);
-  ArmStatusListener asl(seen);
+  Listener<sensor_msgs::msg::JointState> jsl(
+      seen, [&](const auto& m, const SampleInfo& info) { sawJointState(seen, m, info); });
+  Listener<star_msgs::msg::ArmStatus> asl(seen, [&](const auto& m, const SampleInfo&) {
+    seen.arm_status.push_back(
+        {{"state", m.state()}, {"command_id", m.command_id()}, {"reason", m.reason()}});
+  });
+  Listener<rmw_dds_common::msg::ParticipantEntitiesInfo> gl(
+      seen, [&](const auto& m, const SampleInfo&) { sawGraph(seen, m); });
   Subscriber* sub = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   sub->create_datareader(topic<sensor_msgs::msg::JointStatePubSubType>(p, "rt/joint_states"),
                          readerQos(false), &jsl);
   sub->create_datareader(topic<star_msgs::msg::ArmStatusPubSubType>(p, "rt/arm_status"),
                          readerQos(true), &asl);
+  if (graph) {
+    // As rmw layers read it: reliable, transient-local, keep-last 1 (the last sample at once).
+    sub->create_datareader(
+        topic<rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType>(p, "ros_discovery_info"),
+        readerQos(true), &gl);
+  }
   Publisher* pub = p->create_publisher(PUBLISHER_QOS_DEFAULT);
+  const int jogsSent = jogSeconds > 0 ? jog(p, pub, jogSeconds) : 0;
   bool goalMatched = false;
   if (!goal.empty() || malformed || wrongType) {
     DataWriter* w = goalWriter(p, pub, malformed, wrongType);
@@ -216,7 +287,10 @@ int main(int argc, char** argv) {
     out = {{"joint_state_count", seen.joint_state_count},
            {"joint_states", seen.joint_states},
            {"arm_status", seen.arm_status},
-           {"goal_matched", goalMatched}};
+           {"goal_matched", goalMatched},
+           {"jogs_sent", jogsSent},
+           {"joint_state_writers", seen.joint_state_writers},
+           {"graph", seen.graph}};
   }
   std::cout << out.dump() << std::endl;
   p->delete_contained_entities();

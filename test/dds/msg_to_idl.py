@@ -36,16 +36,19 @@ def convert(pkg, name, text):
         if m:
             constants.append((PRIMITIVES[m.group(1)], m.group(2), m.group(3)))
             continue
-        m = re.fullmatch(r"([\w/]+)(\[(\d*)\])?\s+(\w+)(\s+.*)?", line)
+        # A bounded string (string<=N) is IDL's string<N>.
+        m = re.fullmatch(r"([\w/]+)(?:<=(\d+))?(\[(\d*)\])?\s+(\w+)(\s+.*)?", line)
         if not m:
             sys.exit(f"{pkg}/msg/{name}.msg: cannot read '{raw}'")
         t = idl_type(pkg, m.group(1), includes)
-        if m.group(2) is None:
-            fields.append(f"      {t} {m.group(4)};")
-        elif m.group(3):
-            fields.append(f"      {t} {m.group(4)}[{m.group(3)}];")
+        if m.group(2):
+            t = f"{t}<{m.group(2)}>"
+        if m.group(3) is None:
+            fields.append(f"      {t} {m.group(5)};")
+        elif m.group(4):
+            fields.append(f"      {t} {m.group(5)}[{m.group(4)}];")
         else:
-            fields.append(f"      sequence<{t}> {m.group(4)};")
+            fields.append(f"      sequence<{t}> {m.group(5)};")
     guard = f"{pkg}__msg__{name}__idl".upper()
     out = [f"#ifndef {guard}", f"#define {guard}"]
     out += [f'#include "{i}"' for i in sorted(includes)]

@@ -27,6 +27,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include "ChildProcess.hpp"
+#include "CycloneLog.hpp"
 #include "DdsMessages.hpp"
 #include "star/Transform3D.hpp"
 
@@ -47,14 +48,33 @@ std::string logFile(const std::string& name) {
   return testing::TempDir() + "/dds_" + std::to_string(getpid()) + "_" + name + ".log";
 }
 
-std::vector<std::string> deploy(const std::string& file, const std::string& domain = "0") {
+// `file` in cfg/deployments, or a path; `env` more NAME=value for the process.
+std::vector<std::string> deploy(const std::string& file, const std::string& domain = "0",
+                                const std::vector<std::string>& env = {}) {
   // This build's plugins and the tree's cfg, whatever the environment says.
-  return {"/usr/bin/env",
-          "ROS_DOMAIN_ID=" + domain,
-          "STAR_PLUGIN_PATH=" STAR_BUILD_LIB_DIR,
-          "STAR_CFG_PATH=" + kSrc + "/cfg:" + kSrc + "/urdf",
-          kBin + "/star-deploy",
-          kSrc + "/cfg/deployments/" + file};
+  std::vector<std::string> argv = {"/usr/bin/env", "ROS_DOMAIN_ID=" + domain,
+                                   "STAR_PLUGIN_PATH=" STAR_BUILD_LIB_DIR,
+                                   "STAR_CFG_PATH=" + kSrc + "/cfg:" + kSrc + "/urdf"};
+  argv.insert(argv.end(), env.begin(), env.end());
+  argv.push_back(kBin + "/star-deploy");
+  argv.push_back(file.find('/') == std::string::npos ? kSrc + "/cfg/deployments/" + file : file);
+  return argv;
+}
+
+std::string readFile(const std::string& path);
+
+// The driver deployment with `transport` (a <transport> element) in it, written beside the logs.
+std::string driverDeploymentWith(const std::string& name, const std::string& transport) {
+  std::string xml = readFile(kSrc + "/cfg/deployments/prob3_dds_driver.xml");
+  const std::string root = "<deployment name=\"prob3_dds_driver\">";
+  xml.insert(xml.find(root) + root.size(), "\n  " + transport);
+  const std::string path = logFile(name + ".xml");
+  std::ofstream(path) << xml;
+  return path;
+}
+
+std::string domainIdTransport(const std::string& value) {
+  return "<transport name=\"dds\"><property name=\"DomainId\">" + value + "</property></transport>";
 }
 
 // The driver deployment, started and its components running.
@@ -230,8 +250,8 @@ TEST(FastDdsPeer, SeesTheJointStatesAndItsGoalPoseIsExecuted) {
 struct BadGoal {
   std::string name;
   std::vector<std::string> args;
-  std::string logged;  // what the driver's log says about it ("": nothing is required)
-  bool matched;        // the peer's writer reached the driver's reader: the bytes got there
+  std::vector<std::string> logged;  // what the driver's log says about it
+  bool matched;  // the peer's writer reached the driver's reader: the bytes got there
 };
 
 void PrintTo(const BadGoal& b, std::ostream* os) { *os << b.name; }
@@ -249,9 +269,7 @@ TEST_P(BadInput, IsRefusedOrIgnoredAndNothingMoves) {
   EXPECT_FALSE(moved(peer)) << peer.dump();
   for (const auto& s : peer["arm_status"]) EXPECT_NE(s["state"], 1) << "moving: " << peer.dump();
   const std::string log = driver->output();
-  if (!bad.logged.empty()) {
-    EXPECT_THAT(log, HasSubstr(bad.logged)) << log;
-  }
+  for (const std::string& words : bad.logged) EXPECT_THAT(log, HasSubstr(words)) << log;
   EXPECT_THAT(log, Not(HasSubstr(": done"))) << log;
   driver->interrupt();
   EXPECT_EQ(driver->wait(std::chrono::seconds(10)), 130) << log;
@@ -262,22 +280,28 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(BadGoal{"OtherFrame",
                             {"--goal", "0.30", "0.20", "0.25", "0", "1", "0", "0", "--frame",
                              "map"},
-                            "rt/goal_pose: refused a sample: goal pose in frame 'map'",
+                            {"rt/goal_pose: refused a sample: goal pose in frame 'map'"},
                             true},
                     BadGoal{"NoRotation",
                             {"--goal", "0.30", "0.20", "0.25", "0", "0", "0", "0"},
-                            "rt/goal_pose: refused a sample: goal pose: the orientation",
+                            {"rt/goal_pose: refused a sample: goal pose: the orientation"},
                             true},
                     BadGoal{"NotAPose",
                             {"--goal", "nan", "0.20", "0.25", "0", "1", "0", "0"},
-                            "the target pose is not finite (NaN or inf); nothing sent to the arm",
+                            {"the target pose is not finite (NaN or inf); nothing sent to the arm"},
                             true},
                     // Dropped by Cyclone's deserializer, which checks every length against the
-                    // bytes received; Cyclone gives the transport no hook to log it.
-                    BadGoal{"Malformed", {"--malformed"}, "", true},
+                    // bytes received; its log line, reworded, says what arrived where.
+                    BadGoal{"Malformed",
+                            {"--malformed"},
+                            {"[dds] rt/goal_pose: dropped a sample from writer ",
+                             "(vendor 1.15, eProsima Fast DDS): its bytes are no "
+                             "geometry_msgs::msg::dds_::PoseStamped_",
+                             "nothing was delivered"},
+                            true},
                     BadGoal{"WrongType",
                             {"--wrong-type"},
-                            "publishes rt/goal_pose as sensor_msgs::msg::dds_::JointState_",
+                            {"publishes rt/goal_pose as sensor_msgs::msg::dds_::JointState_"},
                             false}),
     [](const testing::TestParamInfo<BadGoal>& i) { return i.param.name; });
 
@@ -291,6 +315,152 @@ TEST(SecondDriver, OnTheSameDomainIsRefusedAndNothingMoves) {
   EXPECT_GT(peer["joint_state_count"].get<int>(), 50);
   EXPECT_FALSE(moved(peer));
   EXPECT_TRUE(first->alive()) << first->output();
+}
+
+// A driver that appears while the first runs, unseen at its start: the first one announces
+// itself only every 2 s (SPDPInterval) and the late one, which knows no peers and does not look
+// before it publishes (DiscoveryWait 0), finds it only then, both running.
+TEST(SecondDriver, ThatAppearsWhileTheFirstRunsRefusesAndOnlyTheFirstMoves) {
+  const std::string base = std::getenv("CYCLONEDDS_URI");
+  auto first = std::make_unique<ChildProcess>(
+      deploy(
+          "prob3_dds_driver.xml", "0",
+          {"CYCLONEDDS_URI=" + base + ",<Discovery><SPDPInterval>2s</SPDPInterval></Discovery>"}),
+      logFile("late_first"));
+  ASSERT_TRUE(first->waitForOutput("started ArmDriver", std::chrono::seconds(20)))
+      << first->output();
+  std::string noPeers = readFile(base.substr(std::string("file://").size()));
+  noPeers.erase(noPeers.find("<Peers>"), noPeers.find("</Peers>") + 8 - noPeers.find("<Peers>"));
+  const std::string noPeersFile = logFile("late_no_peers.xml");
+  std::ofstream(noPeersFile) << noPeers;
+  const std::string late = driverDeploymentWith(
+      "late", "<transport name=\"dds\"><property name=\"DiscoveryWait\">0</property></transport>");
+  ChildProcess second(deploy(late, "0", {"CYCLONEDDS_URI=file://" + noPeersFile}),
+                      logFile("late_second"));
+  ASSERT_TRUE(second.waitForOutput("started ArmDriver", std::chrono::seconds(20)))
+      << second.output();
+  // Refused while running: the deployment fails (exit 1), after its start.
+  EXPECT_EQ(second.wait(std::chrono::seconds(30)), 1) << second.output();
+  EXPECT_THAT(second.output(),
+              HasSubstr("another driver has published rt/joint_states on DDS domain 0 since"));
+  EXPECT_THAT(second.output(), HasSubstr("this one refuses to go on and takes no more commands"));
+  EXPECT_THAT(first->output(), HasSubstr("a second driver appeared: it publishes rt/joint_states "
+                                         "on DDS domain 0"));
+  ASSERT_TRUE(first->alive()) << first->output();
+  // The first goes on alone: a goal from a peer is executed once, by it.
+  const nlohmann::json peer =
+      runPeer("late_peer", {"6", "--goal", "0.30", "0.20", "0.25", "0", "1", "0", "0"});
+  EXPECT_TRUE(moved(peer)) << peer.dump();
+  EXPECT_EQ(peer["joint_state_writers"].size(), 1u) << peer.dump();
+  EXPECT_THAT(first->output(), HasSubstr("command " + std::to_string(kFirstGoalId) + ": done"));
+  EXPECT_THAT(second.output(), Not(HasSubstr(": done")));
+}
+
+// --- jogging over DDS ------------------------------------------------------------------------
+TEST(Jog, AFastDdsPeerJogsJointOneAndTheDeadmanStopsTheArm) {
+  auto driver = startDriver("jog_driver");
+  // Joint 1 at 0.2 rad/s for 1 s, then 3 s of silence.
+  const nlohmann::json peer = runPeer("jog_peer", {"3", "--jog", "1"});
+  ASSERT_GT(peer["jogs_sent"].get<int>(), 30) << peer.dump();
+  ASSERT_TRUE(moved(peer)) << peer.dump();
+  const auto first = peer["joint_states"].front()["position"].get<std::vector<double>>();
+  const auto last = peer["joint_states"].back()["position"].get<std::vector<double>>();
+  ASSERT_EQ(first.size(), 6u);
+  ASSERT_EQ(last.size(), 6u);
+  EXPECT_GT(last[0] - first[0], 0.1) << peer.dump();  // about 0.2 rad less the ramps
+  EXPECT_LT(last[0] - first[0], 0.25) << peer.dump();
+  for (size_t j = 1; j < 6; ++j) EXPECT_NEAR(last[j], first[j], 1e-6) << "joint " << j + 1;
+  for (double v : peer["joint_states"].back()["velocity"].get<std::vector<double>>())
+    EXPECT_NEAR(v, 0.0, 1e-9) << "still moving: " << peer.dump();
+  bool stopped = false;
+  for (const auto& s : peer["arm_status"])
+    stopped |=
+        s["state"] == 0 && s["reason"].get<std::string>().find("deadman") != std::string::npos;
+  EXPECT_TRUE(stopped) << peer.dump();
+  EXPECT_THAT(driver->output(), HasSubstr("jog stopped: deadman"));
+}
+
+// --- ROS 2's node graph ------------------------------------------------------------------------
+bool contains(const nlohmann::json& list, const std::string& s) {
+  for (const auto& x : list)
+    if (x == s) return true;
+  return false;
+}
+
+TEST(Ros2Graph, AFastDdsPeerReadsTheDriverNodeWithItsReadersAndWriters) {
+  auto driver = startDriver("graph_driver");
+  const nlohmann::json peer = runPeer("graph_peer", {"2", "--graph"});
+  const nlohmann::json& graph = peer["graph"];
+  ASSERT_FALSE(graph.is_null()) << peer.dump();
+  ASSERT_EQ(graph["nodes"].size(), 1u) << peer.dump();
+  const nlohmann::json& node = graph["nodes"][0];
+  EXPECT_EQ(node["name"], "prob3_dds_driver");
+  EXPECT_EQ(node["namespace"], "/");
+  // stop, recover, jog_command, tool_command and goal_pose; joint_states, two arm_status (one
+  // per activity), planned_trajectory and joint_trajectory.
+  EXPECT_EQ(node["readers"].size(), 5u) << peer.dump();
+  EXPECT_EQ(node["writers"].size(), 5u) << peer.dump();
+  ASSERT_EQ(peer["joint_state_writers"].size(), 1u) << peer.dump();
+  const std::string writer = peer["joint_state_writers"][0];
+  EXPECT_TRUE(contains(node["writers"], writer)) << writer << " in " << peer.dump();
+  // A gid is the GUID: the participant's and its writer's share the 12-byte prefix.
+  EXPECT_EQ(graph["gid"].get<std::string>().substr(0, 24), writer.substr(0, 24));
+  EXPECT_EQ(graph["gid"].get<std::string>().substr(24), "000001c1");  // the participant entity
+}
+
+// --- the transport's properties in a deployment ----------------------------------------------
+TEST(TransportProperties, DomainIdIsTakenAtItsEdgesAndWinsOverTheEnvironment) {
+  for (const std::string id : {"0", "232"}) {
+    const std::string file = driverDeploymentWith("domain_prop_" + id, domainIdTransport(id));
+    ChildProcess d(deploy(file, "5"), logFile("domain_prop_" + id));
+    ASSERT_TRUE(d.waitForOutput("started ArmDriver", std::chrono::seconds(20))) << d.output();
+    EXPECT_THAT(d.output(), HasSubstr("DDS participant on domain " + id + ","));
+    EXPECT_GT(runPeer("domain_prop_peer" + id, {"2"}, id)["joint_state_count"].get<int>(), 50);
+    EXPECT_EQ(runPeer("domain_prop_env" + id, {"1"}, "5")["joint_state_count"], 0);
+  }
+}
+
+TEST(TransportProperties, ADomainIdOutsideItsBoundsOrNoNumberStartsNothing) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"-1", "-1 is out of range [0, 232]"},
+      {"233", "233 is out of range [0, 232]"},
+      {"7x", "expected an integer, got '7x'"},
+      {"", "expected an integer, got ''"}};
+  for (const auto& [bad, why] : cases) {
+    const std::string file = driverDeploymentWith("domain_bad_prop", domainIdTransport(bad));
+    ChildProcess d(deploy(file), logFile("domain_bad_prop"));
+    EXPECT_EQ(d.wait(std::chrono::seconds(20)), 2) << d.output();
+    // Where (the file and the <property>'s line), what, its type, and why.
+    const std::string xml = readFile(file);
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + xml.find("<property"), '\n');
+    EXPECT_THAT(d.output(), HasSubstr(file + ":" + std::to_string(line) +
+                                      ": property 'DomainId' of transport 'dds' (int): " + why))
+        << bad;
+    EXPECT_THAT(d.output(), HasSubstr("nothing was started"));
+    EXPECT_THAT(d.output(), Not(HasSubstr("DDS participant"))) << bad;
+    EXPECT_THAT(d.output(), Not(HasSubstr("configured ArmDriver"))) << bad;
+  }
+  const std::string file = driverDeploymentWith(
+      "unknown_prop", "<transport name=\"dds\"><property name=\"Domain\">1</property></transport>");
+  ChildProcess d(deploy(file), logFile("unknown_prop"));
+  EXPECT_EQ(d.wait(std::chrono::seconds(20)), 2) << d.output();
+  EXPECT_THAT(d.output(), HasSubstr("unknown property 'Domain' of transport 'dds' (known: "
+                                    "DomainId, DiscoveryWait)"));
+}
+
+// --- Cyclone's log --------------------------------------------------------------------------
+TEST(CycloneLog, ADroppedSampleSaysWhatArrivedWhereAndOtherLinesPassAsTheyAre) {
+  const auto said = dt::describeDroppedSample(
+      "data(application, vendor 1.15): 10f7f01:833a6fdd:0:303 #1: deserialization "
+      "rt/goal_pose/geometry_msgs::msg::dds_::PoseStamped_ failed (for reasons unknown)");
+  ASSERT_TRUE(said.has_value());
+  EXPECT_EQ(*said,
+            "rt/goal_pose: dropped a sample from writer 10f7f01:833a6fdd:0:303 (vendor 1.15, "
+            "eProsima Fast DDS): its bytes are no geometry_msgs::msg::dds_::PoseStamped_ (sample "
+            "#1, for reasons unknown); nothing was delivered");
+  EXPECT_FALSE(dt::describeDroppedSample("malformed packet received from vendor 1.15").has_value());
+  EXPECT_EQ(dt::vendorName("1.16"), "Eclipse Cyclone DDS");
+  EXPECT_EQ(dt::vendorName("9.9"), "");
 }
 
 // --- the domain ------------------------------------------------------------------------------
@@ -402,6 +572,28 @@ nlohmann::json js(const dt::StopCommandDds& m) {
   return {{"source", m.source}, {"issued_at", js(m.issued_at)}};
 }
 nlohmann::json js(const dt::RecoverCommandDds& m) { return {{"source", m.source}}; }
+nlohmann::json js(const dt::JogCommandDds& m) {
+  return {{"frame", m.frame},
+          {"velocities", doubles(m.velocities)},
+          {"twist", std::vector<double>(m.twist, m.twist + 6)},
+          {"speed", m.speed},
+          {"source", m.source},
+          {"issued_at", js(m.issued_at)}};
+}
+nlohmann::json js(const dt::GidDds& g) {
+  return {{"data", std::vector<int>(g.data, g.data + sizeof g.data)}};
+}
+nlohmann::json js(const dt::ParticipantEntitiesInfoDds& m) {
+  auto gids = [](const auto& seq) { return each(seq, [](const dt::GidDds& g) { return js(g); }); };
+  return {{"gid", js(m.gid)},
+          {"node_entities_info_seq",
+           each(m.node_entities_info_seq, [&](const dt::NodeEntitiesInfoDds& n) -> nlohmann::json {
+             return {{"node_namespace", n.node_namespace},
+                     {"node_name", n.node_name},
+                     {"reader_gid_seq", gids(n.reader_gid_seq)},
+                     {"writer_gid_seq", gids(n.writer_gid_seq)}};
+           })}};
+}
 
 // Cyclone's bytes for a sample: written and taken back as CDR in this process.
 class CycloneCdr {
@@ -522,6 +714,31 @@ TEST(Cdr, EveryTypeMatchesAnIndependentSerializer) {
   dt::toDds(mm::RecoverCommand{"web view"}, out, rc);
   add("star_msgs/msg/RecoverCommand", star_msgs_msg_dds__RecoverCommand__desc, rc);
 
+  mm::JogCommand jog;
+  jog.frame = mm::JogCommand::Frame::Tool, jog.twist = {0.1, -0.2, 0.3, 0, 0.5, -1e-9};
+  jog.speed = 0.25, jog.source = "gamepad", jog.issued_at = dt::steadyNow();
+  dt::JogCommandDds jc{};
+  dt::toDds(jog, out, jc);
+  add("star_msgs/msg/JogCommand", star_msgs_msg_dds__JogCommand__desc, jc);
+  mm::JogCommand joints;
+  joints.velocities = {0.2, 0, -0.1, 0, 0, 3};
+  dt::JogCommandDds jj{};
+  dt::toDds(joints, out, jj);
+  add("star_msgs/msg/JogCommand", star_msgs_msg_dds__JogCommand__desc, jj);
+
+  dt::ParticipantNodes graph;
+  for (uint8_t i = 0; i < 16; ++i) graph.participant.v[i] = uint8_t(0xf0 + i);
+  graph.node_name = "prob3_dds_driver";
+  graph.readers = {graph.participant, graph.participant};
+  graph.readers[1].v[15] = 0x04;
+  graph.writers = {graph.participant};
+  graph.writers[0].v[15] = 0x03;
+  dt::Outgoing graphOut;
+  dt::ParticipantEntitiesInfoDds pe{};
+  dt::toDds(graph, graphOut, pe);
+  add("rmw_dds_common/msg/ParticipantEntitiesInfo",
+      rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc, pe);
+
   const std::string file = logFile("cdr_cases.json");
   std::ofstream(file) << cases.dump();
   ChildProcess node({"/usr/bin/env", "NODE_PATH=" STAR_NODE_MODULES, "/usr/bin/node",
@@ -530,7 +747,7 @@ TEST(Cdr, EveryTypeMatchesAnIndependentSerializer) {
                     logFile("cdr_node"));
   EXPECT_EQ(node.wait(std::chrono::seconds(60)), 0) << node.output();
   const std::string report = node.output();
-  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 10) << report;
+  EXPECT_EQ(std::count(report.begin(), report.end(), '\n'), 13) << report;
   std::cout << report;
 }
 
