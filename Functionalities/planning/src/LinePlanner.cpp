@@ -10,13 +10,12 @@
 #include <sstream>
 
 #include "star/kdl_chain/KdlFrames.hpp"
-#include "star/trajectory/RestToRestProfile.hpp"
+#include "star/trajectory/PathTiming.hpp"
 
 namespace star::planning {
 
 using kinematics::fromKdl;
 using kinematics::toKdl;
-using trajectory::RestToRestProfile;
 
 class LinePlanner::Impl {
  public:
@@ -87,26 +86,10 @@ class LinePlanner::Impl {
   inline Transform3D pathAfter(const Transform3D& a) const;
   // Every so many points the pose comes from Path_Line itself, so that rounding cannot add up.
   static constexpr size_t kPathAnchor = 16;
-  // Points added between two waypoints that the path profile takes longer than
-  // kMaxPointSpacing to pass (near the ends, where it is slow).
-  void refineSlowSegments();
+  // The points timed (trajectory::PathTiming: the path profile of the tool's limits, a spline
+  // through the points, stretched until every joint is within its limits) into `out`.
   KinematicsResult timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                   LinearTrajectoryReport& report);
-  // The profile along the path at `scale` of the tool's speed and acceleration limits.
-  inline RestToRestProfile profileAt(double scale) const;
-  // times_: when `profile` reaches each waypoint's path parameter.
-  inline void timeWaypoints(const RestToRestProfile& profile);
-  inline void prepareLimitRatios();
-  // Where the worst ratio of worstRatio() is, for the message.
-  struct Worst {
-    size_t where = 0, joint = 0;
-    const char* limit = "velocity";
-  };
-  // velocities_: the points' velocities, a clamped cubic spline through them at times_.
-  inline void splineVelocities();
-  inline double pointVelocity(size_t i, size_t j) const;
-  inline double worstRatio(Worst* at);
-  void writeTrajectory(manipulation_msgs::JointTrajectory& out);
   KinematicsResult timingFailure();
 
   ChainSolver& solver_;
@@ -122,11 +105,8 @@ class LinePlanner::Impl {
   Transform3D::Vector stepShift_{};
   bool exact_ = false;           // solver_.exact(), asked once per plan
   Deviation rotationTolerance_;  // settings_.rotationTolerance as a Deviation
-  std::vector<double> seed_, q_, times_, refinedPoints_, refinedS_;
-  // splineVelocities(): n_ velocities a point, and its elimination's coefficient a point
-  std::vector<double> velocities_, eliminated_;
-  // 1 / the limits the timing may use (perJerk_: 0 without jerk limits)
-  std::vector<double> perVelocity_, perAcceleration_, perJerk_;
+  std::vector<double> seed_, q_;
+  trajectory::PathTiming timing_;  // its buffers kept from plan to plan
 };
 
 LinePlanner::Impl::Impl(ChainSolver& solver, const JointLimits& limits,
@@ -269,7 +249,6 @@ LinearTrajectoryResult LinePlanner::Impl::plan(const Transform3D& start, const T
     os << last.message << "; " << result.report.restarts << " restarts";
     return fail(last.code, os.str());
   }
-  refineSlowSegments();
   KinematicsResult timed = timeTrajectory(trajectory, result.report);
   if (!timed.ok()) return fail(timed.code, timed.message);
   return result;
@@ -454,200 +433,9 @@ bool LinePlanner::Impl::appendContinuous(const double* qaIn, const Transform3D& 
          appendContinuous(point(a.count() - 1), onPath, sm, qb, pb, sb, devB, depth - 1, failure);
 }
 
-// The profile with (k v, k^2 a, k^3 j) is the same one stretched in time by 1/k; jerk-limited
-// when MaxToolJerk is > 0.
-inline RestToRestProfile LinePlanner::Impl::profileAt(double scale) const {
-  const double jerk = settings_.maxToolJerk > 0 ? settings_.maxToolJerk * scale * scale * scale
-                                                : std::numeric_limits<double>::infinity();
-  return RestToRestProfile(attempt_.length, {settings_.maxToolSpeed * scale,
-                                             settings_.maxToolAcceleration * scale * scale, jerk});
-}
-
-inline void LinePlanner::Impl::timeWaypoints(const RestToRestProfile& profile) {
-  const Attempt& a = attempt_;
-  const size_t m = a.count();
-  std::vector<double>& t = times_;
-  if (m > 2) profile.timesAt(a.s.data() + 1, m - 2, t.data() + 1);
-  t[0] = 0;
-  t[m - 1] = profile.duration();
-}
-
-// 1 / the limits the timing may use, so that worstRatio() multiplies.
-inline void LinePlanner::Impl::prepareLimitRatios() {
-  velocities_.assign(attempt_.count() * n_, 0.0);
-  eliminated_.assign(attempt_.count(), 0.0);
-  perVelocity_.resize(n_);
-  perAcceleration_.resize(n_);
-  perJerk_.assign(n_, 0.0);
-  const bool jerkLimited = limits_.maxJerk.size() == n_;
-  for (size_t j = 0; j < n_; ++j) {
-    perVelocity_[j] = 1 / (settings_.limitMargin * limits_.maxVelocity[j]);
-    perAcceleration_[j] = 1 / (settings_.limitMargin * limits_.maxAcceleration[j]);
-    if (jerkLimited) perJerk_[j] = 1 / (settings_.limitMargin * limits_.maxJerk[j]);
-  }
-}
-
-// The velocities at the points that make the Hermite segments between them one cubic spline,
-// so that the acceleration is continuous at every inner point. With any other velocities
-// (central differences, say) it jumps at each point, and a driver sampling every period would see
-// each jump as a jerk of jump / period. At the ends the motion is at rest with no acceleration,
-// as the path profile is: the first and last segments are the cubics that start (end) so,
-// v[1] = 3 slope[0] and v[m-2] = 3 slope[m-2], and the spline is C2 at every point between
-// (refineSlowSegments() makes those end segments short, so the two points where it is only C1
-// differ by little). The tridiagonal system is the same for every joint: its elimination is done
-// once, for all of them. Fewer than five points, or a trapezoid profile: a spline clamped at
-// rest.
-inline void LinePlanner::Impl::splineVelocities() {
-  const size_t m = attempt_.count();
-  const std::vector<double>& t = times_;
-  std::fill(velocities_.begin(), velocities_.end(), 0.0);
-  if (m < 3) return;
-  // The end segments start and end without acceleration when the path profile does (the
-  // trapezoid, MaxToolJerk 0, steps its acceleration there).
-  const bool restful = m >= 5 && settings_.maxToolJerk > 0;
-  const size_t first = restful ? 2 : 1, last = m - 1 - first;  // the unknown velocities
-  if (restful)
-    for (size_t j = 0; j < n_; ++j) {
-      velocities_[n_ + j] = 3 * (point(1)[j] - point(0)[j]) / (t[1] - t[0]);
-      velocities_[(m - 2) * n_ + j] =
-          3 * (point(m - 1)[j] - point(m - 2)[j]) / (t[m - 1] - t[m - 2]);
-    }
-  // Row i: v[i-1] / h[i-1] + 2 v[i] (1 / h[i-1] + 1 / h[i]) + v[i+1] / h[i] =
-  // 3 (slope[i-1] / h[i-1] + slope[i] / h[i]); the known v[first-1] and v[last+1] go right.
-  for (size_t i = first; i <= last; ++i) {
-    const double perA = 1 / (t[i] - t[i - 1]), perB = 1 / (t[i + 1] - t[i]);
-    const double lower = i > first ? perA : 0.0;
-    const double pivot = 2 * (perA + perB) - lower * eliminated_[i - 1];
-    eliminated_[i] = perB / pivot;  // the upper coefficient after elimination
-    double* v = velocities_.data() + i * n_;
-    const double* vPrev = v - n_;
-    for (size_t j = 0; j < n_; ++j) {
-      double rhs = 3 * ((point(i)[j] - point(i - 1)[j]) * perA * perA +
-                        (point(i + 1)[j] - point(i)[j]) * perB * perB);
-      if (i == first) rhs -= perA * vPrev[j];
-      if (i == last) rhs -= perB * v[j + n_];
-      v[j] = (rhs - lower * vPrev[j]) / pivot;
-    }
-  }
-  for (size_t i = last; i > first; --i) {  // back substitution
-    double* v = velocities_.data() + (i - 1) * n_;
-    for (size_t j = 0; j < n_; ++j) v[j] -= eliminated_[i - 1] * v[j + n_];
-  }
-}
-
-inline double LinePlanner::Impl::pointVelocity(size_t i, size_t j) const {
-  return velocities_[i * n_ + j];
-}
-
-// The worst ratio to the limits of each joint's velocity, acceleration and jerk on the cubic
-// Hermite segments that the driver samples between the points (their positions and the
-// velocities writeTrajectory gives them), as a time scale: v / V, sqrt(a / A), cbrt(j / J), since
-// the profile stretched in time by 1/k scales them by k, k^2 and k^3. Exact, not sampled: on a
-// segment the jerk is constant, the acceleration linear (extreme at the ends) and the velocity
-// quadratic (extreme at an end or where the acceleration crosses zero). With `at`, also where the
-// worst is, for the message: the passes that decide the scale keep their loop free of that.
-inline double LinePlanner::Impl::worstRatio(Worst* at) {
-  const size_t m = attempt_.count();
-  const std::vector<double>& t = times_;
-  double worstV = 0, worstA = 0, worstJ = 0;  // the last two as a / A and j / J: roots at the end
-  Worst atV, atA{0, 0, "acceleration"}, atJ{0, 0, "jerk"};
-  for (size_t i = 0; i + 1 < m; ++i) {
-    const double h = t[i + 1] - t[i], perH = 1 / h;
-    const double* q0 = point(i);
-    const double* q1 = point(i + 1);
-    for (size_t j = 0; j < n_; ++j) {
-      const double v0 = pointVelocity(i, j), v1 = pointVelocity(i + 1, j);
-      const double slope = (q1[j] - q0[j]) * perH;
-      const double a0 = (6 * slope - 4 * v0 - 2 * v1) * perH;
-      const double a1 = (-6 * slope + 2 * v0 + 4 * v1) * perH;
-      const double jerk = (a1 - a0) * perH;
-      double v = std::max(std::fabs(v0), std::fabs(v1));
-      if (a0 * a1 < 0) v = std::max(v, std::fabs(v0 - 0.5 * a0 * a0 / jerk));
-      const double rv = v * perVelocity_[j];
-      const double ra = std::max(std::fabs(a0), std::fabs(a1)) * perAcceleration_[j];
-      const double rj = std::fabs(jerk) * perJerk_[j];
-      if (at) {
-        if (rv > worstV) atV = {i, j, "velocity"};
-        if (ra > worstA) atA = {i, j, "acceleration"};
-        if (rj > worstJ) atJ = {i, j, "jerk"};
-      }
-      worstV = std::max(worstV, rv);
-      worstA = std::max(worstA, ra);
-      worstJ = std::max(worstJ, rj);
-    }
-  }
-  const double ratioA = std::sqrt(worstA), ratioJ = std::cbrt(worstJ);
-  if (at) *at = ratioJ > std::max(worstV, ratioA) ? atJ : ratioA > worstV ? atA : atV;
-  return std::max({worstV, ratioA, ratioJ});
-}
-
-// The points with the velocities that worstRatio() checked.
-void LinePlanner::Impl::writeTrajectory(manipulation_msgs::JointTrajectory& out) {
-  const size_t m = attempt_.count();
-  out.joint_names = names_;
-  out.points.resize(m);
-  for (size_t i = 0; i < m; ++i) {
-    auto& p = out.points[i];
-    p.positions.resize(n_);
-    p.velocities.resize(n_);
-    p.time_from_start = times_[i];
-    for (size_t j = 0; j < n_; ++j) {
-      p.positions[j] = point(i)[j];
-      p.velocities[j] = pointVelocity(i, j);
-    }
-  }
-}
-
-// The waypoints are evenly spaced along the path, so near its ends, where the profile is slow,
-// they are far apart in time (the first 2 mm of a line take 134 ms at a path jerk of 5 m/s^3).
-// A cubic over such a span is not the profile's shape: it would start the motion with an
-// acceleration the profile does not have, a jerk from rest the driver refuses. So points are
-// added in between, kMaxPointSpacing of the profile's time apart at full scale (a slower timing
-// stretches the profile and the points alike, so the spacing stays right relative to it). They
-// lie on the parabola in joint space through the three nearest waypoints (as functions of the
-// path parameter), not solved by IK: there they are microns apart, and a solver's answer has
-// more noise than that, which the spline's jerk would magnify. Within a step whose ends and
-// midpoint are checked on the line, the parabola is off it by far less than the tolerance.
-void LinePlanner::Impl::refineSlowSegments() {
-  constexpr double kMaxPointSpacing = 0.01;  // s, at full scale
-  Attempt& a = attempt_;
-  const size_t m = a.count();
-  const RestToRestProfile profile = profileAt(1.0);
-  times_.assign(m, 0.0);
-  timeWaypoints(profile);
-  refinedPoints_.clear();
-  refinedS_.clear();
-  auto keep = [&](size_t i) {
-    refinedPoints_.insert(refinedPoints_.end(), point(i), point(i) + n_);
-    refinedS_.push_back(a.s[i]);
-  };
-  for (size_t i = 0; i + 1 < m; ++i) {
-    keep(i);
-    const double span = times_[i + 1] - times_[i];
-    const int parts = static_cast<int>(std::ceil(span / kMaxPointSpacing - 1e-9));
-    if (parts < 2 || m < 3) continue;
-    const size_t k0 = i == 0 ? 0 : i - 1;  // the three waypoints k0, k0 + 1, k0 + 2
-    const double s0 = a.s[k0], s1 = a.s[k0 + 1], s2 = a.s[k0 + 2];
-    for (int k = 1; k < parts; ++k) {
-      const double s = profile.position(times_[i] + span * k / parts);
-      // Lagrange's weights of the three waypoints at s.
-      const double w0 = (s - s1) * (s - s2) / ((s0 - s1) * (s0 - s2));
-      const double w1 = (s - s0) * (s - s2) / ((s1 - s0) * (s1 - s2));
-      const double w2 = (s - s0) * (s - s1) / ((s2 - s0) * (s2 - s1));
-      for (size_t j = 0; j < n_; ++j)
-        refinedPoints_.push_back(w0 * point(k0)[j] + w1 * point(k0 + 1)[j] + w2 * point(k0 + 2)[j]);
-      refinedS_.push_back(s);
-    }
-  }
-  keep(m - 1);
-  std::swap(a.points, refinedPoints_);
-  std::swap(a.s, refinedS_);
-}
-
 // Which joint and waypoint keep the last pass's times from any timing within the limits.
 KinematicsResult LinePlanner::Impl::timingFailure() {
-  Worst at;
-  worstRatio(&at);
+  const trajectory::PathTiming::Worst at = timing_.worst();
   std::ostringstream os;
   os << "no timing keeps joint " << at.joint + 1 << " within its " << at.limit
      << " limit near waypoint " << at.where + 1 << " (the line passes too close to a singularity)";
@@ -656,28 +444,30 @@ KinematicsResult LinePlanner::Impl::timingFailure() {
 
 KinematicsResult LinePlanner::Impl::timeTrajectory(manipulation_msgs::JointTrajectory& out,
                                                    LinearTrajectoryReport& report) {
-  times_.assign(attempt_.count(), 0.0);
-  prepareLimitRatios();
-  // Joint velocities scale by k, accelerations by k^2 and jerks by k^3 with the profile: one
-  // correction is exact, a second only absorbs rounding.
-  double scale = 1.0;
-  for (int iteration = 0; iteration < 5; ++iteration) {
-    const RestToRestProfile profile = profileAt(scale);
-    timeWaypoints(profile);
-    splineVelocities();
-    const double worst = worstRatio(nullptr);
-    // guard: line-timing
-    // loosened: worst <= 1.0 => worst <= 2.0
-    if (worst <= 1.0) {
-      report.timeScale = scale;
-      report.duration_s = times_.back();
-      writeTrajectory(out);
-      return KinematicsResult::success();
-    }
-    scale = scale / worst * 0.999;
-    if (scale < 1e-4) break;
+  // The waypoints are evenly spaced along the path, so near its ends, where the profile is slow,
+  // they are far apart in time: points are added there, this far apart at full scale.
+  constexpr double kMaxPointSpacing = 0.01;  // s
+  // The attempt's points go to the timing and come back, so that both keep their buffers.
+  std::swap(timing_.points(), attempt_.points);
+  std::swap(timing_.s(), attempt_.s);
+  timing_.setJointLimits(limits_, settings_.limitMargin);
+  // Jerk-limited when MaxToolJerk is > 0, else the trapezoid.
+  timing_.setPathLimits({settings_.maxToolSpeed, settings_.maxToolAcceleration,
+                         settings_.maxToolJerk > 0 ? settings_.maxToolJerk
+                                                   : std::numeric_limits<double>::infinity()});
+  timing_.refineSlowSegments(kMaxPointSpacing);
+  KinematicsResult result = KinematicsResult::success();
+  if (timing_.time(0.999)) {
+    report.timeScale = timing_.scale();
+    report.duration_s = timing_.duration();
+    out.joint_names = names_;
+    timing_.write(out);
+  } else {
+    result = timingFailure();
   }
-  return timingFailure();
+  std::swap(timing_.points(), attempt_.points);
+  std::swap(timing_.s(), attempt_.s);
+  return result;
 }
 
 }  // namespace star::planning
