@@ -13,21 +13,14 @@ namespace star::arm_driver {
 
 ToolControlActivity::ToolControlActivity(StarComponent& owner)
     : SporadicActivity(owner, "ToolControlActivity") {
-  registerProperty(staleAfter_);
-  registerProperty(jointMotionStep_);
-  registerProperty(startTolerance_);
-  registerProperty(atTargetPosition_);
-  registerProperty(atTargetOrientation_);
-  registerFunctionality(kinematics_);
-  registerFunctionality(collision_);
-  registerFunctionality(planner_);
+  registerProperty(staleAfter_, jointMotionStep_, startTolerance_, atTargetPosition_,
+                   atTargetOrientation_);
+  registerFunctionality(kinematics_, collision_, planner_);
   registerSubscriber(command_, [](VariantActivity* va) {
     static_cast<ToolControlActivity*>(va)->onToolCommand();
   });
   registerSubscriber(jointState_);
-  registerPublisher(trajectory_);
-  registerPublisher(status_);
-  registerPublisher(planned_);
+  registerPublisher(trajectory_, status_, planned_);
 }
 
 Status ToolControlActivity::configureHook() {

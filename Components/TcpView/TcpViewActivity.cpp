@@ -9,28 +9,16 @@ namespace star::tcp_view {
 
 TcpViewActivity::TcpViewActivity(StarComponent& owner)
     : SporadicActivity(owner, "TcpViewActivity") {
-  registerProperty(urdf_);
-  registerProperty(frame_);
-  registerProperty(traceStep_);
-  registerProperty(tracePoints_);
-  registerProperty(tracePeriod_);
-  registerProperty(halfSpaceSide_);
-  registerProperty(obstacleColour_);
-  registerProperty(halfSpaceColour_);
-  registerFunctionality(kinematics_);
-  registerFunctionality(collision_);
+  registerProperty(urdf_, frame_, traceStep_, tracePoints_, tracePeriod_, halfSpaceSide_,
+                   obstacleColour_, halfSpaceColour_);
+  registerFunctionality(kinematics_, collision_);
   registerSubscriber(
       jointState_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onJointState(); });
   registerSubscriber(
       trajectory_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onTrajectory(); });
   registerSubscriber(
       command_, [](VariantActivity* va) { static_cast<TcpViewActivity*>(va)->onToolCommand(); });
-  registerPublisher(jointStates_);
-  registerPublisher(description_);
-  registerPublisher(plannedPath_);
-  registerPublisher(executedPath_);
-  registerPublisher(goal_);
-  registerPublisher(scene_);
+  registerPublisher(jointStates_, description_, plannedPath_, executedPath_, goal_, scene_);
 }
 
 Validator<std::vector<double>> TcpViewActivity::unitColour() {

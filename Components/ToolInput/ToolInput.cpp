@@ -299,13 +299,8 @@ class ToolInputCommandActivity final : public SporadicActivity {
 class ToolInput final : public StarComponent {
  public:
   ToolInput() {
-    registerProperty(toolEnd_);
-    registerProperty(motion_);
-    registerProperty(speed_);
-    registerProperty(positionTolerance_);
-    registerProperty(orientationTolerance_);
-    registerProperty(driverTimeout_);
-    registerProperty(goalMargin_);
+    registerProperty(toolEnd_, motion_, speed_, positionTolerance_, orientationTolerance_,
+                     driverTimeout_, goalMargin_);
     activity_.done = [this](bool ok, std::string reason) { deploymentDone(ok, std::move(reason)); };
     activity_.timedOut = [this](std::string reason) { deploymentTimeout(std::move(reason)); };
   }

@@ -95,10 +95,7 @@ class WebViewActivity final : public SporadicActivity {
                        [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onSent(); });
     registerSubscriber(commands_,
                        [](VariantActivity* va) { static_cast<WebViewActivity*>(va)->onCommand(); });
-    registerPublisher(commandOut_);
-    registerPublisher(stopOut_);
-    registerPublisher(recoverOut_);
-    registerPublisher(jogOut_);
+    registerPublisher(commandOut_, stopOut_, recoverOut_, jogOut_);
   }
   const std::string& url() const { return url_; }
 
@@ -247,18 +244,8 @@ class WebViewActivity final : public SporadicActivity {
 class WebView final : public StarComponent {
  public:
   WebView() {
-    registerProperty(address_);
-    registerProperty(port_);
-    registerProperty(token_);
-    registerProperty(tokenFile_);
-    registerProperty(maxPages_);
-    registerProperty(maxRate_);
-    registerProperty(answerTimeout_);
-    registerProperty(kinematicsCfg_);
-    registerProperty(collisionCfg_);
-    registerProperty(pageDir_);
-    registerProperty(libraryDir_);
-    registerProperty(allowedHosts_);
+    registerProperty(address_, port_, token_, tokenFile_, maxPages_, maxRate_, answerTimeout_,
+                     kinematicsCfg_, collisionCfg_, pageDir_, libraryDir_, allowedHosts_);
   }
   void addResultFields(nlohmann::json& fields) override { fields["web_view_url"] = view_.url(); }
 

@@ -225,8 +225,7 @@ PeriodicActivity::PeriodicActivity(StarComponent& owner, std::string name,
                      "after an overrun: 'skip' to the next future deadline, or 'catchup' to "
                      "run the missed cycles back to back",
                      valid::oneOf({"skip", "catchup"})) {
-  registerProperty(period_);
-  registerProperty(overrunPolicy_);
+  registerProperty(period_, overrunPolicy_);
 }
 
 void PeriodicActivity::run() {

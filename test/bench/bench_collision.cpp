@@ -40,7 +40,7 @@ star::CollisionInterface& collision() {
     if (!cfg) throw std::runtime_error(cfg.message());
     star::applyProperties(made.value()->properties(), cfg->properties, "fcl_collision");
     made.value()->properties().find("Scene")->setFromText(scene);
-    if (star::Status s = made.value()->start({&clock, nullptr, "fcl_collision"}); !s)
+    if (star::Status s = made.value()->configure({&clock, nullptr, "fcl_collision"}); !s)
       throw std::runtime_error(s.message());
     return made.value();
   }();

@@ -55,10 +55,10 @@ struct Rig {
       return;
     }
     kinematics = k.value();
-    kinematics->start({&clock, nullptr, "k"});
+    kinematics->configure({&clock, nullptr, "k"});
     arm = a.value();
     arm->properties().find("Namespace")->setFromText(ns);
-    if (auto s = arm->start({&clock, nullptr, "arm"}); !s) error = s.message();
+    if (auto s = arm->configure({&clock, nullptr, "arm"}); !s) error = s.message();
     if (error.empty())
       if (auto r = arm->connect({kinematics->jointNames(), kinematics->limits()}); !r.ok())
         error = r.message;

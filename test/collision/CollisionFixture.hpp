@@ -39,7 +39,7 @@ inline LoadedCollision loadCollision(const std::map<std::string, std::string>& o
     star::PropertyBase* p = out.c->properties().find(key);
     out.status = p ? p->setFromText(value) : star::Status::Failure("no property " + key);
   }
-  if (out.status) out.status = out.c->start({&clock, nullptr, "fcl_collision"});
+  if (out.status) out.status = out.c->configure({&clock, nullptr, "fcl_collision"});
   return out;
 }
 

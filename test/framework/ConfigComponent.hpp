@@ -8,13 +8,7 @@ namespace startest {
 class ConfigActivity final : public star::SporadicActivity {
  public:
   explicit ConfigActivity(star::StarComponent& c) : SporadicActivity(c, "Work") {
-    registerProperty(gain);
-    registerProperty(count);
-    registerProperty(target);
-    registerProperty(weights);
-    registerProperty(label);
-    registerProperty(enabled);
-    registerProperty(path);
+    registerProperty(gain, count, target, weights, label, enabled, path);
     registerPublisher(out);
     registerSubscriber(in);
   }

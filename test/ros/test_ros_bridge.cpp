@@ -105,12 +105,12 @@ struct Bridge {
     }
     kinematics = k.value();
     kinematics->properties().find("Urdf")->setFromText(STAR_SOURCE_DIR "/urdf/prob3.urdf");
-    status = kinematics->start({&clock, nullptr, "k"});
+    status = kinematics->configure({&clock, nullptr, "k"});
     if (!status) return;
     arm = a.value();
     for (const auto& [key, value] : props)
       if (star::Status s = arm->properties().find(key)->setFromText(value); !s) status = s;
-    if (status) status = arm->start({&clock, nullptr, "ArmInterface"});
+    if (status) status = arm->configure({&clock, nullptr, "ArmInterface"});
   }
   star::ArmResult connect() {
     return arm->connect({kinematics->jointNames(), kinematics->limits()});

@@ -127,7 +127,7 @@ class RvizView : public ::testing::Test {
     ASSERT_TRUE(k) << k.message();
     kinematics_ = k.value();
     kinematics_->properties().find("Urdf")->setFromText(STAR_SOURCE_DIR "/urdf/prob3.urdf");
-    ASSERT_TRUE(kinematics_->start({&clock_, nullptr, "k"}));
+    ASSERT_TRUE(kinematics_->configure({&clock_, nullptr, "k"}));
     ros::NodeHandle nh;
     states_ = nh.advertise<sensor_msgs::JointState>("/joint_state", 10);
     ASSERT_TRUE(waitUntil([&] { return states_.getNumSubscribers() > 0; }, 20s))

@@ -73,21 +73,22 @@ class VariantActivity {
   virtual Status startHook() { return Status::Ok(); }
   virtual Status stopHook() { return Status::Ok(); }
 
-  template <class T>
-  void registerProperty(VProperty<T>& p) {
-    properties_.add(p);
+  // Each takes one or more: registerProperty(a_, b_, c_).
+  template <class... T>
+  void registerProperty(VProperty<T>&... p) {
+    (properties_.add(p), ...);
   }
-  template <class T>
-  void registerPublisher(VPublisher<T>& p) {
-    ports_.push_back(&p);
+  template <class... T>
+  void registerPublisher(VPublisher<T>&... p) {
+    (ports_.push_back(&p), ...);
   }
   template <class T>
   void registerSubscriber(VSubscriber<T>& s, Callback cb = {}) {
     addSubscriber(s, std::move(cb));
   }
-  template <class I>
-  void registerFunctionality(VFunctionality<I>& f) {
-    functionalities_.push_back(&f);
+  template <class... I>
+  void registerFunctionality(VFunctionality<I>&... f) {
+    (functionalities_.push_back(&f), ...);
   }
 
   Clock& clock() const { return *clock_; }

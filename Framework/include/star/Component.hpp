@@ -93,9 +93,9 @@ class StarComponent {
   bool threadsActive() const;
 
  protected:
-  template <class T>
-  void registerProperty(VProperty<T>& p) {
-    properties_.add(p);
+  template <class... T>
+  void registerProperty(VProperty<T>&... p) {  // one or more
+    (properties_.add(p), ...);
   }
   // After every activity was configured: checks that span activities.
   virtual Status configureHook() { return Status::Ok(); }

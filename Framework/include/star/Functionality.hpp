@@ -47,9 +47,9 @@ class Functionality {
   // Reads the properties and prepares everything the calls will need.
   virtual Status configureHook() { return Status::Ok(); }
 
-  template <class T>
-  void registerProperty(VProperty<T>& p) {
-    properties_.add(p);
+  template <class... T>
+  void registerProperty(VProperty<T>&... p) {  // one or more
+    (properties_.add(p), ...);
   }
   const FunctionalityContext& context() const { return context_; }
   Clock& clock() const { return *context_.clock; }

@@ -11,9 +11,7 @@ namespace star {
 
 PluginArmPRob3Kinematics::PluginArmPRob3Kinematics() {
   chainProps_.addTo(properties());
-  registerProperty(maxIterations_);
-  registerProperty(epsilon_);
-  registerProperty(goalEpsilon_);
+  registerProperty(maxIterations_, epsilon_, goalEpsilon_);
   lineProps_.addTo(properties());
 }
 

@@ -41,8 +41,7 @@ class FaultAfter {
 class PluginArmSimulated final : public ArmInterface, public ArmProbe {
  public:
   PluginArmSimulated() {
-    registerProperty(initial_);
-    registerProperty(noise_);
+    registerProperty(initial_, noise_);
     registerProperty(refuseAfter_.property());
     registerProperty(silentAfter_.property());
     registerProperty(gain_);

@@ -147,13 +147,7 @@ double separation(const Shape& a, const Tf& ta, const Shape& b, const Tf& tb) {
 class PluginFclCollision final : public CollisionInterface {
  public:
   PluginFclCollision() {
-    registerProperty(urdf_);
-    registerProperty(baseLink_);
-    registerProperty(tipLink_);
-    registerProperty(scene_);
-    registerProperty(padding_);
-    registerProperty(resolution_);
-    registerProperty(excluded_);
+    registerProperty(urdf_, baseLink_, tipLink_, scene_, padding_, resolution_, excluded_);
   }
 
   const std::vector<std::string>& jointNames() const override { return jointNames_; }

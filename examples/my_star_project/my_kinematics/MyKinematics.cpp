@@ -24,9 +24,7 @@ class MyKinematics final : public star::ArmKinematicsInterface, public star::pla
   MyKinematics() {
     chain_.addTo(properties());
     line_.addTo(properties());
-    registerProperty(maxIterations_);
-    registerProperty(epsilon_);
-    registerProperty(goalEpsilon_);
+    registerProperty(maxIterations_, epsilon_, goalEpsilon_);
   }
 
   const std::vector<std::string>& jointNames() const override { return names_; }

@@ -13,11 +13,7 @@ class BehaviourActivity final : public star::PeriodicActivity {
  public:
   explicit BehaviourActivity(star::StarComponent& owner)
       : PeriodicActivity(owner, "BehaviourActivity", 0.01) {
-    registerProperty(failAfter_);
-    registerProperty(doneAfter_);
-    registerProperty(doneSuccess_);
-    registerProperty(hangInQuit_);
-    registerProperty(slowInit_);
+    registerProperty(failAfter_, doneAfter_, doneSuccess_, hangInQuit_, slowInit_);
     registerFunctionality(greeter_);
   }
   std::function<void(bool)> onDone;

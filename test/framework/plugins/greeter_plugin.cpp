@@ -6,10 +6,7 @@ namespace startest {
 
 class PluginGreeter final : public Greeter {
  public:
-  PluginGreeter() {
-    registerProperty(greeting_);
-    registerProperty(failSetup_);
-  }
+  PluginGreeter() { registerProperty(greeting_, failSetup_); }
   std::string greet(const std::string& who) const override { return greeting_() + ", " + who; }
 
  protected:
