@@ -309,6 +309,7 @@ Status JointControlActivity::checkNothingMoves() const {
   // moves would step every joint's velocity to zero in one period (an unbounded jerk). Settling
   // after the trajectory's end counts as at rest.
   // A jog is a motion too: a trajectory waits until it has stopped (docs/jogging.md).
+  // guard: jog-blocks-trajectory
   if (jogging_) {
     std::string now;
     jog_.describe(lastJog_, now);
@@ -560,6 +561,7 @@ void JointControlActivity::readJogs() {
     const double issued = jogMsg_.issued_at > 0 ? jogMsg_.issued_at : now;
     if (stoppedThisCycle_ || issued <= stopFence_) continue;
     // One motion at a time: a trajectory that runs (or a fault held) goes on, the jog is refused.
+    // guard: jog-refused-while-moving
     if (executing_ || faulted_) {
       refuseJog(faulted_ ? "the driver holds after a fault: send recover first"
                          : "a trajectory runs: stop it, or wait until it is done");

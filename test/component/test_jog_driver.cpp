@@ -3,9 +3,8 @@
 // on every jog setpoint (docs/jogging.md, "In the driver").
 #include <cmath>
 
-#include "CollisionFixture.hpp"
 #include "DriverRig.hpp"
-#include "KinematicsFixture.hpp"
+#include "JogDriverRig.hpp"
 #include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/manipulation_msgs/JogCommand.hpp"
 #include "star/trajectory/JerkLimitedProfile.hpp"
@@ -19,76 +18,12 @@ using ::testing::HasSubstr;
 // The tool pointing down 0.245 m above the table.
 const char* kAboveTable = "ArmDriver.ArmInterface.InitialJointPositions=0 0.3 1.2 0 1.6415927 0";
 
-// DriverRig plus a jog sender and every measured joint state (the recording's rows).
-struct JogRig : DriverRig {
-  star::VPublisher<JogCommand> jogOut{"test_jog"};
-  star::VSubscriber<JointState> measuredIn{"test_measured", star::Semantics::queue(4096)};
-  std::vector<JointState> measured;
-
-  star::Status configure(const std::vector<std::string>& sets = {}) {
-    if (star::Status s = DriverRig::configure(sets); !s) return s;
-    jogOut.bind("jog_command", "inprocess");
-    measuredIn.bind("joint_state", "inprocess");
-    for (star::PortBase* p : std::initializer_list<star::PortBase*>{&jogOut, &measuredIn}) {
-      p->setPath("test." + p->name());
-      if (star::Status s = runtime.inProcess().connect(*p); !s) return s;
-    }
-    measuredIn.setActive(true);
-    return star::Status::Ok();
-  }
-  ~JogRig() {
-    runtime.inProcess().disconnect(jogOut);
-    runtime.inProcess().disconnect(measuredIn);
-  }
-  // `seconds` of `command` sent every 20 ms (50 Hz), as a held button does.
-  void hold(const JogCommand& command, double seconds) {
-    for (double t = 0; t < seconds; t += 0.02) {
-      jogOut.write(command);
-      step(0.02);
-    }
-  }
-  void step(double seconds) {
-    DriverRig::step(seconds);
-    JointState j;
-    while (measuredIn.read(j) == star::ReadResult::NewData) measured.push_back(j);
-  }
-  std::string lastReason() const { return statuses.empty() ? "" : statuses.back().reason; }
-};
-
-JogCommand twist(JogCommand::Frame f, std::array<double, 6> t, double speed = 1) {
-  JogCommand c;
-  c.frame = f;
-  c.twist = t;
-  c.speed = speed;
+using JogRig = WithJog<DriverRig>;
+const auto twist = [](JogCommand::Frame f, std::array<double, 6> t) {
+  JogCommand c = JogCommand::ofTwist(f, t);
   c.source = "test";
   return c;
-}
-
-// Every measured row within the joint limits, velocity and jerk limits (third differences of
-// the positions, one per period), as a plot of the recording would show.
-void expectWithinLimits(const std::vector<JointState>& rows, const star::JointLimits& l) {
-  const double dt = 0.01;
-  for (size_t k = 3; k < rows.size(); ++k)
-    for (size_t j = 0; j < 6; ++j) {
-      const auto q = [&](size_t i) { return rows[i].positions[j]; };
-      ASSERT_TRUE(l.contains(j, q(k))) << "row " << k << " joint " << j + 1;
-      ASSERT_LE(std::fabs(q(k) - q(k - 1)) / dt, l.maxVelocity[j] * 1.001) << "row " << k;
-      const double jerk = std::fabs(q(k) - 3 * q(k - 1) + 3 * q(k - 2) - q(k - 3)) / (dt * dt * dt);
-      ASSERT_LE(jerk, l.maxJerk[j] * 1.05) << "row " << k << " joint " << j + 1;
-    }
-}
-
-const star::JointLimits& limits() {
-  static auto kin = loadKinematics(kKdlPlugin);
-  return kin.k->limits();
-}
-
-double toolZ(const std::vector<double>& q) {
-  static auto kin = loadKinematics(kKdlPlugin);
-  star::Transform3D t;
-  kin.k->computeDirectKinematics(q, t);
-  return t.position()[2];
-}
+};
 
 TEST(JogDriver, IntoTheTableAtFullSpeedStopsAboveThePaddingWithinEveryLimit) {
   JogRig rig;
@@ -96,14 +31,14 @@ TEST(JogDriver, IntoTheTableAtFullSpeedStopsAboveThePaddingWithinEveryLimit) {
   ASSERT_TRUE(rig.start().ok());
   rig.hold(twist(JogCommand::Frame::Base, {0, 0, -1, 0, 0, 0}), 3);
   ASSERT_EQ(rig.driver->state(), star::State::Running) << rig.lastReason();
-  expectWithinLimits(rig.measured, limits());
+  expectWithinLimits(rig.measured, jogLimits());
   auto col = loadCollision();
   ASSERT_TRUE(col.status.ok());
   for (const JointState& s : rig.measured)
     ASSERT_GE(col.c->checkConfiguration(s.positions, star::CollisionQuery::Clearance).clearance,
               0.0);
   EXPECT_THAT(rig.lastReason(), HasSubstr("obstacle"));
-  EXPECT_LT(toolZ(rig.measured.back().positions), 0.1);
+  EXPECT_LT(jogToolZ(rig.measured.back().positions), 0.1);
 }
 
 // The wrist straightens (q5 towards 0) as the tool pitches: the jog slows, says why, and stops
@@ -114,12 +49,11 @@ TEST(JogDriver, ThroughAWristSingularityTheSpeedDropsAndNoJointJumps) {
       rig.configure({"ArmDriver.ArmInterface.InitialJointPositions=0.2 0.3 1.0 0.4 0.6 -0.3"})
           .ok());
   ASSERT_TRUE(rig.start().ok());
-  static auto kin = loadKinematics(kKdlPlugin);
   star::ToolJacobian j;
-  ASSERT_TRUE(kin.k->computeJacobian({0.2, 0.3, 1.0, 0.4, 0.6, -0.3}, j).ok());
+  ASSERT_TRUE(jogKinematics().k->computeJacobian({0.2, 0.3, 1.0, 0.4, 0.6, -0.3}, j).ok());
   rig.hold(twist(JogCommand::Frame::Base, {0, 0, 0, -j(3, 4), -j(4, 4), -j(5, 4)}), 3);
   ASSERT_EQ(rig.driver->state(), star::State::Running) << rig.lastReason();
-  expectWithinLimits(rig.measured, limits());
+  expectWithinLimits(rig.measured, jogLimits());
   bool slowed = false;
   for (const ArmStatus& s : rig.statuses)
     slowed = slowed || s.reason.find("jog slowed") != std::string::npos;
@@ -127,20 +61,6 @@ TEST(JogDriver, ThroughAWristSingularityTheSpeedDropsAndNoJointJumps) {
   EXPECT_THAT(rig.lastReason(), HasSubstr("singularity"));
   EXPECT_GT(rig.measured.back().positions[4], 0.05) << "it reached the singularity";
   EXPECT_LT(rig.measured.back().positions[4], 0.3) << "it stopped far from it";
-}
-
-// The first setpoint from which on the driver asks for no motion (at rest, and every later one
-// the same), or -1.
-int restingFrom(const std::vector<JointState>& setpoints) {
-  for (size_t k = 0; k < setpoints.size(); ++k) {
-    bool rest = true;
-    for (size_t i = k; i < setpoints.size() && rest; ++i)
-      for (size_t j = 0; j < 6; ++j)
-        rest = rest && setpoints[i].velocities[j] == 0 &&
-               setpoints[i].positions[j] == setpoints[k].positions[j];
-    if (rest) return static_cast<int>(k);
-  }
-  return -1;
 }
 
 TEST(JogDriver, NoCommandForTheDeadmanTimeStopsTheArm) {
@@ -152,13 +72,13 @@ TEST(JogDriver, NoCommandForTheDeadmanTimeStopsTheArm) {
   rig.hold(fast, 1);
   const double lastCommand = star::toSeconds(rig.clock.now()) - 0.02;
   rig.step(1.5);
-  const double vmax = limits().maxVelocity[0] * 0.8;
+  const double vmax = jogLimits().maxVelocity[0] * 0.8;
   EXPECT_GT(std::fabs(rig.measured[rig.measured.size() - 160].velocities[0]), 0.9 * vmax)
       << "not at full speed when released";
   star::trajectory::JerkLimitedProfile stop;
   ASSERT_TRUE(
       star::trajectory::JerkLimitedProfile::stopFrom(
-          vmax, 0, {vmax, limits().maxAcceleration[0] * 0.8, limits().maxJerk[0] * 0.8}, stop)
+          vmax, 0, {vmax, jogLimits().maxAcceleration[0] * 0.8, jogLimits().maxJerk[0] * 0.8}, stop)
           .ok());
   const int rest = restingFrom(rig.setpoints);
   ASSERT_GE(rest, 0) << "still commanding motion";

@@ -1,6 +1,6 @@
 # Label jogging: the JogController (Functionalities/jogging) on the real kinematics and collision
 # plugins.
-add_executable(jogging_tests test_jog_controller.cpp)
+add_executable(jogging_tests test_jog_controller.cpp test_jog_self_clearance.cpp)
 target_include_directories(jogging_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
 target_link_libraries(jogging_tests PRIVATE star_jogging star_eigen_frames GTest::gmock

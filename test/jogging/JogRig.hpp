@@ -66,18 +66,11 @@ class JogRig {
 
 inline star::manipulation_msgs::JogCommand twist(star::manipulation_msgs::JogCommand::Frame f,
                                                  std::array<double, 6> t, double speed = 1) {
-  star::manipulation_msgs::JogCommand c;
-  c.frame = f;
-  c.twist = t;
-  c.speed = speed;
-  return c;
+  return star::manipulation_msgs::JogCommand::ofTwist(f, t, speed);
 }
 
 inline star::manipulation_msgs::JogCommand jointJog(std::vector<double> v, double speed = 1) {
-  star::manipulation_msgs::JogCommand c;
-  c.velocities = std::move(v);
-  c.speed = speed;
-  return c;
+  return star::manipulation_msgs::JogCommand::ofJoints(std::move(v), speed);
 }
 
 // Every recorded setpoint (and the start, `q0` at rest) within the joint limits, velocities,

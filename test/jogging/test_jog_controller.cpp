@@ -58,7 +58,7 @@ TEST(JogIntoTheTable, AtFullSpeedStopsWithTheToolAtLeastThePaddingAboveIt) {
 // setpoint is taken only if braking from it ends clear), not where the tool is.
 TEST(JogIntoTheTable, WithoutTheSlowingBandItStillBrakesAboveThePadding) {
   star::jogging::JogSettings s;
-  s.slowdownClearance = s.stopClearance * (1 + 1e-9);
+  s.slowdownClearance = s.selfSlowdownClearance = s.stopClearance * (1 + 1e-9);
   JogRig rig(true, s);
   ASSERT_TRUE(rig.start(kAboveTable)) << rig.status.message();
   const JogCommand down = startest::twist(JogCommand::Frame::Base, {0, 0, -1, 0, 0, 0});

@@ -1,8 +1,9 @@
 # Label safety: every guard of ArmDriver and of the line planner triggered on purpose and its effect on the arm checked
 # (docs/testing.md). scripts/mutation-test.sh builds these targets in a copy of the tree.
-add_executable(safety_tests test_driver_guards.cpp test_planner_guards.cpp test_stop_recover.cpp)
+add_executable(safety_tests test_driver_guards.cpp test_planner_guards.cpp test_stop_recover.cpp
+  test_jog_guards.cpp)
 target_include_directories(safety_tests PRIVATE ${CMAKE_SOURCE_DIR}/test/component
-  ${CMAKE_SOURCE_DIR}/test/kinematics)
+  ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision)
 target_link_libraries(safety_tests PRIVATE star_interfaces star_probes star_eigen_frames star_trajectory GTest::gmock
   GTest::gtest_main)
 target_compile_definitions(safety_tests PRIVATE

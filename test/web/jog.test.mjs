@@ -164,7 +164,7 @@ test('holding +z for a second moves the tool up; released, the arm stops', async
   const q2 = await web.serverJoints(deployment.base);
   assert.ok(maxDiff(q1, q2) < 1e-4, `still moving 0.6 s after the release: ${maxDiff(q1, q2)} rad`);
   // At most 25 % of 0.25 m/s for a second; less for the jerk-limited start and stop, and as the
-  // wrist folds up link 6 nears link 4 (closer than 5 cm: the jog slows, docs/jogging.md).
+  // wrist folds up link 6 nears link 4 (closer than 2 cm: the jog slows, docs/jogging.md).
   const up = (await toolZ(page, q2)) - (await toolZ(page, q0));
   assert.ok(up > 0.01 && up < 0.0625, `the tool rose ${up} m`);
   await page.waitForFunction(() => /jog|stopped|idle/.test(document.getElementById('status').textContent),

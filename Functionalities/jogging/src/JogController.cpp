@@ -1,3 +1,5 @@
+// A `// guard: <name>` line marks each check that keeps a jog safe for scripts/mutation-test.sh
+// (docs/testing.md); test/safety/test_jog_guards.cpp must fail without each.
 #include "star/jogging/JogController.hpp"
 
 #include <Eigen/Dense>
@@ -94,7 +96,7 @@ namespace {
 Status checkSettings(const JogSettings& s) {
   for (double v : {s.period_s, s.deadman_s, s.maxToolSpeed, s.maxToolAngularSpeed, s.limitMargin,
                    s.singularSlowdown, s.singularStop, s.damping, s.jointSlowdown, s.jointStop,
-                   s.slowdownClearance, s.stopClearance})
+                   s.slowdownClearance, s.stopClearance, s.selfSlowdownClearance})
     if (!positiveFinite(v))
       return Status::Failure("jog settings: every value must be > 0 and finite");
   if (s.limitMargin > 1) return Status::Failure("jog settings: limitMargin is above 1");
@@ -102,8 +104,10 @@ Status checkSettings(const JogSettings& s) {
     return Status::Failure("jog settings: need 1 <= singularSlowdown < singularStop");
   if (!(s.jointSlowdown > s.jointStop))
     return Status::Failure("jog settings: need jointStop < jointSlowdown");
-  if (!(s.slowdownClearance > s.stopClearance))
-    return Status::Failure("jog settings: need stopClearance < slowdownClearance");
+  if (!(s.slowdownClearance >= s.selfSlowdownClearance &&
+        s.selfSlowdownClearance > s.stopClearance))
+    return Status::Failure(
+        "jog settings: need stopClearance < selfSlowdownClearance <= slowdownClearance");
   return Status::Ok();
 }
 
@@ -154,6 +158,10 @@ Status JogController::configure(const JogSettings& settings, const JointLimits& 
   probe_.assign(n, 0.0);
   rest_.assign(n, 0.0);
   jacobian_.reset(n);
+  robotBody_.clear();
+  if (collision)
+    for (const std::string& b : collision->bodies())
+      robotBody_.push_back(b.rfind("scene:", 0) != 0);
   findConstantPair();
   configured_ = true;
   return Status::Ok();
@@ -210,8 +218,12 @@ bool JogController::atRest() const {
 JogStep JogController::step(const manipulation_msgs::JogCommand* command, double age_s) {
   JogStep out;
   if (!started_) return out;
+  bool stale = !command;
+  // guard: jog-deadman
+  // loosened: age_s <= settings_.deadman_s => age_s <= 2 * settings_.deadman_s
+  if (!(age_s <= settings_.deadman_s)) stale = true;
   bool moving = false;
-  if (!command || !(age_s <= settings_.deadman_s))
+  if (stale)
     out.cause = JogCause::Deadman;
   else
     moving = targetFor(*command, out);
@@ -265,6 +277,7 @@ JogStep JogController::finish(JogStep out, bool braking) {
 // target_ from the command: false when there is nothing to move (all zero, refused, failed).
 bool JogController::targetFor(const manipulation_msgs::JogCommand& command, JogStep& out) {
   out.command = manipulation_msgs::checkJogCommand(command, joints_);
+  // guard: jog-command-check
   if (!out.command.ok()) {
     out.cause = JogCause::Refused;
     return false;
@@ -391,12 +404,23 @@ double JogController::obstacleScale(JogStep& out) {
   CollisionResult r;
   const double ahead = clearanceAt(probe_, r);
   if (ahead >= clearanceNow_ - kClearanceRounding) return 1;
+  const double band = selfPair(r) ? settings_.selfSlowdownClearance : settings_.slowdownClearance;
+  if (!(clearance < band)) return 1;
   out.cause = JogCause::Obstacle;
   out.first = r.first;
   out.second = r.second;
-  const double room = (clearance - settings_.stopClearance) /
-                      (settings_.slowdownClearance - settings_.stopClearance);
+  const double room = (clearance - settings_.stopClearance) / (band - settings_.stopClearance);
   return room <= 0 ? 0 : std::sqrt(std::min(room, 1.0));
+}
+
+// Two links of the arm: both padded, both where the controller puts them (no scene model's
+// error), so that they may come nearer before the jog slows.
+bool JogController::selfPair(const CollisionResult& r) const {
+  const auto robot = [&](int i) {
+    return i >= 0 && static_cast<size_t>(i) < robotBody_.size() &&
+           robotBody_[static_cast<size_t>(i)];
+  };
+  return robot(r.first) && robot(r.second);
 }
 
 double JogController::clearanceAt(const std::vector<double>& q, CollisionResult& result) {
@@ -458,6 +482,8 @@ bool JogController::restIsSafe(JogStep& out) {
   if (twistJog_) {
     bool ok = false;
     condition = conditionAt(rest_, ok);
+    // guard: jog-singular-stop
+    // loosened: condition > settings_.singularStop => condition > 2 * settings_.singularStop
     if (!ok || (condition > settings_.singularStop &&
                 condition > out.condition * (1 + kConditionRounding))) {
       out.cause = ok ? JogCause::Singular : JogCause::Kinematics;
@@ -473,6 +499,8 @@ bool JogController::restWithinLimits(JogStep& out) const {
     const double low = limits_.lower[j] + settings_.jointStop;
     const double high = limits_.upper[j] - settings_.jointStop;
     const double q = current_.q[j], rest = rest_[j];
+    // guard: jog-joint-limit
+    // loosened: rest > high && rest > q => rest > high + settings_.jointStop && rest > q
     if ((rest > high && rest > q) || (rest < low && rest < q)) {
       out.cause = JogCause::JointLimit;
       out.joint = j;
@@ -491,15 +519,17 @@ bool JogController::restClear(JogStep& out) {
   nextClearance_ = clearanceAt(next_.q, atNext);
   const double rest = clearanceAt(rest_, atRest);
   const double closest = std::min(nextClearance_, rest);
-  if (closest >= settings_.stopClearance || closest >= clearanceNow_ - kClearanceRounding) {
-    restClearance_ = rest;
-    return true;
+  // guard: jog-obstacle-stop
+  // loosened: closest >= settings_.stopClearance => closest >= 0.5 * settings_.stopClearance
+  if (!(closest >= settings_.stopClearance) && !(closest >= clearanceNow_ - kClearanceRounding)) {
+    const CollisionResult& r = rest < nextClearance_ ? atRest : atNext;
+    out.cause = JogCause::Obstacle;
+    out.first = r.first;
+    out.second = r.second;
+    return false;
   }
-  const CollisionResult& r = rest < nextClearance_ ? atRest : atNext;
-  out.cause = JogCause::Obstacle;
-  out.first = r.first;
-  out.second = r.second;
-  return false;
+  restClearance_ = rest;
+  return true;
 }
 
 // Each joint's time-optimal jerk-limited stop, one period of it.

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "star/TopicTypeName.hpp"
@@ -28,6 +29,21 @@ struct JogCommand {
   double speed = 1.0;    // (0, 1]: the fraction of `velocities` or `twist` to move at
   std::string source;    // who jogs (a page, a gamepad node): in the driver's log
   double issued_at = 0;  // s on the sender's clock (0: when the driver reads it)
+
+  // The tool at `twist` in `frame` (Base or Tool), or the joints at `velocities`, at `speed`.
+  static JogCommand ofTwist(Frame frame, const std::array<double, 6>& twist, double speed = 1) {
+    JogCommand c;
+    c.frame = frame;
+    c.twist = twist;
+    c.speed = speed;
+    return c;
+  }
+  static JogCommand ofJoints(std::vector<double> velocities, double speed = 1) {
+    JogCommand c;
+    c.velocities = std::move(velocities);
+    c.speed = speed;
+    return c;
+  }
 };
 
 inline const char* toString(JogCommand::Frame f) {

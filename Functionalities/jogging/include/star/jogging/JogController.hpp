@@ -33,7 +33,9 @@ struct JogSettings {
   double jointSlowdown = 0.15;       // rad from a limit where slowing starts
   double jointStop = 0.01;           // rad from a limit: a jog comes to rest before it
   double slowdownClearance = 0.05;   // m of (padded) clearance where slowing starts
-  double stopClearance = 0.005;      // m: a jog towards an obstacle comes to rest before it
+  // m: the same for a pair of the arm's own links, which are padded twice (docs/jogging.md)
+  double selfSlowdownClearance = 0.02;
+  double stopClearance = 0.005;  // m: a jog towards an obstacle comes to rest before it
 };
 
 enum class JogState {
@@ -108,6 +110,7 @@ class JogController {
   void probeAhead();
   double conditionAt(const std::vector<double>& q, bool& ok);
   double clearanceAt(const std::vector<double>& q, CollisionResult& result);
+  bool selfPair(const CollisionResult& r) const;
   JogStep finish(JogStep out, bool braking);
 
   JogSettings settings_;
@@ -128,6 +131,7 @@ class JogController {
   // Where braking from current_ would come to rest: its clearance and condition number.
   double restClearance_ = 0, restCondition_ = 1;
   int skipFirst_ = CollisionResult::kNone, skipSecond_ = CollisionResult::kNone;
+  std::vector<bool> robotBody_;  // by body index: a link of the arm (not "scene:...")
   trajectory::JerkLimitedProfile stopProfile_;
 };
 
