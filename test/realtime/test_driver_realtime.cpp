@@ -76,9 +76,20 @@ TEST(DriverRealtime, JoggingAllocatesNothingPerPeriod) {
     }
   };
   // Warm-up: every kind of period, every slot of the test's queue(1024) of joint_command written
-  // once (jogs send a setpoint in three periods of four), and every slot of its queue(256) of
-  // arm_status written with the jog's longest reasons: a slot's string grows to the longest it
-  // has held, once.
+  // once (jogs send a setpoint in three periods of four). A slot's string grows to the longest it
+  // has held, once: every slot of every arm_status queue is written first with a reason longer
+  // than any the jog says (which reasons come, and when, depends on where the jogs take the arm).
+  star::VPublisher<ArmStatus> statusOut{"realtime_status"};
+  statusOut.bind("arm_status", "inprocess");
+  statusOut.setPath("realtime.status");
+  ASSERT_TRUE(rig.runtime.inProcess().connect(statusOut).ok());
+  ArmStatus longest;
+  longest.reason.assign(255, 'x');
+  for (int k = 0; k < 1024; ++k) {
+    statusOut.write(longest);
+    if (k % 64 == 63) rig.step(0.01);  // the test's own queue read out as it fills
+  }
+  rig.runtime.inProcess().disconnect(statusOut);
   cycle(36.0);
   const size_t before = rig.counts().setpoints;
   AllocationCounter counter;
