@@ -14,6 +14,7 @@
 #include "star/trajectory/JerkLimitedProfile.hpp"
 #include "star/trajectory/PathBrake.hpp"
 #include "star/trajectory/Sampling.hpp"
+#include "star/trajectory/SegmentLimits.hpp"
 #include "star/trajectory/TrapezoidProfile.hpp"
 
 namespace {
@@ -40,17 +41,24 @@ const std::vector<std::array<double, 6>>& moves() {
   return all;
 }
 
-// The segment parameter's limits: the tightest joint's, over its distance.
-AxisLimits segmentLimits(const std::array<double, 6>& d) {
-  AxisLimits s{INFINITY, INFINITY, INFINITY};
-  for (size_t j = 0; j < 6; ++j) {
-    const double a = std::fabs(d[j]);
-    if (a < 1e-12) continue;
-    s.velocity = std::min(s.velocity, kVelocity[j] / a);
-    s.acceleration = std::min(s.acceleration, kAcceleration[j] / a);
-    s.jerk = std::min(s.jerk, kJerk[j] / a);
+star::JointLimits fullLimits() {
+  star::JointLimits l;
+  for (size_t j = 0; j < 6; ++j) {  // the arm's own: kVelocity... are 0.8 of them
+    l.maxVelocity.push_back(kVelocity[j] / 0.8);
+    l.maxAcceleration.push_back(kAcceleration[j] / 0.8);
+    l.maxJerk.push_back(kJerk[j] / 0.8);
   }
-  return s;
+  return l;
+}
+
+// The segment parameter's limits (the library's, as a JOINT motion computes them), with
+// LimitMargin 0.8, from rest at zero to the move.
+AxisLimits segmentLimits(const std::array<double, 6>& d) {
+  static const star::JointLimits limits = fullLimits();
+  static const std::vector<double> zero(6, 0.0);
+  thread_local std::vector<double> to(6);
+  std::copy(d.begin(), d.end(), to.begin());
+  return star::trajectory::segmentLimits(zero, to, limits, 0.8);
 }
 
 void BM_JointMotionTrapezoid(benchmark::State& state) {
@@ -107,16 +115,6 @@ star::manipulation_msgs::JointTrajectory alongAnAngle(Position position, Rate ra
     if (at >= angle.duration()) break;
   }
   return t;
-}
-
-star::JointLimits fullLimits() {
-  star::JointLimits l;
-  for (size_t j = 0; j < 6; ++j) {  // the arm's own: kVelocity... are 0.8 of them
-    l.maxVelocity.push_back(kVelocity[j] / 0.8);
-    l.maxAcceleration.push_back(kAcceleration[j] / 0.8);
-    l.maxJerk.push_back(kJerk[j] / 0.8);
-  }
-  return l;
 }
 
 // Planning the brake from 1 s into the motion (at cruise), as the driver does when a stop comes.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "star/trajectory/RestToRestProfile.hpp"
+#include "star/trajectory/SegmentLimits.hpp"
 
 namespace star::planning {
 
@@ -18,15 +19,7 @@ manipulation_msgs::JointTrajectory jointSpaceTrajectory(const std::vector<double
   // acceleration and jerk are bounded by the tightest joint; every joint then starts and ends
   // together, on the segment (phase synchronised), and the segment's time-optimal profile is the
   // shortest such motion.
-  const bool jerkLimited = limits.maxJerk.size() == q0.size();
-  AxisLimits s{INFINITY, INFINITY, INFINITY};
-  for (size_t j = 0; j < q0.size(); ++j) {
-    const double d = std::fabs(q1[j] - q0[j]);
-    if (d < 1e-12) continue;
-    s.velocity = std::min(s.velocity, limitMargin * limits.maxVelocity[j] / d);
-    s.acceleration = std::min(s.acceleration, limitMargin * limits.maxAcceleration[j] / d);
-    if (jerkLimited) s.jerk = std::min(s.jerk, limitMargin * limits.maxJerk[j] / d);
-  }
+  const AxisLimits s = trajectory::segmentLimits(q0, q1, limits, limitMargin);
   manipulation_msgs::JointTrajectory t;
   if (!std::isfinite(s.velocity)) {  // already there
     t.points.push_back({q0, std::vector<double>(q0.size(), 0.0), 0.0});

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "star/trajectory/SegmentLimits.hpp"
+
 namespace star::trajectory {
 
 namespace {
@@ -106,14 +108,9 @@ bool PathBrake::planOnSegment(const manipulation_msgs::JointTrajectory& trajecto
   }
   // A hair inside `scale`, so that the sampled check's rounding cannot refuse the limits' edge.
   scale *= 1 - 1e-9;
-  AxisLimits path{kInfinite, kInfinite, kInfinite};
-  for (size_t j = 0; j < n; ++j) {
-    const double share = std::fabs((last[j] - first[j]) / d);
-    if (share < 1e-12) continue;
-    path.velocity = std::min(path.velocity, scale * limits.maxVelocity[j] / share);
-    path.acceleration = std::min(path.acceleration, scale * limits.maxAcceleration[j] / share);
-    path.jerk = std::min(path.jerk, scale * limits.maxJerk[j] / share);
-  }
+  // The segment parameter's limits, in the far joint's units (it moves |d| over the segment).
+  AxisLimits path = segmentLimits(first, last, limits, scale);
+  path.velocity *= std::fabs(d), path.acceleration *= std::fabs(d), path.jerk *= std::fabs(d);
   // In the far joint's units along the segment (its position, rate and acceleration).
   sampler_.restart();
   sampler_.sample(trajectory, from_, q_, qd_, qdd_);
