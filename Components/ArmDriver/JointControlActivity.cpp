@@ -559,6 +559,8 @@ void JointControlActivity::readJogs() {
     // A stop wins over a jog as over a trajectory: one issued before it, or read in its cycle,
     // is dropped.
     const double issued = jogMsg_.issued_at > 0 ? jogMsg_.issued_at : now;
+    // guard: jog-stop-wins
+    // loosened: issued <= stopFence_ => issued <= stopFence_ - toSeconds(period())
     if (stoppedThisCycle_ || issued <= stopFence_) continue;
     // One motion at a time: a trajectory that runs (or a fault held) goes on, the jog is refused.
     // guard: jog-refused-while-moving

@@ -8,6 +8,7 @@
 
 #include "JogDriverRig.hpp"
 #include "SafetyRig.hpp"
+#include "star/manipulation_msgs/DriverCommands.hpp"
 #include "star/trajectory/JerkLimitedProfile.hpp"
 
 namespace {
@@ -45,6 +46,37 @@ void expectNoFault(JogSafetyRig& rig) {
   EXPECT_EQ(rig.driver->state(), star::State::Running) << rig.lastReason();
   for (const ArmStatus& s : rig.statuses) EXPECT_NE(s.state, State::Error) << s.reason;
   EXPECT_EQ(rig.counts().stops, 0u) << "the arm's own stop was called: a fault";
+}
+
+// A Stop wins over the jogs issued before it or within the period after it (two senders' order
+// on two connections is not known closer than that), whenever they arrive: none of them moves
+// the arm; one issued just past that moves it.
+TEST(JogGuards, AStopWinsOverTheJogsIssuedBeforeItOrWithinAPeriodAfterIt) {
+  StartedJog s;
+  JogSafetyRig& rig = s.rig;
+  star::VPublisher<star::manipulation_msgs::StopCommand> stopOut{"test_stop"};
+  stopOut.bind("stop", "inprocess");
+  stopOut.setPath("test.stop");
+  ASSERT_TRUE(rig.runtime.inProcess().connect(stopOut).ok());
+  rig.step(1.0);  // a stamp 0.05 s before the stop must be > 0 (0: "unstamped", read as now)
+  const double stopAt = star::toSeconds(rig.clock.now());
+  stopOut.write({"test", stopAt});
+  rig.step(0.05);
+  for (double issued : {stopAt - 0.05, stopAt + 0.005, stopAt + 0.01}) {
+    JogCommand late = jointJog({0.5, 0, 0, 0, 0, 0});
+    late.issued_at = issued;  // on its way while the stop was sent, arriving after it
+    rig.setpoints.clear();
+    rig.hold(late, 0.3);
+    rig.step(0.2);
+    EXPECT_TRUE(rig.setpoints.empty())
+        << "a jog issued " << issued - stopAt << " s after the stop moved";
+  }
+  JogCommand after = jointJog({0.5, 0, 0, 0, 0, 0});
+  after.issued_at = stopAt + 0.0101;
+  rig.hold(after, 0.3);
+  ASSERT_FALSE(rig.setpoints.empty()) << "a jog issued after the stop's period did not move";
+  EXPECT_GT(rig.setpoints.back().velocities[0], 0.0);
+  rig.runtime.inProcess().disconnect(stopOut);
 }
 
 // A jog that comes while a trajectory runs is refused with its reason and the trajectory runs

@@ -66,36 +66,6 @@ test('holding +z sends a jog every 50 ms; releasing sends one zero jog, then not
   await page.close();
 });
 
-test('the speed slider moved while +z is held takes effect on the next jog', async () => {
-  const { page, problems } = await web.openView(browser, deployment.url);
-  const sent = recordJogs(page);
-  const box = await (await page.$('#jog-z-plus')).boundingBox();
-  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-  await page.mouse.down();
-  await web.sleep(300);
-  // As a second hand (or a gamepad's trigger) would: the slider to 50 % while the button stays down.
-  await page.evaluate(() => {
-    const s = document.getElementById('jog-speed');
-    s.value = '0.5';
-    s.dispatchEvent(new Event('input', { bubbles: true }));
-  });
-  const changedAt = sent.length;
-  await web.sleep(400);
-  await page.mouse.up();
-  await web.sleep(200);
-  assert.ok(changedAt >= 3, `${changedAt} jogs before the change`);
-  for (const s of sent.slice(0, changedAt)) assert.equal(s.body.speed, 0.25);
-  const after = sent.slice(changedAt, -1);  // the held ones after the change (the last is the zero jog)
-  // The first jog after the change may have been on its way already; from the next one on, 50 %.
-  assert.ok(after.length >= 4, `${after.length} jogs after the change`);
-  for (const s of after.slice(1)) assert.equal(s.body.speed, 0.5, JSON.stringify(s.body));
-  assert.deepEqual(after[1].body.twist, [0, 0, 0.25, 0, 0, 0]);
-  assert.equal(sent[sent.length - 1].body.speed, 0.5, 'the release jog at the old speed');
-  assert.equal(await page.$eval('#jog-speed-value', e => e.textContent), '50 %');
-  assert.deepEqual(problems, []);
-  await page.close();
-});
-
 test('a key jogs a joint while it is down; Shift with it the other way; the tool frame by its radio', async () => {
   const { page, problems } = await web.openView(browser, deployment.url);
   const sent = recordJogs(page);
@@ -156,17 +126,24 @@ const toolZ = (page, q) => page.evaluate(q => window.starView.scene.poseFor(q)[2
 
 test('holding +z for a second moves the tool up; released, the arm stops', async () => {
   const { page, problems } = await web.openView(browser, deployment.url);
+  // Down first, as far as the tests before it took the arm up: from the ready pose the arm stops
+  // about 11 cm up, where link 6 comes within 5 mm of link 4 (docs/jogging.md, "Its own links").
+  await holdButton(page, '#jog-z-minus', 1200);
+  await web.sleep(600);
   const q0 = await web.serverJoints(deployment.base);
+  const t0 = Date.now();
   await holdButton(page, '#jog-z-plus', 1000);
+  const held = (Date.now() - t0) / 1000;  // a loaded machine delivers the release late
   await web.sleep(600);
   const q1 = await web.serverJoints(deployment.base);
   await web.sleep(300);
   const q2 = await web.serverJoints(deployment.base);
   assert.ok(maxDiff(q1, q2) < 1e-4, `still moving 0.6 s after the release: ${maxDiff(q1, q2)} rad`);
-  // At most 25 % of 0.25 m/s for a second; less for the jerk-limited start and stop, and as the
-  // wrist folds up link 6 nears link 4 (closer than 2 cm: the jog slows, docs/jogging.md).
+  // At most 25 % of 0.25 m/s for as long as the button was down and the stop after it (0.1 s
+  // more is generous); less for the jerk-limited start, and as the wrist folds up link 6 nears
+  // link 4 (closer than 2 cm: the jog slows, docs/jogging.md).
   const up = (await toolZ(page, q2)) - (await toolZ(page, q0));
-  assert.ok(up > 0.01 && up < 0.0625, `the tool rose ${up} m`);
+  assert.ok(up > 0.01 && up < 0.0625 * (held + 0.1), `the tool rose ${up} m in ${held} s`);
   await page.waitForFunction(() => /jog|stopped|idle/.test(document.getElementById('status').textContent),
     { timeout: 5000, polling: 100 });
   assert.deepEqual(problems, []);
@@ -214,4 +191,35 @@ test('POST /api/jog needs the token and names what is wrong with a bad jog', asy
   }
   // Just inside the speed's range: taken.
   assert.equal((await jog({ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 1e-9 })).status, 200);
+});
+
+test('the speed slider moved while +y is held takes effect on the next jog', async () => {
+  // Last, and along y: the tests before it need the room the arm has to go up.
+  const { page, problems } = await web.openView(browser, deployment.url);
+  const sent = recordJogs(page);
+  const box = await (await page.$('#jog-y-plus')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await web.sleep(300);
+  // As a second hand (or a gamepad's trigger) would: the slider to 50 % while the button stays down.
+  await page.evaluate(() => {
+    const s = document.getElementById('jog-speed');
+    s.value = '0.5';
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  const changedAt = sent.length;
+  await web.sleep(400);
+  await page.mouse.up();
+  await web.sleep(200);
+  assert.ok(changedAt >= 3, `${changedAt} jogs before the change`);
+  for (const s of sent.slice(0, changedAt)) assert.equal(s.body.speed, 0.25);
+  const after = sent.slice(changedAt, -1);  // the held ones after the change (the last is the zero jog)
+  // The first jog after the change may have been on its way already; from the next one on, 50 %.
+  assert.ok(after.length >= 4, `${after.length} jogs after the change`);
+  for (const s of after.slice(1)) assert.equal(s.body.speed, 0.5, JSON.stringify(s.body));
+  assert.deepEqual(after[1].body.twist, [0, 0.25, 0, 0, 0, 0]);
+  assert.equal(sent[sent.length - 1].body.speed, 0.5, 'the release jog at the old speed');
+  assert.equal(await page.$eval('#jog-speed-value', e => e.textContent), '50 %');
+  assert.deepEqual(problems, []);
+  await page.close();
 });
