@@ -136,15 +136,23 @@ Status Deployment::reload(std::vector<std::string>& needRestart) {
   auto describe = [](const DeploymentSpec& d) {
     std::string out;
     for (const auto& e : d.components) out += e.name + "(" + e.library + ", " + e.cfg + ") ";
-    // A transport's properties are taken once, before its first port: a change needs a restart.
-    for (const auto& t : d.transports)
-      for (const auto& p : t.properties) out += t.name + "." + p.name + "=" + p.value + " ";
     return out;
   };
   if (describe(spec.value()) != describe(spec_))
     return Status::Failure(spec_.file +
-                           ": its components, libraries, cfg files or transport properties "
-                           "changed; that needs a restart (nothing was changed)");
+                           ": its components, libraries or cfg files changed; that needs a "
+                           "restart (nothing was changed)");
+  // A transport's properties are taken once, before its first port.
+  auto transports = [](const DeploymentSpec& d) {
+    std::string out;
+    for (const auto& t : d.transports)
+      for (const auto& p : t.properties) out += t.name + "." + p.name + "=" + p.value + " ";
+    return out;
+  };
+  if (transports(spec.value()) != transports(spec_))
+    return Status::Failure(spec_.file +
+                           ": its transports' properties changed; that needs a restart (nothing "
+                           "was changed)");
   for (size_t i = 0; i < spec->components.size(); ++i) {
     auto cfg = componentConfig(spec.value(), spec->components[i]);
     if (!cfg) return cfg.status();

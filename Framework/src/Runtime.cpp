@@ -32,6 +32,13 @@ Status Runtime::configureTransports(std::string deployment, std::vector<Transpor
     transportCfg_ = entries;
   }
   for (const TransportEntry& e : entries) {
+    if (e.name == inProcess_.name()) {  // built in, configured by none: it has no properties
+      if (Status s =
+              applyProperties(inProcess_.properties(), e.properties, "transport '" + e.name + "'");
+          !s)
+        return s;
+      continue;
+    }
     const Expected<Transport*> t = transport(e.name);
     if (t) continue;
     // A property's error already says where it is; a plugin that is missing does not.

@@ -205,7 +205,8 @@ int runDeployment(star::Runtime& runtime, star::Deployment& deployment,
                 {interrupted->kind, false, interrupted->who,
                  interrupted->message + " while configuring: nothing was started"},
                 star::Status::Ok());
-    return 130;
+    // A signal, or a failure reported meanwhile (a transport that must not go on).
+    return interrupted->kind == star::DeploymentOutcome::Kind::StopRequested ? 130 : 1;
   }
   if (!loaded) {
     std::cerr << "star-deploy: " << loaded.message() << "\n";

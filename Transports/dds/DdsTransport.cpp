@@ -264,7 +264,7 @@ class DdsTransport final : public Transport {
     // The property's bounds were checked when the deployment gave it; the environment's here.
     const Expected<dds_domainid_t> domain = chosenDomain();
     if (!domain) return domain.status();
-    cycloneLog_ = std::make_unique<CycloneLog>(logger_);
+    if (!cycloneLog_) cycloneLog_ = std::make_unique<CycloneLog>(logger_);
     // ROS 2 nodes' participants say their security enclave; ROS 2's graph expects one.
     Qos q(dds_create_qos(), dds_delete_qos);
     dds_qset_userdata(q.get(), "enclave=/;", std::strlen("enclave=/;"));
@@ -277,8 +277,10 @@ class DdsTransport final : public Transport {
     dds_get_guid(participant_.get(), &guid_);
     const std::string node = rosNodeName(context().node);
     logger_->info("DDS participant on domain {}, ROS 2 node /{}", domain_, node);
-    if (Status s = graph_.open(participant_.get(), node); !s) return s;
-    return watchPublications();
+    Status s = graph_.open(participant_.get(), node);
+    if (s) s = watchPublications();
+    if (!s) participant_ = Entity();  // the next port tries again, and fails the same way
+    return s;
   }
 
   // A peer's writer on a topic read here but of another type never matches, and a second

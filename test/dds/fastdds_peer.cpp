@@ -150,6 +150,14 @@ DataReaderQos readerQos(bool latched) {
   return q;
 }
 
+// A command's writer: reliable and volatile, as the driver's readers of commands are.
+DataWriterQos commandQos() {
+  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = VOLATILE_DURABILITY_QOS;
+  return q;
+}
+
 // The goal's writer: a PoseStamped, or under that type's name 4 bytes that are none, or a
 // JointState (another type on the topic, which no reader of PoseStamped matches).
 DataWriter* goalWriter(DomainParticipant* p, Publisher* pub, bool malformed, bool wrongType) {
@@ -157,10 +165,7 @@ DataWriter* goalWriter(DomainParticipant* p, Publisher* pub, bool malformed, boo
                                                         "geometry_msgs::msg::dds_::PoseStamped_")
              : wrongType ? topic<sensor_msgs::msg::JointStatePubSubType>(p, "rt/goal_pose")
                          : topic<geometry_msgs::msg::PoseStampedPubSubType>(p, "rt/goal_pose");
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = VOLATILE_DURABILITY_QOS;
-  return pub->create_datawriter(t, q);
+  return pub->create_datawriter(t, commandQos());
 }
 
 // Waits until the writer reaches a reader (the driver's), at most 5 s.
@@ -177,11 +182,8 @@ bool matched(DataWriter* w) {
 // Jogs joint 1 at 0.2 rad/s, 50 commands a second, for `seconds`; then sends nothing more, so
 // that the driver's deadman stops the arm.
 int jog(DomainParticipant* p, Publisher* pub, double seconds) {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = VOLATILE_DURABILITY_QOS;
-  DataWriter* w =
-      pub->create_datawriter(topic<star_msgs::msg::JogCommandPubSubType>(p, "rt/jog_command"), q);
+  DataWriter* w = pub->create_datawriter(
+      topic<star_msgs::msg::JogCommandPubSubType>(p, "rt/jog_command"), commandQos());
   if (!matched(w)) return 0;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // as for the goal, below
   star_msgs::msg::JogCommand m;
@@ -203,7 +205,7 @@ int jog(DomainParticipant* p, Publisher* pub, double seconds) {
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: dds_fastdds_peer SECONDS [--goal x y z qx qy qz qw] [--frame F] "
-                 "[--malformed] [--wrong-type]\n";
+                 "[--malformed] [--wrong-type] [--jog JOG] [--graph]\n";
     return 2;
   }
   const double seconds = std::atof(argv[1]);

@@ -317,33 +317,32 @@ TEST(SecondDriver, OnTheSameDomainIsRefusedAndNothingMoves) {
   EXPECT_TRUE(first->alive()) << first->output();
 }
 
-// A driver that appears while the first runs, unseen at its start: the first one announces
-// itself only every 2 s (SPDPInterval) and the late one, which knows no peers and does not look
-// before it publishes (DiscoveryWait 0), finds it only then, both running.
-TEST(SecondDriver, ThatAppearsWhileTheFirstRunsRefusesAndOnlyTheFirstMoves) {
+// A driver that appears while the first runs, and finds it only after it began to publish: the
+// late one's Cyclone uses other ports (base 7600) where the first's discovery does not look, and
+// does not look before it publishes (DiscoveryWait 0); the first announces itself to the late
+// one's discovery port every 5 s. So the DCPSPublication watch finds the first one, after the
+// late one claimed the topic (while it still configures, or after its start).
+TEST(SecondDriver, FoundOnlyAfterItBeganToPublishRefusesAndOnlyTheFirstMoves) {
   const std::string base = std::getenv("CYCLONEDDS_URI");
   auto first = std::make_unique<ChildProcess>(
-      deploy(
-          "prob3_dds_driver.xml", "0",
-          {"CYCLONEDDS_URI=" + base + ",<Discovery><SPDPInterval>2s</SPDPInterval></Discovery>"}),
+      deploy("prob3_dds_driver.xml", "0",
+             {"CYCLONEDDS_URI=" + base +
+              ",<Discovery><Peers><Peer address=\"127.0.0.1:7610\"/></Peers>"
+              "<SPDPInterval>5s</SPDPInterval></Discovery>"}),
       logFile("late_first"));
   ASSERT_TRUE(first->waitForOutput("started ArmDriver", std::chrono::seconds(20)))
       << first->output();
-  std::string noPeers = readFile(base.substr(std::string("file://").size()));
-  noPeers.erase(noPeers.find("<Peers>"), noPeers.find("</Peers>") + 8 - noPeers.find("<Peers>"));
-  const std::string noPeersFile = logFile("late_no_peers.xml");
-  std::ofstream(noPeersFile) << noPeers;
   const std::string late = driverDeploymentWith(
       "late", "<transport name=\"dds\"><property name=\"DiscoveryWait\">0</property></transport>");
-  ChildProcess second(deploy(late, "0", {"CYCLONEDDS_URI=file://" + noPeersFile}),
+  ChildProcess second(deploy(late, "0",
+                             {"CYCLONEDDS_URI=" + base +
+                              ",<Discovery><Ports><Base>7600</Base></Ports></Discovery>"}),
                       logFile("late_second"));
-  ASSERT_TRUE(second.waitForOutput("started ArmDriver", std::chrono::seconds(20)))
-      << second.output();
-  // Refused while running: the deployment fails (exit 1), after its start.
-  EXPECT_EQ(second.wait(std::chrono::seconds(30)), 1) << second.output();
+  EXPECT_EQ(second.wait(std::chrono::seconds(30)), 1) << second.output();  // failed
   EXPECT_THAT(second.output(),
               HasSubstr("another driver has published rt/joint_states on DDS domain 0 since"));
   EXPECT_THAT(second.output(), HasSubstr("this one refuses to go on and takes no more commands"));
+  EXPECT_THAT(second.output(), Not(HasSubstr("already publishes"))) << "found by the probe";
   EXPECT_THAT(first->output(), HasSubstr("a second driver appeared: it publishes rt/joint_states "
                                          "on DDS domain 0"));
   ASSERT_TRUE(first->alive()) << first->output();

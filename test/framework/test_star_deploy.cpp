@@ -176,6 +176,36 @@ TEST(StarDeploy, ErrorsInADeploymentsChangesNameItsFileAndLine) {
   }
 }
 
+// A deployment's <transport> element: what cannot be used is named with its file and line, and
+// nothing is configured (the dds tests check a transport's properties, DomainId's bounds).
+TEST(StarDeploy, ATransportElementThatCannotBeUsedNamesItsFileAndLine) {
+  struct Case {
+    const char* transports;
+    const char* expected;
+  };
+  int n = 0;
+  for (const Case& c :
+       {Case{"<transport name=\"carrier_pigeon\"/>", ":2: transport 'carrier_pigeon': "},
+        Case{"<transport/>", ":2: "},
+        Case{"<transport name=\"inprocess\"><wire/></transport>",
+             ":2: unknown element <wire> in <transport>, expected <property>"},
+        Case{"<transport name=\"inprocess\">\n<property name=\"Hops\">2</property>"
+             "</transport>",
+             ":3: unknown property 'Hops' of transport 'inprocess' (known: (none))"},
+        Case{"<transport name=\"x\"/>\n<transport name=\"x\"/>",
+             ":3: transport 'x' is configured twice"}}) {
+    const std::string file =
+        writeTemp("bad_transport_" + std::to_string(n++) + "_deployment.xml",
+                  std::string("<deployment name=\"bad\">\n") + c.transports +
+                      "\n<component name=\"Ticker\" library=\"example_ticker\" "
+                      "cfg=\"examples/Ticker.xml\"/>\n</deployment>\n");
+    DeployRun r = deploy(file + " --clock simulated");
+    EXPECT_EQ(r.exitCode, 2) << c.transports << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr(file + c.expected)) << r.out;
+    EXPECT_THAT(r.out, Not(HasSubstr("[deployment] configured"))) << c.transports;
+  }
+}
+
 // SIGHUP while running: a changed functionality is swapped (the greeting changes), a changed
 // activity property is reported as needing a restart, and a broken cfg is refused while the
 // deployment runs on.
