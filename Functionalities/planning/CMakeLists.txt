@@ -4,7 +4,7 @@
 # collision check both use. KDL stays inside (Path_Line): no installed header includes it.
 # Installed as star::planning.
 add_library(star_planning SHARED src/LinePlanner.cpp src/JointMotion.cpp src/CollisionCheck.cpp
-                          src/JointPath.cpp)
+                          src/JointPath.cpp src/BlendedPath.cpp)
 target_include_directories(star_planning PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(star_planning PUBLIC star_interfaces star_trajectory

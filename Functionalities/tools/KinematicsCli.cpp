@@ -352,6 +352,11 @@ class Cli {
     json answer{
         {"ok", true}, {"waypoints", path.waypoints}, {"min_clearance_m", cr.result.clearance}};
     answer["closest_pair"] = {c_->bodyName(cr.result.first), c_->bodyName(cr.result.second)};
+    // Where it stops (indices into waypoints; the others it passes without a stop), which of
+    // those because their blend collided, and how long the same path takes stopping at each.
+    answer["stops"] = path.timing.stops;
+    answer["colliding_blends"] = path.timing.collidingBlends;
+    answer["stopping_duration_s"] = path.timing.stoppingDuration_s;
     addReport(answer, r.report);
     addMotion(answer, traj, 1.0, sampleDt);
     out_ << text(answer) << std::endl;

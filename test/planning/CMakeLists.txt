@@ -1,7 +1,8 @@
 # JOINT motions around obstacles (label planning): the planning functionality with the OMPL
 # plugin, the driver taking JOINT goals around a post, star-kinematics plan. The judge of every
 # result is the independent collision reference of test/collision.
-add_executable(planning_tests test_motion_planning.cpp test_plan_driver.cpp test_plan_cli.cpp)
+add_executable(planning_tests test_motion_planning.cpp test_plan_driver.cpp test_plan_cli.cpp
+  test_blended_path.cpp)
 target_include_directories(planning_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_SOURCE_DIR}/test/kinematics ${CMAKE_SOURCE_DIR}/test/collision
   ${CMAKE_SOURCE_DIR}/test/component ${CMAKE_SOURCE_DIR}/test/robustness)

@@ -64,6 +64,27 @@ TEST(StarKinematicsPlan, AroundAPostToJointsWithSamples) {
   EXPECT_DOUBLE_EQ(a["samples"].back()["t"].get<double>(), a["duration_s"].get<double>());
 }
 
+// Around a post under a beam (six segments): the inner waypoints it stops at, each an index of an
+// inner waypoint, and sooner than the same path stopping at every one.
+TEST(StarKinematicsPlan, SaysWhereItStops) {
+  const Box beam{"beam", {0.30, 0.50, 0.06}, {0.40, 0, 0.85}};
+  const std::string scene = writeScene("cli_post_beam.xml", {kPost, beam});
+  CliRun r = plan("--scene " + scene + " plan --from " + kLeft + " --to-joints " + kRight);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json& a = r.answer;
+  const size_t waypoints = a["waypoints"].size();
+  ASSERT_GE(waypoints, 3u);
+  ASSERT_TRUE(a["stops"].is_array()) << r.out;
+  const auto stops = a["stops"].get<std::vector<size_t>>();
+  EXPECT_LT(stops.size(), waypoints - 2) << "it passes some waypoint without a stop";
+  for (size_t i : stops) {
+    EXPECT_GE(i, 1u);
+    EXPECT_LE(i, waypoints - 2);
+  }
+  EXPECT_LE(a["colliding_blends"].get<size_t>(), stops.size());
+  EXPECT_LT(a["duration_s"].get<double>(), a["stopping_duration_s"].get<double>());
+}
+
 TEST(StarKinematicsPlan, ToAPoseBehindThePost) {
   const std::string scene = writeScene("cli_post_pose.xml", {kPost});
   // The tool at kRight; the closed-form plugin (KDL's NR_JL does not converge from kLeft, 1.6 rad

@@ -3,7 +3,6 @@
 #include <sstream>
 #include <utility>
 
-#include "star/planning/CollisionCheck.hpp"
 #include "star/planning/JointMotion.hpp"
 
 namespace star::planning {
@@ -167,11 +166,9 @@ MotionPlanningResult planJointMotionAround(ArmKinematicsInterface& k, CollisionI
                                ? planJointPathToPose(k, c, planner, q, goal.pose, path)
                                : planJointPath(c, planner, k.limits(), q, goal.joints, path);
   if (!r.ok()) return r;
-  manipulation_msgs::JointTrajectory t =
-      timeJointPath(path.waypoints, k.limits(), k.limitMargin(), dt);
-  t.joint_names = k.jointNames();
-  // The check the driver makes of a received trajectory, here before it is sent.
-  if (Status why = collisionRefusal(k, c, t, nullptr, log); !why) {
+  manipulation_msgs::JointTrajectory t;
+  // Timed and checked as the driver checks a received trajectory, here before it is sent.
+  if (Status why = timeJointPathAround(k, c, path.waypoints, dt, t, path.timing, log); !why) {
     MotionPlanningResult refused =
         failure(MotionPlanningStatus::NoPathFound, "the timed path is refused: " + why.message());
     refused.report = path.report;

@@ -9,6 +9,7 @@
 #include "star/CollisionInterface.hpp"
 #include "star/Logging.hpp"
 #include "star/MotionPlanningInterface.hpp"
+#include "star/planning/BlendedPath.hpp"
 
 namespace star::planning {
 
@@ -22,10 +23,11 @@ struct JointGoal {
   static JointGoal ofPose(const Transform3D& t) { return {true, {}, t}; }
 };
 
-// A JOINT motion's path and how it was found.
+// A JOINT motion's path, how it was found and how it was timed.
 struct JointPath {
   std::vector<std::vector<double>> waypoints;  // start and goal included; 2: the straight segment
   MotionPlanningReport report;                 // planner "straight" when no search was needed
+  BlendReport timing;  // where it stops (planJointMotionAround; empty before it is timed)
 };
 
 // A path from q to the joint configuration `goal`: the straight segment when c.checkMotion finds
@@ -44,16 +46,18 @@ MotionPlanningResult planJointPathToPose(ArmKinematicsInterface& k, CollisionInt
                                          const std::vector<double>& q, const Transform3D& target,
                                          JointPath& out);
 
-// A path timed: each segment a phase-synchronised rest-to-rest JOINT motion (jointSpaceTrajectory,
-// jerk-limited when the limits have jerks), so that every point lies on a checked segment; the
-// arm stops at each inner waypoint (no blend). Points every dt and where the jerk changes.
+// A path timed stopping at every waypoint: each segment a phase-synchronised rest-to-rest JOINT
+// motion (jointSpaceTrajectory, jerk-limited when the limits have jerks), so that every point lies
+// on a checked segment. Points every dt and where the jerk changes. What a stretch of a blended
+// path falls back to where it must stop (BlendedPath.hpp), and its baseline.
 manipulation_msgs::JointTrajectory timeJointPath(const std::vector<std::vector<double>>& waypoints,
                                                  const JointLimits& limits, double limitMargin,
                                                  double dt);
 
 // All of it as the driver and star-kinematics plan a JOINT motion: the path (to joints or a
-// pose), its timing within k's limits and limitMargin(), and the trajectory checked whole
-// (collisionRefusal). Ok with `out` and `path` filled.
+// pose), its timing within k's limits and limitMargin() through the inner waypoints without a
+// stop where a blend is clear (timeJointPathAround), and the trajectory checked whole as the
+// driver checks a received one. Ok with `out` and `path` filled (path.timing: where it stops).
 MotionPlanningResult planJointMotionAround(ArmKinematicsInterface& k, CollisionInterface& c,
                                            MotionPlanningInterface& planner,
                                            const std::vector<double>& q, const JointGoal& goal,
