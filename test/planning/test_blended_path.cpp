@@ -200,13 +200,16 @@ std::vector<Box> boxInTheFirstCorner(const Path& w, const std::string& name,
   return {{"crate", {0.02, 0.02, 0.02}, x}};
 }
 
+// The base, then the shoulder: a corner of about 90 degrees in joints 1 and 2.
+const Path kCorner = {{-0.8, 0.3, 1.3, 0, 1.5415927, 0},
+                      {1.2, 0.3, 1.3, 0, 1.5415927, 0},
+                      {1.2, -1.2, 1.3, 0, 1.5415927, 0}};
+
 // A path whose corner a blend would cut: a small box where the blend's arm passes, far from
 // where the arm is on either straight segment. The check finds the blend colliding; the arm
 // stops at that waypoint, and the trajectory is the one stopping there, clear.
 TEST(BlendedPath, ABlendThatWouldCutACornerIntoABoxStopsThere) {
-  const Path w = {{-0.8, 0.3, 1.3, 0, 1.5415927, 0},
-                  {1.2, 0.3, 1.3, 0, 1.5415927, 0},
-                  {1.2, -1.2, 1.3, 0, 1.5415927, 0}};
+  const Path& w = kCorner;
   JointTrajectory free;
   const std::vector<Box> boxes = boxInTheFirstCorner(w, "blend_corner", free);
   ASSERT_FALSE(boxes.empty());
@@ -235,18 +238,14 @@ TEST(BlendedPath, ABlendThatWouldCutACornerIntoABoxStopsThere) {
 
 // Only the corner that would collide stops: the other corner of the same path still blends.
 TEST(BlendedPath, OnlyTheCollidingCornerStops) {
-  const Path w = {{-0.8, 0.3, 1.3, 0, 1.5415927, 0},
-                  {1.2, 0.3, 1.3, 0, 1.5415927, 0},
-                  {1.2, -1.2, 1.3, 0, 1.5415927, 0},
-                  {1.2, -1.2, 0.3, 0, 1.5415927, 0}};
-  JointTrajectory free;
+  Path w = kCorner;
+  w.push_back({1.2, -1.2, 0.3, 0, 1.5415927, 0});  // then the elbow: a second corner
+  JointTrajectory free, t;
   const std::vector<Box> boxes = boxInTheFirstCorner(w, "blend_corners", free);
   ASSERT_FALSE(boxes.empty());
   Functionalities f = loadAll(writeScene("blend_corners.xml", boxes));
-  ASSERT_TRUE(f.ok());
-  JointTrajectory t;
   BlendReport report;
-  ASSERT_TRUE(star::planning::timeJointPathAround(*f.k, *f.c, w, 0.01, t, report));
+  ASSERT_TRUE(f.ok() && star::planning::timeJointPathAround(*f.k, *f.c, w, 0.01, t, report));
   EXPECT_EQ(report.stops, std::vector<size_t>{1});
   EXPECT_LT(t.duration(), report.stoppingDuration_s) << "the second corner still blends";
   EXPECT_EQ(firstReferenceCollision(t, boxes), "");
