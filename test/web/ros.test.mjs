@@ -1,7 +1,8 @@
 // The view of a driver in another process, over ROS: prob3_ros_driver.xml against myp-sim-node,
 // prob3_ros_view.xml alone in a third process, a real master (ROS_MASTER_URI; test-all starts
 // one). Plan and execute through the view's HTTP API: the plan-only command, the plan, the
-// execute and the trajectory all cross ROS (star_manipulation_msgs and trajectory_msgs).
+// execute and the trajectory all cross ROS (star_manipulation_msgs and trajectory_msgs); then
+// a jog, which the deadman stops.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
@@ -62,4 +63,25 @@ test('plan and execute from the view through ROS to a driver in another process'
   assert.ok(Math.hypot(s.tcp.xyz[0] - goal.x, s.tcp.xyz[1] - goal.y, s.tcp.xyz[2] - goal.z) < 0.001);
   // The driver ran exactly the plan it kept (the same number of points).
   assert.match(driver.stderr, new RegExp(`command ${plan.id}: executing the kept plan \\(${plan.trajectory.points.length} points`));
+
+  // A jog from the view crosses ROS as star_manipulation_msgs/JogCommand: 0.8 s of +z at 20 Hz
+  // (as the page sends while a button is held) moves the arm, and once the jogs stop the
+  // driver's deadman stops it. The first jogs may be lost while the driver's subscriber connects
+  // to the view's publisher; the later ones are what a held button is for.
+  await web.sleep(500);
+  const q0 = await web.serverJoints(view.base);
+  const stopped = statusEvent(view.base, st => /jog stopped: deadman/.test(st.reason), 20000);
+  for (let i = 0; i < 16; ++i) {
+    const r = await post(view.base, '/api/jog', { frame: 'base', twist: [0, 0, 0.1, 0, 0, 0], speed: 1 });
+    assert.equal(r.status, 200, await r.text());
+    await web.sleep(50);
+  }
+  assert.ok(await stopped, `no deadman stop over ROS:\n${driver.stderr}`);
+  await web.sleep(500);  // the node's joint_states, and the view's copy of them, a little behind
+  const q1 = await web.serverJoints(view.base);
+  assert.ok(Math.max(...q0.map((x, i) => Math.abs(x - q1[i]))) > 0.005, 'the jog did not move the arm');
+  await web.sleep(300);
+  const q2 = await web.serverJoints(view.base);
+  const still = Math.max(...q1.map((x, i) => Math.abs(x - q2[i])));
+  assert.ok(still < 1e-4, `still moving after the deadman stop: ${still} rad in 0.3 s`);
 });
