@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "JogRig.hpp"
 
@@ -54,10 +53,6 @@ AxisRun jogAlong(int axis, double sign, double speed, star::jogging::JogSettings
     const bool self = r.step.cause == JogCause::Obstacle && selfPair(rig, r.step) &&
                       r.step.state != JogState::Moving;
     if (self) ++out.slowedSteps;
-    if (std::getenv("H28_DEBUG") && r.step.state != JogState::Moving && k % 10 == 0)
-      std::printf("  k %d %s %s scale %.2f %s/%s clr %.4f\n", k, toString(r.step.state), toString(r.step.cause), r.step.scale,
-                  r.step.first >= 0 ? rig.collision()->bodyName(r.step.first).c_str() : "-",
-                  r.step.second >= 0 ? rig.collision()->bodyName(r.step.second).c_str() : "-", r.clearance);
     if (self && std::isnan(out.clearanceAtSlow)) {
       out.clearanceAtSlow = r.clearance;
       out.pair = rig.collision()->bodyName(r.step.first) + " and " +
