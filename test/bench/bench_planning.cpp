@@ -1,7 +1,8 @@
 // Planning JOINT motions around obstacles (planning::JointPath with the ompl_planning plugin) on
 // the fixed scene set of test/bench/planning_scenes (22 solvable problems, 2 goals enclosed in a
 // cup; make_scenes.py wrote them), side by side with the straight segment's check of the same
-// problems in the same run (the cost of a JOINT motion that needs no search).
+// problems in the same run (the cost of a JOINT motion that needs no search); and the timing of
+// the planned paths, blended through their waypoints, beside stopping at each (its baseline).
 // Run: build/bin/bench_planning (see docs/performance.md).
 #include <benchmark/benchmark.h>
 
@@ -18,6 +19,7 @@
 #include "star/Config.hpp"
 #include "star/MotionPlanningInterface.hpp"
 #include "star/PluginSetup.hpp"
+#include "star/planning/CollisionCheck.hpp"
 #include "star/planning/JointPath.hpp"
 
 namespace {
@@ -139,6 +141,81 @@ void BM_EnclosedGoalFails(benchmark::State& state) {
   state.counters["longest_s"] = longest;
 }
 BENCHMARK(BM_EnclosedGoalFails)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The solvable problems' paths (RandomSeed 1), planned once for the timing rows.
+struct PlannedPath {
+  Problem* problem;
+  std::vector<std::vector<double>> waypoints;
+};
+
+std::vector<PlannedPath>& plannedPaths() {
+  static std::vector<PlannedPath> all = [] {
+    auto planner = make<star::MotionPlanningInterface>("ompl_planning");
+    std::vector<PlannedPath> out;
+    for (Problem& p : problems()) {
+      if (!p.solvable) continue;
+      star::planning::JointPath path;
+      if (star::planning::planJointPath(*p.c, *planner, kinematics().limits(), p.start, p.goal,
+                                        path)
+              .ok())
+        out.push_back({&p, path.waypoints});
+    }
+    return out;
+  }();
+  return all;
+}
+
+// The baseline of the timing step: each planned path stopping at every waypoint, checked whole
+// as the driver checks a received trajectory (what planJointMotionAround did before blends).
+void BM_TimeStoppingAtEachWaypoint(benchmark::State& state) {
+  auto& paths = plannedPaths();
+  star::ArmKinematicsInterface& k = kinematics();
+  for (auto _ : state)
+    for (PlannedPath& p : paths) {
+      star::manipulation_msgs::JointTrajectory t =
+          star::planning::timeJointPath(p.waypoints, k.limits(), k.limitMargin(), 0.01);
+      t.joint_names = k.jointNames();
+      benchmark::DoNotOptimize(star::planning::collisionRefusal(k, *p.problem->c, t));
+    }
+  state.counters["paths"] = static_cast<double>(paths.size());
+}
+BENCHMARK(BM_TimeStoppingAtEachWaypoint)->Unit(benchmark::kMillisecond);
+
+// The timing step as planJointMotionAround runs it: blended through the inner waypoints, checked,
+// a colliding blend a stop. The counters: the blended durations over the stopping ones (median,
+// worst, best, and the total's), and how many inner waypoints it still stops at.
+void BM_TimeBlendedThroughWaypoints(benchmark::State& state) {
+  auto& paths = plannedPaths();
+  star::ArmKinematicsInterface& k = kinematics();
+  std::vector<double> ratios;
+  double blended = 0, stopping = 0;
+  size_t inner = 0, stops = 0, colliding = 0;
+  for (auto _ : state) {
+    ratios.clear();
+    blended = stopping = 0;
+    inner = stops = colliding = 0;
+    for (PlannedPath& p : paths) {
+      star::manipulation_msgs::JointTrajectory t;
+      star::planning::BlendReport report;
+      if (!star::planning::timeJointPathAround(k, *p.problem->c, p.waypoints, 0.01, t, report))
+        state.SkipWithError("a planned path's timing was refused");
+      ratios.push_back(report.duration_s / report.stoppingDuration_s);
+      blended += report.duration_s;
+      stopping += report.stoppingDuration_s;
+      inner += p.waypoints.size() - 2;
+      stops += report.stops.size();
+      colliding += report.collidingBlends;
+    }
+  }
+  state.counters["ratio_median"] = percentile(ratios, 0.5);
+  state.counters["ratio_max"] = percentile(ratios, 1.0);
+  state.counters["ratio_min"] = percentile(ratios, 0.0);
+  state.counters["ratio_total"] = blended / stopping;
+  state.counters["inner_waypoints"] = static_cast<double>(inner);
+  state.counters["stops"] = static_cast<double>(stops);
+  state.counters["colliding_blends"] = static_cast<double>(colliding);
+}
+BENCHMARK(BM_TimeBlendedThroughWaypoints)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -328,3 +328,28 @@ TEST(BlendedPath, PathBrakeStopsItAlongItsCurve) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bad waypoints are refused, named, with nothing timed: none, a wrong count, NaN, a joint
+// outside its limits.
+TEST(BlendedPath, BadWaypointsAreANamedRefusal) {
+  Functionalities f = loadAll(writeScene("blend_bad.xml", {}));
+  ASSERT_TRUE(f.ok());
+  std::vector<double> outside = kLeft;
+  outside[1] = 3.0;
+  for (const auto& [w, says] : std::vector<std::pair<Path, std::string>>{
+           {{}, "no waypoints"},
+           {{kLeft, {0.1, 0.2}}, "waypoint 2"},
+           {{kLeft, {0, NAN, 1.3, 0, 1.5, 0}, kRight}, "waypoint 2"},
+           {{kLeft, kRight, outside}, "waypoint 3"}}) {
+    JointTrajectory t;
+    BlendReport report;
+    const star::Status st = star::planning::timeJointPathAround(*f.k, *f.c, w, 0.01, t, report);
+    EXPECT_FALSE(st.ok());
+    EXPECT_THAT(st.message(), ::testing::HasSubstr(says));
+    EXPECT_TRUE(t.points.empty());
+  }
+}
+
+}  // namespace

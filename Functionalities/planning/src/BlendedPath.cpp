@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <string>
 #include <utility>
 
 #include "star/planning/CollisionCheck.hpp"
@@ -419,6 +419,12 @@ Status timeJointPathAround(const ArmKinematicsInterface& k, CollisionInterface& 
                            const Path& waypoints, double dt, JointTrajectory& out,
                            BlendReport& report, const Logger* log) {
   report = {};
+  if (waypoints.empty()) return Status::Failure("no waypoints to time");
+  for (size_t i = 0; i < waypoints.size(); ++i)
+    if (Status bad = checkJointLimits(k.limits(), waypoints[i],
+                                      ("waypoint " + std::to_string(i + 1)).c_str());
+        !bad)
+      return bad;
   std::vector<bool> stopAt;
   std::vector<int> corner;
   for (;;) {
