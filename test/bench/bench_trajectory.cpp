@@ -29,11 +29,11 @@ constexpr std::array<double, 6> kAcceleration = {2.094, 2.094, 3.491, 2.793, 2.7
 constexpr std::array<double, 6> kJerk = {20.94, 20.94, 34.91, 27.93, 27.93, 55.85};
 
 // 1024 random moves of the six joints (up to 2 rad each), so that no branch is always taken.
-const std::vector<std::array<double, 6>>& moves() {
-  static const std::vector<std::array<double, 6>> all = [] {
+const std::vector<std::vector<double>>& moves() {
+  static const std::vector<std::vector<double>> all = [] {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-2, 2);
-    std::vector<std::array<double, 6>> out(1024);
+    std::vector<std::vector<double>> out(1024, std::vector<double>(6));
     for (auto& m : out)
       for (double& d : m) d = u(rng);
     return out;
@@ -53,11 +53,9 @@ star::JointLimits fullLimits() {
 
 // The segment parameter's limits (the library's, as a JOINT motion computes them), with
 // LimitMargin 0.8, from rest at zero to the move.
-AxisLimits segmentLimits(const std::array<double, 6>& d) {
+AxisLimits segmentLimits(const std::vector<double>& to) {
   static const star::JointLimits limits = fullLimits();
   static const std::vector<double> zero(6, 0.0);
-  thread_local std::vector<double> to(6);
-  std::copy(d.begin(), d.end(), to.begin());
   return star::trajectory::segmentLimits(zero, to, limits, 0.8);
 }
 

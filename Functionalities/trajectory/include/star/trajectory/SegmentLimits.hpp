@@ -2,6 +2,7 @@
 // The limits of a straight joint-space segment's parameter: every joint starts and ends
 // together on the segment (phase synchronised), so one axis, the parameter, carries the motion,
 // and the tightest joint bounds it.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -24,9 +25,9 @@ inline AxisLimits segmentLimits(const std::vector<double>& first, const std::vec
   for (size_t j = 0; j < first.size(); ++j) {
     const double d = std::fabs(last[j] - first[j]);
     if (d < 1e-12) continue;
-    s.velocity = std::fmin(s.velocity, scale * limits.maxVelocity[j] / d);
-    s.acceleration = std::fmin(s.acceleration, scale * limits.maxAcceleration[j] / d);
-    if (jerkLimited) s.jerk = std::fmin(s.jerk, scale * limits.maxJerk[j] / d);
+    s.velocity = std::min(s.velocity, scale * limits.maxVelocity[j] / d);
+    s.acceleration = std::min(s.acceleration, scale * limits.maxAcceleration[j] / d);
+    if (jerkLimited) s.jerk = std::min(s.jerk, scale * limits.maxJerk[j] / d);
   }
   return s;
 }
