@@ -254,6 +254,32 @@ TEST(BlendedPath, OnlyTheCollidingCornerStops) {
   EXPECT_LE(limitRatios(t, f.k->limits(), f.k->limitMargin()).worst(), 1.003);
 }
 
+// A corner that turns by about 150 degrees in joint space (where the planner's path over a post
+// goes up and back down) is passed sooner stopping: it stops there, no blend having collided.
+// Followed by a gentle corner (on in about the same direction, the last wrist turning), the
+// stretch blends sooner than it stops, at both.
+TEST(BlendedPath, ACornerThatBlendsSlowerThanItStopsStops) {
+  const Path sharp = {kLeft, {0.1096, -0.6225, 0.1185, 2.2066, -0.0554, -0.3814}, kRight};
+  Path on = sharp;
+  on.push_back({-0.98, 0.485, 1.536, -0.44, 1.861, 0.576});
+  Functionalities f = loadAll(writeScene("blend_sharp.xml", {}));
+  ASSERT_TRUE(f.ok());
+  for (size_t i = 0; i + 1 < on.size(); ++i)
+    ASSERT_TRUE(f.c->checkMotion(on[i], on[i + 1]).clear());
+  JointTrajectory t;
+  BlendReport report;
+  ASSERT_TRUE(star::planning::timeJointPathAround(*f.k, *f.c, sharp, 0.01, t, report));
+  EXPECT_EQ(report.stops, std::vector<size_t>{1});
+  EXPECT_EQ(report.collidingBlends, 0u);
+  EXPECT_DOUBLE_EQ(t.duration(), report.stoppingDuration_s);
+  ASSERT_TRUE(star::planning::timeJointPathAround(*f.k, *f.c, on, 0.01, t, report));
+  EXPECT_TRUE(report.stops.empty());
+  EXPECT_LT(t.duration(), report.stoppingDuration_s);
+  expectFromTo(t, on, f.k->limits());
+  expectTightlyWithinLimits(t, *f.k);
+  EXPECT_EQ(firstReferenceCollision(t, {}), "");
+}
+
 TEST(BlendedPath, TheSameRandomSeedGivesTheSameTiming) {
   const std::string scene = writeScene("blend_seed.xml", {kPost, kBeam});
   auto planned = [&] {

@@ -360,21 +360,31 @@ void append(JointTrajectory& out, JointTrajectory&& piece, std::vector<int>* cor
   }
 }
 
+// The cosine of the angle between the segments before and after inner waypoint k (1: straight
+// on, -1: back the way it came).
+double turn(const Path& w, size_t k) {
+  const std::vector<double> in = direction(w, k - 1), out = direction(w, k);
+  double c = 0;
+  for (size_t j = 0; j < in.size(); ++j) c += in[j] * out[j];
+  return c;
+}
+
 // The inner waypoints no blend can pass: a corner that turns back, or a segment of no length.
 void markUnblendable(const Path& w, std::vector<bool>& stopAt) {
   stopAt.resize(w.size(), false);
   if (w.empty()) return;
   stopAt.front() = stopAt.back() = true;
-  for (size_t k = 1; k + 1 < w.size(); ++k) {
-    if (length(w[k - 1], w[k]) < 1e-9 || length(w[k], w[k + 1]) < 1e-9) {
+  for (size_t k = 1; k + 1 < w.size(); ++k)
+    if (length(w[k - 1], w[k]) < 1e-9 || length(w[k], w[k + 1]) < 1e-9 || turn(w, k) < kTurnsBack)
       stopAt[k] = true;
-      continue;
-    }
-    const std::vector<double> in = direction(w, k - 1), out = direction(w, k);
-    double c = 0;
-    for (size_t j = 0; j < in.size(); ++j) c += in[j] * out[j];
-    if (c < kTurnsBack) stopAt[k] = true;
-  }
+}
+
+// The sharpest corner strictly between a and b.
+size_t sharpestCorner(const Path& w, size_t a, size_t b) {
+  size_t sharpest = a + 1;
+  for (size_t k = a + 2; k < b; ++k)
+    if (turn(w, k) < turn(w, sharpest)) sharpest = k;
+  return sharpest;
 }
 
 }  // namespace
@@ -401,10 +411,18 @@ JointTrajectory timeBlendedPath(const Path& waypoints, std::vector<bool>& stopAt
         timeJointPath(Path(waypoints.begin() + static_cast<std::ptrdiff_t>(a),
                            waypoints.begin() + static_cast<std::ptrdiff_t>(b) + 1),
                       limits, limitMargin, dt);
-    if (stoppingDuration) *stoppingDuration += stopping.duration();
     JointTrajectory blended;
-    if (b > a + 1 && blendStretch(waypoints, a, b, limits, limitMargin, dt, blended, tags) &&
-        blended.duration() < stopping.duration()) {
+    const bool faster = b > a + 1 &&
+                        blendStretch(waypoints, a, b, limits, limitMargin, dt, blended, tags) &&
+                        blended.duration() < stopping.duration();
+    if (!faster && b > a + 2) {
+      // One sharp corner can make the uniform timing of the whole stretch slow: a stop there
+      // first, the two stretches on either side timed again.
+      stopAt[sharpestCorner(waypoints, a, b)] = true;
+      continue;
+    }
+    if (stoppingDuration) *stoppingDuration += stopping.duration();
+    if (faster) {
       append(out, std::move(blended), corner, tags);
     } else {
       for (size_t k = a + 1; k < b; ++k) stopAt[k] = true;
