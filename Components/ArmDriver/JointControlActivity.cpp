@@ -43,6 +43,13 @@ JointControlActivity::JointControlActivity(StarComponent& owner)
   registerPublisher(status_);
 }
 
+Status JointControlActivity::configureHook() {
+  // Settings that contradict each other (a stop beyond its slowing band) are a cfg error, said
+  // before anything starts; startHook() would find them only after connecting the arm.
+  const double margin = kinematics_.get().limitMargin();
+  return jogging::checkJogSettings(jogProps_.settings(toSeconds(period()), margin));
+}
+
 Status JointControlActivity::startHook() {
   const ArmKinematicsInterface& k = kinematics_.get();
   const ArmResult r =

@@ -39,6 +39,7 @@ class JointControlActivity final : public PeriodicActivity {
   uint64_t motionsStopped() const { return motionsStopped_.load(); }
 
  protected:
+  Status configureHook() override;  // the jog settings, before the arm is connected
   Status startHook() override;
   Status updateHook(const Cycle& cycle) override;
   Status stopHook() override;

@@ -25,6 +25,23 @@ const auto twist = [](JogCommand::Frame f, std::array<double, 6> t) {
   return c;
 };
 
+// Jog settings that contradict each other are a cfg error at configure time, naming both
+// properties and their values, before the arm is connected (startHook) and so before anything
+// can move; just inside the bound is taken.
+TEST(JogDriver, ContradictingJogSettingsAreRefusedAtConfigureTimeByName) {
+  const std::string stop = "ArmDriver.JointControlActivity.JogSingularStop=";
+  JogRig equal;  // JogSingularSlowdown is 40
+  EXPECT_THAT(equal.configure({stop + "40"}).message(),
+              HasSubstr("JogSingularSlowdown (40) must be below JogSingularStop (40)"));
+  JogRig inside;
+  EXPECT_TRUE(inside.configure({stop + "40.000001"}).ok());
+  JogRig clearance;
+  EXPECT_THAT(
+      clearance.configure({"ArmDriver.JointControlActivity.JogSelfSlowdownClearance=0.06"})
+          .message(),
+      HasSubstr("JogSelfSlowdownClearance (0.06) must be at most JogSlowdownClearance (0.05)"));
+}
+
 TEST(JogDriver, IntoTheTableAtFullSpeedStopsAboveThePaddingWithinEveryLimit) {
   JogRig rig;
   ASSERT_TRUE(rig.configure({kAboveTable}).ok());

@@ -259,7 +259,7 @@ TEST(JogConfigure, RefusesLimitsWithoutJerkAndBadSettings) {
   star::jogging::JogSettings s;
   s.singularStop = s.singularSlowdown;  // just not above: refused
   EXPECT_THAT(c.configure(s, rig.limits(), rig.kinematics(), nullptr).message(),
-              ::testing::HasSubstr("singularSlowdown < singularStop"));
+              ::testing::HasSubstr("JogSingularSlowdown (40) must be below JogSingularStop (40)"));
   s.singularStop = s.singularSlowdown * (1 + 1e-12);  // just above: taken
   EXPECT_TRUE(c.configure(s, rig.limits(), rig.kinematics(), nullptr).ok());
   EXPECT_FALSE(c.start({0, 0, 5, 0, 0, 0}).ok());

@@ -124,7 +124,7 @@ TEST(JogSelfClearance, TheSelfBandAtItsEdges) {
   EXPECT_TRUE(configure(std::nextafter(0.005, 1.0)).ok());
   const star::Status atStop = configure(0.005);
   EXPECT_FALSE(atStop.ok());
-  EXPECT_THAT(atStop.message(), ::testing::HasSubstr("selfSlowdownClearance"));
+  EXPECT_THAT(atStop.message(), ::testing::HasSubstr("must be below JogSelfSlowdownClearance"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 
 namespace star::jogging {
 
@@ -93,22 +94,18 @@ const char* toString(JogCause c) {
 
 namespace {
 
-Status checkSettings(const JogSettings& s) {
-  for (double v : {s.period_s, s.deadman_s, s.maxToolSpeed, s.maxToolAngularSpeed, s.limitMargin,
-                   s.singularSlowdown, s.singularStop, s.damping, s.jointSlowdown, s.jointStop,
-                   s.slowdownClearance, s.stopClearance, s.selfSlowdownClearance})
-    if (!positiveFinite(v))
-      return Status::Failure("jog settings: every value must be > 0 and finite");
-  if (s.limitMargin > 1) return Status::Failure("jog settings: limitMargin is above 1");
-  if (!(s.singularStop > s.singularSlowdown && s.singularSlowdown >= 1))
-    return Status::Failure("jog settings: need 1 <= singularSlowdown < singularStop");
-  if (!(s.jointSlowdown > s.jointStop))
-    return Status::Failure("jog settings: need jointStop < jointSlowdown");
-  if (!(s.slowdownClearance >= s.selfSlowdownClearance &&
-        s.selfSlowdownClearance > s.stopClearance))
-    return Status::Failure(
-        "jog settings: need stopClearance < selfSlowdownClearance <= slowdownClearance");
-  return Status::Ok();
+std::string valueOf(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+// "JogA (1) must be below JogB (0.5)": the properties a user sets, with their values.
+Status needBelow(const char* lowName, double low, const char* highName, double high, bool orEqual) {
+  if (orEqual ? low <= high : low < high) return Status::Ok();
+  return Status::Failure(std::string("jog settings: ") + lowName + " (" + valueOf(low) +
+                         ") must be " + (orEqual ? "at most " : "below ") + highName + " (" +
+                         valueOf(high) + ")");
 }
 
 Status checkLimits(const JointLimits& l, size_t n) {
@@ -131,11 +128,36 @@ Status checkLimits(const JointLimits& l, size_t n) {
 
 }  // namespace
 
+Status checkJogSettings(const JogSettings& s) {
+  for (double v : {s.period_s, s.deadman_s, s.maxToolSpeed, s.maxToolAngularSpeed, s.limitMargin,
+                   s.singularSlowdown, s.singularStop, s.damping, s.jointSlowdown, s.jointStop,
+                   s.slowdownClearance, s.stopClearance, s.selfSlowdownClearance})
+    if (!positiveFinite(v))
+      return Status::Failure("jog settings: every value must be > 0 and finite");
+  if (s.limitMargin > 1)
+    return Status::Failure("jog settings: the limit margin (" + valueOf(s.limitMargin) +
+                           ") is above 1");
+  if (s.singularSlowdown < 1)
+    return Status::Failure("jog settings: JogSingularSlowdown (" + valueOf(s.singularSlowdown) +
+                           ") must be at least 1");
+  Status verdict = needBelow("JogSingularSlowdown", s.singularSlowdown, "JogSingularStop",
+                             s.singularStop, false);
+  if (verdict)
+    verdict = needBelow("JogJointStop", s.jointStop, "JogJointSlowdown", s.jointSlowdown, false);
+  if (verdict)
+    verdict = needBelow("JogStopClearance", s.stopClearance, "JogSelfSlowdownClearance",
+                        s.selfSlowdownClearance, false);
+  if (verdict)
+    verdict = needBelow("JogSelfSlowdownClearance", s.selfSlowdownClearance, "JogSlowdownClearance",
+                        s.slowdownClearance, true);
+  return verdict;
+}
+
 Status JogController::configure(const JogSettings& settings, const JointLimits& limits,
                                 ArmKinematicsInterface& kinematics, CollisionInterface* collision) {
   configured_ = started_ = false;
   const size_t n = kinematics.jointCount();
-  if (Status bad = checkSettings(settings); !bad) return bad;
+  if (Status bad = checkJogSettings(settings); !bad) return bad;
   if (Status bad = checkLimits(limits, n); !bad) return bad;
   if (collision)
     if (Status bad = chainMismatch(kinematics, *collision); !bad) return bad;

@@ -74,6 +74,11 @@ struct JogSetpoint {
   std::vector<double> q, qd, qdd;
 };
 
+// The first thing wrong with `settings` (a value not > 0 and finite, a slowing band not wider
+// than its stop), naming the jog properties and their values: a component checks its settings
+// with it at configure time, before anything is connected.
+Status checkJogSettings(const JogSettings& settings);
+
 class JogController {
  public:
   // `kinematics` (and `collision`, when given: the checks of obstacles) must outlive the
