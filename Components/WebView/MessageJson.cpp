@@ -1,6 +1,9 @@
 #include "MessageJson.hpp"
 
 #include <cmath>
+#include <initializer_list>
+
+#include "UntrustedText.hpp"
 
 namespace star::web_view {
 
@@ -74,11 +77,28 @@ Status numbersInto(const json& j, const char* field, std::vector<double>& out) {
   return Status::Ok();
 }
 
+// A field the request does not know is refused, not ignored: a misspelt "sped" or "speedscale"
+// would otherwise move the arm at the default speed, which the sender did not ask for.
+Status onlyKnownFields(const json& j, std::initializer_list<const char*> known, const char* what) {
+  for (const auto& item : j.items()) {
+    bool found = false;
+    for (const char* k : known) found = found || item.key() == k;
+    if (found) continue;
+    std::string list;
+    for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+    return Status::Failure(std::string(what) + " field '" + printable(item.key(), 40) +
+                           "' is unknown (known: " + list + ")");
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Expected<mm::JogCommand> jogFromJson(const std::string& body, size_t joints) {
   const json j = json::parse(body, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Status::Failure("the jog is not a JSON object");
+  if (Status bad = onlyKnownFields(j, {"frame", "twist", "velocities", "speed"}, "jog"); !bad)
+    return bad;
   mm::JogCommand c;
   const json frame = j.value("frame", json());
   if (frame == "joint")
@@ -120,6 +140,10 @@ Expected<mm::JogCommand> jogFromJson(const std::string& body, size_t joints) {
 Expected<mm::ToolMotionCommand> goalFromJson(const std::string& body) {
   const json j = json::parse(body, nullptr, false);
   if (j.is_discarded() || !j.is_object()) return Status::Failure("the goal is not a JSON object");
+  if (Status bad = onlyKnownFields(
+          j, {"x", "y", "z", "roll", "pitch", "yaw", "motion", "speed_scale"}, "goal");
+      !bad)
+    return bad;
   double v[6];
   const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (int i = 0; i < 6; ++i) {

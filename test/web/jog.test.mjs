@@ -183,6 +183,8 @@ test('POST /api/jog needs the token and names what is wrong with a bad jog', asy
     [{ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 0 }, 'speed 0 is outside (0, 1]'],
     [{ frame: 'tool', twist: [0, 0, 0, 0, 0, 0], speed: 1.0000001 }, 'outside (0, 1]'],
     [{ frame: 'tool', twist: [0, 'x', 0, 0, 0, 0] }, 'numbers only'],
+    // A misspelt field is refused, not ignored (ignored, "sped" jogged at the full speed).
+    [{ frame: 'base', twist: [0, 0, 0, 0, 0, 0], sped: 0.05 }, "jog field 'sped' is unknown"],
   ];
   for (const [body, why] of cases) {
     const r = await jog(body);

@@ -82,6 +82,8 @@ test('bad goals are refused with the field named', async () => {
     [{ ...GOAL, speed_scale: 1.000000001 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
     [{ ...GOAL, speed_scale: 5e-324 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
     [{ ...GOAL, speed_scale: 1e-9 }, /'speed_scale' must be a number in \[0\.01, 1\]/],
+    // Misspelt, it was ignored and the goal planned at full speed.
+    [{ ...GOAL, speedscale: 0.05 }, /goal field 'speedscale' is unknown \(known: x, y, z/],
   ]) {
     const r = await send(deployment.base, '/api/plan', body, web.TOKEN);
     assert.equal(r.status, 400);
