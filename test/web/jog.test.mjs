@@ -83,14 +83,21 @@ test('a key jogs a joint while it is down; Shift with it the other way; the tool
   await web.sleep(200);
   await page.keyboard.up('2');
   await page.keyboard.up('Shift');
-  assert.ok(sent[0].body.velocities[1] < 0, JSON.stringify(sent[0].body));
+  // The zero jog a release sends may be seen after the next key is down (a loaded machine):
+  // the jogs that move are what each key sent, and anything else only such a zero jog.
+  const moving = body => (body.velocities || body.twist).some(v => v !== 0);
+  const reverse = sent.filter(r => moving(r.body));
+  assert.ok(reverse.length > 0 && reverse.every(r => r.body.velocities[1] < 0), JSON.stringify(sent));
   sent.length = 0;
   await page.click('input[name="jog-frame"][value="tool"]');
   await page.keyboard.down('f');
   await web.sleep(200);
   await page.keyboard.up('f');
-  assert.equal(sent[0].body.frame, 'tool');
-  assert.deepEqual(sent[0].body.twist, [0, 0, -0.25, 0, 0, 0]);
+  const tool = sent.filter(r => moving(r.body));
+  assert.ok(tool.length > 0, JSON.stringify(sent));
+  assert.ok(sent.every(r => r.body.frame === 'tool' || !moving(r.body)), JSON.stringify(sent));
+  assert.equal(tool[0].body.frame, 'tool');
+  assert.deepEqual(tool[0].body.twist, [0, 0, -0.25, 0, 0, 0]);
   assert.deepEqual(problems, []);
   await page.close();
 });
