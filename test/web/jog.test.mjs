@@ -69,35 +69,41 @@ test('holding +z sends a jog every 50 ms; releasing sends one zero jog, then not
 test('a key jogs a joint while it is down; Shift with it the other way; the tool frame by its radio', async () => {
   const { page, problems } = await web.openView(browser, deployment.url);
   const sent = recordJogs(page);
+  const moving = body => (body.velocities || body.twist).some(v => v !== 0);
+  // Each key's jogs are judged once its release's zero jog has been recorded: on a loaded
+  // machine the browser reports requests late, after the next key is already down.
+  const keyJogs = async () => {
+    for (let waited = 0; !sent.some(r => !moving(r.body)) && waited < 3000; waited += 20)
+      await web.sleep(20);
+    const jogs = sent.filter(r => moving(r.body));
+    assert.ok(jogs.length > 0 && sent.some(r => !moving(r.body)), JSON.stringify(sent));
+    sent.length = 0;
+    return jogs.map(r => r.body);
+  };
   await page.keyboard.down('2');
   await web.sleep(300);
   await page.keyboard.up('2');
-  await web.sleep(200);
-  assert.ok(sent.length >= 3, `${sent.length} jogs`);
-  assert.equal(sent[0].body.frame, 'joint');
-  assert.equal(sent[0].body.velocities.length, 6);
-  assert.ok(sent[0].body.velocities[1] > 0 && sent[0].body.velocities.every((v, i) => i === 1 || v === 0));
-  sent.length = 0;
+  const joint = await keyJogs();
+  assert.ok(joint.length >= 2, `${joint.length} jogs`);
+  for (const b of joint) {
+    assert.equal(b.frame, 'joint');
+    assert.equal(b.velocities.length, 6);
+    assert.ok(b.velocities[1] > 0 && b.velocities.every((v, i) => i === 1 || v === 0), JSON.stringify(b));
+  }
   await page.keyboard.down('Shift');
   await page.keyboard.down('2');
   await web.sleep(200);
   await page.keyboard.up('2');
   await page.keyboard.up('Shift');
-  // The zero jog a release sends may be seen after the next key is down (a loaded machine):
-  // the jogs that move are what each key sent, and anything else only such a zero jog.
-  const moving = body => (body.velocities || body.twist).some(v => v !== 0);
-  const reverse = sent.filter(r => moving(r.body));
-  assert.ok(reverse.length > 0 && reverse.every(r => r.body.velocities[1] < 0), JSON.stringify(sent));
-  sent.length = 0;
+  for (const b of await keyJogs()) assert.ok(b.frame === 'joint' && b.velocities[1] < 0, JSON.stringify(b));
   await page.click('input[name="jog-frame"][value="tool"]');
   await page.keyboard.down('f');
   await web.sleep(200);
   await page.keyboard.up('f');
-  const tool = sent.filter(r => moving(r.body));
-  assert.ok(tool.length > 0, JSON.stringify(sent));
-  assert.ok(sent.every(r => r.body.frame === 'tool' || !moving(r.body)), JSON.stringify(sent));
-  assert.equal(tool[0].body.frame, 'tool');
-  assert.deepEqual(tool[0].body.twist, [0, 0, -0.25, 0, 0, 0]);
+  for (const b of await keyJogs()) {
+    assert.equal(b.frame, 'tool');
+    assert.deepEqual(b.twist, [0, 0, -0.25, 0, 0, 0]);
+  }
   assert.deepEqual(problems, []);
   await page.close();
 });
