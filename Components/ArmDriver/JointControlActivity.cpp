@@ -140,8 +140,8 @@ void JointControlActivity::advanceTime() {
   // Late cycles never make setpoints jump: the time base advances by at most one period.
   const Time now = cycle_.time;
   const double period_s = toSeconds(cycle_.period);
-  const double sinceLast = haveLastCycle_ ? toSeconds(now - lastCycle_) : period_s;
-  lastCycle_ = now;
+  const double sinceLast = haveLastCycle_ ? toSeconds(now - previousCycle_) : period_s;
+  previousCycle_ = now;
   haveLastCycle_ = true;
   if (sinceLast > 1.25 * period_s) {
     lateCycles_.fetch_add(1);
@@ -160,7 +160,7 @@ void JointControlActivity::handleRequests() {
     // requests sent within a period of each other on two connections may arrive in either
     // order, and the stop must win. Never from later than now: a sender whose clock runs ahead
     // must not cancel the commands that come after its stop.
-    const double now = toSeconds(lastCycle_);
+    const double now = toSeconds(cycle_.time);
     const double issued = stopMsg_.issued_at > 0 ? std::min(stopMsg_.issued_at, now) : now;
     stopFence_ = std::max(stopFence_, issued + toSeconds(cycle_.period));
     stoppedThisCycle_ = true;
@@ -174,7 +174,7 @@ bool JointControlActivity::cancelledByStop(const manipulation_msgs::JointTraject
   // Whatever arrives in the cycle of a stop is cancelled whatever its stamp (the two raced, and
   // the stop wins), and so is a command issued up to one period after the latest stop (the
   // fence). An unstamped one counts as issued now.
-  const double issued = t.issued_at > 0 ? t.issued_at : toSeconds(lastCycle_);
+  const double issued = t.issued_at > 0 ? t.issued_at : toSeconds(cycle_.time);
   return stoppedThisCycle_ || issued <= stopFence_;
 }
 
@@ -492,7 +492,7 @@ bool JointControlActivity::sendSetpoint() {
   lastSetpoint_ = setpoint_;
   lastSetpointAcceleration_ = setpointAcceleration_;
   haveLastSetpoint_ = true;
-  command_.stamp = toSeconds(lastCycle_);
+  command_.stamp = toSeconds(cycle_.time);
   command_.positions = setpoint_;
   command_.velocities = setpointVelocity_;
   jointCommand_.write(command_);
@@ -561,7 +561,7 @@ void JointControlActivity::finishMotion(double t) {
 // --- jogging: the arm moves while jog commands keep coming (docs/jogging.md) --------------
 
 void JointControlActivity::readJogs() {
-  const double now = toSeconds(lastCycle_);
+  const double now = toSeconds(cycle_.time);
   while (jogIn_.read(jogMsg_) == ReadResult::NewData) {
     // A stop wins over a jog as over a trajectory: one issued before it, or read in its cycle,
     // is dropped.
@@ -584,7 +584,7 @@ void JointControlActivity::readJogs() {
 
 void JointControlActivity::refuseJog(std::string_view why) {
   // Jogs come 10 to 100 times a second: the refusal is said twice a second at most.
-  const double now = toSeconds(lastCycle_);
+  const double now = toSeconds(cycle_.time);
   if (now - lastJogRefusal_ < 0.5) return;
   lastJogRefusal_ = now;
   jogReason_.assign("jog refused: ");
@@ -625,7 +625,7 @@ bool JointControlActivity::startJog(double age) {
 
 void JointControlActivity::jog() {
   if (!measuredOk_ || faulted_) return;
-  const double age = haveJog_ ? toSeconds(lastCycle_) - jogReceived_ : 1e9;
+  const double age = haveJog_ ? toSeconds(cycle_.time) - jogReceived_ : 1e9;
   // After a Stop the commands must pause (the button released) before a jog may start again.
   if (jogStopped_ && !jogging_ && age > jogProps_.deadman()) jogStopped_ = false;
   if (!jogging_ && !startJog(age)) return;
@@ -652,7 +652,7 @@ void JointControlActivity::jog() {
 }
 
 void JointControlActivity::reportJog(const jogging::JogStep& s, bool ended) {
-  const double now = toSeconds(lastCycle_);
+  const double now = toSeconds(cycle_.time);
   const bool changed = s.state != lastJog_.state || s.cause != lastJog_.cause ||
                        s.joint != lastJog_.joint || s.first != lastJog_.first ||
                        s.second != lastJog_.second;

@@ -150,8 +150,8 @@ class JointControlActivity final : public PeriodicActivity {
   // The running trajectory's time: it advances by the time since the previous cycle, but never
   // by more than one period, so that a late cycle never makes the setpoint jump ahead.
   double trajectoryTime_ = 0;
-  Cycle cycle_{};  // this update's time and period, handed down by the activity
-  Time lastCycle_{0};
+  Cycle cycle_{};          // this update's time and period, handed down by the activity
+  Time previousCycle_{0};  // the time of the update before, for the lateness of this one
   bool haveLastCycle_ = false;
   std::atomic<uint64_t> lateCycles_{0}, motionsDone_{0}, motionsFailed_{0}, motionsStopped_{0};
   uint64_t lateThisMotion_ = 0;
