@@ -9,6 +9,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "star/Component.hpp"
 #include "star/manipulation_msgs/ArmStatus.hpp"
@@ -61,6 +62,8 @@ class RecordActivity final : public SporadicActivity {
     return Status::Ok();
   }
   Status stopHook() override {
+    onStatus();
+    writeHeld();
     if (out_ && std::fflush(out_.get()) != 0)
       return Status::Failure("recording to '" + file_() + "': " + std::strerror(errno));
     return Status::Ok();
@@ -73,12 +76,31 @@ class RecordActivity final : public SporadicActivity {
       state_ = toString(s.state);
       reason_ = csvField(s.reason);
     }
+    if (!unknown()) writeHeld();
   }
 
   void onJoints() {
     onStatus();  // the state each row names is the newest the driver had said
     mm::JointState js;
-    while (jointState_.read(js) == ReadResult::NewData) writeRow(js);
+    while (jointState_.read(js) == ReadResult::NewData) {
+      // The driver says its first state just after its first joints (a listener that waits for
+      // Idle may then rely on a joint state): rows until then wait for it, so that the first
+      // row names the state of its cycle, not "unknown". A driver that says nothing (its status
+      // not connected) gets its rows written after a few, as unknown.
+      if (unknown() && held_.size() < kHoldRows) {
+        held_.push_back(js);
+        continue;
+      }
+      writeHeld();
+      writeRow(js);
+    }
+  }
+
+  bool unknown() const { return state_ == kUnknown; }
+
+  void writeHeld() {
+    for (const mm::JointState& js : held_) writeRow(js);
+    held_.clear();
   }
 
   void writeRow(const mm::JointState& js) {
@@ -104,7 +126,10 @@ class RecordActivity final : public SporadicActivity {
   std::unique_ptr<std::FILE, FileCloser> out_;
   size_t columns_ = 0;
   uint64_t rows_ = 0;
-  std::string state_ = "unknown", reason_ = "\"\"";
+  static constexpr const char* kUnknown = "unknown";
+  static constexpr size_t kHoldRows = 16;
+  std::vector<mm::JointState> held_;
+  std::string state_ = kUnknown, reason_ = "\"\"";
 };
 
 class JointRecorder final : public StarComponent {
