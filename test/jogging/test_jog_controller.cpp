@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "JogRig.hpp"
 #include "star/trajectory/JerkLimitedProfile.hpp"
 
@@ -293,6 +295,148 @@ TEST(JogCommandCheck, SpeedSizeAndFinitenessAtTheirEdges) {
   t.frame = static_cast<JogCommand::Frame>(7);
   EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(t, 6)),
             "frame 7 is none of joint (0), base (1), tool (2)");
+}
+
+// The tool's twist at each setpoint (the Jacobian times the joint velocities): what the tool
+// does, where the command only says what it should.
+struct ToolMotion {
+  double maxSpeed = 0, maxAngularSpeed = 0;
+  double maxOffLine = 0;  // m: the tool point's largest distance from the commanded line
+  double maxTurn = 0;     // rad: the tool's orientation from the start's
+};
+
+Eigen::Vector3d toVector(const star::Transform3D& t) {
+  return {t.position()[0], t.position()[1], t.position()[2]};
+}
+
+ToolMotion toolMotion(JogRig& rig, const std::vector<double>& q0, const Eigen::Vector3d& dir,
+                      size_t from = 0) {
+  ToolMotion m;
+  star::Transform3D t0, t;
+  EXPECT_TRUE(rig.kinematics().computeDirectKinematics(q0, t0).ok());
+  star::ToolJacobian jac;
+  jac.reset(q0.size());
+  Eigen::Matrix3d r0, r1;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) r0(a, b) = t0.r(a, b);
+  for (size_t k = from; k < rig.records.size(); ++k) {
+    const startest::JogRecord& r = rig.records[k];
+    EXPECT_TRUE(rig.kinematics().computeDirectKinematics(r.q, t).ok());
+    EXPECT_TRUE(rig.kinematics().computeJacobian(r.q, jac).ok());
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+    for (size_t j = 0; j < q0.size(); ++j)
+      for (size_t row = 0; row < 6; ++row)
+        twist(static_cast<Eigen::Index>(row)) += jac(row, j) * r.qd[j];
+    m.maxSpeed = std::max(m.maxSpeed, twist.head<3>().norm());
+    m.maxAngularSpeed = std::max(m.maxAngularSpeed, twist.tail<3>().norm());
+    const Eigen::Vector3d d = toVector(t) - toVector(t0);
+    m.maxOffLine = std::max(m.maxOffLine, (d - d.dot(dir) * dir).norm());
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) r1(a, b) = t.r(a, b);
+    m.maxTurn = std::max(m.maxTurn, Eigen::AngleAxisd(r0.transpose() * r1).angle());
+  }
+  return m;
+}
+
+// The ready pose, the deployment's start.
+const std::vector<double> kReady = {0, 0.3, 1.3, 0, 1.5415927, 0};
+
+// The joints ramp together, along one profile of the twist's speed, so the tool goes straight
+// and keeps to JogMaxToolSpeed while the velocities ramp up (the start) and down (the deadman's
+// run-down), and the drift of integrating the Jacobian is pulled back onto the line. When each
+// joint ramped in its own time, a base -x jog from here reached 0.317 m/s at the tool for three
+// periods and dipped 2.1 cm; a deadman stop that braked every joint its own way left the line
+// by 1.7 cm; without the pull back it drifted 1.3 mm over 22 cm. Held until at full speed, so
+// that the cap is met at its edge, not only from below. (+x from here runs into the stretched
+// arm's singularity: JogThroughAWristSingularity and the guards cover slowing there.)
+TEST(JogRamps, ALinearJogKeepsTheToolOnItsLineAndUnderTheCapWhileTheJointsRamp) {
+  for (const Eigen::Vector3d& dir :
+       {Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, -1, 0),
+        Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)}) {
+    JogRig rig(false);
+    ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+    const JogCommand jog =
+        startest::twist(JogCommand::Frame::Base, {dir(0), dir(1), dir(2), 0, 0, 0});
+    rig.run(90, [&](int) { return &jog; });
+    rig.run(150, [&](int) { return nullptr; });
+    SCOPED_TRACE("direction " + std::to_string(dir(0)) + " " + std::to_string(dir(1)) + " " +
+                 std::to_string(dir(2)));
+    EXPECT_TRUE(rig.controller.atRest());
+    EXPECT_EQ(rig.records.back().step.cause, JogCause::Deadman);
+    startest::expectWithinLimits(rig.records, kReady, rig.limits(), rig.settings.period_s);
+    const ToolMotion m = toolMotion(rig, kReady, dir);
+    EXPECT_GT(m.maxSpeed, 0.99 * rig.settings.maxToolSpeed) << "never at full speed";
+    // The correction back onto the line rides on the cap: 0.4 mm/s was seen.
+    EXPECT_LE(m.maxSpeed, 1.005 * rig.settings.maxToolSpeed);
+    EXPECT_LT(m.maxOffLine, 0.5e-3);
+    EXPECT_LT(m.maxTurn, 1e-3);
+  }
+}
+
+// A key let go (a zero twist, as the page sends) runs the twist down on the line too; a refused
+// command brakes at once, every joint together (off the line: a stop for a reason).
+TEST(JogRamps, AReleasedKeyRunsTheTwistDownOnItsLine) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+  const JogCommand jog = startest::twist(JogCommand::Frame::Base, {0, 1, 0, 0, 0, 0});
+  const JogCommand released = startest::twist(JogCommand::Frame::Base, {0, 0, 0, 0, 0, 0});
+  rig.run(60, [&](int) { return &jog; });
+  rig.run(120, [&](int) { return &released; });
+  EXPECT_TRUE(rig.controller.atRest());
+  EXPECT_EQ(rig.records.back().step.cause, JogCause::None);
+  EXPECT_EQ(rig.records[61].step.state, JogState::Stopping);
+  startest::expectWithinLimits(rig.records, kReady, rig.limits(), rig.settings.period_s);
+  const ToolMotion m = toolMotion(rig, kReady, Eigen::Vector3d(0, 1, 0));
+  EXPECT_LT(m.maxOffLine, 0.5e-3);
+  EXPECT_LE(m.maxSpeed, 1.005 * rig.settings.maxToolSpeed);
+}
+
+// From +x to +y without a stop: the velocity turns along a straight line between the two, so
+// the tool's speed stays under the cap throughout, and every joint within its limits.
+TEST(JogRamps, ATurnFromOneAxisToAnotherStaysUnderTheCap) {
+  JogRig rig(false);
+  ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+  const JogCommand x = startest::twist(JogCommand::Frame::Base, {1, 0, 0, 0, 0, 0});
+  const JogCommand y = startest::twist(JogCommand::Frame::Base, {0, 1, 0, 0, 0, 0});
+  rig.run(90, [&](int) { return &x; });
+  rig.run(90, [&](int) { return &y; });
+  rig.run(150, [&](int) { return nullptr; });
+  EXPECT_TRUE(rig.controller.atRest());
+  startest::expectWithinLimits(rig.records, kReady, rig.limits(), rig.settings.period_s);
+  EXPECT_LE(toolMotion(rig, kReady, Eigen::Vector3d(1, 0, 0)).maxSpeed,
+            1.005 * rig.settings.maxToolSpeed);
+}
+
+// A rotation about the tool's axis keeps to JogMaxToolAngularSpeed (it reached 0.57 rad/s for
+// 0.5 when the joints ramped one by one) and the tool point where it is; a joint jog keeps the
+// ratio of its joints' velocities at every setpoint, ramps included.
+TEST(JogRamps, ARotationAndAJointJogKeepTheirCapsAndTheirDirection) {
+  {
+    JogRig rig(false);
+    ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+    const JogCommand jog = startest::twist(JogCommand::Frame::Tool, {0, 0, 0, 0, 0, 1});
+    rig.run(90, [&](int) { return &jog; });
+    rig.run(150, [&](int) { return nullptr; });
+    EXPECT_TRUE(rig.controller.atRest());
+    const ToolMotion m = toolMotion(rig, kReady, Eigen::Vector3d(0, 0, 1));
+    EXPECT_GT(m.maxAngularSpeed, 0.99 * rig.settings.maxToolAngularSpeed);
+    EXPECT_LE(m.maxAngularSpeed, 1.005 * rig.settings.maxToolAngularSpeed);
+    EXPECT_LT(m.maxSpeed, 1e-3);
+  }
+  {
+    JogRig rig(false);
+    ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+    const std::vector<double> asked = {1, -1, 1, 0, 1, 1};
+    const JogCommand jog = startest::jointJog(asked);
+    rig.run(80, [&](int) { return &jog; });
+    rig.run(100, [&](int) { return nullptr; });
+    EXPECT_TRUE(rig.controller.atRest());
+    for (size_t k = 0; k < rig.records.size(); ++k) {
+      const startest::JogRecord& r = rig.records[k];
+      for (size_t j = 1; j < 6; ++j)
+        ASSERT_NEAR(r.qd[j], asked[j] * r.qd[0], 1e-9) << "setpoint " << k << " joint " << j + 1;
+    }
+  }
 }
 
 }  // namespace

@@ -188,8 +188,10 @@ TEST(JogGuards, IntoTheTableWithoutTheSlowingBandTheToolStopsAtTheStopClearance)
       col.c->checkConfiguration(rig.measured.back().positions, star::CollisionQuery::Clearance)
           .clearance;
   // Not exactly: the brake between the two points checked (the setpoint, the rest) may dip a
-  // little (8 um was seen).
-  EXPECT_GE(lowest, kStopClearance - 1e-4);
+  // little. The joints brake together, along a straight line in joint space that bends in the
+  // tool's space: the setpoints dipped 86 um below, the arm tracking them 27 um more (8 um when
+  // each joint braked on its own). The padding (1 cm) is outside this margin.
+  EXPECT_GE(lowest, kStopClearance - 2e-4);
   EXPECT_LT(end, kStopClearance + 0.002) << "it stopped far above the table";
   EXPECT_THAT(rig.lastReason(), HasSubstr("obstacle"));
 }
@@ -234,9 +236,14 @@ TEST(JogGuards, JointSixAtFullSpeedStopsJogJointStopBeforeItsLimit) {
   rig.hold(jointJog({0, 0, 0, 0, 0, 10}), 4);
   expectNoFault(rig);
   const double upper = jogLimits().upper[5];
-  double highest = -INFINITY;
+  // The setpoints rest JogJointStop short of the limit: the jog's promise. The simulated arm,
+  // tracking them, passes the last one by about 0.1 mrad as it settles (before and after the
+  // joints ramped together): within the stop margin, which is there for that.
+  double highest = -INFINITY, highestSent = -INFINITY;
   for (const JointState& m : rig.measured) highest = std::max(highest, m.positions[5]);
-  EXPECT_LE(highest, upper - 0.01 + 1e-9);
+  for (const JointState& c : rig.setpoints) highestSent = std::max(highestSent, c.positions[5]);
+  EXPECT_LE(highestSent, upper - 0.01 + 1e-9);
+  EXPECT_LE(highest, upper - 0.01 + 5e-4);
   EXPECT_GT(rig.measured.back().positions[5], upper - 0.05) << "it stopped far from the limit";
   EXPECT_THAT(rig.lastReason(), HasSubstr("limit of joint 6"));
 }

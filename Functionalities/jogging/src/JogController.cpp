@@ -3,6 +3,7 @@
 #include "star/jogging/JogController.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +27,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kProbeAhead_s = 0.05;
 // A velocity below this (rad/s) and an acceleration below this (rad/s^2) is at rest.
 constexpr double kRestVelocity = 1e-6, kRestAcceleration = 1e-5;
+// s: the longest stop brakeRestFrom() follows (a stop is well under a second on the P-Rob 3).
+constexpr double kMaxBrake_s = 10;
+// Of the acceleration and jerk a twist's joint velocities allow, what its speed fraction ramps
+// with: the rest lets the joints follow the Jacobian's turning (followTwist()).
+constexpr double kReferenceShare = 0.9;
+// 1/s: how fast a twist jog closes its drift off the line (holdLine()): an error of 1 mm is
+// corrected at 1 cm/s, in about 0.1 s (ten periods: far from the loop's stability edge).
+constexpr double kHoldGain = 10;
 // Changes of clearance (m) and of the condition number (relative) smaller than these are
 // rounding, not a direction: a pair whose distance the jog does not change stays "not closer".
 constexpr double kStoppedScale = 0.01;
@@ -171,12 +180,13 @@ Status JogController::configure(const JogSettings& settings, const JointLimits& 
     axes_[j] = {limits.maxVelocity[j] * settings.limitMargin,
                 limits.maxAcceleration[j] * settings.limitMargin,
                 limits.maxJerk[j] * settings.limitMargin};
-  for (JogSetpoint* s : {&current_, &next_}) {
+  for (JogSetpoint* s : {&current_, &next_, &brakeA_, &brakeB_, &goal_}) {
     s->q.assign(n, 0.0);
     s->qd.assign(n, 0.0);
     s->qdd.assign(n, 0.0);
   }
   target_.assign(n, 0.0);
+  lastTarget_.assign(n, 0.0);
   probe_.assign(n, 0.0);
   rest_.assign(n, 0.0);
   jacobian_.reset(n);
@@ -226,14 +236,16 @@ Status JogController::start(const std::vector<double>& q) {
   CollisionResult r;
   clearanceNow_ = restClearance_ = clearanceAt(current_.q, r);
   restCondition_ = 1;
+  haveTwist_ = fractionLive_ = haveAnchor_ = false;
   started_ = true;
   return Status::Ok();
 }
 
-bool JogController::atRest() const {
+bool JogController::atRest() const { return isAtRest(current_); }
+
+bool JogController::isAtRest(const JogSetpoint& s) const {
   for (size_t j = 0; j < joints_; ++j)
-    if (std::fabs(current_.qd[j]) > kRestVelocity || std::fabs(current_.qdd[j]) > kRestAcceleration)
-      return false;
+    if (std::fabs(s.qd[j]) > kRestVelocity || std::fabs(s.qdd[j]) > kRestAcceleration) return false;
   return true;
 }
 
@@ -249,32 +261,56 @@ JogStep JogController::step(const manipulation_msgs::JogCommand* command, double
     out.cause = JogCause::Deadman;
   else
     moving = targetFor(*command, out);
-  if (!moving) {
+  // A twist jog let go (the deadman, or a zero command: a key released) runs its twist down to
+  // rest, the tool on its line; whatever else ends a jog brakes every joint at once.
+  const bool runDown = !moving && runDownTarget(out);
+  if (!moving && !runDown) {
     brake();
     return finish(out, true);
   }
   // The slowest of the three reasons to slow is the one named.
-  double scale = 1;
+  double scale = runDown ? 0.0 : 1.0;
   JogStep why = out;
   auto slowest = [&](JogStep candidate, double (JogController::*rule)(JogStep&)) {
     const double s = (this->*rule)(candidate);
     if (s < scale) scale = s, why = candidate;
   };
-  if (twistJog_) slowest(out, &JogController::singularScale);
-  slowest(out, &JogController::jointLimitScale);
-  slowest(out, &JogController::obstacleScale);
+  if (!runDown) {
+    if (twistJog_) slowest(out, &JogController::singularScale);
+    slowest(out, &JogController::jointLimitScale);
+    slowest(out, &JogController::obstacleScale);
+  }
   why.condition = out.condition;
   // Below 1 % of the commanded speed a taper has stopped the jog: it stands still instead of
   // creeping towards the stop threshold ever more slowly.
   if (scale < kStoppedScale) scale = 0;
   why.scale = scale;
-  follow(scale);
+  if (twistJog_)
+    followTwist(scale);
+  else
+    follow(scale);
   if (!restIsSafe(why)) {
     brake();
     return finish(why, true);
   }
   accept();
-  return finish(why, false);
+  // The twist's speed fraction moves on with the setpoint that follows it.
+  fractionLive_ = twistJog_;
+  fraction_ = nextFraction_;
+  fractionRate_ = nextFractionRate_;
+  if (twistJog_) std::copy(target_.begin(), target_.end(), lastTarget_.begin());
+  return finish(why, runDown);
+}
+
+// The last twist again, for a run-down: false (brake instead) when there is none, the arm is at
+// rest, the jog ended for a reason that is not a let-go, or the kinematics fails.
+bool JogController::runDownTarget(JogStep& out) {
+  if (!twistJog_ || !haveTwist_ || atRest()) return false;
+  if (out.cause != JogCause::Deadman && out.cause != JogCause::None) return false;
+  JogStep scratch;
+  if (!twistTarget(lastTwist_, scratch)) return false;
+  out.condition = scratch.condition;
+  return true;
 }
 
 JogStep JogController::stop() {
@@ -305,7 +341,16 @@ bool JogController::targetFor(const manipulation_msgs::JogCommand& command, JogS
     return false;
   }
   twistJog_ = command.frame != manipulation_msgs::JogCommand::Frame::Joint;
-  if (twistJog_) return twistTarget(command, out);
+  if (twistJog_) {
+    if (!twistTarget(command, out)) return false;
+    // Kept for a run-down; the fields only, so that nothing is allocated.
+    lastTwist_.frame = command.frame;
+    lastTwist_.twist = command.twist;
+    lastTwist_.speed = command.speed;
+    haveTwist_ = true;
+    return true;
+  }
+  haveTwist_ = haveAnchor_ = false;
   // A joint jog keeps its direction: every joint is slowed by the factor of the one most over
   // its velocity limit.
   double over = 1;
@@ -339,10 +384,12 @@ bool JogController::twistTarget(const manipulation_msgs::JogCommand& command, Jo
     t.head<3>() = r * t.head<3>().eval();
     t.tail<3>() = r * t.tail<3>().eval();
   }
-  // The tool's speed limits, direction kept.
+  // The tool's speed limits, direction kept; then the correction back onto the line (a few
+  // mm/s at most, on top of the cap).
   const double lin = t.head<3>().norm(), ang = t.tail<3>().norm();
   t *= std::min({1.0, lin > 0 ? settings_.maxToolSpeed / lin : 1.0,
                  ang > 0 ? settings_.maxToolAngularSpeed / ang : 1.0});
+  holdLine(command, tool, t.data());
   const JacobianMatrix jm = toMatrix(jacobian_);
   const Svd svd(jm, Eigen::ComputeThinU | Eigen::ComputeThinV);
   out.condition = conditionOf(svd);
@@ -362,6 +409,42 @@ bool JogController::twistTarget(const manipulation_msgs::JogCommand& command, Jo
     over = std::max(over, std::fabs(qd(static_cast<Eigen::Index>(j))) / axes_[j].velocity);
   for (size_t j = 0; j < joints_; ++j) target_[j] = qd(static_cast<Eigen::Index>(j)) / over;
   return true;
+}
+
+// A twist jog integrates joint velocities, and the Jacobian of one period is not the next
+// one's: the tool drifts off its line by about a millimetre per 25 cm. A pendant holds the line:
+// from where a twist started (the anchor, taken again when the twist changes or after a brake),
+// a translation is pulled back onto its line and to its orientation, a rotation to its point,
+// each error closed at kHoldGain (a screw, both at once, holds nothing: it has no line).
+void JogController::holdLine(const manipulation_msgs::JogCommand& command, const Transform3D& tool,
+                             double* twist) {
+  Eigen::Map<Twist> t(twist);
+  if (!haveAnchor_ || command.frame != anchorFrame_ || command.twist != anchorTwist_) {
+    anchor_ = tool;
+    anchorFrame_ = command.frame;
+    anchorTwist_ = command.twist;
+    haveAnchor_ = true;
+    return;
+  }
+  const bool translation = t.tail<3>().isZero(0), rotation = t.head<3>().isZero(0);
+  if (!translation && !rotation) return;
+  Eigen::Vector3d moved;
+  Eigen::Matrix3d r, r0;
+  for (int i = 0; i < 3; ++i) {
+    moved(i) = tool.position()[static_cast<size_t>(i)] - anchor_.position()[static_cast<size_t>(i)];
+    for (int k = 0; k < 3; ++k) r(i, k) = tool.r(i, k), r0(i, k) = anchor_.r(i, k);
+  }
+  const Eigen::AngleAxisd turned(r * r0.transpose());
+  Eigen::Vector3d turn = turned.angle() * turned.axis();
+  if (translation) {
+    const Eigen::Vector3d along = t.head<3>().normalized();
+    t.head<3>() -= kHoldGain * (moved - moved.dot(along) * along);
+  } else {
+    const Eigen::Vector3d about = t.tail<3>().normalized();
+    t.head<3>() -= kHoldGain * moved;
+    turn -= turn.dot(about) * about;  // the turn about the axis is the jog's own
+  }
+  t.tail<3>() -= kHoldGain * turn;
 }
 
 // Where the target velocity takes the arm in kProbeAhead_s: the direction of the jog.
@@ -452,37 +535,183 @@ double JogController::clearanceAt(const std::vector<double>& q, CollisionResult&
   return result.clearance;
 }
 
-}  // namespace star::jogging
+namespace {
 
-namespace star::jogging {
+// The acceleration one period from now of an axis whose velocity is `error` short of its goal
+// and that accelerates at `a`, limits A and J: the fastest approach that does not overshoot. The
+// acceleration is brought to where ramping it to 0 at J closes what is left of the error after
+// this period exactly (a1^2 / 2J = |error - (a + a1) dt / 2|, solved for a1), at most A, and
+// moved towards it by at most J dt. Aiming at the end of the period, not at its start, is what
+// keeps it from overshooting and ringing around the goal.
+double nextAcceleration(double error, double a, double A, double J, double dt) {
+  const double toward = (error > 0 || (error == 0 && a < 0)) ? 1.0 : -1.0;
+  const double e = toward * error, along = toward * a;  // e >= 0
+  const double c = 2 * J * e - J * dt * along;
+  const double wanted =
+      c >= 0 ? std::min(A, 0.5 * (-J * dt + std::sqrt(J * J * dt * dt + 4 * c))) : -A;
+  const double a1 = std::clamp(wanted, along - J * dt, along + J * dt);
+  return toward * a1;
+}
 
-// Each joint's velocity towards the target along the fastest jerk-limited approach that does
-// not overshoot: the acceleration a velocity error e allows is sqrt(2 J |e|) (what brakes the
-// acceleration back to 0 just as e reaches 0), at most A; the jerk moves towards it, at most J.
-// Integrated exactly for the period's constant jerk.
-void JogController::follow(double scale) {
+}  // namespace
+
+// All joints together from `from` one period towards the velocities `goal->qd` and the
+// accelerations `goal->qdd` (`goal` nullptr: rest; a twist's ramp has accelerations, which the
+// joints then follow period by period), so that the velocity moves along the straight line
+// to the goal. Ramping one by one, each joint in its own time-optimal way, let the tool swerve
+// and pass the cap (docs/jogging.md). One profile of the velocity change: each joint follows
+// nextAcceleration() with its share of the limits of the joint that binds (the smallest A / |e|
+// and J / |e|), so that the binding joint moves as fast as it may and the others, scaled copies
+// of it, arrive with it. A joint's share also covers the acceleration it has (|a| / rate): a
+// change of target in mid-ramp leaves every joint the jerk to take its acceleration back.
+// Lands on `goal` (rest when nullptr) if every joint is within one period's reach of its
+// velocity and acceleration (the rule in approach() arrives at these edges: rounding must not
+// keep it from landing). All at once, or none: the rule would otherwise end a jerk step short
+// or past it.
+bool JogController::land(const JogSetpoint& from, const JogSetpoint* goal, JogSetpoint& to) const {
   const double dt = settings_.period_s;
   for (size_t j = 0; j < joints_; ++j) {
     const trajectory::AxisLimits& lim = axes_[j];
-    const double v = current_.qd[j], a = current_.qdd[j];
-    const double goal = target_[j] * scale, e = goal - v;
-    // Within one period's reach of the goal with the acceleration ramped to 0: land on it (the
-    // rule below would chatter around it by a jerk step each period).
-    if (std::fabs(a) <= lim.jerk * dt &&
-        std::fabs(goal - (v + 0.5 * a * dt)) <= 0.5 * lim.jerk * dt * dt) {
-      next_.qdd[j] = 0;
-      next_.qd[j] = goal;
-      next_.q[j] = current_.q[j] + 0.5 * (v + goal) * dt;
-      continue;
-    }
-    const double wanted =
-        std::copysign(std::min(lim.acceleration, std::sqrt(2 * lim.jerk * std::fabs(e))), e);
-    const double jerk = std::clamp((wanted - a) / dt, -lim.jerk, lim.jerk);
-    const double a1 = std::clamp(a + jerk * dt, -lim.acceleration, lim.acceleration);
-    next_.qdd[j] = a1;
-    next_.qd[j] = v + 0.5 * (a + a1) * dt;
-    next_.q[j] = current_.q[j] + v * dt + (2 * a + a1) / 6 * dt * dt;
+    const double v = from.qd[j], a = from.qdd[j];
+    const double g = goal ? goal->qd[j] : 0.0, a1 = goal ? goal->qdd[j] : 0.0;
+    if (!(std::fabs(a1 - a) <= lim.jerk * dt * (1 + 1e-9) && std::fabs(a1) <= lim.acceleration &&
+          std::fabs(g - (v + 0.5 * (a + a1) * dt)) <= 0.5 * lim.jerk * dt * dt * (1 + 1e-9)))
+      return false;
   }
+  for (size_t j = 0; j < joints_; ++j) {
+    const double v = from.qd[j], a = from.qdd[j], a1 = goal ? goal->qdd[j] : 0.0;
+    to.qdd[j] = a1;
+    to.qd[j] = goal ? goal->qd[j] : 0.0;
+    to.q[j] = from.q[j] + v * dt + (2 * a + a1) / 6 * dt * dt;
+  }
+  return true;
+}
+
+void JogController::approach(const JogSetpoint& from, const JogSetpoint* goal,
+                             JogSetpoint& to) const {
+  if (land(from, goal, to)) return;
+  const double dt = settings_.period_s;
+  const auto goalOf = [&](size_t j) { return goal ? goal->qd[j] : 0.0; };
+  const auto goalRateOf = [&](size_t j) { return goal ? goal->qdd[j] : 0.0; };
+  double perAcceleration = kInf, perJerk = kInf;  // the binding joint's A / |e| and J / |e|
+  for (size_t j = 0; j < joints_; ++j)
+    if (const double e = std::fabs(goalOf(j) - from.qd[j]); e > 0) {
+      perAcceleration = std::min(perAcceleration, axes_[j].acceleration / e);
+      perJerk = std::min(perJerk, axes_[j].jerk / e);
+    }
+  // 1/s: how fast the binding joint's error may close, per unit of error (inf: none left).
+  const double rate = std::min(perAcceleration, std::sqrt(2 * perJerk));
+  const auto shareOf = [&](size_t j) {
+    return std::isfinite(rate) ? std::max(std::fabs(goalOf(j) - from.qd[j]),
+                                          std::fabs(from.qdd[j] - goalRateOf(j)) / rate)
+                               : 0.0;
+  };
+  double shareAcceleration = kInf, shareJerk = kInf;
+  for (size_t j = 0; j < joints_; ++j)
+    if (const double m = shareOf(j); m > 0) {
+      shareAcceleration = std::min(shareAcceleration, axes_[j].acceleration / m);
+      shareJerk = std::min(shareJerk, axes_[j].jerk / m);
+    }
+  for (size_t j = 0; j < joints_; ++j) {
+    const trajectory::AxisLimits& lim = axes_[j];
+    const double v = from.qd[j], a = from.qdd[j], m = shareOf(j);
+    // Without an error left (only accelerations to take back) each joint has its own limits.
+    const double A = std::isfinite(shareAcceleration) && m > 0
+                         ? std::min(lim.acceleration, m * shareAcceleration)
+                         : lim.acceleration;
+    const double J =
+        std::isfinite(shareJerk) && m > 0 ? std::min(lim.jerk, m * shareJerk) : lim.jerk;
+    // Relative to a goal that accelerates (a twist's ramp): the error closes with what the
+    // joint has beyond the goal's own acceleration, and the joint's own jerk bounds the result.
+    const double ga = goalRateOf(j);
+    const double closing =
+        nextAcceleration(goalOf(j) - v, a - ga, std::max(0.0, A - std::fabs(ga)), J, dt);
+    const double a1 = std::clamp(std::clamp(ga + closing, a - lim.jerk * dt, a + lim.jerk * dt),
+                                 -lim.acceleration, lim.acceleration);
+    to.qdd[j] = a1;
+    to.qd[j] = v + 0.5 * (a + a1) * dt;
+    to.q[j] = from.q[j] + v * dt + (2 * a + a1) / 6 * dt * dt;
+  }
+}
+
+void JogController::follow(double scale) {
+  for (size_t j = 0; j < joints_; ++j) {
+    goal_.qd[j] = target_[j] * scale;
+    goal_.qdd[j] = 0;
+  }
+  approach(current_, &goal_, next_);
+}
+
+// A twist jog: the joints' velocities are target_ (the twist through the Jacobian here) times
+// one speed fraction, and that fraction, not each joint, ramps towards `scale` jerk-limited (at
+// kReferenceShare of the limits target_ allows, so that the joints can follow as the Jacobian
+// turns target_ under them). Following target_ times `scale` at once, as a joint jog does, the
+// joints lagged a target that turned as they moved, and the tool left its line and passed the
+// speed cap at the end of each ramp. The fraction is the controller's own (a reference the
+// joints follow, taken on in step() once the setpoint is); a twist that starts, or follows a
+// brake, starts it from the joints' velocity and acceleration projected onto target_.
+void JogController::followTwist(double scale) {
+  const double dt = settings_.period_s;
+  const auto turningOf = [&](size_t j) {
+    return fractionLive_ ? (target_[j] - lastTarget_[j]) / dt : 0.0;
+  };
+  double norm = 0, along = 0, alongRate = 0, perAcceleration = kInf, perJerk = kInf;
+  for (size_t j = 0; j < joints_; ++j) {
+    const double t = target_[j];
+    if (t == 0) continue;
+    const double w = 1 / (axes_[j].velocity * axes_[j].velocity);
+    norm += w * t * t;
+    along += w * current_.qd[j] * t;
+    alongRate += w * current_.qdd[j] * t;
+    // What the joint has left for the ramp once it follows target_'s turning.
+    const double left =
+        kReferenceShare * axes_[j].acceleration - std::fabs(fraction_ * turningOf(j));
+    perAcceleration = std::min(perAcceleration, std::max(left, 0.0) / std::fabs(t));
+    perJerk = std::min(perJerk, kReferenceShare * axes_[j].jerk / std::fabs(t));
+  }
+  if (norm == 0) {
+    fractionLive_ = false;
+    follow(scale);
+    return;
+  }
+  if (!fractionLive_) {
+    fraction_ = along / norm;
+    fractionRate_ = alongRate / norm;
+  }
+  if (std::fabs(fractionRate_) <= perJerk * dt &&
+      std::fabs(scale - (fraction_ + 0.5 * fractionRate_ * dt)) <= 0.5 * perJerk * dt * dt) {
+    nextFractionRate_ = 0;  // there: landed (the rule would ring around it by a jerk step)
+    nextFraction_ = scale;
+  } else {
+    nextFractionRate_ =
+        nextAcceleration(scale - fraction_, fractionRate_, perAcceleration, perJerk, dt);
+    nextFraction_ = fraction_ + 0.5 * (fractionRate_ + nextFractionRate_) * dt;
+  }
+  // The goal's acceleration has the ramp's and target_'s own turning (since the last period),
+  // so that following it is a landing on it each period, not a lag behind it.
+  for (size_t j = 0; j < joints_; ++j) {
+    goal_.qd[j] = target_[j] * nextFraction_;
+    goal_.qdd[j] = target_[j] * nextFractionRate_ + nextFraction_ * turningOf(j);
+  }
+  approach(current_, &goal_, next_);
+}
+
+// Where braking from `from` (every joint together, as brake() does) comes to rest, into rest_:
+// the same periods brake() would send, so the prediction is exact. False if it would not come
+// to rest within kMaxBrake_s (it always does: a stop from any speed within the limits takes
+// well under a second on the P-Rob 3).
+bool JogController::brakeRestFrom(const JogSetpoint& from) {
+  brakeA_ = from;
+  const int periods = static_cast<int>(std::ceil(kMaxBrake_s / settings_.period_s));
+  for (int k = 0; k < periods; ++k) {
+    if (isAtRest(brakeA_)) {
+      std::copy(brakeA_.q.begin(), brakeA_.q.end(), rest_.begin());
+      return true;
+    }
+    approach(brakeA_, nullptr, brakeB_);
+    std::swap(brakeA_, brakeB_);
+  }
+  return false;
 }
 
 // The invariant that makes every jog stop in time: a setpoint is taken only if braking from it
@@ -490,14 +719,9 @@ void JogController::follow(double scale) {
 // obstacles, or at least no deeper than where the arm is now (the way out is free). Braking
 // from a taken setpoint therefore always ends where a check said it may.
 bool JogController::restIsSafe(JogStep& out) {
-  for (size_t j = 0; j < joints_; ++j) {
-    const trajectory::AxisLimits& lim = axes_[j];
-    const double a = std::clamp(next_.qdd[j], -lim.acceleration, lim.acceleration);
-    if (!trajectory::JerkLimitedProfile::stopFrom(next_.qd[j], a, lim, stopProfile_).ok()) {
-      out.cause = JogCause::Kinematics;
-      return false;
-    }
-    rest_[j] = next_.q[j] + stopProfile_.finalPosition();
+  if (!brakeRestFrom(next_)) {
+    out.cause = JogCause::Kinematics;
+    return false;
   }
   if (!restWithinLimits(out) || !restClear(out)) return false;
   double condition = 1;
@@ -554,19 +778,10 @@ bool JogController::restClear(JogStep& out) {
   return true;
 }
 
-// Each joint's time-optimal jerk-limited stop, one period of it.
+// One period of the stop brakeRestFrom() predicts: every joint together, jerk-limited.
 void JogController::brake() {
-  const double dt = settings_.period_s;
-  for (size_t j = 0; j < joints_; ++j) {
-    const trajectory::AxisLimits& lim = axes_[j];
-    const double a = std::clamp(current_.qdd[j], -lim.acceleration, lim.acceleration);
-    trajectory::AxisState s;  // at rest where it is, if the stop cannot be made (never: a is in)
-    if (trajectory::JerkLimitedProfile::stopFrom(current_.qd[j], a, lim, stopProfile_).ok())
-      s = stopProfile_.at(dt);
-    next_.q[j] = current_.q[j] + s.position;
-    next_.qd[j] = s.velocity;
-    next_.qdd[j] = s.acceleration;
-  }
+  fractionLive_ = haveAnchor_ = false;
+  approach(current_, nullptr, next_);
   CollisionResult r;
   nextClearance_ = clearanceAt(next_.q, r);
   accept();

@@ -102,10 +102,19 @@ class JogController {
  private:
   bool targetFor(const manipulation_msgs::JogCommand& command, JogStep& out);
   bool twistTarget(const manipulation_msgs::JogCommand& command, JogStep& out);
+  // `twist`: 6 values, vx vy vz wx wy wz in the base frame, corrected in place.
+  void holdLine(const manipulation_msgs::JogCommand& command, const Transform3D& tool,
+                double* twist);
   double singularScale(JogStep& out);
   double jointLimitScale(JogStep& out);
   double obstacleScale(JogStep& out);
+  bool land(const JogSetpoint& from, const JogSetpoint* goal, JogSetpoint& to) const;
+  void approach(const JogSetpoint& from, const JogSetpoint* goal, JogSetpoint& to) const;
   void follow(double scale);
+  void followTwist(double scale);
+  bool runDownTarget(JogStep& out);
+  bool brakeRestFrom(const JogSetpoint& from);
+  bool isAtRest(const JogSetpoint& s) const;
   bool restIsSafe(JogStep& out);
   bool restWithinLimits(JogStep& out) const;
   bool restClear(JogStep& out);
@@ -126,10 +135,23 @@ class JogController {
   size_t joints_ = 0;
   bool configured_ = false, started_ = false;
 
-  bool twistJog_ = false;     // the latest target is a twist's (singularities matter)
+  bool twistJog_ = false;   // the latest target is a twist's (singularities matter)
+  bool haveTwist_ = false;  // lastTwist_ holds the last twist that moved (for a run-down)
+  manipulation_msgs::JogCommand lastTwist_;
+  // Where the running twist started (holdLine()): the tool's pose and the command's twist.
+  bool haveAnchor_ = false;
+  Transform3D anchor_;
+  manipulation_msgs::JogCommand::Frame anchorFrame_ = manipulation_msgs::JogCommand::Frame::Base;
+  std::array<double, 6> anchorTwist_{};
+  // A twist's speed fraction and its rate (followTwist()); live while a twist jog follows it.
+  bool fractionLive_ = false;
+  double fraction_ = 0, fractionRate_ = 0, nextFraction_ = 0, nextFractionRate_ = 0;
   double nextClearance_ = 0;  // at next_.q
   JogSetpoint current_, next_;
-  std::vector<double> target_;  // rad/s: what the command asks, before slowing
+  JogSetpoint brakeA_, brakeB_;     // brakeRestFrom()'s periods
+  JogSetpoint goal_;                // what approach() follows (q unused)
+  std::vector<double> target_;      // rad/s: what the command asks, before slowing
+  std::vector<double> lastTarget_;  // a twist's target_ of the last period
   std::vector<double> probe_, rest_;
   ToolJacobian jacobian_;
   double clearanceNow_ = 0;  // at current_.q
@@ -137,7 +159,6 @@ class JogController {
   double restClearance_ = 0, restCondition_ = 1;
   int skipFirst_ = CollisionResult::kNone, skipSecond_ = CollisionResult::kNone;
   std::vector<bool> robotBody_;  // by body index: a link of the arm (not "scene:...")
-  trajectory::JerkLimitedProfile stopProfile_;
 };
 
 }  // namespace star::jogging
