@@ -574,6 +574,11 @@ void JointControlActivity::readJogs() {
     if (executing_ || faulted_) {
       refuseJog(faulted_ ? "the driver holds after a fault: send recover first"
                          : "a trajectory runs: stop it, or wait until it is done");
+      // Held on, it must be let go (a pause of the deadman time) before it moves anything, as
+      // after a Stop: the arm never starts to jog by itself when the trajectory ends.
+      // guard: jog-held-through-refusal
+      jogStopped_ = haveJog_ = true;
+      jogReceived_ = now;
       continue;
     }
     latestJog_ = jogMsg_;  // the sizes were reserved: no allocation
@@ -590,7 +595,7 @@ void JointControlActivity::refuseJog(std::string_view why) {
   jogReason_.assign("jog refused: ");
   jogReason_.append(why.data(), why.size());
   logger()->warn("{}", jogReason_);
-  publishStatus(faulted_ ? State::Error : State::Moving, jogReason_);
+  publishStatus(faulted_ ? State::Error : executing_ ? State::Moving : State::Idle, jogReason_);
 }
 
 bool JointControlActivity::startJog(double age) {
@@ -599,7 +604,12 @@ bool JointControlActivity::startJog(double age) {
                                  [](double v) { return v != 0; }) ||
                      std::any_of(latestJog_.twist.begin(), latestJog_.twist.end(),
                                  [](double v) { return v != 0; });
-  if (!haveJog_ || !moves || jogStopped_ || !(age <= jogProps_.deadman())) return false;
+  if (!haveJog_ || !(age <= jogProps_.deadman())) return false;
+  if (jogStopped_) {
+    if (moves) refuseJog("it was held through a Stop or a refusal: let it go, then jog again");
+    return false;
+  }
+  if (!moves) return false;
   // Configured again at every start: the functionalities may have been swapped at run time (a
   // reload), and the controller holds them. Same sizes as before: nothing is allocated.
   const ArmKinematicsInterface& k = kinematics_.get();

@@ -147,7 +147,10 @@ TEST(JogDriver, ATrajectoryWhileJoggingIsRefusedAndAStopEndsTheJog) {
   const int rest = restingFrom(rig.setpoints);
   ASSERT_GE(rest, 0);
   EXPECT_LT(rig.setpoints[rest].stamp - rig.setpoints.front().stamp, 0.3);
-  EXPECT_EQ(rig.statuses.back().reason, "stopped");
+  EXPECT_TRUE(rig.said("stopped"));
+  // Held on after the brake, it says why nothing moves.
+  EXPECT_EQ(rig.statuses.back().reason,
+            "jog refused: it was held through a Stop or a refusal: let it go, then jog again");
   // Released, then pressed again: it moves.
   rig.step(0.3);
   rig.setpoints.clear();

@@ -3,6 +3,7 @@
 // bound's edge where the guard has one, so that scripts/mutation-test.sh sees a test fail
 // without it and with it loosened (docs/testing.md).
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -98,6 +99,34 @@ TEST(JogGuards, AJogWhileATrajectoryRunsIsRefusedAndTheTrajectoryRunsAsPlanned) 
     for (size_t j = 1; j < 6; ++j) EXPECT_EQ(rig.setpoints[k].positions[j], kReady[j]);
   }
   EXPECT_NEAR(rig.measured.back().positions[0], 0.3, 1e-3);
+}
+
+// A jog held all through a trajectory does not start by itself when the trajectory is done (a
+// pendant's key held since before): it says why, and moves once let go for the deadman time and
+// pressed again.
+TEST(JogGuards, AJogHeldThroughATrajectoryDoesNotStartWhenItEnds) {
+  StartedJog s;
+  JogSafetyRig& rig = s.rig;
+  const uint64_t id = rig.publish(smoothMove(kReady, 0, 0.3, 1.0));
+  rig.step(0.2);
+  const JogCommand back = jointJog({-0.5, 0, 0, 0, 0, 0});
+  const auto done = [&] {
+    return std::any_of(rig.statuses.begin(), rig.statuses.end(), [&](const ArmStatus& st) {
+      return st.command_id == id && st.state == State::Done;
+    });
+  };
+  for (int k = 0; k < 200 && !done(); ++k) rig.hold(back, 0.02);
+  ASSERT_TRUE(done()) << rig.lastReason();
+  const size_t ended = rig.setpoints.size();
+  rig.hold(back, 0.5);  // still held after the end
+  for (size_t k = ended; k < rig.setpoints.size(); ++k)
+    for (double v : rig.setpoints[k].velocities) ASSERT_EQ(v, 0.0) << "setpoint " << k;
+  EXPECT_TRUE(rig.said("jog refused: it was held through a Stop or a refusal")) << rig.lastReason();
+  expectNoFault(rig);
+  rig.step(0.2);  // let go for longer than the deadman time, then pressed again
+  rig.hold(back, 0.3);
+  ASSERT_FALSE(rig.setpoints.empty());
+  EXPECT_LT(rig.setpoints.back().velocities[0], 0.0) << "pressed again, it did not move";
 }
 
 // A trajectory that comes while a jog moves is refused with its reason; the jog goes on.
