@@ -39,6 +39,16 @@ JogCommandCheck checkJogCommand(const JogCommand& command, size_t joints) {
   }
   if (firstNotFinite(command.velocities.data(), command.velocities.size(), false, c)) return c;
   if (firstNotFinite(command.twist.data(), command.twist.size(), true, c)) return c;
+  // A joint jog moves by its velocities only: a twist beside them is a sender's mistake (which
+  // of the two it meant is not known), refused rather than ignored.
+  for (size_t i = 0; joint && i < command.twist.size(); ++i)
+    if (command.twist[i] != 0) {
+      c.code = JogCommandCheck::Code::TwistWithJoints;
+      c.index = i;
+      c.value = command.twist[i];
+      c.inTwist = true;
+      return c;
+    }
   // Written so that NaN fails too.
   if (!(command.speed > 0 && command.speed <= 1)) {
     c.code = JogCommandCheck::Code::SpeedOutOfRange;
@@ -68,6 +78,10 @@ std::string describe(const JogCommandCheck& c) {
       break;
     case JogCommandCheck::Code::SpeedOutOfRange:
       os << "speed " << c.value << " is outside (0, 1]";
+      break;
+    case JogCommandCheck::Code::TwistWithJoints:
+      os << "twist[" << c.index << "] is " << c.value
+         << " with the joint frame (a joint jog gives its velocities only)";
       break;
   }
   return os.str();

@@ -292,6 +292,16 @@ TEST(JogCommandCheck, SpeedSizeAndFinitenessAtTheirEdges) {
   t.velocities = {0};
   EXPECT_EQ(checkJogCommand(t, 6).code, Code::WrongSize);
   t.velocities.clear();
+  // A joint jog with a twist beside its velocities (a ROS or DDS sender can send both): refused,
+  // not the twist ignored; the smallest non-zero twist is enough.
+  JogCommand both = startest::jointJog({0.1, 0, 0, 0, 0, 0});
+  both.twist[2] = std::numeric_limits<double>::denorm_min();
+  EXPECT_EQ(checkJogCommand(both, 6).code, Code::TwistWithJoints);
+  both.twist[2] = 0.1;
+  EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(both, 6)),
+            "twist[2] is 0.1 with the joint frame (a joint jog gives its velocities only)");
+  both.twist[2] = 0;
+  EXPECT_TRUE(checkJogCommand(both, 6).ok());
   t.frame = static_cast<JogCommand::Frame>(7);
   EXPECT_EQ(star::manipulation_msgs::describe(checkJogCommand(t, 6)),
             "frame 7 is none of joint (0), base (1), tool (2)");
@@ -405,6 +415,21 @@ TEST(JogRamps, ATurnFromOneAxisToAnotherStaysUnderTheCap) {
   startest::expectWithinLimits(rig.records, kReady, rig.limits(), rig.settings.period_s);
   EXPECT_LE(toolMotion(rig, kReady, Eigen::Vector3d(1, 0, 0)).maxSpeed,
             1.005 * rig.settings.maxToolSpeed);
+}
+
+// A twist far beyond the cap, up to where its square is no longer a double, moves at the cap
+// in its direction (its norm once overflowed, and the cap scaled it to nothing).
+TEST(JogRamps, AHugeTwistMovesAtTheCap) {
+  for (const double huge : {10.0, 1e160, 1e300}) {
+    JogRig rig(false);
+    ASSERT_TRUE(rig.start(kReady)) << rig.status.message();
+    const JogCommand jog = startest::twist(JogCommand::Frame::Base, {0, 0, huge, 0, 0, 0});
+    rig.run(90, [&](int) { return &jog; });
+    const ToolMotion m = toolMotion(rig, kReady, Eigen::Vector3d(0, 0, 1));
+    EXPECT_GT(m.maxSpeed, 0.99 * rig.settings.maxToolSpeed) << huge;
+    EXPECT_LE(m.maxSpeed, 1.005 * rig.settings.maxToolSpeed) << huge;
+    EXPECT_LT(m.maxOffLine, 0.5e-3) << huge;
+  }
 }
 
 // A rotation about the tool's axis keeps to JogMaxToolAngularSpeed (it reached 0.57 rad/s for

@@ -386,7 +386,9 @@ bool JogController::twistTarget(const manipulation_msgs::JogCommand& command, Jo
   }
   // The tool's speed limits, direction kept; then the correction back onto the line (a few
   // mm/s at most, on top of the cap).
-  const double lin = t.head<3>().norm(), ang = t.tail<3>().norm();
+  // stableNorm: a twist of 1e160 m/s (finite, so not refused) squared is inf, and the cap
+  // would then scale it to nothing: "moving" without a motion.
+  const double lin = t.head<3>().stableNorm(), ang = t.tail<3>().stableNorm();
   t *= std::min({1.0, lin > 0 ? settings_.maxToolSpeed / lin : 1.0,
                  ang > 0 ? settings_.maxToolAngularSpeed / ang : 1.0});
   holdLine(command, tool, t.data());

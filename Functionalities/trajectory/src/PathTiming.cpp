@@ -11,6 +11,8 @@ void PathTiming::setJointLimits(const JointLimits& limits, double limitMargin) {
   perVelocity_.resize(n_);
   perAcceleration_.resize(n_);
   perJerk_.assign(n_, 0.0);
+  lower_ = limits.lower;
+  upper_ = limits.upper;
   const bool jerkLimited = limits.maxJerk.size() == n_;
   for (size_t j = 0; j < n_; ++j) {
     perVelocity_[j] = 1 / (limitMargin * limits.maxVelocity[j]);
@@ -45,6 +47,11 @@ void PathTiming::timePoints(const RestToRestProfile& profile) {
 // alike, so the spacing stays right relative to it). They lie on the parabola in joint space
 // through the three nearest points, not solved anew: there they are microns apart, and a
 // solver's answer has more noise than that, which the spline's jerk would magnify.
+bool PathTiming::withinLimits(size_t joint, double q) const {
+  return joint >= lower_.size() || joint >= upper_.size() ||
+         (q >= lower_[joint] && q <= upper_[joint]);
+}
+
 void PathTiming::refineSlowSegments(double maxPointSpacing) {
   const size_t m = count();
   const RestToRestProfile profile = profileAt(1.0);
@@ -68,8 +75,22 @@ void PathTiming::refineSlowSegments(double maxPointSpacing) {
       const double w0 = (s - s1) * (s - s2) / ((s0 - s1) * (s0 - s2));
       const double w1 = (s - s0) * (s - s2) / ((s1 - s0) * (s1 - s2));
       const double w2 = (s - s0) * (s - s1) / ((s2 - s0) * (s2 - s1));
-      for (size_t j = 0; j < n_; ++j)
-        refinedPoints_.push_back(w0 * point(k0)[j] + w1 * point(k0 + 1)[j] + w2 * point(k0 + 2)[j]);
+      const size_t at = refinedPoints_.size();
+      bool within = true;
+      for (size_t j = 0; j < n_; ++j) {
+        const double q = w0 * point(k0)[j] + w1 * point(k0 + 1)[j] + w2 * point(k0 + 2)[j];
+        within = within && withinLimits(j, q);
+        refinedPoints_.push_back(q);
+      }
+      // A parabola bends past its points: where the three lie close to a limit and turn fast
+      // (a wrist near its singularity), it left the joint's range (14 mrad, found by fuzzing
+      // the closed-form plugin's lines). The chord between the segment's two points, which the
+      // planner checked against the line, stays inside.
+      if (!within) {
+        const double f = (s - s_[i]) / (s_[i + 1] - s_[i]);
+        for (size_t j = 0; j < n_; ++j)
+          refinedPoints_[at + j] = point(i)[j] + f * (point(i + 1)[j] - point(i)[j]);
+      }
       refinedS_.push_back(s);
     }
   }

@@ -72,6 +72,7 @@ struct JogCommandCheck {
     WrongSize,        // `size` velocities for an arm of `joints` (a twist frame: none allowed)
     NotFinite,        // velocities[index] or twist[index] (`inTwist`) is NaN or infinite
     SpeedOutOfRange,  // `value`: the speed, outside (0, 1]
+    TwistWithJoints,  // twist[index] is `value`, not 0, in the joint frame
   };
   Code code = Code::Ok;
   size_t index = 0, size = 0, joints = 0;

@@ -41,7 +41,8 @@ class PathTiming {
   // Points added where the profile at full scale takes longer than maxPointSpacing (s) to pass
   // from one point to the next (near the ends, where it is slow): a cubic over such a span is
   // not the profile's shape. They lie on the parabola through the three nearest points (as
-  // functions of s).
+  // functions of s), or on the chord between the two around them where the parabola leaves a
+  // joint's range (setJointLimits' lower and upper).
   void refineSlowSegments(double maxPointSpacing);
 
   // Stretches the profile until the worst ratio to the limits is at most 1, aiming at `target`
@@ -63,6 +64,7 @@ class PathTiming {
   RestToRestProfile profileAt(double scale) const;
   void timePoints(const RestToRestProfile& profile);
   void splineVelocities();
+  bool withinLimits(size_t joint, double q) const;
   double ratio(Worst* at, std::vector<double>* perSegment = nullptr);
 
   size_t n_ = 0;
@@ -72,6 +74,7 @@ class PathTiming {
   std::vector<double> velocities_, eliminated_;
   // 1 / the limits the timing may use (perJerk_: 0 without jerk limits)
   std::vector<double> perVelocity_, perAcceleration_, perJerk_;
+  std::vector<double> lower_, upper_;  // the joints' range (empty: not known)
   double scale_ = 1, lastWorst_ = 0;
 };
 
