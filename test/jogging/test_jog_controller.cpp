@@ -383,8 +383,7 @@ TEST(JogRamps, ALinearJogKeepsTheToolOnItsLineAndUnderTheCapWhileTheJointsRamp) 
   }
 }
 
-// A key let go (a zero twist, as the page sends) runs the twist down on the line too; a refused
-// command brakes at once, every joint together (off the line: a stop for a reason).
+// A key let go (a zero twist, as the page sends) runs the twist down on the line too.
 TEST(JogRamps, AReleasedKeyRunsTheTwistDownOnItsLine) {
   JogRig rig(false);
   ASSERT_TRUE(rig.start(kReady)) << rig.status.message();

@@ -294,11 +294,6 @@ JogStep JogController::step(const manipulation_msgs::JogCommand* command, double
     return finish(why, true);
   }
   accept();
-  // The twist's speed fraction moves on with the setpoint that follows it.
-  fractionLive_ = twistJog_;
-  fraction_ = nextFraction_;
-  fractionRate_ = nextFractionRate_;
-  if (twistJog_) std::copy(target_.begin(), target_.end(), lastTarget_.begin());
   return finish(why, runDown);
 }
 
@@ -350,7 +345,7 @@ bool JogController::targetFor(const manipulation_msgs::JogCommand& command, JogS
     haveTwist_ = true;
     return true;
   }
-  haveTwist_ = haveAnchor_ = false;
+  haveTwist_ = haveAnchor_ = fractionLive_ = false;
   // A joint jog keeps its direction: every joint is slowed by the factor of the one most over
   // its velocity limit.
   double over = 1;
@@ -557,15 +552,6 @@ double nextAcceleration(double error, double a, double A, double J, double dt) {
 
 }  // namespace
 
-// All joints together from `from` one period towards the velocities `goal->qd` and the
-// accelerations `goal->qdd` (`goal` nullptr: rest; a twist's ramp has accelerations, which the
-// joints then follow period by period), so that the velocity moves along the straight line
-// to the goal. Ramping one by one, each joint in its own time-optimal way, let the tool swerve
-// and pass the cap (docs/jogging.md). One profile of the velocity change: each joint follows
-// nextAcceleration() with its share of the limits of the joint that binds (the smallest A / |e|
-// and J / |e|), so that the binding joint moves as fast as it may and the others, scaled copies
-// of it, arrive with it. A joint's share also covers the acceleration it has (|a| / rate): a
-// change of target in mid-ramp leaves every joint the jerk to take its acceleration back.
 // Lands on `goal` (rest when nullptr) if every joint is within one period's reach of its
 // velocity and acceleration (the rule in approach() arrives at these edges: rounding must not
 // keep it from landing). All at once, or none: the rule would otherwise end a jerk step short
@@ -589,6 +575,15 @@ bool JogController::land(const JogSetpoint& from, const JogSetpoint* goal, JogSe
   return true;
 }
 
+// All joints together from `from` one period towards the velocities `goal->qd` and the
+// accelerations `goal->qdd` (`goal` nullptr: rest; a twist's ramp has accelerations, which the
+// joints then follow period by period), so that the velocity moves along the straight line
+// to the goal. Ramping one by one, each joint in its own time-optimal way, let the tool swerve
+// and pass the cap (docs/jogging.md). One profile of the velocity change: each joint follows
+// nextAcceleration() with its share of the limits of the joint that binds (the smallest A / |e|
+// and J / |e|), so that the binding joint moves as fast as it may and the others, scaled copies
+// of it, arrive with it. A joint's share also covers the acceleration it has (|a| / rate): a
+// change of target in mid-ramp leaves every joint the jerk to take its acceleration back.
 void JogController::approach(const JogSetpoint& from, const JogSetpoint* goal,
                              JogSetpoint& to) const {
   if (land(from, goal, to)) return;
@@ -650,7 +645,7 @@ void JogController::follow(double scale) {
 // turns target_ under them). Following target_ times `scale` at once, as a joint jog does, the
 // joints lagged a target that turned as they moved, and the tool left its line and passed the
 // speed cap at the end of each ramp. The fraction is the controller's own (a reference the
-// joints follow, taken on in step() once the setpoint is); a twist that starts, or follows a
+// joints follow, kept with the setpoint; brake() ends it); a twist that starts, or follows a
 // brake, starts it from the joints' velocity and acceleration projected onto target_.
 void JogController::followTwist(double scale) {
   const double dt = settings_.period_s;
@@ -680,22 +675,24 @@ void JogController::followTwist(double scale) {
     fraction_ = along / norm;
     fractionRate_ = alongRate / norm;
   }
-  if (std::fabs(fractionRate_) <= perJerk * dt &&
-      std::fabs(scale - (fraction_ + 0.5 * fractionRate_ * dt)) <= 0.5 * perJerk * dt * dt) {
-    nextFractionRate_ = 0;  // there: landed (the rule would ring around it by a jerk step)
-    nextFraction_ = scale;
-  } else {
-    nextFractionRate_ =
-        nextAcceleration(scale - fraction_, fractionRate_, perAcceleration, perJerk, dt);
-    nextFraction_ = fraction_ + 0.5 * (fractionRate_ + nextFractionRate_) * dt;
+  double fraction = scale, rate = 0;  // there: landed (the rule would ring by a jerk step)
+  if (!(std::fabs(fractionRate_) <= perJerk * dt &&
+        std::fabs(scale - (fraction_ + 0.5 * fractionRate_ * dt)) <= 0.5 * perJerk * dt * dt)) {
+    rate = nextAcceleration(scale - fraction_, fractionRate_, perAcceleration, perJerk, dt);
+    fraction = fraction_ + 0.5 * (fractionRate_ + rate) * dt;
   }
   // The goal's acceleration has the ramp's and target_'s own turning (since the last period),
   // so that following it is a landing on it each period, not a lag behind it.
   for (size_t j = 0; j < joints_; ++j) {
-    goal_.qd[j] = target_[j] * nextFraction_;
-    goal_.qdd[j] = target_[j] * nextFractionRate_ + nextFraction_ * turningOf(j);
+    goal_.qd[j] = target_[j] * fraction;
+    goal_.qdd[j] = target_[j] * rate + fraction * turningOf(j);
   }
   approach(current_, &goal_, next_);
+  // The fraction moves on with this setpoint; a brake instead of it (the invariant) ends it.
+  fractionLive_ = true;
+  fraction_ = fraction;
+  fractionRate_ = rate;
+  std::copy(target_.begin(), target_.end(), lastTarget_.begin());
 }
 
 // Where braking from `from` (every joint together, as brake() does) comes to rest, into rest_:
@@ -717,7 +714,7 @@ bool JogController::brakeRestFrom(const JogSetpoint& from) {
 }
 
 // The invariant that makes every jog stop in time: a setpoint is taken only if braking from it
-// (each joint's time-optimal jerk-limited stop) comes to rest inside the limits and clear of
+// (brake()'s every joint together, followed to rest) comes to rest inside the limits and clear of
 // obstacles, or at least no deeper than where the arm is now (the way out is free). Braking
 // from a taken setpoint therefore always ends where a check said it may.
 bool JogController::restIsSafe(JogStep& out) {

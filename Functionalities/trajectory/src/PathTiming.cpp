@@ -39,6 +39,11 @@ void PathTiming::timePoints(const RestToRestProfile& profile) {
   times_[m - 1] = profile.duration();
 }
 
+bool PathTiming::withinLimits(size_t joint, double q) const {
+  return joint >= lower_.size() || joint >= upper_.size() ||
+         (q >= lower_[joint] && q <= upper_[joint]);
+}
+
 // The waypoints may be far apart in time near the ends, where the profile is slow (the first
 // 2 mm of a line take 134 ms at a path jerk of 5 m/s^3). A cubic over such a span is not the
 // profile's shape: it would start the motion with an acceleration the profile does not have, a
@@ -47,11 +52,6 @@ void PathTiming::timePoints(const RestToRestProfile& profile) {
 // alike, so the spacing stays right relative to it). They lie on the parabola in joint space
 // through the three nearest points, not solved anew: there they are microns apart, and a
 // solver's answer has more noise than that, which the spline's jerk would magnify.
-bool PathTiming::withinLimits(size_t joint, double q) const {
-  return joint >= lower_.size() || joint >= upper_.size() ||
-         (q >= lower_[joint] && q <= upper_[joint]);
-}
-
 void PathTiming::refineSlowSegments(double maxPointSpacing) {
   const size_t m = count();
   const RestToRestProfile profile = profileAt(1.0);

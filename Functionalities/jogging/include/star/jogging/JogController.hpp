@@ -145,7 +145,7 @@ class JogController {
   std::array<double, 6> anchorTwist_{};
   // A twist's speed fraction and its rate (followTwist()); live while a twist jog follows it.
   bool fractionLive_ = false;
-  double fraction_ = 0, fractionRate_ = 0, nextFraction_ = 0, nextFractionRate_ = 0;
+  double fraction_ = 0, fractionRate_ = 0;
   double nextClearance_ = 0;  // at next_.q
   JogSetpoint current_, next_;
   JogSetpoint brakeA_, brakeB_;     // brakeRestFrom()'s periods
